@@ -1,0 +1,49 @@
+//! The whole configuration: every crate's parameters under one TOML document, defaults
+//! first, then the file given with `--config`.
+
+use std::path::Path;
+
+use anyhow::Context;
+use clap::Subcommand;
+use serde::{Deserialize, Serialize};
+
+/// Every parameter hymas uses, one section per crate.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {}
+
+impl Config {
+    /// The defaults, overridden by `path` when one is given.
+    pub fn load(path: Option<&Path>) -> anyhow::Result<Self> {
+        let Some(path) = path else {
+            return Ok(Self::default());
+        };
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read config file {}", path.display()))?;
+        let document = toml::Deserializer::parse(&text)
+            .with_context(|| format!("config file {} is not valid TOML", path.display()))?;
+        let config: Self = serde_path_to_error::deserialize(document).map_err(|error| {
+            anyhow::anyhow!(
+                "config file {}: key `{}`: {}",
+                path.display(),
+                error.path(),
+                error.inner()
+            )
+        })?;
+        Ok(config)
+    }
+}
+
+/// `hymas config ...`
+#[derive(Debug, Subcommand)]
+pub enum ConfigCommand {
+    /// Print every default parameter as TOML.
+    Show,
+}
+
+pub fn run(command: ConfigCommand, config: &Config) -> anyhow::Result<std::process::ExitCode> {
+    match command {
+        ConfigCommand::Show => print!("{}", toml::to_string(config)?),
+    }
+    Ok(std::process::ExitCode::SUCCESS)
+}
