@@ -1,1 +1,49 @@
-//! placeholder
+//! The simulated robot-soccer world hymas runs on: a FIRA MiroSot or IEEE Very Small Size
+//! field with walls, corner triangles and goal pockets; differential-drive robots with a
+//! motor model, tyre traction, batteries and injectable faults; a rolling golf ball; all on
+//! rapier2d at a fixed physics rate under a 60 Hz control step.
+//!
+//! [`World`] is the facade: [`World::step`] takes wheel commands and returns the true
+//! [`WorldState`], the noisy [`VisionFrame`] (absent when the frame was lost) and the
+//! referee's [`RefereeEvent`]s. Everything is seeded: the same seed and commands give the
+//! same frames bit for bit, and a [`Snapshot`] resumes a run exactly. [`SimConfig`] holds
+//! every parameter with documented defaults.
+//!
+//! ```
+//! use hymas_sim::{League, Lineup, SimConfig, World};
+//!
+//! let mut world = World::new(&SimConfig::default(), League::Small, &Lineup::uniform(3), 1)?;
+//! world.place_ball([0.3, 0.0], [1.0, 0.0])?;
+//! let mut goals = 0;
+//! for _ in 0..120 {
+//!     let output = world.step(&[])?;
+//!     goals += output.events.iter().filter(|e| matches!(e, hymas_sim::RefereeEvent::Goal { .. })).count();
+//! }
+//! assert!(world.state().ball.position[0] > 0.3);
+//! # let _ = goals;
+//! # Ok::<(), hymas_sim::SimError>(())
+//! ```
+#![deny(missing_docs)]
+
+mod config;
+mod error;
+mod field;
+mod lineup;
+mod referee;
+mod robot;
+mod state;
+mod vision;
+mod world;
+
+pub use config::{
+    BallConfig, BatteryConfig, LeagueSpec, PhysicsConfig, RefereeConfig, RobotType, SimConfig,
+    VisionConfig,
+};
+pub use error::{ConfigError, Result, SimError};
+pub use field::{FieldGeometry, League, MarkedArea, Side, WallShape};
+pub use lineup::{Lineup, MAX_TEAM_SIZE, kickoff_pose};
+pub use referee::RefereeEvent;
+pub use robot::{Fault, RobotCondition, Wheel, WheelCommand, WheelHealth};
+pub use state::{BallState, Pose, RobotId, RobotState, Team, WorldState, wrap_angle};
+pub use vision::{RobotObservation, VisionFrame};
+pub use world::{Snapshot, StepOutput, World};
