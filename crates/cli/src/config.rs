@@ -10,7 +10,10 @@ use serde::{Deserialize, Serialize};
 /// Every parameter hymas uses, one section per crate.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct Config {}
+pub struct Config {
+    /// The simulated world.
+    pub sim: hymas_sim::SimConfig,
+}
 
 impl Config {
     /// The defaults, overridden by `path` when one is given.
@@ -30,6 +33,10 @@ impl Config {
                 error.inner()
             )
         })?;
+        config
+            .sim
+            .validate()
+            .map_err(|error| anyhow::anyhow!("config file {}: {error}", path.display()))?;
         Ok(config)
     }
 }

@@ -1,7 +1,10 @@
 //! `hymas`: the command-line program over the hymas crates. Each subcommand lives in its own
 //! module and only parses flags, calls a library and prints; the work is in the crates.
 
+mod bench_cmd;
 mod config;
+mod league_args;
+mod sim_cmd;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -22,6 +25,12 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run the simulator.
+    #[command(subcommand)]
+    Sim(sim_cmd::SimCommand),
+    /// Measure speed.
+    #[command(subcommand)]
+    Bench(bench_cmd::BenchCommand),
     /// Show the configuration.
     #[command(subcommand)]
     Config(config::ConfigCommand),
@@ -41,6 +50,8 @@ fn run() -> anyhow::Result<ExitCode> {
     let cli = Cli::parse();
     let config = config::Config::load(cli.config.as_deref())?;
     match cli.command {
+        Command::Sim(command) => sim_cmd::run(command, &config),
+        Command::Bench(command) => bench_cmd::run(command, &config),
         Command::Config(command) => config::run(command, &config),
     }
 }

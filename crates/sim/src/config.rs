@@ -25,7 +25,10 @@ pub struct SimConfig {
     pub physics: PhysicsConfig,
     /// The golf ball.
     pub ball: BallConfig,
-    /// The robot types a team can be made of, by name. `standard` is the default type.
+    /// The robot types a team can be made of, by name. `standard` is the default type; a
+    /// config file adds types or changes fields of existing ones, and a field a type
+    /// leaves out takes the standard default.
+    #[serde(deserialize_with = "robot_types_over_defaults")]
     pub robot_types: BTreeMap<String, RobotType>,
     /// Battery drain; off by default.
     pub battery: BatteryConfig,
@@ -87,7 +90,7 @@ pub struct BallConfig {
 
 /// A kind of robot: a 7.5 cm differential-drive cube with its own motors and mass.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RobotType {
     /// Side of the cube (m).
     pub size: f64,
@@ -202,6 +205,19 @@ impl Default for BallConfig {
             friction: 0.2,
         }
     }
+}
+
+/// Reads `robot_types` on top of the defaults, so naming a new type keeps `standard`.
+fn robot_types_over_defaults<'de, D>(
+    deserializer: D,
+) -> std::result::Result<BTreeMap<String, RobotType>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let given = BTreeMap::<String, RobotType>::deserialize(deserializer)?;
+    let mut types = SimConfig::default().robot_types;
+    types.extend(given);
+    Ok(types)
 }
 
 impl RobotType {

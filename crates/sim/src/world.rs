@@ -601,7 +601,6 @@ impl Physics {
             RigidBodyBuilder::dynamic()
                 .translation(to_vector(pose.position()))
                 .rotation(pose.theta as f32)
-                .ccd_enabled(true)
                 .can_sleep(false),
         );
         let half = spec.size as f32 / 2.0;

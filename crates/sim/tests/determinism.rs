@@ -37,7 +37,13 @@ fn record(world: &mut World, from: u64, steps: u64) -> Vec<u8> {
 }
 
 fn new_world(seed: u64) -> World {
-    World::new(&SimConfig::default(), League::Small, &Lineup::uniform(3), seed).unwrap()
+    World::new(
+        &SimConfig::default(),
+        League::Small,
+        &Lineup::uniform(3),
+        seed,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -54,7 +60,11 @@ fn a_different_seed_gives_different_noisy_frames() {
     let a = first.step(&[]).unwrap().vision;
     let b = second.step(&[]).unwrap().vision;
     assert_ne!(a, b);
-    assert_eq!(first.state(), second.state(), "the physics does not depend on the seed");
+    assert_eq!(
+        first.state(),
+        second.state(),
+        "the physics does not depend on the seed"
+    );
 }
 
 #[test]
@@ -69,7 +79,10 @@ fn snapshot_restore_and_step_equals_never_snapshotting() {
     record(&mut interrupted, 200, 77);
     interrupted.restore(&snapshot);
     bytes.extend(record(&mut interrupted, 200, 200));
-    assert!(bytes == reference, "resuming from a snapshot changed the run");
+    assert!(
+        bytes == reference,
+        "resuming from a snapshot changed the run"
+    );
 }
 
 #[test]

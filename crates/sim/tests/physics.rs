@@ -160,8 +160,8 @@ fn ball_driven_at_walls_at_top_speed_never_leaves_the_field() {
     ] {
         let mut world = world_with(&config, 0);
         world.place_ball([0.0, 0.0], [0.0, 0.0]).unwrap();
-        let norm = target[0] / (target[0] as f64).hypot(target[1]);
-        let dir = [norm, target[1] / (target[0] as f64).hypot(target[1])];
+        let length = f64::hypot(target[0], target[1]);
+        let dir = [target[0] / length, target[1] / length];
         let top = 6.0;
         world
             .place_ball([0.0, 0.0], [dir[0] * top, dir[1] * top])

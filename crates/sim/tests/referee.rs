@@ -51,7 +51,10 @@ fn a_ball_wholly_past_the_line_is_a_goal_for_the_attackers() {
 
     world.place_ball([0.0, 0.0], [-2.0, 0.05]).unwrap();
     world.reset_referee();
-    assert_eq!(goals(&run(&mut world, 90)), vec![(Side::Left, Team::Yellow)]);
+    assert_eq!(
+        goals(&run(&mut world, 90)),
+        vec![(Side::Left, Team::Yellow)]
+    );
 }
 
 #[test]
@@ -66,7 +69,11 @@ fn a_ball_passing_beside_a_post_is_not_a_goal() {
         .unwrap();
     let events = run(&mut world, 120);
     assert_eq!(goals(&events), vec![]);
-    assert!(world.state().ball.position[0] < line, "{:?}", world.state().ball);
+    assert!(
+        world.state().ball.position[0] < line,
+        "{:?}",
+        world.state().ball
+    );
 }
 
 #[test]
@@ -78,11 +85,15 @@ fn touches_are_reported_with_the_robot_that_touched() {
     };
     let mut world = World::new(&config, League::Middle, &lineup, 0).unwrap();
     let yellow1 = RobotId::new(Team::Yellow, 1);
-    world.place_robot(yellow1, Pose::new(0.3, 0.0, std::f64::consts::PI)).unwrap();
+    world
+        .place_robot(yellow1, Pose::new(0.3, 0.0, std::f64::consts::PI))
+        .unwrap();
     world.place_ball([0.1, 0.0], [0.0, 0.0]).unwrap();
     let mut touches = Vec::new();
     for _ in 0..60 {
-        let output = world.step(&[(yellow1, WheelCommand::new(0.5, 0.5))]).unwrap();
+        let output = world
+            .step(&[(yellow1, WheelCommand::new(0.5, 0.5))])
+            .unwrap();
         touches.extend(output.events.into_iter().filter_map(|e| match e {
             RefereeEvent::BallTouched { robot, time } => Some((robot, time)),
             _ => None,

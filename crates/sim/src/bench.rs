@@ -1,0 +1,216 @@
+//! Workloads that time the simulator, for `hymas bench sim` and the criterion bench: a
+//! chase in which every robot drives at the ball, so contacts happen all the time, run
+//! through [`World`] and, for comparison, through bare rapier2d with the same bodies at the
+//! same rate.
+
+use std::time::Instant;
+
+use rapier2d::prelude::{
+    BroadPhaseBvh, CCDSolver, ColliderBuilder, ColliderSet, ImpulseJointSet, IntegrationParameters,
+    IslandManager, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RigidBodyBuilder,
+    RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
+};
+
+use crate::config::SimConfig;
+use crate::error::Result;
+use crate::field::{League, WallShape};
+use crate::lineup::{Lineup, kickoff_pose};
+use crate::robot::WheelCommand;
+use crate::state::{Pose, RobotId, WorldState, wrap_angle};
+use crate::world::World;
+
+/// Wheel speeds that turn `pose` toward `target` and drive at it.
+pub fn drive_toward(pose: Pose, target: [f64; 2], top_speed: f64, track: f64) -> WheelCommand {
+    let heading = (target[1] - pose.y).atan2(target[0] - pose.x);
+    let error = wrap_angle(heading - pose.theta);
+    let forward = top_speed * error.cos().max(0.0);
+    let turn = (6.0 * error).clamp(-top_speed / track * 2.0, top_speed / track * 2.0);
+    let spin = turn * track / 2.0;
+    let scale = ((forward.abs() + spin.abs()) / top_speed).max(1.0);
+    WheelCommand::new((forward - spin) / scale, (forward + spin) / scale)
+}
+
+/// The chase policy's commands for every robot in `state`.
+pub fn chase_commands(world: &World, state: &WorldState) -> Vec<(RobotId, WheelCommand)> {
+    state
+        .robots
+        .iter()
+        .map(|robot| {
+            let spec = world
+                .robot_type(robot.id)
+                .expect("a robot in the state is on the field");
+            let command = drive_toward(
+                robot.pose,
+                state.ball.position,
+                spec.max_wheel_speed,
+                spec.track_width,
+            );
+            (robot.id, command)
+        })
+        .collect()
+}
+
+/// Simulated seconds per wall second of a `team_size` a side chase through [`World`],
+/// over `seconds` of simulated time. The ball goes back to the centre after a goal.
+pub fn chase_realtime_factor(
+    config: &SimConfig,
+    league: League,
+    team_size: usize,
+    seconds: f64,
+) -> Result<f64> {
+    let mut world = World::new(config, league, &Lineup::uniform(team_size), 1)?;
+    let steps = (seconds * config.physics.control_hz).round() as u64;
+    let started = Instant::now();
+    let mut state = world.state();
+    for _ in 0..steps {
+        let commands = chase_commands(&world, &state);
+        let output = world.step(&commands)?;
+        state = output.state;
+        if !world.field().contains(state.ball.position, 0.0) {
+            world.place_ball([0.0, 0.0], [0.0, 0.0])?;
+        }
+    }
+    Ok(seconds / started.elapsed().as_secs_f64())
+}
+
+/// The same chase in bare rapier2d: the same walls, ball and robot boxes at the same
+/// physics rate, each robot's velocity set straight toward the ball every control step.
+/// No motors, traction, referee or camera: the floor our own work adds to.
+pub fn bare_rapier_realtime_factor(
+    config: &SimConfig,
+    league: League,
+    team_size: usize,
+    seconds: f64,
+) -> f64 {
+    let field = &config.league_spec(league).field;
+    let mut bodies = RigidBodySet::new();
+    let mut colliders = ColliderSet::new();
+    let ground = bodies.insert(RigidBodyBuilder::fixed());
+    for wall in field.walls() {
+        let collider = match wall {
+            WallShape::Box {
+                center,
+                half_extents,
+            } => ColliderBuilder::cuboid(half_extents[0] as f32, half_extents[1] as f32)
+                .translation(Vector::new(center[0] as f32, center[1] as f32)),
+            WallShape::Triangle { corners: [a, b, c] } => {
+                let v = |p: [f64; 2]| Vector::new(p[0] as f32, p[1] as f32);
+                ColliderBuilder::triangle(v(a), v(b), v(c))
+            }
+        };
+        colliders.insert_with_parent(collider, ground, &mut bodies);
+    }
+    let ball = bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .lock_rotations()
+            .ccd_enabled(true)
+            .can_sleep(false),
+    );
+    colliders.insert_with_parent(
+        ColliderBuilder::ball(config.ball.radius as f32).mass(config.ball.mass as f32),
+        ball,
+        &mut bodies,
+    );
+    let spec = &config.robot_types[crate::config::RobotType::STANDARD];
+    let half = spec.size as f32 / 2.0;
+    let mut robots: Vec<RigidBodyHandle> = Vec::new();
+    for side in [crate::field::Side::Left, crate::field::Side::Right] {
+        for index in 0..team_size {
+            let pose = kickoff_pose(field, side, index, team_size);
+            let body = bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(Vector::new(pose.x as f32, pose.y as f32))
+                    .rotation(pose.theta as f32)
+                    .can_sleep(false),
+            );
+            colliders.insert_with_parent(
+                ColliderBuilder::cuboid(half, half).mass(spec.mass as f32),
+                body,
+                &mut bodies,
+            );
+            robots.push(body);
+        }
+    }
+    let parameters = IntegrationParameters {
+        dt: config.physics_dt() as f32,
+        length_unit: 0.1,
+        num_solver_iterations: config.physics.solver_iterations,
+        ..IntegrationParameters::default()
+    };
+    let mut pipeline = PhysicsPipeline::new();
+    let mut islands = IslandManager::new();
+    let mut broad_phase = BroadPhaseBvh::new();
+    let mut narrow_phase = NarrowPhase::new();
+    let mut impulse_joints = ImpulseJointSet::new();
+    let mut multibody_joints = MultibodyJointSet::new();
+    let mut soft_bodies = SoftBodySet::new();
+    let mut ccd_solver = CCDSolver::new();
+    let steps = (seconds * config.physics.control_hz).round() as u64;
+    let top = spec.max_wheel_speed as f32;
+    let started = Instant::now();
+    for _ in 0..steps {
+        let target = bodies[ball].translation();
+        for &robot in &robots {
+            let body = &mut bodies[robot];
+            let towards = (target - body.translation()).normalize_or_zero();
+            body.set_linvel(towards * top, true);
+        }
+        for _ in 0..config.physics.substeps {
+            pipeline.step(
+                Vector::ZERO,
+                &parameters,
+                &mut islands,
+                &mut broad_phase,
+                &mut narrow_phase,
+                &mut bodies,
+                &mut colliders,
+                &mut impulse_joints,
+                &mut multibody_joints,
+                &mut soft_bodies,
+                &mut ccd_solver,
+                &(),
+                &(),
+            );
+        }
+        let p = bodies[ball].translation();
+        if p.x.abs() > field.length as f32 / 2.0 {
+            bodies[ball].set_translation(Vector::ZERO, true);
+        }
+    }
+    seconds / started.elapsed().as_secs_f64()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn drive_toward_turns_toward_the_target_and_respects_top_speed() {
+        let left_turn = drive_toward(Pose::new(0.0, 0.0, 0.0), [0.0, 1.0], 1.0, 0.07);
+        assert!(left_turn.right > left_turn.left);
+        let ahead = drive_toward(Pose::new(0.0, 0.0, 0.0), [1.0, 0.0], 1.0, 0.07);
+        assert_eq!(ahead, WheelCommand::new(1.0, 1.0));
+        for target in [[-1.0, 0.1], [0.3, -0.2], [0.0, -5.0]] {
+            let c = drive_toward(Pose::new(0.1, 0.2, 2.0), target, 1.2, 0.068);
+            assert!(c.left.abs() <= 1.2 + 1e-12 && c.right.abs() <= 1.2 + 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_chase_brings_robots_to_the_ball() {
+        let mut config = SimConfig::default();
+        config.vision.enabled = false;
+        let mut world = World::new(&config, League::Small, &Lineup::uniform(1), 0).unwrap();
+        let mut touched = false;
+        let mut state = world.state();
+        for _ in 0..240 {
+            let output = world.step(&chase_commands(&world, &state)).unwrap();
+            touched |= output
+                .events
+                .iter()
+                .any(|e| matches!(e, crate::RefereeEvent::BallTouched { .. }));
+            state = output.state;
+        }
+        assert!(touched, "no robot reached the ball in 4 s");
+    }
+}
