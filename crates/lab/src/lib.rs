@@ -1,4 +1,27 @@
-//! Experiments on the hymas team: the shooting protocol of Section 4.3, calibration,
-//! evaluation and statistics, and the SQLite store that keeps every trial.
+//! Experiments on the hymas team: the shooting experiment of Section 4.3 of the paper, its
+//! policies, calibration and statistics, and the SQLite store that keeps every trial.
 //!
-//! Filled by issue 5.
+//! [`ShootArena`] plays one trial (Steps 1 to 5) on the simulator; [`Scenario`] draws a
+//! trial's placements from seeded streams ([`stream`]) so splits never share a scenario and
+//! policies are compared on identical ones.
+//!
+//! ```
+//! use hymas_lab::{ShootArena, ShootConfig, Split};
+//! use hymas_sim::SimConfig;
+//!
+//! let arena = ShootArena::new(&SimConfig::default(), &ShootConfig::default())?;
+//! let trial = arena.run(1, Split::Evaluation, 0, |_view| 0.0, false)?;
+//! assert_eq!(trial.theta_s, 0.0);
+//! # Ok::<(), hymas_lab::LabError>(())
+//! ```
+#![deny(missing_docs)]
+
+mod error;
+mod scenario;
+mod streams;
+mod trial;
+
+pub use error::{LabError, Result};
+pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
+pub use streams::{Purpose, Split, stream};
+pub use trial::{DefenderPhase, Reason, ShootArena, ShotView, TraceFrame, TrialRecord};

@@ -1,0 +1,37 @@
+//! Errors of the experiments and their store.
+
+/// Everything that can go wrong running or storing an experiment.
+#[derive(Debug, thiserror::Error)]
+pub enum LabError {
+    /// A protocol parameter is out of range.
+    #[error("config key `{key}`: {message}")]
+    Config {
+        /// The dotted key, e.g. `shoot.max_turn`.
+        key: String,
+        /// What is wrong and what is accepted.
+        message: String,
+    },
+    /// The protocol cannot be carried out as configured.
+    #[error("{0}")]
+    Protocol(String),
+    /// The simulator refused something.
+    #[error(transparent)]
+    Sim(#[from] hymas_sim::SimError),
+    /// The database could not be opened, read or written.
+    #[error("database {path}: {message}")]
+    Store {
+        /// The database file.
+        path: String,
+        /// What went wrong, in words.
+        message: String,
+    },
+    /// An experiment or trial asked for is not in the database.
+    #[error("{0}")]
+    NotFound(String),
+    /// A decision model is missing, unreadable or of the wrong shape.
+    #[error("model: {0}")]
+    Model(String),
+}
+
+/// The lab's result type.
+pub type Result<T> = std::result::Result<T, LabError>;

@@ -1,0 +1,294 @@
+//! The shooting experiment's setup: its parameters, the random scenarios and the geometry
+//! of shot angles (Section 4.3 of the paper).
+//!
+//! Angles are measured from the ball-to-goal-centre direction, counter-clockwise positive,
+//! in radians. The attacker (blue 0) attacks the right-hand goal; the defenders are yellow 0
+//! and yellow 1.
+
+use std::f64::consts::PI;
+
+use hymas_sim::{FieldGeometry, Pose, RobotType, Side, wrap_angle};
+use hymas_team::{angle_between, heading_to};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{LabError, Result};
+use crate::streams::{Purpose, Split, stream};
+
+/// Every parameter of the protocol, with the choices the paper leaves open.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ShootConfig {
+    /// The attacker's distance from the goal centre (m), drawn uniformly: the paper's
+    /// "between 1 and 1.5 meters from goal".
+    pub attacker_distance: [f64; 2],
+    /// Half-angle (rad) of the cone, around the goal's axis as seen from the goal centre,
+    /// that the attacker's bearing is drawn from; positions outside the field are redrawn.
+    pub attacker_cone: f64,
+    /// Gap (m) between the attacker's front face and the ball: "the ball just ahead of it".
+    pub ball_gap: f64,
+    /// The defenders' region, "between the goal and the attacker": the nearest a defender
+    /// stands to the ball (m) ...
+    pub defender_min_distance: f64,
+    /// ... and the closest it stands to the goal line (m) ...
+    pub defender_goal_clearance: f64,
+    /// ... within this half-angle (rad) of the ball-to-goal line as seen from the ball.
+    pub defender_cone: f64,
+    /// The least distance between the two defenders' centres (m): no overlaps.
+    pub defender_separation: f64,
+    /// The calibrated knob: the defenders' top wheel speed (m/s). The attacker is a
+    /// standard robot.
+    pub defender_max_wheel_speed: f64,
+    /// Step 3 fires when the ball comes this close to the goal centre (m).
+    pub trigger_distance: f64,
+    /// The defenders' random turn A is drawn from [-max_turn, max_turn] (rad).
+    pub max_turn: f64,
+    /// A Step 3 turn counts as done within this heading error (rad).
+    pub turn_tolerance: f64,
+    /// The longest a Step 3 turn may take before interception starts anyway (s).
+    pub turn_timeout: f64,
+    /// The trial fails when this much simulated time passes after the shot (s).
+    pub time_limit: f64,
+    /// After the shot, a ball slower than this (m/s) has stopped.
+    pub stop_speed: f64,
+}
+
+impl Default for ShootConfig {
+    fn default() -> Self {
+        Self {
+            attacker_distance: [1.0, 1.5],
+            attacker_cone: 0.6,
+            ball_gap: 0.005,
+            defender_min_distance: 0.25,
+            defender_goal_clearance: 0.10,
+            defender_cone: 0.45,
+            defender_separation: 0.13,
+            defender_max_wheel_speed: 0.75,
+            trigger_distance: 1.0,
+            max_turn: 45f64.to_radians(),
+            turn_tolerance: 2f64.to_radians(),
+            turn_timeout: 0.3,
+            time_limit: 4.0,
+            stop_speed: 0.03,
+        }
+    }
+}
+
+impl ShootConfig {
+    /// Checks every value; the error names the key under `shoot.`.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |key: &str, value: f64, min: f64, max: f64| {
+            (!(value.is_finite() && (min..=max).contains(&value))).then(|| LabError::Config {
+                key: format!("shoot.{key}"),
+                message: format!("{value} is outside the accepted range {min} to {max}"),
+            })
+        };
+        let [near, far] = self.attacker_distance;
+        let checks = [
+            bad("attacker_distance[0]", near, 0.3, 2.0),
+            bad("attacker_distance[1]", far, near, 2.0),
+            bad("attacker_cone", self.attacker_cone, 0.0, 1.4),
+            bad("ball_gap", self.ball_gap, 0.0, 0.2),
+            bad("defender_min_distance", self.defender_min_distance, 0.1, near - 0.2),
+            bad("defender_goal_clearance", self.defender_goal_clearance, 0.05, 0.5),
+            bad("defender_cone", self.defender_cone, 0.0, 1.4),
+            bad("defender_separation", self.defender_separation, 0.11, 0.5),
+            bad("defender_max_wheel_speed", self.defender_max_wheel_speed, 0.01, 10.0),
+            bad("trigger_distance", self.trigger_distance, 0.0, 3.0),
+            bad("max_turn", self.max_turn, 0.0, PI),
+            bad("turn_tolerance", self.turn_tolerance, 1e-4, 1.0),
+            bad("turn_timeout", self.turn_timeout, 0.0, 5.0),
+            bad("time_limit", self.time_limit, 0.1, 60.0),
+            bad("stop_speed", self.stop_speed, 0.0, 1.0),
+        ];
+        checks.into_iter().flatten().next().map_or(Ok(()), Err)
+    }
+
+    /// The defenders' robot type: `standard` with the calibrated top speed.
+    pub fn defender_type(&self, standard: &RobotType) -> RobotType {
+        RobotType {
+            max_wheel_speed: self.defender_max_wheel_speed,
+            ..standard.clone()
+        }
+    }
+}
+
+/// One trial's starting placement and its Step 3 turn angles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    /// Where the attacker stands, facing the goal centre, before it lines up its shot.
+    pub attacker: Pose,
+    /// The ball's centre (m).
+    pub ball: [f64; 2],
+    /// Defender 1 (yellow 0) and defender 2 (yellow 1); defender 1 is the one whose
+    /// bearing from the ball is the more clockwise.
+    pub defenders: [Pose; 2],
+    /// Each defender's turn A at Step 3 (rad).
+    pub turns: [f64; 2],
+}
+
+/// The ball-to-defender distances and angles <d1, theta_d1, d2, theta_d2> of the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ShotFeatures {
+    /// Ball to defender 1 (m).
+    pub d1: f64,
+    /// Angle of defender 1 from the ball-to-goal direction (rad).
+    pub theta_d1: f64,
+    /// Ball to defender 2 (m).
+    pub d2: f64,
+    /// Angle of defender 2 (rad).
+    pub theta_d2: f64,
+}
+
+impl ShotFeatures {
+    /// The features of defenders at `defenders` seen from a ball at `ball`.
+    pub fn measure(field: &FieldGeometry, ball: [f64; 2], defenders: [[f64; 2]; 2]) -> Self {
+        let axis = heading_to(ball, field.goal_center(Side::Right));
+        let polar = |p: [f64; 2]| {
+            let d = (p[0] - ball[0]).hypot(p[1] - ball[1]);
+            (d, angle_between(axis, heading_to(ball, p)))
+        };
+        let (d1, theta_d1) = polar(defenders[0]);
+        let (d2, theta_d2) = polar(defenders[1]);
+        Self {
+            d1,
+            theta_d1,
+            d2,
+            theta_d2,
+        }
+    }
+
+    /// As an input vector, in the paper's order.
+    pub fn to_array(self) -> [f64; 4] {
+        [self.d1, self.theta_d1, self.d2, self.theta_d2]
+    }
+}
+
+/// The goal mouth as seen from `ball`: the shot angles (rad, from the ball-to-goal-centre
+/// direction) toward each post, inset by the ball's radius so a shot inside it passes
+/// between the posts. Returns (clockwise end, counter-clockwise end).
+pub fn goal_mouth(field: &FieldGeometry, ball: [f64; 2], ball_radius: f64) -> (f64, f64) {
+    let [gx, gy] = field.goal_center(Side::Right);
+    let axis = heading_to(ball, [gx, gy]);
+    let inset = field.goal_width / 2.0 - ball_radius;
+    let low = angle_between(axis, heading_to(ball, [gx, gy - inset]));
+    let high = angle_between(axis, heading_to(ball, [gx, gy + inset]));
+    (low, high)
+}
+
+/// The shot direction in the field frame for shot angle `theta_s` from `ball`.
+pub fn shot_heading(field: &FieldGeometry, ball: [f64; 2], theta_s: f64) -> f64 {
+    wrap_angle(heading_to(ball, field.goal_center(Side::Right)) + theta_s)
+}
+
+impl Scenario {
+    /// Draws trial `index` of `split` under run `seed`.
+    pub fn draw(
+        config: &ShootConfig,
+        field: &FieldGeometry,
+        robot_size: f64,
+        ball_radius: f64,
+        seed: u64,
+        split: Split,
+        index: u64,
+    ) -> Result<Self> {
+        let mut rng = stream(seed, split, index, Purpose::Placement);
+        let goal = field.goal_center(Side::Right);
+        let half = robot_size / 2.0;
+        let margin = half + 0.03;
+        const TRIES: usize = 10_000;
+        let mut attacker = None;
+        for _ in 0..TRIES {
+            let distance = rng.random_range(config.attacker_distance[0]..=config.attacker_distance[1]);
+            let bearing = rng.random_range(-config.attacker_cone..=config.attacker_cone);
+            let p = [goal[0] - distance * bearing.cos(), goal[1] + distance * bearing.sin()];
+            if field.contains(p, margin) {
+                attacker = Some(p);
+                break;
+            }
+        }
+        let attacker = attacker.ok_or_else(|| LabError::Protocol(
+            "no attacker position inside the field: widen shoot.attacker_cone or shorten shoot.attacker_distance".into(),
+        ))?;
+        let facing = heading_to(attacker, goal);
+        let ahead = half + ball_radius + config.ball_gap;
+        let ball = [attacker[0] + ahead * facing.cos(), attacker[1] + ahead * facing.sin()];
+        let axis = heading_to(ball, goal);
+        let ball_to_goal = (goal[0] - ball[0]).hypot(goal[1] - ball[1]);
+        let far = ball_to_goal - config.defender_goal_clearance;
+        let mut placed: Vec<(f64, [f64; 2])> = Vec::with_capacity(2);
+        for _ in 0..TRIES {
+            if placed.len() == 2 {
+                break;
+            }
+            let distance = rng.random_range(config.defender_min_distance..=far);
+            let angle = rng.random_range(-config.defender_cone..=config.defender_cone);
+            let p = [
+                ball[0] + distance * (axis + angle).cos(),
+                ball[1] + distance * (axis + angle).sin(),
+            ];
+            let clear_of_goal = p[0] <= field.length / 2.0 - half - 0.01;
+            let apart = placed.iter().all(|(_, q)| {
+                (p[0] - q[0]).hypot(p[1] - q[1]) >= config.defender_separation
+            });
+            if field.contains(p, half + 0.01) && clear_of_goal && apart {
+                placed.push((angle, p));
+            }
+        }
+        if placed.len() < 2 {
+            return Err(LabError::Protocol(
+                "the defenders' region has no room for two defenders: widen shoot.defender_cone".into(),
+            ));
+        }
+        placed.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let headings = [rng.random_range(-PI..PI), rng.random_range(-PI..PI)];
+        let defenders = [
+            Pose::new(placed[0].1[0], placed[0].1[1], headings[0]),
+            Pose::new(placed[1].1[0], placed[1].1[1], headings[1]),
+        ];
+        let mut turn_rng = stream(seed, split, index, Purpose::Turn);
+        let turns = [
+            turn_rng.random_range(-config.max_turn..=config.max_turn),
+            turn_rng.random_range(-config.max_turn..=config.max_turn),
+        ];
+        Ok(Self {
+            attacker: Pose::new(attacker[0], attacker[1], facing),
+            ball,
+            defenders,
+            turns,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scenarios_follow_the_documented_region() {
+        let config = ShootConfig::default();
+        let field = FieldGeometry::middle_league();
+        let goal = field.goal_center(Side::Right);
+        for index in 0..500 {
+            let s = Scenario::draw(&config, &field, 0.075, 0.02135, 3, Split::Collection, index).unwrap();
+            let d = (s.attacker.x - goal[0]).hypot(s.attacker.y - goal[1]);
+            assert!((1.0..=1.5).contains(&d), "attacker at {d} m");
+            let f = ShotFeatures::measure(&field, s.ball, [s.defenders[0].position(), s.defenders[1].position()]);
+            assert!(f.theta_d1 <= f.theta_d2, "defender 1 is the clockwise one");
+            assert!(f.d1 >= 0.25 - 1e-9 && f.d2 >= 0.25 - 1e-9);
+            for a in s.turns {
+                assert!(a.abs() <= config.max_turn);
+            }
+            let gap = (s.defenders[0].x - s.defenders[1].x).hypot(s.defenders[0].y - s.defenders[1].y);
+            assert!(gap >= config.defender_separation);
+        }
+    }
+
+    #[test]
+    fn the_mouth_is_symmetric_from_the_axis_and_inset() {
+        let field = FieldGeometry::middle_league();
+        let (low, high) = goal_mouth(&field, [0.0, 0.0], 0.02135);
+        assert!((low + high).abs() < 1e-12 && high > 0.0);
+        assert!((high - (0.2 - 0.02135f64).atan2(1.1)).abs() < 1e-12);
+    }
+}

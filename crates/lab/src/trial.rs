@@ -1,0 +1,476 @@
+//! One shooting trial, Steps 1 to 5 of the paper, on the simulator.
+//!
+//! Step 1: with everyone at rest, the policy sees a camera frame and picks theta_s; the
+//! attacker lines up behind the ball on that line (rotating its start about the ball by
+//! theta_s, under a centimetre) and drives through the ball at top speed, braking once it
+//! has touched it, as a MiroSot robot shoots. Step 2: while the ball is more than 1 m from
+//! the goal centre, the defenders turn in place to face it. Step 3: when it comes within
+//! 1 m (the referee's true distance) the features are recorded and each defender turns by
+//! its random A. Step 4: each defender drives to the best reachable point of the ball's
+//! path predicted from the camera. Step 5: success when the whole ball is in the goal;
+//! failure when a defender touches it, it hits a wall outside the posts, stops, or time runs
+//! out. Robots steer by the camera (noisy, sometimes missing frames); the referee judges
+//! by the true state.
+
+use hymas_sim::{
+    League, Lineup, Pose, RefereeEvent, RobotId, Side, SimConfig, Team, VisionFrame,
+    WheelCommand, World, WorldState,
+};
+use hymas_team::{BallTracker, DriveLimits, heading_to, intercept_point};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{LabError, Result};
+use crate::scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
+use crate::streams::{Purpose, Split, stream};
+
+const ATTACKER: RobotId = RobotId {
+    team: Team::Blue,
+    number: 0,
+};
+const DEFENDERS: [RobotId; 2] = [
+    RobotId {
+        team: Team::Yellow,
+        number: 0,
+    },
+    RobotId {
+        team: Team::Yellow,
+        number: 1,
+    },
+];
+const DEFENDER_TYPE: &str = "shoot-defender";
+/// How many lost frames Step 1 waits through before giving up.
+const FRAME_WAIT: usize = 120;
+/// A ball this close to a wall (m) has hit it.
+const WALL_CONTACT: f64 = 0.003;
+/// The ball is judged stopped only after this long in flight (s).
+const STOP_GRACE: f64 = 0.2;
+
+/// What the policy sees at Step 1, all from the camera frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShotView {
+    /// The ball as seen (m).
+    pub ball: [f64; 2],
+    /// The defenders as seen; defender 1 first.
+    pub defenders: [Pose; 2],
+    /// <d1, theta_d1, d2, theta_d2> from the seen positions.
+    pub features: ShotFeatures,
+    /// The shot angles toward each post, inset by the ball's radius (clockwise first).
+    pub mouth: (f64, f64),
+}
+
+/// Why a trial ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reason {
+    /// The whole ball entered the goal.
+    Goal,
+    /// Defender 1 touched the ball.
+    InterceptedBy1,
+    /// Defender 2 touched the ball.
+    InterceptedBy2,
+    /// The ball hit a wall outside the goal.
+    Missed,
+    /// The ball stopped on the field.
+    Stopped,
+    /// Time ran out.
+    TimeUp,
+}
+
+impl Reason {
+    /// The reason's stored name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Reason::Goal => "goal",
+            Reason::InterceptedBy1 => "intercepted_by_1",
+            Reason::InterceptedBy2 => "intercepted_by_2",
+            Reason::Missed => "missed",
+            Reason::Stopped => "stopped",
+            Reason::TimeUp => "time_up",
+        }
+    }
+
+    /// The reason called `name`, as stored.
+    pub fn from_name(name: &str) -> Option<Self> {
+        [
+            Reason::Goal,
+            Reason::InterceptedBy1,
+            Reason::InterceptedBy2,
+            Reason::Missed,
+            Reason::Stopped,
+            Reason::TimeUp,
+        ]
+        .into_iter()
+        .find(|r| r.name() == name)
+    }
+}
+
+/// A defender's stage of the protocol.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DefenderPhase {
+    /// Step 2: facing the ball.
+    Facing,
+    /// Step 3: turning by A.
+    Turning,
+    /// Step 4: intercepting.
+    Intercepting,
+}
+
+/// The true state at one control step, for replays and tests.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TraceFrame {
+    /// Simulated time (s).
+    pub time: f64,
+    /// The ball's centre (m).
+    pub ball: [f64; 2],
+    /// The attacker.
+    pub attacker: Pose,
+    /// The two defenders.
+    pub defenders: [Pose; 2],
+    /// Each defender's stage.
+    pub phases: [DefenderPhase; 2],
+}
+
+/// Everything a trial produced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    /// The trial's split.
+    pub split: Split,
+    /// Its index in the split.
+    pub index: u64,
+    /// The shot angle chosen at Step 1 (rad).
+    pub theta_s: f64,
+    /// The features the policy saw at Step 1.
+    pub step1: ShotFeatures,
+    /// The features recorded at Step 3 (true positions); `None` if the ball never came
+    /// within the trigger distance.
+    pub step3: Option<ShotFeatures>,
+    /// The defenders' turn angles A (rad).
+    pub turns: [f64; 2],
+    /// Whether the ball went in.
+    pub success: bool,
+    /// Why the trial ended.
+    pub reason: Reason,
+    /// Simulated seconds from the shot to the end.
+    pub duration: f64,
+    /// The step-by-step true state, when asked for.
+    pub trace: Option<Vec<TraceFrame>>,
+    /// The referee's events, when a trace was asked for.
+    pub events: Option<Vec<RefereeEvent>>,
+}
+
+/// The world a shooting trial is played in, prepared once for many trials.
+#[derive(Debug, Clone)]
+pub struct ShootArena {
+    sim: SimConfig,
+    shoot: ShootConfig,
+    lineup: Lineup,
+}
+
+impl ShootArena {
+    /// Checks both configs and prepares the defenders' robot type.
+    pub fn new(sim: &SimConfig, shoot: &ShootConfig) -> Result<Self> {
+        shoot.validate()?;
+        sim.validate().map_err(hymas_sim::SimError::from)?;
+        let mut sim = sim.clone();
+        let standard = sim.robot_type(hymas_sim::RobotType::STANDARD)?.clone();
+        sim.robot_types
+            .insert(DEFENDER_TYPE.to_owned(), shoot.defender_type(&standard));
+        sim.referee.time_limit = None;
+        let lineup = Lineup {
+            blue: vec![hymas_sim::RobotType::STANDARD.to_owned()],
+            yellow: vec![DEFENDER_TYPE.to_owned(); 2],
+        };
+        Ok(Self {
+            sim,
+            shoot: shoot.clone(),
+            lineup,
+        })
+    }
+
+    /// The protocol's parameters.
+    pub fn shoot_config(&self) -> &ShootConfig {
+        &self.shoot
+    }
+
+    /// The simulator's parameters, with the defenders' type added.
+    pub fn sim_config(&self) -> &SimConfig {
+        &self.sim
+    }
+
+    /// The field trials are played on.
+    pub fn field(&self) -> &hymas_sim::FieldGeometry {
+        &self.sim.middle.field
+    }
+
+    /// The scenario of trial `index` of `split` under `seed`.
+    pub fn scenario(&self, seed: u64, split: Split, index: u64) -> Result<Scenario> {
+        let size = self.sim.robot_type(hymas_sim::RobotType::STANDARD)?.size;
+        Scenario::draw(&self.shoot, self.field(), size, self.sim.ball.radius, seed, split, index)
+    }
+
+    /// Plays trial `index` of `split` under `seed`, the shot angle chosen by `decide` from
+    /// what the camera shows at Step 1. With `trace`, every step's true state is kept.
+    pub fn run(
+        &self,
+        seed: u64,
+        split: Split,
+        index: u64,
+        decide: impl FnOnce(&ShotView) -> f64,
+        trace: bool,
+    ) -> Result<TrialRecord> {
+        let scenario = self.scenario(seed, split, index)?;
+        let world_seed = stream(seed, split, index, Purpose::Vision).random::<u64>();
+        let mut world = World::new(&self.sim, League::Middle, &self.lineup, world_seed)?;
+        world.place_ball(scenario.ball, [0.0, 0.0])?;
+        world.place_robot(ATTACKER, scenario.attacker)?;
+        for (id, pose) in DEFENDERS.into_iter().zip(scenario.defenders) {
+            world.place_robot(id, pose)?;
+        }
+        let field = self.field().clone();
+        let radius = self.sim.ball.radius;
+
+        // Step 1.
+        let frame = wait_for_frame(&mut world)?;
+        let view = self.view(&frame, radius);
+        let chosen = decide(&view);
+        if !chosen.is_finite() {
+            return Err(LabError::Model(format!("the policy chose a shot angle of {chosen}")));
+        }
+        let theta_s = chosen.clamp(view.mouth.0, view.mouth.1);
+        let heading = shot_heading(&field, scenario.ball, theta_s);
+        let attacker_type = world.robot_type(ATTACKER)?.clone();
+        let behind = attacker_type.size / 2.0 + radius + self.shoot.ball_gap;
+        let start = Pose::new(
+            scenario.ball[0] - behind * heading.cos(),
+            scenario.ball[1] - behind * heading.sin(),
+            heading,
+        );
+        world.place_robot(ATTACKER, start)?;
+        let speed = attacker_type.max_wheel_speed;
+        world.set_robot_velocity(ATTACKER, [speed * heading.cos(), speed * heading.sin()], 0.0)?;
+
+        let mut run = Run {
+            arena: self,
+            attacker: DriveLimits::of(&attacker_type),
+            defender: DriveLimits::of(world.robot_type(DEFENDERS[0])?),
+            heading,
+            shot_time: world.time(),
+            tracker: BallTracker::default(),
+            seen: frame,
+            kicked: false,
+            phases: [DefenderPhase::Facing; 2],
+            turn_targets: [0.0; 2],
+            turn_started: 0.0,
+            step3: None,
+            trace: trace.then(Vec::new),
+            events: trace.then(Vec::new),
+        };
+        run.tracker.observe(run.seen.time, run.seen.ball);
+        let (reason, duration) = run.play(&mut world, &scenario)?;
+        Ok(TrialRecord {
+            split,
+            index,
+            theta_s,
+            step1: view.features,
+            step3: run.step3,
+            turns: scenario.turns,
+            success: reason == Reason::Goal,
+            reason,
+            duration,
+            trace: run.trace,
+            events: run.events,
+        })
+    }
+
+    fn view(&self, frame: &VisionFrame, radius: f64) -> ShotView {
+        let seen = |id: RobotId| {
+            frame
+                .robots
+                .iter()
+                .find(|r| r.id == id)
+                .map(|r| r.pose)
+                .unwrap_or_default()
+        };
+        let defenders = [seen(DEFENDERS[0]), seen(DEFENDERS[1])];
+        ShotView {
+            ball: frame.ball,
+            defenders,
+            features: ShotFeatures::measure(
+                self.field(),
+                frame.ball,
+                [defenders[0].position(), defenders[1].position()],
+            ),
+            mouth: goal_mouth(self.field(), frame.ball, radius),
+        }
+    }
+}
+
+fn wait_for_frame(world: &mut World) -> Result<VisionFrame> {
+    for _ in 0..FRAME_WAIT {
+        if let Some(frame) = world.step(&[])?.vision {
+            return Ok(frame);
+        }
+    }
+    Err(LabError::Protocol(format!(
+        "no camera frame in {FRAME_WAIT} steps: sim.vision.drop_probability must be below 1"
+    )))
+}
+
+/// The state of one trial after the shot.
+struct Run<'a> {
+    arena: &'a ShootArena,
+    attacker: DriveLimits,
+    defender: DriveLimits,
+    heading: f64,
+    shot_time: f64,
+    tracker: BallTracker,
+    seen: VisionFrame,
+    kicked: bool,
+    phases: [DefenderPhase; 2],
+    turn_targets: [f64; 2],
+    turn_started: f64,
+    step3: Option<ShotFeatures>,
+    trace: Option<Vec<TraceFrame>>,
+    events: Option<Vec<RefereeEvent>>,
+}
+
+impl Run<'_> {
+    fn play(&mut self, world: &mut World, scenario: &Scenario) -> Result<(Reason, f64)> {
+        let shoot = &self.arena.shoot;
+        let field = self.arena.field().clone();
+        let radius = self.arena.sim.ball.radius;
+        let goal = field.goal_center(Side::Right);
+        let deceleration = self.arena.sim.ball.rolling_deceleration;
+        let reach = self.arena.sim.robot_types[DEFENDER_TYPE].size / 2.0 + radius;
+        loop {
+            let commands = self.commands(&field, deceleration, reach);
+            let output = world.step(&commands)?;
+            let state = output.state;
+            if let Some(frame) = output.vision {
+                self.tracker.observe(frame.time, frame.ball);
+                self.seen = frame;
+            }
+            let elapsed = state.time - self.shot_time;
+            self.record(&state);
+            if let Some(events) = &mut self.events {
+                events.extend(output.events.iter().copied());
+            }
+            for event in &output.events {
+                match *event {
+                    RefereeEvent::Goal { .. } => return Ok((Reason::Goal, elapsed)),
+                    RefereeEvent::BallTouched { robot, .. } if robot == DEFENDERS[0] => {
+                        return Ok((Reason::InterceptedBy1, elapsed));
+                    }
+                    RefereeEvent::BallTouched { robot, .. } if robot == DEFENDERS[1] => {
+                        return Ok((Reason::InterceptedBy2, elapsed));
+                    }
+                    RefereeEvent::BallTouched { robot, .. } if robot == ATTACKER => {
+                        self.kicked = true;
+                    }
+                    _ => {}
+                }
+            }
+            let ball = state.ball.position;
+            let (hl, hw) = (field.length / 2.0, field.width / 2.0);
+            let at_end_wall = ball[0].abs() >= hl - radius - WALL_CONTACT
+                && ball[1].abs() >= field.goal_width / 2.0;
+            let at_side_wall = ball[1].abs() >= hw - radius - WALL_CONTACT;
+            if at_end_wall || at_side_wall {
+                return Ok((Reason::Missed, elapsed));
+            }
+            let speed = state.ball.velocity[0].hypot(state.ball.velocity[1]);
+            if elapsed >= STOP_GRACE && speed < shoot.stop_speed {
+                return Ok((Reason::Stopped, elapsed));
+            }
+            if elapsed >= shoot.time_limit {
+                return Ok((Reason::TimeUp, elapsed));
+            }
+            let to_goal = (goal[0] - ball[0]).hypot(goal[1] - ball[1]);
+            if self.step3.is_none() && to_goal <= shoot.trigger_distance {
+                self.step3 = Some(ShotFeatures::measure(
+                    &field,
+                    ball,
+                    [defender_pose(&state, 0).position(), defender_pose(&state, 1).position()],
+                ));
+                for k in 0..2 {
+                    self.turn_targets[k] = self.seen_pose(DEFENDERS[k]).theta + scenario.turns[k];
+                    self.phases[k] = DefenderPhase::Turning;
+                }
+                self.turn_started = state.time;
+            }
+        }
+    }
+
+    fn commands(
+        &mut self,
+        field: &hymas_sim::FieldGeometry,
+        deceleration: f64,
+        reach: f64,
+    ) -> Vec<(RobotId, WheelCommand)> {
+        let attacker = if self.kicked {
+            WheelCommand::STOP
+        } else {
+            let top = self.attacker.max_wheel_speed;
+            self.attacker
+                .hold_heading(self.seen_pose(ATTACKER), self.heading, top)
+        };
+        let mut commands = vec![(ATTACKER, attacker)];
+        let path = self.tracker.path(deceleration);
+        for (k, id) in DEFENDERS.into_iter().enumerate() {
+            let pose = self.seen_pose(id);
+            if self.phases[k] == DefenderPhase::Turning {
+                let error = hymas_sim::wrap_angle(self.turn_targets[k] - pose.theta);
+                let late = self.seen.time - self.turn_started >= self.arena.shoot.turn_timeout;
+                if error.abs() <= self.arena.shoot.turn_tolerance || late {
+                    self.phases[k] = DefenderPhase::Intercepting;
+                }
+            }
+            let command = match (self.phases[k], path) {
+                (DefenderPhase::Facing, _) | (_, None) => self
+                    .defender
+                    .turn_in_place(pose, heading_to(pose.position(), self.seen.ball)),
+                (DefenderPhase::Turning, _) => {
+                    self.defender.turn_in_place(pose, self.turn_targets[k])
+                }
+                (DefenderPhase::Intercepting, Some(path)) => {
+                    let horizon = path
+                        .time_to_x(field.length / 2.0)
+                        .unwrap_or(path.stop_time())
+                        .min(self.arena.shoot.time_limit);
+                    let target = intercept_point(pose, &path, reach, horizon, &self.defender);
+                    self.defender.go_to(pose, target.point)
+                }
+            };
+            commands.push((id, command));
+        }
+        commands
+    }
+
+    fn seen_pose(&self, id: RobotId) -> Pose {
+        self.seen
+            .robots
+            .iter()
+            .find(|r| r.id == id)
+            .map(|r| r.pose)
+            .unwrap_or_default()
+    }
+
+    fn record(&mut self, state: &WorldState) {
+        if let Some(trace) = &mut self.trace {
+            let attacker = state.robot(ATTACKER).map(|r| r.pose).unwrap_or_default();
+            trace.push(TraceFrame {
+                time: state.time,
+                ball: state.ball.position,
+                attacker,
+                defenders: [defender_pose(state, 0), defender_pose(state, 1)],
+                phases: self.phases,
+            });
+        }
+    }
+}
+
+fn defender_pose(state: &WorldState, k: usize) -> Pose {
+    state.robot(DEFENDERS[k]).map(|r| r.pose).unwrap_or_default()
+}
