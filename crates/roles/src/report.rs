@@ -139,21 +139,53 @@ impl fmt::Display for Report {
                     Some(failed) => match &failed.ability {
                         Some(ability) => format!(
                             "not qualified: stage {} needs {ability} {}, has {}",
-                            failed.stage, failed.required, failed.available
+                            failed.stage,
+                            num(failed.required),
+                            num(failed.available)
                         ),
                         None => format!(
                             "not qualified: stage {} needs weighted sum {}, has {}",
-                            failed.stage, failed.required, failed.available
+                            failed.stage,
+                            num(failed.required),
+                            num(failed.available)
                         ),
                     },
                 };
                 writeln!(
                     f,
                     "    {}: {why}; reward {}, cost {}, benefit {}",
-                    task.task, task.reward, task.cost, task.benefit
+                    task.task,
+                    num(task.reward),
+                    num(task.cost),
+                    num(task.benefit)
                 )?;
             }
         }
         Ok(())
+    }
+}
+
+/// A number for people: at most 6 decimals, no trailing zeros (0.1 - 0.0 prints as 0.1,
+/// not 0.09999999999999998). JSON output keeps every digit.
+fn num(x: f64) -> String {
+    let text = format!("{x:.6}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" {
+        "0".to_owned()
+    } else {
+        text.to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::num;
+
+    #[test]
+    fn numbers_print_without_float_noise() {
+        assert_eq!(num(1.2 - 1.1), "0.1");
+        assert_eq!(num(2.0), "2");
+        assert_eq!(num(-0.0), "0");
+        assert_eq!(num(0.125), "0.125");
     }
 }
