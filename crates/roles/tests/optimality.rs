@@ -36,12 +36,12 @@ fn brute_max_matching(benefit: &[Vec<f64>], robots: &[usize], tasks: &[usize]) -
     best[0] = 0.0;
     for &r in robots {
         let mut next = best.clone();
-        for mask in 0..best.len() {
-            if best[mask].is_finite() {
+        for (mask, &value) in best.iter().enumerate() {
+            if value.is_finite() {
                 for (k, &t) in tasks.iter().enumerate() {
                     if mask & (1 << k) == 0 {
                         let m = mask | (1 << k);
-                        next[m] = next[m].max(best[mask] + benefit[r][t]);
+                        next[m] = next[m].max(value + benefit[r][t]);
                     }
                 }
             }
@@ -202,4 +202,39 @@ fn a_higher_tier_is_filled_first_even_at_a_loss_to_the_total() {
     let assignment = evaluation.assign(&problem).unwrap();
     assert_eq!(assignment.task_of(0), Some(0));
     assert_eq!(assignment.task_of(1), Some(1));
+}
+
+/// Larger square problems: the Jonker-Volgenant initialisation (square only) must reach the
+/// same optimum as the plain augmenting path, which a padded column forces.
+fn square_and_padded_agree(n: usize, seed: u64) {
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut next = || {
+        // xorshift64*: a few lines of deterministic noise, good enough for test data.
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let square: Vec<Vec<f64>> = (0..n)
+        .map(|_| (0..n).map(|_| (next() * 8.0).floor()).collect())
+        .collect();
+    let padded: Vec<Vec<f64>> = square
+        .iter()
+        .map(|r| r.iter().copied().chain([1e6]).collect())
+        .collect();
+    let total = |rows: &[Vec<f64>]| -> f64 {
+        let pairs = linear_sum_assignment(&Matrix::from_rows(rows, "m").unwrap(), false).unwrap();
+        pairs.iter().map(|&(i, j)| rows[i][j]).sum()
+    };
+    assert_eq!(total(&square), total(&padded), "n = {n}, seed = {seed}");
+}
+
+#[test]
+fn square_initialisation_agrees_with_plain_augmentation_up_to_150() {
+    for seed in 0..200 {
+        square_and_padded_agree(9 + (seed as usize % 50), seed);
+    }
+    for seed in 0..5 {
+        square_and_padded_agree(150, seed);
+    }
 }
