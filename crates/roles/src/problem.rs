@@ -39,13 +39,13 @@ impl Problem {
             let place = format!("task \"{}\" requirements", task.name());
             check_weights(task.requirements(), task.stages(), abilities.len(), &place)?;
         }
-        let problem = Self {
+        // Robots join one by one so each is checked against the tasks with one message.
+        let mut problem = Self {
             abilities,
             tasks,
             robots: Vec::new(),
             qualification: Qualification::default(),
         };
-        let mut problem = problem;
         for robot in robots {
             problem.add_robot(robot)?;
         }
