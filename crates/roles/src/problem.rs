@@ -232,7 +232,7 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
-    /// The pair (robot, task).
+    /// The pair (robot, task); panics when either is out of range, like slice indexing.
     pub fn entry(&self, robot: usize, task: usize) -> &Entry {
         assert!(task < self.tasks, "task {task} out of range");
         &self.entries[robot * self.tasks + task]
@@ -248,7 +248,7 @@ impl Evaluation {
         self.tasks
     }
 
-    /// The benefit b(robot, task).
+    /// The benefit b(robot, task); panics when either is out of range.
     pub fn benefit(&self, robot: usize, task: usize) -> f64 {
         self.entry(robot, task).benefit
     }

@@ -8,6 +8,7 @@ use serde_json::Value;
 
 use crate::ability::AbilitySet;
 use crate::error::{Error, Result};
+use crate::lsap::MAX_MAGNITUDE;
 use crate::matrix::Matrix;
 use crate::problem::Problem;
 use crate::qualification::Qualification;
@@ -191,6 +192,17 @@ impl RawFile {
                     expected_cols: tasks,
                 });
             }
+            let magnitude = matrix
+                .as_slice()
+                .iter()
+                .position(|x| x.abs() > MAX_MAGNITUDE);
+            if let Some(k) = magnitude {
+                return Err(Error::OutOfRange {
+                    place: format!("{place}[{}][{}]", k / matrix.cols(), k % matrix.cols()),
+                    value: matrix.as_slice()[k],
+                    limit: MAX_MAGNITUDE,
+                });
+            }
             Ok(matrix)
         };
         let reward = table(&self.reward, "reward")?;
@@ -364,6 +376,16 @@ mod tests {
     fn nan_is_a_json_error_with_position() {
         let text = MINIMAL.replace(r#""cost": [[1]]"#, r#""cost": [[NaN]]"#);
         assert!(error_of(&text).contains("line"), "{}", error_of(&text));
+    }
+
+    #[test]
+    fn huge_reward_is_refused_naming_the_cell() {
+        let text = MINIMAL.replace(r#""reward": [[2]]"#, r#""reward": [[1e300]]"#);
+        assert!(
+            error_of(&text).contains("reward[0][0]"),
+            "{}",
+            error_of(&text)
+        );
     }
 
     #[test]
