@@ -4,6 +4,7 @@
 mod bench_cmd;
 mod config;
 mod league_args;
+mod roles_cmd;
 mod sim_cmd;
 
 use std::path::PathBuf;
@@ -34,6 +35,9 @@ enum Command {
     /// Show the configuration.
     #[command(subcommand)]
     Config(config::ConfigCommand),
+    /// Assign roles to robots from abilities, cost and reward.
+    #[command(subcommand)]
+    Roles(roles_cmd::RolesCommand),
 }
 
 fn main() -> ExitCode {
@@ -53,5 +57,6 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Sim(command) => sim_cmd::run(command, &config),
         Command::Bench(command) => bench_cmd::run(command, &config),
         Command::Config(command) => config::run(command, &config),
+        Command::Roles(command) => roles_cmd::run(command),
     }
 }
