@@ -16,12 +16,22 @@
 //! ```
 #![deny(missing_docs)]
 
+mod calibrate;
 mod error;
+mod policy;
+mod run;
 mod scenario;
+mod stats;
+mod store;
 mod streams;
 mod trial;
 
+pub use calibrate::{CalibrationStep, CalibrationTarget, calibrate};
 pub use error::{LabError, Result};
+pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
+pub use run::{run_trials, success_count};
 pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
+pub use stats::{Rate, mcnemar_exact};
+pub use store::{Experiment, ExperimentMeta, Store};
 pub use streams::{Purpose, Split, stream};
 pub use trial::{DefenderPhase, Reason, ShootArena, ShotView, TraceFrame, TrialRecord};

@@ -32,8 +32,9 @@ pub struct ShootConfig {
     pub defender_min_distance: f64,
     /// ... and the closest it stands to the goal line (m) ...
     pub defender_goal_clearance: f64,
-    /// ... within this half-angle (rad) of the ball-to-goal line as seen from the ball.
-    pub defender_cone: f64,
+    /// ... and at most this far (m) to either side of the ball-to-goal line: a defender is
+    /// drawn uniformly from that rectangle between the ball and the goal.
+    pub defender_lateral: f64,
     /// The least distance between the two defenders' centres (m): no overlaps.
     pub defender_separation: f64,
     /// The calibrated knob: the defenders' top wheel speed (m/s). The attacker is a
@@ -61,7 +62,7 @@ impl Default for ShootConfig {
             ball_gap: 0.005,
             defender_min_distance: 0.25,
             defender_goal_clearance: 0.10,
-            defender_cone: 0.45,
+            defender_lateral: 0.6,
             defender_separation: 0.13,
             defender_max_wheel_speed: 0.75,
             trigger_distance: 1.0,
@@ -91,7 +92,7 @@ impl ShootConfig {
             bad("ball_gap", self.ball_gap, 0.0, 0.2),
             bad("defender_min_distance", self.defender_min_distance, 0.1, near - 0.2),
             bad("defender_goal_clearance", self.defender_goal_clearance, 0.05, 0.5),
-            bad("defender_cone", self.defender_cone, 0.0, 1.4),
+            bad("defender_lateral", self.defender_lateral, 0.0, 1.0),
             bad("defender_separation", self.defender_separation, 0.11, 0.5),
             bad("defender_max_wheel_speed", self.defender_max_wheel_speed, 0.01, 10.0),
             bad("trigger_distance", self.trigger_distance, 0.0, 3.0),
@@ -221,23 +222,26 @@ impl Scenario {
             if placed.len() == 2 {
                 break;
             }
-            let distance = rng.random_range(config.defender_min_distance..=far);
-            let angle = rng.random_range(-config.defender_cone..=config.defender_cone);
+            let along = rng.random_range(0.0..=far);
+            let across = rng.random_range(-config.defender_lateral..=config.defender_lateral);
             let p = [
-                ball[0] + distance * (axis + angle).cos(),
-                ball[1] + distance * (axis + angle).sin(),
+                ball[0] + along * axis.cos() - across * axis.sin(),
+                ball[1] + along * axis.sin() + across * axis.cos(),
             ];
+            let angle = across.atan2(along);
+            let from_ball = along.hypot(across);
             let clear_of_goal = p[0] <= field.length / 2.0 - half - 0.01;
             let apart = placed.iter().all(|(_, q)| {
                 (p[0] - q[0]).hypot(p[1] - q[1]) >= config.defender_separation
             });
-            if field.contains(p, half + 0.01) && clear_of_goal && apart {
+            let clear_of_ball = from_ball >= config.defender_min_distance;
+            if field.contains(p, half + 0.01) && clear_of_goal && clear_of_ball && apart {
                 placed.push((angle, p));
             }
         }
         if placed.len() < 2 {
             return Err(LabError::Protocol(
-                "the defenders' region has no room for two defenders: widen shoot.defender_cone".into(),
+                "the defenders' region has no room for two defenders: widen shoot.defender_lateral".into(),
             ));
         }
         placed.sort_by(|a, b| a.0.total_cmp(&b.0));

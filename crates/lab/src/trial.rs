@@ -13,7 +13,7 @@
 //! by the true state.
 
 use hymas_sim::{
-    League, Lineup, Pose, RefereeEvent, RobotId, Side, SimConfig, Team, VisionFrame,
+    League, Lineup, Pose, RefereeEvent, RobotId, RobotType, Side, SimConfig, Team, VisionFrame,
     WheelCommand, World, WorldState,
 };
 use hymas_team::{BallTracker, DriveLimits, heading_to, intercept_point};
@@ -69,7 +69,7 @@ pub enum Reason {
     InterceptedBy1,
     /// Defender 2 touched the ball.
     InterceptedBy2,
-    /// The ball hit a wall outside the goal.
+    /// The ball hit a wall outside the goal, or a post turned it back.
     Missed,
     /// The ball stopped on the field.
     Stopped,
@@ -166,6 +166,7 @@ pub struct ShootArena {
     sim: SimConfig,
     shoot: ShootConfig,
     lineup: Lineup,
+    shot_speed: f64,
 }
 
 impl ShootArena {
@@ -174,19 +175,31 @@ impl ShootArena {
         shoot.validate()?;
         sim.validate().map_err(hymas_sim::SimError::from)?;
         let mut sim = sim.clone();
-        let standard = sim.robot_type(hymas_sim::RobotType::STANDARD)?.clone();
+        let standard = sim.robot_type(RobotType::STANDARD)?.clone();
         sim.robot_types
             .insert(DEFENDER_TYPE.to_owned(), shoot.defender_type(&standard));
         sim.referee.time_limit = None;
         let lineup = Lineup {
-            blue: vec![hymas_sim::RobotType::STANDARD.to_owned()],
+            blue: vec![RobotType::STANDARD.to_owned()],
             yellow: vec![DEFENDER_TYPE.to_owned(); 2],
         };
+        let shot_speed = measure_shot_speed(&sim, shoot)?;
         Ok(Self {
             sim,
             shoot: shoot.clone(),
             lineup,
+            shot_speed,
         })
+    }
+
+    /// The ball's speed just after a shot on an empty field (m/s), measured once.
+    pub fn shot_speed(&self) -> f64 {
+        self.shot_speed
+    }
+
+    /// The defenders' robot type.
+    pub fn defender_type(&self) -> RobotType {
+        self.sim.robot_types[DEFENDER_TYPE].clone()
     }
 
     /// The protocol's parameters.
@@ -206,7 +219,7 @@ impl ShootArena {
 
     /// The scenario of trial `index` of `split` under `seed`.
     pub fn scenario(&self, seed: u64, split: Split, index: u64) -> Result<Scenario> {
-        let size = self.sim.robot_type(hymas_sim::RobotType::STANDARD)?.size;
+        let size = self.sim.robot_type(RobotType::STANDARD)?.size;
         Scenario::draw(&self.shoot, self.field(), size, self.sim.ball.radius, seed, split, index)
     }
 
@@ -307,6 +320,43 @@ impl ShootArena {
     }
 }
 
+/// Shoots once on an empty field with an exact camera and reads the ball's speed a few
+/// steps after the impact.
+fn measure_shot_speed(sim: &SimConfig, shoot: &ShootConfig) -> Result<f64> {
+    let mut exact = sim.clone();
+    exact.vision.enabled = false;
+    let lineup = Lineup {
+        blue: vec![RobotType::STANDARD.to_owned()],
+        yellow: vec![],
+    };
+    let mut world = World::new(&exact, League::Middle, &lineup, 0)?;
+    let robot = world.robot_type(ATTACKER)?.clone();
+    let ball = [-0.5, 0.0];
+    let behind = robot.size / 2.0 + exact.ball.radius + shoot.ball_gap;
+    world.place_ball(ball, [0.0, 0.0])?;
+    world.place_robot(ATTACKER, Pose::new(ball[0] - behind, 0.0, 0.0))?;
+    world.set_robot_velocity(ATTACKER, [robot.max_wheel_speed, 0.0], 0.0)?;
+    let mut command = WheelCommand::new(robot.max_wheel_speed, robot.max_wheel_speed);
+    let mut after_impact = None;
+    for _ in 0..120 {
+        let output = world.step(&[(ATTACKER, command)])?;
+        if output.events.iter().any(|e| matches!(e, RefereeEvent::BallTouched { .. })) {
+            command = WheelCommand::STOP;
+            after_impact.get_or_insert(0);
+        }
+        if let Some(steps) = &mut after_impact {
+            *steps += 1;
+            if *steps == 3 {
+                let v = output.state.ball.velocity;
+                return Ok(v[0].hypot(v[1]));
+            }
+        }
+    }
+    Err(LabError::Protocol(
+        "the attacker never reached the ball when measuring the shot speed".into(),
+    ))
+}
+
 fn wait_for_frame(world: &mut World) -> Result<VisionFrame> {
     for _ in 0..FRAME_WAIT {
         if let Some(frame) = world.step(&[])?.vision {
@@ -378,6 +428,10 @@ impl Run<'_> {
                 && ball[1].abs() >= field.goal_width / 2.0;
             let at_side_wall = ball[1].abs() >= hw - radius - WALL_CONTACT;
             if at_end_wall || at_side_wall {
+                return Ok((Reason::Missed, elapsed));
+            }
+            if self.kicked && state.ball.velocity[0] < 0.0 {
+                // Turned back by a post or a wall: it can no longer go in.
                 return Ok((Reason::Missed, elapsed));
             }
             let speed = state.ball.velocity[0].hypot(state.ball.velocity[1]);

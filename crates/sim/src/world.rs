@@ -249,10 +249,16 @@ impl World {
         let ball = core.ball;
         let narrow_phase = &p.narrow_phase;
         let touching = core.robots.iter().enumerate().map(|(index, robot)| {
+            // A contact the solver pushed on is a touch even if the bounce it made
+            // happened before the shapes met (rapier's speculative contacts).
             let touch = narrow_phase
                 .contact_pair(ball.collider, robot.collider)
-                .and_then(|pair| pair.find_deepest_contact())
-                .is_some_and(|(_, contact)| contact.dist <= TOUCH_DISTANCE);
+                .is_some_and(|pair| {
+                    pair.total_impulse_magnitude() > 0.0
+                        || pair
+                            .find_deepest_contact()
+                            .is_some_and(|(_, contact)| contact.dist <= TOUCH_DISTANCE)
+                });
             (index, robot.id, touch)
         });
         core.referee.watch_touches(time, touching, events);

@@ -1,0 +1,185 @@
+//! Shooting policies: how the attacker picks theta_s at Step 1 from what it sees.
+
+use hymas_sim::{Pose, Side};
+use hymas_team::{BallPath, DriveLimits, time_to_reach};
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+
+use crate::scenario::shot_heading;
+use crate::trial::{ShootArena, ShotView};
+
+/// A rule for the shot angle.
+pub trait ShotPolicy: Sync {
+    /// The policy's name, as stored and printed.
+    fn name(&self) -> &str;
+
+    /// The shot angle theta_s (rad, from the ball-to-goal-centre direction) for `view`;
+    /// `rng` is the trial's own policy stream.
+    fn choose(&self, view: &ShotView, rng: &mut ChaCha8Rng) -> f64;
+}
+
+/// The paper's baseline and the data-collection rule: uniform over the goal mouth.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RandomPolicy;
+
+impl ShotPolicy for RandomPolicy {
+    fn name(&self) -> &str {
+        "random"
+    }
+
+    fn choose(&self, view: &ShotView, rng: &mut ChaCha8Rng) -> f64 {
+        rng.random_range(view.mouth.0..=view.mouth.1)
+    }
+}
+
+/// Aim at the centre of the goal.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CenterPolicy;
+
+impl ShotPolicy for CenterPolicy {
+    fn name(&self) -> &str {
+        "center"
+    }
+
+    fn choose(&self, _view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {
+        0.0
+    }
+}
+
+/// A conventional geometric rule.
+///
+/// For each of [`GapPolicy::CANDIDATES`] angles across the goal mouth, it predicts the
+/// ball's path (the arena's measured shot speed, rolling deceleration) and asks of each
+/// defender whether it covers that angle: either the ball passes within reach of where the
+/// defender stands, or the defender, leaving when the ball crosses the Step 3 distance and
+/// after turning by the mean |A|, reaches a point of the path before the ball does
+/// ([`time_to_reach`]). Covered angles are removed from the mouth; the policy aims at the
+/// middle of the widest remaining interval, or, when none remains, at the angle whose best
+/// defender would be latest.
+#[derive(Debug, Clone)]
+pub struct GapPolicy {
+    shot_speed: f64,
+    deceleration: f64,
+    reach: f64,
+    trigger: f64,
+    turn_delay: f64,
+    goal: [f64; 2],
+    goal_line: f64,
+    limits: DriveLimits,
+    field: hymas_sim::FieldGeometry,
+}
+
+impl GapPolicy {
+    /// Angles tried across the mouth.
+    pub const CANDIDATES: usize = 41;
+
+    /// The rule for the trials of `arena`.
+    pub fn new(arena: &ShootArena) -> Self {
+        let sim = arena.sim_config();
+        let shoot = arena.shoot_config();
+        let defender = arena.defender_type();
+        let limits = DriveLimits::of(&defender);
+        let field = arena.field().clone();
+        Self {
+            shot_speed: arena.shot_speed(),
+            deceleration: sim.ball.rolling_deceleration,
+            reach: defender.size / 2.0 + sim.ball.radius,
+            trigger: shoot.trigger_distance,
+            turn_delay: shoot.max_turn / 2.0 / limits.max_turn_rate(),
+            goal: field.goal_center(Side::Right),
+            goal_line: field.length / 2.0,
+            limits,
+            field,
+        }
+    }
+
+    /// How late (s) the defender at `pose` is for the shot at `theta_s` from `ball`: negative
+    /// when it covers it.
+    pub fn lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> f64 {
+        let heading = shot_heading(&self.field, ball, theta_s);
+        let path = BallPath::new(
+            ball,
+            [self.shot_speed * heading.cos(), self.shot_speed * heading.sin()],
+            self.deceleration,
+        );
+        let Some(arrival) = path.time_to_x(self.goal_line) else {
+            return f64::NEG_INFINITY;
+        };
+        let distance_to_goal =
+            |p: [f64; 2]| (p[0] - self.goal[0]).hypot(p[1] - self.goal[1]);
+        let step = 1.0 / 120.0;
+        let mut trigger_time = 0.0;
+        while trigger_time < arrival && distance_to_goal(path.position_at(trigger_time)) > self.trigger {
+            trigger_time += step;
+        }
+        let start = trigger_time + self.turn_delay;
+        let mut lateness = f64::INFINITY;
+        let mut t = 0.0;
+        while t <= arrival {
+            let point = path.position_at(t);
+            let gap = (point[0] - pose.x).hypot(point[1] - pose.y);
+            if gap <= self.reach {
+                return -1.0;
+            }
+            if t >= start {
+                let late = start + time_to_reach(pose, point, self.reach, &self.limits) - t;
+                lateness = lateness.min(late);
+            }
+            t += step;
+        }
+        lateness
+    }
+}
+
+impl ShotPolicy for GapPolicy {
+    fn name(&self) -> &str {
+        "gap"
+    }
+
+    fn choose(&self, view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {
+        let (low, high) = view.mouth;
+        let n = Self::CANDIDATES;
+        let angles: Vec<f64> = (0..n)
+            .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
+            .collect();
+        let margins: Vec<f64> = angles
+            .iter()
+            .map(|&angle| {
+                view.defenders
+                    .iter()
+                    .map(|&pose| self.lateness(view.ball, angle, pose))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        // The widest run of uncovered angles; ties go to the one nearer the centre.
+        let mut best: Option<(usize, usize)> = None;
+        let mut k = 0;
+        while k < n {
+            if margins[k] > 0.0 {
+                let begin = k;
+                while k < n && margins[k] > 0.0 {
+                    k += 1;
+                }
+                let run = (begin, k - 1);
+                let width = |r: (usize, usize)| r.1 - r.0;
+                let off_centre = |r: (usize, usize)| (r.0 + r.1).abs_diff(n - 1);
+                if best.is_none_or(|b| {
+                    width(run) > width(b) || (width(run) == width(b) && off_centre(run) < off_centre(b))
+                }) {
+                    best = Some(run);
+                }
+            } else {
+                k += 1;
+            }
+        }
+        match best {
+            Some((begin, end)) => (angles[begin] + angles[end]) / 2.0,
+            None => {
+                let latest = (0..n)
+                    .max_by(|&a, &b| margins[a].total_cmp(&margins[b]))
+                    .unwrap_or(n / 2);
+                angles[latest]
+            }
+        }
+    }
+}

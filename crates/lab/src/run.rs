@@ -1,0 +1,35 @@
+//! Many trials at once, spread over threads, each on its own seeded streams.
+
+use rayon::prelude::*;
+
+use crate::error::Result;
+use crate::policy::ShotPolicy;
+use crate::streams::{Purpose, Split, stream};
+use crate::trial::{ShootArena, TrialRecord};
+
+/// Plays trials `0..count` of `split` under `seed` with `policy`, in parallel on the
+/// current rayon pool. The records come back in trial order and do not depend on the
+/// number of threads: every trial draws only from its own streams.
+pub fn run_trials(
+    arena: &ShootArena,
+    seed: u64,
+    split: Split,
+    count: u64,
+    policy: &dyn ShotPolicy,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<TrialRecord>> {
+    (0..count)
+        .into_par_iter()
+        .map(|index| {
+            let mut rng = stream(seed, split, index, Purpose::Policy);
+            let record = arena.run(seed, split, index, |view| policy.choose(view, &mut rng), false);
+            progress();
+            record
+        })
+        .collect()
+}
+
+/// The share of successes in `records`.
+pub fn success_count(records: &[TrialRecord]) -> u64 {
+    records.iter().filter(|r| r.success).count() as u64
+}

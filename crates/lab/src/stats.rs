@@ -1,0 +1,93 @@
+//! The statistics the experiment reports: Wilson intervals for success rates and the
+//! exact McNemar test for two policies on paired trials.
+
+use serde::{Deserialize, Serialize};
+
+/// A success rate with its 95% Wilson score interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Rate {
+    /// Successful trials.
+    pub successes: u64,
+    /// All trials.
+    pub trials: u64,
+    /// successes / trials.
+    pub rate: f64,
+    /// Lower end of the 95% interval.
+    pub ci95_low: f64,
+    /// Upper end of the 95% interval.
+    pub ci95_high: f64,
+}
+
+impl Rate {
+    /// The rate of `successes` in `trials`, with its Wilson interval.
+    pub fn new(successes: u64, trials: u64) -> Self {
+        if trials == 0 {
+            return Self {
+                successes,
+                trials,
+                rate: 0.0,
+                ci95_low: 0.0,
+                ci95_high: 1.0,
+            };
+        }
+        const Z: f64 = 1.959_963_984_540_054;
+        let n = trials as f64;
+        let p = successes as f64 / n;
+        let denominator = 1.0 + Z * Z / n;
+        let centre = (p + Z * Z / (2.0 * n)) / denominator;
+        let half = Z * (p * (1.0 - p) / n + Z * Z / (4.0 * n * n)).sqrt() / denominator;
+        Self {
+            successes,
+            trials,
+            rate: p,
+            ci95_low: (centre - half).max(0.0),
+            ci95_high: (centre + half).min(1.0),
+        }
+    }
+}
+
+/// The two-sided exact McNemar test: `only_first` pairs where only the first policy
+/// succeeded, `only_second` where only the second did. Returns the p-value.
+pub fn mcnemar_exact(only_first: u64, only_second: u64) -> f64 {
+    let n = only_first + only_second;
+    if n == 0 {
+        return 1.0;
+    }
+    let k = only_first.min(only_second);
+    // P(X <= k) for X ~ Binomial(n, 1/2), summed in log space so large n does not overflow.
+    let ln_half_n = n as f64 * 0.5f64.ln();
+    let mut ln_choose = 0.0; // ln C(n, 0)
+    let mut tail = 0.0;
+    for i in 0..=k {
+        if i > 0 {
+            ln_choose += ((n - i + 1) as f64).ln() - (i as f64).ln();
+        }
+        tail += (ln_choose + ln_half_n).exp();
+    }
+    (2.0 * tail).min(1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_matches_a_worked_example() {
+        // 597 of 1000: the interval quoted by standard calculators is 0.5664 to 0.6268.
+        let rate = Rate::new(597, 1000);
+        assert!((rate.ci95_low - 0.5664).abs() < 5e-4, "{rate:?}");
+        assert!((rate.ci95_high - 0.6268).abs() < 5e-4, "{rate:?}");
+        let none = Rate::new(0, 10);
+        assert_eq!(none.ci95_low, 0.0);
+        assert!(none.ci95_high > 0.25 && none.ci95_high < 0.35);
+    }
+
+    #[test]
+    fn mcnemar_is_exact_for_small_counts() {
+        // b = 1, c = 9: p = 2 * (1 + 10) / 1024.
+        assert!((mcnemar_exact(1, 9) - 22.0 / 1024.0).abs() < 1e-12);
+        assert_eq!(mcnemar_exact(5, 5), 1.0);
+        assert_eq!(mcnemar_exact(0, 0), 1.0);
+        assert!(mcnemar_exact(100, 200) < 1e-7);
+    }
+}

@@ -1,0 +1,327 @@
+//! The experiment database: every trial, success and failure, under an experiment row that
+//! holds the full configuration and the program version (the paper's "database, according
+//! to success and failure"), in an embedded SQLite file.
+//!
+//! An experiment and all its trials are written in one transaction, so a failure part way
+//! (a full disk, a lock) leaves the earlier experiments exactly as they were.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use rusqlite::{Connection, ErrorCode, OpenFlags, params};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{LabError, Result};
+use crate::scenario::ShotFeatures;
+use crate::streams::Split;
+use crate::trial::{Reason, TrialRecord};
+
+/// The schema this build writes; a newer file is refused rather than misread.
+const SCHEMA_VERSION: i64 = 1;
+/// How long a write waits for another process's lock before giving up.
+const BUSY_TIMEOUT: Duration = Duration::from_millis(1500);
+
+/// What an experiment was.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExperimentMeta {
+    /// `collect`, `eval`, `oracle` or `calibrate`.
+    pub kind: String,
+    /// The policy that chose the shot angles.
+    pub policy: String,
+    /// The run seed the trials' streams derive from.
+    pub seed: u64,
+    /// The split the trials were drawn from.
+    pub split: Split,
+    /// The full configuration, as JSON.
+    pub config: String,
+    /// The program that ran it, e.g. `hymas 0.1.0`.
+    pub program_version: String,
+    /// The decision model used, as JSON, if any.
+    pub model: Option<String>,
+}
+
+/// A stored experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Experiment {
+    /// Its id in the database.
+    pub id: i64,
+    /// What it was.
+    pub meta: ExperimentMeta,
+    /// How many trials it holds.
+    pub trials: u64,
+    /// How many of them succeeded.
+    pub successes: u64,
+}
+
+/// An open experiment database.
+pub struct Store {
+    connection: Connection,
+    path: PathBuf,
+}
+
+impl Store {
+    /// Opens the database at `path`, creating it and its tables when absent. A file whose
+    /// permissions forbid writing is opened read-only, so reading works and writing fails
+    /// with a clear error.
+    pub fn open(path: &Path) -> Result<Self> {
+        let read_only = std::fs::metadata(path)
+            .map(|m| m.permissions().readonly())
+            .unwrap_or(false);
+        let flags = if read_only {
+            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX
+        } else {
+            OpenFlags::SQLITE_OPEN_READ_WRITE
+                | OpenFlags::SQLITE_OPEN_CREATE
+                | OpenFlags::SQLITE_OPEN_NO_MUTEX
+        };
+        let fail = |error: rusqlite::Error| store_error(path, &error);
+        let connection = Connection::open_with_flags(path, flags).map_err(fail)?;
+        connection.busy_timeout(BUSY_TIMEOUT).map_err(fail)?;
+        let store = Self {
+            connection,
+            path: path.to_owned(),
+        };
+        store.prepare_schema(read_only)?;
+        Ok(store)
+    }
+
+    fn prepare_schema(&self, read_only: bool) -> Result<()> {
+        let fail = |error: rusqlite::Error| store_error(&self.path, &error);
+        let version: i64 = self
+            .connection
+            .query_row("PRAGMA user_version", [], |row| row.get(0))
+            .map_err(fail)?;
+        if version > SCHEMA_VERSION {
+            return Err(LabError::Store {
+                path: self.path.display().to_string(),
+                message: format!(
+                    "was written by a newer hymas (schema {version}; this one reads {SCHEMA_VERSION})"
+                ),
+            });
+        }
+        if version == SCHEMA_VERSION || read_only {
+            return Ok(());
+        }
+        self.connection
+            .execute_batch(
+                "BEGIN;
+                 CREATE TABLE IF NOT EXISTS experiments (
+                     id INTEGER PRIMARY KEY,
+                     kind TEXT NOT NULL,
+                     policy TEXT NOT NULL,
+                     seed INTEGER NOT NULL,
+                     split TEXT NOT NULL,
+                     config TEXT NOT NULL,
+                     program_version TEXT NOT NULL,
+                     model TEXT
+                 );
+                 CREATE TABLE IF NOT EXISTS trials (
+                     experiment_id INTEGER NOT NULL REFERENCES experiments(id),
+                     trial_index INTEGER NOT NULL,
+                     seed INTEGER NOT NULL,
+                     split TEXT NOT NULL,
+                     theta_s REAL NOT NULL,
+                     d1 REAL NOT NULL, theta_d1 REAL NOT NULL,
+                     d2 REAL NOT NULL, theta_d2 REAL NOT NULL,
+                     step3_d1 REAL, step3_theta_d1 REAL,
+                     step3_d2 REAL, step3_theta_d2 REAL,
+                     turn_a1 REAL NOT NULL, turn_a2 REAL NOT NULL,
+                     success INTEGER NOT NULL,
+                     reason TEXT NOT NULL,
+                     duration REAL NOT NULL,
+                     PRIMARY KEY (experiment_id, trial_index)
+                 );
+                 PRAGMA user_version = 1;
+                 COMMIT;",
+            )
+            .map_err(fail)
+    }
+
+    /// Stores an experiment with all its trials in one transaction and returns its id.
+    pub fn insert_experiment(&mut self, meta: &ExperimentMeta, trials: &[TrialRecord]) -> Result<i64> {
+        let path = self.path.clone();
+        let fail = |error: rusqlite::Error| store_error(&path, &error);
+        let transaction = self.connection.transaction().map_err(fail)?;
+        transaction
+            .execute(
+                "INSERT INTO experiments (kind, policy, seed, split, config, program_version, model)
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+                params![
+                    meta.kind,
+                    meta.policy,
+                    meta.seed as i64,
+                    meta.split.name(),
+                    meta.config,
+                    meta.program_version,
+                    meta.model
+                ],
+            )
+            .map_err(fail)?;
+        let id = transaction.last_insert_rowid();
+        {
+            let mut insert = transaction
+                .prepare(
+                    "INSERT INTO trials VALUES
+                     (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18)",
+                )
+                .map_err(fail)?;
+            for trial in trials {
+                let s3 = trial.step3;
+                insert
+                    .execute(params![
+                        id,
+                        trial.index as i64,
+                        meta.seed as i64,
+                        trial.split.name(),
+                        trial.theta_s,
+                        trial.step1.d1,
+                        trial.step1.theta_d1,
+                        trial.step1.d2,
+                        trial.step1.theta_d2,
+                        s3.map(|f| f.d1),
+                        s3.map(|f| f.theta_d1),
+                        s3.map(|f| f.d2),
+                        s3.map(|f| f.theta_d2),
+                        trial.turns[0],
+                        trial.turns[1],
+                        trial.success,
+                        trial.reason.name(),
+                        trial.duration
+                    ])
+                    .map_err(fail)?;
+            }
+        }
+        transaction.commit().map_err(fail)?;
+        Ok(id)
+    }
+
+    /// Every experiment, oldest first.
+    pub fn experiments(&self) -> Result<Vec<Experiment>> {
+        let fail = |error: rusqlite::Error| store_error(&self.path, &error);
+        let mut query = self
+            .connection
+            .prepare(
+                "SELECT e.id, e.kind, e.policy, e.seed, e.split, e.config, e.program_version,
+                        e.model, COUNT(t.trial_index), COALESCE(SUM(t.success), 0)
+                 FROM experiments e LEFT JOIN trials t ON t.experiment_id = e.id
+                 GROUP BY e.id ORDER BY e.id",
+            )
+            .map_err(fail)?;
+        let rows = query
+            .query_map([], |row| {
+                let split: String = row.get(4)?;
+                Ok(Experiment {
+                    id: row.get(0)?,
+                    meta: ExperimentMeta {
+                        kind: row.get(1)?,
+                        policy: row.get(2)?,
+                        seed: row.get::<_, i64>(3)? as u64,
+                        split: split_named(&split),
+                        config: row.get(5)?,
+                        program_version: row.get(6)?,
+                        model: row.get(7)?,
+                    },
+                    trials: row.get::<_, i64>(8)? as u64,
+                    successes: row.get::<_, i64>(9)? as u64,
+                })
+            })
+            .map_err(fail)?;
+        rows.collect::<std::result::Result<_, _>>().map_err(fail)
+    }
+
+    /// Experiment `id`.
+    pub fn experiment(&self, id: i64) -> Result<Experiment> {
+        self.experiments()?
+            .into_iter()
+            .find(|e| e.id == id)
+            .ok_or_else(|| LabError::NotFound(format!("no experiment {id} in {}", self.path.display())))
+    }
+
+    /// The newest experiment of `kind`, if any.
+    pub fn latest(&self, kind: &str) -> Result<Option<Experiment>> {
+        Ok(self.experiments()?.into_iter().rev().find(|e| e.meta.kind == kind))
+    }
+
+    /// The trials of experiment `id`, in trial order (without traces).
+    pub fn trials(&self, id: i64) -> Result<Vec<TrialRecord>> {
+        let fail = |error: rusqlite::Error| store_error(&self.path, &error);
+        let mut query = self
+            .connection
+            .prepare(
+                "SELECT trial_index, split, theta_s, d1, theta_d1, d2, theta_d2,
+                        step3_d1, step3_theta_d1, step3_d2, step3_theta_d2,
+                        turn_a1, turn_a2, success, reason, duration
+                 FROM trials WHERE experiment_id = ?1 ORDER BY trial_index",
+            )
+            .map_err(fail)?;
+        let rows = query
+            .query_map([id], |row| {
+                let split: String = row.get(1)?;
+                let reason: String = row.get(14)?;
+                let step3 = match (
+                    row.get::<_, Option<f64>>(7)?,
+                    row.get::<_, Option<f64>>(8)?,
+                    row.get::<_, Option<f64>>(9)?,
+                    row.get::<_, Option<f64>>(10)?,
+                ) {
+                    (Some(d1), Some(theta_d1), Some(d2), Some(theta_d2)) => Some(ShotFeatures {
+                        d1,
+                        theta_d1,
+                        d2,
+                        theta_d2,
+                    }),
+                    _ => None,
+                };
+                Ok(TrialRecord {
+                    split: split_named(&split),
+                    index: row.get::<_, i64>(0)? as u64,
+                    theta_s: row.get(2)?,
+                    step1: ShotFeatures {
+                        d1: row.get(3)?,
+                        theta_d1: row.get(4)?,
+                        d2: row.get(5)?,
+                        theta_d2: row.get(6)?,
+                    },
+                    step3,
+                    turns: [row.get(11)?, row.get(12)?],
+                    success: row.get(13)?,
+                    reason: Reason::from_name(&reason).unwrap_or(Reason::TimeUp),
+                    duration: row.get(15)?,
+                    trace: None,
+                    events: None,
+                })
+            })
+            .map_err(fail)?;
+        rows.collect::<std::result::Result<_, _>>().map_err(fail)
+    }
+}
+
+fn split_named(name: &str) -> Split {
+    match name {
+        "collection" => Split::Collection,
+        "calibration" => Split::Calibration,
+        _ => Split::Evaluation,
+    }
+}
+
+/// One sentence for what went wrong with the database at `path`.
+fn store_error(path: &Path, error: &rusqlite::Error) -> LabError {
+    let message = match error.sqlite_error_code() {
+        Some(ErrorCode::NotADatabase) => {
+            "is not a hymas database (the file is corrupt or of another kind); no data was changed".to_owned()
+        }
+        Some(ErrorCode::DatabaseBusy | ErrorCode::DatabaseLocked) => {
+            "is locked by another process; nothing was written, try again when it is done".to_owned()
+        }
+        Some(ErrorCode::ReadOnly) => {
+            "is read-only; nothing was written (make it writable or use --db with another file)".to_owned()
+        }
+        Some(ErrorCode::CannotOpen) => "cannot be opened (does its folder exist?)".to_owned(),
+        Some(ErrorCode::DiskFull) => "is on a full disk; nothing was written".to_owned(),
+        _ => error.to_string(),
+    };
+    LabError::Store {
+        path: path.display().to_string(),
+        message,
+    }
+}
