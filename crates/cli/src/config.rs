@@ -13,6 +13,8 @@ use serde::{Deserialize, Serialize};
 pub struct Config {
     /// The simulated world.
     pub sim: hymas_sim::SimConfig,
+    /// The shooting experiment's protocol.
+    pub shoot: hymas_lab::ShootConfig,
 }
 
 impl Config {
@@ -33,10 +35,11 @@ impl Config {
                 error.inner()
             )
         })?;
-        config
-            .sim
-            .validate()
-            .map_err(|error| anyhow::anyhow!("config file {}: {error}", path.display()))?;
+        let invalid = |error: &dyn std::fmt::Display| {
+            anyhow::anyhow!("config file {}: {error}", path.display())
+        };
+        config.sim.validate().map_err(|e| invalid(&e))?;
+        config.shoot.validate().map_err(|e| invalid(&e))?;
         Ok(config)
     }
 }

@@ -5,6 +5,7 @@ mod bench_cmd;
 mod config;
 mod league_args;
 mod roles_cmd;
+mod shoot_cmd;
 mod sim_cmd;
 
 use std::path::PathBuf;
@@ -35,6 +36,9 @@ enum Command {
     /// Show the configuration.
     #[command(subcommand)]
     Config(config::ConfigCommand),
+    /// The shooting experiment of Section 4.3 of the paper.
+    #[command(subcommand)]
+    Shoot(shoot_cmd::ShootCommand),
     /// Assign roles to robots from abilities, cost and reward.
     #[command(subcommand)]
     Roles(roles_cmd::RolesCommand),
@@ -58,5 +62,6 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Bench(command) => bench_cmd::run(command, &config),
         Command::Config(command) => config::run(command, &config),
         Command::Roles(command) => roles_cmd::run(command),
+        Command::Shoot(command) => shoot_cmd::run(command, &config),
     }
 }

@@ -18,6 +18,7 @@
 
 mod calibrate;
 mod error;
+mod experiment;
 mod policy;
 mod run;
 mod scenario;
@@ -28,6 +29,9 @@ mod trial;
 
 pub use calibrate::{CalibrationStep, CalibrationTarget, calibrate};
 pub use error::{LabError, Result};
+pub use experiment::{
+    ExperimentConfig, Outcome, PROGRAM_VERSION, collect, replay_trial, run_experiment,
+};
 pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 pub use run::{run_trials, success_count};
 pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};

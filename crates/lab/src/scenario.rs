@@ -64,7 +64,7 @@ impl Default for ShootConfig {
             defender_goal_clearance: 0.10,
             defender_lateral: 0.6,
             defender_separation: 0.13,
-            defender_max_wheel_speed: 0.75,
+            defender_max_wheel_speed: 0.34375,
             trigger_distance: 1.0,
             max_turn: 45f64.to_radians(),
             turn_tolerance: 2f64.to_radians(),
