@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use clap::{Args, Subcommand, ValueEnum};
 use hymas_lab::{
-    CalibrationTarget, CenterPolicy, ExperimentConfig, GapPolicy, RandomPolicy, Rate,
-    ShotPolicy, Split, Store, TrialRecord, calibrate, collect, replay_trial, run_experiment,
+    CalibrationTarget, CenterPolicy, ExperimentConfig, GapPolicy, RandomPolicy, Rate, ShotPolicy,
+    Split, Store, TrialRecord, calibrate, collect, replay_trial, run_experiment,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -112,7 +112,9 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
         ShootCommand::Collect(args) => {
             let mut store = Store::open(&args.db.db)?;
             let bar = progress_bar(args.trials, "collecting");
-            let outcome = collect(&mut store, &experiment, args.seed, args.trials, &|| bar.inc(1))?;
+            let outcome = collect(&mut store, &experiment, args.seed, args.trials, &|| {
+                bar.inc(1)
+            })?;
             bar.finish_and_clear();
             print_rate("collection (random)", outcome.id, &outcome.trials);
         }
@@ -142,7 +144,10 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
         }
         ShootCommand::Calibrate(args) => {
             if !(args.target.is_finite() && (1.0..=99.0).contains(&args.target)) {
-                anyhow::bail!("--target {} is outside the accepted range 1 to 99 (percent)", args.target);
+                anyhow::bail!(
+                    "--target {} is outside the accepted range 1 to 99 (percent)",
+                    args.target
+                );
             }
             let target = CalibrationTarget {
                 rate: args.target / 100.0,
@@ -245,9 +250,15 @@ fn print_trial(stored: &TrialRecord, rerun: &TrialRecord) {
         rerun.duration
     );
     for event in rerun.events.iter().flatten() {
-        println!("  event: {}", serde_json::to_string(event).unwrap_or_default());
+        println!(
+            "  event: {}",
+            serde_json::to_string(event).unwrap_or_default()
+        );
     }
-    println!("  {:>6} {:>15} {:>22} {:>22}", "t s", "ball", "defender 1", "defender 2");
+    println!(
+        "  {:>6} {:>15} {:>22} {:>22}",
+        "t s", "ball", "defender 1", "defender 2"
+    );
     for frame in rerun.trace.iter().flatten().step_by(6) {
         println!(
             "  {:>6.3} ({:+.3}, {:+.3}) ({:+.3}, {:+.3}) {:<9} ({:+.3}, {:+.3}) {:<9}",

@@ -64,7 +64,14 @@ pub fn calibrate(
             ..shoot.clone()
         };
         let arena = ShootArena::new(sim, &config)?;
-        let records = run_trials(&arena, target.seed, Split::Calibration, target.trials, &RandomPolicy, &|| {})?;
+        let records = run_trials(
+            &arena,
+            target.seed,
+            Split::Calibration,
+            target.trials,
+            &RandomPolicy,
+            &|| {},
+        )?;
         let step = CalibrationStep {
             defender_max_wheel_speed: speed,
             rate: success_count(&records) as f64 / target.trials as f64,
@@ -74,7 +81,9 @@ pub fn calibrate(
     };
     let [mut slow, mut fast] = target.speeds;
     let mut steps = vec![measure(slow)?, measure(fast)?];
-    if steps[0].rate < target.rate - target.tolerance || steps[1].rate > target.rate + target.tolerance {
+    if steps[0].rate < target.rate - target.tolerance
+        || steps[1].rate > target.rate + target.tolerance
+    {
         return Err(LabError::Protocol(format!(
             "the defenders' region makes {:.1}% unreachable: the random policy scores {:.1}% with the slowest defenders ({slow} m/s) and {:.1}% with the fastest ({fast} m/s); change the region (shoot.defender_lateral) first",
             target.rate * 100.0,
@@ -97,7 +106,11 @@ pub fn calibrate(
     let best = steps
         .iter()
         .copied()
-        .min_by(|a, b| (a.rate - target.rate).abs().total_cmp(&(b.rate - target.rate).abs()))
+        .min_by(|a, b| {
+            (a.rate - target.rate)
+                .abs()
+                .total_cmp(&(b.rate - target.rate).abs())
+        })
         .expect("two steps at least");
     steps.push(best);
     Ok(steps)

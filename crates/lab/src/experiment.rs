@@ -36,8 +36,9 @@ impl ExperimentConfig {
 
     /// Reads the configuration stored with an experiment.
     pub fn from_json(json: &str) -> Result<Self> {
-        serde_json::from_str(json)
-            .map_err(|error| LabError::Protocol(format!("the stored configuration is unreadable: {error}")))
+        serde_json::from_str(json).map_err(|error| {
+            LabError::Protocol(format!("the stored configuration is unreadable: {error}"))
+        })
     }
 }
 
@@ -106,7 +107,11 @@ pub fn collect(
 
 /// Re-simulates trial `index` of experiment `experiment` from its stored seed,
 /// configuration and shot angle, with its trace. Returns the stored record and the re-run.
-pub fn replay_trial(store: &Store, experiment: i64, index: u64) -> Result<(TrialRecord, TrialRecord)> {
+pub fn replay_trial(
+    store: &Store,
+    experiment: i64,
+    index: u64,
+) -> Result<(TrialRecord, TrialRecord)> {
     let stored_experiment = store.experiment(experiment)?;
     let stored = store
         .trials(experiment)?

@@ -99,17 +99,21 @@ impl GapPolicy {
         let heading = shot_heading(&self.field, ball, theta_s);
         let path = BallPath::new(
             ball,
-            [self.shot_speed * heading.cos(), self.shot_speed * heading.sin()],
+            [
+                self.shot_speed * heading.cos(),
+                self.shot_speed * heading.sin(),
+            ],
             self.deceleration,
         );
         let Some(arrival) = path.time_to_x(self.goal_line) else {
             return f64::NEG_INFINITY;
         };
-        let distance_to_goal =
-            |p: [f64; 2]| (p[0] - self.goal[0]).hypot(p[1] - self.goal[1]);
+        let distance_to_goal = |p: [f64; 2]| (p[0] - self.goal[0]).hypot(p[1] - self.goal[1]);
         let step = 1.0 / 120.0;
         let mut trigger_time = 0.0;
-        while trigger_time < arrival && distance_to_goal(path.position_at(trigger_time)) > self.trigger {
+        while trigger_time < arrival
+            && distance_to_goal(path.position_at(trigger_time)) > self.trigger
+        {
             trigger_time += step;
         }
         let start = trigger_time + self.turn_delay;
@@ -164,7 +168,8 @@ impl ShotPolicy for GapPolicy {
                 let width = |r: (usize, usize)| r.1 - r.0;
                 let off_centre = |r: (usize, usize)| (r.0 + r.1).abs_diff(n - 1);
                 if best.is_none_or(|b| {
-                    width(run) > width(b) || (width(run) == width(b) && off_centre(run) < off_centre(b))
+                    width(run) > width(b)
+                        || (width(run) == width(b) && off_centre(run) < off_centre(b))
                 }) {
                     best = Some(run);
                 }

@@ -22,7 +22,13 @@ pub fn run_trials(
         .into_par_iter()
         .map(|index| {
             let mut rng = stream(seed, split, index, Purpose::Policy);
-            let record = arena.run(seed, split, index, |view| policy.choose(view, &mut rng), false);
+            let record = arena.run(
+                seed,
+                split,
+                index,
+                |view| policy.choose(view, &mut rng),
+                false,
+            );
             progress();
             record
         })

@@ -138,7 +138,11 @@ impl Store {
     }
 
     /// Stores an experiment with all its trials in one transaction and returns its id.
-    pub fn insert_experiment(&mut self, meta: &ExperimentMeta, trials: &[TrialRecord]) -> Result<i64> {
+    pub fn insert_experiment(
+        &mut self,
+        meta: &ExperimentMeta,
+        trials: &[TrialRecord],
+    ) -> Result<i64> {
         let path = self.path.clone();
         let fail = |error: rusqlite::Error| store_error(&path, &error);
         let transaction = self.connection.transaction().map_err(fail)?;
@@ -234,12 +238,18 @@ impl Store {
         self.experiments()?
             .into_iter()
             .find(|e| e.id == id)
-            .ok_or_else(|| LabError::NotFound(format!("no experiment {id} in {}", self.path.display())))
+            .ok_or_else(|| {
+                LabError::NotFound(format!("no experiment {id} in {}", self.path.display()))
+            })
     }
 
     /// The newest experiment of `kind`, if any.
     pub fn latest(&self, kind: &str) -> Result<Option<Experiment>> {
-        Ok(self.experiments()?.into_iter().rev().find(|e| e.meta.kind == kind))
+        Ok(self
+            .experiments()?
+            .into_iter()
+            .rev()
+            .find(|e| e.meta.kind == kind))
     }
 
     /// The trials of experiment `id`, in trial order (without traces).
@@ -308,13 +318,16 @@ fn split_named(name: &str) -> Split {
 fn store_error(path: &Path, error: &rusqlite::Error) -> LabError {
     let message = match error.sqlite_error_code() {
         Some(ErrorCode::NotADatabase) => {
-            "is not a hymas database (the file is corrupt or of another kind); no data was changed".to_owned()
+            "is not a hymas database (the file is corrupt or of another kind); no data was changed"
+                .to_owned()
         }
         Some(ErrorCode::DatabaseBusy | ErrorCode::DatabaseLocked) => {
-            "is locked by another process; nothing was written, try again when it is done".to_owned()
+            "is locked by another process; nothing was written, try again when it is done"
+                .to_owned()
         }
         Some(ErrorCode::ReadOnly) => {
-            "is read-only; nothing was written (make it writable or use --db with another file)".to_owned()
+            "is read-only; nothing was written (make it writable or use --db with another file)"
+                .to_owned()
         }
         Some(ErrorCode::CannotOpen) => "cannot be opened (does its folder exist?)".to_owned(),
         Some(ErrorCode::DiskFull) => "is on a full disk; nothing was written".to_owned(),

@@ -220,7 +220,15 @@ impl ShootArena {
     /// The scenario of trial `index` of `split` under `seed`.
     pub fn scenario(&self, seed: u64, split: Split, index: u64) -> Result<Scenario> {
         let size = self.sim.robot_type(RobotType::STANDARD)?.size;
-        Scenario::draw(&self.shoot, self.field(), size, self.sim.ball.radius, seed, split, index)
+        Scenario::draw(
+            &self.shoot,
+            self.field(),
+            size,
+            self.sim.ball.radius,
+            seed,
+            split,
+            index,
+        )
     }
 
     /// Plays trial `index` of `split` under `seed`, the shot angle chosen by `decide` from
@@ -249,9 +257,12 @@ impl ShootArena {
         let view = self.view(&frame, radius);
         let chosen = decide(&view);
         if !chosen.is_finite() {
-            return Err(LabError::Model(format!("the policy chose a shot angle of {chosen}")));
+            return Err(LabError::Model(format!(
+                "the policy chose a shot angle of {chosen}"
+            )));
         }
-        let theta_s = chosen.clamp(view.mouth.0, view.mouth.1);
+        // Not clamped to the mouth: a policy that aims outside it misses.
+        let theta_s = chosen;
         let heading = shot_heading(&field, scenario.ball, theta_s);
         let attacker_type = world.robot_type(ATTACKER)?.clone();
         let behind = attacker_type.size / 2.0 + radius + self.shoot.ball_gap;
@@ -262,7 +273,11 @@ impl ShootArena {
         );
         world.place_robot(ATTACKER, start)?;
         let speed = attacker_type.max_wheel_speed;
-        world.set_robot_velocity(ATTACKER, [speed * heading.cos(), speed * heading.sin()], 0.0)?;
+        world.set_robot_velocity(
+            ATTACKER,
+            [speed * heading.cos(), speed * heading.sin()],
+            0.0,
+        )?;
 
         let mut run = Run {
             arena: self,
@@ -340,7 +355,11 @@ fn measure_shot_speed(sim: &SimConfig, shoot: &ShootConfig) -> Result<f64> {
     let mut after_impact = None;
     for _ in 0..120 {
         let output = world.step(&[(ATTACKER, command)])?;
-        if output.events.iter().any(|e| matches!(e, RefereeEvent::BallTouched { .. })) {
+        if output
+            .events
+            .iter()
+            .any(|e| matches!(e, RefereeEvent::BallTouched { .. }))
+        {
             command = WheelCommand::STOP;
             after_impact.get_or_insert(0);
         }
@@ -446,7 +465,10 @@ impl Run<'_> {
                 self.step3 = Some(ShotFeatures::measure(
                     &field,
                     ball,
-                    [defender_pose(&state, 0).position(), defender_pose(&state, 1).position()],
+                    [
+                        defender_pose(&state, 0).position(),
+                        defender_pose(&state, 1).position(),
+                    ],
                 ));
                 for k in 0..2 {
                     self.turn_targets[k] = self.seen_pose(DEFENDERS[k]).theta + scenario.turns[k];
@@ -526,5 +548,8 @@ impl Run<'_> {
 }
 
 fn defender_pose(state: &WorldState, k: usize) -> Pose {
-    state.robot(DEFENDERS[k]).map(|r| r.pose).unwrap_or_default()
+    state
+        .robot(DEFENDERS[k])
+        .map(|r| r.pose)
+        .unwrap_or_default()
 }

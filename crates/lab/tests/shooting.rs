@@ -1,0 +1,188 @@
+//! The shooting protocol end to end: determinism across thread counts, each step visible in
+//! a trace, misses never scored, and paired scenarios across policies.
+
+use hymas_lab::{
+    CenterPolicy, DefenderPhase, ExperimentConfig, RandomPolicy, Reason, ShootArena, ShootConfig,
+    Split, Store, collect, run_trials,
+};
+use hymas_sim::{Side, SimConfig};
+
+fn arena() -> ShootArena {
+    ShootArena::new(&SimConfig::default(), &ShootConfig::default()).unwrap()
+}
+
+fn temp_db(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("hymas-lab-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let _ = std::fs::remove_file(&path);
+    path
+}
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn the_same_seed_gives_identical_rows_with_one_and_two_threads() {
+    let config = ExperimentConfig {
+        sim: SimConfig::default(),
+        shoot: ShootConfig::default(),
+    };
+    let mut rows = Vec::new();
+    for threads in [1, 2] {
+        let path = temp_db(&format!("threads-{threads}.db"));
+        let mut store = Store::open(&path).unwrap();
+        let outcome = pool(threads)
+            .install(|| collect(&mut store, &config, 9, 120, &|| {}))
+            .unwrap();
+        let stored = store.trials(outcome.id).unwrap();
+        assert_eq!(
+            stored, outcome.trials,
+            "the store gives back what was written"
+        );
+        rows.push((
+            serde_json::to_string(&stored).unwrap(),
+            store.experiments().unwrap(),
+        ));
+    }
+    assert_eq!(rows[0].0, rows[1].0);
+    assert_eq!(rows[0].1, rows[1].1);
+}
+
+#[test]
+fn every_protocol_step_shows_in_the_trace() {
+    let arena = arena();
+    let field = arena.field().clone();
+    let goal = field.goal_center(Side::Right);
+    let config = arena.shoot_config().clone();
+    let mut checked = 0;
+    for index in 0..40 {
+        let trial = arena
+            .run(2, Split::Evaluation, index, |_| 0.0, true)
+            .unwrap();
+        let trace = trial.trace.unwrap();
+        let to_goal = |b: [f64; 2]| (b[0] - goal[0]).hypot(b[1] - goal[1]);
+        // Step 2: while the ball is farther than 1 m, every defender is facing it.
+        for frame in trace
+            .iter()
+            .filter(|f| to_goal(f.ball) > config.trigger_distance + 0.03)
+        {
+            assert_eq!(
+                frame.phases,
+                [DefenderPhase::Facing; 2],
+                "t = {}",
+                frame.time
+            );
+        }
+        let Some(trigger) = trace
+            .iter()
+            .position(|f| f.phases[0] != DefenderPhase::Facing)
+        else {
+            continue;
+        };
+        checked += 1;
+        // Step 3 fires when the ball is within 1 m, and the turns are by A.
+        assert!(to_goal(trace[trigger - 1].ball) <= config.trigger_distance + 1e-9);
+        assert!(trial.step3.is_some());
+        let turned = trace
+            .iter()
+            .skip(trigger)
+            .find(|f| f.phases[0] == DefenderPhase::Intercepting);
+        if let Some(done) = turned {
+            let before = trace[trigger - 1].defenders[0].theta;
+            let change = hymas_sim::wrap_angle(done.defenders[0].theta - before);
+            assert!(
+                (change - trial.turns[0]).abs() < 0.15,
+                "turned {change} for A = {}",
+                trial.turns[0]
+            );
+        }
+        // Step 4 follows Step 3.
+        assert!(
+            trace
+                .iter()
+                .any(|f| f.phases.contains(&DefenderPhase::Intercepting))
+                || trial.reason != Reason::Goal
+        );
+        // Given time to turn, a defender faces the ball by the trigger.
+        let frame = &trace[trigger - 1];
+        if frame.time >= 0.5 {
+            for d in frame.defenders {
+                let toward = (frame.ball[1] - d.y).atan2(frame.ball[0] - d.x);
+                let error = hymas_sim::wrap_angle(toward - d.theta).abs();
+                assert!(
+                    error < 0.1,
+                    "trial {index}: {error} rad off the ball at {}",
+                    frame.time
+                );
+            }
+        }
+    }
+    assert!(checked >= 20, "only {checked} trials reached Step 3");
+}
+
+#[test]
+fn a_shot_outside_the_posts_is_never_a_success() {
+    let arena = arena();
+    let mut misses = 0;
+    for index in 0..60 {
+        for outside in [-0.08, 0.08] {
+            let trial = arena
+                .run(
+                    3,
+                    Split::Evaluation,
+                    index,
+                    |view| {
+                        if outside > 0.0 {
+                            view.mouth.1 + outside
+                        } else {
+                            view.mouth.0 + outside
+                        }
+                    },
+                    true,
+                )
+                .unwrap();
+            assert!(
+                !trial.success,
+                "trial {index} scored from outside the posts: {trial:?}"
+            );
+            misses += u32::from(trial.reason == Reason::Missed);
+        }
+    }
+    assert!(
+        misses > 30,
+        "only {misses} of 120 shots outside the posts were called misses"
+    );
+    // And every success really ends with the whole ball in the goal.
+    for index in 0..60 {
+        let trial = arena
+            .run(3, Split::Evaluation, index, |_| 0.0, true)
+            .unwrap();
+        let last = trial.trace.as_ref().unwrap().last().unwrap().ball;
+        let inside = arena.field().ball_in_goal(Side::Right, last, 0.02135);
+        assert_eq!(trial.success, inside, "trial {index}: {:?}", trial.reason);
+    }
+}
+
+#[test]
+fn two_policies_see_identical_scenarios_and_turns() {
+    let arena = arena();
+    let a = run_trials(&arena, 4, Split::Evaluation, 50, &RandomPolicy, &|| {}).unwrap();
+    let b = run_trials(&arena, 4, Split::Evaluation, 50, &CenterPolicy, &|| {}).unwrap();
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.step1, y.step1, "trial {}", x.index);
+        assert_eq!(x.turns, y.turns);
+        assert_eq!(
+            arena.scenario(4, Split::Evaluation, x.index).unwrap().turns,
+            x.turns
+        );
+    }
+    assert!(a.iter().zip(&b).any(|(x, y)| x.theta_s != y.theta_s));
+    let collection = arena.scenario(4, Split::Collection, 0).unwrap();
+    let evaluation = arena.scenario(4, Split::Evaluation, 0).unwrap();
+    assert_ne!(collection, evaluation, "splits never share a scenario");
+}
