@@ -470,10 +470,10 @@ impl Run<'_> {
                         defender_pose(&state, 1).position(),
                     ],
                 ));
-                for k in 0..2 {
-                    self.turn_targets[k] = self.seen_pose(DEFENDERS[k]).theta + scenario.turns[k];
-                    self.phases[k] = DefenderPhase::Turning;
+                for (k, id) in DEFENDERS.into_iter().enumerate() {
+                    self.turn_targets[k] = self.seen_pose(id).theta + scenario.turns[k];
                 }
+                self.phases = [DefenderPhase::Turning; 2];
                 self.turn_started = state.time;
             }
         }
