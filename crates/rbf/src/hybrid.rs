@@ -1,0 +1,393 @@
+//! Hybrid training (Moody & Darken): k-means++ centres, a width rule, ridge output weights.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::dataset::Dataset;
+use crate::error::{Result, invalid};
+use crate::kmeans::{dist2, kmeans};
+use crate::least_squares::{AUTO_QR_CONDITION, Accumulation, Solver, StreamedLeastSquares};
+use crate::network::{OutputKind, RbfNetwork, Standardiser, Widths};
+use crate::validation::{Fit, rmse, shuffled_indices};
+
+/// How the Gaussian widths are set once the centres are known (standardised units; the
+/// result is then multiplied by [`HybridParams::width_scale`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WidthRule {
+    /// Haykin's rule: one sigma = d_max / sqrt(2M), d_max the largest distance between
+    /// centres. Often too narrow in several dimensions; scale it or validate it.
+    Haykin,
+    /// Per centre: the mean distance to its `neighbours` nearest other centres.
+    NearestCentres {
+        /// How many nearest centres to average over (>= 1, < M).
+        neighbours: usize,
+    },
+    /// One given sigma.
+    Fixed(f64),
+    /// Haykin's sigma times the best of `scales`, judged by RMSE on a seeded hold-out split
+    /// of `holdout_fraction` of the data; the final network is then fitted on all of it.
+    Validated {
+        /// Multipliers of Haykin's sigma to try (each > 0).
+        scales: Vec<f64>,
+        /// Fraction of samples held out, in (0, 1).
+        holdout_fraction: f64,
+    },
+}
+
+/// Parameters of hybrid training. Check them with [`check`](Self::check), then call
+/// [`fit`](HybridValidParams::fit).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HybridParams {
+    /// Number of Gaussian centres M (>= 1, at most the number of samples).
+    pub centres: usize,
+    /// How widths are chosen.
+    pub width_rule: WidthRule,
+    /// Multiplier applied to the rule's widths (> 0).
+    pub width_scale: f64,
+    /// Ridge penalty lambda on the output weights (>= 0; the bias is not penalised). It is
+    /// absolute, as in scikit-learn's `Ridge(alpha)`: it does not scale with the sample count.
+    pub ridge: f64,
+    /// Cap on Lloyd iterations after k-means++ seeding (>= 1).
+    pub max_kmeans_iterations: usize,
+    /// Lloyd stops when no centre moves more than this (squared, relative to the data's variance).
+    pub kmeans_tolerance: f64,
+    /// Linear solver for the output weights.
+    pub solver: Solver,
+    /// Standardise inputs to zero mean and unit variance inside the model.
+    pub standardise: bool,
+    /// Seed of the k-means++ draws (and of the hold-out split for [`WidthRule::Validated`]).
+    pub seed: u64,
+}
+
+impl Default for HybridParams {
+    fn default() -> Self {
+        Self {
+            centres: 50,
+            width_rule: WidthRule::Haykin,
+            width_scale: 1.0,
+            ridge: 1e-6,
+            max_kmeans_iterations: 100,
+            kmeans_tolerance: 1e-6,
+            solver: Solver::Auto,
+            standardise: true,
+            seed: 0,
+        }
+    }
+}
+
+impl HybridParams {
+    /// Default parameters with `centres` centres.
+    pub fn new(centres: usize) -> Self {
+        Self {
+            centres,
+            ..Self::default()
+        }
+    }
+
+    /// Sets the width rule.
+    pub fn width_rule(mut self, rule: WidthRule) -> Self {
+        self.width_rule = rule;
+        self
+    }
+
+    /// Sets the width multiplier.
+    pub fn width_scale(mut self, scale: f64) -> Self {
+        self.width_scale = scale;
+        self
+    }
+
+    /// Sets the ridge penalty.
+    pub fn ridge(mut self, lambda: f64) -> Self {
+        self.ridge = lambda;
+        self
+    }
+
+    /// Sets the linear solver.
+    pub fn solver(mut self, solver: Solver) -> Self {
+        self.solver = solver;
+        self
+    }
+
+    /// Turns input standardisation on or off.
+    pub fn standardise(mut self, on: bool) -> Self {
+        self.standardise = on;
+        self
+    }
+
+    /// Sets the seed.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// Sets the Lloyd iteration cap.
+    pub fn max_kmeans_iterations(mut self, n: usize) -> Self {
+        self.max_kmeans_iterations = n;
+        self
+    }
+
+    /// Validates every parameter; no data is looked at.
+    pub fn check(&self) -> Result<HybridValidParams> {
+        if self.centres == 0 {
+            return Err(invalid("centres", "must be at least 1"));
+        }
+        if !(self.width_scale.is_finite() && self.width_scale > 0.0) {
+            return Err(invalid(
+                "width_scale",
+                format!("must be a positive number, got {}", self.width_scale),
+            ));
+        }
+        check_ridge(self.ridge)?;
+        if self.max_kmeans_iterations == 0 {
+            return Err(invalid("max_kmeans_iterations", "must be at least 1"));
+        }
+        if !(self.kmeans_tolerance.is_finite() && self.kmeans_tolerance >= 0.0) {
+            return Err(invalid("kmeans_tolerance", "must be a finite number >= 0"));
+        }
+        match &self.width_rule {
+            WidthRule::NearestCentres { neighbours }
+                if *neighbours == 0 || *neighbours >= self.centres =>
+            {
+                return Err(invalid(
+                    "width_rule.neighbours",
+                    format!("must be in 1..{}, got {neighbours}", self.centres),
+                ));
+            }
+            WidthRule::Fixed(s) if !(s.is_finite() && *s > 0.0) => {
+                return Err(invalid(
+                    "width_rule",
+                    format!("a fixed width must be positive, got {s}"),
+                ));
+            }
+            WidthRule::Validated {
+                scales,
+                holdout_fraction,
+            } => {
+                if scales.is_empty() || scales.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+                    return Err(invalid(
+                        "width_rule.scales",
+                        "needs at least one positive scale",
+                    ));
+                }
+                if !(*holdout_fraction > 0.0 && *holdout_fraction < 1.0) {
+                    return Err(invalid(
+                        "width_rule.holdout_fraction",
+                        format!("must be in (0, 1), got {holdout_fraction}"),
+                    ));
+                }
+            }
+            _ => {}
+        }
+        Ok(HybridValidParams(self.clone()))
+    }
+}
+
+pub(crate) fn check_ridge(lambda: f64) -> Result<()> {
+    if !(lambda.is_finite() && lambda >= 0.0) {
+        return Err(invalid(
+            "ridge",
+            format!("lambda must be a finite number >= 0, got {lambda}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Checked [`HybridParams`], ready to fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HybridValidParams(HybridParams);
+
+impl HybridValidParams {
+    /// The checked parameters.
+    pub fn params(&self) -> &HybridParams {
+        &self.0
+    }
+
+    /// Fits a network to `data`. Fails on non-finite values or fewer samples than centres.
+    pub fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+        let p = &self.0;
+        data.check_for_fit(
+            p.centres,
+            &format!("hybrid training with {} centres", p.centres),
+        )?;
+        if let WidthRule::Validated {
+            scales,
+            holdout_fraction,
+        } = &p.width_rule
+        {
+            return self.fit_validated(data, scales, *holdout_fraction);
+        }
+        let standardiser = if p.standardise {
+            Standardiser::fit(data)
+        } else {
+            Standardiser::identity(data.n_inputs())
+        };
+        let d = data.n_inputs();
+        let mut z = vec![0.0; data.inputs().len()];
+        for (x, zi) in data.inputs().chunks_exact(d).zip(z.chunks_exact_mut(d)) {
+            standardiser.apply(x, zi);
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
+        let centres = kmeans(
+            &z,
+            d,
+            p.centres,
+            p.max_kmeans_iterations,
+            p.kmeans_tolerance,
+            &mut rng,
+        );
+        let widths = rule_widths(&centres, d, &p.width_rule, p.width_scale);
+        let skeleton = skeleton(standardiser, centres, widths, data.n_outputs())?;
+        fit_output_weights(skeleton, data, p.ridge, p.solver)
+    }
+
+    fn fit_validated(
+        &self,
+        data: &Dataset,
+        scales: &[f64],
+        holdout_fraction: f64,
+    ) -> Result<RbfNetwork> {
+        let p = &self.0;
+        let order = shuffled_indices(data.len(), p.seed ^ 0x5eed_0f_601d);
+        let n_hold =
+            ((data.len() as f64 * holdout_fraction).round() as usize).clamp(1, data.len() - 1);
+        let (hold, train) = order.split_at(n_hold);
+        let (train, hold) = (data.subset(train), data.subset(hold));
+        let mut best = (f64::INFINITY, scales[0]);
+        for &scale in scales {
+            let trial = HybridParams {
+                width_rule: WidthRule::Haykin,
+                width_scale: p.width_scale * scale,
+                ..p.clone()
+            };
+            // A scale that cannot be fitted on the smaller split is just not chosen.
+            let Ok(net) = HybridValidParams(trial).fit(&train) else {
+                continue;
+            };
+            let score = rmse(&net.predict_dataset(&hold)?, hold.targets());
+            if score < best.0 {
+                best = (score, scale);
+            }
+        }
+        let chosen = HybridParams {
+            width_rule: WidthRule::Haykin,
+            width_scale: p.width_scale * best.1,
+            ..p.clone()
+        };
+        HybridValidParams(chosen).fit(data)
+    }
+}
+
+impl Fit for HybridValidParams {
+    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+        HybridValidParams::fit(self, data)
+    }
+}
+
+impl Fit for HybridParams {
+    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+        self.check()?.fit(data)
+    }
+}
+
+/// Widths from a rule, times `scale`, for row-major `centres` of dimension `d`.
+pub(crate) fn rule_widths(centres: &[f64], d: usize, rule: &WidthRule, scale: f64) -> Widths {
+    let m = centres.len() / d;
+    let c = |k: usize| &centres[k * d..(k + 1) * d];
+    // A width must stay positive even when centres coincide (e.g. M = 1).
+    let floor = |s: f64| if s > 1e-9 { s } else { 1.0 };
+    match rule {
+        WidthRule::Haykin | WidthRule::Validated { .. } => {
+            let mut d_max = 0.0f64;
+            for a in 0..m {
+                for b in a + 1..m {
+                    d_max = d_max.max(dist2(c(a), c(b)));
+                }
+            }
+            Widths::Shared(floor(d_max.sqrt() / (2.0 * m as f64).sqrt()) * scale)
+        }
+        WidthRule::NearestCentres { neighbours } => {
+            let widths = (0..m)
+                .map(|a| {
+                    let mut ds: Vec<f64> = (0..m)
+                        .filter(|&b| b != a)
+                        .map(|b| dist2(c(a), c(b)).sqrt())
+                        .collect();
+                    ds.sort_by(f64::total_cmp);
+                    let k = (*neighbours).min(ds.len()).max(1);
+                    floor(ds.iter().take(k).sum::<f64>() / k as f64) * scale
+                })
+                .collect();
+            Widths::PerCentre(widths)
+        }
+        WidthRule::Fixed(s) => Widths::Shared(s * scale),
+    }
+}
+
+/// A network with the given hidden layer and zero output weights.
+pub(crate) fn skeleton(
+    standardiser: Standardiser,
+    centres: Vec<f64>,
+    widths: Widths,
+    n_outputs: usize,
+) -> Result<RbfNetwork> {
+    let m = centres.len() / standardiser.mean.len();
+    RbfNetwork::from_parts(
+        standardiser,
+        centres,
+        widths,
+        vec![0.0; m * n_outputs],
+        vec![0.0; n_outputs],
+        OutputKind::Linear,
+    )
+}
+
+/// Streams the design rows `[h(x), 1]` of `data` into an accumulator.
+pub(crate) fn accumulate(
+    net: &RbfNetwork,
+    data: &Dataset,
+    mode: Accumulation,
+) -> StreamedLeastSquares {
+    let m = net.n_centres();
+    let mut ls = StreamedLeastSquares::new(m + 1, data.n_outputs(), mode);
+    let mut z = vec![0.0; data.n_inputs()];
+    let mut row = vec![0.0; m + 1];
+    row[m] = 1.0;
+    for i in 0..data.len() {
+        net.hidden_raw(data.input(i), &mut z, &mut row[..m]);
+        ls.add_row(&row, data.target(i));
+    }
+    ls
+}
+
+/// Solves the output weights and bias of `net` by ridge least squares on `data`.
+pub(crate) fn fit_output_weights(
+    net: RbfNetwork,
+    data: &Dataset,
+    ridge: f64,
+    solver: Solver,
+) -> Result<RbfNetwork> {
+    let m = net.n_centres();
+    let mut penalty = vec![ridge; m + 1];
+    penalty[m] = 0.0;
+    let solution = match solver {
+        Solver::NormalEquations => {
+            accumulate(&net, data, Accumulation::NormalEquations).solve(&penalty)?
+        }
+        Solver::Qr => accumulate(&net, data, Accumulation::Qr).solve(&penalty)?,
+        Solver::Auto => match accumulate(&net, data, Accumulation::NormalEquations).solve(&penalty)
+        {
+            Ok(s) if s.condition_estimate.is_some_and(|c| c <= AUTO_QR_CONDITION) => s,
+            _ => accumulate(&net, data, Accumulation::Qr).solve(&penalty)?,
+        },
+    };
+    let w = solution.coefficients;
+    let n_out = data.n_outputs();
+    let weights = (0..m)
+        .flat_map(|k| (0..n_out).map(move |i| (k, i)))
+        .map(|(k, i)| w[(k, i)])
+        .collect();
+    let bias = (0..n_out).map(|i| w[(m, i)]).collect();
+    net.with_output(weights, bias, OutputKind::Linear)
+}

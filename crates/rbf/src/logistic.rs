@@ -1,0 +1,352 @@
+//! Classification: a logistic output on the hybrid hidden layer, giving probabilities.
+
+use serde::{Deserialize, Serialize};
+
+use crate::dataset::Dataset;
+use crate::error::{RbfError, Result, invalid};
+use crate::hybrid::{HybridParams, WidthRule, skeleton};
+use crate::least_squares::{Accumulation, StreamedLeastSquares};
+use crate::network::{OutputKind, RbfNetwork, logistic};
+use crate::validation::Fit;
+
+/// How the logistic output weights are fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LogisticSolver {
+    /// Iteratively reweighted least squares (Newton's method), streamed like the regression
+    /// solve; step-halving keeps the penalised log-likelihood from falling.
+    Irls {
+        /// Cap on Newton steps (>= 1).
+        max_iterations: usize,
+        /// Stop when no weight changes by more than this (relative, > 0).
+        tolerance: f64,
+    },
+    /// Full-batch gradient descent with Adam steps on the penalised mean log-loss.
+    GradientDescent {
+        /// Number of passes (>= 1).
+        epochs: usize,
+        /// Adam step size (> 0).
+        learning_rate: f64,
+    },
+}
+
+/// Parameters of a logistic RBF classifier: targets must be 0 or 1, one independent logistic
+/// output per target column.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LogisticParams {
+    /// The hidden layer (centres, widths) and the ridge penalty, as in hybrid training.
+    /// `hidden.solver` is unused.
+    pub hidden: HybridParams,
+    /// Output-weight solver.
+    pub solver: LogisticSolver,
+}
+
+impl Default for LogisticParams {
+    fn default() -> Self {
+        Self {
+            hidden: HybridParams {
+                ridge: 1e-3,
+                ..HybridParams::default()
+            },
+            solver: LogisticSolver::Irls {
+                max_iterations: 50,
+                tolerance: 1e-8,
+            },
+        }
+    }
+}
+
+impl LogisticParams {
+    /// Default parameters on this hidden layer.
+    pub fn new(hidden: HybridParams) -> Self {
+        Self {
+            hidden,
+            ..Self::default()
+        }
+    }
+
+    /// Sets the solver.
+    pub fn solver(mut self, solver: LogisticSolver) -> Self {
+        self.solver = solver;
+        self
+    }
+
+    /// Validates every parameter.
+    pub fn check(&self) -> Result<LogisticValidParams> {
+        self.hidden.check()?;
+        if matches!(self.hidden.width_rule, WidthRule::Validated { .. }) {
+            return Err(invalid(
+                "hidden.width_rule",
+                "validated widths are for regression; use a grid search",
+            ));
+        }
+        match self.solver {
+            LogisticSolver::Irls {
+                max_iterations,
+                tolerance,
+            } => {
+                if max_iterations == 0 {
+                    return Err(invalid("solver.max_iterations", "must be at least 1"));
+                }
+                if !(tolerance.is_finite() && tolerance > 0.0) {
+                    return Err(invalid("solver.tolerance", "must be a positive number"));
+                }
+            }
+            LogisticSolver::GradientDescent {
+                epochs,
+                learning_rate,
+            } => {
+                if epochs == 0 {
+                    return Err(invalid("solver.epochs", "must be at least 1"));
+                }
+                if !(learning_rate.is_finite() && learning_rate > 0.0) {
+                    return Err(invalid("solver.learning_rate", "must be a positive number"));
+                }
+            }
+        }
+        Ok(LogisticValidParams(self.clone()))
+    }
+}
+
+/// Checked [`LogisticParams`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogisticValidParams(LogisticParams);
+
+impl LogisticValidParams {
+    /// Fits a classifier; fails unless every target is 0 or 1 and the data is finite.
+    pub fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+        let p = &self.0;
+        data.check_for_fit(
+            p.hidden.centres,
+            &format!("classification with {} centres", p.hidden.centres),
+        )?;
+        if let Some(k) = data.targets().iter().position(|t| *t != 0.0 && *t != 1.0) {
+            return Err(RbfError::InvalidData(format!(
+                "classification targets must be 0 or 1; row {} has {}",
+                k / data.n_outputs(),
+                data.targets()[k]
+            )));
+        }
+        // The hidden layer is the hybrid one; its linear weights are discarded.
+        let hidden = p.hidden.check()?.fit(data)?;
+        let m = hidden.n_centres();
+        let d = data.n_inputs();
+        let mut design = HiddenRows {
+            z: vec![0.0; d],
+            row: vec![0.0; m + 1],
+        };
+        let mut weights = vec![0.0; m * data.n_outputs()];
+        let mut bias = vec![0.0; data.n_outputs()];
+        for out in 0..data.n_outputs() {
+            let w = match p.solver {
+                LogisticSolver::Irls {
+                    max_iterations,
+                    tolerance,
+                } => irls(
+                    &hidden,
+                    data,
+                    out,
+                    p.hidden.ridge,
+                    max_iterations,
+                    tolerance,
+                    &mut design,
+                )?,
+                LogisticSolver::GradientDescent {
+                    epochs,
+                    learning_rate,
+                } => gradient_descent(
+                    &hidden,
+                    data,
+                    out,
+                    p.hidden.ridge,
+                    epochs,
+                    learning_rate,
+                    &mut design,
+                ),
+            };
+            for k in 0..m {
+                weights[k * data.n_outputs() + out] = w[k];
+            }
+            bias[out] = w[m];
+        }
+        let net = skeleton(
+            hidden.standardiser().clone(),
+            (0..m).flat_map(|k| hidden.centre(k).to_vec()).collect(),
+            hidden.widths().clone(),
+            data.n_outputs(),
+        )?;
+        net.with_output(weights, bias, OutputKind::Logistic)
+    }
+}
+
+impl Fit for LogisticValidParams {
+    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+        LogisticValidParams::fit(self, data)
+    }
+}
+
+impl Fit for LogisticParams {
+    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+        self.check()?.fit(data)
+    }
+}
+
+/// Scratch space for one design row `[h(x), 1]`.
+struct HiddenRows {
+    z: Vec<f64>,
+    row: Vec<f64>,
+}
+
+impl HiddenRows {
+    fn fill(&mut self, net: &RbfNetwork, x: &[f64]) -> &[f64] {
+        let m = net.n_centres();
+        net.hidden_raw(x, &mut self.z, &mut self.row[..m]);
+        self.row[m] = 1.0;
+        &self.row
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Penalised negative log-likelihood of weights `w` (bias last, unpenalised).
+fn objective(
+    net: &RbfNetwork,
+    data: &Dataset,
+    out: usize,
+    ridge: f64,
+    w: &[f64],
+    rows: &mut HiddenRows,
+) -> f64 {
+    let m = w.len() - 1;
+    let mut nll = 0.0;
+    for i in 0..data.len() {
+        let a = dot(rows.fill(net, data.input(i)), w);
+        let t = data.target(i)[out];
+        // log(1 + e^a) - t a, computed without overflow.
+        nll += a.max(0.0) + (-a.abs()).exp().ln_1p() - t * a;
+    }
+    nll + 0.5 * ridge * w[..m].iter().map(|v| v * v).sum::<f64>()
+}
+
+fn irls(
+    net: &RbfNetwork,
+    data: &Dataset,
+    out: usize,
+    ridge: f64,
+    max_iterations: usize,
+    tolerance: f64,
+    rows: &mut HiddenRows,
+) -> Result<Vec<f64>> {
+    let m = net.n_centres();
+    let mut penalty = vec![ridge; m + 1];
+    penalty[m] = 0.0;
+    let mut w = vec![0.0; m + 1];
+    let mut current = objective(net, data, out, ridge, &w, rows);
+    for _ in 0..max_iterations {
+        let mut ls = StreamedLeastSquares::new(m + 1, 1, Accumulation::NormalEquations);
+        for i in 0..data.len() {
+            let h = rows.fill(net, data.input(i));
+            let a = dot(h, &w);
+            let prob = logistic(a);
+            // Curvature floor: saturated samples would otherwise give a singular system.
+            let weight = (prob * (1.0 - prob)).max(1e-10);
+            let working = a + (data.target(i)[out] - prob) / weight;
+            ls.add_weighted_row(h, &[working], weight);
+        }
+        let proposal: Vec<f64> = ls.solve(&penalty)?.coefficients.iter().copied().collect();
+        // Step-halving: Newton can overshoot on nearly separable data.
+        let mut step = 1.0;
+        let mut next = proposal.clone();
+        let mut value = objective(net, data, out, ridge, &next, rows);
+        while value > current && step > 1e-4 {
+            step *= 0.5;
+            next = w
+                .iter()
+                .zip(&proposal)
+                .map(|(a, b)| a + step * (b - a))
+                .collect();
+            value = objective(net, data, out, ridge, &next, rows);
+        }
+        if value > current {
+            break;
+        }
+        let change = w
+            .iter()
+            .zip(&next)
+            .fold(0.0f64, |c, (a, b)| c.max((a - b).abs()));
+        let size = next.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+        w = next;
+        current = value;
+        if change <= tolerance * size {
+            break;
+        }
+    }
+    Ok(w)
+}
+
+fn gradient_descent(
+    net: &RbfNetwork,
+    data: &Dataset,
+    out: usize,
+    ridge: f64,
+    epochs: usize,
+    learning_rate: f64,
+    rows: &mut HiddenRows,
+) -> Vec<f64> {
+    let m = net.n_centres();
+    let n = data.len() as f64;
+    let mut w = vec![0.0; m + 1];
+    let mut adam = Adam::new(m + 1, learning_rate);
+    let mut grad = vec![0.0; m + 1];
+    for _ in 0..epochs {
+        grad.iter_mut().for_each(|g| *g = 0.0);
+        for i in 0..data.len() {
+            let h = rows.fill(net, data.input(i));
+            let e = logistic(dot(h, &w)) - data.target(i)[out];
+            grad.iter_mut().zip(h).for_each(|(g, hk)| *g += e * hk / n);
+        }
+        for k in 0..m {
+            grad[k] += ridge * w[k] / n;
+        }
+        adam.step(&mut w, &grad);
+    }
+    w
+}
+
+/// Adam (Kingma & Ba) with the usual constants, for full-batch deterministic descent.
+pub(crate) struct Adam {
+    rate: f64,
+    first: Vec<f64>,
+    second: Vec<f64>,
+    t: i32,
+}
+
+impl Adam {
+    pub(crate) fn new(n: usize, rate: f64) -> Self {
+        Self {
+            rate,
+            first: vec![0.0; n],
+            second: vec![0.0; n],
+            t: 0,
+        }
+    }
+
+    pub(crate) fn step(&mut self, params: &mut [f64], grad: &[f64]) {
+        const B1: f64 = 0.9;
+        const B2: f64 = 0.999;
+        self.t += 1;
+        let (c1, c2) = (1.0 - B1.powi(self.t), 1.0 - B2.powi(self.t));
+        for (((p, g), m), v) in params
+            .iter_mut()
+            .zip(grad)
+            .zip(&mut self.first)
+            .zip(&mut self.second)
+        {
+            *m = B1 * *m + (1.0 - B1) * g;
+            *v = B2 * *v + (1.0 - B2) * g * g;
+            *p -= self.rate * (*m / c1) / ((*v / c2).sqrt() + 1e-8);
+        }
+    }
+}
