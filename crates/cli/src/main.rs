@@ -2,6 +2,7 @@
 //! module and only parses flags, calls a library and prints; the work is in the crates.
 
 mod config;
+mod rbf_cmd;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -25,6 +26,9 @@ enum Command {
     /// Show the configuration.
     #[command(subcommand)]
     Config(config::ConfigCommand),
+    /// Train and use Gaussian RBF networks.
+    #[command(subcommand)]
+    Rbf(rbf_cmd::RbfCommand),
 }
 
 fn main() -> ExitCode {
@@ -42,5 +46,6 @@ fn run() -> anyhow::Result<ExitCode> {
     let config = config::Config::load(cli.config.as_deref())?;
     match cli.command {
         Command::Config(command) => config::run(command, &config),
+        Command::Rbf(command) => rbf_cmd::run(command),
     }
 }

@@ -1,0 +1,388 @@
+//! `hymas rbf fit` and `hymas rbf predict`: train a Gaussian RBF network from a CSV file and
+//! predict with a saved one. Parsing and printing only; the work is in `hymas-rbf`.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use clap::{Args, Subcommand, ValueEnum};
+use hymas_rbf::{
+    CvReport, Dataset, FineTuneParams, Fit, GridBase, GridSearchParams, HybridParams,
+    LogisticParams, OlsParams, OutputKind, RbfNetwork, WidthRule, cross_validate, score,
+};
+
+/// `hymas rbf ...`
+#[derive(Debug, Subcommand)]
+pub enum RbfCommand {
+    /// Train a network on a CSV file (header row required) and save it as JSON.
+    Fit(FitArgs),
+    /// Predict with a saved network; writes one CSV column per output.
+    Predict(PredictArgs),
+}
+
+/// Training method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Method {
+    /// k-means++ centres, a width rule and ridge least squares.
+    Hybrid,
+    /// Orthogonal least squares forward selection of centres among the samples.
+    Ols,
+}
+
+/// Flags of `hymas rbf fit`.
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    /// Training CSV file with a header row.
+    #[arg(long, value_name = "FILE")]
+    data: PathBuf,
+    /// Input column names, comma-separated.
+    #[arg(long, value_delimiter = ',', required = true)]
+    inputs: Vec<String>,
+    /// Output column names, comma-separated.
+    #[arg(long, value_delimiter = ',', required = true)]
+    outputs: Vec<String>,
+    /// Training method.
+    #[arg(long, value_enum, default_value_t = Method::Hybrid)]
+    method: Method,
+    /// Number of centres M (OLS: the most it may select). Default 50, or chosen by the grid
+    /// search when --cv is given.
+    #[arg(long)]
+    centres: Option<usize>,
+    /// k-fold cross-validation; with --method hybrid and no --centres, a grid search over M,
+    /// width scale and ridge picks the settings.
+    #[arg(long, value_name = "K")]
+    cv: Option<usize>,
+    /// Multiplier of Haykin's width d_max / sqrt(2M) (> 0).
+    #[arg(long, default_value_t = 4.0, allow_negative_numbers = true)]
+    width_scale: f64,
+    /// Ridge penalty on the output weights (>= 0).
+    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
+    ridge: f64,
+    /// OLS stopping tolerance: stop when the unexplained fraction falls below it.
+    #[arg(long, default_value_t = 1e-3)]
+    tolerance: f64,
+    /// After hybrid training, this many gradient steps on centres, widths and weights.
+    #[arg(long, value_name = "EPOCHS")]
+    fine_tune: Option<usize>,
+    /// Classification: logistic outputs (targets must be 0 or 1), fitted by IRLS.
+    #[arg(long)]
+    classify: bool,
+    /// Seed of every random draw (k-means++, fold split, candidate sample).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Where to write the model (JSON).
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+}
+
+/// Flags of `hymas rbf predict`.
+#[derive(Debug, Args)]
+pub struct PredictArgs {
+    /// A model written by `hymas rbf fit`.
+    #[arg(long, value_name = "FILE")]
+    model: PathBuf,
+    /// CSV file with a header row holding the model's input columns.
+    #[arg(long, value_name = "FILE")]
+    data: PathBuf,
+    /// Where to write predictions (CSV); standard output if absent.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+pub fn run(command: RbfCommand) -> anyhow::Result<ExitCode> {
+    match command {
+        RbfCommand::Fit(args) => fit(args),
+        RbfCommand::Predict(args) => predict(args),
+    }
+}
+
+/// The columns `wanted` of a CSV file, row-major, plus the header. Every failure names the
+/// file, and the line for a bad row.
+fn read_columns(path: &Path, wanted: &[&[String]]) -> anyhow::Result<(Vec<Vec<f64>>, usize)> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let header = reader
+        .headers()
+        .with_context(|| format!("{}: cannot read the header row", path.display()))?
+        .clone();
+    let mut index = Vec::new();
+    for group in wanted {
+        let mut columns = Vec::new();
+        for name in *group {
+            let Some(i) = header.iter().position(|h| h == name) else {
+                bail!(
+                    "{} has no column `{name}` (its columns: {})",
+                    path.display(),
+                    header.iter().collect::<Vec<_>>().join(", ")
+                );
+            };
+            columns.push(i);
+        }
+        index.push(columns);
+    }
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); wanted.len()];
+    let mut rows = 0;
+    for record in reader.records() {
+        let record = record.with_context(|| format!("{}: malformed row", path.display()))?;
+        let line = record.position().map_or(0, |p| p.line());
+        for (columns, out) in index.iter().zip(&mut values) {
+            for &i in columns {
+                let cell = record.get(i).unwrap_or("");
+                let value: f64 = cell.parse().map_err(|_| {
+                    anyhow::anyhow!(
+                        "{} line {line}: column `{}`: `{cell}` is not a number",
+                        path.display(),
+                        &header[i]
+                    )
+                })?;
+                if !value.is_finite() {
+                    bail!(
+                        "{} line {line}: column `{}`: `{cell}` is not a finite number",
+                        path.display(),
+                        &header[i]
+                    );
+                }
+                out.push(value);
+            }
+        }
+        rows += 1;
+    }
+    if rows == 0 {
+        bail!("{} has a header but no data rows", path.display());
+    }
+    Ok((values, rows))
+}
+
+fn print_cv(label: &str, report: &CvReport) {
+    for f in &report.folds {
+        match (f.log_loss, f.accuracy) {
+            (Some(l), Some(a)) => eprintln!(
+                "  fold {}: {} samples, log-loss {l:.4}, accuracy {a:.4}",
+                f.fold, f.samples
+            ),
+            _ => eprintln!(
+                "  fold {}: {} samples, RMSE {:.5}",
+                f.fold, f.samples, f.rmse
+            ),
+        }
+    }
+    match (report.mean_log_loss(), report.mean_accuracy()) {
+        (Some(l), Some(a)) => eprintln!("{label}: mean log-loss {l:.4}, mean accuracy {a:.4}"),
+        _ => eprintln!("{label}: mean RMSE {:.5}", report.mean_rmse()),
+    }
+}
+
+fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
+    let (columns, rows) = read_columns(&args.data, &[&args.inputs, &args.outputs])?;
+    let [inputs, targets]: [Vec<f64>; 2] = columns
+        .try_into()
+        .map_err(|_| anyhow::anyhow!("internal: two column groups"))?;
+    let data = Dataset::new(args.inputs.len(), args.outputs.len(), inputs, targets)?;
+    let hybrid = HybridParams::new(args.centres.unwrap_or(50.min(rows)))
+        .width_rule(WidthRule::Haykin)
+        .width_scale(args.width_scale)
+        .ridge(args.ridge)
+        .seed(args.seed);
+    if args.classify && (args.method == Method::Ols || args.fine_tune.is_some()) {
+        bail!("--classify works with --method hybrid and without --fine-tune");
+    }
+    let trainer: Box<dyn Fit> = match args.method {
+        Method::Hybrid if args.cv.is_some() && args.centres.is_none() => {
+            let base = if args.classify {
+                GridBase::Logistic(LogisticParams::new(hybrid.clone()))
+            } else {
+                GridBase::Hybrid(hybrid.clone())
+            };
+            let grid = GridSearchParams {
+                folds: args.cv.unwrap_or(5),
+                seed: args.seed,
+                base,
+                ..GridSearchParams::default()
+            };
+            let grid = grid.check()?;
+            let bar = indicatif::ProgressBar::new(grid.combinations(&data) as u64);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "grid search {bar:30} {pos}/{len} settings, {elapsed} elapsed",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let report = grid.run(&data, &mut |done, _| bar.set_position(done as u64))?;
+            bar.finish_and_clear();
+            for p in &report.points {
+                eprintln!(
+                    "  M {:>4}  width scale {:>5}  ridge {:>7.0e}  mean score {:.5}",
+                    p.centres,
+                    p.width_scale,
+                    p.ridge,
+                    p.cv.objective()
+                );
+            }
+            let best = &report.points[report.best];
+            print_cv(
+                &format!(
+                    "best: M {}, width scale {}, ridge {:e}",
+                    best.centres, best.width_scale, best.ridge
+                ),
+                &best.cv,
+            );
+            let chosen = report.best_trainer.hidden().clone();
+            match (args.fine_tune, report.best_trainer) {
+                (Some(epochs), GridBase::Hybrid(h)) => {
+                    Box::new(FineTuneParams::new(h).epochs(epochs).check()?)
+                }
+                (_, GridBase::Hybrid(h)) => Box::new(h.check()?),
+                (_, GridBase::Logistic(_)) => Box::new(LogisticParams::new(chosen).check()?),
+            }
+        }
+        Method::Hybrid if args.classify => Box::new(LogisticParams::new(hybrid).check()?),
+        Method::Hybrid => match args.fine_tune {
+            Some(epochs) => Box::new(FineTuneParams::new(hybrid).epochs(epochs).check()?),
+            None => Box::new(hybrid.check()?),
+        },
+        Method::Ols => {
+            if args.fine_tune.is_some() {
+                bail!("--fine-tune works with --method hybrid only");
+            }
+            let ols = OlsParams {
+                max_centres: args.centres.unwrap_or(50.min(rows)),
+                tolerance: args.tolerance,
+                width_scale: args.width_scale,
+                ridge: args.ridge,
+                seed: args.seed,
+                ..OlsParams::default()
+            };
+            Box::new(ols.check()?)
+        }
+    };
+    // With fixed settings, --cv reports how they generalise before the final fit.
+    if let Some(k) = args.cv
+        && (args.centres.is_some() || args.method == Method::Ols)
+    {
+        print_cv(
+            &format!("{k}-fold cross-validation"),
+            &cross_validate(trainer.as_ref(), &data, k, args.seed)?,
+        );
+    }
+    let net = trainer
+        .fit(&data)?
+        .with_names(args.inputs.clone(), args.outputs.clone())?;
+    let train = score(&net, &data, 0)?;
+    match net.output_kind() {
+        OutputKind::Linear => eprintln!(
+            "fitted {} centres on {rows} samples: training RMSE {:.5}",
+            net.n_centres(),
+            train.rmse
+        ),
+        OutputKind::Logistic => eprintln!(
+            "fitted {} centres on {rows} samples: training log-loss {:.4}, accuracy {:.4}",
+            net.n_centres(),
+            train.log_loss.unwrap_or(f64::NAN),
+            train.accuracy.unwrap_or(f64::NAN)
+        ),
+    }
+    net.save(&args.out)
+        .with_context(|| format!("cannot write model {}", args.out.display()))?;
+    eprintln!("model written to {}", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn predict(args: PredictArgs) -> anyhow::Result<ExitCode> {
+    let net = RbfNetwork::load(&args.model)
+        .with_context(|| format!("cannot load model {}", args.model.display()))?;
+    if net.input_names().is_empty() || net.output_names().is_empty() {
+        bail!(
+            "model {} has no column names; train it with `hymas rbf fit`",
+            args.model.display()
+        );
+    }
+    let inputs_only = read_columns(&args.data, &[net.input_names()])?;
+    // When the file also holds the outputs, report how well they are predicted.
+    let with_targets = read_columns(&args.data, &[net.input_names(), net.output_names()]).ok();
+    let (mut columns, rows) = inputs_only;
+    let x = columns.remove(0);
+    let predicted = net.predict(&x)?;
+
+    let mut text = net.output_names().join(",");
+    text.push('\n');
+    for row in predicted.chunks_exact(net.n_outputs()) {
+        let cells: Vec<String> = row.iter().map(|v| v.to_string()).collect();
+        text.push_str(&cells.join(","));
+        text.push('\n');
+    }
+    match &args.out {
+        Some(path) => std::fs::write(path, text)
+            .with_context(|| format!("cannot write {}", path.display()))?,
+        None => std::io::stdout()
+            .lock()
+            .write_all(text.as_bytes())
+            .context("cannot write predictions")?,
+    }
+    if let Some((columns, _)) = with_targets {
+        let data = Dataset::new(
+            net.n_inputs(),
+            net.n_outputs(),
+            columns[0].clone(),
+            columns[1].clone(),
+        )?;
+        let s = score(&net, &data, 0)?;
+        match (s.log_loss, s.accuracy) {
+            (Some(l), Some(a)) => eprintln!("{rows} rows: log-loss {l:.4}, accuracy {a:.4}"),
+            _ => eprintln!(
+                "{rows} rows: RMSE {:.5} against the file's output columns",
+                s.rmse
+            ),
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(name: &str, text: &str) -> PathBuf {
+        let path =
+            std::env::temp_dir().join(format!("hymas-rbf-cli-{}-{name}", std::process::id()));
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    #[test]
+    fn a_malformed_row_is_reported_with_its_line() {
+        let path = write("bad.csv", "a,b,y\n1,2,3\n4,oops,6\n");
+        let err = read_columns(&path, &[&["a".into(), "b".into()]])
+            .unwrap_err()
+            .to_string();
+        std::fs::remove_file(&path).unwrap();
+        assert!(
+            err.contains("line 3") && err.contains("`b`") && err.contains("oops"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_short_row_and_a_missing_column_are_errors() {
+        let path = write("short.csv", "a,b\n1,2\n3\n");
+        let err = format!("{:#}", read_columns(&path, &[&["a".into()]]).unwrap_err());
+        assert!(err.contains("line: 3"), "{err}");
+        let err = read_columns(&path, &[&["c".into()]])
+            .unwrap_err()
+            .to_string();
+        std::fs::remove_file(&path).unwrap();
+        assert!(err.contains("no column `c`"), "{err}");
+    }
+
+    #[test]
+    fn columns_are_read_by_name_in_the_order_asked() {
+        let path = write("ok.csv", "y, b ,a\n1,2,3\n4,5,6\n");
+        let (values, rows) =
+            read_columns(&path, &[&["a".into(), "b".into()], &["y".into()]]).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(rows, 2);
+        assert_eq!(values, vec![vec![3.0, 2.0, 6.0, 5.0], vec![1.0, 4.0]]);
+    }
+}
