@@ -249,7 +249,9 @@ impl HybridValidParams {
         holdout_fraction: f64,
     ) -> Result<RbfNetwork> {
         let p = &self.0;
-        let order = shuffled_indices(data.len(), p.seed ^ 0x5eed_0f_601d);
+        // A stream of its own, so the hold-out split is not correlated with the k-means draws.
+        const HOLDOUT_STREAM: u64 = 0x5eed_0f60_1d00_0001;
+        let order = shuffled_indices(data.len(), p.seed ^ HOLDOUT_STREAM);
         let n_hold =
             ((data.len() as f64 * holdout_fraction).round() as usize).clamp(1, data.len() - 1);
         let (hold, train) = order.split_at(n_hold);

@@ -372,3 +372,37 @@ fn classification_refuses_targets_other_than_zero_and_one() {
         .unwrap_err();
     assert!(matches!(err, RbfError::InvalidData(_)), "{err}");
 }
+
+#[test]
+fn validated_widths_pick_the_scale_that_generalises() {
+    let (train, test) = (peer_data(500, 7), peer_data(2000, 8));
+    let test_rmse = |rule| {
+        let net = HybridParams::new(40)
+            .width_rule(rule)
+            .check()
+            .unwrap()
+            .fit(&train)
+            .unwrap();
+        rmse(&net.predict_dataset(&test).unwrap(), test.targets())
+    };
+    let narrow = test_rmse(WidthRule::Haykin);
+    let validated = test_rmse(WidthRule::Validated {
+        scales: vec![1.0, 4.0],
+        holdout_fraction: 0.25,
+    });
+    let wide = HybridParams::new(40)
+        .width_scale(4.0)
+        .check()
+        .unwrap()
+        .fit(&train)
+        .unwrap();
+    let wide = rmse(&wide.predict_dataset(&test).unwrap(), test.targets());
+    assert!(
+        validated < 0.8 * narrow,
+        "validated {validated}, Haykin {narrow}"
+    );
+    assert_eq!(
+        validated, wide,
+        "the validated fit is the x4 fit on all data"
+    );
+}

@@ -1,4 +1,4 @@
-//! Shared helpers for the integration tests (not a test target of its own).
+//! Shared helpers for the integration tests.
 #![allow(dead_code)]
 
 use hymas_rbf::Dataset;
