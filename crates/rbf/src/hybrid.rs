@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::dataset::Dataset;
-use crate::error::{Result, invalid};
+use crate::error::{RbfError, Result, invalid};
 use crate::kmeans::{dist2, kmeans};
 use crate::least_squares::{AUTO_QR_CONDITION, Accumulation, Solver, StreamedLeastSquares};
 use crate::network::{OutputKind, RbfNetwork, Standardiser, Widths};
@@ -249,6 +249,11 @@ impl HybridValidParams {
         holdout_fraction: f64,
     ) -> Result<RbfNetwork> {
         let p = &self.0;
+        if data.len() < 2 {
+            return Err(RbfError::InvalidData(
+                "validated widths need at least 2 samples to hold some out".into(),
+            ));
+        }
         // A stream of its own, so the hold-out split is not correlated with the k-means draws.
         const HOLDOUT_STREAM: u64 = 0x5eed_0f60_1d00_0001;
         let order = shuffled_indices(data.len(), p.seed ^ HOLDOUT_STREAM);
@@ -256,7 +261,7 @@ impl HybridValidParams {
             ((data.len() as f64 * holdout_fraction).round() as usize).clamp(1, data.len() - 1);
         let (hold, train) = order.split_at(n_hold);
         let (train, hold) = (data.subset(train), data.subset(hold));
-        let mut best = (f64::INFINITY, scales[0]);
+        let mut best: Option<(f64, f64)> = None;
         for &scale in scales {
             let trial = HybridParams {
                 width_rule: WidthRule::Haykin,
@@ -268,13 +273,19 @@ impl HybridValidParams {
                 continue;
             };
             let score = rmse(&net.predict_dataset(&hold)?, hold.targets());
-            if score < best.0 {
-                best = (score, scale);
+            if best.is_none_or(|(b, _)| score < b) {
+                best = Some((score, scale));
             }
         }
+        let Some((_, scale)) = best else {
+            return Err(RbfError::InvalidData(format!(
+                "no width scale could be fitted on the {} training samples left after the hold-out split",
+                train.len()
+            )));
+        };
         let chosen = HybridParams {
             width_rule: WidthRule::Haykin,
-            width_scale: p.width_scale * best.1,
+            width_scale: p.width_scale * scale,
             ..p.clone()
         };
         HybridValidParams(chosen).fit(data)

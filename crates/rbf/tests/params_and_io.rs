@@ -172,3 +172,24 @@ fn grid_search_prefers_settings_that_generalise() {
     let net = report.best_trainer.fit(&data).unwrap();
     assert_eq!(net.n_centres(), 40);
 }
+
+#[test]
+fn validated_widths_on_too_little_data_fail_cleanly() {
+    let rule = WidthRule::Validated {
+        scales: vec![1.0, 2.0],
+        holdout_fraction: 0.5,
+    };
+    let params = HybridParams::new(1)
+        .width_rule(rule.clone())
+        .check()
+        .unwrap();
+    assert!(matches!(
+        params.fit(&peer_data(1, 1)),
+        Err(RbfError::InvalidData(_))
+    ));
+    let params = HybridParams::new(8).width_rule(rule).check().unwrap();
+    assert!(matches!(
+        params.fit(&peer_data(10, 1)),
+        Err(RbfError::InvalidData(_))
+    ));
+}
