@@ -121,7 +121,7 @@ impl FineTuneValidParams {
                 for k in 0..m {
                     let c = &params[c_at + k * d..c_at + (k + 1) * d];
                     let s2 = (2.0 * params[s_at + k]).exp();
-                    h[k] = (-0.5 * crate::kmeans::dist2(z, c) / s2).exp();
+                    h[k] = crate::gaussian::exp_nonpositive(-0.5 * crate::kmeans::dist2(z, c) / s2);
                 }
                 for o in 0..out {
                     let mut y = params[b_at + o];

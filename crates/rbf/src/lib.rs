@@ -34,6 +34,7 @@
 mod dataset;
 mod error;
 mod fine_tune;
+mod gaussian;
 mod hybrid;
 mod kmeans;
 mod least_squares;

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::dataset::Dataset;
 use crate::error::{RbfError, Result};
+use crate::gaussian::exp_nonpositive;
 
 /// Version of the JSON model format written by [`RbfNetwork::to_json`]. Bump on any change
 /// to [`NetworkFile`]'s meaning; loading refuses other versions rather than guessing.
@@ -349,13 +350,10 @@ impl RbfNetwork {
             .zip(self.centres.chunks_exact(d))
             .zip(&self.neg_half_precision)
         {
-            let mut d2 = 0.0;
-            for (zj, cj) in z.iter().zip(c) {
-                let t = zj - cj;
-                d2 += t * t;
-            }
-            *h = (g * d2).exp();
+            *h = g * squared_distance(z, c);
         }
+        // A separate pass over a plain slice lets the exponentials vectorise.
+        h.iter_mut().for_each(|v| *v = exp_nonpositive(*v));
     }
 
     fn check_dimension(&self, found: usize) -> Result<()> {
@@ -390,20 +388,24 @@ impl RbfNetwork {
         self.standardiser.apply(x, z);
         out.copy_from_slice(&self.bias);
         let (d, m) = (self.n_inputs, self.n_outputs);
-        for ((c, g), w) in self
+        // Centres in stack-sized chunks: distances, then exponentials, then weights.
+        const CHUNK: usize = 32;
+        let mut h = [0.0; CHUNK];
+        for ((centres, gammas), weights) in self
             .centres
-            .chunks_exact(d)
-            .zip(&self.neg_half_precision)
-            .zip(self.weights.chunks_exact(m))
+            .chunks(CHUNK * d)
+            .zip(self.neg_half_precision.chunks(CHUNK))
+            .zip(self.weights.chunks(CHUNK * m))
         {
-            let mut d2 = 0.0;
-            for (zj, cj) in z.iter().zip(c) {
-                let t = zj - cj;
-                d2 += t * t;
+            let h = &mut h[..gammas.len()];
+            for ((h, c), g) in h.iter_mut().zip(centres.chunks_exact(d)).zip(gammas) {
+                *h = g * squared_distance(z, c);
             }
-            let h = (g * d2).exp();
-            for (o, wi) in out.iter_mut().zip(w) {
-                *o += wi * h;
+            h.iter_mut().for_each(|v| *v = exp_nonpositive(*v));
+            for (hk, w) in h.iter().zip(weights.chunks_exact(m)) {
+                for (o, wi) in out.iter_mut().zip(w) {
+                    *o += wi * hk;
+                }
             }
         }
         if self.output == OutputKind::Logistic {
@@ -539,6 +541,15 @@ impl RbfNetwork {
     }
 }
 
+fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
+    let mut d2 = 0.0;
+    for (x, y) in a.iter().zip(b) {
+        let t = x - y;
+        d2 += t * t;
+    }
+    d2
+}
+
 /// The logistic function, written to stay finite for large |a|.
 pub(crate) fn logistic(a: f64) -> f64 {
     if a >= 0.0 {
@@ -570,7 +581,7 @@ mod tests {
         let net = tiny();
         let y = net.predict_one(&[0.0, 0.0]).unwrap()[0];
         let expected = 0.25 + 1.0 - (-2.0f64 / (2.0 * 0.25)).exp();
-        assert!((y - expected).abs() < 1e-15);
+        assert!((y - expected).abs() < 1e-15, "{y} vs {expected}");
     }
 
     #[test]
