@@ -121,6 +121,8 @@ pub struct RbfNetwork {
     output_names: Vec<String>,
     /// `-1 / (2 sigma_k^2)` per centre, cached for prediction.
     neg_half_precision: Vec<f64>,
+    /// The centres transposed (`n_inputs x M`), cached for prediction.
+    centres_by_input: Vec<f64>,
 }
 
 /// The JSON layout of a saved network (format version [`FORMAT_VERSION`]).
@@ -202,6 +204,9 @@ impl RbfNetwork {
         if all.clone().any(|v| !v.is_finite()) || standardiser.scale.iter().any(|s| *s <= 0.0) {
             return bad("a parameter is not finite (or a scale is not positive)".into());
         }
+        let centres_by_input = (0..n_inputs * m)
+            .map(|i| centres[(i % m) * n_inputs + i / m])
+            .collect();
         let neg_half_precision = (0..m)
             .map(|k| -0.5 / (widths.get(k) * widths.get(k)))
             .collect();
@@ -217,6 +222,7 @@ impl RbfNetwork {
             input_names: Vec::new(),
             output_names: Vec::new(),
             neg_half_precision,
+            centres_by_input,
         })
     }
 
@@ -387,26 +393,37 @@ impl RbfNetwork {
         };
         self.standardiser.apply(x, z);
         out.copy_from_slice(&self.bias);
-        let (d, m) = (self.n_inputs, self.n_outputs);
-        // Centres in stack-sized chunks: distances, then exponentials, then weights.
+        let m = self.n_outputs;
+        // Centres in stack-sized chunks: distances (input by input, so the loop runs across
+        // centres and vectorises), then exponentials, then weights. The sum over inputs runs
+        // in the same order as in `hidden_standardised`, so both give the same bits.
         const CHUNK: usize = 32;
         let mut h = [0.0; CHUNK];
-        for ((centres, gammas), weights) in self
-            .centres
-            .chunks(CHUNK * d)
-            .zip(self.neg_half_precision.chunks(CHUNK))
-            .zip(self.weights.chunks(CHUNK * m))
-        {
-            let h = &mut h[..gammas.len()];
-            for ((h, c), g) in h.iter_mut().zip(centres.chunks_exact(d)).zip(gammas) {
-                *h = g * squared_distance(z, c);
+        let n_centres = self.n_centres();
+        let mut start = 0;
+        while start < n_centres {
+            let end = (start + CHUNK).min(n_centres);
+            let h = &mut h[..end - start];
+            h.fill(0.0);
+            for (j, zj) in z.iter().enumerate() {
+                let column = &self.centres_by_input[j * n_centres + start..j * n_centres + end];
+                for (hk, c) in h.iter_mut().zip(column) {
+                    let t = zj - c;
+                    *hk += t * t;
+                }
             }
-            h.iter_mut().for_each(|v| *v = exp_nonpositive(*v));
-            for (hk, w) in h.iter().zip(weights.chunks_exact(m)) {
+            for (hk, g) in h.iter_mut().zip(&self.neg_half_precision[start..end]) {
+                *hk = exp_nonpositive(g * *hk);
+            }
+            for (hk, w) in h
+                .iter()
+                .zip(self.weights[start * m..end * m].chunks_exact(m))
+            {
                 for (o, wi) in out.iter_mut().zip(w) {
                     *o += wi * hk;
                 }
             }
+            start = end;
         }
         if self.output == OutputKind::Logistic {
             out.iter_mut().for_each(|o| *o = logistic(*o));
@@ -582,6 +599,37 @@ mod tests {
         let y = net.predict_one(&[0.0, 0.0]).unwrap()[0];
         let expected = 0.25 + 1.0 - (-2.0f64 / (2.0 * 0.25)).exp();
         assert!((y - expected).abs() < 1e-15, "{y} vs {expected}");
+    }
+
+    #[test]
+    fn prediction_uses_the_training_activations_bit_for_bit() {
+        // Identity output weights make the outputs the activations themselves; 40 centres
+        // span two prediction chunks.
+        let (m, d) = (40, 3);
+        let centres: Vec<f64> = (0..m * d)
+            .map(|i| ((i * 37) % 11) as f64 * 0.1 - 0.5)
+            .collect();
+        let widths = Widths::PerCentre((0..m).map(|k| 0.3 + 0.01 * k as f64).collect());
+        let weights = (0..m * m)
+            .map(|i| if i / m == i % m { 1.0 } else { 0.0 })
+            .collect();
+        let standardiser = Standardiser {
+            mean: vec![0.1, -0.2, 0.3],
+            scale: vec![2.0, 0.5, 1.5],
+        };
+        let net = RbfNetwork::from_parts(
+            standardiser,
+            centres,
+            widths,
+            weights,
+            vec![0.0; m],
+            OutputKind::Linear,
+        )
+        .unwrap();
+        let x = [0.2, -0.4, 0.9];
+        let (mut z, mut h) = (vec![0.0; d], vec![0.0; m]);
+        net.hidden_raw(&x, &mut z, &mut h);
+        assert_eq!(net.predict_one(&x).unwrap(), h);
     }
 
     #[test]
