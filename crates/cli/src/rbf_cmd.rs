@@ -56,9 +56,10 @@ pub struct FitArgs {
     /// Multiplier of Haykin's width d_max / sqrt(2M) (> 0).
     #[arg(long, default_value_t = 4.0, allow_negative_numbers = true)]
     width_scale: f64,
-    /// Ridge penalty on the output weights (>= 0).
-    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
-    ridge: f64,
+    /// Ridge penalty on the output weights (>= 0). Default 1e-6, or 1e-3 with --classify,
+    /// where a separable training set would otherwise give overconfident probabilities.
+    #[arg(long, allow_negative_numbers = true)]
+    ridge: Option<f64>,
     /// OLS stopping tolerance: stop when the unexplained fraction falls below it.
     #[arg(long, default_value_t = 1e-3)]
     tolerance: f64,
@@ -184,7 +185,10 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
     let hybrid = HybridParams::new(args.centres.unwrap_or(50.min(rows)))
         .width_rule(WidthRule::Haykin)
         .width_scale(args.width_scale)
-        .ridge(args.ridge)
+        .ridge(
+            args.ridge
+                .unwrap_or(if args.classify { 1e-3 } else { 1e-6 }),
+        )
         .seed(args.seed);
     if args.classify && (args.method == Method::Ols || args.fine_tune.is_some()) {
         bail!("--classify works with --method hybrid and without --fine-tune");
@@ -251,7 +255,7 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
                 max_centres: args.centres.unwrap_or(50.min(rows)),
                 tolerance: args.tolerance,
                 width_scale: args.width_scale,
-                ridge: args.ridge,
+                ridge: args.ridge.unwrap_or(1e-6),
                 seed: args.seed,
                 ..OlsParams::default()
             };
@@ -259,8 +263,9 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
         }
     };
     // With fixed settings, --cv reports how they generalise before the final fit.
-    if let Some(k) = args.cv
-        && (args.centres.is_some() || args.method == Method::Ols)
+    if let Some(k) = args
+        .cv
+        .filter(|_| args.centres.is_some() || args.method == Method::Ols)
     {
         print_cv(
             &format!("{k}-fold cross-validation"),
@@ -290,6 +295,16 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Shortest round-trip text of a value; scientific notation for tiny or huge magnitudes,
+/// which plain `Display` would spell out with a hundred zeros.
+fn format_value(v: f64) -> String {
+    if v == 0.0 || (1e-5..1e16).contains(&v.abs()) {
+        v.to_string()
+    } else {
+        format!("{v:e}")
+    }
+}
+
 fn predict(args: PredictArgs) -> anyhow::Result<ExitCode> {
     let net = RbfNetwork::load(&args.model)
         .with_context(|| format!("cannot load model {}", args.model.display()))?;
@@ -309,7 +324,7 @@ fn predict(args: PredictArgs) -> anyhow::Result<ExitCode> {
     let mut text = net.output_names().join(",");
     text.push('\n');
     for row in predicted.chunks_exact(net.n_outputs()) {
-        let cells: Vec<String> = row.iter().map(|v| v.to_string()).collect();
+        let cells: Vec<String> = row.iter().map(|v| format_value(*v)).collect();
         text.push_str(&cells.join(","));
         text.push('\n');
     }
@@ -374,6 +389,15 @@ mod tests {
             .to_string();
         std::fs::remove_file(&path).unwrap();
         assert!(err.contains("no column `c`"), "{err}");
+    }
+
+    #[test]
+    fn tiny_values_are_written_compactly_and_round_trip() {
+        for v in [5.521522399728565e-104, 0.25, -3.0, 0.0, 1e20] {
+            let text = format_value(v);
+            assert!(text.len() < 30, "{text}");
+            assert_eq!(text.parse::<f64>().unwrap(), v);
+        }
     }
 
     #[test]

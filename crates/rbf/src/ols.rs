@@ -87,9 +87,7 @@ impl OlsParams {
                 format!("must be in [0, 1), got {}", self.tolerance),
             ));
         }
-        if let Some(w) = self.width
-            && !(w.is_finite() && w > 0.0)
-        {
+        if let Some(w) = self.width.filter(|w| !(w.is_finite() && *w > 0.0)) {
             return Err(invalid("width", format!("must be positive, got {w}")));
         }
         if !(self.width_scale.is_finite() && self.width_scale > 0.0) {
