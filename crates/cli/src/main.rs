@@ -4,6 +4,7 @@
 mod bench_cmd;
 mod config;
 mod league_args;
+mod rbf_cmd;
 mod roles_cmd;
 mod shoot_cmd;
 mod sim_cmd;
@@ -42,6 +43,9 @@ enum Command {
     /// Assign roles to robots from abilities, cost and reward.
     #[command(subcommand)]
     Roles(roles_cmd::RolesCommand),
+    /// Train and use Gaussian RBF networks.
+    #[command(subcommand)]
+    Rbf(rbf_cmd::RbfCommand),
 }
 
 fn main() -> ExitCode {
@@ -63,5 +67,6 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Config(command) => config::run(command, &config),
         Command::Roles(command) => roles_cmd::run(command),
         Command::Shoot(command) => shoot_cmd::run(command, &config),
+        Command::Rbf(command) => rbf_cmd::run(command),
     }
 }

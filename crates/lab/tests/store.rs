@@ -46,9 +46,7 @@ fn a_locked_database_is_one_clear_error_and_earlier_experiments_survive() {
     let first = collect(&mut store, &config(), 1, 20, &|| {}).unwrap();
     let locker = rusqlite::Connection::open(&path).unwrap();
     locker.execute_batch("BEGIN EXCLUSIVE;").unwrap();
-    let error = collect(&mut store, &config(), 2, 20, &|| {})
-        .err()
-        .expect("locked");
+    let error = collect(&mut store, &config(), 2, 20, &|| {}).expect_err("locked");
     let text = message(error);
     assert!(text.contains("locked"), "{text}");
     locker.execute_batch("ROLLBACK;").unwrap();
@@ -69,11 +67,7 @@ fn a_read_only_database_is_one_clear_error_and_still_reads() {
     std::fs::set_permissions(&path, permissions.clone()).unwrap();
     let mut store = Store::open(&path).unwrap();
     assert_eq!(store.trials(first.id).unwrap(), first.trials);
-    let text = message(
-        collect(&mut store, &config(), 2, 10, &|| {})
-            .err()
-            .expect("read-only"),
-    );
+    let text = message(collect(&mut store, &config(), 2, 10, &|| {}).expect_err("read-only"));
     assert!(text.contains("read-only"), "{text}");
     #[allow(clippy::permissions_set_readonly_false)]
     permissions.set_readonly(false);
