@@ -5,8 +5,9 @@ use std::process::ExitCode;
 
 use clap::{Args, Subcommand, ValueEnum};
 use hymas_lab::{
-    CalibrationTarget, CenterPolicy, ExperimentConfig, GapPolicy, RandomPolicy, Rate, ShotPolicy,
-    Split, Store, TrialRecord, calibrate, collect, replay_trial, run_experiment,
+    CalibrationTarget, CenterPolicy, ExperimentConfig, GapPolicy, ModelKind, Progress,
+    RandomPolicy, Rate, ReproduceOptions, ReproduceReport, ShotModel, ShotPolicy, Split, Store,
+    TrialRecord, calibrate, collect, replay_trial, reproduce, run_experiment, write_figures,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -17,8 +18,13 @@ use crate::config::Config;
 pub enum ShootCommand {
     /// Step 1 with random angles: the paper's data collection, stored in the database.
     Collect(CollectArgs),
+    /// Train rbf-paper or rbf-success on the newest collection in the database.
+    Train(TrainArgs),
     /// Score a policy on fresh evaluation scenarios.
     Eval(EvalArgs),
+    /// Everything: collect, train, evaluate every policy, print the paper's table, draw
+    /// the figures.
+    Reproduce(ReproduceArgs),
     /// Re-run the calibration search for the defenders' top speed and print each step.
     Calibrate(CalibrateArgs),
     /// Re-simulate one stored trial and show its trajectory and events.
@@ -55,6 +61,57 @@ pub enum PolicyName {
     Center,
     /// Aim at the widest angular gap the defenders cannot reach.
     Gap,
+    /// The paper's RBF regression (needs --model).
+    RbfPaper,
+    /// The RBF success-probability model (needs --model).
+    RbfSuccess,
+}
+
+/// The policies `train` can fit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelName {
+    /// theta_s regressed on the defenders' positions, from successful trials.
+    RbfPaper,
+    /// P(goal | state, theta_s), from every trial.
+    RbfSuccess,
+}
+
+/// Flags of `hymas shoot train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// The model to train.
+    #[arg(long, value_enum)]
+    policy: ModelName,
+    /// Where to write the model (JSON).
+    #[arg(long, value_name = "MODEL.json")]
+    out: PathBuf,
+    /// The collection experiment to learn from [default: the newest].
+    #[arg(long)]
+    experiment: Option<i64>,
+    /// Seed of k-means and the cross-validation folds.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    db: DbArgs,
+}
+
+/// Flags of `hymas shoot reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Run seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Also run the oracle (32 candidate angles on each of the first 300 scenarios).
+    #[arg(long)]
+    oracle: bool,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Where to write the figures (SVG).
+    #[arg(long, default_value = "hymas-figures")]
+    figures: PathBuf,
+    #[command(flatten)]
+    db: DbArgs,
 }
 
 /// Flags of `hymas shoot eval`.
@@ -66,6 +123,9 @@ pub struct EvalArgs {
     /// The policy to score.
     #[arg(long, value_enum)]
     policy: PolicyName,
+    /// The model file of rbf-paper or rbf-success (from `hymas shoot train`).
+    #[arg(long, value_name = "MODEL.json")]
+    model: Option<PathBuf>,
     /// Run seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -121,10 +181,34 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
         ShootCommand::Eval(args) => {
             let mut store = Store::open(&args.db.db)?;
             let arena = experiment.arena()?;
-            let policy: Box<dyn ShotPolicy> = match args.policy {
-                PolicyName::Random => Box::new(RandomPolicy),
-                PolicyName::Center => Box::new(CenterPolicy),
-                PolicyName::Gap => Box::new(GapPolicy::new(&arena)),
+            let (policy, model): (Box<dyn ShotPolicy>, Option<String>) = match args.policy {
+                PolicyName::Random => (Box::new(RandomPolicy), None),
+                PolicyName::Center => (Box::new(CenterPolicy), None),
+                PolicyName::Gap => (Box::new(GapPolicy::new(&arena)), None),
+                PolicyName::RbfPaper | PolicyName::RbfSuccess => {
+                    let wanted = if args.policy == PolicyName::RbfPaper {
+                        ModelKind::RbfPaper
+                    } else {
+                        ModelKind::RbfSuccess
+                    };
+                    let path = args.model.as_ref().ok_or_else(|| {
+                        anyhow::anyhow!(
+                            "--policy {} needs --model MODEL.json (see `hymas shoot train`)",
+                            wanted.name()
+                        )
+                    })?;
+                    let model = load_model(path)?;
+                    if model.kind() != wanted {
+                        anyhow::bail!(
+                            "{} holds a {} model, not {}",
+                            path.display(),
+                            model.kind().name(),
+                            wanted.name()
+                        );
+                    }
+                    let json = model.to_json()?;
+                    (Box::new(model), Some(json))
+                }
             };
             let bar = progress_bar(args.trials, "evaluating");
             let outcome = run_experiment(
@@ -136,11 +220,76 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
                 args.seed,
                 args.trials,
                 policy.as_ref(),
-                None,
+                model,
                 &|| bar.inc(1),
             )?;
             bar.finish_and_clear();
             print_rate(policy.name(), outcome.id, &outcome.trials);
+        }
+        ShootCommand::Train(args) => {
+            let store = Store::open(&args.db.db)?;
+            let source = match args.experiment {
+                Some(id) => store.experiment(id)?,
+                None => store.latest("collect")?.ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "{} holds no collection: run `hymas shoot collect` first",
+                        args.db.db.display()
+                    )
+                })?,
+            };
+            let trials = store.trials(source.id)?;
+            let (model, training) = match args.policy {
+                ModelName::RbfPaper => ShotModel::train_paper(&trials, args.seed)?,
+                ModelName::RbfSuccess => ShotModel::train_success(&trials, args.seed)?,
+            };
+            let json = model.to_json()?;
+            std::fs::write(&args.out, json)
+                .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", args.out.display()))?;
+            println!(
+                "{} trained on {} trials of experiment {}: {} centres, cross-validated {} {:.4}; written to {}",
+                model.kind().name(),
+                training.trials,
+                source.id,
+                training.centres,
+                if model.kind() == ModelKind::RbfPaper {
+                    "RMSE (rad)"
+                } else {
+                    "log-loss"
+                },
+                training.cv_score,
+                args.out.display()
+            );
+        }
+        ShootCommand::Reproduce(args) => {
+            let mut store = Store::open(&args.db.db)?;
+            let options = ReproduceOptions {
+                seed: args.seed,
+                oracle: args.oracle,
+                ..ReproduceOptions::default()
+            };
+            let bars = Bars::default();
+            let started = std::time::Instant::now();
+            let reproduction = reproduce(&mut store, &experiment, &options, &bars)?;
+            let figures = write_figures(&experiment.arena()?, &reproduction, &args.figures)?;
+            let report = &reproduction.report;
+            if args.json {
+                println!("{}", serde_json::to_string_pretty(&json_report(report))?);
+            } else {
+                print_table(report, args.oracle);
+                println!(
+                    "figures: {}",
+                    figures
+                        .iter()
+                        .map(|p| p.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+                println!(
+                    "database: {}; {:.1} s",
+                    args.db.db.display(),
+                    started.elapsed().as_secs_f64()
+                );
+            }
         }
         ShootCommand::Calibrate(args) => {
             if !(args.target.is_finite() && (1.0..=99.0).contains(&args.target)) {
@@ -191,6 +340,107 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn load_model(path: &std::path::Path) -> anyhow::Result<ShotModel> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow::anyhow!("cannot read model {}: {e}", path.display()))?;
+    ShotModel::from_json(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+}
+
+/// Progress bars on stderr for `reproduce`'s steps.
+#[derive(Default)]
+struct Bars {
+    current: std::sync::Mutex<Option<ProgressBar>>,
+}
+
+impl Progress for Bars {
+    fn start(&self, step: &str, total: u64) {
+        let bar = progress_bar(total, step);
+        *self.current.lock().unwrap_or_else(|e| e.into_inner()) = Some(bar);
+    }
+
+    fn tick(&self) {
+        if let Some(bar) = &*self.current.lock().unwrap_or_else(|e| e.into_inner()) {
+            bar.inc(1);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = self
+            .current
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take()
+        {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// The JSON `reproduce --json` prints: `collection`, `policies` (each with the collection's
+/// keys plus `successes_300` and `rate_300`), `mcnemar_p`, and the training details.
+fn json_report(report: &ReproduceReport) -> serde_json::Value {
+    serde_json::json!({
+        "seed": report.seed,
+        "collection": report.collection,
+        "policies": report.policies,
+        "mcnemar_p": report.mcnemar_p,
+        "training": report.training,
+    })
+}
+
+fn print_table(report: &ReproduceReport, oracle: bool) {
+    let paper = |name: &str| match name {
+        "random" => "597/1000 (59.7%)".to_owned(),
+        "rbf-paper" => "224/300 (74.7%)".to_owned(),
+        _ => "-".to_owned(),
+    };
+    let c = report.collection;
+    println!(
+        "collection (random angles, seed {}): {}/{} = {:.1}% (95% CI {:.1}-{:.1}%); paper 597/1000 (59.7%)",
+        report.seed,
+        c.successes,
+        c.trials,
+        c.rate * 100.0,
+        c.ci95_low * 100.0,
+        c.ci95_high * 100.0
+    );
+    println!();
+    println!(
+        "| {:<11} | {:<16} | {:<16} | {:<26} | {:<12} |",
+        "policy", "paper", "hymas, first 300", "hymas, 3000 (95% CI)", "McNemar p"
+    );
+    println!(
+        "|{:-<13}|{:-<18}|{:-<18}|{:-<28}|{:-<14}|",
+        "", "", "", "", ""
+    );
+    for name in &report.order {
+        let p = &report.policies[name];
+        let first = format!("{}/300 ({:.1}%)", p.successes_300, p.rate_300 * 100.0);
+        let all = if name == "oracle" {
+            "-".to_owned()
+        } else {
+            format!(
+                "{:.1}% ({:.1}-{:.1}%)",
+                p.rate.rate * 100.0,
+                p.rate.ci95_low * 100.0,
+                p.rate.ci95_high * 100.0
+            )
+        };
+        let mcnemar = report
+            .mcnemar_p
+            .get(name)
+            .map_or("-".to_owned(), |p| format!("{p:.2e}"));
+        println!(
+            "| {name:<11} | {:<16} | {first:<16} | {all:<26} | {mcnemar:<12} |",
+            paper(name)
+        );
+    }
+    if !oracle {
+        println!("(oracle: run with --oracle)");
+    }
+    println!("McNemar p: rbf-success against that policy on the same 3000 scenarios.");
 }
 
 fn progress_bar(total: u64, what: &str) -> ProgressBar {

@@ -30,7 +30,7 @@ impl ExperimentConfig {
         ShootArena::new(&self.sim, &self.shoot)
     }
 
-    fn to_json(&self) -> String {
+    pub(crate) fn to_json(&self) -> String {
         serde_json::to_string(self).expect("configs are plain data")
     }
 

@@ -19,7 +19,10 @@
 mod calibrate;
 mod error;
 mod experiment;
+mod figures;
+mod models;
 mod policy;
+mod reproduce;
 mod run;
 mod scenario;
 mod stats;
@@ -32,7 +35,12 @@ pub use error::{LabError, Result};
 pub use experiment::{
     ExperimentConfig, Outcome, PROGRAM_VERSION, collect, replay_trial, run_experiment,
 };
+pub use figures::write_figures;
+pub use models::{MODEL_FORMAT_VERSION, ModelKind, ShotModel, Training};
 pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
+pub use reproduce::{
+    PolicyReport, Progress, ReproduceOptions, ReproduceReport, Reproduction, oracle, reproduce,
+};
 pub use run::{run_trials, success_count};
 pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
 pub use stats::{Rate, mcnemar_exact};

@@ -123,6 +123,7 @@ impl Store {
                      theta_s REAL NOT NULL,
                      d1 REAL NOT NULL, theta_d1 REAL NOT NULL,
                      d2 REAL NOT NULL, theta_d2 REAL NOT NULL,
+                     mouth_low REAL NOT NULL, mouth_high REAL NOT NULL,
                      step3_d1 REAL, step3_theta_d1 REAL,
                      step3_d2 REAL, step3_theta_d2 REAL,
                      turn_a1 REAL NOT NULL, turn_a2 REAL NOT NULL,
@@ -166,7 +167,8 @@ impl Store {
             let mut insert = transaction
                 .prepare(
                     "INSERT INTO trials VALUES
-                     (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18)",
+                     (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18,
+                      ?19, ?20)",
                 )
                 .map_err(fail)?;
             for trial in trials {
@@ -182,6 +184,8 @@ impl Store {
                         trial.step1.theta_d1,
                         trial.step1.d2,
                         trial.step1.theta_d2,
+                        trial.mouth[0],
+                        trial.mouth[1],
                         s3.map(|f| f.d1),
                         s3.map(|f| f.theta_d1),
                         s3.map(|f| f.d2),
@@ -260,7 +264,7 @@ impl Store {
             .prepare(
                 "SELECT trial_index, split, theta_s, d1, theta_d1, d2, theta_d2,
                         step3_d1, step3_theta_d1, step3_d2, step3_theta_d2,
-                        turn_a1, turn_a2, success, reason, duration
+                        turn_a1, turn_a2, success, reason, duration, mouth_low, mouth_high
                  FROM trials WHERE experiment_id = ?1 ORDER BY trial_index",
             )
             .map_err(fail)?;
@@ -292,6 +296,7 @@ impl Store {
                         d2: row.get(5)?,
                         theta_d2: row.get(6)?,
                     },
+                    mouth: [row.get(16)?, row.get(17)?],
                     step3,
                     turns: [row.get(11)?, row.get(12)?],
                     success: row.get(13)?,

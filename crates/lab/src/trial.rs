@@ -143,6 +143,8 @@ pub struct TrialRecord {
     pub theta_s: f64,
     /// The features the policy saw at Step 1.
     pub step1: ShotFeatures,
+    /// The goal mouth the policy saw at Step 1: the shot angles of the two inset posts.
+    pub mouth: [f64; 2],
     /// The features recorded at Step 3 (true positions); `None` if the ball never came
     /// within the trigger distance.
     pub step3: Option<ShotFeatures>,
@@ -302,6 +304,7 @@ impl ShootArena {
             index,
             theta_s,
             step1: view.features,
+            mouth: [view.mouth.0, view.mouth.1],
             step3: run.step3,
             turns: scenario.turns,
             success: reason == Reason::Goal,

@@ -1,0 +1,309 @@
+//! The experiment's figures, as SVG: Fig. 5 of the paper redrawn from our trials, the
+//! policies' success rates with their intervals, and rbf-success's predicted probability
+//! across the goal mouth for one scenario.
+
+use std::path::{Path, PathBuf};
+
+use hymas_sim::{FieldGeometry, Pose, WallShape};
+use plotters::prelude::*;
+
+use crate::error::{LabError, Result};
+use crate::models::ShotModel;
+use crate::reproduce::Reproduction;
+use crate::streams::Split;
+use crate::trial::{ShootArena, TrialRecord};
+
+/// The paper's reported rates, for the bar chart.
+const PAPER: [(&str, f64); 2] = [("random", 0.597), ("rbf-paper", 224.0 / 300.0)];
+
+/// Writes the three figures into `dir` and returns their paths.
+pub fn write_figures(
+    arena: &ShootArena,
+    reproduction: &Reproduction,
+    dir: &Path,
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|e| figure_error(dir, &e))?;
+    let seed = reproduction.report.seed;
+    let successes = &reproduction.trials["rbf-success"];
+    let fig5 = dir.join("fig5-successful-shots.svg");
+    shots_figure(arena, seed, successes, &fig5)?;
+    let bars = dir.join("policies.svg");
+    policies_figure(reproduction, &bars)?;
+    let curve = dir.join("rbf-success-probability.svg");
+    let model = &reproduction.rbf_success;
+    // The scenario, among the first fifty, where the predicted chance varies most across
+    // the mouth: the one where the choice of angle matters.
+    let spread = |t: &TrialRecord| {
+        let (low, high) = (t.mouth[0], t.mouth[1]);
+        let p: Vec<f64> = (0..=20)
+            .map(|k| {
+                model.success_probability(
+                    t.step1,
+                    low + (high - low) * f64::from(k) / 20.0,
+                    (low, high),
+                )
+            })
+            .collect();
+        p.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - p.iter().copied().fold(f64::INFINITY, f64::min)
+    };
+    let chosen = successes
+        .iter()
+        .take(50)
+        .max_by(|a, b| spread(a).total_cmp(&spread(b)))
+        .ok_or_else(|| LabError::Protocol("no evaluation trials to draw".into()))?;
+    probability_figure(model, chosen, &curve)?;
+    Ok(vec![fig5, bars, curve])
+}
+
+fn figure_error(path: &Path, error: &dyn std::fmt::Display) -> LabError {
+    LabError::Protocol(format!("cannot write figure {}: {error}", path.display()))
+}
+
+/// Fig. 5: a successful shot with the defenders in different phases (either side of the
+/// ball-to-goal line) and one with both on the same side.
+fn shots_figure(arena: &ShootArena, seed: u64, trials: &[TrialRecord], path: &Path) -> Result<()> {
+    let different = trials
+        .iter()
+        .find(|t| t.success && t.step1.theta_d1 < 0.0 && t.step1.theta_d2 > 0.0);
+    let same = trials
+        .iter()
+        .find(|t| t.success && t.step1.theta_d1.signum() == t.step1.theta_d2.signum());
+    let panels = [
+        ("(a) defenders in different phases", different),
+        ("(b) defenders in the same phase", same),
+    ];
+    let root = SVGBackend::new(path, (1200, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| figure_error(path, &e))?;
+    let halves = root.split_evenly((1, 2));
+    for ((title, trial), area) in panels.into_iter().zip(&halves) {
+        let Some(trial) = trial else { continue };
+        let rerun = arena.run(
+            seed,
+            Split::Evaluation,
+            trial.index,
+            |_| trial.theta_s,
+            true,
+        )?;
+        draw_shot(arena.field(), &rerun, title, area).map_err(|e| figure_error(path, &e))?;
+    }
+    root.present().map_err(|e| figure_error(path, &e))
+}
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+fn draw_shot(
+    field: &FieldGeometry,
+    trial: &TrialRecord,
+    title: &str,
+    area: &Area<'_>,
+) -> std::result::Result<(), Box<dyn std::error::Error>> {
+    let trace = trial.trace.as_deref().unwrap_or_default();
+    let start = trace
+        .iter()
+        .flat_map(|f| [f.attacker.x, f.ball[0], f.defenders[0].x, f.defenders[1].x])
+        .fold(-0.2, f64::min);
+    let x_range = (start - 0.1)..(field.length / 2.0 + field.goal_depth + 0.05);
+    let y_range = -(field.width / 2.0 + 0.05)..(field.width / 2.0 + 0.05);
+    let mut chart = ChartBuilder::on(area)
+        .caption(
+            format!("{title}: theta_s = {:+.1} deg", trial.theta_s.to_degrees()),
+            ("sans-serif", 18),
+        )
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(40)
+        .build_cartesian_2d(x_range, y_range)?;
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .disable_mesh()
+        .draw()?;
+    for wall in field.walls() {
+        match wall {
+            WallShape::Box {
+                center,
+                half_extents,
+            } => {
+                let corner = |sx: f64, sy: f64| {
+                    (
+                        center[0] + sx * half_extents[0],
+                        center[1] + sy * half_extents[1],
+                    )
+                };
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [corner(-1.0, -1.0), corner(1.0, 1.0)],
+                    BLACK.filled(),
+                )))?;
+            }
+            WallShape::Triangle { corners } => {
+                chart.draw_series(std::iter::once(Polygon::new(
+                    corners.iter().map(|c| (c[0], c[1])).collect::<Vec<_>>(),
+                    BLACK.filled(),
+                )))?;
+            }
+        }
+    }
+    let robot = |pose: Pose, colour: RGBColor| {
+        let half = 0.0375;
+        let (sin, cos) = pose.theta.sin_cos();
+        let corners: Vec<(f64, f64)> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .iter()
+            .map(|(a, b)| {
+                (
+                    pose.x + half * (a * cos - b * sin),
+                    pose.y + half * (a * sin + b * cos),
+                )
+            })
+            .collect();
+        Polygon::new(corners, colour.mix(0.8).filled())
+    };
+    let yellow = RGBColor(230, 180, 0);
+    let blue = RGBColor(30, 90, 220);
+    if let (Some(first), Some(last)) = (trace.first(), trace.last()) {
+        for (poses, colour) in [
+            (vec![first.attacker], blue),
+            (first.defenders.to_vec(), yellow),
+        ] {
+            for pose in poses {
+                chart.draw_series(std::iter::once(robot(pose, colour)))?;
+            }
+        }
+        for k in 0..2 {
+            chart.draw_series(LineSeries::new(
+                trace.iter().map(|f| (f.defenders[k].x, f.defenders[k].y)),
+                yellow.stroke_width(2),
+            ))?;
+            chart.draw_series(std::iter::once(robot(
+                last.defenders[k],
+                RGBColor(160, 120, 0),
+            )))?;
+        }
+        chart.draw_series(LineSeries::new(
+            trace.iter().map(|f| (f.ball[0], f.ball[1])),
+            RGBColor(255, 120, 0).stroke_width(2),
+        ))?;
+        chart.draw_series(std::iter::once(Circle::new(
+            (last.ball[0], last.ball[1]),
+            4,
+            RGBColor(255, 120, 0).filled(),
+        )))?;
+    }
+    Ok(())
+}
+
+/// Each policy's success rate over the evaluation trials with its 95% interval, and the
+/// paper's reported rates.
+fn policies_figure(reproduction: &Reproduction, path: &Path) -> Result<()> {
+    let report = &reproduction.report;
+    let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
+        let root = SVGBackend::new(path, (800, 480)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let names = &report.order;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                "Shooting success by policy (95% Wilson intervals)",
+                ("sans-serif", 20),
+            )
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..names.len() as f64, 0.0..1.0)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(0)
+            .y_desc("success rate")
+            .draw()?;
+        for (k, name) in names.iter().enumerate() {
+            let policy = &report.policies[name];
+            let x = k as f64;
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x + 0.2, 0.0), (x + 0.8, policy.rate.rate)],
+                RGBColor(70, 130, 180).filled(),
+            )))?;
+            chart.draw_series(LineSeries::new(
+                [
+                    (x + 0.5, policy.rate.ci95_low),
+                    (x + 0.5, policy.rate.ci95_high),
+                ],
+                BLACK.stroke_width(2),
+            ))?;
+            for (line, y) in [
+                (name.clone(), policy.rate.ci95_high + 0.07),
+                (
+                    format!("{:.1}%", policy.rate.rate * 100.0),
+                    policy.rate.ci95_high + 0.035,
+                ),
+            ] {
+                chart.draw_series(std::iter::once(Text::new(
+                    line,
+                    (x + 0.2, y),
+                    ("sans-serif", 14).into_font().color(&BLACK),
+                )))?;
+            }
+            if let Some((_, paper)) = PAPER.iter().find(|(n, _)| n == name) {
+                chart.draw_series(std::iter::once(Cross::new(
+                    (x + 0.5, *paper),
+                    8,
+                    RED.stroke_width(3),
+                )))?;
+            }
+        }
+        chart.draw_series(std::iter::once(Text::new(
+            "x: the paper's figure",
+            (0.1, 0.96),
+            ("sans-serif", 14).into_font().color(&RED),
+        )))?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| figure_error(path, &e))
+}
+
+/// rbf-success's predicted probability of scoring across the mouth for `trial`'s scenario.
+fn probability_figure(model: &ShotModel, trial: &TrialRecord, path: &Path) -> Result<()> {
+    let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
+        let root = SVGBackend::new(path, (800, 420)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (low, high) = (trial.mouth[0], trial.mouth[1]);
+        let to_deg = |a: f64| a.to_degrees();
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "rbf-success: P(goal | theta_s), evaluation trial {}",
+                    trial.index
+                ),
+                ("sans-serif", 20),
+            )
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(to_deg(low)..to_deg(high), 0.0..1.0)?;
+        chart
+            .configure_mesh()
+            .x_desc("theta_s (degrees from the ball-to-goal-centre line)")
+            .y_desc("predicted probability")
+            .draw()?;
+        let points: Vec<(f64, f64)> = (0..=200)
+            .map(|k| {
+                let angle = low + (high - low) * f64::from(k) / 200.0;
+                let p = model.success_probability(trial.step1, angle, (low, high));
+                (to_deg(angle), p)
+            })
+            .collect();
+        chart.draw_series(LineSeries::new(points, BLUE.stroke_width(2)))?;
+        chart.draw_series(std::iter::once(Circle::new(
+            (
+                to_deg(trial.theta_s),
+                model.success_probability(trial.step1, trial.theta_s, (low, high)),
+            ),
+            6,
+            RED.filled(),
+        )))?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| figure_error(path, &e))
+}

@@ -1,0 +1,298 @@
+//! The learned shooting policies: the paper's RBF regression and a success-probability
+//! model, trained on collection trials and saved as JSON.
+//!
+//! Both learn from what a policy sees at Step 1. The regression also learns from each trial
+//! mirrored in the ball-to-goal line (defenders swapped so defender 1 stays the clockwise
+//! one, every angle negated): the protocol is symmetric in that line but for the far walls,
+//! and the mirror doubles the data at no cost. The success model's inputs are the same for
+//! a trial and its mirror, so it needs no such help.
+
+use hymas_rbf::{
+    Dataset, GridBase, GridSearchParams, HybridParams, LogisticParams, NetworkFile, RbfNetwork,
+};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{LabError, Result};
+use crate::policy::ShotPolicy;
+use crate::scenario::ShotFeatures;
+use crate::trial::{ShotView, TrialRecord};
+
+/// The model file's format; a file of another version is refused.
+pub const MODEL_FORMAT_VERSION: u32 = 1;
+
+/// Which learned policy a model is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelKind {
+    /// The paper's method: theta_s regressed on <d1, theta_d1, d2, theta_d2>, trained on
+    /// the successful collection trials only.
+    RbfPaper,
+    /// P(success | state, theta_s), trained on every collection trial; the attacker shoots
+    /// at the most promising of [`ShotModel::CANDIDATES`] angles across the mouth.
+    RbfSuccess,
+}
+
+impl ModelKind {
+    /// The policy's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::RbfPaper => "rbf-paper",
+            ModelKind::RbfSuccess => "rbf-success",
+        }
+    }
+}
+
+/// A trained shooting model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShotModel {
+    kind: ModelKind,
+    network: RbfNetwork,
+    /// Mean cross-validated objective of the chosen settings (RMSE or log-loss).
+    cv_score: f64,
+}
+
+#[derive(Serialize, Deserialize)]
+struct ModelFile {
+    format_version: u32,
+    policy: ModelKind,
+    cv_score: f64,
+    network: NetworkFile,
+}
+
+/// How the model was chosen, for the report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Training {
+    /// Trials used (before mirroring).
+    pub trials: usize,
+    /// Centres of the chosen network.
+    pub centres: usize,
+    /// Mean cross-validated objective of the chosen settings.
+    pub cv_score: f64,
+}
+
+impl ShotModel {
+    /// Candidate angles `rbf-success` scores across the mouth.
+    pub const CANDIDATES: usize = 41;
+
+    /// Trains the paper's regression on the successful trials of `trials`.
+    pub fn train_paper(trials: &[TrialRecord], seed: u64) -> Result<(Self, Training)> {
+        let successes: Vec<&TrialRecord> = trials.iter().filter(|t| t.success).collect();
+        let mut rows = Vec::new();
+        let mut targets = Vec::new();
+        for trial in &successes {
+            for (features, theta_s) in [
+                (trial.step1, trial.theta_s),
+                (mirror(trial.step1), -trial.theta_s),
+            ] {
+                rows.push(features.to_array().to_vec());
+                targets.push(vec![theta_s]);
+            }
+        }
+        let data = dataset(&rows, &targets)?;
+        let grid = GridSearchParams {
+            centres: vec![10, 25, 50, 100],
+            width_scales: vec![1.0, 2.0, 4.0, 8.0],
+            ridges: vec![1e-6, 1e-3, 1e-1],
+            folds: 5,
+            seed,
+            base: GridBase::Hybrid(HybridParams::new(10).seed(seed)),
+        };
+        Self::search(ModelKind::RbfPaper, &grid, &data, successes.len())
+    }
+
+    /// Trains the success model on every trial of `trials`.
+    pub fn train_success(trials: &[TrialRecord], seed: u64) -> Result<(Self, Training)> {
+        let mut rows = Vec::new();
+        let mut targets = Vec::new();
+        for trial in trials {
+            // The inputs are the same for the mirrored trial, so it adds nothing here.
+            let mouth = (trial.mouth[0], trial.mouth[1]);
+            rows.push(success_inputs(trial.step1, trial.theta_s, mouth).to_vec());
+            targets.push(vec![f64::from(u8::from(trial.success))]);
+        }
+        let data = dataset(&rows, &targets)?;
+        let grid = GridSearchParams {
+            centres: vec![25, 50, 100],
+            width_scales: vec![1.0, 2.0, 4.0],
+            ridges: vec![1e-3, 1e-2, 1e-1],
+            folds: 5,
+            seed,
+            base: GridBase::Logistic(LogisticParams::new(HybridParams::new(25).seed(seed))),
+        };
+        Self::search(ModelKind::RbfSuccess, &grid, &data, trials.len())
+    }
+
+    fn search(
+        kind: ModelKind,
+        grid: &GridSearchParams,
+        data: &Dataset,
+        trials: usize,
+    ) -> Result<(Self, Training)> {
+        let model_error =
+            |error: hymas_rbf::RbfError| LabError::Model(format!("{}: {error}", kind.name()));
+        if trials < 20 {
+            return Err(LabError::Model(format!(
+                "{} needs at least 20 training trials, the collection has {trials}",
+                kind.name()
+            )));
+        }
+        let report = grid
+            .check()
+            .map_err(model_error)?
+            .run(data, &mut |_, _| {})
+            .map_err(model_error)?;
+        let cv_score = report.points[report.best].cv.objective();
+        let network = match &report.best_trainer {
+            GridBase::Hybrid(params) => params.check().and_then(|p| p.fit(data)),
+            GridBase::Logistic(params) => params.check().and_then(|p| p.fit(data)),
+        }
+        .map_err(model_error)?;
+        let training = Training {
+            trials,
+            centres: network.n_centres(),
+            cv_score,
+        };
+        Ok((
+            Self {
+                kind,
+                network,
+                cv_score,
+            },
+            training,
+        ))
+    }
+
+    /// Which policy this model drives.
+    pub fn kind(&self) -> ModelKind {
+        self.kind
+    }
+
+    /// The model as JSON.
+    pub fn to_json(&self) -> Result<String> {
+        let file = ModelFile {
+            format_version: MODEL_FORMAT_VERSION,
+            policy: self.kind,
+            cv_score: self.cv_score,
+            network: self.network.to_file(),
+        };
+        serde_json::to_string_pretty(&file).map_err(|e| LabError::Model(e.to_string()))
+    }
+
+    /// Reads a model written by [`ShotModel::to_json`].
+    pub fn from_json(json: &str) -> Result<Self> {
+        let file: ModelFile = serde_json::from_str(json)
+            .map_err(|e| LabError::Model(format!("not a hymas shooting model: {e}")))?;
+        if file.format_version != MODEL_FORMAT_VERSION {
+            return Err(LabError::Model(format!(
+                "format version {} is not the {MODEL_FORMAT_VERSION} this hymas reads",
+                file.format_version
+            )));
+        }
+        let network =
+            RbfNetwork::from_file(file.network).map_err(|e| LabError::Model(e.to_string()))?;
+        let expected = match file.policy {
+            ModelKind::RbfPaper => (4, 1),
+            ModelKind::RbfSuccess => (5, 1),
+        };
+        if (network.n_inputs(), network.n_outputs()) != expected {
+            return Err(LabError::Model(format!(
+                "a {} model needs {} inputs and {} output, this network has {} and {}",
+                file.policy.name(),
+                expected.0,
+                expected.1,
+                network.n_inputs(),
+                network.n_outputs()
+            )));
+        }
+        Ok(Self {
+            kind: file.policy,
+            network,
+            cv_score: file.cv_score,
+        })
+    }
+
+    /// rbf-success's probability of scoring at `theta_s` for `features`, the goal mouth
+    /// spanning the shot angles `mouth`.
+    pub fn success_probability(
+        &self,
+        features: ShotFeatures,
+        theta_s: f64,
+        mouth: (f64, f64),
+    ) -> f64 {
+        self.network
+            .predict_one(&success_inputs(features, theta_s, mouth))
+            .map(|p| p[0])
+            .unwrap_or(0.0)
+    }
+
+    fn candidates(view: &ShotView) -> impl Iterator<Item = f64> + '_ {
+        let (low, high) = view.mouth;
+        let n = Self::CANDIDATES;
+        (0..n).map(move |k| low + (high - low) * k as f64 / (n - 1) as f64)
+    }
+}
+
+impl ShotPolicy for ShotModel {
+    fn name(&self) -> &str {
+        self.kind.name()
+    }
+
+    /// rbf-paper: the network's angle, kept inside the goal mouth (a regression can aim
+    /// past a post; the attacker never shoots at the wall on purpose). rbf-success: the
+    /// candidate with the highest predicted probability.
+    fn choose(&self, view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {
+        match self.kind {
+            ModelKind::RbfPaper => self
+                .network
+                .predict_one(&view.features.to_array())
+                .map(|y| y[0].clamp(view.mouth.0, view.mouth.1))
+                .unwrap_or(0.0),
+            ModelKind::RbfSuccess => {
+                Self::candidates(view)
+                    .map(|angle| {
+                        (
+                            angle,
+                            self.success_probability(view.features, angle, view.mouth),
+                        )
+                    })
+                    .fold((0.0, f64::NEG_INFINITY), |best, c| {
+                        if c.1 > best.1 { c } else { best }
+                    })
+                    .0
+            }
+        }
+    }
+}
+
+/// The same situation reflected in the ball-to-goal line.
+fn mirror(f: ShotFeatures) -> ShotFeatures {
+    ShotFeatures {
+        d1: f.d2,
+        theta_d1: -f.theta_d2,
+        d2: f.d1,
+        theta_d2: -f.theta_d1,
+    }
+}
+
+/// rbf-success's inputs, in the frame of the shot: for the defender nearer the shot line
+/// and then the other, its distance from the line and how far along the line it stands;
+/// then the shot's angular margin to the nearer post. These are the state and the
+/// candidate angle, arranged so that "can a defender cut the line in time" is a simple
+/// function of them.
+fn success_inputs(f: ShotFeatures, theta_s: f64, mouth: (f64, f64)) -> [f64; 5] {
+    let frame = |d: f64, theta: f64| {
+        let (sin, cos) = (theta - theta_s).sin_cos();
+        ((d * sin).abs(), d * cos)
+    };
+    let (mut near, mut far) = (frame(f.d1, f.theta_d1), frame(f.d2, f.theta_d2));
+    if far.0 < near.0 {
+        std::mem::swap(&mut near, &mut far);
+    }
+    let post_margin = (theta_s - mouth.0).min(mouth.1 - theta_s);
+    [near.0, near.1, far.0, far.1, post_margin]
+}
+
+fn dataset(rows: &[Vec<f64>], targets: &[Vec<f64>]) -> Result<Dataset> {
+    Dataset::from_rows(rows, targets).map_err(|e| LabError::Model(e.to_string()))
+}
