@@ -104,6 +104,12 @@ pub struct ReproduceArgs {
     /// Also run the oracle (32 candidate angles on each of the first 300 scenarios).
     #[arg(long)]
     oracle: bool,
+    /// Collection trials (the paper's 1000).
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(20..=10_000_000))]
+    collect_trials: u64,
+    /// Evaluation trials per policy.
+    #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    eval_trials: u64,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -265,6 +271,8 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
             let options = ReproduceOptions {
                 seed: args.seed,
                 oracle: args.oracle,
+                collect_trials: args.collect_trials,
+                eval_trials: args.eval_trials,
                 ..ReproduceOptions::default()
             };
             let bars = Bars::default();
@@ -275,7 +283,7 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
             if args.json {
                 println!("{}", serde_json::to_string_pretty(&json_report(report))?);
             } else {
-                print_table(report, args.oracle);
+                print_table(report, args.oracle, options.first.min(options.eval_trials));
                 println!(
                     "figures: {}",
                     figures
@@ -390,7 +398,7 @@ fn json_report(report: &ReproduceReport) -> serde_json::Value {
     })
 }
 
-fn print_table(report: &ReproduceReport, oracle: bool) {
+fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
     let paper = |name: &str| match name {
         "random" => "597/1000 (59.7%)".to_owned(),
         "rbf-paper" => "224/300 (74.7%)".to_owned(),
@@ -406,10 +414,15 @@ fn print_table(report: &ReproduceReport, oracle: bool) {
         c.ci95_low * 100.0,
         c.ci95_high * 100.0
     );
+    let evaluated = report.policies.get("random").map_or(0, |p| p.rate.trials);
     println!();
     println!(
         "| {:<11} | {:<16} | {:<16} | {:<26} | {:<12} |",
-        "policy", "paper", "hymas, first 300", "hymas, 3000 (95% CI)", "McNemar p"
+        "policy",
+        "paper",
+        format!("hymas, first {first}"),
+        format!("hymas, {evaluated} (95% CI)"),
+        "McNemar p"
     );
     println!(
         "|{:-<13}|{:-<18}|{:-<18}|{:-<28}|{:-<14}|",
@@ -417,7 +430,7 @@ fn print_table(report: &ReproduceReport, oracle: bool) {
     );
     for name in &report.order {
         let p = &report.policies[name];
-        let first = format!("{}/300 ({:.1}%)", p.successes_300, p.rate_300 * 100.0);
+        let head = format!("{}/{first} ({:.1}%)", p.successes_300, p.rate_300 * 100.0);
         let all = if name == "oracle" {
             "-".to_owned()
         } else {
@@ -433,14 +446,14 @@ fn print_table(report: &ReproduceReport, oracle: bool) {
             .get(name)
             .map_or("-".to_owned(), |p| format!("{p:.2e}"));
         println!(
-            "| {name:<11} | {:<16} | {first:<16} | {all:<26} | {mcnemar:<12} |",
+            "| {name:<11} | {:<16} | {head:<16} | {all:<26} | {mcnemar:<12} |",
             paper(name)
         );
     }
     if !oracle {
         println!("(oracle: run with --oracle)");
     }
-    println!("McNemar p: rbf-success against that policy on the same 3000 scenarios.");
+    println!("McNemar p: rbf-success against that policy on the same {evaluated} scenarios.");
 }
 
 fn progress_bar(total: u64, what: &str) -> ProgressBar {

@@ -1,0 +1,203 @@
+//! The `shoot` commands end to end, through the real binary and a real database file.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn hymas(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args(args)
+        .output()
+        .expect("the hymas binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hymas-shoot-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn collect_train_eval_and_show_work_together() {
+    let dir = temp_dir("pipeline");
+    let db = dir.join("shots.db");
+    let db = db.to_str().unwrap();
+    let collect = hymas(&[
+        "shoot", "collect", "--trials", "120", "--seed", "3", "--db", db,
+    ]);
+    assert!(collect.status.success(), "{}", text(&collect.stderr));
+    assert!(
+        text(&collect.stdout).contains("stored as experiment 1"),
+        "{}",
+        text(&collect.stdout)
+    );
+
+    let model = dir.join("success.json");
+    let train = hymas(&[
+        "shoot",
+        "train",
+        "--policy",
+        "rbf-success",
+        "--out",
+        model.to_str().unwrap(),
+        "--db",
+        db,
+    ]);
+    assert!(train.status.success(), "{}", text(&train.stderr));
+    let eval = hymas(&[
+        "shoot",
+        "eval",
+        "--policy",
+        "rbf-success",
+        "--model",
+        model.to_str().unwrap(),
+        "--trials",
+        "40",
+        "--db",
+        db,
+    ]);
+    assert!(eval.status.success(), "{}", text(&eval.stderr));
+    assert!(
+        text(&eval.stdout).starts_with("rbf-success: "),
+        "{}",
+        text(&eval.stdout)
+    );
+
+    let wrong = hymas(&[
+        "shoot",
+        "eval",
+        "--policy",
+        "rbf-paper",
+        "--model",
+        model.to_str().unwrap(),
+        "--db",
+        db,
+    ]);
+    assert_eq!(wrong.status.code(), Some(2));
+    assert!(
+        text(&wrong.stderr).contains("not rbf-paper"),
+        "{}",
+        text(&wrong.stderr)
+    );
+    let missing = hymas(&["shoot", "eval", "--policy", "rbf-paper", "--db", db]);
+    assert!(
+        text(&missing.stderr).contains("needs --model"),
+        "{}",
+        text(&missing.stderr)
+    );
+
+    let show = hymas(&[
+        "shoot",
+        "show",
+        "--experiment",
+        "2",
+        "--trial",
+        "5",
+        "--db",
+        db,
+    ]);
+    assert!(show.status.success(), "{}", text(&show.stderr));
+    let out = text(&show.stdout);
+    assert!(
+        out.contains("stored: ") && out.contains("re-run: "),
+        "{out}"
+    );
+    let unknown = hymas(&[
+        "shoot",
+        "show",
+        "--experiment",
+        "9",
+        "--trial",
+        "0",
+        "--db",
+        db,
+    ]);
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(
+        text(&unknown.stderr).contains("no experiment 9"),
+        "{}",
+        text(&unknown.stderr)
+    );
+}
+
+#[test]
+fn reproduce_json_has_the_documented_keys_and_writes_figures() {
+    let dir = temp_dir("reproduce");
+    let db = dir.join("r.db");
+    let figures = dir.join("figures");
+    let output = hymas(&[
+        "shoot",
+        "reproduce",
+        "--json",
+        "--collect-trials",
+        "150",
+        "--eval-trials",
+        "60",
+        "--db",
+        db.to_str().unwrap(),
+        "--figures",
+        figures.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    for key in ["successes", "trials", "rate", "ci95_low", "ci95_high"] {
+        assert!(
+            report["collection"][key].is_number(),
+            "collection.{key}: {report}"
+        );
+    }
+    assert_eq!(report["collection"]["trials"], 150);
+    for policy in ["random", "center", "gap", "rbf-paper", "rbf-success"] {
+        let p = &report["policies"][policy];
+        for key in [
+            "successes",
+            "trials",
+            "rate",
+            "ci95_low",
+            "ci95_high",
+            "successes_300",
+            "rate_300",
+        ] {
+            assert!(p[key].is_number(), "policies.{policy}.{key}: {report}");
+        }
+        assert_eq!(p["trials"], 60);
+    }
+    for other in ["random", "center", "gap", "rbf-paper"] {
+        let p = report["mcnemar_p"][other].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&p));
+    }
+    for name in [
+        "fig5-successful-shots.svg",
+        "policies.svg",
+        "rbf-success-probability.svg",
+    ] {
+        let svg = std::fs::read_to_string(figures.join(name)).unwrap();
+        assert!(svg.starts_with("<svg") && svg.len() > 2000, "{name}");
+    }
+}
+
+#[test]
+fn a_corrupt_database_is_one_clear_error() {
+    let dir = temp_dir("corrupt");
+    let db = dir.join("bad.db");
+    std::fs::write(&db, "not a database at all".repeat(200)).unwrap();
+    let output = hymas(&[
+        "shoot",
+        "collect",
+        "--trials",
+        "5",
+        "--db",
+        db.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let message = text(&output.stderr);
+    assert!(
+        message.contains("bad.db") && message.contains("not a hymas database"),
+        "{message}"
+    );
+    assert_eq!(message.trim().lines().count(), 1, "{message}");
+}
