@@ -544,6 +544,8 @@ impl Agent for MasterAgent {
                 if m.lost.take().is_some() {
                     ctx.decide(format!("{robot} back: rejoins and competes for roles"));
                     self.rebuild_or_report(ctx);
+                    // Its own idea of its role is stale: tell it at once.
+                    self.announce = true;
                 }
             }
             ReasoningToMaster::Fault { reason } => {
