@@ -26,6 +26,7 @@ fn run(seed: u64, negotiation: bool, loss: f64) -> (usize, bool) {
 #[test]
 fn without_negotiation_some_crossings_collide() {
     let colliding = (0..100).filter(|&s| run(s, false, 0.0).0 > 0).count();
+    eprintln!("{colliding} of 100 crossings collide without negotiation");
     assert!(colliding >= 10, "{colliding} of 100 collided");
 }
 
