@@ -73,8 +73,7 @@ pub use message::{
 };
 pub use realtime::{RealTime, RealTimeStats};
 pub use reasoning::{
-    DynamicKnowledge, Membership, ReasoningAgent, ReasoningConfig, closest_approach,
-    plan_velocity,
+    DynamicKnowledge, Membership, ReasoningAgent, ReasoningConfig, closest_approach, plan_velocity,
 };
 pub use rules::{Action, Condition, Facts, Op, Rule, RuleBook, Strategy};
 pub use trace::{AgentRecord, CycleRecord, RECORD_VERSION};

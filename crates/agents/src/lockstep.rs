@@ -212,9 +212,9 @@ impl<W: World> Lockstep<W> {
         record.time = time;
         record.messages.clear();
         self.dropped.clear();
-        record
-            .agents
-            .resize_with(self.slots.len(), || AgentRecord::new(AgentId::Master, false));
+        record.agents.resize_with(self.slots.len(), || {
+            AgentRecord::new(AgentId::Master, false)
+        });
         for (slot, r) in self.slots.iter_mut().zip(&mut record.agents) {
             for (to, message) in slot.outbox.drain(..) {
                 let envelope = self

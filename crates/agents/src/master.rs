@@ -289,9 +289,13 @@ impl MasterAgent {
             Ok(assignment) => {
                 let tasks = self.problem.tasks();
                 let same = assignment.pairs().len() == self.roles.len()
-                    && assignment.pairs().iter().zip(&self.roles).all(|(p, (r, t))| {
-                        self.problem_robots[p.robot] == *r && tasks[p.task].name() == t
-                    });
+                    && assignment
+                        .pairs()
+                        .iter()
+                        .zip(&self.roles)
+                        .all(|(p, (r, t))| {
+                            self.problem_robots[p.robot] == *r && tasks[p.task].name() == t
+                        });
                 if !same {
                     self.roles = assignment
                         .pairs()
@@ -360,13 +364,9 @@ impl MasterAgent {
         }
         let alive = self.members.values().filter(|m| m.lost.is_none()).count();
         if alive >= self.config.max_team {
-            return Self::refuse(
-                ctx,
-                robot,
-                format!("the team is full ({alive} robots)"),
-            );
+            return Self::refuse(ctx, robot, format!("the team is full ({alive} robots)"));
         }
-        if !(health.is_finite() && (0.0..=1.0).contains(&health)) || !pose.is_finite() {
+        if !((0.0..=1.0).contains(&health) && pose.is_finite()) {
             return Self::refuse(ctx, robot, format!("health {health} or pose is not valid"));
         }
         let mut matrices = Vec::with_capacity(self.knowledge.tasks.len());
@@ -395,11 +395,9 @@ impl MasterAgent {
             {
                 None => shortfalls.clear(),
                 Some(s) => {
-                    let ability = s
-                        .ability
-                        .map_or("the weighted sum".to_owned(), |a| {
-                            trial.abilities().names()[a].clone()
-                        });
+                    let ability = s.ability.map_or("the weighted sum".to_owned(), |a| {
+                        trial.abilities().names()[a].clone()
+                    });
                     shortfalls.push(format!(
                         "{}: stage {} needs {ability} {}, has {}",
                         task.name(),

@@ -64,7 +64,13 @@ impl<W: World + 'static> RealTime<W> {
         dt: f64,
         agents: Vec<Box<dyn Agent>>,
     ) -> Result<Self> {
-        check_range("dt", dt, 1e-4, 10.0, "a control period in [0.0001, 10] seconds")?;
+        check_range(
+            "dt",
+            dt,
+            1e-4,
+            10.0,
+            "a control period in [0.0001, 10] seconds",
+        )?;
         let mut bus = Bus::new(transport);
         for a in &agents {
             if !bus.register(a.id()) {

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 use crate::agent::{Agent, Context, Percept};
 use crate::error::{Result, check_range};
 use crate::geometry::{Point, Pose};
-use crate::hierarchy::{Decision, DecisionLevel, KeepOut, PassThrough, Plan, PlanningLevel, SensorLevel};
+use crate::hierarchy::{
+    Decision, DecisionLevel, KeepOut, PassThrough, Plan, PlanningLevel, SensorLevel,
+};
 use crate::id::{AgentId, AgentKind, Recipient, RobotId};
 use crate::message::{
     ActuatorToReasoning, Claim, Envelope, Intention, MasterToReasoning, Message, MotionCommand,
@@ -75,7 +77,13 @@ impl ReasoningConfig {
         check_range("radius", self.radius, 1e-6, 1e3, "metres > 0")?;
         check_range("horizon", self.horizon, 1e-6, 1e3, "seconds > 0")?;
         check_range("safety_margin", self.safety_margin, 0.0, 1e3, "metres >= 0")?;
-        check_range("keep_out_extra", self.keep_out_extra, 0.0, 1e3, "metres >= 0")?;
+        check_range(
+            "keep_out_extra",
+            self.keep_out_extra,
+            0.0,
+            1e3,
+            "metres >= 0",
+        )?;
         check_range("negotiation_timeout", self.negotiation_timeout, 0.0, 1e6, s)?;
         check_range("release_after", self.release_after, 0.0, 1e6, s)?;
         check_range("intention_timeout", self.intention_timeout, 0.0, 1e6, s)?;
@@ -330,7 +338,9 @@ impl ReasoningAgent {
                         yielder,
                     }),
                 );
-                ctx.decide(format!("negotiation #{conflict} from {from}: {yielder} yields"));
+                ctx.decide(format!(
+                    "negotiation #{conflict} from {from}: {yielder} yields"
+                ));
                 let a = self.agreements.entry(from).or_insert(Agreement {
                     conflict: *conflict,
                     provisional: yielder,
@@ -347,7 +357,9 @@ impl ReasoningAgent {
                     && a.settled.is_none()
                 {
                     a.settled = Some(*yielder);
-                    ctx.decide(format!("negotiation #{conflict} with {from}: {yielder} yields"));
+                    ctx.decide(format!(
+                        "negotiation #{conflict} with {from}: {yielder} yields"
+                    ));
                 }
             }
         }
@@ -562,7 +574,12 @@ impl Agent for ReasoningAgent {
             && let Some((_, reason)) = self.fault_at.take()
         {
             ctx.decide(format!("fault detected: {reason}"));
-            Self::to_master(ctx, ReasoningToMaster::Fault { reason: reason.clone() });
+            Self::to_master(
+                ctx,
+                ReasoningToMaster::Fault {
+                    reason: reason.clone(),
+                },
+            );
             self.membership = Membership::Faulted(reason);
             self.kb.role = None;
         }

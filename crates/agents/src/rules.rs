@@ -167,11 +167,17 @@ impl RuleBook {
         if !(self.min_strategy_interval.is_finite() && self.min_strategy_interval >= 0.0) {
             return Err(meaning(
                 "min_strategy_interval".into(),
-                format!("{} is not a number of seconds >= 0", self.min_strategy_interval),
+                format!(
+                    "{} is not a number of seconds >= 0",
+                    self.min_strategy_interval
+                ),
             ));
         }
         if self.strategies.is_empty() {
-            return Err(meaning("strategy".into(), "give at least one strategy".into()));
+            return Err(meaning(
+                "strategy".into(),
+                "give at least one strategy".into(),
+            ));
         }
         for (k, s) in self.strategies.iter().enumerate() {
             let place = format!("strategy[{k}] (\"{}\")", s.name);

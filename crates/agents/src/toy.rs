@@ -233,8 +233,12 @@ impl PlanningLevel for StraightLinePlanner {
         plan.speed = decision.speed;
         let (start, goal) = (from.point(), decision.target.point());
         let length = start.distance(goal);
-        let clearance =
-            |p: Point| keep_out.iter().map(|k| k.clearance(p)).fold(f64::INFINITY, f64::min);
+        let clearance = |p: Point| {
+            keep_out
+                .iter()
+                .map(|k| k.clearance(p))
+                .fold(f64::INFINITY, f64::min)
+        };
         let step = 0.01;
         let dir = if length > 0.0 {
             (goal - start).scale(1.0 / length)
@@ -281,8 +285,13 @@ impl ActionLevel for UnicycleController {
     fn wheels(&mut self, pose: Pose, command: &MotionCommand, _dt: f64) -> WheelSpeeds {
         match *command {
             MotionCommand::Stop => WheelSpeeds::ZERO,
-            MotionCommand::Velocity { v, omega } => WheelSpeeds::from_unicycle(v, omega, self.track),
-            MotionCommand::Target { pose: target, speed } => {
+            MotionCommand::Velocity { v, omega } => {
+                WheelSpeeds::from_unicycle(v, omega, self.track)
+            }
+            MotionCommand::Target {
+                pose: target,
+                speed,
+            } => {
                 let d = target.point() - pose.point();
                 let dist = d.norm();
                 if dist < self.tolerance {

@@ -11,7 +11,7 @@ use hymas_agents::{InProcess, LinkFaults, Pose, RobotId};
 fn trace(threads: usize, seed: u64) -> Vec<String> {
     let (mut world, mut agents) = team(&TASKS);
     world.add_robot(RobotId(6), Pose::new(0.3, -0.6, 0.0), RADIUS);
-    agents.extend(candidate(RobotId(6), 0.8, 0.9, Pose::default()));
+    agents.extend(candidate(RobotId(6), 0.8, 0.9));
     let faults = LinkFaults {
         loss: 0.1,
         latency_cycles: [0, 2],

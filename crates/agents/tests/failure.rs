@@ -30,7 +30,11 @@ fn priority_task_is_reassigned_within_three_cycles_of_the_heartbeat_timeout() {
         let c = record.cycle;
         let h = holder(record, "keeper");
         if c < timeout_cycle {
-            assert_eq!(h, Some(first), "nothing changes below the timeout (cycle {c})");
+            assert_eq!(
+                h,
+                Some(first),
+                "nothing changes below the timeout (cycle {c})"
+            );
         }
         if let Some(h) = h.filter(|h| *h != first)
             && adopted.is_none()
@@ -149,7 +153,11 @@ fn with_the_master_dead_robots_keep_their_roles_and_reflexes() {
                 .iter()
                 .any(|d| d.starts_with("master silent"));
         }
-        reflex |= r.agent(AgentId::Actuator(striker)).unwrap().reflex.as_deref()
+        reflex |= r
+            .agent(AgentId::Actuator(striker))
+            .unwrap()
+            .reflex
+            .as_deref()
             == Some("stop_before_wall");
     });
     let after: Vec<_> = (1..=5).map(|r| role_of(rt.step(), RobotId(r))).collect();

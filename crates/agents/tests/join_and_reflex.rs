@@ -25,13 +25,13 @@ fn join_scenario() -> (Lockstep<ToyWorld>, Vec<Vec<String>>) {
     world.add_robot(RobotId(6), Pose::new(0.3, -0.6, 0.0), RADIUS);
     world.add_robot(RobotId(7), Pose::new(-0.3, -1.2, 0.0), RADIUS);
     world.add_robot(RobotId(8), Pose::new(1.8, 1.3, 0.0), RADIUS);
-    agents.extend(candidate(RobotId(6), 0.8, 0.9, Pose::default()));
-    agents.extend(candidate(RobotId(7), 0.1, 0.1, Pose::default()));
+    agents.extend(candidate(RobotId(6), 0.8, 0.9));
+    agents.extend(candidate(RobotId(7), 0.1, 0.1));
     let mut rt = lockstep(world, agents, perfect(), 1);
     let mut log = vec![Vec::new(); 9];
     rt.run(60, |r| {
-        for robot in 6..=7 {
-            log[robot].extend(decisions(r, robot as u32));
+        for (robot, lines) in log.iter_mut().enumerate().skip(6).take(2) {
+            lines.extend(decisions(r, robot as u32));
         }
     });
     (rt, log)
@@ -40,7 +40,11 @@ fn join_scenario() -> (Lockstep<ToyWorld>, Vec<Vec<String>>) {
 #[test]
 fn a_needed_and_qualified_robot_is_admitted_with_a_role() {
     let (mut rt, log) = join_scenario();
-    assert!(log[6].iter().any(|d| d == "admitted as scout"), "{:?}", log[6]);
+    assert!(
+        log[6].iter().any(|d| d == "admitted as scout"),
+        "{:?}",
+        log[6]
+    );
     let record = rt.step();
     assert_eq!(holder(record, "scout"), Some(RobotId(6)));
     assert_eq!(
@@ -122,8 +126,7 @@ fn silent_reasoning_run(reflex_walls: bool) -> (ToyWorld, Vec<Option<String>>) {
         heartbeat_every: 0,
         ..ReasoningConfig::default()
     };
-    let reasoning =
-        reasoning(robot, config, claim).with_objectives(vec![Pose::new(5.0, 0.0, 0.0)]);
+    let reasoning = reasoning(robot, config, claim).with_objectives(vec![Pose::new(5.0, 0.0, 0.0)]);
     let act = ActuatorConfig {
         reflex_walls,
         ..ActuatorConfig::default()
@@ -148,9 +151,16 @@ fn with_reasoning_silent_for_over_a_second_the_reflex_stops_the_robot_before_the
     let (world, reflexes) = silent_reasoning_run(true);
     let r = world.robot(RobotId(1)).unwrap();
     assert_eq!(world.wall_contacts(), 0);
-    assert!(r.pose.x > 1.6, "the last command kept running: x = {}", r.pose.x);
+    assert!(
+        r.pose.x > 1.6,
+        "the last command kept running: x = {}",
+        r.pose.x
+    );
     assert_eq!((r.wheels.left + r.wheels.right) / 2.0, 0.0, "stopped");
-    assert_eq!(reflexes.last().unwrap().as_deref(), Some("stop_before_wall"));
+    assert_eq!(
+        reflexes.last().unwrap().as_deref(),
+        Some("stop_before_wall")
+    );
 }
 
 #[test]

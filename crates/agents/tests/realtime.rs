@@ -27,7 +27,10 @@ fn realtime_lost_keeper_is_reassigned_in_the_master_cycle_that_declares_it_lost(
     let reassigned = rt.wait_until(Duration::from_secs(15), |rt| {
         keeper_of(rt).is_some_and(|k| {
             k != first
-                && rt.record(AgentId::Reasoning(k)).and_then(|r| r.role).as_deref()
+                && rt
+                    .record(AgentId::Reasoning(k))
+                    .and_then(|r| r.role)
+                    .as_deref()
                     == Some("keeper")
         })
     });
@@ -51,8 +54,8 @@ fn realtime_join_admits_the_needed_robot_and_refuses_the_unqualified_one() {
     let (mut world, mut agents) = team(&TASKS);
     world.add_robot(RobotId(6), Pose::new(0.3, -0.6, 0.0), RADIUS);
     world.add_robot(RobotId(7), Pose::new(-0.3, -1.2, 0.0), RADIUS);
-    agents.extend(candidate(RobotId(6), 0.8, 0.9, Pose::default()));
-    agents.extend(candidate(RobotId(7), 0.1, 0.1, Pose::default()));
+    agents.extend(candidate(RobotId(6), 0.8, 0.9));
+    agents.extend(candidate(RobotId(7), 0.1, 0.1));
     let rt = RealTime::start(world, perfect(), DT, agents).unwrap();
     let said = |rt: &RealTime<ToyWorld>, robot: u32, prefix: &str| {
         rt.decisions(AgentId::Reasoning(RobotId(robot)))
@@ -93,7 +96,11 @@ fn realtime_negotiated_crossings_do_not_collide_and_arrive() {
         .iter()
         .map(|&s| {
             let (world, agents, goals) = crossing_team(s, true);
-            (s, goals, RealTime::start(world, lossy(0.2, s), DT, agents).unwrap())
+            (
+                s,
+                goals,
+                RealTime::start(world, lossy(0.2, s), DT, agents).unwrap(),
+            )
         })
         .collect();
     for (seed, goals, rt) in runs {

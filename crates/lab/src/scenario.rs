@@ -89,11 +89,26 @@ impl ShootConfig {
             bad("attacker_distance[1]", far, near, 2.0),
             bad("attacker_cone", self.attacker_cone, 0.0, 1.4),
             bad("ball_gap", self.ball_gap, 0.0, 0.2),
-            bad("defender_min_distance", self.defender_min_distance, 0.1, near - 0.2),
-            bad("defender_goal_clearance", self.defender_goal_clearance, 0.05, 0.5),
+            bad(
+                "defender_min_distance",
+                self.defender_min_distance,
+                0.1,
+                near - 0.2,
+            ),
+            bad(
+                "defender_goal_clearance",
+                self.defender_goal_clearance,
+                0.05,
+                0.5,
+            ),
             bad("defender_cone", self.defender_cone, 0.0, 1.4),
             bad("defender_separation", self.defender_separation, 0.11, 0.5),
-            bad("defender_max_wheel_speed", self.defender_max_wheel_speed, 0.01, 10.0),
+            bad(
+                "defender_max_wheel_speed",
+                self.defender_max_wheel_speed,
+                0.01,
+                10.0,
+            ),
             bad("trigger_distance", self.trigger_distance, 0.0, 3.0),
             bad("max_turn", self.max_turn, 0.0, PI),
             bad("turn_tolerance", self.turn_tolerance, 1e-4, 1.0),
@@ -199,9 +214,13 @@ impl Scenario {
         const TRIES: usize = 10_000;
         let mut attacker = None;
         for _ in 0..TRIES {
-            let distance = rng.random_range(config.attacker_distance[0]..=config.attacker_distance[1]);
+            let distance =
+                rng.random_range(config.attacker_distance[0]..=config.attacker_distance[1]);
             let bearing = rng.random_range(-config.attacker_cone..=config.attacker_cone);
-            let p = [goal[0] - distance * bearing.cos(), goal[1] + distance * bearing.sin()];
+            let p = [
+                goal[0] - distance * bearing.cos(),
+                goal[1] + distance * bearing.sin(),
+            ];
             if field.contains(p, margin) {
                 attacker = Some(p);
                 break;
@@ -212,7 +231,10 @@ impl Scenario {
         ))?;
         let facing = heading_to(attacker, goal);
         let ahead = half + ball_radius + config.ball_gap;
-        let ball = [attacker[0] + ahead * facing.cos(), attacker[1] + ahead * facing.sin()];
+        let ball = [
+            attacker[0] + ahead * facing.cos(),
+            attacker[1] + ahead * facing.sin(),
+        ];
         let axis = heading_to(ball, goal);
         let ball_to_goal = (goal[0] - ball[0]).hypot(goal[1] - ball[1]);
         let far = ball_to_goal - config.defender_goal_clearance;
@@ -228,16 +250,17 @@ impl Scenario {
                 ball[1] + distance * (axis + angle).sin(),
             ];
             let clear_of_goal = p[0] <= field.length / 2.0 - half - 0.01;
-            let apart = placed.iter().all(|(_, q)| {
-                (p[0] - q[0]).hypot(p[1] - q[1]) >= config.defender_separation
-            });
+            let apart = placed
+                .iter()
+                .all(|(_, q)| (p[0] - q[0]).hypot(p[1] - q[1]) >= config.defender_separation);
             if field.contains(p, half + 0.01) && clear_of_goal && apart {
                 placed.push((angle, p));
             }
         }
         if placed.len() < 2 {
             return Err(LabError::Protocol(
-                "the defenders' region has no room for two defenders: widen shoot.defender_cone".into(),
+                "the defenders' region has no room for two defenders: widen shoot.defender_cone"
+                    .into(),
             ));
         }
         placed.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -270,16 +293,22 @@ mod tests {
         let field = FieldGeometry::middle_league();
         let goal = field.goal_center(Side::Right);
         for index in 0..500 {
-            let s = Scenario::draw(&config, &field, 0.075, 0.02135, 3, Split::Collection, index).unwrap();
+            let s = Scenario::draw(&config, &field, 0.075, 0.02135, 3, Split::Collection, index)
+                .unwrap();
             let d = (s.attacker.x - goal[0]).hypot(s.attacker.y - goal[1]);
             assert!((1.0..=1.5).contains(&d), "attacker at {d} m");
-            let f = ShotFeatures::measure(&field, s.ball, [s.defenders[0].position(), s.defenders[1].position()]);
+            let f = ShotFeatures::measure(
+                &field,
+                s.ball,
+                [s.defenders[0].position(), s.defenders[1].position()],
+            );
             assert!(f.theta_d1 <= f.theta_d2, "defender 1 is the clockwise one");
             assert!(f.d1 >= 0.25 - 1e-9 && f.d2 >= 0.25 - 1e-9);
             for a in s.turns {
                 assert!(a.abs() <= config.max_turn);
             }
-            let gap = (s.defenders[0].x - s.defenders[1].x).hypot(s.defenders[0].y - s.defenders[1].y);
+            let gap =
+                (s.defenders[0].x - s.defenders[1].x).hypot(s.defenders[0].y - s.defenders[1].y);
             assert!(gap >= config.defender_separation);
         }
     }

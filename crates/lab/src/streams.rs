@@ -82,7 +82,8 @@ mod tests {
 
     #[test]
     fn streams_differ_by_every_coordinate_and_repeat_for_the_same_one() {
-        let draw = |seed, split, index, purpose| stream(seed, split, index, purpose).random::<u64>();
+        let draw =
+            |seed, split, index, purpose| stream(seed, split, index, purpose).random::<u64>();
         let base = draw(1, Split::Collection, 0, Purpose::Placement);
         assert_eq!(base, draw(1, Split::Collection, 0, Purpose::Placement));
         for other in [

@@ -13,8 +13,8 @@
 //! by the true state.
 
 use hymas_sim::{
-    League, Lineup, Pose, RefereeEvent, RobotId, Side, SimConfig, Team, VisionFrame,
-    WheelCommand, World, WorldState,
+    League, Lineup, Pose, RefereeEvent, RobotId, Side, SimConfig, Team, VisionFrame, WheelCommand,
+    World, WorldState,
 };
 use hymas_team::{BallTracker, DriveLimits, heading_to, intercept_point};
 use rand::RngExt;
@@ -207,7 +207,15 @@ impl ShootArena {
     /// The scenario of trial `index` of `split` under `seed`.
     pub fn scenario(&self, seed: u64, split: Split, index: u64) -> Result<Scenario> {
         let size = self.sim.robot_type(hymas_sim::RobotType::STANDARD)?.size;
-        Scenario::draw(&self.shoot, self.field(), size, self.sim.ball.radius, seed, split, index)
+        Scenario::draw(
+            &self.shoot,
+            self.field(),
+            size,
+            self.sim.ball.radius,
+            seed,
+            split,
+            index,
+        )
     }
 
     /// Plays trial `index` of `split` under `seed`, the shot angle chosen by `decide` from
@@ -236,7 +244,9 @@ impl ShootArena {
         let view = self.view(&frame, radius);
         let chosen = decide(&view);
         if !chosen.is_finite() {
-            return Err(LabError::Model(format!("the policy chose a shot angle of {chosen}")));
+            return Err(LabError::Model(format!(
+                "the policy chose a shot angle of {chosen}"
+            )));
         }
         let theta_s = chosen.clamp(view.mouth.0, view.mouth.1);
         let heading = shot_heading(&field, scenario.ball, theta_s);
@@ -249,7 +259,11 @@ impl ShootArena {
         );
         world.place_robot(ATTACKER, start)?;
         let speed = attacker_type.max_wheel_speed;
-        world.set_robot_velocity(ATTACKER, [speed * heading.cos(), speed * heading.sin()], 0.0)?;
+        world.set_robot_velocity(
+            ATTACKER,
+            [speed * heading.cos(), speed * heading.sin()],
+            0.0,
+        )?;
 
         let mut run = Run {
             arena: self,
@@ -392,7 +406,10 @@ impl Run<'_> {
                 self.step3 = Some(ShotFeatures::measure(
                     &field,
                     ball,
-                    [defender_pose(&state, 0).position(), defender_pose(&state, 1).position()],
+                    [
+                        defender_pose(&state, 0).position(),
+                        defender_pose(&state, 1).position(),
+                    ],
                 ));
                 for k in 0..2 {
                     self.turn_targets[k] = self.seen_pose(DEFENDERS[k]).theta + scenario.turns[k];
@@ -472,5 +489,8 @@ impl Run<'_> {
 }
 
 fn defender_pose(state: &WorldState, k: usize) -> Pose {
-    state.robot(DEFENDERS[k]).map(|r| r.pose).unwrap_or_default()
+    state
+        .robot(DEFENDERS[k])
+        .map(|r| r.pose)
+        .unwrap_or_default()
 }

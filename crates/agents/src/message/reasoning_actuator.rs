@@ -75,7 +75,10 @@ mod tests {
 
     #[test]
     fn commands_and_status_round_trip() {
-        let c = ReasoningToActuator::Command(MotionCommand::Velocity { v: 0.5, omega: -1.0 });
+        let c = ReasoningToActuator::Command(MotionCommand::Velocity {
+            v: 0.5,
+            omega: -1.0,
+        });
         assert_eq!(decode_to_actuator(&encode_to_actuator(&c)).unwrap(), c);
         let s = ActuatorToReasoning::Status {
             wheels: WheelSpeeds::ZERO,

@@ -28,7 +28,13 @@ const TIERS: [u32; 4] = [0, 1, 2, 2];
 const REWARD: [f64; 4] = [4.0, 3.0, 2.0, 2.0];
 /// The striker's site lies in the wall zone: reaching for it exercises the wall reflex.
 pub const SITES: [(f64, f64); 4] = [(-1.5, 0.0), (1.99, 0.0), (0.0, 0.8), (0.0, -0.8)];
-pub const STARTS: [(f64, f64); 5] = [(-1.2, 0.3), (0.5, 0.2), (0.0, 0.5), (-0.5, -0.5), (1.0, -1.0)];
+pub const STARTS: [(f64, f64); 5] = [
+    (-1.2, 0.3),
+    (0.5, 0.2),
+    (0.0, 0.5),
+    (-0.5, -0.5),
+    (1.0, -1.0),
+];
 
 /// A robot's A_r for every task: its (speed, sensing) at every stage.
 pub fn abilities(speed: f64, sensing: f64) -> Vec<(String, Vec<Vec<f64>>)> {
@@ -118,19 +124,22 @@ pub fn team(active: &[&str]) -> (ToyWorld, Vec<Box<dyn Agent>>) {
             priority: 0,
             benefit: 0.0,
         };
-        agents.push(Box::new(reasoning(robot, ReasoningConfig::default(), claim)));
+        agents.push(Box::new(reasoning(
+            robot,
+            ReasoningConfig::default(),
+            claim,
+        )));
         agents.push(Box::new(actuator(robot, ActuatorConfig::default())));
     }
     (world, agents)
 }
 
-/// A newcomer asking to join with (speed, sensing) at `at`.
-pub fn candidate(robot: RobotId, speed: f64, sensing: f64, at: Pose) -> Vec<Box<dyn Agent>> {
+/// A newcomer asking to join with (speed, sensing); add it to the world separately.
+pub fn candidate(robot: RobotId, speed: f64, sensing: f64) -> Vec<Box<dyn Agent>> {
     let claim = Claim {
         priority: 0,
         benefit: 0.0,
     };
-    let _ = at;
     vec![
         Box::new(
             reasoning(robot, ReasoningConfig::default(), claim)
@@ -177,7 +186,8 @@ pub fn crossing(seed: u64) -> Vec<(Pose, Pose, Claim)> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let c = Point::new(rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3));
     let a1: f64 = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-    let turn: f64 = rng.random_range(std::f64::consts::FRAC_PI_3..2.0 * std::f64::consts::FRAC_PI_3);
+    let turn: f64 =
+        rng.random_range(std::f64::consts::FRAC_PI_3..2.0 * std::f64::consts::FRAC_PI_3);
     let a2 = a1 + if rng.random_bool(0.5) { turn } else { -turn };
     let speed = 0.5;
     let d1: f64 = rng.random_range(0.8..1.2);
@@ -192,7 +202,11 @@ pub fn crossing(seed: u64) -> Vec<(Pose, Pose, Claim)> {
             priority: rng.random_range(0..2),
             benefit: if rng.random_bool(0.5) { 0.0 } else { 0.5 },
         };
-        out.push((Pose::new(start.x, start.y, a), Pose::new(goal.x, goal.y, a), claim));
+        out.push((
+            Pose::new(start.x, start.y, a),
+            Pose::new(goal.x, goal.y, a),
+            claim,
+        ));
     }
     out
 }
@@ -230,4 +244,26 @@ pub fn arrived(world: &ToyWorld, goals: &[Pose]) -> bool {
         let r = world.robot(RobotId(k as u32 + 1)).unwrap();
         r.pose.point().distance(g.point()) < 0.05
     })
+}
+
+/// A team of `n` robots on a grid (robots 1 to n) with a master filling `active`.
+pub fn grid_team(n: usize, active: &[&str]) -> (ToyWorld, Vec<Box<dyn Agent>>) {
+    let mut world = ToyWorld::new(HALF_WIDTH, HALF_HEIGHT, TRACK, 0.4);
+    let mut agents: Vec<Box<dyn Agent>> = vec![Box::new(master(active, n))];
+    for k in 0..n {
+        let robot = RobotId(k as u32 + 1);
+        let (x, y) = (-1.5 + 0.6 * (k % 5) as f64, -0.6 + 0.8 * (k / 5) as f64);
+        world.add_robot(robot, Pose::new(x, y, 0.0), RADIUS);
+        let claim = Claim {
+            priority: 0,
+            benefit: k as f64,
+        };
+        agents.push(Box::new(reasoning(
+            robot,
+            ReasoningConfig::default(),
+            claim,
+        )));
+        agents.push(Box::new(actuator(robot, ActuatorConfig::default())));
+    }
+    (world, agents)
 }
