@@ -75,6 +75,11 @@ pub fn actuator(robot: RobotId, config: ActuatorConfig) -> ActuatorAgent {
 }
 
 pub fn master(active: &[&str], founders: usize) -> MasterAgent {
+    master_with_rules(RuleBook::single(active), founders)
+}
+
+/// The master of the toy teams with `rules`; robots 1 to `founders` are founding members.
+pub fn master_with_rules(rules: RuleBook, founders: usize) -> MasterAgent {
     let set = AbilitySet::new(["speed", "sensing"]).unwrap();
     let tasks = TASKS
         .iter()
@@ -106,7 +111,7 @@ pub fn master(active: &[&str], founders: usize) -> MasterAgent {
     };
     MasterAgent::new(
         knowledge,
-        RuleBook::single(active),
+        rules,
         MasterConfig::default(),
         Box::new(benefit),
     )
