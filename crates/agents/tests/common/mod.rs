@@ -109,13 +109,7 @@ pub fn master_with_rules(rules: RuleBook, founders: usize) -> MasterAgent {
             .collect(),
         cost_per_metre: 0.5,
     };
-    MasterAgent::new(
-        knowledge,
-        rules,
-        MasterConfig::default(),
-        Box::new(benefit),
-    )
-    .unwrap()
+    MasterAgent::new(knowledge, rules, MasterConfig::default(), Box::new(benefit)).unwrap()
 }
 
 /// The five-robot team (robots 1 to 5 at [`STARTS`]) with a master filling `active`.
