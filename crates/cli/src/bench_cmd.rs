@@ -1,6 +1,7 @@
 //! `hymas bench sim`: the simulator's speed, side by side with bare rapier2d in one run.
 
 use std::process::ExitCode;
+use std::time::Instant;
 
 use clap::{Args, Subcommand};
 use hymas_sim::League;
@@ -14,6 +15,87 @@ use crate::config::Config;
 pub enum BenchCommand {
     /// Simulated seconds per wall second on one thread: 3v3 and 5v5 chases, and bare rapier2d.
     Sim(SimBenchArgs),
+    /// Wall time of the shooting experiment on every core: 1000 collection trials, and the
+    /// whole `shoot reproduce` (without the oracle) into a scratch database.
+    Shoot(ShootBenchArgs),
+}
+
+/// Flags of `hymas bench shoot`.
+#[derive(Debug, Args)]
+pub struct ShootBenchArgs {
+    /// Rounds of the 1000-trial collection; the median is reported.
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    rounds: u32,
+    /// Rounds of the whole reproduction.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100))]
+    reproduce_rounds: u32,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct ShootBenchReport {
+    threads: usize,
+    collect_1000_seconds: f64,
+    reproduce_seconds: f64,
+}
+
+fn shoot_bench(args: ShootBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
+    let experiment = hymas_lab::ExperimentConfig {
+        sim: config.sim.clone(),
+        shoot: config.shoot.clone(),
+    };
+    let arena = experiment.arena()?;
+    let mut collect = Vec::new();
+    for _ in 0..args.rounds {
+        let started = Instant::now();
+        hymas_lab::run_trials(
+            &arena,
+            1,
+            hymas_lab::Split::Collection,
+            1000,
+            &hymas_lab::RandomPolicy,
+            &|| {},
+        )?;
+        collect.push(started.elapsed().as_secs_f64());
+    }
+    let scratch = std::env::temp_dir().join(format!("hymas-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch)?;
+    let mut whole = Vec::new();
+    for round in 0..args.reproduce_rounds {
+        let db = scratch.join(format!("bench-{round}.db"));
+        let started = Instant::now();
+        let mut store = hymas_lab::Store::open(&db)?;
+        let reproduction = hymas_lab::reproduce(
+            &mut store,
+            &experiment,
+            &hymas_lab::ReproduceOptions::default(),
+            &(),
+        )?;
+        hymas_lab::write_figures(&arena, &reproduction, &scratch.join("figures"))?;
+        whole.push(started.elapsed().as_secs_f64());
+    }
+    std::fs::remove_dir_all(&scratch)?;
+    let report = ShootBenchReport {
+        threads: rayon::current_num_threads(),
+        collect_1000_seconds: median(&mut collect),
+        reproduce_seconds: median(&mut whole),
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!("shooting experiment on {} threads", report.threads);
+        println!(
+            "collect 1000 trials (median of {}): {:.3} s",
+            args.rounds, report.collect_1000_seconds
+        );
+        println!(
+            "shoot reproduce, no oracle (median of {}): {:.2} s",
+            args.reproduce_rounds, report.reproduce_seconds
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Flags of `hymas bench sim`.
@@ -42,7 +124,13 @@ struct SimBenchReport {
 }
 
 pub fn run(command: BenchCommand, config: &Config) -> anyhow::Result<ExitCode> {
-    let BenchCommand::Sim(args) = command;
+    match command {
+        BenchCommand::Sim(args) => sim_bench(args, config),
+        BenchCommand::Shoot(args) => shoot_bench(args, config),
+    }
+}
+
+fn sim_bench(args: SimBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let sim = &config.sim;
     let seconds = f64::from(args.seconds.max(1));
     let (mut three, mut five, mut bare) = (Vec::new(), Vec::new(), Vec::new());

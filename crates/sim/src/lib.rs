@@ -31,6 +31,7 @@ mod error;
 mod field;
 mod lineup;
 mod referee;
+mod replay;
 mod robot;
 mod state;
 mod vision;
@@ -44,6 +45,10 @@ pub use error::{ConfigError, Result, SimError};
 pub use field::{FieldGeometry, League, MarkedArea, Side, WallShape};
 pub use lineup::{Lineup, MAX_TEAM_SIZE, kickoff_pose};
 pub use referee::RefereeEvent;
+pub use replay::{
+    Annotations, PlannedPath, REPLAY_FORMAT_VERSION, Replay, ReplayError, ReplayFrame,
+    ReplayHeader, ReplayWriter, RoleLabel,
+};
 pub use robot::{Fault, RobotCondition, Wheel, WheelCommand, WheelHealth};
 pub use state::{BallState, Pose, RobotId, RobotState, Team, WorldState, wrap_angle};
 pub use vision::{RobotObservation, VisionFrame};
