@@ -318,14 +318,14 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
             );
             let steps = calibrate(&experiment.sim, &experiment.shoot, &target, &mut |step| {
                 println!(
-                    "  defenders at {:.4} m/s: {:.2}%",
+                    "  defenders at {:.5} m/s: {:.2}%",
                     step.defender_max_wheel_speed,
                     step.rate * 100.0
                 );
             })?;
             let best = steps.last().expect("calibrate returns its best step last");
             println!(
-                "closest: shoot.defender_max_wheel_speed = {:.4} ({:.2}%)",
+                "closest: shoot.defender_max_wheel_speed = {:.5} ({:.2}%)",
                 best.defender_max_wheel_speed,
                 best.rate * 100.0
             );
