@@ -13,11 +13,11 @@ use rapier2d::prelude::{
 
 use crate::config::SimConfig;
 use crate::error::Result;
-use crate::field::{League, WallShape};
+use crate::field::League;
 use crate::lineup::{Lineup, kickoff_pose};
 use crate::robot::WheelCommand;
 use crate::state::{Pose, RobotId, WorldState, wrap_angle};
-use crate::world::World;
+use crate::world::{World, wall_collider};
 
 /// Wheel speeds that turn `pose` toward `target` and drive at it.
 pub fn drive_toward(pose: Pose, target: [f64; 2], top_speed: f64, track: f64) -> WheelCommand {
@@ -87,17 +87,7 @@ pub fn bare_rapier_realtime_factor(
     let mut colliders = ColliderSet::new();
     let ground = bodies.insert(RigidBodyBuilder::fixed());
     for wall in field.walls() {
-        let collider = match wall {
-            WallShape::Box {
-                center,
-                half_extents,
-            } => ColliderBuilder::cuboid(half_extents[0] as f32, half_extents[1] as f32)
-                .translation(Vector::new(center[0] as f32, center[1] as f32)),
-            WallShape::Triangle { corners: [a, b, c] } => {
-                let v = |p: [f64; 2]| Vector::new(p[0] as f32, p[1] as f32);
-                ColliderBuilder::triangle(v(a), v(b), v(c))
-            }
-        };
+        let collider = wall_collider(wall);
         colliders.insert_with_parent(collider, ground, &mut bodies);
     }
     let ball = bodies.insert(

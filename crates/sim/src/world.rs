@@ -558,17 +558,7 @@ impl Physics {
     fn add_walls(&mut self, field: &FieldGeometry, config: &SimConfig) {
         let body = self.bodies.insert(RigidBodyBuilder::fixed());
         for wall in field.walls() {
-            let builder = match wall {
-                WallShape::Box {
-                    center,
-                    half_extents,
-                } => ColliderBuilder::cuboid(half_extents[0] as f32, half_extents[1] as f32)
-                    .translation(to_vector(center)),
-                WallShape::Triangle { corners: [a, b, c] } => {
-                    ColliderBuilder::triangle(to_vector(a), to_vector(b), to_vector(c))
-                }
-            };
-            let collider = builder
+            let collider = wall_collider(wall)
                 .restitution(config.ball.wall_restitution as f32)
                 .restitution_combine_rule(CoefficientCombineRule::Multiply)
                 .friction(config.ball.friction as f32)
@@ -620,6 +610,20 @@ impl Physics {
             .colliders
             .insert_with_parent(collider, body, &mut self.bodies);
         (body, collider)
+    }
+}
+
+/// The collider of one piece of the field's boundary, before its material is set.
+pub(crate) fn wall_collider(wall: WallShape) -> ColliderBuilder {
+    match wall {
+        WallShape::Box {
+            center,
+            half_extents,
+        } => ColliderBuilder::cuboid(half_extents[0] as f32, half_extents[1] as f32)
+            .translation(to_vector(center)),
+        WallShape::Triangle { corners: [a, b, c] } => {
+            ColliderBuilder::triangle(to_vector(a), to_vector(b), to_vector(c))
+        }
     }
 }
 
