@@ -186,3 +186,44 @@ fn two_policies_see_identical_scenarios_and_turns() {
     let evaluation = arena.scenario(4, Split::Evaluation, 0).unwrap();
     assert_ne!(collection, evaluation, "splits never share a scenario");
 }
+
+#[test]
+fn reproduce_gives_the_same_table_with_one_and_two_threads() {
+    let config = ExperimentConfig {
+        sim: SimConfig::default(),
+        shoot: ShootConfig::default(),
+    };
+    let options = hymas_lab::ReproduceOptions {
+        seed: 5,
+        collect_trials: 150,
+        eval_trials: 60,
+        first: 30,
+        oracle: true,
+        oracle_candidates: 4,
+    };
+    let mut reports = Vec::new();
+    for threads in [1, 2] {
+        let path = temp_db(&format!("reproduce-{threads}.db"));
+        let mut store = Store::open(&path).unwrap();
+        let reproduction = pool(threads)
+            .install(|| hymas_lab::reproduce(&mut store, &config, &options, &()))
+            .unwrap();
+        let rows: Vec<_> = store
+            .experiments()
+            .unwrap()
+            .iter()
+            .map(|e| store.trials(e.id).unwrap())
+            .collect();
+        reports.push((serde_json::to_string(&reproduction.report).unwrap(), rows));
+    }
+    assert_eq!(reports[0].0, reports[1].0);
+    assert!(
+        reports[0].1 == reports[1].1,
+        "stored trials differ between thread counts"
+    );
+    assert_eq!(
+        reports[0].1.len(),
+        7,
+        "collection, five policies and the oracle"
+    );
+}
