@@ -6,6 +6,7 @@ mod config;
 mod league_args;
 mod rbf_cmd;
 mod roles_cmd;
+mod serve_cmd;
 mod shoot_cmd;
 mod sim_cmd;
 
@@ -46,6 +47,8 @@ enum Command {
     /// Train and use Gaussian RBF networks.
     #[command(subcommand)]
     Rbf(rbf_cmd::RbfCommand),
+    /// Serve the web viewer: live matches, replays and experiment trials.
+    Serve(serve_cmd::ServeArgs),
 }
 
 fn main() -> ExitCode {
@@ -68,5 +71,6 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Roles(command) => roles_cmd::run(command),
         Command::Shoot(command) => shoot_cmd::run(command, &config),
         Command::Rbf(command) => rbf_cmd::run(command),
+        Command::Serve(args) => serve_cmd::run(args, &config),
     }
 }

@@ -1,4 +1,35 @@
-//! The hymas web viewer: an HTTP and WebSocket server with an embedded page that draws live
-//! matches, replays and experiment trials.
+//! The hymas web viewer: an HTTP and WebSocket server (axum, bound to 127.0.0.1) with an
+//! embedded page (plain JavaScript and a canvas, no CDN) that draws live matches, replays
+//! in the sim replay format, and shooting trials re-simulated from the experiment store.
 //!
-//! Filled by issue 8.
+//! [`Viewer`] is the server; [`LiveMatch`] is what a live match must provide (a header and
+//! one [`hymas_sim::ReplayFrame`] per step) and [`LiveFactory`] makes one from the page's
+//! [`MatchSettings`]. Until the soccer team lands, live matches are [`ChaseMatch`]es: every
+//! robot drives at the ball. [`Session`] paces a match for one page; [`Scene`] is a whole
+//! recording as the page takes it.
+//!
+//! ```
+//! use hymas_sim::{League, SimConfig};
+//! use hymas_viewer::{ChaseFactory, LiveFactory, MatchSettings, Viewer};
+//!
+//! let settings = MatchSettings { league: League::Small, team_size: 3, seed: 1, failures: "blue:0 off @0".into() };
+//! let mut game = ChaseFactory::default().start(&settings)?;
+//! let frame = game.step()?;
+//! assert_eq!(frame.state.robots.len(), 6);
+//! assert_eq!(game.header().control_hz, 60.0);
+//! let _routes = Viewer::new(SimConfig::default(), None).router();
+//! # Ok::<(), hymas_viewer::ViewerError>(())
+//! ```
+#![deny(missing_docs)]
+
+mod error;
+mod live;
+mod scene;
+mod server;
+mod session;
+
+pub use error::{Result, ViewerError};
+pub use live::{ChaseFactory, ChaseMatch, FailurePlan, LiveFactory, LiveMatch, MatchSettings};
+pub use scene::{Scene, SceneHeader, TrialSummary, trial_scene};
+pub use server::{MAX_UPLOAD, Viewer, bind};
+pub use session::{Command, MAX_SPEED, Message, Session, now_ms};
