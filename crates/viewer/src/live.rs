@@ -209,7 +209,10 @@ impl LiveMatch for ChaseMatch {
         });
         for plan in due {
             self.world.inject_fault(plan.robot, plan.fault)?;
-            notes.push(format!("{}: fault injected: {:?}", plan.robot, plan.fault));
+            notes.push(format!(
+                "{}: fault injected: {:?} (at {now:.2} s)",
+                plan.robot, plan.fault
+            ));
         }
         let before = self.world.state();
         let commands = hymas_sim::bench::chase_commands(&self.world, &before);

@@ -1,0 +1,349 @@
+//! End to end in a real headless Chromium: the page draws what the server sends, live and
+//! from replays, trials and the experiment store. Screenshots go to
+//! `target/viewer-screenshots/`.
+
+mod support;
+
+use hymas_lab::{ExperimentConfig, ShootConfig, Store};
+use hymas_sim::{League, ReplayWriter, SimConfig};
+use hymas_viewer::{ChaseMatch, LiveMatch, MatchSettings, Viewer};
+use serde_json::Value;
+use support::{Scratch, browser, start_viewer};
+
+fn settings(seed: u64) -> MatchSettings {
+    MatchSettings {
+        league: League::Middle,
+        team_size: 5,
+        seed,
+        failures: "blue:3 off @0.5".into(),
+    }
+}
+
+/// Checks the page's last drawn positions against a frame computed here.
+fn assert_drawn_equals(drawn: &Value, frame: &hymas_sim::ReplayFrame) {
+    assert_eq!(drawn["step"].as_u64(), Some(frame.state.step));
+    let ball = &drawn["ball"];
+    assert_eq!(
+        ball[0].as_f64(),
+        Some(frame.state.ball.position[0]),
+        "ball x"
+    );
+    assert_eq!(
+        ball[1].as_f64(),
+        Some(frame.state.ball.position[1]),
+        "ball y"
+    );
+    let robots = drawn["robots"].as_array().unwrap();
+    assert_eq!(robots.len(), frame.state.robots.len());
+    for (seen, robot) in robots.iter().zip(&frame.state.robots) {
+        assert_eq!(
+            seen["team"].as_str(),
+            Some(robot.id.team.to_string().as_str())
+        );
+        assert_eq!(seen["number"].as_u64(), Some(u64::from(robot.id.number)));
+        assert_eq!(seen["x"].as_f64(), Some(robot.pose.x), "{} x", robot.id);
+        assert_eq!(seen["y"].as_f64(), Some(robot.pose.y), "{} y", robot.id);
+        assert_eq!(
+            seen["theta"].as_f64(),
+            Some(robot.pose.theta),
+            "{} theta",
+            robot.id
+        );
+    }
+}
+
+/// The frame of `settings`'s chase at `step`, simulated here independently of the server.
+fn chase_frame(settings: &MatchSettings, step: u64) -> hymas_sim::ReplayFrame {
+    let mut game = ChaseMatch::new(&SimConfig::default(), settings).unwrap();
+    loop {
+        let frame = game.step().unwrap();
+        if frame.state.step == step {
+            return frame;
+        }
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_live_match_draws_the_frames_the_server_sends() {
+    let Some(browser) = browser("live").await else {
+        return;
+    };
+    let address = start_viewer(Viewer::new(SimConfig::default(), None)).await;
+    browser
+        .client
+        .goto(&format!("http://{address}/"))
+        .await
+        .unwrap();
+    browser
+        .wait_for(
+            "window.hymasViewer && document.readyState === 'complete'",
+            10.0,
+        )
+        .await;
+
+    browser.type_into("#seed", "4").await;
+    browser.type_into("#failures", "blue:3 off @0.5").await;
+    browser.click("#start").await;
+    browser
+        .wait_for(
+            "hymasViewer.mode === 'live' && hymasViewer.framesDrawn > 20",
+            15.0,
+        )
+        .await;
+    let first: u64 = browser
+        .eval("document.getElementById('frame-counter').textContent")
+        .await
+        .as_str()
+        .unwrap()
+        .parse()
+        .unwrap();
+    browser
+        .wait_for(
+            &format!(
+                "Number(document.getElementById('frame-counter').textContent) > {}",
+                first + 30
+            ),
+            10.0,
+        )
+        .await;
+
+    // Running: whatever the page drew last is the frame the simulator made at that step.
+    let drawn = browser.eval("hymasViewer.lastDrawn").await;
+    let step = drawn["step"].as_u64().unwrap();
+    assert_drawn_equals(&drawn, &chase_frame(&settings(4), step));
+    let roles = drawn["robots"][0]["role"].as_str().unwrap().to_owned();
+    assert_eq!(roles, "chaser");
+
+    // Paused, one step advances exactly one frame.
+    browser.click("#pause").await;
+    browser
+        .wait_for(
+            "hymasViewer.status && hymasViewer.status.running === false",
+            5.0,
+        )
+        .await;
+    tokio::time::sleep(std::time::Duration::from_millis(200)).await;
+    let paused = browser
+        .eval("hymasViewer.lastDrawn.step")
+        .await
+        .as_u64()
+        .unwrap();
+    browser.click("#step").await;
+    browser
+        .wait_for(
+            &format!("hymasViewer.lastDrawn.step === {}", paused + 1),
+            5.0,
+        )
+        .await;
+    let drawn = browser.eval("hymasViewer.lastDrawn").await;
+    assert_drawn_equals(&drawn, &chase_frame(&settings(4), paused + 1));
+    let notes = browser
+        .eval("document.getElementById('notes').textContent")
+        .await;
+    assert!(
+        notes.as_str().unwrap().contains("blue:3: fault injected"),
+        "{notes}"
+    );
+
+    // Faster: at 10x each drawn frame stands for 10 steps, and reset starts again.
+    browser.click("#resume").await;
+    browser.client.execute("const s = document.getElementById('speed'); s.value = '10'; s.dispatchEvent(new Event('change'));", vec![]).await.unwrap();
+    browser
+        .wait_for(
+            "hymasViewer.lastReceived && hymasViewer.lastReceived.steps === 10",
+            5.0,
+        )
+        .await;
+    browser.click("#reset").await;
+    browser.wait_for("hymasViewer.lastDrawn && hymasViewer.lastDrawn.step < 200 && hymasViewer.lastDrawn.seq >= 1", 5.0).await;
+    let path = browser.screenshot("live").await;
+    assert!(std::fs::metadata(&path).unwrap().len() > 1000);
+
+    // A bad setting comes back as an error on the page.
+    browser.type_into("#failures", "blue:9 off").await;
+    browser.click("#start").await;
+    let error = browser
+        .wait_for("document.getElementById('error').textContent", 5.0)
+        .await;
+    assert!(
+        error.as_str().unwrap().contains("no robot blue:9"),
+        "{error}"
+    );
+    browser.close().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
+    let Some(browser) = browser("replay").await else {
+        return;
+    };
+    let scratch = Scratch::new("replay-test");
+    let mut game = ChaseMatch::new(&SimConfig::default(), &settings(2)).unwrap();
+    let file = scratch.0.join("match.jsonl");
+    let mut writer =
+        ReplayWriter::new(std::fs::File::create(&file).unwrap(), &game.header()).unwrap();
+    let mut frames = Vec::new();
+    for _ in 0..240 {
+        let frame = game.step().unwrap();
+        writer.frame(&frame).unwrap();
+        frames.push(frame);
+    }
+    writer.finish().unwrap();
+    let events: usize = frames.iter().map(|f| f.events.len()).sum();
+    assert!(events > 0, "a chase touches the ball");
+    let bad = scratch.0.join("bad.jsonl");
+    std::fs::write(&bad, "{\"format_version\":1}\n").unwrap();
+
+    let address = start_viewer(Viewer::new(SimConfig::default(), None)).await;
+    browser
+        .client
+        .goto(&format!("http://{address}/"))
+        .await
+        .unwrap();
+    browser
+        .wait_for(
+            "window.hymasViewer && document.readyState === 'complete'",
+            10.0,
+        )
+        .await;
+    browser
+        .type_into("#replay-path", &file.display().to_string())
+        .await;
+    browser.click("#open-path").await;
+    browser.wait_for("hymasViewer.mode === 'replay' && hymasViewer.lastDrawn && hymasViewer.lastDrawn.step === 1", 10.0).await;
+    assert_drawn_equals(&browser.eval("hymasViewer.lastDrawn").await, &frames[0]);
+
+    // Scrub with the timeline as a user would drag it.
+    for index in [150usize, 37, 239] {
+        browser.client.execute(
+            &format!("const t = document.getElementById('timeline'); t.value = '{index}'; t.dispatchEvent(new Event('input'));"),
+            vec![],
+        ).await.unwrap();
+        browser
+            .wait_for(
+                &format!(
+                    "hymasViewer.lastDrawn.step === {}",
+                    frames[index].state.step
+                ),
+                5.0,
+            )
+            .await;
+        assert_drawn_equals(&browser.eval("hymasViewer.lastDrawn").await, &frames[index]);
+    }
+    let listed = browser
+        .eval("document.querySelectorAll('#events li').length")
+        .await;
+    assert_eq!(listed.as_u64(), Some(events as u64));
+    browser.click("#events li").await;
+    let jumped = browser.eval("hymasViewer.lastDrawn.step").await;
+    assert!(jumped.as_u64().unwrap() <= 240);
+    browser.screenshot("replay").await;
+
+    // Play runs to the end.
+    browser.client.execute("const t = document.getElementById('timeline'); t.value = '200'; t.dispatchEvent(new Event('input'));", vec![]).await.unwrap();
+    browser.click("#replay-play").await;
+    browser
+        .wait_for("hymasViewer.lastDrawn.step === 240", 10.0)
+        .await;
+
+    // A malformed replay is an error on the page, and the page still works.
+    browser
+        .type_into("#replay-path", &bad.display().to_string())
+        .await;
+    browser.click("#open-path").await;
+    let error = browser
+        .wait_for("document.getElementById('error').textContent", 5.0)
+        .await;
+    assert!(
+        error.as_str().unwrap().starts_with("replay line 1:"),
+        "{error}"
+    );
+    browser.close().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn stored_trials_re_run_on_the_page_and_experiments_list_their_rates() {
+    let Some(browser) = browser("trial").await else {
+        return;
+    };
+    let scratch = Scratch::new("trial-test");
+    let db = scratch.0.join("hymas.db");
+    let config = ExperimentConfig {
+        sim: SimConfig::default(),
+        shoot: ShootConfig::default(),
+    };
+    let outcome = {
+        let mut store = Store::open(&db).unwrap();
+        hymas_lab::collect(&mut store, &config, 1, 4, &|| {}).unwrap()
+    };
+    let successes = outcome.trials.iter().filter(|t| t.success).count();
+
+    let address = start_viewer(Viewer::new(SimConfig::default(), Some(db.clone()))).await;
+    browser
+        .client
+        .goto(&format!("http://{address}/"))
+        .await
+        .unwrap();
+    browser
+        .wait_for(
+            "window.hymasViewer && document.readyState === 'complete'",
+            10.0,
+        )
+        .await;
+    browser.click("#refresh-experiments").await;
+    browser
+        .wait_for(
+            "document.querySelectorAll('#experiments tbody tr').length === 1",
+            10.0,
+        )
+        .await;
+    let row = browser
+        .eval("document.querySelector('#experiments tbody tr').textContent")
+        .await;
+    assert!(
+        row.as_str().unwrap().contains(&format!("{successes} (")),
+        "{row}"
+    );
+    browser.click("#experiments tbody button").await;
+    browser
+        .wait_for(
+            "document.querySelectorAll('#trial-list button').length === 4",
+            10.0,
+        )
+        .await;
+    browser.click("#trial-list button").await;
+    browser
+        .wait_for(
+            "hymasViewer.mode === 'replay' && hymasViewer.scene && hymasViewer.scene.trial",
+            30.0,
+        )
+        .await;
+    let verdict = browser
+        .eval("document.getElementById('verdict').textContent")
+        .await;
+    assert!(
+        verdict
+            .as_str()
+            .unwrap()
+            .starts_with("The re-run reached the stored outcome"),
+        "{verdict}"
+    );
+    let drawn = browser.wait_for("hymasViewer.lastDrawn", 5.0).await;
+    assert_eq!(drawn["robots"][0]["role"].as_str(), Some("attacker"));
+    assert_eq!(drawn["robots"].as_array().unwrap().len(), 3);
+    browser.screenshot("trial").await;
+
+    browser
+        .type_into("#trial-experiment", &outcome.id.to_string())
+        .await;
+    browser.type_into("#trial-index", "99").await;
+    browser.click("#open-trial").await;
+    let error = browser
+        .wait_for("document.getElementById('error').textContent", 10.0)
+        .await;
+    assert!(
+        error.as_str().unwrap().contains("has no trial 99"),
+        "{error}"
+    );
+    browser.close().await;
+}
