@@ -342,9 +342,44 @@ $('refresh-experiments').onclick = async () => {
       button.textContent = 'trials'; button.onclick = () => listTrials(r.id); td.appendChild(button); tr.appendChild(td);
       tbody.appendChild(tr);
     }
+    drawExperimentsChart(rows);
     clearError();
   } catch (e) { showError(e.message); }
 };
+// Success rate of every experiment with its 95% interval, the paper's 59.7% dashed.
+function drawExperimentsChart(rows) {
+  const canvas = $('experiments-chart');
+  canvas.hidden = rows.length === 0;
+  const g = canvas.getContext('2d');
+  const [w, h, left, bottom] = [canvas.width, canvas.height, 30, 30];
+  g.clearRect(0, 0, w, h);
+  g.font = '10px sans-serif';
+  g.fillStyle = '#333';
+  const y = (rate) => h - bottom - rate * (h - bottom - 10);
+  for (const tick of [0, 0.5, 1]) g.fillText(`${tick * 100}%`, 0, y(tick) + 3);
+  const slot = (w - left) / Math.max(rows.length, 1);
+  rows.forEach((r, k) => {
+    const x = left + k * slot;
+    g.fillStyle = '#4682b4';
+    g.fillRect(x + slot * 0.15, y(r.rate.rate), slot * 0.7, y(0) - y(r.rate.rate));
+    g.strokeStyle = '#000';
+    g.beginPath();
+    g.moveTo(x + slot / 2, y(r.rate.ci95_low));
+    g.lineTo(x + slot / 2, y(r.rate.ci95_high));
+    g.stroke();
+    g.fillStyle = '#333';
+    g.fillText(`${r.id} ${r.policy}`.slice(0, Math.max(3, Math.floor(slot / 6))), x + 2, h - bottom + 12);
+  });
+  g.setLineDash([4, 3]);
+  g.strokeStyle = '#c00';
+  g.beginPath();
+  g.moveTo(left, y(0.597));
+  g.lineTo(w, y(0.597));
+  g.stroke();
+  g.setLineDash([]);
+  V.experimentBars = rows.length;
+}
+
 async function listTrials(id) {
   try {
     const rows = await getJson(`/api/experiments/${id}/trials`);

@@ -304,6 +304,12 @@ async fn stored_trials_re_run_on_the_page_and_experiments_list_their_rates() {
         row.as_str().unwrap().contains(&format!("{successes} (")),
         "{row}"
     );
+    let bars = browser.eval("window.hymasViewer.experimentBars").await;
+    assert_eq!(
+        bars,
+        serde_json::json!(1),
+        "the chart draws one bar per experiment"
+    );
     browser.click("#experiments tbody button").await;
     browser
         .wait_for(
