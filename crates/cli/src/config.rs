@@ -15,6 +15,8 @@ pub struct Config {
     pub sim: hymas_sim::SimConfig,
     /// The shooting experiment's protocol.
     pub shoot: hymas_lab::ShootConfig,
+    /// The soccer team and its matches.
+    pub team: hymas_team::TeamConfig,
 }
 
 impl Config {
@@ -40,6 +42,7 @@ impl Config {
         };
         config.sim.validate().map_err(|e| invalid(&e))?;
         config.shoot.validate().map_err(|e| invalid(&e))?;
+        config.team.validate().map_err(|e| invalid(&e))?;
         Ok(config)
     }
 }

@@ -4,6 +4,7 @@
 mod bench_cmd;
 mod config;
 mod league_args;
+mod match_cmd;
 mod rbf_cmd;
 mod roles_cmd;
 mod shoot_cmd;
@@ -46,6 +47,8 @@ enum Command {
     /// Train and use Gaussian RBF networks.
     #[command(subcommand)]
     Rbf(rbf_cmd::RbfCommand),
+    /// Play a robot-soccer match (or a seeded series): hymas or simple on each side.
+    Match(match_cmd::MatchArgs),
 }
 
 fn main() -> ExitCode {
@@ -68,5 +71,6 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Roles(command) => roles_cmd::run(command),
         Command::Shoot(command) => shoot_cmd::run(command, &config),
         Command::Rbf(command) => rbf_cmd::run(command),
+        Command::Match(args) => match_cmd::run(args, &config),
     }
 }

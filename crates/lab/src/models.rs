@@ -226,10 +226,29 @@ impl ShotModel {
             .unwrap_or(0.0)
     }
 
-    fn candidates(view: &ShotView) -> impl Iterator<Item = f64> + '_ {
-        let (low, high) = view.mouth;
-        let n = Self::CANDIDATES;
-        (0..n).map(move |k| low + (high - low) * k as f64 / (n - 1) as f64)
+    /// The shot angle for `features` with the goal mouth spanning `mouth`. rbf-paper: the
+    /// network's angle, kept inside the goal mouth (a regression can aim past a post; the
+    /// attacker never shoots at the wall on purpose). rbf-success: the candidate with the
+    /// highest predicted probability.
+    pub fn angle_for(&self, features: ShotFeatures, mouth: (f64, f64)) -> f64 {
+        match self.kind {
+            ModelKind::RbfPaper => self
+                .network
+                .predict_one(&features.to_array())
+                .map(|y| y[0].clamp(mouth.0, mouth.1))
+                .unwrap_or(0.0),
+            ModelKind::RbfSuccess => {
+                let (low, high) = mouth;
+                let n = Self::CANDIDATES;
+                (0..n)
+                    .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
+                    .map(|angle| (angle, self.success_probability(features, angle, mouth)))
+                    .fold((0.0, f64::NEG_INFINITY), |best, c| {
+                        if c.1 > best.1 { c } else { best }
+                    })
+                    .0
+            }
+        }
     }
 }
 
@@ -238,30 +257,19 @@ impl ShotPolicy for ShotModel {
         self.kind.name()
     }
 
-    /// rbf-paper: the network's angle, kept inside the goal mouth (a regression can aim
-    /// past a post; the attacker never shoots at the wall on purpose). rbf-success: the
-    /// candidate with the highest predicted probability.
     fn choose(&self, view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {
-        match self.kind {
-            ModelKind::RbfPaper => self
-                .network
-                .predict_one(&view.features.to_array())
-                .map(|y| y[0].clamp(view.mouth.0, view.mouth.1))
-                .unwrap_or(0.0),
-            ModelKind::RbfSuccess => {
-                Self::candidates(view)
-                    .map(|angle| {
-                        (
-                            angle,
-                            self.success_probability(view.features, angle, view.mouth),
-                        )
-                    })
-                    .fold((0.0, f64::NEG_INFINITY), |best, c| {
-                        if c.1 > best.1 { c } else { best }
-                    })
-                    .0
-            }
-        }
+        self.angle_for(view.features, view.mouth)
+    }
+}
+
+/// The match attacker asks the same model (`hymas match --shot-model`).
+impl hymas_team::ShotDecision for ShotModel {
+    fn name(&self) -> &str {
+        self.kind.name()
+    }
+
+    fn shot_angle(&self, features: ShotFeatures, mouth: (f64, f64)) -> f64 {
+        self.angle_for(features, mouth)
     }
 }
 

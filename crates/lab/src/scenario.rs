@@ -7,8 +7,9 @@
 
 use std::f64::consts::PI;
 
-use hymas_sim::{FieldGeometry, Pose, RobotType, Side, wrap_angle};
-use hymas_team::{angle_between, heading_to};
+use hymas_sim::{FieldGeometry, Pose, RobotType, Side};
+pub use hymas_team::{ShotFeatures, goal_mouth, shot_heading};
+use hymas_team::heading_to;
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
@@ -141,60 +142,6 @@ pub struct Scenario {
     pub defenders: [Pose; 2],
     /// Each defender's turn A at Step 3 (rad).
     pub turns: [f64; 2],
-}
-
-/// The ball-to-defender distances and angles <d1, theta_d1, d2, theta_d2> of the paper.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ShotFeatures {
-    /// Ball to defender 1 (m).
-    pub d1: f64,
-    /// Angle of defender 1 from the ball-to-goal direction (rad).
-    pub theta_d1: f64,
-    /// Ball to defender 2 (m).
-    pub d2: f64,
-    /// Angle of defender 2 (rad).
-    pub theta_d2: f64,
-}
-
-impl ShotFeatures {
-    /// The features of defenders at `defenders` seen from a ball at `ball`.
-    pub fn measure(field: &FieldGeometry, ball: [f64; 2], defenders: [[f64; 2]; 2]) -> Self {
-        let axis = heading_to(ball, field.goal_center(Side::Right));
-        let polar = |p: [f64; 2]| {
-            let d = (p[0] - ball[0]).hypot(p[1] - ball[1]);
-            (d, angle_between(axis, heading_to(ball, p)))
-        };
-        let (d1, theta_d1) = polar(defenders[0]);
-        let (d2, theta_d2) = polar(defenders[1]);
-        Self {
-            d1,
-            theta_d1,
-            d2,
-            theta_d2,
-        }
-    }
-
-    /// As an input vector, in the paper's order.
-    pub fn to_array(self) -> [f64; 4] {
-        [self.d1, self.theta_d1, self.d2, self.theta_d2]
-    }
-}
-
-/// The goal mouth as seen from `ball`: the shot angles (rad, from the ball-to-goal-centre
-/// direction) toward each post, inset by the ball's radius so a shot inside it passes
-/// between the posts. Returns (clockwise end, counter-clockwise end).
-pub fn goal_mouth(field: &FieldGeometry, ball: [f64; 2], ball_radius: f64) -> (f64, f64) {
-    let [gx, gy] = field.goal_center(Side::Right);
-    let axis = heading_to(ball, [gx, gy]);
-    let inset = field.goal_width / 2.0 - ball_radius;
-    let low = angle_between(axis, heading_to(ball, [gx, gy - inset]));
-    let high = angle_between(axis, heading_to(ball, [gx, gy + inset]));
-    (low, high)
-}
-
-/// The shot direction in the field frame for shot angle `theta_s` from `ball`.
-pub fn shot_heading(field: &FieldGeometry, ball: [f64; 2], theta_s: f64) -> f64 {
-    wrap_angle(heading_to(ball, field.goal_center(Side::Right)) + theta_s)
 }
 
 impl Scenario {

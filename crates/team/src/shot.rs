@@ -1,0 +1,101 @@
+//! The shooting decision's geometry (Sec. 4.3): the ball-to-defender features the paper's
+//! network reads, the goal mouth seen from the ball, and the trait a learned model
+//! implements so the attacker can ask it for a shot angle. Angles are measured toward the
+//! right-hand goal; a team attacking the left goal turns the field by half a turn first.
+
+use hymas_sim::{FieldGeometry, Side, wrap_angle};
+use serde::{Deserialize, Serialize};
+
+use crate::drive::{angle_between, heading_to};
+
+/// Chooses the shot angle theta_s (rad, from the ball-to-goal-centre direction) for a
+/// situation; `hymas-lab`'s trained `ShotModel` implements it.
+pub trait ShotDecision: Send + Sync {
+    /// The policy's name, for reports.
+    fn name(&self) -> &str;
+    /// The angle to shoot at, inside `mouth` (clockwise end, counter-clockwise end).
+    fn shot_angle(&self, features: ShotFeatures, mouth: (f64, f64)) -> f64;
+}
+
+/// The geometric rule used when no model is given: aim at the middle of the widest gap
+/// between the posts and the two defenders, as seen from the ball.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GeometricShot;
+
+impl ShotDecision for GeometricShot {
+    fn name(&self) -> &str {
+        "geometric"
+    }
+
+    fn shot_angle(&self, features: ShotFeatures, mouth: (f64, f64)) -> f64 {
+        let mut edges = vec![mouth.0, mouth.1];
+        for theta in [features.theta_d1, features.theta_d2] {
+            if theta > mouth.0 && theta < mouth.1 {
+                edges.push(theta);
+            }
+        }
+        edges.sort_by(f64::total_cmp);
+        let (mut best, mut width) = ((mouth.0 + mouth.1) / 2.0, f64::NEG_INFINITY);
+        for pair in edges.windows(2) {
+            if pair[1] - pair[0] > width {
+                width = pair[1] - pair[0];
+                best = (pair[0] + pair[1]) / 2.0;
+            }
+        }
+        best
+    }
+}
+
+/// The ball-to-defender distances and angles <d1, theta_d1, d2, theta_d2> of the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ShotFeatures {
+    /// Ball to defender 1 (m).
+    pub d1: f64,
+    /// Angle of defender 1 from the ball-to-goal direction (rad).
+    pub theta_d1: f64,
+    /// Ball to defender 2 (m).
+    pub d2: f64,
+    /// Angle of defender 2 (rad).
+    pub theta_d2: f64,
+}
+
+impl ShotFeatures {
+    /// The features of defenders at `defenders` seen from a ball at `ball`.
+    pub fn measure(field: &FieldGeometry, ball: [f64; 2], defenders: [[f64; 2]; 2]) -> Self {
+        let axis = heading_to(ball, field.goal_center(Side::Right));
+        let polar = |p: [f64; 2]| {
+            let d = (p[0] - ball[0]).hypot(p[1] - ball[1]);
+            (d, angle_between(axis, heading_to(ball, p)))
+        };
+        let (d1, theta_d1) = polar(defenders[0]);
+        let (d2, theta_d2) = polar(defenders[1]);
+        Self {
+            d1,
+            theta_d1,
+            d2,
+            theta_d2,
+        }
+    }
+
+    /// As an input vector, in the paper's order.
+    pub fn to_array(self) -> [f64; 4] {
+        [self.d1, self.theta_d1, self.d2, self.theta_d2]
+    }
+}
+
+/// The goal mouth as seen from `ball`: the shot angles (rad, from the ball-to-goal-centre
+/// direction) toward each post, inset by the ball's radius so a shot inside it passes
+/// between the posts. Returns (clockwise end, counter-clockwise end).
+pub fn goal_mouth(field: &FieldGeometry, ball: [f64; 2], ball_radius: f64) -> (f64, f64) {
+    let [gx, gy] = field.goal_center(Side::Right);
+    let axis = heading_to(ball, [gx, gy]);
+    let inset = field.goal_width / 2.0 - ball_radius;
+    let low = angle_between(axis, heading_to(ball, [gx, gy - inset]));
+    let high = angle_between(axis, heading_to(ball, [gx, gy + inset]));
+    (low, high)
+}
+
+/// The shot direction in the field frame for shot angle `theta_s` from `ball`.
+pub fn shot_heading(field: &FieldGeometry, ball: [f64; 2], theta_s: f64) -> f64 {
+    wrap_angle(heading_to(ball, field.goal_center(Side::Right)) + theta_s)
+}
