@@ -84,11 +84,11 @@ initial_strategy = "balanced"
 
 [[strategy]]
 name = "balanced"
-tasks = ["goalkeeper", "attacker", "defender", "supporter", "sweeper", "wing"]
+tasks = ["goalkeeper", "attacker", "defender", "supporter", "sweeper"]
 
 [[strategy]]
 name = "attack"
-tasks = ["goalkeeper", "attacker", "supporter", "wing", "defender", "sweeper"]
+tasks = ["goalkeeper", "attacker", "supporter", "wing", "defender"]
 
 [[strategy]]
 name = "defend"

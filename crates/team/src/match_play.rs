@@ -267,6 +267,8 @@ pub struct MatchSetup {
     pub noise: f64,
     /// Whether role assignment uses hysteresis (the team's switching bonus).
     pub hysteresis: bool,
+    /// Worker threads of each hymas team's lockstep runtime; results do not depend on it.
+    pub threads: usize,
 }
 
 impl MatchSetup {
@@ -285,6 +287,7 @@ impl MatchSetup {
             latency: 0.0,
             noise: 1.0,
             hysteresis: true,
+            threads: 1,
         }
     }
 
@@ -396,6 +399,7 @@ struct HymasState {
     assignment: Vec<(hymas_agents::RobotId, String)>,
     pending: Vec<(u8, Option<String>, f64)>,
     paths: Vec<PlannedPath>,
+    decisions: Vec<String>,
 }
 
 enum Brain {
@@ -550,7 +554,7 @@ impl Match {
             ..LinkFaults::lossy(setup.loss, setup.seed.wrapping_mul(31).wrapping_add(salt))
         };
         let transport = InProcess::with_faults(faults)?;
-        let mut runtime = Lockstep::new(Port::default(), Box::new(transport), dt, 1)?;
+        let mut runtime = Lockstep::new(Port::default(), Box::new(transport), dt, setup.threads.max(1))?;
         let mut members = Vec::new();
         for k in 0..setup.team_size {
             let id = RobotId::new(colour, k as u8);
@@ -585,6 +589,7 @@ impl Match {
             assignment: Vec::new(),
             pending: Vec::new(),
             paths: Vec::new(),
+            decisions: Vec::new(),
         })
     }
 
@@ -601,6 +606,9 @@ impl Match {
         let radius = robot_type.size / 2.0 * std::f64::consts::SQRT_2;
         let reasoning_config = ReasoningConfig {
             radius,
+            // Soccer robots cross a metre in a second: look 0.6 s ahead, not the default 2 s,
+            // or every teammate's path conflicts with every other.
+            horizon: 0.6,
             ..ReasoningConfig::default()
         };
         let mut reasoning = ReasoningAgent::new(
@@ -823,7 +831,8 @@ impl Match {
         }
         self.world.place_ball([0.0, 0.0], [0.0, 0.0])?;
         self.world.reset_referee();
-        self.model.reset();
+        // The world model is kept: each placed robot and the ball jump, and a jump restarts
+        // that track alone.
         self.last_touch = None;
         Ok(())
     }
@@ -860,7 +869,13 @@ impl Match {
         }
         let record = h.runtime.step();
         h.paths.clear();
+        h.decisions.clear();
         for agent in &record.agents {
+            if want_frame {
+                for d in &agent.decisions {
+                    h.decisions.push(format!("{team} {}: {d}", agent.id));
+                }
+            }
             match agent.id {
                 AgentId::Master => h.assignment.clone_from(&agent.assignment),
                 AgentId::Reasoning(r) if agent.alive => {
@@ -1048,9 +1063,10 @@ impl Match {
                     }
                 }
                 annotations.paths.extend(h.paths.iter().cloned());
+                annotations.notes.extend(h.decisions.iter().cloned());
             }
         }
-        annotations.notes = std::mem::take(&mut self.notes);
+        annotations.notes.append(&mut self.notes);
         Ok(Some(ReplayFrame {
             state: output.state,
             vision: output.vision,

@@ -58,7 +58,7 @@ pub fn role_point(view: &GameView, role: &str, number: u8) -> [f64; 2] {
         "sweeper" => [own[0] + s * 0.45, clamp_y(ball[1] * 0.4, 0.1)],
         "supporter" => {
             let side = if ball[1] > 0.0 { -1.0 } else { 1.0 };
-            [clamp_x(ball[0] - s * 0.3), clamp_y(ball[1] + side * 0.35, 0.1)]
+            [clamp_x(ball[0] - s * 0.25), clamp_y(ball[1] + side * 0.2, 0.1)]
         }
         "wing" => {
             let side = if ball[1] > 0.0 { -1.0 } else { 1.0 };
@@ -130,7 +130,21 @@ pub fn go_to_pose(pose: Pose, limits: &DriveLimits, skill: &'static str, stage: 
 pub fn shoot_through(view: &GameView, pose: Pose, limits: &DriveLimits, direction: f64) -> SkillTarget {
     let ball = lead_ball(view, pose, limits);
     let (dy, dx) = direction.sin_cos();
-    let behind = [ball[0] - dx * BEHIND, ball[1] - dy * BEHIND];
+    let wanted = [ball[0] - dx * BEHIND, ball[1] - dy * BEHIND];
+    // Against a wall or in a corner the spot behind the ball is off the field: stand at the
+    // nearest spot on it and push the ball away from there instead (along the wall).
+    let f = &view.field;
+    let m = 0.045;
+    let behind = [
+        wanted[0].clamp(-f.length / 2.0 + m, f.length / 2.0 - m),
+        wanted[1].clamp(-f.width / 2.0 + m, f.width / 2.0 - m),
+    ];
+    let direction = if behind == wanted || (behind[0] - ball[0]).hypot(behind[1] - ball[1]) < 0.01 {
+        direction
+    } else {
+        heading_to(behind, ball)
+    };
+    let (dy, dx) = direction.sin_cos();
     let to_ball = heading_to(pose.position(), ball);
     let offset = (pose.x - behind[0]).hypot(pose.y - behind[1]);
     // Behind the ball: the robot is on the far side of it from the goal, facing along.
@@ -233,9 +247,14 @@ pub fn role_skill(
         Some("goalkeeper") => keep_goal(view, pose, limits),
         Some("attacker") => attack(view, pose, limits, shot),
         Some(r @ ("defender" | "sweeper")) => block(view, pose, limits, role_point(view, r, number)),
+        // Supporters stand where a lost duel sends the ball and play it when it comes.
         Some(r @ ("supporter" | "wing")) => {
-            let spot = role_point(view, r, number);
-            go_to_pose(Pose::new(spot[0], spot[1], heading_to(spot, view.ball_position())), limits, "support", 0)
+            let mut target = block(view, pose, limits, role_point(view, r, number));
+            if target.skill == "position" {
+                target.skill = "support";
+            }
+            target.stage = 0;
+            target
         }
         _ => SkillTarget {
             skill: "hold",
@@ -251,23 +270,71 @@ pub struct SoccerPolicy {
     view: SharedView,
     number: u8,
     shot: Arc<dyn ShotDecision>,
+    /// Where the ball was, and since when, while this robot stayed at it.
+    contest: Option<([f64; 2], f64)>,
+    /// Backing off from a deadlock until this time (s).
+    back_off_until: f64,
 }
+
+/// A robot at the ball for this long (s) without the ball moving is deadlocked (pinned
+/// against a wall or an opponent) and backs off for [`BACK_OFF`] seconds.
+const DEADLOCK: f64 = 1.0;
+const BACK_OFF: f64 = 0.6;
 
 impl SoccerPolicy {
     /// The policy of robot `number`, shooting with `shot`.
     pub fn new(view: SharedView, number: u8, shot: Arc<dyn ShotDecision>) -> Self {
-        Self { view, number, shot }
+        Self {
+            view,
+            number,
+            shot,
+            contest: None,
+            back_off_until: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Dynamic knowledge the skills lack: a robot that has pushed a ball going nowhere for
+    /// a second (pinned in a corner or against an opponent) backs off, toward the field's
+    /// centre, and comes again.
+    fn deadlock(&mut self, view: &GameView, pose: Pose) -> Option<Pose> {
+        let ball = view.ball_position();
+        let f = &view.field;
+        let by_wall = ball[0].abs() > f.length / 2.0 - 0.08 || ball[1].abs() > f.width / 2.0 - 0.08;
+        let near = by_wall && (ball[0] - pose.x).hypot(ball[1] - pose.y) < 0.15;
+        if view.time < self.back_off_until {
+            let away = heading_to(ball, [0.0, 0.0]);
+            let (dy, dx) = away.sin_cos();
+            let p = [ball[0] + dx * 0.2, ball[1] + dy * 0.2];
+            return Some(Pose::new(p[0], p[1], heading_to(p, ball)));
+        }
+        match self.contest {
+            Some((anchor, since)) if near && (anchor[0] - ball[0]).hypot(anchor[1] - ball[1]) < 0.04 => {
+                if view.time - since > DEADLOCK {
+                    self.back_off_until = view.time + BACK_OFF;
+                    self.contest = None;
+                }
+            }
+            _ => self.contest = near.then_some((ball, view.time)),
+        }
+        None
     }
 }
 
 impl DecisionLevel for SoccerPolicy {
     fn decide(&mut self, knowledge: &DynamicKnowledge) -> Decision {
-        let view = GameView::read(&self.view);
+        let shared = self.view.clone();
+        let view = GameView::read(&shared);
         let pose = Pose::new(knowledge.pose.x, knowledge.pose.y, knowledge.pose.theta);
         let Some(mate) = view.mate(self.number) else {
             return hold(pose);
         };
-        let target = role_skill(&view, knowledge.role.as_deref(), self.number, pose, &mate.limits, self.shot.as_ref());
+        let mut target = role_skill(&view, knowledge.role.as_deref(), self.number, pose, &mate.limits, self.shot.as_ref());
+        let limits = mate.limits;
+        if matches!(target.skill, "shoot" | "dribble" | "approach_ball" | "clear" | "block")
+            && let Some(back) = self.deadlock(&view, pose)
+        {
+            target = go_to_pose(back, &limits, "back_off", target.stage);
+        }
         let priority = match knowledge.role.as_deref() {
             Some("attacker") => 3,
             Some("goalkeeper") => 2,
@@ -372,7 +439,7 @@ impl PlanningLevel for FieldPlanner {
         }
         let view = GameView::read(&self.view);
         let mut obstacles: Vec<([f64; 2], f64)> = Vec::new();
-        let pushing = matches!(decision.skill.as_str(), "shoot" | "dribble" | "clear" | "block");
+        let pushing = matches!(decision.skill.as_str(), "shoot" | "dribble" | "clear" | "block" | "approach_ball");
         for m in view.mates.iter().filter(|m| m.number != self.number) {
             obstacles.push((m.estimate.pose.position(), self.clearance));
         }
