@@ -18,6 +18,72 @@ pub enum BenchCommand {
     /// Wall time of the shooting experiment on every core: 1000 collection trials, and the
     /// whole `shoot reproduce` (without the oracle) into a scratch database.
     Shoot(ShootBenchArgs),
+    /// Wall time of a 5-minute 5v5 middle-league match, hymas (blue) against simple
+    /// (yellow), on one thread.
+    Match(MatchBenchArgs),
+}
+
+/// Flags of `hymas bench match`.
+#[derive(Debug, Args)]
+pub struct MatchBenchArgs {
+    /// Matches to time (seeds 1..=rounds); the median is reported.
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    rounds: u32,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct MatchBenchReport {
+    rounds: u32,
+    simulated_seconds: f64,
+    median_wall_seconds: f64,
+    min_wall_seconds: f64,
+    max_wall_seconds: f64,
+    realtime_factor: f64,
+}
+
+fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
+    let mut times = Vec::new();
+    let mut simulated = 0.0;
+    for seed in 1..=u64::from(args.rounds) {
+        let setup = hymas_team::MatchSetup::new(League::Middle, 5, seed);
+        let game = hymas_team::Match::new(
+            &config.sim,
+            &config.team,
+            &setup,
+            std::sync::Arc::new(hymas_team::GeometricShot),
+        )?;
+        let started = Instant::now();
+        let report = game.play()?;
+        times.push(started.elapsed().as_secs_f64());
+        simulated = report.seconds;
+    }
+    times.sort_by(f64::total_cmp);
+    let median = times[times.len() / 2];
+    let report = MatchBenchReport {
+        rounds: args.rounds,
+        simulated_seconds: simulated,
+        median_wall_seconds: median,
+        min_wall_seconds: times[0],
+        max_wall_seconds: times[times.len() - 1],
+        realtime_factor: simulated / median,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!(
+            "5-minute 5v5 match, hymas vs simple, one thread, {} rounds: median {:.3} s \
+             (min {:.3}, max {:.3}), {:.0}x real time",
+            report.rounds,
+            report.median_wall_seconds,
+            report.min_wall_seconds,
+            report.max_wall_seconds,
+            report.realtime_factor
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Flags of `hymas bench shoot`.
@@ -127,6 +193,7 @@ pub fn run(command: BenchCommand, config: &Config) -> anyhow::Result<ExitCode> {
     match command {
         BenchCommand::Sim(args) => sim_bench(args, config),
         BenchCommand::Shoot(args) => shoot_bench(args, config),
+        BenchCommand::Match(args) => match_bench(args, config),
     }
 }
 

@@ -67,14 +67,25 @@ pub struct MatchArgs {
 }
 
 /// The setup and shooting decision from the flags.
-pub fn setup(args: &MatchArgs, config: &Config) -> anyhow::Result<(MatchSetup, Arc<dyn ShotDecision>)> {
+pub fn setup(
+    args: &MatchArgs,
+    config: &Config,
+) -> anyhow::Result<(MatchSetup, Arc<dyn ShotDecision>)> {
     let (league, team_size) = args.league.resolve(&config.sim);
     let mut setup = MatchSetup::new(league, team_size, args.seed);
     setup.minutes = args.minutes;
     setup.blue = args.blue.parse::<TeamKind>().context("--blue")?;
     setup.yellow = args.yellow.parse::<TeamKind>().context("--yellow")?;
-    setup.failures = args.fail.iter().map(|s| s.parse::<Failure>()).collect::<Result<_, _>>()?;
-    setup.joins = args.join.iter().map(|s| s.parse::<Join>()).collect::<Result<_, _>>()?;
+    setup.failures = args
+        .fail
+        .iter()
+        .map(|s| s.parse::<Failure>())
+        .collect::<Result<_, _>>()?;
+    setup.joins = args
+        .join
+        .iter()
+        .map(|s| s.parse::<Join>())
+        .collect::<Result<_, _>>()?;
     setup.loss = args.loss;
     setup.latency = parse_duration(&args.latency, "--latency")?;
     setup.noise = args.noise;
@@ -163,7 +174,10 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             line("blue possession", series.blue_possession);
             line("blue shots", series.blue_shots);
             line("yellow shots", series.yellow_shots);
-            line("blue role changes / min", series.blue_role_changes_per_minute);
+            line(
+                "blue role changes / min",
+                series.blue_role_changes_per_minute,
+            );
             println!(
                 "blue wins {}, draws {}, losses {}",
                 series.wins, series.draws, series.losses
@@ -180,10 +194,14 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("--record {}", path.display()))?;
         while !game.is_over() {
             if let Some(frame) = game.step(true)? {
-                writer.frame(&frame).with_context(|| format!("--record {}", path.display()))?;
+                writer
+                    .frame(&frame)
+                    .with_context(|| format!("--record {}", path.display()))?;
             }
         }
-        writer.finish().with_context(|| format!("--record {}", path.display()))?;
+        writer
+            .finish()
+            .with_context(|| format!("--record {}", path.display()))?;
         game.report()
     } else {
         game.play()?
@@ -194,7 +212,12 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     }
     println!(
         "{} (blue) {} - {} {} (yellow), {:.0} s, seed {}",
-        report.blue.team, report.blue.goals, report.yellow.goals, report.yellow.team, report.seconds, report.seed
+        report.blue.team,
+        report.blue.goals,
+        report.yellow.goals,
+        report.yellow.team,
+        report.seconds,
+        report.seed
     );
     for (name, side) in [("blue", &report.blue), ("yellow", &report.yellow)] {
         println!(
@@ -208,7 +231,10 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             println!("        role of a failed robot held by another after {latency:.3} s");
         }
         for (number, role) in &side.joined {
-            println!("        robot {number} joined: {}", role.as_deref().unwrap_or("no role"));
+            println!(
+                "        robot {number} joined: {}",
+                role.as_deref().unwrap_or("no role")
+            );
         }
     }
     for (time, team) in &report.goals {

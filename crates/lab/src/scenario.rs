@@ -8,8 +8,8 @@
 use std::f64::consts::PI;
 
 use hymas_sim::{FieldGeometry, Pose, RobotType, Side};
-pub use hymas_team::{ShotFeatures, goal_mouth, shot_heading};
 use hymas_team::heading_to;
+pub use hymas_team::{ShotFeatures, goal_mouth, shot_heading};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 

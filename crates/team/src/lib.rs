@@ -43,15 +43,13 @@ pub use knowledge::{
     soccer_tasks,
 };
 pub use match_play::{
-    Failure, Join, Match, MatchReport, MatchSetup, SideReport, TeamConfig, TeamKind,
-    parse_duration,
+    Failure, Join, Match, MatchReport, MatchSetup, SideReport, TeamConfig, TeamKind, parse_duration,
 };
 pub use series::MeanInterval;
 pub use shot::{GeometricShot, ShotDecision, ShotFeatures, goal_mouth, shot_heading};
 pub use skills::{
-    FieldPlanner, SkillTarget, SoccerController, SoccerPolicy, attack, block, drive_to,
-    go_to_pose, keep_goal, plan_path, role_point, role_skill, shoot_through, shot_direction,
-    to_agents, to_sim,
+    FieldPlanner, SkillTarget, SoccerController, SoccerPolicy, attack, block, drive_to, go_to_pose,
+    keep_goal, plan_path, role_point, role_skill, shoot_through, shot_direction, to_agents, to_sim,
 };
 pub use view::{GameView, Mate, SharedView};
 pub use world_model::{FilterConfig, RobotEstimate, WorldModel};

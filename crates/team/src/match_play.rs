@@ -435,6 +435,8 @@ pub struct Match {
     lineup: Lineup,
     notes: Vec<String>,
     join_type: String,
+    /// Events at or before this time (s) have fired.
+    fired: f64,
 }
 
 fn side_index(team: Team) -> usize {
@@ -456,7 +458,9 @@ impl Match {
         team.validate()?;
         let mut sim = sim.clone();
         for (name, t) in &team.robot_types {
-            sim.robot_types.entry(name.clone()).or_insert_with(|| t.clone());
+            sim.robot_types
+                .entry(name.clone())
+                .or_insert_with(|| t.clone());
         }
         sim.vision.noise_scale *= setup.noise;
         sim.battery.enabled |= team.batteries;
@@ -467,8 +471,12 @@ impl Match {
             blue: types.clone(),
             yellow: types,
         };
-        sim.robot_type(&team.join_type)
-            .map_err(|_| parameter("team.join_type", format!("unknown robot type \"{}\"", team.join_type)))?;
+        sim.robot_type(&team.join_type).map_err(|_| {
+            parameter(
+                "team.join_type",
+                format!("unknown robot type \"{}\"", team.join_type),
+            )
+        })?;
         let world = World::new(&sim, setup.league, &lineup, setup.seed)?;
         let field = world.field().clone();
         let ball_radius = sim.ball.radius;
@@ -498,7 +506,14 @@ impl Match {
                 TeamKind::Hymas => {
                     let salt = if team_colour == Team::Blue { 1 } else { 2 };
                     Brain::Hymas(Box::new(Self::hymas_side(
-                        &world, team, setup, team_colour, &view, &shot, dt, salt,
+                        &world,
+                        team,
+                        setup,
+                        team_colour,
+                        &view,
+                        &shot,
+                        dt,
+                        salt,
                     )?))
                 }
             };
@@ -516,7 +531,10 @@ impl Match {
                 failed: Vec::new(),
             })
         };
-        let sides = [make_side(Team::Blue, setup.blue)?, make_side(Team::Yellow, setup.yellow)?];
+        let sides = [
+            make_side(Team::Blue, setup.blue)?,
+            make_side(Team::Yellow, setup.yellow)?,
+        ];
         Ok(Self {
             setup: setup.clone(),
             model: WorldModel::new(filter),
@@ -533,6 +551,7 @@ impl Match {
             lineup,
             notes: Vec::new(),
             join_type: team.join_type.clone(),
+            fired: f64::NEG_INFINITY,
         })
     }
 
@@ -554,11 +573,19 @@ impl Match {
             ..LinkFaults::lossy(setup.loss, setup.seed.wrapping_mul(31).wrapping_add(salt))
         };
         let transport = InProcess::with_faults(faults)?;
-        let mut runtime = Lockstep::new(Port::default(), Box::new(transport), dt, setup.threads.max(1))?;
+        let mut runtime = Lockstep::new(
+            Port::default(),
+            Box::new(transport),
+            dt,
+            setup.threads.max(1),
+        )?;
         let mut members = Vec::new();
         for k in 0..setup.team_size {
             let id = RobotId::new(colour, k as u8);
-            members.push((hymas_agents::RobotId(k as u32), ability_matrices(world.robot_type(id)?)?));
+            members.push((
+                hymas_agents::RobotId(k as u32),
+                ability_matrices(world.robot_type(id)?)?,
+            ));
         }
         let knowledge = TeamKnowledge {
             abilities: soccer_abilities()?,
@@ -566,7 +593,11 @@ impl Match {
             members,
         };
         let config = MasterConfig {
-            switching_bonus: if setup.hysteresis { team.switching_bonus } else { 0.0 },
+            switching_bonus: if setup.hysteresis {
+                team.switching_bonus
+            } else {
+                0.0
+            },
             max_team: team.max_team,
             ..MasterConfig::default()
         };
@@ -688,7 +719,11 @@ impl Match {
     /// The master's current assignment of `team` (hymas only).
     pub fn assignment(&self, team: Team) -> Vec<(u8, String)> {
         match &self.sides[side_index(team)].brain {
-            Brain::Hymas(h) => h.assignment.iter().map(|(r, t)| (r.0 as u8, t.clone())).collect(),
+            Brain::Hymas(h) => h
+                .assignment
+                .iter()
+                .map(|(r, t)| (r.0 as u8, t.clone()))
+                .collect(),
             Brain::Simple { .. } => Vec::new(),
         }
     }
@@ -733,7 +768,10 @@ impl Match {
             self.goals.iter().filter(|g| g.1 == Team::Yellow).count() as u32,
         ];
         for (k, side) in self.sides.iter().enumerate() {
-            let mut view = side.view.write().unwrap_or_else(std::sync::PoisonError::into_inner);
+            let mut view = side
+                .view
+                .write()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
             view.time = time;
             view.time_left = time_left;
             view.defends = self.world.defended_side(side.team);
@@ -743,7 +781,9 @@ impl Match {
             view.opponents.clear();
             for (id, estimate) in self.model.robots() {
                 if id.team == side.team {
-                    let Some(truth) = state.robot(id) else { continue };
+                    let Some(truth) = state.robot(id) else {
+                        continue;
+                    };
                     let Some(&limits) = side.limits.get(&id.number) else {
                         continue;
                     };
@@ -762,8 +802,23 @@ impl Match {
     }
 
     fn apply_schedule(&mut self, time: f64) -> Result<()> {
-        let now = |at: f64| at <= time && at > time - self.dt;
-        let failures: Vec<Failure> = self.setup.failures.iter().copied().filter(|f| now(f.at)).collect();
+        // Each scheduled event fires once, at the first cycle at or after its time.
+        let fired = self.fired;
+        let failures: Vec<Failure> = self
+            .setup
+            .failures
+            .iter()
+            .copied()
+            .filter(|f| f.at <= time && f.at > fired)
+            .collect();
+        let joins: Vec<Join> = self
+            .setup
+            .joins
+            .iter()
+            .copied()
+            .filter(|j| j.at <= time && j.at > fired)
+            .collect();
+        self.fired = time;
         for f in failures {
             let id = RobotId::new(f.team, f.number);
             self.world.inject_fault(id, Fault::SwitchedOff)?;
@@ -771,7 +826,8 @@ impl Match {
             side.failed.push(f.number);
             self.notes.push(format!("{id} breaks down"));
             if let Brain::Hymas(h) = &mut side.brain {
-                h.runtime.kill_robot(hymas_agents::RobotId(u32::from(f.number)));
+                h.runtime
+                    .kill_robot(hymas_agents::RobotId(u32::from(f.number)));
                 let role = h
                     .assignment
                     .iter()
@@ -780,7 +836,6 @@ impl Match {
                 h.pending.push((f.number, role, time));
             }
         }
-        let joins: Vec<Join> = self.setup.joins.iter().copied().filter(|j| now(j.at)).collect();
         for j in joins {
             self.join(j.team)?;
         }
@@ -791,7 +846,13 @@ impl Match {
         let side_k = side_index(team);
         let defends = self.world.defended_side(team);
         let field = self.world.field().clone();
-        let count = self.world.state().robots.iter().filter(|r| r.id.team == team).count();
+        let count = self
+            .world
+            .state()
+            .robots
+            .iter()
+            .filter(|r| r.id.team == team)
+            .count();
         // Enter from the touchline of the own half, away from the other robots.
         let x = defends.sign() * field.length * 0.25;
         let y = if count % 2 == 0 { 1.0 } else { -1.0 } * (field.width / 2.0 - 0.08);
@@ -803,7 +864,14 @@ impl Match {
         side.limits.insert(id.number, DriveLimits::of(&robot_type));
         match &mut side.brain {
             Brain::Hymas(h) => {
-                Self::add_robot_agents(&mut h.runtime, &side.view, &self.shot, id.number, &robot_type, true)?;
+                Self::add_robot_agents(
+                    &mut h.runtime,
+                    &side.view,
+                    &self.shot,
+                    id.number,
+                    &robot_type,
+                    true,
+                )?;
                 side.report.joined.push((id.number, None));
             }
             Brain::Simple { homes } => {
@@ -819,7 +887,11 @@ impl Match {
         let state = self.world.state();
         for side in &self.sides {
             let defends = self.world.defended_side(side.team);
-            let n = state.robots.iter().filter(|r| r.id.team == side.team).count();
+            let n = state
+                .robots
+                .iter()
+                .filter(|r| r.id.team == side.team)
+                .count();
             for r in state.robots.iter().filter(|r| r.id.team == side.team) {
                 if side.failed.contains(&r.id.number) {
                     continue;
@@ -837,7 +909,12 @@ impl Match {
         Ok(())
     }
 
-    fn hymas_cycle(side: &mut SideState, model: &WorldModel, time: f64, want_frame: bool) -> Vec<(RobotId, WheelCommand)> {
+    fn hymas_cycle(
+        side: &mut SideState,
+        model: &WorldModel,
+        time: f64,
+        want_frame: bool,
+    ) -> Vec<(RobotId, WheelCommand)> {
         let team = side.team;
         let Brain::Hymas(h) = &mut side.brain else {
             return Vec::new();
@@ -899,14 +976,20 @@ impl Match {
         // Joined robots: their first role.
         for (number, role) in &mut side.report.joined {
             if role.is_none() {
-                *role = h.assignment.iter().find(|(r, _)| r.0 == u32::from(*number)).map(|(_, t)| t.clone());
+                *role = h
+                    .assignment
+                    .iter()
+                    .find(|(r, _)| r.0 == u32::from(*number))
+                    .map(|(_, t)| t.clone());
             }
         }
         // Failed robots: how long until another robot holds their role.
         let assignment = &h.assignment;
         h.pending.retain(|(number, role, at)| {
             let Some(role) = role else { return false };
-            let refilled = assignment.iter().any(|(r, t)| t == role && r.0 != u32::from(*number));
+            let refilled = assignment
+                .iter()
+                .any(|(r, t)| t == role && r.0 != u32::from(*number));
             if refilled {
                 side.report.reassignment_latencies.push(time - at);
             }
@@ -916,7 +999,12 @@ impl Match {
         std::mem::take(&mut port.wheels)
             .into_iter()
             .filter(|(k, _)| !side.failed.contains(&(*k as u8)))
-            .map(|(k, w)| (RobotId::new(team, k as u8), WheelCommand::new(w.left, w.right)))
+            .map(|(k, w)| {
+                (
+                    RobotId::new(team, k as u8),
+                    WheelCommand::new(w.left, w.right),
+                )
+            })
             .collect()
     }
 
@@ -951,9 +1039,19 @@ impl Match {
                 .filter(|o| o.number != m.number)
                 .map(|o| (o.estimate.pose.position(), 0.1))
                 .collect();
-            let path = plan_path(pose.position(), target.position(), &obstacles, view.field.length, view.field.width);
+            let path = plan_path(
+                pose.position(),
+                target.position(),
+                &obstacles,
+                view.field.length,
+                view.field.width,
+            );
             let next = path[0];
-            let waypoint = if path.len() > 1 { Pose::new(next[0], next[1], target.theta) } else { target };
+            let waypoint = if path.len() > 1 {
+                Pose::new(next[0], next[1], target.theta)
+            } else {
+                target
+            };
             let wheels = drive_to(&m.limits, pose, waypoint, m.limits.max_wheel_speed);
             commands.push((RobotId::new(side.team, m.number), wheels));
         }
@@ -971,7 +1069,11 @@ impl Match {
             for side in &mut self.sides {
                 if let Brain::Simple { homes } = &mut side.brain {
                     for home in homes.values_mut() {
-                        *home = Pose::new(-home.x, home.y, hymas_sim::wrap_angle(home.theta + std::f64::consts::PI));
+                        *home = Pose::new(
+                            -home.x,
+                            home.y,
+                            hymas_sim::wrap_angle(home.theta + std::f64::consts::PI),
+                        );
                     }
                 }
             }
@@ -990,7 +1092,10 @@ impl Match {
                 robots: state
                     .robots
                     .iter()
-                    .map(|r| hymas_sim::RobotObservation { id: r.id, pose: r.pose })
+                    .map(|r| hymas_sim::RobotObservation {
+                        id: r.id,
+                        pose: r.pose,
+                    })
                     .collect(),
             };
             self.model.update(time, Some(&frame));
@@ -1015,7 +1120,9 @@ impl Match {
         let mut goal = false;
         for event in &output.events {
             match *event {
-                RefereeEvent::Goal { time, scored_by, .. } => {
+                RefereeEvent::Goal {
+                    time, scored_by, ..
+                } => {
                     self.goals.push((time, scored_by));
                     self.sides[side_index(scored_by)].report.goals += 1;
                     self.notes.push(format!("goal for {scored_by}"));
@@ -1035,7 +1142,8 @@ impl Match {
                     if clear {
                         self.world.place_ball([0.0, 0.0], [0.0, 0.0])?;
                         self.world.reset_referee();
-                        self.notes.push("ball stuck: replaced on the centre spot".to_owned());
+                        self.notes
+                            .push("ball stuck: replaced on the centre spot".to_owned());
                     }
                 }
                 RefereeEvent::Timeout { .. } => {}
@@ -1114,12 +1222,24 @@ mod tests {
         assert_eq!((f.team, f.number, f.at), (Team::Blue, 2, 30.0));
         let j: Join = "yellow@1.5m".parse().unwrap();
         assert_eq!((j.team, j.at), (Team::Yellow, 90.0));
-        for bad in ["blue2@30s", "red:1@3s", "blue:1@NaN", "blue:x@1s", "blue:1@-3s"] {
+        for bad in [
+            "blue2@30s",
+            "red:1@3s",
+            "blue:1@NaN",
+            "blue:x@1s",
+            "blue:1@-3s",
+        ] {
             let e = bad.parse::<Failure>().unwrap_err().to_string();
             assert!(e.starts_with("--fail"), "{e}");
         }
         assert!("hymas".parse::<TeamKind>().is_ok());
-        assert!("robots".parse::<TeamKind>().unwrap_err().to_string().contains("hymas and simple"));
+        assert!(
+            "robots"
+                .parse::<TeamKind>()
+                .unwrap_err()
+                .to_string()
+                .contains("hymas and simple")
+        );
         assert_eq!(parse_duration("20ms", "--latency").unwrap(), 0.02);
     }
 }

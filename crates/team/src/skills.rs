@@ -46,23 +46,36 @@ pub fn role_point(view: &GameView, role: &str, number: u8) -> [f64; 2] {
     let clamp_y = |y: f64, m: f64| y.clamp(-f.width / 2.0 + m, f.width / 2.0 - m);
     let clamp_x = |x: f64| x.clamp(-f.length / 2.0 + 0.08, f.length / 2.0 - 0.08);
     match role {
-        "goalkeeper" => [own[0] + s * 0.06, ball[1].clamp(-f.goal_width / 2.0, f.goal_width / 2.0)],
+        "goalkeeper" => [
+            own[0] + s * 0.06,
+            ball[1].clamp(-f.goal_width / 2.0, f.goal_width / 2.0),
+        ],
         "attacker" => ball,
         "defender" => {
             // On the ball-to-goal line, 40% of the way from the goal, at least 0.3 m out.
             let t = 0.4f64;
             let x = own[0] + (ball[0] - own[0]) * t;
-            let x = if (x - own[0]).abs() < 0.3 { own[0] + s * 0.3 } else { x };
+            let x = if (x - own[0]).abs() < 0.3 {
+                own[0] + s * 0.3
+            } else {
+                x
+            };
             [clamp_x(x), clamp_y(own[1] + (ball[1] - own[1]) * t, 0.1)]
         }
         "sweeper" => [own[0] + s * 0.45, clamp_y(ball[1] * 0.4, 0.1)],
         "supporter" => {
             let side = if ball[1] > 0.0 { -1.0 } else { 1.0 };
-            [clamp_x(ball[0] - s * 0.25), clamp_y(ball[1] + side * 0.2, 0.1)]
+            [
+                clamp_x(ball[0] - s * 0.25),
+                clamp_y(ball[1] + side * 0.2, 0.1),
+            ]
         }
         "wing" => {
             let side = if ball[1] > 0.0 { -1.0 } else { 1.0 };
-            [clamp_x(ball[0] + s * 0.15), clamp_y(side * f.width * 0.3, 0.1)]
+            [
+                clamp_x(ball[0] + s * 0.15),
+                clamp_y(side * f.width * 0.3, 0.1),
+            ]
         }
         _ => view
             .mate(number)
@@ -112,11 +125,21 @@ pub fn block(view: &GameView, pose: Pose, limits: &DriveLimits, spot: [f64; 2]) 
         target.stage = 1;
         return target;
     }
-    go_to_pose(Pose::new(spot[0], spot[1], heading_to(spot, ball)), limits, "position", 0)
+    go_to_pose(
+        Pose::new(spot[0], spot[1], heading_to(spot, ball)),
+        limits,
+        "position",
+        0,
+    )
 }
 
 /// Go to a pose at full speed.
-pub fn go_to_pose(pose: Pose, limits: &DriveLimits, skill: &'static str, stage: usize) -> SkillTarget {
+pub fn go_to_pose(
+    pose: Pose,
+    limits: &DriveLimits,
+    skill: &'static str,
+    stage: usize,
+) -> SkillTarget {
     SkillTarget {
         skill,
         pose,
@@ -127,7 +150,12 @@ pub fn go_to_pose(pose: Pose, limits: &DriveLimits, skill: &'static str, stage: 
 
 /// Approach the ball from behind (relative to `direction`), then drive through it along
 /// `direction`: the push, dribble and shot of a robot without a kicker.
-pub fn shoot_through(view: &GameView, pose: Pose, limits: &DriveLimits, direction: f64) -> SkillTarget {
+pub fn shoot_through(
+    view: &GameView,
+    pose: Pose,
+    limits: &DriveLimits,
+    direction: f64,
+) -> SkillTarget {
     let ball = lead_ball(view, pose, limits);
     let (dy, dx) = direction.sin_cos();
     let wanted = [ball[0] - dx * BEHIND, ball[1] - dy * BEHIND];
@@ -186,7 +214,12 @@ fn lead_ball(view: &GameView, pose: Pose, limits: &DriveLimits) -> [f64; 2] {
 /// The attacker: dribble toward the goal; within shooting range ask `shot` for the angle
 /// (the two opponents nearest the ball are the paper's defenders) and drive through the ball
 /// along it.
-pub fn attack(view: &GameView, pose: Pose, limits: &DriveLimits, shot: &dyn ShotDecision) -> SkillTarget {
+pub fn attack(
+    view: &GameView,
+    pose: Pose,
+    limits: &DriveLimits,
+    shot: &dyn ShotDecision,
+) -> SkillTarget {
     let ball = view.ball_position();
     let goal = view.their_goal();
     let distance = (goal[0] - ball[0]).hypot(goal[1] - ball[1]);
@@ -221,7 +254,9 @@ pub fn shot_direction(view: &GameView, ball: [f64; 2], shot: &dyn ShotDecision) 
     ];
     // Defender 1 is the more clockwise as seen from the ball, as in the experiment.
     let axis = heading_to(b, view.field.goal_center(Side::Right));
-    if angle_between(axis, heading_to(b, defenders[0])) > angle_between(axis, heading_to(b, defenders[1])) {
+    if angle_between(axis, heading_to(b, defenders[0]))
+        > angle_between(axis, heading_to(b, defenders[1]))
+    {
         defenders.swap(0, 1);
     }
     let features = ShotFeatures::measure(&view.field, b, defenders);
@@ -229,9 +264,17 @@ pub fn shot_direction(view: &GameView, ball: [f64; 2], shot: &dyn ShotDecision) 
     // Beside or behind the goal line the mouth can come out reversed: order it.
     let mouth = (mouth.0.min(mouth.1), mouth.0.max(mouth.1));
     let theta_s = shot.shot_angle(features, mouth);
-    let theta_s = if theta_s.is_finite() { theta_s.clamp(mouth.0, mouth.1) } else { 0.0 };
+    let theta_s = if theta_s.is_finite() {
+        theta_s.clamp(mouth.0, mouth.1)
+    } else {
+        0.0
+    };
     let heading = shot_heading(&view.field, b, theta_s);
-    if s > 0.0 { heading } else { wrap_angle(heading + std::f64::consts::PI) }
+    if s > 0.0 {
+        heading
+    } else {
+        wrap_angle(heading + std::f64::consts::PI)
+    }
 }
 
 /// The skill for `role` (none: hold the current pose).
@@ -246,7 +289,9 @@ pub fn role_skill(
     match role {
         Some("goalkeeper") => keep_goal(view, pose, limits),
         Some("attacker") => attack(view, pose, limits, shot),
-        Some(r @ ("defender" | "sweeper")) => block(view, pose, limits, role_point(view, r, number)),
+        Some(r @ ("defender" | "sweeper")) => {
+            block(view, pose, limits, role_point(view, r, number))
+        }
         // Supporters stand where a lost duel sends the ball and play it when it comes.
         Some(r @ ("supporter" | "wing")) => {
             let mut target = block(view, pose, limits, role_point(view, r, number));
@@ -308,7 +353,9 @@ impl SoccerPolicy {
             return Some(Pose::new(p[0], p[1], heading_to(p, ball)));
         }
         match self.contest {
-            Some((anchor, since)) if near && (anchor[0] - ball[0]).hypot(anchor[1] - ball[1]) < 0.04 => {
+            Some((anchor, since))
+                if near && (anchor[0] - ball[0]).hypot(anchor[1] - ball[1]) < 0.04 =>
+            {
                 if view.time - since > DEADLOCK {
                     self.back_off_until = view.time + BACK_OFF;
                     self.contest = None;
@@ -328,10 +375,19 @@ impl DecisionLevel for SoccerPolicy {
         let Some(mate) = view.mate(self.number) else {
             return hold(pose);
         };
-        let mut target = role_skill(&view, knowledge.role.as_deref(), self.number, pose, &mate.limits, self.shot.as_ref());
+        let mut target = role_skill(
+            &view,
+            knowledge.role.as_deref(),
+            self.number,
+            pose,
+            &mate.limits,
+            self.shot.as_ref(),
+        );
         let limits = mate.limits;
-        if matches!(target.skill, "shoot" | "dribble" | "approach_ball" | "clear" | "block")
-            && let Some(back) = self.deadlock(&view, pose)
+        if matches!(
+            target.skill,
+            "shoot" | "dribble" | "approach_ball" | "clear" | "block"
+        ) && let Some(back) = self.deadlock(&view, pose)
         {
             target = go_to_pose(back, &limits, "back_off", target.stage);
         }
@@ -400,12 +456,19 @@ impl FieldPlanner {
 
 /// A path from `from` to `to` that passes beside the first of `obstacles` (centre,
 /// radius) that the straight line hits, inside a field of `length` x `width`.
-pub fn plan_path(from: [f64; 2], to: [f64; 2], obstacles: &[([f64; 2], f64)], length: f64, width: f64) -> Vec<[f64; 2]> {
+pub fn plan_path(
+    from: [f64; 2],
+    to: [f64; 2],
+    obstacles: &[([f64; 2], f64)],
+    length: f64,
+    width: f64,
+) -> Vec<[f64; 2]> {
     let (p, q) = (Point::new(from[0], from[1]), Point::new(to[0], to[1]));
     let mut first: Option<(f64, [f64; 2], f64)> = None;
     for &(c, r) in obstacles {
         let cp = Point::new(c[0], c[1]);
-        if cp.distance_to_segment(p, q) >= r || p.distance(cp) < r * 0.8 || q.distance(cp) < r * 0.8 {
+        if cp.distance_to_segment(p, q) >= r || p.distance(cp) < r * 0.8 || q.distance(cp) < r * 0.8
+        {
             continue;
         }
         let along = (cp - p).dot(q - p);
@@ -420,26 +483,45 @@ pub fn plan_path(from: [f64; 2], to: [f64; 2], obstacles: &[([f64; 2], f64)], le
     let n = d[0].hypot(d[1]).max(1e-9);
     let normal = [-d[1] / n, d[0] / n];
     let side = |k: f64| {
-        let w = [c[0] + normal[0] * k * (r + 0.04), c[1] + normal[1] * k * (r + 0.04)];
-        [w[0].clamp(-length / 2.0 + 0.06, length / 2.0 - 0.06), w[1].clamp(-width / 2.0 + 0.06, width / 2.0 - 0.06)]
+        let w = [
+            c[0] + normal[0] * k * (r + 0.04),
+            c[1] + normal[1] * k * (r + 0.04),
+        ];
+        [
+            w[0].clamp(-length / 2.0 + 0.06, length / 2.0 - 0.06),
+            w[1].clamp(-width / 2.0 + 0.06, width / 2.0 - 0.06),
+        ]
     };
     // Pass on the side the robot is already on, unless the wall leaves no room there.
     let rel = (from[0] - c[0]) * normal[0] + (from[1] - c[1]) * normal[1];
-    let (a, b) = if rel >= 0.0 { (side(1.0), side(-1.0)) } else { (side(-1.0), side(1.0)) };
+    let (a, b) = if rel >= 0.0 {
+        (side(1.0), side(-1.0))
+    } else {
+        (side(-1.0), side(1.0))
+    };
     let room = |w: [f64; 2]| (w[0] - c[0]).hypot(w[1] - c[1]) >= r;
     let waypoint = if room(a) { a } else { b };
     vec![waypoint, to]
 }
 
 impl PlanningLevel for FieldPlanner {
-    fn plan(&mut self, from: hymas_agents::Pose, decision: &Decision, keep_out: &[KeepOut], plan: &mut Plan) {
+    fn plan(
+        &mut self,
+        from: hymas_agents::Pose,
+        decision: &Decision,
+        keep_out: &[KeepOut],
+        plan: &mut Plan,
+    ) {
         plan.speed = decision.speed;
         if decision.skill == "hold" || decision.speed == 0.0 {
             return;
         }
         let view = GameView::read(&self.view);
         let mut obstacles: Vec<([f64; 2], f64)> = Vec::new();
-        let pushing = matches!(decision.skill.as_str(), "shoot" | "dribble" | "clear" | "block" | "approach_ball");
+        let pushing = matches!(
+            decision.skill.as_str(),
+            "shoot" | "dribble" | "clear" | "block" | "approach_ball"
+        );
         for m in view.mates.iter().filter(|m| m.number != self.number) {
             obstacles.push((m.estimate.pose.position(), self.clearance));
         }
@@ -468,8 +550,13 @@ impl PlanningLevel for FieldPlanner {
         );
         let last = path.len() - 1;
         for (i, w) in path.into_iter().enumerate() {
-            let theta = if i == last { decision.target.theta } else { heading_to([from.x, from.y], w) };
-            plan.waypoints.push(hymas_agents::Pose::new(w[0], w[1], theta));
+            let theta = if i == last {
+                decision.target.theta
+            } else {
+                heading_to([from.x, from.y], w)
+            };
+            plan.waypoints
+                .push(hymas_agents::Pose::new(w[0], w[1], theta));
         }
     }
 }
@@ -482,7 +569,12 @@ pub struct SoccerController {
 }
 
 /// Wheel commands for `target` at up to `speed` from `pose`.
-pub fn drive_to(limits: &DriveLimits, pose: Pose, target: Pose, speed: f64) -> hymas_sim::WheelCommand {
+pub fn drive_to(
+    limits: &DriveLimits,
+    pose: Pose,
+    target: Pose,
+    speed: f64,
+) -> hymas_sim::WheelCommand {
     let d = (target.x - pose.x).hypot(target.y - pose.y);
     let command = if d > 0.015 {
         limits.go_to(pose, target.position())
@@ -499,9 +591,17 @@ pub fn drive_to(limits: &DriveLimits, pose: Pose, target: Pose, speed: f64) -> h
 }
 
 impl ActionLevel for SoccerController {
-    fn wheels(&mut self, pose: hymas_agents::Pose, command: &MotionCommand, _dt: f64) -> WheelSpeeds {
+    fn wheels(
+        &mut self,
+        pose: hymas_agents::Pose,
+        command: &MotionCommand,
+        _dt: f64,
+    ) -> WheelSpeeds {
         let w = match *command {
-            MotionCommand::Target { pose: target, speed } => drive_to(&self.limits, to_sim(pose), to_sim(target), speed),
+            MotionCommand::Target {
+                pose: target,
+                speed,
+            } => drive_to(&self.limits, to_sim(pose), to_sim(target), speed),
             MotionCommand::Velocity { v, omega } => self.limits.wheels(v, omega),
             MotionCommand::Stop => hymas_sim::WheelCommand::STOP,
         };

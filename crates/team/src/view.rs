@@ -97,6 +97,8 @@ impl GameView {
 
     /// A read lock that survives a poisoned lock (a panicking reader cannot corrupt it).
     pub fn read(shared: &SharedView) -> std::sync::RwLockReadGuard<'_, GameView> {
-        shared.read().unwrap_or_else(std::sync::PoisonError::into_inner)
+        shared
+            .read()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 }

@@ -242,7 +242,8 @@ impl WorldModel {
                     turn_rate: 0.0,
                     last_seen: time,
                 });
-            if distance(track.plane.position(), observation.pose.position()) > 3.0 * c.reset_distance
+            if distance(track.plane.position(), observation.pose.position())
+                > 3.0 * c.reset_distance
             {
                 track.plane = PlaneFilter::new(observation.pose.position(), c.position_sigma);
                 track.theta = observation.pose.theta;
@@ -264,9 +265,9 @@ impl WorldModel {
 
     /// The ball's filtered position and velocity, once it has been seen.
     pub fn ball(&self) -> Option<BallPath> {
-        self.ball.as_ref().map(|b| {
-            BallPath::new(b.position(), b.velocity(), self.config.rolling_deceleration)
-        })
+        self.ball
+            .as_ref()
+            .map(|b| BallPath::new(b.position(), b.velocity(), self.config.rolling_deceleration))
     }
 
     /// Where the ball will be `dt` seconds from now (rolling to a stop).

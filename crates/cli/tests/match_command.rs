@@ -1,0 +1,88 @@
+//! `hymas match` end to end: a short match prints JSON with the score, a recorded replay
+//! reads back, and each malformed flag is one clear sentence naming it, never a panic.
+
+use std::process::{Command, Output};
+
+fn hymas(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn error_for(args: &[&str]) -> String {
+    let output = hymas(args);
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
+    stderr
+}
+
+#[test]
+fn a_short_match_reports_score_and_writes_a_replay() {
+    let path = std::env::temp_dir().join(format!("hymas-match-{}.jsonl", std::process::id()));
+    let output = hymas(&[
+        "match",
+        "--league",
+        "small",
+        "--minutes",
+        "0.1",
+        "--seed",
+        "3",
+        "--fail",
+        "blue:1@2s",
+        "--join",
+        "yellow@1s",
+        "--yellow",
+        "hymas",
+        "--json",
+        "--record",
+        path.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(report["seconds"].as_f64(), Some(6.0));
+    assert!(report["blue"]["goals"].is_u64());
+    assert_eq!(report["yellow"]["joined"].as_array().unwrap().len(), 1);
+    let replay =
+        hymas_sim::Replay::read(std::io::BufReader::new(std::fs::File::open(&path).unwrap()))
+            .unwrap();
+    std::fs::remove_file(&path).ok();
+    assert_eq!(replay.frames.len(), 360);
+}
+
+#[test]
+fn a_series_reports_intervals() {
+    let output = hymas(&[
+        "match",
+        "--league",
+        "small",
+        "--minutes",
+        "0.05",
+        "--series",
+        "3",
+        "--json",
+    ]);
+    assert!(output.status.success());
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(report["matches"].as_u64(), Some(3));
+    let gd = &report["goal_difference"];
+    assert!(gd["low"].as_f64().unwrap() <= gd["mean"].as_f64().unwrap());
+}
+
+#[test]
+fn malformed_flags_name_the_flag() {
+    assert!(error_for(&["match", "--fail", "blue2@30s"]).contains("--fail"));
+    assert!(error_for(&["match", "--fail", "blue:9@30s"]).contains("--fail"));
+    assert!(error_for(&["match", "--join", "red@30s"]).contains("--join"));
+    assert!(error_for(&["match", "--blue", "robots"]).contains("--blue"));
+    assert!(error_for(&["match", "--minutes", "NaN"]).contains("--minutes"));
+    assert!(error_for(&["match", "--noise=-1"]).contains("--noise"));
+    assert!(error_for(&["match", "--latency", "fast"]).contains("--latency"));
+    assert!(error_for(&["match", "--loss", "1.5"]).contains("--loss"));
+}
