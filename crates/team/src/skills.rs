@@ -17,8 +17,9 @@ use crate::intercept::time_to_reach;
 use crate::shot::{ShotDecision, ShotFeatures, goal_mouth, shot_heading};
 use crate::view::{GameView, SharedView};
 
-/// How far behind the ball (m, centre to centre) the attacker lines up before pushing.
-const BEHIND: f64 = 0.07;
+/// How far behind the ball (m, centre to centre) the attacker lines up before pushing:
+/// far enough that lining up does not clip the ball (contact is at 0.06 m).
+const BEHIND: f64 = 0.12;
 /// How far past the ball (m) a shot drives.
 const THROUGH: f64 = 0.25;
 /// Closer than this to the opponent's goal (m) the attacker shoots rather than dribbles.
@@ -47,7 +48,7 @@ pub fn role_point(view: &GameView, role: &str, number: u8) -> [f64; 2] {
     let clamp_x = |x: f64| x.clamp(-f.length / 2.0 + 0.08, f.length / 2.0 - 0.08);
     match role {
         "goalkeeper" => [
-            own[0] + s * 0.06,
+            own[0] + s * 0.05,
             ball[1].clamp(-f.goal_width / 2.0, f.goal_width / 2.0),
         ],
         "attacker" => ball,
@@ -88,7 +89,8 @@ pub fn role_point(view: &GameView, role: &str, number: u8) -> [f64; 2] {
 pub fn keep_goal(view: &GameView, pose: Pose, limits: &DriveLimits) -> SkillTarget {
     let own = view.own_goal();
     let s = view.attack_sign();
-    let line_x = own[0] + s * 0.06;
+    // Close enough to the line that the ball cannot roll behind the keeper.
+    let line_x = own[0] + s * 0.05;
     let ball = view.ball_position();
     let half = view.field.goal_width / 2.0;
     let mut y = ball[1];
@@ -163,6 +165,7 @@ pub fn shoot_through(
     // nearest spot on it and push the ball away from there instead (along the wall).
     let f = &view.field;
     let m = 0.045;
+    // Behind the ball means away from the goal it is pushed to.
     let behind = [
         wanted[0].clamp(-f.length / 2.0 + m, f.length / 2.0 - m),
         wanted[1].clamp(-f.width / 2.0 + m, f.width / 2.0 - m),
@@ -531,7 +534,7 @@ impl PlanningLevel for FieldPlanner {
             }
         }
         if decision.skill == "approach_ball" {
-            obstacles.push((view.ball_position(), 0.075));
+            obstacles.push((view.ball_position(), 0.09));
         }
         for k in keep_out {
             // A capsule seen as discs along its axis.
