@@ -456,6 +456,19 @@ impl Match {
     ) -> Result<Self> {
         setup.validate()?;
         team.validate()?;
+        for colour in [Team::Blue, Team::Yellow] {
+            let joining = setup.joins.iter().filter(|j| j.team == colour).count();
+            if setup.team_size + joining > team.max_team {
+                return Err(parameter(
+                    "--join",
+                    format!(
+                        "{colour} would have {} robots; team.max_team is {}",
+                        setup.team_size + joining,
+                        team.max_team
+                    ),
+                ));
+            }
+        }
         let mut sim = sim.clone();
         for (name, t) in &team.robot_types {
             sim.robot_types
