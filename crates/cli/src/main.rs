@@ -4,6 +4,7 @@
 mod bench_cmd;
 mod config;
 mod league_args;
+mod match_cmd;
 mod rbf_cmd;
 mod roles_cmd;
 mod serve_cmd;
@@ -49,6 +50,8 @@ enum Command {
     Rbf(rbf_cmd::RbfCommand),
     /// Serve the web viewer: live matches, replays and experiment trials.
     Serve(serve_cmd::ServeArgs),
+    /// Play a robot-soccer match (or a seeded series): hymas or simple on each side.
+    Match(match_cmd::MatchArgs),
 }
 
 fn main() -> ExitCode {
@@ -72,5 +75,6 @@ fn run() -> anyhow::Result<ExitCode> {
         Command::Shoot(command) => shoot_cmd::run(command, &config),
         Command::Rbf(command) => rbf_cmd::run(command),
         Command::Serve(args) => serve_cmd::run(args, &config),
+        Command::Match(args) => match_cmd::run(args, &config),
     }
 }
