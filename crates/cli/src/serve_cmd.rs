@@ -25,7 +25,12 @@ pub fn run(args: ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
         .enable_all()
         .build()
         .context("starting the async runtime")?;
-    let viewer = hymas_viewer::Viewer::new(config.sim.clone(), Some(args.db.clone()));
+    let factory = hymas_viewer::MatchFactory {
+        sim: config.sim.clone(),
+        team: config.team.clone(),
+    };
+    let viewer = hymas_viewer::Viewer::new(config.sim.clone(), Some(args.db.clone()))
+        .with_factory(std::sync::Arc::new(factory));
     runtime.block_on(async move {
         let listener = hymas_viewer::bind(args.port)
             .await

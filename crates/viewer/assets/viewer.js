@@ -242,8 +242,13 @@ function liveSettings() {
     team_size: Number($('team-size').value),
     seed: Number($('seed').value),
     failures: $('failures').value,
+    teams: $('teams').value,
   };
 }
+$('teams').onchange = () => {
+  $('failures').placeholder = $('teams').value === 'chase'
+    ? 'blue:1 off @2, yellow:0 weak-left 0.5 @3' : 'blue:2@30s, yellow:0@1m';
+};
 $('league').onchange = () => { $('team-size').value = $('league').value === 'small' ? 3 : 5; };
 $('live-form').onsubmit = (e) => {
   e.preventDefault();

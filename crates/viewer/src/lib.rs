@@ -12,7 +12,7 @@
 //! use hymas_sim::{League, SimConfig};
 //! use hymas_viewer::{ChaseFactory, LiveFactory, MatchSettings, Viewer};
 //!
-//! let settings = MatchSettings { league: League::Small, team_size: 3, seed: 1, failures: "blue:0 off @0".into() };
+//! let settings = MatchSettings { league: League::Small, team_size: 3, seed: 1, failures: "blue:0 off @0".into(), teams: "chase".into() };
 //! let mut game = ChaseFactory::default().start(&settings)?;
 //! let frame = game.step()?;
 //! assert_eq!(frame.state.robots.len(), 6);
@@ -29,7 +29,10 @@ mod server;
 mod session;
 
 pub use error::{Result, ViewerError};
-pub use live::{ChaseFactory, ChaseMatch, FailurePlan, LiveFactory, LiveMatch, MatchSettings};
+pub use live::{
+    ChaseFactory, ChaseMatch, FailurePlan, LiveFactory, LiveMatch, MatchFactory, MatchSettings,
+    TeamMatch,
+};
 pub use scene::{Scene, SceneHeader, TrialSummary, trial_scene};
 pub use server::{MAX_UPLOAD, Viewer, bind};
 pub use session::{Command, MAX_SPEED, Message, Session, now_ms};

@@ -1,9 +1,11 @@
-//! Live matches: the frame source the server streams, and the placeholder chase team.
+//! Live matches: the frame source the server streams.
 //!
 //! The server asks a [`LiveFactory`] for a [`LiveMatch`] with the page's [`MatchSettings`]
-//! and steps it; anything that yields [`ReplayFrame`]s can be watched. [`ChaseFactory`] is
-//! the placeholder until the soccer team (`crates/team`, `hymas match`) lands: every robot
-//! of both teams drives straight at the ball ([`hymas_sim::bench::chase_commands`]).
+//! and steps it; anything that yields [`ReplayFrame`]s can be watched. [`MatchFactory`]
+//! plays the soccer teams of `crates/team` (`hymas` or `simple` on each side, as
+//! `hymas match` does), or, with `teams = "chase"`, a bare [`ChaseMatch`] in which every
+//! robot drives at the ball ([`hymas_sim::bench::chase_commands`]): the simulator alone,
+//! which a test can re-simulate step for step.
 
 use hymas_sim::{
     Annotations, Fault, League, Lineup, PlannedPath, REPLAY_FORMAT_VERSION, ReplayFrame,
@@ -36,9 +38,90 @@ pub struct MatchSettings {
     pub team_size: usize,
     /// The world's seed.
     pub seed: u64,
-    /// Failures to inject, as text: see [`FailurePlan::parse`].
+    /// Failures to inject, as text: for the soccer teams `blue:2@30s` (robot switched off
+    /// at that time, as `hymas match --fail`), comma-separated; for the chase see
+    /// [`FailurePlan::parse`].
     #[serde(default)]
     pub failures: String,
+    /// Who plays: `BLUE-YELLOW` with each `hymas` or `simple` (default `hymas-simple`), or
+    /// `chase`.
+    #[serde(default = "default_teams")]
+    pub teams: String,
+}
+
+fn default_teams() -> String {
+    "hymas-simple".to_owned()
+}
+
+/// Starts the page's matches: the soccer teams, or the bare chase.
+pub struct MatchFactory {
+    /// The simulator's parameters.
+    pub sim: SimConfig,
+    /// The soccer team's parameters.
+    pub team: hymas_team::TeamConfig,
+}
+
+impl LiveFactory for MatchFactory {
+    fn start(&self, settings: &MatchSettings) -> Result<Box<dyn LiveMatch>> {
+        if settings.teams == "chase" {
+            return Ok(Box::new(ChaseMatch::new(&self.sim, settings)?));
+        }
+        let bad = |message: String| ViewerError::BadRequest(message);
+        let (blue, yellow) = settings.teams.split_once('-').ok_or_else(|| {
+            bad(format!(
+                "teams \"{}\" is not BLUE-YELLOW (hymas or simple each) or chase",
+                settings.teams
+            ))
+        })?;
+        let mut setup =
+            hymas_team::MatchSetup::new(settings.league, settings.team_size, settings.seed);
+        setup.blue = blue
+            .parse()
+            .map_err(|e: hymas_team::TeamError| bad(e.to_string()))?;
+        setup.yellow = yellow
+            .parse()
+            .map_err(|e: hymas_team::TeamError| bad(e.to_string()))?;
+        setup.failures = settings
+            .failures
+            .split(',')
+            .map(str::trim)
+            .filter(|part| !part.is_empty())
+            .map(|part| {
+                part.parse()
+                    .map_err(|e: hymas_team::TeamError| bad(e.to_string()))
+            })
+            .collect::<Result<_>>()?;
+        let game = hymas_team::Match::new(
+            &self.sim,
+            &self.team,
+            &setup,
+            std::sync::Arc::new(hymas_team::GeometricShot),
+        )
+        .map_err(|e| bad(e.to_string()))?;
+        let header = game.replay_header(&format!("hymas-viewer {}", env!("CARGO_PKG_VERSION")));
+        Ok(Box::new(TeamMatch { game, header }))
+    }
+}
+
+/// A match between the soccer teams of `crates/team`.
+pub struct TeamMatch {
+    game: hymas_team::Match,
+    header: ReplayHeader,
+}
+
+impl LiveMatch for TeamMatch {
+    fn header(&self) -> ReplayHeader {
+        self.header.clone()
+    }
+
+    fn step(&mut self) -> Result<ReplayFrame> {
+        self.game
+            .step(true)
+            .map_err(|e| ViewerError::BadRequest(e.to_string()))?
+            .ok_or_else(|| {
+                ViewerError::BadRequest("the match is over: press start for another".into())
+            })
+    }
 }
 
 /// One failure to inject: which robot, what, and when (simulated seconds).
@@ -132,7 +215,7 @@ fn parse_one(item: &str) -> Result<FailurePlan> {
     })
 }
 
-/// Starts [`ChaseMatch`]es: the placeholder team until `crates/team` lands.
+/// Starts [`ChaseMatch`]es only.
 #[derive(Debug, Clone, Default)]
 pub struct ChaseFactory {
     /// The simulator's parameters.
@@ -146,7 +229,7 @@ impl LiveFactory for ChaseFactory {
 }
 
 /// A match in which every robot drives at the ball ([`hymas_sim::bench::chase_commands`]);
-/// the ball goes back to the centre after a goal. A stand-in for the real team.
+/// the ball goes back to the centre after a goal: the simulator with no team at all.
 pub struct ChaseMatch {
     world: World,
     header: ReplayHeader,
@@ -173,7 +256,7 @@ impl ChaseMatch {
             format_version: REPLAY_FORMAT_VERSION,
             program: format!("hymas-viewer {}", env!("CARGO_PKG_VERSION")),
             title: format!(
-                "chase (placeholder team), {} a side, seed {}",
+                "chase, {} a side, seed {}",
                 settings.team_size, settings.seed
             ),
             league: settings.league,
@@ -267,6 +350,43 @@ mod tests {
             team_size: 3,
             seed: 7,
             failures: failures.into(),
+            teams: "chase".into(),
+        }
+    }
+
+    #[test]
+    fn the_soccer_teams_play_live_with_roles_and_scheduled_failures() {
+        let factory = MatchFactory {
+            sim: SimConfig::default(),
+            team: hymas_team::TeamConfig::default(),
+        };
+        let mut game = factory
+            .start(&MatchSettings {
+                teams: "hymas-simple".into(),
+                ..settings("blue:1@0.2s")
+            })
+            .unwrap();
+        let mut frame = game.step().unwrap();
+        for _ in 0..30 {
+            frame = game.step().unwrap();
+        }
+        assert_eq!(frame.state.robots.len(), 6);
+        assert!(!frame.annotations.roles.is_empty(), "no roles drawn");
+        let blue1 = frame.state.robot(RobotId::new(Team::Blue, 1)).unwrap();
+        assert!(!blue1.condition.powered, "the failure was not injected");
+        for (teams, failures) in [
+            ("hymas", ""),
+            ("hymas-robots", ""),
+            ("hymas-simple", "blue:9@1s"),
+        ] {
+            let bad = MatchSettings {
+                teams: teams.into(),
+                ..settings(failures)
+            };
+            assert!(
+                matches!(factory.start(&bad), Err(ViewerError::BadRequest(_))),
+                "{teams} {failures}"
+            );
         }
     }
 

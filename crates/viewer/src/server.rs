@@ -20,7 +20,7 @@ use tokio::net::TcpListener;
 use tokio::time::Instant;
 
 use crate::error::{Result, ViewerError};
-use crate::live::{ChaseFactory, LiveFactory};
+use crate::live::{LiveFactory, MatchFactory};
 use crate::scene::{Scene, trial_scene};
 use crate::session::{Command, Message, Session};
 
@@ -39,12 +39,15 @@ pub struct Viewer {
 }
 
 impl Viewer {
-    /// A viewer over the experiment store at `db` (if any), whose live matches are
-    /// [`ChaseFactory`] chases on `config`'s fields until the team crate lands.
+    /// A viewer over the experiment store at `db` (if any), whose live matches are the
+    /// soccer teams with default settings on `config`'s fields ([`MatchFactory`]).
     pub fn new(config: SimConfig, db: Option<PathBuf>) -> Self {
         Self {
             db,
-            factory: Arc::new(ChaseFactory { config }),
+            factory: Arc::new(MatchFactory {
+                sim: config,
+                team: hymas_team::TeamConfig::default(),
+            }),
         }
     }
 

@@ -280,6 +280,7 @@ mod tests {
                 team_size: 5,
                 seed: 1,
                 failures: String::new(),
+                teams: "chase".into(),
             },
         }
     }

@@ -16,6 +16,7 @@ fn settings(seed: u64) -> MatchSettings {
         team_size: 5,
         seed,
         failures: "blue:3 off @0.5".into(),
+        teams: "chase".into(),
     }
 }
 
@@ -82,6 +83,9 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
         .await;
 
     browser.type_into("#seed", "4").await;
+    browser
+        .eval("document.getElementById('teams').value = 'chase'")
+        .await;
     browser.type_into("#failures", "blue:3 off @0.5").await;
     browser.click("#start").await;
     browser
@@ -160,6 +164,9 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
     assert!(std::fs::metadata(&path).unwrap().len() > 1000);
 
     // A bad setting comes back as an error on the page.
+    browser
+        .eval("document.getElementById('teams').value = 'chase'")
+        .await;
     browser.type_into("#failures", "blue:9 off").await;
     browser.click("#start").await;
     let error = browser
