@@ -115,6 +115,11 @@ impl LiveMatch for TeamMatch {
     }
 
     fn step(&mut self) -> Result<ReplayFrame> {
+        if self.game.is_over() {
+            return Err(ViewerError::BadRequest(
+                "the match is over: press start for another".into(),
+            ));
+        }
         self.game
             .step(true)
             .map_err(|e| ViewerError::BadRequest(e.to_string()))?

@@ -79,3 +79,46 @@ async fn without_a_database_the_experiments_say_how_to_give_one() {
     assert_eq!(status, 404);
     assert!(body.contains("hymas serve --db FILE"), "{body}");
 }
+
+#[tokio::test]
+async fn a_recorded_soccer_match_opens_as_a_replay_with_its_roles() {
+    let scratch = support::Scratch::new("match-replay");
+    let path = scratch.0.join("match.jsonl");
+    let mut setup = hymas_team::MatchSetup::new(hymas_sim::League::Small, 3, 2);
+    setup.minutes = 0.05;
+    let mut game = hymas_team::Match::new(
+        &SimConfig::default(),
+        &hymas_team::TeamConfig::default(),
+        &setup,
+        std::sync::Arc::new(hymas_team::GeometricShot),
+    )
+    .unwrap();
+    let file = std::fs::File::create(&path).unwrap();
+    let mut writer = hymas_sim::ReplayWriter::new(file, &game.replay_header("test")).unwrap();
+    let mut frames = 0;
+    while !game.is_over() {
+        if let Some(frame) = game.step(true).unwrap() {
+            writer.frame(&frame).unwrap();
+            frames += 1;
+        }
+    }
+    writer.finish().unwrap();
+    assert!(frames > 100);
+
+    let address = support::start_viewer(Viewer::new(SimConfig::default(), None)).await;
+    let (status, body) = request(
+        address,
+        "GET",
+        &format!("/api/replay?path={}", path.display()),
+        "",
+    )
+    .await;
+    assert_eq!(status, 200, "{body}");
+    let scene: serde_json::Value = serde_json::from_str(&body).unwrap();
+    let shown = scene["frames"].as_array().expect("a scene has frames");
+    assert_eq!(shown.len(), frames);
+    assert!(
+        body.contains("goalkeeper"),
+        "the team's roles are in the replay"
+    );
+}
