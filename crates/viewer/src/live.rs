@@ -53,6 +53,10 @@ fn default_teams() -> String {
     "hymas-simple".to_owned()
 }
 
+/// How long a live match between the soccer teams lasts (two halves): long enough to watch
+/// at 100x or flat out for a while.
+pub const LIVE_MATCH_MINUTES: f64 = 20.0;
+
 /// Starts the page's matches: the soccer teams, or the bare chase.
 pub struct MatchFactory {
     /// The simulator's parameters.
@@ -75,6 +79,7 @@ impl LiveFactory for MatchFactory {
         })?;
         let mut setup =
             hymas_team::MatchSetup::new(settings.league, settings.team_size, settings.seed);
+        setup.minutes = LIVE_MATCH_MINUTES;
         setup.blue = blue
             .parse()
             .map_err(|e: hymas_team::TeamError| bad(e.to_string()))?;

@@ -251,7 +251,11 @@ impl Session {
     }
 }
 
-/// Keeps the newer frame, with the events and notes of both.
+/// The most notes one merged frame carries: flat out, a tick can stand for thousands of
+/// steps of a team that notes every decision, and the page only lists the latest.
+const MAX_MERGED_NOTES: usize = 50;
+
+/// Keeps the newer frame, with the events of both and the latest notes.
 fn merge(older: Option<(ReplayFrame, u64)>, mut newer: ReplayFrame) -> (ReplayFrame, u64) {
     match older {
         None => (newer, 1),
@@ -261,6 +265,8 @@ fn merge(older: Option<(ReplayFrame, u64)>, mut newer: ReplayFrame) -> (ReplayFr
             newer.events = events;
             let mut notes = old.annotations.notes;
             notes.append(&mut newer.annotations.notes);
+            let excess = notes.len().saturating_sub(MAX_MERGED_NOTES);
+            notes.drain(..excess);
             newer.annotations.notes = notes;
             (newer, steps + 1)
         }
