@@ -1,4 +1,4 @@
-//! Measures the viewer end to end in headless Chromium: a 5v5 chase streamed to the page at
+//! Measures the viewer end to end in headless Chromium: a 5v5 match (the page's default teams, hymas against simple) streamed to the page at
 //! 1x (frames per second drawn, simulation-to-screen latency), at 10x (is the page still
 //! responsive?) and flat out. Run: `cargo bench -p hymas-viewer --bench viewer`.
 
@@ -114,7 +114,9 @@ async fn main() {
             10.0,
         )
         .await;
-    println!("5v5 chase, middle league, seed 1, control rate 60 Hz, {SECONDS} s per speed");
+    println!(
+        "5v5 hymas against simple, middle league, seed 1, control rate 60 Hz, {SECONDS} s per speed"
+    );
     measure(&browser, "1x").await;
     set_speed(&browser, "10").await;
     measure(&browser, "10x").await;
