@@ -1,6 +1,6 @@
-//! Measures the viewer end to end in headless Chromium: a 5v5 match (the page's default teams, hymas against simple) streamed to the page at
-//! 1x (frames per second drawn, simulation-to-screen latency), at 10x (is the page still
-//! responsive?) and flat out. Run: `cargo bench -p hymas-viewer --bench viewer`.
+//! Measures the viewer end to end in headless Chromium: a 5v5 match (the page's default
+//! teams, hymas against simple) streamed to the page at 1x (frames per second drawn,
+//! simulation-to-screen latency), at 10x (is the page still responsive?) and flat out. Run: `cargo bench -p hymas-viewer --bench viewer`.
 
 #[path = "../tests/support/mod.rs"]
 mod support;
