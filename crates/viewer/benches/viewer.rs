@@ -95,17 +95,7 @@ async fn main() {
         return;
     };
     let address = support::start_viewer(Viewer::new(SimConfig::default(), None)).await;
-    browser
-        .client
-        .goto(&format!("http://{address}/"))
-        .await
-        .unwrap();
-    browser
-        .wait_for(
-            "window.hymasViewer && document.readyState === 'complete'",
-            10.0,
-        )
-        .await;
+    browser.open_page(address).await;
     browser.type_into("#seed", "1").await;
     browser.click("#start").await;
     browser

@@ -70,17 +70,7 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
         return;
     };
     let address = start_viewer(Viewer::new(SimConfig::default(), None)).await;
-    browser
-        .client
-        .goto(&format!("http://{address}/"))
-        .await
-        .unwrap();
-    browser
-        .wait_for(
-            "window.hymasViewer && document.readyState === 'complete'",
-            10.0,
-        )
-        .await;
+    browser.open_page(address).await;
 
     browser.type_into("#seed", "4").await;
     browser
@@ -202,17 +192,7 @@ async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
     std::fs::write(&bad, "{\"format_version\":1}\n").unwrap();
 
     let address = start_viewer(Viewer::new(SimConfig::default(), None)).await;
-    browser
-        .client
-        .goto(&format!("http://{address}/"))
-        .await
-        .unwrap();
-    browser
-        .wait_for(
-            "window.hymasViewer && document.readyState === 'complete'",
-            10.0,
-        )
-        .await;
+    browser.open_page(address).await;
     browser
         .type_into("#replay-path", &file.display().to_string())
         .await;
@@ -286,17 +266,7 @@ async fn stored_trials_re_run_on_the_page_and_experiments_list_their_rates() {
     let successes = outcome.trials.iter().filter(|t| t.success).count();
 
     let address = start_viewer(Viewer::new(SimConfig::default(), Some(db.clone()))).await;
-    browser
-        .client
-        .goto(&format!("http://{address}/"))
-        .await
-        .unwrap();
-    browser
-        .wait_for(
-            "window.hymasViewer && document.readyState === 'complete'",
-            10.0,
-        )
-        .await;
+    browser.open_page(address).await;
     browser.click("#refresh-experiments").await;
     browser
         .wait_for(

@@ -119,6 +119,19 @@ pub async fn browser(name: &str) -> Option<Browser> {
 
 impl Browser {
     /// Evaluates a JavaScript expression.
+    /// Opens the viewer's page at `address` and waits until its script is ready.
+    pub async fn open_page(&self, address: SocketAddr) {
+        self.client
+            .goto(&format!("http://{address}/"))
+            .await
+            .unwrap();
+        self.wait_for(
+            "window.hymasViewer && document.readyState === 'complete'",
+            10.0,
+        )
+        .await;
+    }
+
     pub async fn eval(&self, expression: &str) -> Value {
         self.client
             .execute(&format!("return ({expression});"), vec![])
