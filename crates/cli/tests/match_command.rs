@@ -90,3 +90,54 @@ fn malformed_flags_name_the_flag() {
     assert!(error_for(&["match", "--latency", "fast"]).contains("--latency"));
     assert!(error_for(&["match", "--loss", "1.5"]).contains("--loss"));
 }
+
+#[test]
+fn a_trained_shooting_model_drives_the_attackers_decision() {
+    let dir = std::env::temp_dir().join(format!("hymas-shot-model-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let db = dir.join("shots.db");
+    let model = dir.join("success.json");
+    let (db, model) = (db.to_str().unwrap(), model.to_str().unwrap());
+    assert!(
+        hymas(&["shoot", "collect", "--trials", "80", "--db", db])
+            .status
+            .success()
+    );
+    let train = hymas(&[
+        "shoot",
+        "train",
+        "--policy",
+        "rbf-success",
+        "--out",
+        model,
+        "--db",
+        db,
+    ]);
+    assert!(
+        train.status.success(),
+        "{}",
+        String::from_utf8_lossy(&train.stderr)
+    );
+    let output = hymas(&[
+        "match",
+        "--league",
+        "small",
+        "--minutes",
+        "0.1",
+        "--seed",
+        "4",
+        "--shot-model",
+        model,
+        "--json",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert!(report["blue"]["goals"].is_number(), "{report}");
+    let bad = error_for(&["match", "--minutes", "0.1", "--shot-model", db]);
+    assert!(bad.contains("--shot-model"), "{bad}");
+}
