@@ -217,18 +217,15 @@ fn sim_bench(args: SimBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             );
         }
     }
+    let (three, five, bare) = (median(&mut three), median(&mut five), median(&mut bare));
     let report = SimBenchReport {
         physics_hz: sim.physics.control_hz * f64::from(sim.physics.substeps),
         rounds: args.rounds,
         seconds_per_round: args.seconds,
-        realtime_factor_3v3: median(&mut three),
-        realtime_factor_5v5: median(&mut five),
-        rapier_only_3v3: median(&mut bare),
-        ratio_to_rapier_3v3: 0.0,
-    };
-    let report = SimBenchReport {
-        ratio_to_rapier_3v3: report.realtime_factor_3v3 / report.rapier_only_3v3,
-        ..report
+        realtime_factor_3v3: three,
+        realtime_factor_5v5: five,
+        rapier_only_3v3: bare,
+        ratio_to_rapier_3v3: three / bare,
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);

@@ -113,16 +113,12 @@ pub fn replay_trial(
     index: u64,
 ) -> Result<(TrialRecord, TrialRecord)> {
     let stored_experiment = store.experiment(experiment)?;
-    let stored = store
-        .trials(experiment)?
-        .into_iter()
-        .find(|t| t.index == index)
-        .ok_or_else(|| {
-            LabError::NotFound(format!(
-                "experiment {experiment} has no trial {index} (it has {})",
-                stored_experiment.trials
-            ))
-        })?;
+    let stored = store.trial(experiment, index)?.ok_or_else(|| {
+        LabError::NotFound(format!(
+            "experiment {experiment} has no trial {index} (it has {})",
+            stored_experiment.trials
+        ))
+    })?;
     let config = ExperimentConfig::from_json(&stored_experiment.meta.config)?;
     let arena = config.arena()?;
     let rerun = arena.run(

@@ -205,18 +205,41 @@ impl Store {
 
     /// Every experiment, oldest first.
     pub fn experiments(&self) -> Result<Vec<Experiment>> {
+        self.select_experiments("", [])
+    }
+
+    /// Experiment `id`.
+    pub fn experiment(&self, id: i64) -> Result<Experiment> {
+        self.select_experiments("WHERE e.id = ?1", [id])?
+            .pop()
+            .ok_or_else(|| {
+                LabError::NotFound(format!("no experiment {id} in {}", self.path.display()))
+            })
+    }
+
+    /// The newest experiment of `kind`, if any.
+    pub fn latest(&self, kind: &str) -> Result<Option<Experiment>> {
+        Ok(self.select_experiments("WHERE e.kind = ?1", [kind])?.pop())
+    }
+
+    /// The experiments matching `condition` (a `WHERE` clause or nothing), oldest first.
+    fn select_experiments(
+        &self,
+        condition: &str,
+        params: impl rusqlite::Params,
+    ) -> Result<Vec<Experiment>> {
         let fail = |error: rusqlite::Error| store_error(&self.path, &error);
         let mut query = self
             .connection
-            .prepare(
+            .prepare(&format!(
                 "SELECT e.id, e.kind, e.policy, e.seed, e.split, e.config, e.program_version,
                         e.model, COUNT(t.trial_index), COALESCE(SUM(t.success), 0)
                  FROM experiments e LEFT JOIN trials t ON t.experiment_id = e.id
-                 GROUP BY e.id ORDER BY e.id",
-            )
+                 {condition} GROUP BY e.id ORDER BY e.id"
+            ))
             .map_err(fail)?;
         let rows = query
-            .query_map([], |row| {
+            .query_map(params, |row| {
                 let split: String = row.get(4)?;
                 Ok(Experiment {
                     id: row.get(0)?,
@@ -237,39 +260,36 @@ impl Store {
         rows.collect::<std::result::Result<_, _>>().map_err(fail)
     }
 
-    /// Experiment `id`.
-    pub fn experiment(&self, id: i64) -> Result<Experiment> {
-        self.experiments()?
-            .into_iter()
-            .find(|e| e.id == id)
-            .ok_or_else(|| {
-                LabError::NotFound(format!("no experiment {id} in {}", self.path.display()))
-            })
-    }
-
-    /// The newest experiment of `kind`, if any.
-    pub fn latest(&self, kind: &str) -> Result<Option<Experiment>> {
+    /// Trial `index` of experiment `id`, if it has one (without its trace).
+    pub fn trial(&self, id: i64, index: u64) -> Result<Option<TrialRecord>> {
         Ok(self
-            .experiments()?
-            .into_iter()
-            .rev()
-            .find(|e| e.meta.kind == kind))
+            .select_trials("AND trial_index = ?2", (id, index as i64))?
+            .pop())
     }
 
     /// The trials of experiment `id`, in trial order (without traces).
     pub fn trials(&self, id: i64) -> Result<Vec<TrialRecord>> {
+        self.select_trials("", [id])
+    }
+
+    /// The trials of experiment `?1` that also match `condition` (`AND ...` or nothing).
+    fn select_trials(
+        &self,
+        condition: &str,
+        params: impl rusqlite::Params,
+    ) -> Result<Vec<TrialRecord>> {
         let fail = |error: rusqlite::Error| store_error(&self.path, &error);
         let mut query = self
             .connection
-            .prepare(
+            .prepare(&format!(
                 "SELECT trial_index, split, theta_s, d1, theta_d1, d2, theta_d2,
                         step3_d1, step3_theta_d1, step3_d2, step3_theta_d2,
                         turn_a1, turn_a2, success, reason, duration, mouth_low, mouth_high
-                 FROM trials WHERE experiment_id = ?1 ORDER BY trial_index",
-            )
+                 FROM trials WHERE experiment_id = ?1 {condition} ORDER BY trial_index"
+            ))
             .map_err(fail)?;
         let rows = query
-            .query_map([id], |row| {
+            .query_map(params, |row| {
                 let split: String = row.get(1)?;
                 let reason: String = row.get(14)?;
                 let step3 = match (
