@@ -66,25 +66,63 @@ pub async fn browser(name: &str) -> Option<Browser> {
         eprintln!("skipping browser test: {reason}");
         return None;
     }
+    // Chromium starts slowly on a loaded machine and chromedriver now and then drops the first
+    // session request, so the tests start one browser at a time and retry on a fresh port.
+    static STARTING: tokio::sync::Mutex<()> = tokio::sync::Mutex::const_new(());
+    let _one_at_a_time = STARTING.lock().await;
+    let profile = Scratch::new(&format!("chromium-{name}"));
+    let mut failures = Vec::new();
+    for attempt in 1..=3 {
+        match start_session(&profile.0, attempt).await {
+            Ok((client, driver)) => {
+                return Some(Browser {
+                    client,
+                    driver,
+                    _profile: profile,
+                });
+            }
+            Err(failure) => failures.push(format!("attempt {attempt}: {failure}")),
+        }
+    }
+    panic!(
+        "chromedriver could not start chromium:\n{}",
+        failures.join("\n")
+    );
+}
+
+/// One chromedriver on a free port with one Chromium session; on failure the driver is
+/// stopped and the error carries the end of its log.
+async fn start_session(profile: &Path, attempt: u32) -> Result<(Client, Child), String> {
     let port = {
         let probe = TcpListener::bind("127.0.0.1:0").unwrap();
         probe.local_addr().unwrap().port()
     };
+    let log = profile.join(format!("chromedriver-{attempt}.log"));
     let mut driver = Command::new(CHROMEDRIVER)
         .arg(format!("--port={port}"))
+        .arg(format!("--log-path={}", log.display()))
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
-        .expect("start chromedriver");
+        .map_err(|e| format!("cannot run {CHROMEDRIVER}: {e}"))?;
+    let stop = |driver: &mut Child, error: String| {
+        let _ = driver.kill();
+        let _ = driver.wait();
+        let text = std::fs::read_to_string(&log).unwrap_or_default();
+        let tail: Vec<&str> = text.lines().rev().take(8).collect();
+        let tail: Vec<&str> = tail.into_iter().rev().collect();
+        format!("{error}\n  chromedriver log:\n    {}", tail.join("\n    "))
+    };
     let started = Instant::now();
     while TcpStream::connect(("127.0.0.1", port)).is_err() {
         if started.elapsed() > Duration::from_secs(20) {
-            let _ = driver.kill();
-            panic!("chromedriver did not listen on port {port} within 20 s");
+            return Err(stop(
+                &mut driver,
+                format!("did not listen on port {port} within 20 s"),
+            ));
         }
-        std::thread::sleep(Duration::from_millis(50));
+        tokio::time::sleep(Duration::from_millis(50)).await;
     }
-    let profile = Scratch::new(&format!("chromium-{name}"));
     let mut caps = serde_json::Map::new();
     caps.insert(
         "goog:chromeOptions".into(),
@@ -94,31 +132,21 @@ pub async fn browser(name: &str) -> Option<Browser> {
                 "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
                 "--disable-dev-shm-usage", "--window-size=1500,1000",
-                format!("--user-data-dir={}", profile.0.display()),
+                format!("--user-data-dir={}", profile.join(format!("chromium-{attempt}")).display()),
             ],
         }),
     );
-    let client = ClientBuilder::new(HttpConnector::new())
+    match ClientBuilder::new(HttpConnector::new())
         .capabilities(caps)
         .connect(&format!("http://127.0.0.1:{port}"))
-        .await;
-    let client = match client {
-        Ok(client) => client,
-        Err(error) => {
-            let _ = driver.kill();
-            let _ = driver.wait();
-            panic!("chromedriver could not start chromium: {error}");
-        }
-    };
-    Some(Browser {
-        client,
-        driver,
-        _profile: profile,
-    })
+        .await
+    {
+        Ok(client) => Ok((client, driver)),
+        Err(error) => Err(stop(&mut driver, error.to_string())),
+    }
 }
 
 impl Browser {
-    /// Evaluates a JavaScript expression.
     /// Opens the viewer's page at `address` and waits until its script is ready.
     pub async fn open_page(&self, address: SocketAddr) {
         self.client
@@ -132,6 +160,7 @@ impl Browser {
         .await;
     }
 
+    /// Evaluates a JavaScript expression.
     pub async fn eval(&self, expression: &str) -> Value {
         self.client
             .execute(&format!("return ({expression});"), vec![])
