@@ -88,7 +88,7 @@ tasks = ["goalkeeper", "attacker", "defender", "supporter", "sweeper"]
 
 [[strategy]]
 name = "attack"
-tasks = ["goalkeeper", "attacker", "supporter", "defender", "sweeper"]
+tasks = ["goalkeeper", "attacker", "wing", "defender", "sweeper"]
 
 [[strategy]]
 name = "defend"

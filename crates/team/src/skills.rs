@@ -22,6 +22,12 @@ use crate::view::{GameView, SharedView};
 const BEHIND: f64 = 0.12;
 /// How far past the ball (m) a shot drives.
 const THROUGH: f64 = 0.25;
+/// How far from the own goal line (m) the wall of defenders stands.
+const WALL_DEPTH: f64 = 0.33;
+/// How near (m) a defender lets the ball come before it plays it.
+const REACH_DEFENDER: f64 = 0.25;
+/// How near (m) a supporter lets the ball come before it plays it.
+const REACH_SUPPORTER: f64 = 0.35;
 /// Closer than this to the opponent's goal (m) the attacker shoots rather than dribbles.
 const SHOOTING_RANGE: f64 = 0.8;
 
@@ -38,8 +44,37 @@ pub struct SkillTarget {
     pub stage: usize,
 }
 
+/// How far from the own goal line (m) field players keep out of the goal mouth, which is
+/// the keeper's: crowding it is how own goals happen.
+const KEEPER_ROOM: f64 = 0.22;
+/// Half the width of the keeper's room (m).
+const KEEPER_ROOM_HALF_WIDTH: f64 = 0.32;
+
+/// Whether `p` lies in the keeper's room in front of the own goal.
+fn in_keeper_room(view: &GameView, p: [f64; 2]) -> bool {
+    let own = view.own_goal();
+    (p[0] - own[0]).abs() < KEEPER_ROOM && p[1].abs() < KEEPER_ROOM_HALF_WIDTH
+}
+
+/// `p`, moved out of the keeper's room along x.
+fn out_of_keeper_room(view: &GameView, p: [f64; 2]) -> [f64; 2] {
+    if in_keeper_room(view, p) {
+        [view.own_goal()[0] + view.attack_sign() * KEEPER_ROOM, p[1]]
+    } else {
+        p
+    }
+}
+
 /// The spot a role plays from, for cost (time to get there) and positioning.
 pub fn role_point(view: &GameView, role: &str, number: u8) -> [f64; 2] {
+    let spot = field_spot(view, role, number);
+    match role {
+        "goalkeeper" | "attacker" => spot,
+        _ => out_of_keeper_room(view, spot),
+    }
+}
+
+fn field_spot(view: &GameView, role: &str, number: u8) -> [f64; 2] {
     let ball = view.ball_position();
     let own = view.own_goal();
     let s = view.attack_sign();
@@ -52,24 +87,28 @@ pub fn role_point(view: &GameView, role: &str, number: u8) -> [f64; 2] {
             ball[1].clamp(-f.goal_width / 2.0, f.goal_width / 2.0),
         ],
         "attacker" => ball,
-        "defender" => {
-            // On the ball-to-goal line, 40% of the way from the goal, at least 0.3 m out.
-            let t = 0.4f64;
-            let x = own[0] + (ball[0] - own[0]) * t;
-            let x = if (x - own[0]).abs() < 0.3 {
-                own[0] + s * 0.3
-            } else {
-                x
+        // The others form a wall across the own goal, as a zone defence: the defender
+        // slides with the ball in the middle, the sweeper and supporter hold the flanks.
+        // With a robot down, two stand either side of the sliding centre.
+        "defender" | "sweeper" | "supporter" => {
+            let x = own[0] + s * WALL_DEPTH;
+            let centre = (ball[1] * 0.3).clamp(-0.25, 0.25);
+            // Besides the keeper and the attacker.
+            let wall = view
+                .mates
+                .iter()
+                .filter(|m| m.powered)
+                .count()
+                .saturating_sub(2);
+            let y = match (role, wall) {
+                (_, 0 | 1) => centre,
+                ("defender", 2) => centre + 0.2,
+                (_, 2) => centre - 0.2,
+                ("defender", _) => centre,
+                ("sweeper", _) => 0.45,
+                _ => -0.45,
             };
-            [clamp_x(x), clamp_y(own[1] + (ball[1] - own[1]) * t, 0.1)]
-        }
-        "sweeper" => [own[0] + s * 0.45, clamp_y(ball[1] * 0.4, 0.1)],
-        "supporter" => {
-            let side = if ball[1] > 0.0 { -1.0 } else { 1.0 };
-            [
-                clamp_x(ball[0] - s * 0.25),
-                clamp_y(ball[1] + side * 0.2, 0.1),
-            ]
+            [x, y]
         }
         "wing" => {
             let side = if ball[1] > 0.0 { -1.0 } else { 1.0 };
@@ -93,18 +132,40 @@ pub fn keep_goal(view: &GameView, pose: Pose, limits: &DriveLimits) -> SkillTarg
     let line_x = own[0] + s * 0.05;
     let ball = view.ball_position();
     let half = view.field.goal_width / 2.0;
-    let mut y = ball[1];
+    // Against a shot: where it crosses the line. Otherwise on the bisector of the angle the
+    // ball sees the goal under, which leaves both posts equally covered.
+    let bisector = {
+        let a = heading_to(ball, [own[0], -half]);
+        let b = heading_to(ball, [own[0], half]);
+        let mid = a + angle_between(a, b) / 2.0;
+        let (dy, dx) = mid.sin_cos();
+        if (dx * (line_x - ball[0])) > 1e-6 {
+            ball[1] + dy * (line_x - ball[0]) / dx
+        } else {
+            ball[1]
+        }
+    };
+    let mut y = bisector;
     if let Some(path) = view.ball
-        && path.velocity[0] * s < -0.1
+        && path.velocity[0] * s < -0.3
         && let Some(t) = path.time_to_x(line_x)
+        && t < 0.8
     {
-        y = path.position_at(t)[1];
+        let crossing = path.position_at(t)[1];
+        if crossing.abs() < half + 0.1 {
+            y = crossing;
+        }
     }
     let near = (ball[0] - own[0]).abs() < 0.3 && ball[1].abs() < 0.35;
     let slow = view.ball.is_none_or(|b| b.speed() < 0.3);
-    if near && slow && (ball[0] - line_x) * s > 0.0 {
+    // In front of the keeper, or beside the post at the line, where it is swept out.
+    let playable = (ball[0] - line_x) * s > 0.0 || ball[1].abs() > half;
+    if near && slow && playable {
         let mut target = shoot_through(view, pose, limits, heading_to(ball, view.their_goal()));
-        target.skill = "clear";
+        // Lining up keeps the name `approach_ball` so the planner steers round the ball.
+        if target.skill == "shoot" {
+            target.skill = "clear";
+        }
         target.stage = 1;
         return target;
     }
@@ -117,13 +178,21 @@ pub fn keep_goal(view: &GameView, pose: Pose, limits: &DriveLimits) -> SkillTarg
 }
 
 /// Block: stand at `spot` between the ball and the own goal, facing the ball; go for the
-/// ball when it comes within 0.15 m.
-pub fn block(view: &GameView, pose: Pose, limits: &DriveLimits, spot: [f64; 2]) -> SkillTarget {
+/// ball when it comes within `reach` (m) on the side of the opponent's goal.
+pub fn block(
+    view: &GameView,
+    pose: Pose,
+    limits: &DriveLimits,
+    spot: [f64; 2],
+    reach: f64,
+) -> SkillTarget {
     let ball = view.ball_position();
     let d = (ball[0] - pose.x).hypot(ball[1] - pose.y);
-    if d < 0.15 && (ball[0] - pose.x) * view.attack_sign() > -0.02 {
+    if d < reach && (ball[0] - pose.x) * view.attack_sign() > -0.02 {
         let mut target = shoot_through(view, pose, limits, heading_to(ball, view.their_goal()));
-        target.skill = "block";
+        if target.skill == "shoot" {
+            target.skill = "block";
+        }
         target.stage = 1;
         return target;
     }
@@ -159,6 +228,7 @@ pub fn shoot_through(
     direction: f64,
 ) -> SkillTarget {
     let ball = lead_ball(view, pose, limits);
+    let direction = clear_of_own_goal(view, ball, direction, pose);
     let (dy, dx) = direction.sin_cos();
     let wanted = [ball[0] - dx * BEHIND, ball[1] - dy * BEHIND];
     // Against a wall or in a corner the spot behind the ball is off the field: stand at the
@@ -170,11 +240,44 @@ pub fn shoot_through(
         wanted[0].clamp(-f.length / 2.0 + m, f.length / 2.0 - m),
         wanted[1].clamp(-f.width / 2.0 + m, f.width / 2.0 - m),
     ];
-    let direction = if behind == wanted || (behind[0] - ball[0]).hypot(behind[1] - ball[1]) < 0.01 {
-        direction
-    } else {
+    let cramped = behind != wanted && (behind[0] - ball[0]).hypot(behind[1] - ball[1]) >= 0.01;
+    let direction = if cramped {
         heading_to(behind, ball)
+    } else {
+        direction
     };
+    if into_own_goal(view, ball, direction) || (cramped && in_own_goal_mouth(view, ball)) {
+        // At the own goal line there is no room behind the ball, and going round it to
+        // get there pushes it in: sweep it sideways, out past the post.
+        let side = if ball[1].abs() > 0.01 {
+            ball[1].signum()
+        } else if pose.y >= ball[1] {
+            -1.0
+        } else {
+            1.0
+        };
+        let along = side * std::f64::consts::FRAC_PI_2;
+        let (dy, dx) = along.sin_cos();
+        let behind = [ball[0] - dx * BEHIND, ball[1] - dy * BEHIND];
+        return push_along(pose, limits, ball, behind, along);
+    }
+    push_along(pose, limits, ball, behind, direction)
+}
+
+/// Whether `ball` lies in front of the own goal mouth, too near the line to get behind.
+fn in_own_goal_mouth(view: &GameView, ball: [f64; 2]) -> bool {
+    let own = view.own_goal();
+    (ball[0] - own[0]).abs() < BEHIND + 0.03 && ball[1].abs() < view.field.goal_width / 2.0 + 0.1
+}
+
+/// Line up at `behind` and then drive through `ball` along `direction`.
+fn push_along(
+    pose: Pose,
+    limits: &DriveLimits,
+    ball: [f64; 2],
+    behind: [f64; 2],
+    direction: f64,
+) -> SkillTarget {
     let (dy, dx) = direction.sin_cos();
     let to_ball = heading_to(pose.position(), ball);
     let offset = (pose.x - behind[0]).hypot(pose.y - behind[1]);
@@ -196,6 +299,42 @@ pub fn shoot_through(
             stage: 0,
         }
     }
+}
+
+/// Whether a ball pushed from `ball` along `direction` would roll into the own goal (with
+/// a margin of a ball's width beside each post).
+fn into_own_goal(view: &GameView, ball: [f64; 2], direction: f64) -> bool {
+    let own = view.own_goal();
+    let (dy, dx) = direction.sin_cos();
+    let toward = (own[0] - ball[0]) * dx;
+    if toward <= 0.0 || dx.abs() < 1e-9 {
+        return false;
+    }
+    let t = (own[0] - ball[0]) / dx;
+    let y = ball[1] + dy * t;
+    y.abs() < view.field.goal_width / 2.0 + 2.0 * view.ball_radius + 0.04
+}
+
+/// `direction`, or when it would send the ball into the own goal, the nearest heading that
+/// does not (turned toward the side the robot can reach first).
+fn clear_of_own_goal(view: &GameView, ball: [f64; 2], direction: f64, pose: Pose) -> f64 {
+    if !into_own_goal(view, ball, direction) {
+        return direction;
+    }
+    let first = if angle_between(direction, heading_to(ball, pose.position())) > 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    for k in 1..=16 {
+        for sign in [first, -first] {
+            let turned = wrap_angle(direction + sign * f64::from(k) * 0.2);
+            if !into_own_goal(view, ball, turned) {
+                return turned;
+            }
+        }
+    }
+    direction
 }
 
 /// The ball where the robot can meet it: its predicted position after the robot's travel
@@ -291,13 +430,38 @@ pub fn role_skill(
 ) -> SkillTarget {
     match role {
         Some("goalkeeper") => keep_goal(view, pose, limits),
-        Some("attacker") => attack(view, pose, limits, shot),
-        Some(r @ ("defender" | "sweeper")) => {
-            block(view, pose, limits, role_point(view, r, number))
+        // A slow ball in the keeper's room is the keeper's to clear: wait at its edge.
+        Some("attacker")
+            if in_keeper_room(view, view.ball_position())
+                && view.ball.is_none_or(|b| b.speed() < 0.3)
+                && view.mates.iter().filter(|m| m.powered).count() > 1 =>
+        {
+            let ball = view.ball_position();
+            let spot = out_of_keeper_room(view, ball);
+            go_to_pose(
+                Pose::new(spot[0], spot[1], heading_to(spot, ball)),
+                limits,
+                "wait_for_clearance",
+                0,
+            )
         }
+        Some("attacker") => attack(view, pose, limits, shot),
+        Some(r @ ("defender" | "sweeper")) => block(
+            view,
+            pose,
+            limits,
+            role_point(view, r, number),
+            REACH_DEFENDER,
+        ),
         // Supporters stand where a lost duel sends the ball and play it when it comes.
         Some(r @ ("supporter" | "wing")) => {
-            let mut target = block(view, pose, limits, role_point(view, r, number));
+            let mut target = block(
+                view,
+                pose,
+                limits,
+                role_point(view, r, number),
+                REACH_SUPPORTER,
+            );
             if target.skill == "position" {
                 target.skill = "support";
             }
@@ -387,16 +551,20 @@ impl DecisionLevel for SoccerPolicy {
             self.shot.as_ref(),
         );
         let limits = mate.limits;
-        if matches!(
-            target.skill,
-            "shoot" | "dribble" | "approach_ball" | "clear" | "block"
-        ) && let Some(back) = self.deadlock(&view, pose)
+        // The keeper never backs off: that would leave the goal open.
+        if knowledge.role.as_deref() != Some("goalkeeper")
+            && matches!(
+                target.skill,
+                "shoot" | "dribble" | "approach_ball" | "clear" | "block"
+            )
+            && let Some(back) = self.deadlock(&view, pose)
         {
             target = go_to_pose(back, &limits, "back_off", target.stage);
         }
         let priority = match knowledge.role.as_deref() {
+            // The keeper does not give way in its own goal mouth.
+            Some("goalkeeper") => 4,
             Some("attacker") => 3,
-            Some("goalkeeper") => 2,
             Some(_) => 1,
             None => 0,
         };
@@ -525,8 +693,11 @@ impl PlanningLevel for FieldPlanner {
             decision.skill.as_str(),
             "shoot" | "dribble" | "clear" | "block" | "approach_ball"
         );
-        for m in view.mates.iter().filter(|m| m.number != self.number) {
-            obstacles.push((m.estimate.pose.position(), self.clearance));
+        // The keeper slides along its line and the others keep out of its way.
+        if decision.skill != "keep_goal" {
+            for m in view.mates.iter().filter(|m| m.number != self.number) {
+                obstacles.push((m.estimate.pose.position(), self.clearance));
+            }
         }
         if !pushing {
             for o in &view.opponents {
@@ -618,6 +789,93 @@ impl ActionLevel for SoccerController {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    use crate::ball_track::BallPath;
+    use crate::view::Mate;
+    use crate::world_model::RobotEstimate;
+    use hymas_sim::{FieldGeometry, RobotType, Team};
+
+    /// Blue defends the left goal; the ball lies still at `ball`; blue has `mates` robots.
+    fn view_with(ball: [f64; 2], mates: u8) -> GameView {
+        let mut view = GameView::new(
+            FieldGeometry::middle_league(),
+            0.021,
+            Team::Blue,
+            Side::Left,
+        );
+        view.ball = Some(BallPath::new(ball, [0.0, 0.0], 0.5));
+        for number in 0..mates {
+            view.mates.push(Mate {
+                number,
+                estimate: RobotEstimate {
+                    pose: Pose::new(-0.5, f64::from(number) * 0.2 - 0.4, 0.0),
+                    velocity: [0.0, 0.0],
+                    turn_rate: 0.0,
+                    unseen_for: 0.0,
+                },
+                limits: DriveLimits::of(&RobotType::default()),
+                battery: 1.0,
+                powered: true,
+            });
+        }
+        view
+    }
+
+    #[test]
+    fn a_push_toward_the_own_goal_is_turned_away_from_it() {
+        let view = view_with([-0.9, 0.05], 5);
+        let limits = DriveLimits::of(&RobotType::default());
+        // A robot on the field side, asked to push the ball straight at its own goal.
+        let pose = Pose::new(-0.7, 0.05, std::f64::consts::PI);
+        let target = shoot_through(&view, pose, &limits, std::f64::consts::PI);
+        let direction = target.pose.theta;
+        assert!(
+            !into_own_goal(&view, [-0.9, 0.05], direction),
+            "pushes along {direction} into the own goal"
+        );
+        assert!(into_own_goal(&view, [-0.9, 0.05], std::f64::consts::PI));
+    }
+
+    #[test]
+    fn at_the_own_goal_line_the_ball_is_swept_sideways() {
+        // In the goal mouth, 3 cm off the line: there is no room behind it.
+        let view = view_with([-1.07, 0.1], 5);
+        let limits = DriveLimits::of(&RobotType::default());
+        let target = shoot_through(&view, Pose::new(-0.8, 0.0, 0.0), &limits, 0.0);
+        assert!(
+            (target.pose.theta - std::f64::consts::FRAC_PI_2).abs() < 1e-9,
+            "{target:?}"
+        );
+        // Lining up is level with the ball, beside it, not behind the goal line.
+        assert!((target.pose.x - -1.07).abs() < 1e-9, "{target:?}");
+    }
+
+    #[test]
+    fn field_players_stay_out_of_the_keepers_room() {
+        for ball in [[-1.0, 0.0], [-0.95, 0.2], [0.0, 0.0], [0.8, -0.6]] {
+            let view = view_with(ball, 5);
+            for role in ["defender", "sweeper", "supporter", "wing"] {
+                let spot = role_point(&view, role, 2);
+                assert!(
+                    !in_keeper_room(&view, spot),
+                    "{role} at {spot:?}, ball {ball:?}"
+                );
+            }
+            let keeper = keep_goal(&view, Pose::new(-1.05, 0.0, 0.0), &view.mates[0].limits);
+            assert!(in_keeper_room(&view, keeper.pose.position()), "{keeper:?}");
+        }
+        // The wall: three across the goal with five robots, two with four.
+        let spread = |mates: u8| {
+            let view = view_with([0.0, 0.0], mates);
+            let ys: Vec<f64> = ["defender", "sweeper", "supporter"]
+                .iter()
+                .map(|r| role_point(&view, r, 2)[1])
+                .collect();
+            ys
+        };
+        assert_eq!(spread(5), vec![0.0, 0.45, -0.45]);
+        assert_eq!(spread(4), vec![0.2, -0.2, -0.2]);
+    }
 
     #[test]
     fn a_path_through_a_robot_goes_round_it() {
