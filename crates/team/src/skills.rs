@@ -129,7 +129,7 @@ pub fn keep_goal(view: &GameView, pose: Pose, limits: &DriveLimits) -> SkillTarg
     let own = view.own_goal();
     let s = view.attack_sign();
     // Close enough to the line that the ball cannot roll behind the keeper.
-    let line_x = own[0] + s * 0.05;
+    let line_x = own[0] + s * 0.04;
     let ball = view.ball_position();
     let half = view.field.goal_width / 2.0;
     // Against a shot: where it crosses the line. Otherwise on the bisector of the angle the
