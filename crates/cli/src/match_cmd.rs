@@ -116,6 +116,12 @@ struct SeriesReport {
     blue_shots: MeanInterval,
     yellow_shots: MeanInterval,
     blue_role_changes_per_minute: MeanInterval,
+    /// Seconds from a blue robot's breakdown until another robot held its role, over every
+    /// breakdown of the series whose role was refilled (absent without `--fail blue:...`).
+    blue_reassignment_latency: Option<MeanInterval>,
+    /// Blue breakdowns scheduled within the matches, and how many had their role refilled.
+    blue_breakdowns: usize,
+    blue_roles_refilled: usize,
     wins: usize,
     draws: usize,
     losses: usize,
@@ -138,6 +144,17 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
         let of = |f: &dyn Fn(&MatchReport) -> f64| {
             MeanInterval::of(&reports.iter().map(f).collect::<Vec<_>>())
         };
+        let latencies: Vec<f64> = reports
+            .iter()
+            .flat_map(|r| r.blue.reassignment_latencies.iter().copied())
+            .collect();
+        let minutes = setup.minutes * 60.0;
+        let breakdowns = setup
+            .failures
+            .iter()
+            .filter(|f| f.team == hymas_sim::Team::Blue && f.at < minutes)
+            .count()
+            * reports.len();
         let series = SeriesReport {
             matches: reports.len(),
             blue: setup.blue.to_string(),
@@ -149,6 +166,10 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             blue_shots: of(&|r| f64::from(r.blue.shots)),
             yellow_shots: of(&|r| f64::from(r.yellow.shots)),
             blue_role_changes_per_minute: of(&|r| r.blue.role_changes_per_minute),
+            blue_reassignment_latency: (!latencies.is_empty())
+                .then(|| MeanInterval::of(&latencies)),
+            blue_breakdowns: breakdowns,
+            blue_roles_refilled: latencies.len(),
             wins: reports.iter().filter(|r| r.goal_difference() > 0).count(),
             draws: reports.iter().filter(|r| r.goal_difference() == 0).count(),
             losses: reports.iter().filter(|r| r.goal_difference() < 0).count(),
@@ -178,6 +199,15 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
                 "blue role changes / min",
                 series.blue_role_changes_per_minute,
             );
+            if let Some(latency) = series.blue_reassignment_latency {
+                line("blue reassignment (s)", latency);
+            }
+            if series.blue_breakdowns > 0 {
+                println!(
+                    "blue breakdowns {}, roles refilled {}",
+                    series.blue_breakdowns, series.blue_roles_refilled
+                );
+            }
             println!(
                 "blue wins {}, draws {}, losses {}",
                 series.wins, series.draws, series.losses

@@ -73,6 +73,33 @@ fn a_series_reports_intervals() {
     assert_eq!(report["matches"].as_u64(), Some(3));
     let gd = &report["goal_difference"];
     assert!(gd["low"].as_f64().unwrap() <= gd["mean"].as_f64().unwrap());
+    assert!(report["blue_reassignment_latency"].is_null());
+    assert_eq!(report["blue_breakdowns"].as_u64(), Some(0));
+}
+
+#[test]
+fn a_series_with_a_breakdown_reports_how_fast_its_role_was_refilled() {
+    let output = hymas(&[
+        "match",
+        "--league",
+        "small",
+        "--minutes",
+        "0.1",
+        "--fail",
+        "blue:0@1s",
+        "--series",
+        "2",
+        "--json",
+    ]);
+    assert!(output.status.success());
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(report["blue_breakdowns"].as_u64(), Some(2));
+    assert_eq!(report["blue_roles_refilled"].as_u64(), Some(2));
+    // The keeper: the 0.5 s heartbeat timeout, then at most a few cycles.
+    let latency = report["blue_reassignment_latency"]["mean"]
+        .as_f64()
+        .unwrap();
+    assert!((0.5..0.6).contains(&latency), "{latency}");
 }
 
 #[test]

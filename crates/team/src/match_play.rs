@@ -342,7 +342,9 @@ pub struct SideReport {
     pub role_changes: u32,
     /// Role changes per minute.
     pub role_changes_per_minute: f64,
-    /// For each failure of one of its robots: seconds until its role was held by another.
+    /// For each failure of one of its robots that held a role: seconds until the master's
+    /// assignment went on without it (its role held by another, or dropped when fewer
+    /// robots play without it).
     pub reassignment_latencies: Vec<f64>,
     /// For each robot that joined: its number, and its first role (none if refused).
     pub joined: Vec<(u8, Option<String>)>,
@@ -996,13 +998,16 @@ impl Match {
                     .map(|(_, t)| t.clone());
             }
         }
-        // Failed robots: how long until another robot holds their role.
+        // Failed robots: how long until the master goes on without them. Their role is
+        // then held by another robot, or left empty when the strategy's first tasks for
+        // the fewer robots left do not include it.
         let assignment = &h.assignment;
         h.pending.retain(|(number, role, at)| {
-            let Some(role) = role else { return false };
-            let refilled = assignment
-                .iter()
-                .any(|(r, t)| t == role && r.0 != u32::from(*number));
+            if role.is_none() {
+                return false;
+            }
+            let refilled =
+                !assignment.is_empty() && assignment.iter().all(|(r, _)| r.0 != u32::from(*number));
             if refilled {
                 side.report.reassignment_latencies.push(time - at);
             }

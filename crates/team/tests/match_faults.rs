@@ -37,6 +37,12 @@ fn goalkeeper_is_refilled_within_three_cycles_of_the_heartbeat_timeout() {
     while !game.is_over() {
         game.step(false).unwrap();
     }
+    let assignment = game.assignment(Team::Blue);
+    assert!(
+        assignment.iter().any(|(r, t)| *r != 0 && t == "goalkeeper"),
+        "{assignment:?}"
+    );
+    assert!(assignment.iter().all(|(r, _)| *r != 0), "{assignment:?}");
     let report = game.report();
     assert_eq!(report.blue.reassignment_latencies.len(), 1, "{report:?}");
     let latency = report.blue.reassignment_latencies[0];
