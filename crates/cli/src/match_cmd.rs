@@ -258,7 +258,7 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             side.role_changes_per_minute
         );
         for latency in &side.reassignment_latencies {
-            println!("        role of a failed robot held by another after {latency:.3} s");
+            println!("        a failed robot's role reassigned after {latency:.3} s");
         }
         for (number, role) in &side.joined {
             println!(
