@@ -247,7 +247,8 @@ impl Store {
                         kind: row.get(1)?,
                         policy: row.get(2)?,
                         seed: row.get::<_, i64>(3)? as u64,
-                        split: split_named(&split),
+                        split: split_named(&split)
+                            .ok_or_else(|| unknown_value(4, "experiments.split", &split))?,
                         config: row.get(5)?,
                         program_version: row.get(6)?,
                         model: row.get(7)?,
@@ -306,8 +307,11 @@ impl Store {
                     }),
                     _ => None,
                 };
+                let reason = Reason::from_name(&reason)
+                    .ok_or_else(|| unknown_value(14, "trials.reason", &reason))?;
                 Ok(TrialRecord {
-                    split: split_named(&split),
+                    split: split_named(&split)
+                        .ok_or_else(|| unknown_value(1, "trials.split", &split))?,
                     index: row.get::<_, i64>(0)? as u64,
                     theta_s: row.get(2)?,
                     step1: ShotFeatures {
@@ -320,7 +324,7 @@ impl Store {
                     step3,
                     turns: [row.get(11)?, row.get(12)?],
                     success: row.get(13)?,
-                    reason: Reason::from_name(&reason).unwrap_or(Reason::TimeUp),
+                    reason,
                     duration: row.get(15)?,
                     trace: None,
                     events: None,
@@ -331,12 +335,22 @@ impl Store {
     }
 }
 
-fn split_named(name: &str) -> Split {
+fn split_named(name: &str) -> Option<Split> {
     match name {
-        "collection" => Split::Collection,
-        "calibration" => Split::Calibration,
-        _ => Split::Evaluation,
+        "collection" => Some(Split::Collection),
+        "calibration" => Some(Split::Calibration),
+        "evaluation" => Some(Split::Evaluation),
+        _ => None,
     }
+}
+
+/// A stored value this version does not know: the row is reported, not guessed at.
+fn unknown_value(column: usize, name: &str, value: &str) -> rusqlite::Error {
+    rusqlite::Error::FromSqlConversionFailure(
+        column,
+        rusqlite::types::Type::Text,
+        format!("{name} holds \"{value}\", which this version of hymas does not know").into(),
+    )
 }
 
 /// One sentence for what went wrong with the database at `path`.

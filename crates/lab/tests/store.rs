@@ -99,3 +99,27 @@ fn an_unknown_experiment_or_trial_is_a_clear_error() {
     );
     assert_eq!(stored.step1, rerun.step1);
 }
+
+#[test]
+fn a_stored_value_this_version_does_not_know_is_named_not_guessed() {
+    let path = temp_db("unknown-reason.db");
+    let mut store = Store::open(&path).unwrap();
+    let outcome = collect(&mut store, &config(), 1, 5, &|| {}).unwrap();
+    let editor = rusqlite::Connection::open(&path).unwrap();
+    editor
+        .execute(
+            "UPDATE trials SET reason = 'teleported' WHERE trial_index = 2",
+            [],
+        )
+        .unwrap();
+    drop(editor);
+    let text = message(store.trials(outcome.id).err().expect("an unknown reason"));
+    assert!(
+        text.contains("unknown-reason.db")
+            && text.contains("trials.reason")
+            && text.contains("teleported"),
+        "{text}"
+    );
+    // The other experiments and the file itself are untouched.
+    assert_eq!(store.experiments().unwrap().len(), 1);
+}
