@@ -113,7 +113,7 @@ fn a_stored_value_this_version_does_not_know_is_named_not_guessed() {
         )
         .unwrap();
     drop(editor);
-    let text = message(store.trials(outcome.id).err().expect("an unknown reason"));
+    let text = message(store.trials(outcome.id).expect_err("an unknown reason"));
     assert!(
         text.contains("unknown-reason.db")
             && text.contains("trials.reason")
