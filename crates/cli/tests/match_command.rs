@@ -168,3 +168,17 @@ fn a_trained_shooting_model_drives_the_attackers_decision() {
     let bad = error_for(&["match", "--minutes", "0.1", "--shot-model", db]);
     assert!(bad.contains("--shot-model"), "{bad}");
 }
+
+#[test]
+fn the_standard_lineup_example_makes_every_robot_standard() {
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/team/standard-lineup.toml"
+    );
+    let output = hymas(&["config", "show", "--config", example]);
+    assert!(output.status.success(), "{output:?}");
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert!(text.contains("lineup = [\"standard\"]"), "{text}");
+    let default = String::from_utf8(hymas(&["config", "show"]).stdout).unwrap();
+    assert!(!default.contains("lineup = [\"standard\"]"), "{default}");
+}

@@ -107,7 +107,8 @@ pub struct RobotType {
     /// Tyre-floor friction coefficient: bounds the force the wheels can apply, so a robot
     /// can be pushed by a stronger one and slides only when pushed hard.
     pub traction: f64,
-    /// How well the robot controls the ball, in [0, 1]; a team-level ability, not physics.
+    /// How well the robot controls the ball, in [0, 1]: sets its restitution and friction
+    /// against the ball (see `world::ball_contact`; 0.5 gives the ball's own values).
     pub ball_control: f64,
 }
 

@@ -52,4 +52,4 @@ pub use replay::{
 pub use robot::{Fault, RobotCondition, Wheel, WheelCommand, WheelHealth};
 pub use state::{BallState, Pose, RobotId, RobotState, Team, WorldState, wrap_angle};
 pub use vision::{RobotObservation, VisionFrame};
-pub use world::{Snapshot, StepOutput, World};
+pub use world::{Snapshot, StepOutput, World, ball_contact};

@@ -600,17 +600,30 @@ impl Physics {
                 .can_sleep(false),
         );
         let half = spec.size as f32 / 2.0;
+        let (restitution, friction) = ball_contact(spec, config);
         let collider = ColliderBuilder::cuboid(half, half)
             .mass(spec.mass as f32)
-            .restitution(config.ball.robot_restitution as f32)
+            .restitution(restitution as f32)
             .restitution_combine_rule(CoefficientCombineRule::Multiply)
-            .friction(config.ball.friction as f32)
+            .friction(friction as f32)
             .friction_combine_rule(CoefficientCombineRule::Multiply);
         let collider = self
             .colliders
             .insert_with_parent(collider, body, &mut self.bodies);
         (body, collider)
     }
+}
+
+/// A robot's restitution and friction against the ball, from its ball control `c`: the
+/// ball bounces off it with `robot_restitution x (1 - c) / 0.5` and grips it with
+/// `friction x c / 0.5`, so the standard robot (c = 0.5) has the ball's configured values,
+/// a good handler keeps the ball at its front and a poor one knocks it away.
+pub fn ball_contact(spec: &RobotType, config: &SimConfig) -> (f64, f64) {
+    let c = spec.ball_control;
+    (
+        (config.ball.robot_restitution * (1.0 - c) * 2.0).clamp(0.0, 1.0),
+        config.ball.friction * c * 2.0,
+    )
 }
 
 /// The collider of one piece of the field's boundary, before its material is set.

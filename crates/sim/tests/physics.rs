@@ -318,3 +318,42 @@ fn bad_commands_and_placements_are_errors_that_change_nothing() {
     );
     assert_eq!(world.state(), before);
 }
+
+/// How fast a ball rolled at 1.5 m/s into a parked robot of ball control `control` comes
+/// back off its face.
+fn rebound_speed(control: f64) -> f64 {
+    let mut config = exact_config();
+    let mut spec = config.robot_types["standard"].clone();
+    spec.ball_control = control;
+    config.robot_types.insert("tested".into(), spec);
+    let lineup = Lineup {
+        blue: vec!["tested".into()],
+        yellow: vec![],
+    };
+    let mut world = World::new(&config, League::Middle, &lineup, 0).unwrap();
+    world.place_robot(BLUE0, Pose::new(0.3, 0.0, 0.0)).unwrap();
+    world.place_ball([-0.3, 0.0], [1.5, 0.0]).unwrap();
+    let mut slowest_back: f64 = 0.0;
+    for _ in 0..90 {
+        let state = world.step(&[(BLUE0, WheelCommand::STOP)]).unwrap().state;
+        slowest_back = slowest_back.min(state.ball.velocity[0]);
+    }
+    -slowest_back
+}
+
+#[test]
+fn ball_control_is_physical_the_ball_bounces_less_off_a_good_handler() {
+    let (poor, standard, good) = (rebound_speed(0.1), rebound_speed(0.5), rebound_speed(0.9));
+    assert!(
+        poor > standard && standard > good,
+        "rebounds {poor} / {standard} / {good} m/s"
+    );
+    assert!(good < 0.5 * standard, "rebounds {standard} / {good} m/s");
+    // The standard robot keeps the ball's configured restitution.
+    let config = SimConfig::default();
+    let (restitution, friction) = hymas_sim::ball_contact(&config.robot_types["standard"], &config);
+    assert_eq!(
+        (restitution, friction),
+        (config.ball.robot_restitution, config.ball.friction)
+    );
+}
