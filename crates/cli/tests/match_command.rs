@@ -56,20 +56,27 @@ fn a_short_match_reports_score_and_writes_a_replay() {
     assert_eq!(replay.frames.len(), 360);
 }
 
-#[test]
-fn a_series_reports_intervals() {
-    let output = hymas(&[
+/// A series of short small-league matches with `extra` flags, as JSON.
+fn small_series(minutes: &str, matches: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
         "match",
         "--league",
         "small",
         "--minutes",
-        "0.05",
+        minutes,
         "--series",
-        "3",
+        matches,
         "--json",
-    ]);
-    assert!(output.status.success());
-    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    ];
+    args.extend_from_slice(extra);
+    let output = hymas(&args);
+    assert!(output.status.success(), "{output:?}");
+    serde_json::from_slice(&output.stdout).unwrap()
+}
+
+#[test]
+fn a_series_reports_intervals() {
+    let report = small_series("0.05", "3", &[]);
     assert_eq!(report["matches"].as_u64(), Some(3));
     let gd = &report["goal_difference"];
     assert!(gd["low"].as_f64().unwrap() <= gd["mean"].as_f64().unwrap());
@@ -79,20 +86,7 @@ fn a_series_reports_intervals() {
 
 #[test]
 fn a_series_with_a_breakdown_reports_how_fast_its_role_was_refilled() {
-    let output = hymas(&[
-        "match",
-        "--league",
-        "small",
-        "--minutes",
-        "0.1",
-        "--fail",
-        "blue:0@1s",
-        "--series",
-        "2",
-        "--json",
-    ]);
-    assert!(output.status.success());
-    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let report = small_series("0.1", "2", &["--fail", "blue:0@1s"]);
     assert_eq!(report["blue_breakdowns"].as_u64(), Some(2));
     assert_eq!(report["blue_roles_refilled"].as_u64(), Some(2));
     // The keeper: the 0.5 s heartbeat timeout, then at most a few cycles.
