@@ -58,6 +58,9 @@ pub struct MatchArgs {
     /// Write the match as a replay (JSON Lines) to FILE.
     #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
+    /// With --series: draw the goal differences as an SVG histogram into FILE.
+    #[arg(long, value_name = "FILE")]
+    figure: Option<PathBuf>,
     /// Play N matches with seeds seed..seed+N-1 and report means with 95% intervals.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10000))]
     series: Option<u32>,
@@ -133,6 +136,14 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
         if args.record.is_some() {
             anyhow::bail!("--record writes one match; leave it out with --series");
         }
+        if let Some(path) = &args.figure
+            && path.extension().is_none_or(|e| e != "svg")
+        {
+            anyhow::bail!(
+                "--figure {}: the figure is SVG; name a .svg file",
+                path.display()
+            );
+        }
         let reports: Vec<MatchReport> = (0..u64::from(n))
             .into_par_iter()
             .map(|k| {
@@ -174,6 +185,25 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             draws: reports.iter().filter(|r| r.goal_difference() == 0).count(),
             losses: reports.iter().filter(|r| r.goal_difference() < 0).count(),
         };
+        if let Some(path) = &args.figure {
+            let gd = series.goal_difference;
+            hymas_lab::goal_difference_figure(
+                path,
+                &format!(
+                    "{} (blue) vs {} (yellow), {} matches, seeds {}..{}",
+                    series.blue,
+                    series.yellow,
+                    series.matches,
+                    setup.seed,
+                    setup.seed + u64::from(n) - 1
+                ),
+                &reports
+                    .iter()
+                    .map(MatchReport::goal_difference)
+                    .collect::<Vec<_>>(),
+                (gd.mean, gd.low, gd.high),
+            )?;
+        }
         if args.json {
             println!("{}", serde_json::to_string_pretty(&series)?);
         } else {
@@ -214,6 +244,9 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             );
         }
         return Ok(ExitCode::SUCCESS);
+    }
+    if args.figure.is_some() {
+        anyhow::bail!("--figure draws a series; add --series N");
     }
     let mut game = Match::new(&config.sim, &config.team, &setup, shot)?;
     let report = if let Some(path) = &args.record {

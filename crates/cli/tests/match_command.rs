@@ -176,3 +176,19 @@ fn the_standard_lineup_example_makes_every_robot_standard() {
     let default = String::from_utf8(hymas(&["config", "show"]).stdout).unwrap();
     assert!(!default.contains("lineup = [\"standard\"]"), "{default}");
 }
+
+#[test]
+fn a_series_draws_its_goal_differences_as_an_svg() {
+    let path = std::env::temp_dir().join(format!("hymas-series-{}.svg", std::process::id()));
+    let path_text = path.display().to_string();
+    let report = small_series("0.05", "3", &["--figure", &path_text]);
+    let svg = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_file(&path).ok();
+    assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
+    assert!(svg.contains("3 matches, seeds 1..3"), "no title");
+    let mean = report["goal_difference"]["mean"].as_f64().unwrap();
+    assert!(svg.contains(&format!("mean {mean:.2}")), "no mean");
+    assert!(error_for(&["match", "--figure", &path_text]).contains("--series"));
+    let png = ["match", "--series", "2", "--figure", "out.png"];
+    assert!(error_for(&png).contains(".svg"));
+}

@@ -1,6 +1,6 @@
-//! The experiment's figures, as SVG: Fig. 5 of the paper redrawn from our trials, the
-//! policies' success rates with their intervals, and rbf-success's predicted probability
-//! across the goal mouth for one scenario.
+//! The experiments' figures, as SVG: Fig. 5 of the paper redrawn from our trials, the
+//! policies' success rates with their intervals, rbf-success's predicted probability
+//! across the goal mouth for one scenario, and a match series' goal differences.
 
 use std::path::{Path, PathBuf};
 
@@ -305,5 +305,79 @@ fn probability_figure(model: &ShotModel, trial: &TrialRecord, path: &Path) -> Re
         root.present()?;
         Ok(())
     };
+    draw().map_err(|e| figure_error(path, &e))
+}
+
+/// A series of matches as a histogram of the goal differences (blue - yellow), with the
+/// mean and its 95% interval drawn over it.
+pub fn goal_difference_figure(
+    path: &Path,
+    title: &str,
+    differences: &[i64],
+    mean_interval: (f64, f64, f64),
+) -> Result<()> {
+    let (Some(&lowest), Some(&highest)) = (differences.iter().min(), differences.iter().max())
+    else {
+        return Err(LabError::Protocol("no matches to draw".into()));
+    };
+    let (mean, low, high) = mean_interval;
+    let counts = |d: i64| differences.iter().filter(|&&x| x == d).count();
+    let tallest = (lowest..=highest).map(counts).max().unwrap_or(1);
+    let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
+        let root = SVGBackend::new(path, (800, 440)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (x0, x1) = ((lowest.min(-1) as f64) - 0.5, (highest.max(1) as f64) + 0.5);
+        let y1 = tallest as f64 * 1.25 + 0.5;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(45)
+            .build_cartesian_2d(x0..x1, 0.0..y1)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_desc("goal difference (blue - yellow)")
+            .y_desc("matches")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}"))
+            .draw()?;
+        if low.is_finite() && high.is_finite() {
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(low, 0.0), (high, y1)],
+                RGBColor(255, 215, 0).mix(0.35).filled(),
+            )))?;
+        }
+        for d in lowest..=highest {
+            let colour = match d.signum() {
+                1 => RGBColor(70, 130, 180),
+                0 => RGBColor(160, 160, 160),
+                _ => RGBColor(200, 90, 70),
+            };
+            let x = d as f64;
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x - 0.4, 0.0), (x + 0.4, counts(d) as f64)],
+                colour.filled(),
+            )))?;
+        }
+        chart.draw_series(LineSeries::new(
+            [(mean, 0.0), (mean, y1)],
+            BLACK.stroke_width(2),
+        ))?;
+        chart.draw_series(LineSeries::new(
+            [(0.0, 0.0), (0.0, y1)],
+            BLACK.mix(0.4).stroke_width(1),
+        ))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("mean {mean:.2}, 95% interval [{low:.2}, {high:.2}] (shaded)"),
+            (x0 + 0.2, y1 * 0.95),
+            ("sans-serif", 15).into_font().color(&BLACK),
+        )))?;
+        root.present()?;
+        Ok(())
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| figure_error(path, &e))?;
+    }
     draw().map_err(|e| figure_error(path, &e))
 }

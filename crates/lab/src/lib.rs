@@ -35,7 +35,7 @@ pub use error::{LabError, Result};
 pub use experiment::{
     ExperimentConfig, Outcome, PROGRAM_VERSION, collect, replay_trial, run_experiment,
 };
-pub use figures::write_figures;
+pub use figures::{goal_difference_figure, write_figures};
 pub use models::{MODEL_FORMAT_VERSION, ModelKind, ShotModel, Training};
 pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 pub use reproduce::{
