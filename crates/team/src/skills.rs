@@ -301,8 +301,8 @@ fn push_along(
     }
 }
 
-/// Whether a ball pushed from `ball` along `direction` would roll into the own goal (with
-/// a margin of a ball's width beside each post).
+/// Whether a ball pushed from `ball` along `direction` would roll into the own goal, or
+/// within a ball's width and 4 cm of either post.
 fn into_own_goal(view: &GameView, ball: [f64; 2], direction: f64) -> bool {
     let own = view.own_goal();
     let (dy, dx) = direction.sin_cos();
@@ -453,7 +453,7 @@ pub fn role_skill(
             role_point(view, r, number),
             REACH_DEFENDER,
         ),
-        // Supporters stand where a lost duel sends the ball and play it when it comes.
+        // The supporter (a flank of the wall) and the wing play a ball from further away.
         Some(r @ ("supporter" | "wing")) => {
             let mut target = block(
                 view,
