@@ -29,8 +29,10 @@ let pending = null;    // newest undrawn live frame message
 let dirty = false;
 let playing = false;
 let playClock = 0;
-let events = [];
-let notes = [];
+// Event and note lines wait here and reach the page's lists in batches: flat out a frame
+// can carry dozens, and one DOM change per line would cost more than drawing the field.
+const lists = { events: { cap: 500, queue: [] }, notes: { cap: 200, queue: [] } };
+let lastFlush = 0;
 
 function showError(message) {
   V.errors.push(message);
@@ -158,22 +160,39 @@ function describeEvent(e) {
     default: return JSON.stringify(e);
   }
 }
+function queueLine(name, text, onclick) {
+  const list = lists[name];
+  list.queue.push({ text, onclick });
+  if (list.queue.length > list.cap) list.queue.splice(0, list.queue.length - list.cap);
+}
 function addEvent(e, index) {
-  events.push(e);
-  const li = document.createElement('li');
-  li.textContent = `${e.time.toFixed(2)} s: ${describeEvent(e)}`;
-  if (index !== undefined) li.onclick = () => seek(index);
-  $('events').appendChild(li);
-  while ($('events').children.length > 500) $('events').firstChild.remove();
+  const onclick = index === undefined ? null : () => seek(index);
+  queueLine('events', `${e.time.toFixed(2)} s: ${describeEvent(e)}`, onclick);
 }
 function addNote(time, text) {
-  notes.push(text);
-  const li = document.createElement('li'); li.textContent = `${time.toFixed(2)} s: ${text}`;
-  $('notes').appendChild(li);
-  while ($('notes').children.length > 200) $('notes').firstChild.remove();
+  queueLine('notes', `${time.toFixed(2)} s: ${text}`, null);
+}
+function queuedLines() { return lists.events.queue.length + lists.notes.queue.length; }
+// Appends the queued lines in one change per list and keeps each list to its cap.
+function flushLists(now) {
+  lastFlush = now;
+  for (const [name, list] of Object.entries(lists)) {
+    if (!list.queue.length) continue;
+    const ul = $(name);
+    const fragment = document.createDocumentFragment();
+    for (const line of list.queue) {
+      const li = document.createElement('li');
+      li.textContent = line.text;
+      if (line.onclick) li.onclick = line.onclick;
+      fragment.appendChild(li);
+    }
+    list.queue = [];
+    ul.appendChild(fragment);
+    for (let excess = ul.children.length - list.cap; excess > 0; excess--) ul.firstChild.remove();
+  }
 }
 function clearLists() {
-  events = []; notes = [];
+  lists.events.queue = []; lists.notes.queue = [];
   $('events').innerHTML = ''; $('notes').innerHTML = ''; $('roles').innerHTML = '';
 }
 
@@ -182,6 +201,8 @@ let lastRaf = null;
 function animate(now) {
   if (lastRaf !== null) { V.rafGaps.push(now - lastRaf); if (V.rafGaps.length > 4000) V.rafGaps.shift(); }
   lastRaf = now;
+  const queued = queuedLines();
+  if (queued > 0 && (queued <= 8 || now - lastFlush >= 250)) flushLists(now);
   if (V.mode === 'live' && pending) {
     const msg = pending; pending = null;
     drawFrame(msg.frame, msg.seq);
@@ -289,6 +310,7 @@ function openScene(scene) {
     for (const e of f.events || []) addEvent(e, i);
     for (const n of f.annotations.notes || []) addNote(f.state.time, n);
   });
+  flushLists(performance.now());
   const t = $('timeline');
   t.min = '0'; t.max = String(scene.frames.length - 1); t.disabled = false; $('replay-play').disabled = false;
   if (scene.trial) {

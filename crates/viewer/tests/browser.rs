@@ -131,13 +131,13 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
         .await;
     let drawn = browser.eval("hymasViewer.lastDrawn").await;
     assert_drawn_equals(&drawn, &chase_frame(&settings(4), paused + 1));
-    let notes = browser
-        .eval("document.getElementById('notes').textContent")
+    // Lines reach the list in batches, within a quarter of a second.
+    browser
+        .wait_for(
+            "document.getElementById('notes').textContent.includes('blue:3: fault injected')",
+            5.0,
+        )
         .await;
-    assert!(
-        notes.as_str().unwrap().contains("blue:3: fault injected"),
-        "{notes}"
-    );
 
     // Faster: at 10x each drawn frame stands for 10 steps, and reset starts again.
     browser.click("#resume").await;
