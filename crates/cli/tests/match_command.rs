@@ -1,22 +1,12 @@
 //! `hymas match` end to end: a short match prints JSON with the score, a recorded replay
 //! reads back, and each malformed flag is one clear sentence naming it, never a panic.
 
-use std::process::{Command, Output};
+mod support;
 
-fn hymas(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hymas"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use support::{hymas, one_clear_error};
 
 fn error_for(args: &[&str]) -> String {
-    let output = hymas(args);
-    let stderr = String::from_utf8(output.stderr).unwrap();
-    assert_eq!(output.status.code(), Some(2), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
-    stderr
+    one_clear_error(&hymas(args))
 }
 
 #[test]

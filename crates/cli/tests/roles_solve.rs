@@ -1,8 +1,12 @@
 //! `hymas roles solve` end to end: the README's example, and one clear sentence (no panic)
 //! for each kind of malformed input.
 
+mod support;
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
+
+use support::one_clear_error;
 
 fn example() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/roles/soccer5.json")
@@ -24,11 +28,7 @@ fn error_for(name: &str, edit: impl Fn(String) -> String) -> String {
     std::fs::write(&path, text).unwrap();
     let output = solve(&path, false);
     std::fs::remove_file(&path).ok();
-    let stderr = String::from_utf8(output.stderr).unwrap();
-    assert_eq!(output.status.code(), Some(2), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
-    stderr
+    one_clear_error(&output)
 }
 
 #[test]

@@ -1,18 +1,10 @@
 //! The `shoot` commands end to end, through the real binary and a real database file.
 
+mod support;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn hymas(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hymas"))
-        .args(args)
-        .output()
-        .expect("the hymas binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use support::{hymas, text};
 
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hymas-shoot-{name}-{}", std::process::id()));

@@ -1,14 +1,11 @@
 //! The `sim`, `config` and `bench` commands end to end, through the real binary.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod support;
 
-fn hymas(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hymas"))
-        .args(args)
-        .output()
-        .expect("the hymas binary runs")
-}
+use std::path::PathBuf;
+use std::process::Output;
+
+use support::hymas;
 
 fn stdout(output: &Output) -> String {
     String::from_utf8(output.stdout.clone()).unwrap()

@@ -399,7 +399,8 @@ struct HymasState {
     runtime: Lockstep<Port>,
     roles: BTreeMap<u32, Option<String>>,
     assignment: Vec<(hymas_agents::RobotId, String)>,
-    pending: Vec<(u8, Option<String>, f64)>,
+    /// Failed robots that held a role, and when they failed, until the master drops them.
+    pending: Vec<(u8, f64)>,
     paths: Vec<PlannedPath>,
     decisions: Vec<String>,
 }
@@ -843,12 +844,10 @@ impl Match {
             if let Brain::Hymas(h) = &mut side.brain {
                 h.runtime
                     .kill_robot(hymas_agents::RobotId(u32::from(f.number)));
-                let role = h
-                    .assignment
-                    .iter()
-                    .find(|(r, _)| r.0 == u32::from(f.number))
-                    .map(|(_, t)| t.clone());
-                h.pending.push((f.number, role, time));
+                let held_a_role = h.assignment.iter().any(|(r, _)| r.0 == u32::from(f.number));
+                if held_a_role {
+                    h.pending.push((f.number, time));
+                }
             }
         }
         for j in joins {
@@ -1002,10 +1001,7 @@ impl Match {
         // then held by another robot, or left empty when the strategy's first tasks for
         // the fewer robots left do not include it.
         let assignment = &h.assignment;
-        h.pending.retain(|(number, role, at)| {
-            if role.is_none() {
-                return false;
-            }
+        h.pending.retain(|(number, at)| {
             let refilled =
                 !assignment.is_empty() && assignment.iter().all(|(r, _)| r.0 != u32::from(*number));
             if refilled {

@@ -111,13 +111,7 @@ async fn main() {
     set_speed(&browser, "10").await;
     measure(&browser, "10x").await;
     let t = Instant::now();
-    browser.click("#pause").await;
-    browser
-        .wait_for(
-            "hymasViewer.status && hymasViewer.status.running === false",
-            5.0,
-        )
-        .await;
+    browser.pause().await;
     println!(
         "10x: pause click to paused status {:.1} ms",
         t.elapsed().as_secs_f64() * 1000.0

@@ -109,13 +109,7 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
     assert_eq!(roles, "chaser");
 
     // Paused, one step advances exactly one frame.
-    browser.click("#pause").await;
-    browser
-        .wait_for(
-            "hymasViewer.status && hymasViewer.status.running === false",
-            5.0,
-        )
-        .await;
+    browser.pause().await;
     tokio::time::sleep(std::time::Duration::from_millis(200)).await;
     let paused = browser
         .eval("hymasViewer.lastDrawn.step")

@@ -193,6 +193,16 @@ impl Browser {
         }
     }
 
+    /// Clicks the page's pause button and waits until the server reports it paused.
+    pub async fn pause(&self) {
+        self.click("#pause").await;
+        self.wait_for(
+            "hymasViewer.status && hymasViewer.status.running === false",
+            5.0,
+        )
+        .await;
+    }
+
     pub async fn click(&self, css: &str) {
         self.client
             .find(Locator::Css(css))

@@ -1,0 +1,27 @@
+//! Shared by the CLI tests: run the real `hymas` binary and check its failures.
+
+#![allow(dead_code)]
+
+use std::process::{Command, Output};
+
+/// Runs `hymas` with `args`.
+pub fn hymas(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args(args)
+        .output()
+        .expect("the hymas binary runs")
+}
+
+/// Bytes of an output stream as text.
+pub fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// The stderr of a run that must have failed cleanly: exit code 2, one line, no panic.
+pub fn one_clear_error(output: &Output) -> String {
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
+    stderr
+}
