@@ -1,18 +1,16 @@
 //! `hymas match`: a match between two teams, or a seeded series of them.
 
 use std::io::BufWriter;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context;
 use clap::Args;
 use hymas_team::{
-    Failure, GeometricShot, Join, Match, MatchReport, MatchSetup, MeanInterval, ShotDecision,
-    TeamKind, parse_duration,
+    Failure, GeometricShot, Join, Match, MatchField, MatchReport, MatchSetup, MeanInterval,
+    SeriesReport, ShotDecision, TeamError, TeamKind, parse_duration, play_series,
 };
-use rayon::prelude::*;
-use serde::Serialize;
 
 use crate::config::Config;
 use crate::league_args::LeagueArgs;
@@ -69,28 +67,49 @@ pub struct MatchArgs {
     json: bool,
 }
 
+/// The flag that sets `field`.
+fn flag(field: MatchField) -> &'static str {
+    match field {
+        MatchField::TeamSize => "--team-size",
+        MatchField::Minutes => "--minutes",
+        MatchField::Loss => "--loss",
+        MatchField::Latency => "--latency",
+        MatchField::Noise => "--noise",
+        MatchField::Failures => "--fail",
+        MatchField::Joins => "--join",
+    }
+}
+
+/// A team error, with a setup field named by its flag.
+fn with_flag(error: TeamError) -> anyhow::Error {
+    match error {
+        TeamError::Match { field, message } => anyhow::anyhow!("{}: {message}", flag(field)),
+        other => other.into(),
+    }
+}
+
+/// Each of `specs`, parsed, or an error naming `flag`.
+fn parse_all<T: std::str::FromStr>(specs: &[String], flag: &str) -> anyhow::Result<Vec<T>>
+where
+    T::Err: std::error::Error + Send + Sync + 'static,
+{
+    specs
+        .iter()
+        .map(|s| s.parse::<T>().with_context(|| flag.to_owned()))
+        .collect()
+}
+
 /// The setup and shooting decision from the flags.
-pub fn setup(
-    args: &MatchArgs,
-    config: &Config,
-) -> anyhow::Result<(MatchSetup, Arc<dyn ShotDecision>)> {
+fn setup(args: &MatchArgs, config: &Config) -> anyhow::Result<(MatchSetup, Arc<dyn ShotDecision>)> {
     let (league, team_size) = args.league.resolve(&config.sim);
     let mut setup = MatchSetup::new(league, team_size, args.seed);
     setup.minutes = args.minutes;
     setup.blue = args.blue.parse::<TeamKind>().context("--blue")?;
     setup.yellow = args.yellow.parse::<TeamKind>().context("--yellow")?;
-    setup.failures = args
-        .fail
-        .iter()
-        .map(|s| s.parse::<Failure>())
-        .collect::<Result<_, _>>()?;
-    setup.joins = args
-        .join
-        .iter()
-        .map(|s| s.parse::<Join>())
-        .collect::<Result<_, _>>()?;
+    setup.failures = parse_all::<Failure>(&args.fail, "--fail")?;
+    setup.joins = parse_all::<Join>(&args.join, "--join")?;
     setup.loss = args.loss;
-    setup.latency = parse_duration(&args.latency, "--latency")?;
+    setup.latency = parse_duration(&args.latency).context("--latency")?;
     setup.noise = args.noise;
     setup.hysteresis = !args.no_hysteresis;
     let shot: Arc<dyn ShotDecision> = match &args.shot_model {
@@ -107,172 +126,128 @@ pub fn setup(
     Ok((setup, shot))
 }
 
-#[derive(Serialize)]
-struct SeriesReport {
-    matches: usize,
-    blue: String,
-    yellow: String,
-    goal_difference: MeanInterval,
-    blue_goals: MeanInterval,
-    yellow_goals: MeanInterval,
-    blue_possession: MeanInterval,
-    blue_shots: MeanInterval,
-    yellow_shots: MeanInterval,
-    blue_role_changes_per_minute: MeanInterval,
-    /// Seconds from a blue robot's breakdown until another robot held its role, over every
-    /// breakdown of the series whose role was refilled (absent without `--fail blue:...`).
-    blue_reassignment_latency: Option<MeanInterval>,
-    /// Blue breakdowns scheduled within the matches, and how many had their role refilled.
-    blue_breakdowns: usize,
-    blue_roles_refilled: usize,
-    wins: usize,
-    draws: usize,
-    losses: usize,
-}
-
 pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let (setup, shot) = setup(&args, config)?;
     if let Some(n) = args.series {
-        if args.record.is_some() {
-            anyhow::bail!("--record writes one match; leave it out with --series");
-        }
-        if let Some(path) = &args.figure
-            && path.extension().is_none_or(|e| e != "svg")
-        {
-            anyhow::bail!(
-                "--figure {}: the figure is SVG; name a .svg file",
-                path.display()
-            );
-        }
-        let reports: Vec<MatchReport> = (0..u64::from(n))
-            .into_par_iter()
-            .map(|k| {
-                let mut s = setup.clone();
-                s.seed = setup.seed + k;
-                Match::new(&config.sim, &config.team, &s, shot.clone())?.play()
-            })
-            .collect::<Result<_, _>>()?;
-        let of = |f: &dyn Fn(&MatchReport) -> f64| {
-            MeanInterval::of(&reports.iter().map(f).collect::<Vec<_>>())
-        };
-        let latencies: Vec<f64> = reports
-            .iter()
-            .flat_map(|r| r.blue.reassignment_latencies.iter().copied())
-            .collect();
-        let minutes = setup.minutes * 60.0;
-        let breakdowns = setup
-            .failures
-            .iter()
-            .filter(|f| f.team == hymas_sim::Team::Blue && f.at < minutes)
-            .count()
-            * reports.len();
-        let series = SeriesReport {
-            matches: reports.len(),
-            blue: setup.blue.to_string(),
-            yellow: setup.yellow.to_string(),
-            goal_difference: of(&|r| r.goal_difference() as f64),
-            blue_goals: of(&|r| f64::from(r.blue.goals)),
-            yellow_goals: of(&|r| f64::from(r.yellow.goals)),
-            blue_possession: of(&|r| r.blue.possession),
-            blue_shots: of(&|r| f64::from(r.blue.shots)),
-            yellow_shots: of(&|r| f64::from(r.yellow.shots)),
-            blue_role_changes_per_minute: of(&|r| r.blue.role_changes_per_minute),
-            blue_reassignment_latency: (!latencies.is_empty())
-                .then(|| MeanInterval::of(&latencies)),
-            blue_breakdowns: breakdowns,
-            blue_roles_refilled: latencies.len(),
-            wins: reports.iter().filter(|r| r.goal_difference() > 0).count(),
-            draws: reports.iter().filter(|r| r.goal_difference() == 0).count(),
-            losses: reports.iter().filter(|r| r.goal_difference() < 0).count(),
-        };
-        if let Some(path) = &args.figure {
-            let gd = series.goal_difference;
-            hymas_lab::goal_difference_figure(
-                path,
-                &format!(
-                    "{} (blue) vs {} (yellow), {} matches, seeds {}..{}",
-                    series.blue,
-                    series.yellow,
-                    series.matches,
-                    setup.seed,
-                    setup.seed + u64::from(n) - 1
-                ),
-                &reports
-                    .iter()
-                    .map(MatchReport::goal_difference)
-                    .collect::<Vec<_>>(),
-                (gd.mean, gd.low, gd.high),
-            )?;
-        }
-        if args.json {
-            println!("{}", serde_json::to_string_pretty(&series)?);
-        } else {
-            let line = |name: &str, m: MeanInterval| {
-                println!("{name:<28} {:>7.3}  [{:.3}, {:.3}]", m.mean, m.low, m.high);
-            };
-            println!(
-                "{} matches, {} (blue) vs {} (yellow), seeds {}..{}",
-                series.matches,
-                series.blue,
-                series.yellow,
-                setup.seed,
-                setup.seed + u64::from(n) - 1
-            );
-            println!("{:<28} {:>7}  95% interval", "", "mean");
-            line("goal difference (blue)", series.goal_difference);
-            line("blue goals", series.blue_goals);
-            line("yellow goals", series.yellow_goals);
-            line("blue possession", series.blue_possession);
-            line("blue shots", series.blue_shots);
-            line("yellow shots", series.yellow_shots);
-            line(
-                "blue role changes / min",
-                series.blue_role_changes_per_minute,
-            );
-            if let Some(latency) = series.blue_reassignment_latency {
-                line("blue reassignment (s)", latency);
-            }
-            if series.blue_breakdowns > 0 {
-                println!(
-                    "blue breakdowns {}, roles refilled {}",
-                    series.blue_breakdowns, series.blue_roles_refilled
-                );
-            }
-            println!(
-                "blue wins {}, draws {}, losses {}",
-                series.wins, series.draws, series.losses
-            );
-        }
-        return Ok(ExitCode::SUCCESS);
+        return series(&args, config, &setup, &shot, n);
     }
     if args.figure.is_some() {
         anyhow::bail!("--figure draws a series; add --series N");
     }
-    let mut game = Match::new(&config.sim, &config.team, &setup, shot)?;
-    let report = if let Some(path) = &args.record {
-        let file = std::fs::File::create(path)
-            .with_context(|| format!("--record: cannot create {}", path.display()))?;
-        let header = game.replay_header(&format!("hymas {}", env!("CARGO_PKG_VERSION")));
-        let mut writer = hymas_sim::ReplayWriter::new(BufWriter::new(file), &header)
-            .with_context(|| format!("--record {}", path.display()))?;
-        while !game.is_over() {
-            if let Some(frame) = game.step(true)? {
-                writer
-                    .frame(&frame)
-                    .with_context(|| format!("--record {}", path.display()))?;
-            }
-        }
-        writer
-            .finish()
-            .with_context(|| format!("--record {}", path.display()))?;
-        game.report()
-    } else {
-        game.play()?
+    let game = Match::new(&config.sim, &config.team, &setup, shot).map_err(with_flag)?;
+    let report = match &args.record {
+        Some(path) => record(game, path)?,
+        None => game.play()?,
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
-        return Ok(ExitCode::SUCCESS);
+    } else {
+        print_match(&report);
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--series N`: plays the series and prints (and draws) its summary.
+fn series(
+    args: &MatchArgs,
+    config: &Config,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    n: u32,
+) -> anyhow::Result<ExitCode> {
+    if args.record.is_some() {
+        anyhow::bail!("--record writes one match; leave it out with --series");
+    }
+    if let Some(path) = &args.figure
+        && path.extension().is_none_or(|e| e != "svg")
+    {
+        anyhow::bail!(
+            "--figure {}: the figure is SVG; name a .svg file",
+            path.display()
+        );
+    }
+    let reports =
+        play_series(&config.sim, &config.team, setup, shot, u64::from(n)).map_err(with_flag)?;
+    let series = SeriesReport::of(setup, &reports);
+    let seeds = format!("seeds {}..{}", setup.seed, setup.seed + u64::from(n) - 1);
+    if let Some(path) = &args.figure {
+        let gd = series.goal_difference;
+        hymas_lab::goal_difference_figure(
+            path,
+            &format!(
+                "{} (blue) vs {} (yellow), {} matches, {seeds}",
+                series.blue, series.yellow, series.matches,
+            ),
+            &reports
+                .iter()
+                .map(MatchReport::goal_difference)
+                .collect::<Vec<_>>(),
+            (gd.mean, gd.low, gd.high),
+        )?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&series)?);
+    } else {
+        print_series(&series, &seeds);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Plays `game` to the end, writing every frame to the replay at `path`.
+fn record(mut game: Match, path: &Path) -> anyhow::Result<MatchReport> {
+    let file = std::fs::File::create(path)
+        .with_context(|| format!("--record: cannot create {}", path.display()))?;
+    let header = game.replay_header(&format!("hymas {}", env!("CARGO_PKG_VERSION")));
+    let mut writer = hymas_sim::ReplayWriter::new(BufWriter::new(file), &header)
+        .with_context(|| format!("--record {}", path.display()))?;
+    while !game.is_over() {
+        if let Some(frame) = game.step(true)? {
+            writer
+                .frame(&frame)
+                .with_context(|| format!("--record {}", path.display()))?;
+        }
+    }
+    writer
+        .finish()
+        .with_context(|| format!("--record {}", path.display()))?;
+    Ok(game.report())
+}
+
+fn print_series(series: &SeriesReport, seeds: &str) {
+    let line = |name: &str, m: MeanInterval| {
+        println!("{name:<28} {:>7.3}  [{:.3}, {:.3}]", m.mean, m.low, m.high);
+    };
+    println!(
+        "{} matches, {} (blue) vs {} (yellow), {seeds}",
+        series.matches, series.blue, series.yellow,
+    );
+    println!("{:<28} {:>7}  95% interval", "", "mean");
+    line("goal difference (blue)", series.goal_difference);
+    line("blue goals", series.blue_goals);
+    line("yellow goals", series.yellow_goals);
+    line("blue possession", series.blue_possession);
+    line("blue shots", series.blue_shots);
+    line("yellow shots", series.yellow_shots);
+    line(
+        "blue role changes / min",
+        series.blue_role_changes_per_minute,
+    );
+    if let Some(latency) = series.blue_reassignment_latency {
+        line("blue reassignment (s)", latency);
+    }
+    if series.blue_breakdowns > 0 {
+        println!(
+            "blue breakdowns {}, roles refilled {}",
+            series.blue_breakdowns, series.blue_roles_refilled
+        );
+    }
+    println!(
+        "blue wins {}, draws {}, losses {}",
+        series.wins, series.draws, series.losses
+    );
+}
+
+fn print_match(report: &MatchReport) {
     println!(
         "{} (blue) {} - {} {} (yellow), {:.0} s, seed {}",
         report.blue.team,
@@ -296,12 +271,11 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
         for (number, role) in &side.joined {
             println!(
                 "        robot {number} joined: {}",
-                role.as_deref().unwrap_or("no role")
+                role.map_or("no role", |r| r.name())
             );
         }
     }
     for (time, team) in &report.goals {
         println!("goal  {time:>7.2} s  {team}");
     }
-    Ok(ExitCode::SUCCESS)
 }

@@ -1,15 +1,41 @@
 //! Errors of the team and its matches.
 
+use std::fmt;
+
+use crate::r#match::SpecError;
+
 /// Everything that can go wrong setting up or playing a match.
 #[derive(Debug, thiserror::Error)]
 pub enum TeamError {
-    /// A match or team parameter is out of range.
+    /// A team parameter (a key of the `[team]` config section) is out of range.
     #[error("{field}: {message}")]
     Parameter {
-        /// The flag or config key.
+        /// The config key.
         field: String,
         /// What is wrong and what is accepted.
         message: String,
+    },
+    /// A field of a match's setup is out of range. The message does not name the field: the
+    /// CLI names it by its flag, the viewer by its form field.
+    #[error("{field}: {message}")]
+    Match {
+        /// The field.
+        field: MatchField,
+        /// What is wrong and what is accepted.
+        message: String,
+    },
+    /// A failure, join, time or team given as text does not parse.
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    /// A role or skill name that the team does not know.
+    #[error("unknown {kind} \"{name}\"; the {kind}s are {known}")]
+    UnknownName {
+        /// What the name was of: role or skill.
+        kind: &'static str,
+        /// The name.
+        name: String,
+        /// The names known, comma separated.
+        known: String,
     },
     /// The soccer knowledge (roles, rules) is inconsistent.
     #[error("team knowledge: {0}")]
@@ -26,6 +52,40 @@ pub enum TeamError {
     /// A replay could not be written.
     #[error(transparent)]
     Replay(#[from] hymas_sim::ReplayError),
+}
+
+/// A field of [`MatchSetup`](crate::MatchSetup) that is out of range; the CLI and the viewer name it their
+/// way (a flag, a form field).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MatchField {
+    /// [`crate::MatchSetup::team_size`].
+    TeamSize,
+    /// [`crate::MatchSetup::minutes`].
+    Minutes,
+    /// [`crate::MatchSetup::loss`].
+    Loss,
+    /// [`crate::MatchSetup::latency`].
+    Latency,
+    /// [`crate::MatchSetup::noise`].
+    Noise,
+    /// [`crate::MatchSetup::failures`].
+    Failures,
+    /// [`crate::MatchSetup::joins`].
+    Joins,
+}
+
+impl fmt::Display for MatchField {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            MatchField::TeamSize => "team_size",
+            MatchField::Minutes => "minutes",
+            MatchField::Loss => "loss",
+            MatchField::Latency => "latency",
+            MatchField::Noise => "noise",
+            MatchField::Failures => "failures",
+            MatchField::Joins => "joins",
+        })
+    }
 }
 
 /// The team's result type.

@@ -9,18 +9,19 @@ use hymas_sim::RobotType;
 use crate::drive::DriveLimits;
 use crate::error::{Result, TeamError};
 use crate::intercept::time_to_reach;
+use crate::role::Role;
 use crate::skills::role_point;
 use crate::view::{GameView, SharedView};
 
 /// The unitary abilities c_j, in matrix column order.
 pub const ABILITIES: [&str; 3] = ["speed", "acceleration", "ball_control"];
 
-/// A soccer role: its name, tier (0 is filled first), reward and requirement rows, one per
-/// stage, over [`ABILITIES`].
+/// A soccer role as a task: its tier (0 is filled first), reward and requirement rows, one
+/// per stage, over [`ABILITIES`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RoleSpec {
-    /// The task's name.
-    pub name: &'static str,
+    /// The role (the task's name is its name).
+    pub role: Role,
     /// Priority tier.
     pub tier: u32,
     /// f(rewd) of doing it.
@@ -34,13 +35,13 @@ pub struct RoleSpec {
 /// then blocks; supporters and the sweeper position.
 pub const ROLES: [RoleSpec; 6] = [
     RoleSpec {
-        name: "goalkeeper",
+        role: Role::Goalkeeper,
         tier: 0,
         reward: 10.0,
         stages: &[("keep_goal", [0.5, 0.5, 0.0]), ("clear", [0.5, 0.5, 0.3])],
     },
     RoleSpec {
-        name: "attacker",
+        role: Role::Attacker,
         tier: 1,
         reward: 9.0,
         stages: &[
@@ -50,25 +51,25 @@ pub const ROLES: [RoleSpec; 6] = [
         ],
     },
     RoleSpec {
-        name: "defender",
+        role: Role::Defender,
         tier: 2,
         reward: 7.0,
         stages: &[("position", [0.5, 0.5, 0.0]), ("block", [0.5, 0.5, 0.2])],
     },
     RoleSpec {
-        name: "supporter",
+        role: Role::Supporter,
         tier: 2,
         reward: 6.0,
         stages: &[("support", [0.4, 0.3, 0.0])],
     },
     RoleSpec {
-        name: "sweeper",
+        role: Role::Sweeper,
         tier: 3,
         reward: 5.0,
         stages: &[("sweep", [0.4, 0.4, 0.0])],
     },
     RoleSpec {
-        name: "wing",
+        role: Role::Wing,
         tier: 3,
         reward: 5.0,
         stages: &[("support", [0.4, 0.3, 0.0])],
@@ -124,9 +125,12 @@ priority = 0
 action = { strategy = "balanced" }
 "#;
 
-/// The role spec named `name`.
-pub fn role_spec(name: &str) -> Option<&'static RoleSpec> {
-    ROLES.iter().find(|r| r.name == name)
+/// The spec of `role`.
+pub fn role_spec(role: Role) -> &'static RoleSpec {
+    ROLES
+        .iter()
+        .find(|r| r.role == role)
+        .expect("ROLES has every role")
 }
 
 /// The tasks of [`ROLES`] with their requirement matrices A_t.
@@ -134,8 +138,9 @@ pub fn soccer_tasks() -> Result<Vec<Task>> {
     ROLES
         .iter()
         .map(|role| {
+            let name = role.role.name();
             let rows: Vec<[f64; 3]> = role.stages.iter().map(|s| s.1).collect();
-            Ok(Task::new(role.name, Matrix::from_rows(&rows, role.name)?).with_tier(role.tier))
+            Ok(Task::new(name, Matrix::from_rows(&rows, name)?).with_tier(role.tier))
         })
         .collect()
 }
@@ -160,7 +165,7 @@ pub fn ability_rows(robot_type: &RobotType) -> Vec<(String, Vec<Vec<f64>>)> {
     let row = robot_abilities(robot_type).to_vec();
     ROLES
         .iter()
-        .map(|role| (role.name.to_owned(), vec![row.clone(); role.stages.len()]))
+        .map(|role| (role.role.to_string(), vec![row.clone(); role.stages.len()]))
         .collect()
 }
 
@@ -169,13 +174,18 @@ pub fn ability_matrices(robot_type: &RobotType) -> Result<Vec<Matrix>> {
     let row = robot_abilities(robot_type);
     ROLES
         .iter()
-        .map(|role| Ok(Matrix::from_rows(&vec![row; role.stages.len()], role.name)?))
+        .map(|role| {
+            Ok(Matrix::from_rows(
+                &vec![row; role.stages.len()],
+                role.role.name(),
+            )?)
+        })
         .collect()
 }
 
 /// The built-in rule book.
 pub fn soccer_rules() -> Result<RuleBook> {
-    let names: Vec<&str> = ROLES.iter().map(|r| r.name).collect();
+    let names: Vec<&str> = ROLES.iter().map(|r| r.role.name()).collect();
     RuleBook::from_toml(SOCCER_RULES, &names).map_err(|e| TeamError::Knowledge(e.to_string()))
 }
 
@@ -193,15 +203,15 @@ impl SoccerBenefit {
     }
 }
 
-/// The cost of robot `number` at `pose` doing role `name` in `view`, before capping.
-pub fn role_cost(view: &GameView, number: u8, pose: hymas_sim::Pose, name: &str) -> f64 {
+/// The cost of robot `number` at `pose` doing `role` in `view`, before capping.
+pub fn role_cost(view: &GameView, number: u8, pose: hymas_sim::Pose, role: Role) -> f64 {
     let Some(mate) = view.mate(number) else {
         return f64::INFINITY;
     };
     let limits: DriveLimits = mate.limits;
-    let spot = role_point(view, name, number);
+    let spot = role_point(view, role);
     let travel = time_to_reach(pose, spot, 0.0, &limits);
-    let weight = if name == "attacker" { 3.0 } else { 2.0 };
+    let weight = if role == Role::Attacker { 3.0 } else { 2.0 };
     let crowding: f64 = view
         .mates
         .iter()
@@ -214,16 +224,23 @@ pub fn role_cost(view: &GameView, number: u8, pose: hymas_sim::Pose, name: &str)
     weight * travel + crowding + 3.0 * (1.0 - mate.battery)
 }
 
+// The master's tasks are built from `ROLES` (`soccer_tasks`), so every task names a role;
+// another task would be worth nothing to the team.
 impl BenefitModel for SoccerBenefit {
     fn reward(&self, _robot: &RobotView, task: &Task) -> f64 {
-        role_spec(task.name()).map_or(0.0, |r| r.reward)
+        task.name()
+            .parse::<Role>()
+            .map_or(0.0, |role| role_spec(role).reward)
     }
 
     fn cost(&self, robot: &RobotView, task: &Task) -> f64 {
+        let Ok(role) = task.name().parse::<Role>() else {
+            return 0.0;
+        };
         let view = GameView::read(&self.view);
-        let reward = role_spec(task.name()).map_or(0.0, |r| r.reward);
+        let reward = role_spec(role).reward;
         let pose = hymas_sim::Pose::new(robot.pose.x, robot.pose.y, robot.pose.theta);
-        let cost = role_cost(&view, robot.id.0 as u8, pose, task.name());
+        let cost = role_cost(&view, robot.id.0 as u8, pose, role);
         // Capped below the reward: a needed role is never left empty for being costly.
         if cost.is_finite() {
             cost.min(0.95 * reward)
@@ -263,6 +280,12 @@ mod tests {
     use super::*;
 
     #[test]
+    fn every_role_has_its_spec_in_the_order_of_role_all() {
+        let order: Vec<Role> = ROLES.iter().map(|r| r.role).collect();
+        assert_eq!(order, Role::ALL.to_vec());
+    }
+
+    #[test]
     fn the_rules_parse_and_name_only_known_roles() {
         assert!(soccer_rules().is_ok());
         assert_eq!(soccer_tasks().unwrap().len(), ROLES.len());
@@ -276,7 +299,7 @@ mod tests {
             ..RobotType::default()
         };
         let abilities = robot_abilities(&fast);
-        let attacker = role_spec("attacker").unwrap();
+        let attacker = role_spec(Role::Attacker);
         assert!(attacker.stages.iter().any(|s| s.1[2] > abilities[2]));
     }
 }

@@ -2,10 +2,11 @@
 //! simulator. A [`WorldModel`] fuses noisy, sometimes missing camera frames with the
 //! commanded wheel speeds (Sec. 4.1); the master agent's soccer knowledge ([`ROLES`] with
 //! stage requirement matrices, [`SOCCER_RULES`] choosing attack, defend or balanced,
-//! [`SoccerBenefit`] for f(rewd) and f(cost)) assigns roles; each robot's reasoning agent
-//! plays its role's skill ([`SoccerPolicy`], [`FieldPlanner`]) and its actuator drives the
-//! wheels ([`SoccerController`] over [`DriveLimits`]). A [`Match`] plays two teams against
-//! each other, `hymas` or `simple`.
+//! [`SoccerBenefit`] for f(rewd) and f(cost)) assigns [`Role`]s; each robot's reasoning
+//! agent plays its role's [`Skill`] through the levels of Fig. 2 ([`SoccerPolicy`] decides,
+//! [`FieldPlanner`] plans) and its actuator drives the wheels ([`SoccerController`] over
+//! [`DriveLimits`]). A [`Match`] plays two [`MatchSide`]s against each other: the
+//! architecture ([`HymasSide`]) or the nearest-robot baseline ([`SimpleSide`]).
 //!
 //! ```
 //! use std::sync::Arc;
@@ -22,34 +23,43 @@
 #![deny(missing_docs)]
 
 mod ball_track;
+mod controller;
+mod convert;
 mod drive;
 mod error;
 mod intercept;
 mod knowledge;
-mod match_play;
-mod series;
+mod r#match;
+mod planner;
+mod policy;
+mod role;
 mod shot;
+mod skill;
 mod skills;
 mod view;
 mod world_model;
 
 pub use ball_track::{BallPath, BallTracker};
+pub use controller::{SoccerController, drive_to};
+pub use convert::{agent_id, player_id, to_agents, to_sim};
 pub use drive::{DriveLimits, angle_between, heading_to};
-pub use error::{Result, TeamError};
+pub use error::{MatchField, Result, TeamError};
 pub use intercept::{Interception, intercept_point, time_to_reach};
 pub use knowledge::{
     ABILITIES, ROLES, RoleSpec, SOCCER_RULES, SoccerBenefit, SoccerFacts, ability_matrices,
     ability_rows, robot_abilities, role_cost, role_spec, soccer_abilities, soccer_rules,
     soccer_tasks,
 };
-pub use match_play::{
-    Failure, Join, Match, MatchReport, MatchSetup, SideReport, TeamConfig, TeamKind, parse_duration,
+pub use r#match::{
+    Failure, HymasSide, Join, Match, MatchReport, MatchSetup, MatchSide, MeanInterval,
+    SeriesReport, SideContext, SideInput, SideOutput, SideReport, SideTally, SimpleSide, SpecError,
+    TeamConfig, TeamKind, parse_duration, play_series,
 };
-pub use series::MeanInterval;
+pub use planner::{FieldPlanner, plan_path};
+pub use policy::{SoccerPolicy, role_skill};
+pub use role::Role;
 pub use shot::{GeometricShot, ShotDecision, ShotFeatures, goal_mouth, shot_heading};
-pub use skills::{
-    FieldPlanner, SkillTarget, SoccerController, SoccerPolicy, attack, block, drive_to, go_to_pose,
-    keep_goal, plan_path, role_point, role_skill, shoot_through, shot_direction, to_agents, to_sim,
-};
+pub use skill::{Skill, SkillTarget};
+pub use skills::{attack, block, go_to_pose, keep_goal, role_point, shoot_through, shot_direction};
 pub use view::{GameView, Mate, SharedView};
 pub use world_model::{FilterConfig, RobotEstimate, WorldModel};

@@ -4,7 +4,9 @@
 use std::sync::Arc;
 
 use hymas_sim::{League, SimConfig, Team};
-use hymas_team::{Failure, GeometricShot, Join, Match, MatchSetup, TeamConfig};
+use hymas_team::{
+    Failure, GeometricShot, Join, Match, MatchField, MatchSetup, Role, TeamConfig, TeamError,
+};
 
 const DT: f64 = 1.0 / 60.0;
 const HEARTBEAT_TIMEOUT: f64 = 0.5;
@@ -29,8 +31,7 @@ fn goalkeeper_is_refilled_within_three_cycles_of_the_heartbeat_timeout() {
         game.step(false).unwrap();
     }
     assert!(
-        game.assignment(Team::Blue)
-            .contains(&(0, "goalkeeper".to_owned())),
+        game.assignment(Team::Blue).contains(&(0, Role::Goalkeeper)),
         "{:?}",
         game.assignment(Team::Blue)
     );
@@ -39,7 +40,9 @@ fn goalkeeper_is_refilled_within_three_cycles_of_the_heartbeat_timeout() {
     }
     let assignment = game.assignment(Team::Blue);
     assert!(
-        assignment.iter().any(|(r, t)| *r != 0 && t == "goalkeeper"),
+        assignment
+            .iter()
+            .any(|(r, t)| *r != 0 && *t == Role::Goalkeeper),
         "{assignment:?}"
     );
     assert!(assignment.iter().all(|(r, _)| *r != 0), "{assignment:?}");
@@ -79,7 +82,7 @@ fn a_robot_joining_mid_match_gets_a_role() {
 }
 
 #[test]
-fn a_failure_of_a_robot_not_on_the_field_is_refused_naming_the_flag() {
+fn a_failure_of_a_robot_not_on_the_field_is_refused_naming_the_field() {
     let mut setup = MatchSetup::new(League::Small, 3, 1);
     setup.failures = vec!["blue:7@1s".parse().unwrap()];
     let error = Match::new(
@@ -89,7 +92,14 @@ fn a_failure_of_a_robot_not_on_the_field_is_refused_naming_the_flag() {
         Arc::new(GeometricShot),
     )
     .err()
-    .unwrap()
-    .to_string();
-    assert!(error.starts_with("--fail"), "{error}");
+    .unwrap();
+    // The library names the setup's field; the CLI names its flag (`--fail`).
+    assert!(
+        matches!(
+            &error,
+            TeamError::Match { field: MatchField::Failures, message } if message.contains("blue:7")
+        ),
+        "{error}"
+    );
+    assert!(error.to_string().starts_with("failures"), "{error}");
 }

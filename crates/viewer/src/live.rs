@@ -80,12 +80,12 @@ impl LiveFactory for MatchFactory {
         let mut setup =
             hymas_team::MatchSetup::new(settings.league, settings.team_size, settings.seed);
         setup.minutes = LIVE_MATCH_MINUTES;
-        setup.blue = blue
-            .parse()
-            .map_err(|e: hymas_team::TeamError| bad(e.to_string()))?;
-        setup.yellow = yellow
-            .parse()
-            .map_err(|e: hymas_team::TeamError| bad(e.to_string()))?;
+        let team = |text: &str| {
+            text.parse()
+                .map_err(|e: hymas_team::SpecError| bad(format!("teams: {e}")))
+        };
+        setup.blue = team(blue)?;
+        setup.yellow = team(yellow)?;
         setup.failures = settings
             .failures
             .split(',')
@@ -93,7 +93,7 @@ impl LiveFactory for MatchFactory {
             .filter(|part| !part.is_empty())
             .map(|part| {
                 part.parse()
-                    .map_err(|e: hymas_team::TeamError| bad(e.to_string()))
+                    .map_err(|e: hymas_team::SpecError| bad(format!("failures: {e}")))
             })
             .collect::<Result<_>>()?;
         let game = hymas_team::Match::new(
@@ -102,6 +102,7 @@ impl LiveFactory for MatchFactory {
             &setup,
             std::sync::Arc::new(hymas_team::GeometricShot),
         )
+        // A setup error names the setup's field, as the page's settings do.
         .map_err(|e| bad(e.to_string()))?;
         let header = game.replay_header(&format!("hymas-viewer {}", env!("CARGO_PKG_VERSION")));
         Ok(Box::new(TeamMatch { game, header }))

@@ -1,0 +1,371 @@
+//! The hymas side: the paper's architecture. A master agent and, per robot, a reasoning
+//! and an actuator agent run under a [`Lockstep`] runtime of the side's own, whose world is
+//! a port the side fills with percepts and empties of wheel commands each cycle.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use hymas_agents::{
+    ActuatorAgent, ActuatorConfig, AgentId, AgentRecord, Contact, ContactKind, InProcess,
+    LinkFaults, Lockstep, MasterAgent, MasterConfig, Percept, Point, ReasoningAgent,
+    ReasoningConfig, TeamKnowledge, WheelSpeeds,
+};
+use hymas_sim::{PlannedPath, Pose, RobotId, RobotType, RoleLabel, Team, WheelCommand, World};
+
+use crate::controller::SoccerController;
+use crate::convert::{agent_id, player_id, to_agents};
+use crate::drive::DriveLimits;
+use crate::error::Result;
+use crate::knowledge::{
+    SoccerBenefit, SoccerFacts, ability_matrices, ability_rows, soccer_abilities, soccer_rules,
+    soccer_tasks,
+};
+use crate::r#match::report::SideTally;
+use crate::r#match::setup::{MatchSetup, TeamConfig};
+use crate::r#match::side::{MatchSide, SideContext, SideInput, SideOutput};
+use crate::planner::FieldPlanner;
+use crate::policy::SoccerPolicy;
+use crate::role::Role;
+use crate::shot::ShotDecision;
+use crate::view::SharedView;
+
+/// The port between the side's runtime and the match: percepts in, wheels out.
+#[derive(Default)]
+struct Port {
+    percepts: BTreeMap<u32, Percept>,
+    wheels: BTreeMap<u32, WheelSpeeds>,
+}
+
+impl hymas_agents::World for Port {
+    fn sense(&mut self, robot: hymas_agents::RobotId, percept: &mut Percept) -> bool {
+        match self.percepts.get(&robot.0) {
+            Some(p) => {
+                percept.clone_from(p);
+                true
+            }
+            None => false,
+        }
+    }
+    fn actuate(&mut self, robot: hymas_agents::RobotId, wheels: WheelSpeeds) {
+        self.wheels.insert(robot.0, wheels);
+    }
+    fn step(&mut self, _dt: f64) {}
+}
+
+/// The architecture playing one side.
+pub struct HymasSide {
+    team: Team,
+    view: SharedView,
+    shot: Arc<dyn ShotDecision>,
+    runtime: Lockstep<Port>,
+    roles: RoleWatch,
+    failed: Vec<u8>,
+}
+
+/// What the side reads from its agents' records: roles, the assignment, and the counts.
+struct RoleWatch {
+    team: Team,
+    /// Each reasoning agent's role, as last recorded while it lived.
+    roles: BTreeMap<u8, Option<Role>>,
+    assignment: Vec<(u8, Role)>,
+    /// Failed robots that held a role, and when they failed, until the master drops them.
+    pending: Vec<(u8, f64)>,
+    tally: SideTally,
+}
+
+impl HymasSide {
+    /// The side of `colour` in `world`: a master with the soccer knowledge and the agents
+    /// of every robot, talking over links with the setup's loss and latency.
+    pub fn new(context: &SideContext<'_>) -> Result<Self> {
+        let SideContext {
+            world,
+            team,
+            setup,
+            colour,
+            dt,
+            ..
+        } = *context;
+        // Latency in whole control cycles, as the runtime delivers at cycle starts.
+        let cycles = (setup.latency / dt).round() as u32;
+        let salt = if colour == Team::Blue { 1 } else { 2 };
+        let faults = LinkFaults {
+            latency_cycles: [cycles, cycles],
+            ..LinkFaults::lossy(setup.loss, setup.seed.wrapping_mul(31).wrapping_add(salt))
+        };
+        let transport = InProcess::with_faults(faults)?;
+        let runtime = Lockstep::new(
+            Port::default(),
+            Box::new(transport),
+            dt,
+            setup.threads.max(1),
+        )?;
+        let mut side = Self {
+            team: colour,
+            view: context.view.clone(),
+            shot: context.shot.clone(),
+            runtime,
+            roles: RoleWatch {
+                team: colour,
+                roles: BTreeMap::new(),
+                assignment: Vec::new(),
+                pending: Vec::new(),
+                tally: SideTally::default(),
+            },
+            failed: Vec::new(),
+        };
+        side.add_master(world, team, setup)?;
+        for k in 0..setup.team_size {
+            let robot_type = world.robot_type(RobotId::new(colour, k as u8))?.clone();
+            side.add_robot_agents(k as u8, &robot_type, false)?;
+        }
+        Ok(side)
+    }
+
+    fn add_master(&mut self, world: &World, team: &TeamConfig, setup: &MatchSetup) -> Result<()> {
+        let mut members = Vec::new();
+        for k in 0..setup.team_size {
+            let robot_type = world.robot_type(RobotId::new(self.team, k as u8))?;
+            members.push((agent_id(k as u8), ability_matrices(robot_type)?));
+        }
+        let knowledge = TeamKnowledge {
+            abilities: soccer_abilities()?,
+            tasks: soccer_tasks()?,
+            members,
+        };
+        let config = MasterConfig {
+            switching_bonus: if setup.hysteresis {
+                team.switching_bonus
+            } else {
+                0.0
+            },
+            max_team: team.max_team,
+            ..MasterConfig::default()
+        };
+        let master = MasterAgent::new(
+            knowledge,
+            soccer_rules()?,
+            config,
+            Box::new(SoccerBenefit::new(self.view.clone())),
+        )?
+        .with_fact_source(Box::new(SoccerFacts::new(self.view.clone())));
+        self.runtime.add(Box::new(master))?;
+        Ok(())
+    }
+
+    /// A robot's reasoning and actuator agents; a `candidate` asks the master to join.
+    fn add_robot_agents(
+        &mut self,
+        number: u8,
+        robot_type: &RobotType,
+        candidate: bool,
+    ) -> Result<()> {
+        let robot = agent_id(number);
+        let limits = DriveLimits::of(robot_type);
+        let radius = robot_type.size / 2.0 * std::f64::consts::SQRT_2;
+        let reasoning_config = ReasoningConfig {
+            radius,
+            // Soccer robots cross a metre in a second: look 0.6 s ahead, not the default 2 s,
+            // or every teammate's path conflicts with every other.
+            horizon: 0.6,
+            ..ReasoningConfig::default()
+        };
+        let mut reasoning = ReasoningAgent::new(
+            robot,
+            reasoning_config,
+            Box::new(SoccerPolicy::new(
+                self.view.clone(),
+                number,
+                self.shot.clone(),
+            )),
+            Box::new(FieldPlanner::new(self.view.clone(), number)),
+        )?;
+        if candidate {
+            reasoning = reasoning.as_candidate(ability_rows(robot_type));
+        }
+        let actuator_config = ActuatorConfig {
+            radius,
+            track: robot_type.track_width,
+            max_wheel_speed: robot_type.max_wheel_speed,
+            // Walls: the ball is often against one and must still be played.
+            reflex_walls: false,
+            reflex_robots: true,
+            reflex_time: 0.08,
+            reflex_margin: 0.005,
+            ..ActuatorConfig::default()
+        };
+        self.runtime.add(Box::new(reasoning))?;
+        self.runtime.add(Box::new(ActuatorAgent::new(
+            robot,
+            actuator_config,
+            Box::new(SoccerController { limits }),
+        )?))?;
+        Ok(())
+    }
+
+    /// Each teammate's pose, and the teammates within 0.3 m of it as contacts.
+    fn sense(&mut self, input: &SideInput<'_>) {
+        let team = self.team;
+        let port = self.runtime.world_mut();
+        port.percepts.clear();
+        let mates: Vec<(u8, Pose)> = input
+            .model
+            .robots()
+            .filter(|(id, _)| id.team == team)
+            .map(|(id, e)| (id.number, e.pose))
+            .collect();
+        for &(k, pose) in &mates {
+            let contacts = mates
+                .iter()
+                .filter(|(j, p)| *j != k && (p.x - pose.x).hypot(p.y - pose.y) < 0.3)
+                .map(|&(j, p)| Contact {
+                    point: Point::new(p.x, p.y),
+                    radius: 0.05,
+                    kind: ContactKind::Robot(agent_id(j)),
+                })
+                .collect();
+            port.percepts.insert(
+                u32::from(k),
+                Percept {
+                    pose: to_agents(pose),
+                    contacts,
+                },
+            );
+        }
+    }
+}
+
+impl RoleWatch {
+    /// Takes in one agent's record: the master's assignment, a living robot's role (a
+    /// change counted), and when recorded, decisions and targets.
+    fn read_record(
+        &mut self,
+        agent: &AgentRecord,
+        output: &mut SideOutput,
+        want_frame: bool,
+    ) -> Result<()> {
+        if want_frame {
+            for d in &agent.decisions {
+                output
+                    .notes
+                    .push(format!("{} {}: {d}", self.team, agent.id));
+            }
+        }
+        match agent.id {
+            AgentId::Master => {
+                self.assignment = agent
+                    .assignment
+                    .iter()
+                    .map(|(r, name)| Ok((r.0 as u8, name.parse::<Role>()?)))
+                    .collect::<Result<_>>()?;
+            }
+            AgentId::Reasoning(r) if agent.alive => {
+                let role = agent.role.as_deref().map(str::parse::<Role>).transpose()?;
+                let number = r.0 as u8;
+                let old = self.roles.get(&number).copied().flatten();
+                if old != role {
+                    if old.is_some() && role.is_some() {
+                        self.tally.role_changes += 1;
+                    }
+                    self.roles.insert(number, role);
+                }
+                if want_frame && let Some(t) = agent.target {
+                    output.paths.push(PlannedPath {
+                        robot: player_id(self.team, r),
+                        points: vec![[t.x, t.y]],
+                    });
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Joined robots' first roles, and how long until the master went on without each
+    /// failed robot: its role then held by another robot, or left empty when the
+    /// strategy's first tasks for the fewer robots left do not include it.
+    fn follow_assignment(&mut self, time: f64) {
+        let assignment = &self.assignment;
+        for (number, role) in &mut self.tally.joined {
+            if role.is_none() {
+                *role = assignment
+                    .iter()
+                    .find(|(r, _)| r == number)
+                    .map(|&(_, t)| t);
+            }
+        }
+        let latencies = &mut self.tally.reassignment_latencies;
+        self.pending.retain(|(number, at)| {
+            let refilled = !assignment.is_empty() && assignment.iter().all(|(r, _)| r != number);
+            if refilled {
+                latencies.push(time - at);
+            }
+            !refilled
+        });
+    }
+}
+
+impl MatchSide for HymasSide {
+    fn play(&mut self, input: &SideInput<'_>) -> Result<SideOutput> {
+        self.sense(input);
+        let mut output = SideOutput::default();
+        let record = self.runtime.step();
+        for agent in &record.agents {
+            self.roles
+                .read_record(agent, &mut output, input.want_frame)?;
+        }
+        self.roles.follow_assignment(input.time);
+        if input.want_frame {
+            for (&number, role) in &self.roles.roles {
+                if let Some(role) = role {
+                    output.roles.push(RoleLabel {
+                        robot: RobotId::new(self.team, number),
+                        role: role.to_string(),
+                    });
+                }
+            }
+        }
+        let team = self.team;
+        let failed = &self.failed;
+        output.commands = std::mem::take(&mut self.runtime.world_mut().wheels)
+            .into_iter()
+            .filter(|(k, _)| !failed.contains(&(*k as u8)))
+            .map(|(k, w)| {
+                (
+                    RobotId::new(team, k as u8),
+                    WheelCommand::new(w.left, w.right),
+                )
+            })
+            .collect();
+        Ok(output)
+    }
+
+    fn robot_failed(&mut self, number: u8, time: f64) {
+        self.failed.push(number);
+        self.runtime.kill_robot(agent_id(number));
+        if self.roles.assignment.iter().any(|(r, _)| *r == number) {
+            self.roles.pending.push((number, time));
+        }
+    }
+
+    fn robot_joined(&mut self, number: u8, robot_type: &RobotType, _pose: Pose) -> Result<()> {
+        self.add_robot_agents(number, robot_type, true)?;
+        self.roles.tally.joined.push((number, None));
+        Ok(())
+    }
+
+    fn roles(&self) -> Vec<(u8, Role)> {
+        self.roles
+            .roles
+            .iter()
+            .filter_map(|(&k, r)| r.map(|r| (k, r)))
+            .collect()
+    }
+
+    fn assignment(&self) -> Vec<(u8, Role)> {
+        self.roles.assignment.clone()
+    }
+
+    fn tally(&self) -> SideTally {
+        self.roles.tally.clone()
+    }
+}

@@ -1,0 +1,25 @@
+//! A match between two teams on the simulator, one concept a file: the text forms of
+//! scheduled events (`spec`), the setup and the team's parameters (`setup`), the timetable
+//! (`schedule`), the report (`report`), a series of matches (`series`), the loop (`game`),
+//! and the sides: the [`MatchSide`] trait (`side`) with the hymas side (master + agents
+//! under the lockstep runtime) and the simple side. Both sides read one world model,
+//! filtered from the camera and the commanded wheel speeds.
+
+mod game;
+mod hymas_side;
+mod report;
+mod schedule;
+mod series;
+mod setup;
+mod side;
+mod simple_side;
+mod spec;
+
+pub use game::Match;
+pub use hymas_side::HymasSide;
+pub use report::{MatchReport, SideReport, SideTally};
+pub use series::{MeanInterval, SeriesReport, play_series};
+pub use setup::{MatchSetup, TeamConfig, TeamKind};
+pub use side::{MatchSide, SideContext, SideInput, SideOutput};
+pub use simple_side::SimpleSide;
+pub use spec::{Failure, Join, SpecError, parse_duration};

@@ -1,0 +1,186 @@
+//! A seeded series of matches: each played on its own thread, then summed up as means with
+//! 95% confidence intervals (Student's t).
+
+use std::sync::Arc;
+
+use hymas_sim::{SimConfig, Team};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::r#match::game::Match;
+use crate::r#match::report::MatchReport;
+use crate::r#match::setup::{MatchSetup, TeamConfig};
+use crate::shot::ShotDecision;
+
+/// A sample's mean and its 95% confidence interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeanInterval {
+    /// Number of values.
+    pub n: usize,
+    /// Their mean.
+    pub mean: f64,
+    /// Lower end of the 95% interval of the mean.
+    pub low: f64,
+    /// Upper end.
+    pub high: f64,
+}
+
+impl MeanInterval {
+    /// The mean and interval of `values` (the interval is the mean itself for fewer than
+    /// two values).
+    pub fn of(values: &[f64]) -> Self {
+        let n = values.len();
+        if n == 0 {
+            return Self {
+                n,
+                mean: f64::NAN,
+                low: f64::NAN,
+                high: f64::NAN,
+            };
+        }
+        let mean = values.iter().sum::<f64>() / n as f64;
+        if n < 2 {
+            return Self {
+                n,
+                mean,
+                low: mean,
+                high: mean,
+            };
+        }
+        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        let half = t_975(n - 1) * (var / n as f64).sqrt();
+        Self {
+            n,
+            mean,
+            low: mean - half,
+            high: mean + half,
+        }
+    }
+}
+
+/// The 97.5% quantile of Student's t with `df` degrees of freedom.
+fn t_975(df: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    match df {
+        0 => f64::INFINITY,
+        1..=30 => TABLE[df - 1],
+        31..=40 => 2.021,
+        41..=60 => 2.000,
+        61..=120 => 1.980,
+        _ => 1.960,
+    }
+}
+
+/// A series' results: means over the matches, blue's side first.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeriesReport {
+    /// Matches played.
+    pub matches: usize,
+    /// Blue's team.
+    pub blue: String,
+    /// Yellow's team.
+    pub yellow: String,
+    /// Blue's goals minus yellow's.
+    pub goal_difference: MeanInterval,
+    /// Blue's goals.
+    pub blue_goals: MeanInterval,
+    /// Yellow's goals.
+    pub yellow_goals: MeanInterval,
+    /// Blue's share of possession.
+    pub blue_possession: MeanInterval,
+    /// Blue's shots.
+    pub blue_shots: MeanInterval,
+    /// Yellow's shots.
+    pub yellow_shots: MeanInterval,
+    /// Blue's role changes per minute.
+    pub blue_role_changes_per_minute: MeanInterval,
+    /// Seconds from a blue robot's breakdown until another robot held its role, over every
+    /// breakdown of the series whose role was refilled (absent without blue breakdowns).
+    pub blue_reassignment_latency: Option<MeanInterval>,
+    /// Blue breakdowns scheduled within the matches.
+    pub blue_breakdowns: usize,
+    /// How many of those had their role refilled.
+    pub blue_roles_refilled: usize,
+    /// Matches blue won.
+    pub wins: usize,
+    /// Matches drawn.
+    pub draws: usize,
+    /// Matches blue lost.
+    pub losses: usize,
+}
+
+/// Plays `n` matches of `setup` with seeds `setup.seed` to `setup.seed + n - 1`, in
+/// parallel; the reports come in seed order whatever the thread count.
+pub fn play_series(
+    sim: &SimConfig,
+    team: &TeamConfig,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    n: u64,
+) -> Result<Vec<MatchReport>> {
+    (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let mut s = setup.clone();
+            s.seed = setup.seed + k;
+            Match::new(sim, team, &s, shot.clone())?.play()
+        })
+        .collect()
+}
+
+impl SeriesReport {
+    /// The summary of `reports`, played from `setup`.
+    pub fn of(setup: &MatchSetup, reports: &[MatchReport]) -> Self {
+        let of = |f: &dyn Fn(&MatchReport) -> f64| {
+            MeanInterval::of(&reports.iter().map(f).collect::<Vec<_>>())
+        };
+        let latencies: Vec<f64> = reports
+            .iter()
+            .flat_map(|r| r.blue.reassignment_latencies.iter().copied())
+            .collect();
+        let seconds = setup.minutes * 60.0;
+        let breakdowns = setup
+            .failures
+            .iter()
+            .filter(|f| f.team == Team::Blue && f.at < seconds)
+            .count()
+            * reports.len();
+        Self {
+            matches: reports.len(),
+            blue: setup.blue.to_string(),
+            yellow: setup.yellow.to_string(),
+            goal_difference: of(&|r| r.goal_difference() as f64),
+            blue_goals: of(&|r| f64::from(r.blue.goals)),
+            yellow_goals: of(&|r| f64::from(r.yellow.goals)),
+            blue_possession: of(&|r| r.blue.possession),
+            blue_shots: of(&|r| f64::from(r.blue.shots)),
+            yellow_shots: of(&|r| f64::from(r.yellow.shots)),
+            blue_role_changes_per_minute: of(&|r| r.blue.role_changes_per_minute),
+            blue_reassignment_latency: (!latencies.is_empty())
+                .then(|| MeanInterval::of(&latencies)),
+            blue_breakdowns: breakdowns,
+            blue_roles_refilled: latencies.len(),
+            wins: reports.iter().filter(|r| r.goal_difference() > 0).count(),
+            draws: reports.iter().filter(|r| r.goal_difference() == 0).count(),
+            losses: reports.iter().filter(|r| r.goal_difference() < 0).count(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interval_of_a_known_sample() {
+        let m = MeanInterval::of(&[1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(m.mean, 3.0);
+        // s = sqrt(2.5), t(4) = 2.776.
+        assert!((m.high - 3.0 - 2.776 * (2.5f64 / 5.0).sqrt()).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,240 @@
+//! A match's settings: who plays each side, the team's parameters (the `[team]` section of
+//! the config) and one match's setup, each checked before a match starts.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::str::FromStr;
+
+use hymas_sim::{League, RobotType};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{MatchField, Result, TeamError, parameter};
+use crate::r#match::spec::{Failure, Join, SpecError};
+use crate::world_model::FilterConfig;
+
+/// Which team plays a side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TeamKind {
+    /// The architecture: master, roles, reasoning and actuator agents.
+    Hymas,
+    /// Nearest robot chases the ball, the others hold fixed positions.
+    Simple,
+}
+
+impl FromStr for TeamKind {
+    type Err = SpecError;
+    fn from_str(s: &str) -> std::result::Result<Self, SpecError> {
+        match s {
+            "hymas" => Ok(TeamKind::Hymas),
+            "simple" => Ok(TeamKind::Simple),
+            other => Err(SpecError::UnknownTeam(other.to_owned())),
+        }
+    }
+}
+
+impl fmt::Display for TeamKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            TeamKind::Hymas => "hymas",
+            TeamKind::Simple => "simple",
+        })
+    }
+}
+
+/// Team parameters (the `[team]` section of the config).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TeamConfig {
+    /// Robot types by number, repeated when the team is larger; both teams field the same
+    /// lineup so a difference in results is the play, not the robots.
+    pub lineup: Vec<String>,
+    /// The type of a robot that joins mid-match.
+    pub join_type: String,
+    /// The assigner's switching bonus (hysteresis), in benefit units.
+    pub switching_bonus: f64,
+    /// The most robots a hymas team admits.
+    pub max_team: usize,
+    /// Whether batteries drain during matches (the robots then slow down and their cost
+    /// rises).
+    pub batteries: bool,
+    /// The world model's filter.
+    pub filter: FilterConfig,
+    /// Extra robot types matches use, added to the simulator's when missing.
+    pub robot_types: BTreeMap<String, RobotType>,
+}
+
+impl Default for TeamConfig {
+    fn default() -> Self {
+        let mut robot_types = BTreeMap::new();
+        robot_types.insert(
+            "sprinter".to_owned(),
+            RobotType {
+                max_wheel_speed: 1.5,
+                max_wheel_acceleration: 3.0,
+                ball_control: 0.4,
+                ..RobotType::default()
+            },
+        );
+        robot_types.insert(
+            "handler".to_owned(),
+            RobotType {
+                max_wheel_speed: 1.0,
+                max_wheel_acceleration: 5.0,
+                ball_control: 0.9,
+                ..RobotType::default()
+            },
+        );
+        Self {
+            lineup: ["standard", "sprinter", "handler", "standard", "handler"]
+                .map(str::to_owned)
+                .to_vec(),
+            join_type: "standard".to_owned(),
+            switching_bonus: 1.0,
+            max_team: 7,
+            batteries: true,
+            filter: FilterConfig::default(),
+            robot_types,
+        }
+    }
+}
+
+impl TeamConfig {
+    /// Checks the ranges.
+    pub fn validate(&self) -> Result<()> {
+        if self.lineup.is_empty() {
+            return Err(parameter("team.lineup", "needs at least one robot type"));
+        }
+        if !(self.switching_bonus.is_finite() && self.switching_bonus >= 0.0) {
+            return Err(parameter(
+                "team.switching_bonus",
+                "must be a finite number >= 0",
+            ));
+        }
+        if !(1..=11).contains(&self.max_team) {
+            return Err(parameter("team.max_team", "must be 1 to 11"));
+        }
+        Ok(())
+    }
+}
+
+fn out_of_range(field: MatchField, message: impl Into<String>) -> TeamError {
+    TeamError::Match {
+        field,
+        message: message.into(),
+    }
+}
+
+/// One match's settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MatchSetup {
+    /// The league.
+    pub league: League,
+    /// Robots a side at kick-off.
+    pub team_size: usize,
+    /// Length of the match (min), two halves.
+    pub minutes: f64,
+    /// Seed of the camera noise and message faults.
+    pub seed: u64,
+    /// Blue's team.
+    pub blue: TeamKind,
+    /// Yellow's team.
+    pub yellow: TeamKind,
+    /// Scheduled breakdowns.
+    pub failures: Vec<Failure>,
+    /// Scheduled joins.
+    pub joins: Vec<Join>,
+    /// Probability that an agent message is lost, in [0, 1).
+    pub loss: f64,
+    /// Extra delay of every agent message (s).
+    pub latency: f64,
+    /// Vision noise scale (1: the simulator's default noise).
+    pub noise: f64,
+    /// Whether role assignment uses hysteresis (the team's switching bonus).
+    pub hysteresis: bool,
+    /// Worker threads of each hymas team's lockstep runtime; results do not depend on it.
+    pub threads: usize,
+}
+
+impl MatchSetup {
+    /// Five minutes of hymas (blue) against simple (yellow) in `league` with seed `seed`.
+    pub fn new(league: League, team_size: usize, seed: u64) -> Self {
+        Self {
+            league,
+            team_size,
+            minutes: 5.0,
+            seed,
+            blue: TeamKind::Hymas,
+            yellow: TeamKind::Simple,
+            failures: Vec::new(),
+            joins: Vec::new(),
+            loss: 0.0,
+            latency: 0.0,
+            noise: 1.0,
+            hysteresis: true,
+            threads: 1,
+        }
+    }
+
+    /// Checks the ranges, and that every failing robot is on the field.
+    pub fn validate(&self) -> Result<()> {
+        if !(1..=11).contains(&self.team_size) {
+            return Err(out_of_range(MatchField::TeamSize, "must be 1 to 11"));
+        }
+        if !(self.minutes.is_finite() && self.minutes > 0.0 && self.minutes <= 600.0) {
+            return Err(out_of_range(
+                MatchField::Minutes,
+                "must be a finite number of minutes in (0, 600]",
+            ));
+        }
+        if !(self.loss.is_finite() && (0.0..1.0).contains(&self.loss)) {
+            return Err(out_of_range(
+                MatchField::Loss,
+                "must be a probability in [0, 1)",
+            ));
+        }
+        if !(self.latency.is_finite() && (0.0..=10.0).contains(&self.latency)) {
+            return Err(out_of_range(MatchField::Latency, "must be 0 to 10 s"));
+        }
+        if !(self.noise.is_finite() && (0.0..=100.0).contains(&self.noise)) {
+            return Err(out_of_range(
+                MatchField::Noise,
+                "must be a finite scale from 0 to 100",
+            ));
+        }
+        if let Some(f) = self
+            .failures
+            .iter()
+            .find(|f| usize::from(f.number) >= self.team_size)
+        {
+            return Err(out_of_range(
+                MatchField::Failures,
+                format!(
+                    "{}:{} is not on the field; robots count from 0 to {}",
+                    f.team,
+                    f.number,
+                    self.team_size - 1
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks that no side grows past the team's `max_team` with its joins.
+    pub fn validate_joins(&self, team: &TeamConfig) -> Result<()> {
+        for colour in [hymas_sim::Team::Blue, hymas_sim::Team::Yellow] {
+            let joining = self.joins.iter().filter(|j| j.team == colour).count();
+            if self.team_size + joining > team.max_team {
+                return Err(out_of_range(
+                    MatchField::Joins,
+                    format!(
+                        "{colour} would have {} robots; team.max_team is {}",
+                        self.team_size + joining,
+                        team.max_team
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}

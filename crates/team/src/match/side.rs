@@ -1,0 +1,84 @@
+//! A side of a match: what plays one team's robots. The match loop gives each side the
+//! time and the shared world model every control cycle and takes wheel commands and notes
+//! back; a new kind of side (an external client, a learned team) implements [`MatchSide`].
+
+use std::sync::Arc;
+
+use hymas_sim::{PlannedPath, Pose, RobotId, RobotType, RoleLabel, Team, WheelCommand, World};
+
+use crate::error::Result;
+use crate::r#match::report::SideTally;
+use crate::r#match::setup::{MatchSetup, TeamConfig};
+use crate::role::Role;
+use crate::shot::ShotDecision;
+use crate::view::SharedView;
+use crate::world_model::WorldModel;
+
+/// What a side gets each control cycle, besides its own game view.
+pub struct SideInput<'a> {
+    /// Simulated time (s).
+    pub time: f64,
+    /// The world model, filtered from the camera (the view is made from it).
+    pub model: &'a WorldModel,
+    /// Whether the cycle is recorded (the side should then fill the notes).
+    pub want_frame: bool,
+}
+
+/// What a side returns each control cycle.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SideOutput {
+    /// Wheel commands for its robots.
+    pub commands: Vec<(RobotId, WheelCommand)>,
+    /// Its robots' roles, for the replay.
+    pub roles: Vec<RoleLabel>,
+    /// Where its robots are going, for the replay.
+    pub paths: Vec<PlannedPath>,
+    /// Its decisions, for the replay.
+    pub notes: Vec<String>,
+}
+
+/// One team's play in a match.
+pub trait MatchSide: Send {
+    /// One control cycle: the side's wheel commands (and, when recorded, notes).
+    fn play(&mut self, input: &SideInput<'_>) -> Result<SideOutput>;
+
+    /// Robot `number` broke down at `time` (it is switched off in the simulator already).
+    fn robot_failed(&mut self, number: u8, time: f64);
+
+    /// Robot `number`, of `robot_type`, was added to the field at `pose`.
+    fn robot_joined(&mut self, number: u8, robot_type: &RobotType, pose: Pose) -> Result<()>;
+
+    /// The teams changed ends at half time.
+    fn ends_changed(&mut self) {}
+
+    /// The current roles of its robots: (number, role); none for a side without roles.
+    fn roles(&self) -> Vec<(u8, Role)> {
+        Vec::new()
+    }
+
+    /// The master's current assignment: (number, role); none for a side without one.
+    fn assignment(&self) -> Vec<(u8, Role)> {
+        Vec::new()
+    }
+
+    /// What the side has counted so far.
+    fn tally(&self) -> SideTally;
+}
+
+/// What a side is built from.
+pub struct SideContext<'a> {
+    /// The simulator, with every robot placed.
+    pub world: &'a World,
+    /// The team's parameters.
+    pub team: &'a TeamConfig,
+    /// The match's setup.
+    pub setup: &'a MatchSetup,
+    /// The side's colour.
+    pub colour: Team,
+    /// Control period (s).
+    pub dt: f64,
+    /// The side's game view, which the match writes between cycles.
+    pub view: SharedView,
+    /// The attackers' shooting decision.
+    pub shot: Arc<dyn ShotDecision>,
+}

@@ -1,0 +1,141 @@
+//! The text forms of a match's scheduled events and times, as the CLI's flags and the
+//! viewer's fields give them: `blue:2@30s`, `yellow@1.5m`, `20ms`. Errors quote the text
+//! and say what was expected; the caller names the flag or field.
+
+use std::str::FromStr;
+
+use hymas_sim::Team;
+use serde::{Deserialize, Serialize};
+
+/// Why a spec does not parse.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SpecError {
+    /// Not `TEAM:ROBOT@TIME`.
+    #[error("\"{0}\" is not TEAM:ROBOT@TIME, for example blue:2@30s")]
+    NotFailure(String),
+    /// Not `TEAM@TIME`.
+    #[error("\"{0}\" is not TEAM@TIME, for example blue@60s")]
+    NotJoin(String),
+    /// A colour other than blue or yellow.
+    #[error("unknown team colour \"{0}\"; expected blue or yellow")]
+    UnknownColour(String),
+    /// Not a number with an optional unit.
+    #[error("\"{0}\" is not a time such as 30s, 1.5m or 20ms")]
+    NotTime(String),
+    /// A negative, infinite or NaN time.
+    #[error("\"{0}\" must be a finite time >= 0")]
+    BadTime(String),
+    /// A team other than the ones a side can be.
+    #[error("unknown team \"{0}\"; the teams are hymas and simple")]
+    UnknownTeam(String),
+}
+
+fn parse_colour(s: &str) -> Result<Team, SpecError> {
+    match s {
+        "blue" => Ok(Team::Blue),
+        "yellow" => Ok(Team::Yellow),
+        other => Err(SpecError::UnknownColour(other.to_owned())),
+    }
+}
+
+/// Seconds from `30s`, `1.5m`, `250ms` or a bare number of seconds; finite and >= 0.
+pub fn parse_duration(s: &str) -> Result<f64, SpecError> {
+    let s = s.trim();
+    let (number, scale) = if let Some(n) = s.strip_suffix("ms") {
+        (n, 1e-3)
+    } else if let Some(n) = s.strip_suffix('s') {
+        (n, 1.0)
+    } else if let Some(n) = s.strip_suffix('m') {
+        (n, 60.0)
+    } else {
+        (s, 1.0)
+    };
+    let value: f64 = number
+        .parse()
+        .map_err(|_| SpecError::NotTime(s.to_owned()))?;
+    if !(value.is_finite() && value >= 0.0) {
+        return Err(SpecError::BadTime(s.to_owned()));
+    }
+    Ok(value * scale)
+}
+
+/// `blue:2@30s`: robot 2 of blue switches off 30 s into the match.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Failure {
+    /// The robot's team.
+    pub team: Team,
+    /// Its number, from 0.
+    pub number: u8,
+    /// When (s).
+    pub at: f64,
+}
+
+impl FromStr for Failure {
+    type Err = SpecError;
+    fn from_str(s: &str) -> Result<Self, SpecError> {
+        let bad = || SpecError::NotFailure(s.to_owned());
+        let (who, at) = s.split_once('@').ok_or_else(bad)?;
+        let (team, number) = who.split_once(':').ok_or_else(bad)?;
+        Ok(Failure {
+            team: parse_colour(team)?,
+            number: number.parse().map_err(|_| bad())?,
+            at: parse_duration(at)?,
+        })
+    }
+}
+
+/// `blue@60s`: a new robot joins blue 60 s into the match.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Join {
+    /// The team it joins.
+    pub team: Team,
+    /// When (s).
+    pub at: f64,
+}
+
+impl FromStr for Join {
+    type Err = SpecError;
+    fn from_str(s: &str) -> Result<Self, SpecError> {
+        let (team, at) = s
+            .split_once('@')
+            .ok_or_else(|| SpecError::NotJoin(s.to_owned()))?;
+        Ok(Join {
+            team: parse_colour(team)?,
+            at: parse_duration(at)?,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::r#match::setup::TeamKind;
+
+    #[test]
+    fn specs_parse_and_bad_ones_say_what_was_expected() {
+        let f: Failure = "blue:2@30s".parse().unwrap();
+        assert_eq!((f.team, f.number, f.at), (Team::Blue, 2, 30.0));
+        let j: Join = "yellow@1.5m".parse().unwrap();
+        assert_eq!((j.team, j.at), (Team::Yellow, 90.0));
+        for bad in [
+            "blue2@30s",
+            "red:1@3s",
+            "blue:1@NaN",
+            "blue:x@1s",
+            "blue:1@-3s",
+        ] {
+            let e = bad.parse::<Failure>().unwrap_err().to_string();
+            assert!(e.contains('"'), "{e}");
+            assert!(!e.contains("--"), "a library error names no flag: {e}");
+        }
+        assert!("hymas".parse::<TeamKind>().is_ok());
+        assert!(
+            "robots"
+                .parse::<TeamKind>()
+                .unwrap_err()
+                .to_string()
+                .contains("hymas and simple")
+        );
+        assert_eq!(parse_duration("20ms").unwrap(), 0.02);
+    }
+}

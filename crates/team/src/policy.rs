@@ -1,0 +1,178 @@
+//! The decision level of Fig. 2 for a hymas robot: its role's skill from the shared game
+//! view, and the dynamic knowledge the skills lack (backing off from a deadlock).
+
+use std::sync::Arc;
+
+use hymas_agents::{Claim, Decision, DecisionLevel, DynamicKnowledge};
+use hymas_sim::Pose;
+
+use crate::drive::{DriveLimits, heading_to};
+use crate::role::Role;
+use crate::shot::ShotDecision;
+use crate::skill::{Skill, SkillTarget};
+use crate::skills::{
+    attack, block, go_to_pose, in_keeper_room, keep_goal, out_of_keeper_room, role_point,
+};
+use crate::view::{GameView, SharedView};
+
+/// How near (m) a defender lets the ball come before it plays it.
+const REACH_DEFENDER: f64 = 0.25;
+/// How near (m) a supporter lets the ball come before it plays it.
+const REACH_SUPPORTER: f64 = 0.35;
+/// A robot at the ball for this long (s) without the ball moving is deadlocked (pinned
+/// against a wall or an opponent) and backs off for [`BACK_OFF`] seconds.
+const DEADLOCK: f64 = 1.0;
+const BACK_OFF: f64 = 0.6;
+
+/// The skill for `role` (none: hold the current pose).
+pub fn role_skill(
+    view: &GameView,
+    role: Option<Role>,
+    pose: Pose,
+    limits: &DriveLimits,
+    shot: &dyn ShotDecision,
+) -> SkillTarget {
+    let Some(role) = role else {
+        return SkillTarget {
+            skill: Skill::Hold,
+            pose,
+            speed: 0.0,
+            stage: 0,
+        };
+    };
+    match role {
+        Role::Goalkeeper => keep_goal(view, pose, limits),
+        // A slow ball in the keeper's room is the keeper's to clear: wait at its edge.
+        Role::Attacker
+            if in_keeper_room(view, view.ball_position())
+                && view.ball.is_none_or(|b| b.speed() < 0.3)
+                && view.mates.iter().filter(|m| m.powered).count() > 1 =>
+        {
+            let ball = view.ball_position();
+            let spot = out_of_keeper_room(view, ball);
+            go_to_pose(
+                Pose::new(spot[0], spot[1], heading_to(spot, ball)),
+                limits,
+                Skill::WaitForClearance,
+                0,
+            )
+        }
+        Role::Attacker => attack(view, pose, limits, shot),
+        Role::Defender | Role::Sweeper => {
+            block(view, pose, limits, role_point(view, role), REACH_DEFENDER)
+        }
+        // The supporter (a flank of the wall) and the wing play a ball from further away.
+        Role::Supporter | Role::Wing => {
+            let mut target = block(view, pose, limits, role_point(view, role), REACH_SUPPORTER);
+            if target.skill == Skill::Position {
+                target.skill = Skill::Support;
+            }
+            target.stage = 0;
+            target
+        }
+    }
+}
+
+/// The decision level of a hymas robot: its role's skill, from the shared game view.
+pub struct SoccerPolicy {
+    view: SharedView,
+    number: u8,
+    shot: Arc<dyn ShotDecision>,
+    /// Where the ball was, and since when, while this robot stayed at it.
+    contest: Option<([f64; 2], f64)>,
+    /// Backing off from a deadlock until this time (s).
+    back_off_until: f64,
+}
+
+impl SoccerPolicy {
+    /// The policy of robot `number`, shooting with `shot`.
+    pub fn new(view: SharedView, number: u8, shot: Arc<dyn ShotDecision>) -> Self {
+        Self {
+            view,
+            number,
+            shot,
+            contest: None,
+            back_off_until: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Dynamic knowledge the skills lack: a robot that has pushed a ball going nowhere for
+    /// a second (pinned in a corner or against an opponent) backs off, toward the field's
+    /// centre, and comes again.
+    fn deadlock(&mut self, view: &GameView, pose: Pose) -> Option<Pose> {
+        let ball = view.ball_position();
+        let f = &view.field;
+        let by_wall = ball[0].abs() > f.length / 2.0 - 0.08 || ball[1].abs() > f.width / 2.0 - 0.08;
+        let near = by_wall && (ball[0] - pose.x).hypot(ball[1] - pose.y) < 0.15;
+        if view.time < self.back_off_until {
+            let away = heading_to(ball, [0.0, 0.0]);
+            let (dy, dx) = away.sin_cos();
+            let p = [ball[0] + dx * 0.2, ball[1] + dy * 0.2];
+            return Some(Pose::new(p[0], p[1], heading_to(p, ball)));
+        }
+        match self.contest {
+            Some((anchor, since))
+                if near && (anchor[0] - ball[0]).hypot(anchor[1] - ball[1]) < 0.04 =>
+            {
+                if view.time - since > DEADLOCK {
+                    self.back_off_until = view.time + BACK_OFF;
+                    self.contest = None;
+                }
+            }
+            _ => self.contest = near.then_some((ball, view.time)),
+        }
+        None
+    }
+}
+
+impl DecisionLevel for SoccerPolicy {
+    fn decide(&mut self, knowledge: &DynamicKnowledge) -> Decision {
+        let shared = self.view.clone();
+        let view = GameView::read(&shared);
+        let pose = Pose::new(knowledge.pose.x, knowledge.pose.y, knowledge.pose.theta);
+        // The master assigns only the tasks built from `Role::ALL`, so every name parses.
+        let role = knowledge.role.as_deref().and_then(|name| name.parse().ok());
+        let Some(mate) = view.mate(self.number) else {
+            return decision(
+                SkillTarget {
+                    skill: Skill::Hold,
+                    pose,
+                    speed: 0.0,
+                    stage: 0,
+                },
+                0,
+            );
+        };
+        let limits = mate.limits;
+        let mut target = role_skill(&view, role, pose, &limits, self.shot.as_ref());
+        // The keeper never backs off: that would leave the goal open.
+        if role != Some(Role::Goalkeeper)
+            && target.skill.pushes_ball()
+            && let Some(back) = self.deadlock(&view, pose)
+        {
+            target = go_to_pose(back, &limits, Skill::BackOff, target.stage);
+        }
+        let priority = match role {
+            // The keeper does not give way in its own goal mouth.
+            Some(Role::Goalkeeper) => 4,
+            Some(Role::Attacker) => 3,
+            Some(_) => 1,
+            None => 0,
+        };
+        decision(target, priority)
+    }
+}
+
+/// The agents' decision for `target`, claiming the right of way at `priority`.
+fn decision(target: SkillTarget, priority: i32) -> Decision {
+    Decision {
+        skill: target.skill.name().to_owned(),
+        target: crate::convert::to_agents(target.pose),
+        speed: target.speed,
+        stage: target.stage,
+        claim: Claim {
+            priority,
+            benefit: 0.0,
+        },
+    }
+}
