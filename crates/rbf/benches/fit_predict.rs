@@ -1,7 +1,7 @@
 //! Fit and predict timings of the hybrid network on the scikit-learn peer's 4-input, 2-output
 //! task, M = 50, fixed settings. Set `HYMAS_RBF_BENCH_DATA` to a folder holding `600/` and
-//! `60000/` written by `rbf_bench.py --write-csv` to time the peer's exact data; otherwise the
-//! same function is sampled here.
+//! `60000/` written by `benches/sklearn_rbf.py --write-csv` to time the peer's exact data;
+//! otherwise the same function is sampled here.
 
 use std::hint::black_box;
 use std::path::Path;

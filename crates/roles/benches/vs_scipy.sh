@@ -1,14 +1,17 @@
 #!/bin/bash
 # Side by side with scipy.optimize.linear_sum_assignment: runs the `vs_scipy` example and
-# ../shared/peers/bench_scipy.py alternately ROUNDS times (default 11), single-threaded, on
-# random uniform[0,1) n x n f64 matrices, and prints the median of each side's per-round
-# medians (per-call microseconds), with the spread of the round medians.
+# its peer script scipy_lsa.py (next to this file) alternately ROUNDS times (default 11),
+# single-threaded, on random uniform[0,1) n x n f64 matrices, and prints the median of each
+# side's per-round medians (per-call microseconds), with the spread of the round medians.
 #   crates/roles/benches/vs_scipy.sh        (PY=... SCIPY_BENCH=... ROUNDS=... to override)
+# PY is a Python with scipy and numpy, by default the one that
+#   python3 -m venv /tmp/peers/sci && /tmp/peers/sci/bin/pip install scipy numpy
+# makes.
 set -euo pipefail
 ROOT=$(git rev-parse --show-toplevel)
 ROUNDS=${ROUNDS:-11}
 PY=${PY:-/tmp/peers/sci/bin/python}
-SCIPY_BENCH=${SCIPY_BENCH:-$ROOT/../shared/peers/bench_scipy.py}
+SCIPY_BENCH=${SCIPY_BENCH:-$ROOT/crates/roles/benches/scipy_lsa.py}
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 (cd "$ROOT" && cargo build --quiet --release -p hymas-roles --example vs_scipy)
 BIN=${CARGO_TARGET_DIR:-$ROOT/target}/release/examples/vs_scipy

@@ -1,5 +1,6 @@
 //! Per-call time of `linear_sum_assignment` on random uniform[0,1) n x n f64 costs, with the
-//! protocol and output format of `../shared/peers/bench_scipy.py`, to run alternately with it.
+//! protocol and output format of `benches/scipy_lsa.py`, to run alternately with it
+//! (`benches/vs_scipy.sh` does).
 //!
 //! `cargo run --release -p hymas-roles --example vs_scipy [-- --dump DIR]`; `--dump` also
 //! writes the first 1000 x 1000 matrix and its optimal cost for a cross-check with scipy.
