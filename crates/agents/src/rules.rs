@@ -124,7 +124,7 @@ pub struct Strategy {
     pub tasks: Vec<String>,
 }
 
-/// Strategies and rules, checked: the `rules.toml` format of the README.
+/// Strategies and rules, checked: the `rules.toml` format of `docs/formats.md`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RuleBook {

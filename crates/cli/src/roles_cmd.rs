@@ -1,4 +1,4 @@
-//! `hymas roles ...`: role assignment from a JSON problem file (format in the README).
+//! `hymas roles ...`: role assignment from a JSON problem file (format in `docs/formats.md`).
 
 use std::io::Write;
 use std::path::PathBuf;

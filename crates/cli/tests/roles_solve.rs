@@ -1,4 +1,4 @@
-//! `hymas roles solve` end to end: the README's example, and one clear sentence (no panic)
+//! `hymas roles solve` end to end: the documented example, and one clear sentence (no panic)
 //! for each kind of malformed input.
 
 mod support;

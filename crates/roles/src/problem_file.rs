@@ -1,4 +1,4 @@
-//! The JSON problem format read by `hymas roles solve` (documented in the README): every
+//! The JSON problem format read by `hymas roles solve` (documented in `docs/formats.md`): every
 //! mistake is reported as one sentence naming its place, before any work.
 
 use std::collections::BTreeMap;

@@ -4,8 +4,10 @@
 //!
 //! [`Viewer`] is the server; [`LiveMatch`] is what a live match must provide (a header and
 //! one [`hymas_sim::ReplayFrame`] per step) and [`LiveFactory`] makes one from the page's
-//! [`MatchSettings`]. Until the soccer team lands, live matches are [`ChaseMatch`]es: every
-//! robot drives at the ball. [`Session`] paces a match for one page; [`Scene`] is a whole
+//! [`MatchSettings`]. [`MatchFactory`] makes the page's live matches: the soccer teams of
+//! `hymas-team` (`hymas` or `simple` on each side, as `hymas match` plays them) in a
+//! [`TeamMatch`], or, with `teams = "chase"`, a bare [`ChaseMatch`] in which every robot
+//! drives at the ball. [`Session`] paces a match for one page; [`Scene`] is a whole
 //! recording as the page takes it.
 //!
 //! ```
