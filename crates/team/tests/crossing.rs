@@ -87,6 +87,53 @@ impl hymas_agents::World for SimPort {
     }
 }
 
+/// A standard robot's circumscribed radius (m).
+fn robot_radius() -> f64 {
+    RobotType::default().size / 2.0 * std::f64::consts::SQRT_2
+}
+
+/// Robot `k`'s reasoning agent, going to `goal` with the team's planner, and its actuator
+/// with the team's controller.
+fn add_robot(runtime: &mut Lockstep<SimPort>, view: &SharedView, k: u8, goal: Pose) {
+    let robot_type = RobotType::default();
+    let radius = robot_radius();
+    let policy = GoToPolicy {
+        sites: vec![],
+        speed: 0.8,
+        claim: Claim {
+            priority: 1,
+            benefit: 0.0,
+        },
+    };
+    let reasoning = ReasoningAgent::new(
+        RobotId(u32::from(k)),
+        ReasoningConfig {
+            radius,
+            horizon: 0.6,
+            ..ReasoningConfig::default()
+        },
+        Box::new(policy),
+        Box::new(FieldPlanner::new(view.clone(), k)),
+    )
+    .unwrap()
+    .with_objectives(vec![goal]);
+    let actuator = ActuatorAgent::new(
+        RobotId(u32::from(k)),
+        ActuatorConfig {
+            radius,
+            track: robot_type.track_width,
+            max_wheel_speed: robot_type.max_wheel_speed,
+            ..ActuatorConfig::default()
+        },
+        Box::new(SoccerController {
+            limits: DriveLimits::of(&robot_type),
+        }),
+    )
+    .unwrap();
+    runtime.add(Box::new(reasoning)).unwrap();
+    runtime.add(Box::new(actuator)).unwrap();
+}
+
 #[test]
 fn teammates_on_crossing_paths_do_not_collide_and_both_arrive() {
     let config = SimConfig::default();
@@ -119,45 +166,10 @@ fn teammates_on_crossing_paths_do_not_collide_and_both_arrive() {
     };
     port.publish();
     let mut runtime = Lockstep::new(port, Box::new(InProcess::new()), 1.0 / 60.0, 1).unwrap();
-    let robot_type = RobotType::default();
-    let radius = robot_type.size / 2.0 * std::f64::consts::SQRT_2;
     for k in 0..2u8 {
-        let policy = GoToPolicy {
-            sites: vec![],
-            speed: 0.8,
-            claim: Claim {
-                priority: 1,
-                benefit: 0.0,
-            },
-        };
-        let reasoning = ReasoningAgent::new(
-            RobotId(u32::from(k)),
-            ReasoningConfig {
-                radius,
-                horizon: 0.6,
-                ..ReasoningConfig::default()
-            },
-            Box::new(policy),
-            Box::new(FieldPlanner::new(view.clone(), k)),
-        )
-        .unwrap()
-        .with_objectives(vec![goals[usize::from(k)]]);
-        let actuator = ActuatorAgent::new(
-            RobotId(u32::from(k)),
-            ActuatorConfig {
-                radius,
-                track: robot_type.track_width,
-                max_wheel_speed: robot_type.max_wheel_speed,
-                ..ActuatorConfig::default()
-            },
-            Box::new(SoccerController {
-                limits: DriveLimits::of(&robot_type),
-            }),
-        )
-        .unwrap();
-        runtime.add(Box::new(reasoning)).unwrap();
-        runtime.add(Box::new(actuator)).unwrap();
+        add_robot(&mut runtime, &view, k, goals[usize::from(k)]);
     }
+    let radius = robot_radius();
     runtime.run(6 * 60, |_| {});
     let port = runtime.world();
     // Two 7.5 cm squares cannot touch while their centres are farther apart than their

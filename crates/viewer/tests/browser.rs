@@ -64,6 +64,33 @@ fn chase_frame(settings: &MatchSettings, step: u64) -> hymas_sim::ReplayFrame {
     }
 }
 
+/// Paused, one step advances exactly one frame, and its notes reach the list.
+async fn paused_step_advances_one_frame(browser: &support::Browser) {
+    browser.pause().await;
+    tokio::time::sleep(std::time::Duration::from_millis(200)).await;
+    let paused = browser
+        .eval("hymasViewer.lastDrawn.step")
+        .await
+        .as_u64()
+        .unwrap();
+    browser.click("#step").await;
+    browser
+        .wait_for(
+            &format!("hymasViewer.lastDrawn.step === {}", paused + 1),
+            5.0,
+        )
+        .await;
+    let drawn = browser.eval("hymasViewer.lastDrawn").await;
+    assert_drawn_equals(&drawn, &chase_frame(&settings(4), paused + 1));
+    // Lines reach the list in batches, within a quarter of a second.
+    browser
+        .wait_for(
+            "document.getElementById('notes').textContent.includes('blue:3: fault injected')",
+            5.0,
+        )
+        .await;
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_live_match_draws_the_frames_the_server_sends() {
     let Some(browser) = browser("live").await else {
@@ -108,30 +135,7 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
     let roles = drawn["robots"][0]["role"].as_str().unwrap().to_owned();
     assert_eq!(roles, "chaser");
 
-    // Paused, one step advances exactly one frame.
-    browser.pause().await;
-    tokio::time::sleep(std::time::Duration::from_millis(200)).await;
-    let paused = browser
-        .eval("hymasViewer.lastDrawn.step")
-        .await
-        .as_u64()
-        .unwrap();
-    browser.click("#step").await;
-    browser
-        .wait_for(
-            &format!("hymasViewer.lastDrawn.step === {}", paused + 1),
-            5.0,
-        )
-        .await;
-    let drawn = browser.eval("hymasViewer.lastDrawn").await;
-    assert_drawn_equals(&drawn, &chase_frame(&settings(4), paused + 1));
-    // Lines reach the list in batches, within a quarter of a second.
-    browser
-        .wait_for(
-            "document.getElementById('notes').textContent.includes('blue:3: fault injected')",
-            5.0,
-        )
-        .await;
+    paused_step_advances_one_frame(&browser).await;
 
     // Faster: at 10x each drawn frame stands for 10 steps, and reset starts again.
     browser.click("#resume").await;
