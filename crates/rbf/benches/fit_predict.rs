@@ -7,7 +7,7 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use hymas_rbf::{Dataset, HybridParams, HybridValidParams, WidthRule, rmse};
+use hymas_rbf::{Dataset, Fit, HybridParams, HybridValidParams, ParamGuard, WidthRule, rmse};
 use rand::{RngExt, SeedableRng};
 
 /// A numeric CSV with a header; the last two columns are outputs.

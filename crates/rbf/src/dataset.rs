@@ -1,5 +1,9 @@
 //! Training data: inputs and targets, row-major.
 
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+
 use crate::error::{RbfError, Result};
 
 /// A set of samples: `n_inputs` inputs and `n_outputs` targets per row, stored row-major.
@@ -161,6 +165,13 @@ impl Dataset {
         }
         self.check_finite()
     }
+}
+
+/// `0..n` in a seeded random order: how hold-out splits and folds pick their rows.
+pub(crate) fn shuffled_indices(n: usize, seed: u64) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..n).collect();
+    order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
+    order
 }
 
 #[cfg(test)]

@@ -4,12 +4,15 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::dataset::Dataset;
-use crate::error::{RbfError, Result, invalid};
+use crate::dataset::{Dataset, shuffled_indices};
+use crate::error::{RbfError, Result};
+use crate::fit::{Fit, ParamGuard};
 use crate::kmeans::{dist2, kmeans};
-use crate::least_squares::{AUTO_QR_CONDITION, Accumulation, Solver, StreamedLeastSquares};
-use crate::network::{OutputKind, RbfNetwork, Standardiser, Widths};
-use crate::validation::{Fit, rmse, shuffled_indices};
+use crate::least_squares::Solver;
+use crate::metrics::rmse;
+use crate::network::{RbfNetwork, Standardiser, Widths};
+use crate::output_layer::{fit_output_weights, skeleton};
+use crate::range::{Range, check_each, check_range};
 
 /// How the Gaussian widths are set once the centres are known (standardised units; the
 /// result is then multiplied by [`HybridParams::width_scale`]).
@@ -36,8 +39,8 @@ pub enum WidthRule {
     },
 }
 
-/// Parameters of hybrid training. Check them with [`check`](Self::check), then call
-/// [`fit`](HybridValidParams::fit).
+/// Parameters of hybrid training. Check them with [`check`](ParamGuard::check), then call
+/// [`fit`](Fit::fit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HybridParams {
     /// Number of Gaussian centres M (>= 1, at most the number of samples).
@@ -127,71 +130,52 @@ impl HybridParams {
         self.max_kmeans_iterations = n;
         self
     }
+}
+
+impl ParamGuard for HybridParams {
+    type Checked = HybridValidParams;
 
     /// Validates every parameter; no data is looked at.
-    pub fn check(&self) -> Result<HybridValidParams> {
-        if self.centres == 0 {
-            return Err(invalid("centres", "must be at least 1"));
-        }
-        if !(self.width_scale.is_finite() && self.width_scale > 0.0) {
-            return Err(invalid(
-                "width_scale",
-                format!("must be a positive number, got {}", self.width_scale),
-            ));
-        }
-        check_ridge(self.ridge)?;
-        if self.max_kmeans_iterations == 0 {
-            return Err(invalid("max_kmeans_iterations", "must be at least 1"));
-        }
-        if !(self.kmeans_tolerance.is_finite() && self.kmeans_tolerance >= 0.0) {
-            return Err(invalid("kmeans_tolerance", "must be a finite number >= 0"));
-        }
-        match &self.width_rule {
-            WidthRule::NearestCentres { neighbours }
-                if *neighbours == 0 || *neighbours >= self.centres =>
-            {
-                return Err(invalid(
-                    "width_rule.neighbours",
-                    format!("must be in 1..{}, got {neighbours}", self.centres),
-                ));
-            }
-            WidthRule::Fixed(s) if !(s.is_finite() && *s > 0.0) => {
-                return Err(invalid(
-                    "width_rule",
-                    format!("a fixed width must be positive, got {s}"),
-                ));
-            }
-            WidthRule::Validated {
-                scales,
-                holdout_fraction,
-            } => {
-                if scales.is_empty() || scales.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
-                    return Err(invalid(
-                        "width_rule.scales",
-                        "needs at least one positive scale",
-                    ));
-                }
-                if !(*holdout_fraction > 0.0 && *holdout_fraction < 1.0) {
-                    return Err(invalid(
-                        "width_rule.holdout_fraction",
-                        format!("must be in (0, 1), got {holdout_fraction}"),
-                    ));
-                }
-            }
-            _ => {}
-        }
+    fn check(&self) -> Result<HybridValidParams> {
+        check_range("centres", self.centres as f64, Range::AtLeast(1.0))?;
+        check_range("width_scale", self.width_scale, Range::Positive)?;
+        check_range("ridge", self.ridge, Range::AtLeast(0.0))?;
+        let iterations = self.max_kmeans_iterations as f64;
+        check_range("max_kmeans_iterations", iterations, Range::AtLeast(1.0))?;
+        check_range(
+            "kmeans_tolerance",
+            self.kmeans_tolerance,
+            Range::AtLeast(0.0),
+        )?;
+        self.width_rule.check(self.centres)?;
         Ok(HybridValidParams(self.clone()))
     }
 }
 
-pub(crate) fn check_ridge(lambda: f64) -> Result<()> {
-    if !(lambda.is_finite() && lambda >= 0.0) {
-        return Err(invalid(
-            "ridge",
-            format!("lambda must be a finite number >= 0, got {lambda}"),
-        ));
+impl WidthRule {
+    /// Validates the rule's own numbers for a layer of `centres` centres.
+    fn check(&self, centres: usize) -> Result<()> {
+        match self {
+            WidthRule::Haykin => Ok(()),
+            WidthRule::NearestCentres { neighbours } => check_range(
+                "width_rule.neighbours",
+                *neighbours as f64,
+                Range::HalfOpen(1.0, centres as f64),
+            ),
+            WidthRule::Fixed(sigma) => check_range("width_rule", *sigma, Range::Positive),
+            WidthRule::Validated {
+                scales,
+                holdout_fraction,
+            } => {
+                check_each("width_rule.scales", scales.iter().copied(), Range::Positive)?;
+                check_range(
+                    "width_rule.holdout_fraction",
+                    *holdout_fraction,
+                    Range::Open(0.0, 1.0),
+                )
+            }
+        }
     }
-    Ok(())
 }
 
 /// Checked [`HybridParams`], ready to fit.
@@ -203,9 +187,11 @@ impl HybridValidParams {
     pub fn params(&self) -> &HybridParams {
         &self.0
     }
+}
 
-    /// Fits a network to `data`. Fails on non-finite values or fewer samples than centres.
-    pub fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+/// Fails on non-finite values or fewer samples than centres.
+impl Fit for HybridValidParams {
+    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
         let p = &self.0;
         data.check_for_fit(
             p.centres,
@@ -241,7 +227,9 @@ impl HybridValidParams {
         let skeleton = skeleton(standardiser, centres, widths, data.n_outputs())?;
         fit_output_weights(skeleton, data, p.ridge, p.solver)
     }
+}
 
+impl HybridValidParams {
     fn fit_validated(
         &self,
         data: &Dataset,
@@ -292,18 +280,6 @@ impl HybridValidParams {
     }
 }
 
-impl Fit for HybridValidParams {
-    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
-        HybridValidParams::fit(self, data)
-    }
-}
-
-impl Fit for HybridParams {
-    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
-        self.check()?.fit(data)
-    }
-}
-
 /// Widths from a rule, times `scale`, for row-major `centres` of dimension `d`.
 pub(crate) fn rule_widths(centres: &[f64], d: usize, rule: &WidthRule, scale: f64) -> Widths {
     let m = centres.len() / d;
@@ -336,71 +312,4 @@ pub(crate) fn rule_widths(centres: &[f64], d: usize, rule: &WidthRule, scale: f6
         }
         WidthRule::Fixed(s) => Widths::Shared(s * scale),
     }
-}
-
-/// A network with the given hidden layer and zero output weights.
-pub(crate) fn skeleton(
-    standardiser: Standardiser,
-    centres: Vec<f64>,
-    widths: Widths,
-    n_outputs: usize,
-) -> Result<RbfNetwork> {
-    let m = centres.len() / standardiser.mean.len();
-    RbfNetwork::from_parts(
-        standardiser,
-        centres,
-        widths,
-        vec![0.0; m * n_outputs],
-        vec![0.0; n_outputs],
-        OutputKind::Linear,
-    )
-}
-
-/// Streams the design rows `[h(x), 1]` of `data` into an accumulator.
-pub(crate) fn accumulate(
-    net: &RbfNetwork,
-    data: &Dataset,
-    mode: Accumulation,
-) -> StreamedLeastSquares {
-    let m = net.n_centres();
-    let mut ls = StreamedLeastSquares::new(m + 1, data.n_outputs(), mode);
-    let mut z = vec![0.0; data.n_inputs()];
-    let mut row = vec![0.0; m + 1];
-    row[m] = 1.0;
-    for i in 0..data.len() {
-        net.hidden_raw(data.input(i), &mut z, &mut row[..m]);
-        ls.add_row(&row, data.target(i));
-    }
-    ls
-}
-
-/// Solves the output weights and bias of `net` by ridge least squares on `data`.
-pub(crate) fn fit_output_weights(
-    net: RbfNetwork,
-    data: &Dataset,
-    ridge: f64,
-    solver: Solver,
-) -> Result<RbfNetwork> {
-    let m = net.n_centres();
-    let mut penalty = vec![ridge; m + 1];
-    penalty[m] = 0.0;
-    let solution = match solver {
-        Solver::NormalEquations => {
-            accumulate(&net, data, Accumulation::NormalEquations).solve(&penalty)?
-        }
-        Solver::Qr => accumulate(&net, data, Accumulation::Qr).solve(&penalty)?,
-        Solver::Auto => match accumulate(&net, data, Accumulation::NormalEquations).solve(&penalty)
-        {
-            Ok(s) if s.condition_estimate.is_some_and(|c| c <= AUTO_QR_CONDITION) => s,
-            _ => accumulate(&net, data, Accumulation::Qr).solve(&penalty)?,
-        },
-    };
-    let w = solution.coefficients;
-    let n_out = data.n_outputs();
-    let weights = (0..m)
-        .flat_map(|k| (0..n_out).map(move |i| (k, i)))
-        .map(|(k, i)| w[(k, i)])
-        .collect();
-    let bias = (0..n_out).map(|i| w[(m, i)]).collect();
-    net.with_output(weights, bias, OutputKind::Linear)
 }

@@ -20,10 +20,31 @@ pub(crate) fn kmeans(
     tolerance: f64,
     rng: &mut ChaCha8Rng,
 ) -> Vec<f64> {
+    let (mut centres, nearest) = seed_centres(points, d, k, rng);
+    let threshold = tolerance * spread(points, d).max(f64::MIN_POSITIVE);
+    let mut lloyd = Lloyd {
+        points,
+        d,
+        nearest,
+        assignment: vec![0; points.len() / d],
+        sums: vec![0.0; k * d],
+        counts: vec![0; k],
+    };
+    for _ in 0..max_iterations {
+        lloyd.assign(&centres);
+        if lloyd.update(&mut centres) <= threshold {
+            break;
+        }
+    }
+    centres
+}
+
+/// k-means++ seeding: each next centre drawn with probability proportional to D(x)^2.
+/// Returns the centres and each point's squared distance to its nearest one.
+fn seed_centres(points: &[f64], d: usize, k: usize, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
     let n = points.len() / d;
     let point = |i: usize| &points[i * d..(i + 1) * d];
     let mut centres = Vec::with_capacity(k * d);
-    // k-means++: each next centre drawn with probability proportional to D(x)^2.
     let first = rng.random_range(0..n);
     centres.extend_from_slice(point(first));
     let mut nearest: Vec<f64> = (0..n).map(|i| dist2(point(i), point(first))).collect();
@@ -49,67 +70,90 @@ pub(crate) fn kmeans(
         }
         centres.extend_from_slice(&c);
     }
+    (centres, nearest)
+}
 
-    let spread: f64 = {
-        let mut mean = vec![0.0; d];
-        for i in 0..n {
-            mean.iter_mut()
-                .zip(point(i))
-                .for_each(|(m, x)| *m += x / n as f64);
-        }
-        (0..n).map(|i| dist2(point(i), &mean)).sum::<f64>() / n as f64
-    };
-    let mut assignment = vec![0usize; n];
-    let mut sums = vec![0.0; k * d];
-    let mut counts = vec![0usize; k];
-    for _ in 0..max_iterations {
-        for (i, a) in assignment.iter_mut().enumerate() {
-            let x = point(i);
+/// Mean squared distance of the points from their mean.
+fn spread(points: &[f64], d: usize) -> f64 {
+    let n = points.len() / d;
+    let point = |i: usize| &points[i * d..(i + 1) * d];
+    let mut mean = vec![0.0; d];
+    for i in 0..n {
+        mean.iter_mut()
+            .zip(point(i))
+            .for_each(|(m, x)| *m += x / n as f64);
+    }
+    (0..n).map(|i| dist2(point(i), &mean)).sum::<f64>() / n as f64
+}
+
+/// Lloyd's iteration and its work space.
+struct Lloyd<'a> {
+    points: &'a [f64],
+    d: usize,
+    /// Each point's squared distance to its centre.
+    nearest: Vec<f64>,
+    assignment: Vec<usize>,
+    sums: Vec<f64>,
+    counts: Vec<usize>,
+}
+
+impl Lloyd<'_> {
+    fn point(&self, i: usize) -> &[f64] {
+        &self.points[i * self.d..(i + 1) * self.d]
+    }
+
+    /// Assigns every point to its nearest centre.
+    fn assign(&mut self, centres: &[f64]) {
+        for i in 0..self.assignment.len() {
+            let x = &self.points[i * self.d..(i + 1) * self.d];
             let (mut best, mut best_d) = (0, f64::INFINITY);
-            for (j, c) in centres.chunks_exact(d).enumerate() {
+            for (j, c) in centres.chunks_exact(self.d).enumerate() {
                 let dd = dist2(x, c);
                 if dd < best_d {
                     best_d = dd;
                     best = j;
                 }
             }
-            *a = best;
-            nearest[i] = best_d;
+            self.assignment[i] = best;
+            self.nearest[i] = best_d;
         }
-        sums.iter_mut().for_each(|s| *s = 0.0);
-        counts.iter_mut().for_each(|c| *c = 0);
-        for (i, &a) in assignment.iter().enumerate() {
-            counts[a] += 1;
-            sums[a * d..(a + 1) * d]
+    }
+
+    /// Moves every centre to the mean of its points; returns the largest squared move.
+    fn update(&mut self, centres: &mut [f64]) -> f64 {
+        let d = self.d;
+        self.sums.iter_mut().for_each(|s| *s = 0.0);
+        self.counts.iter_mut().for_each(|c| *c = 0);
+        for (i, &a) in self.assignment.iter().enumerate() {
+            self.counts[a] += 1;
+            self.sums[a * d..(a + 1) * d]
                 .iter_mut()
-                .zip(point(i))
+                .zip(&self.points[i * d..(i + 1) * d])
                 .for_each(|(s, x)| *s += x);
         }
         let mut moved = 0.0f64;
-        for j in 0..k {
-            let new: Vec<f64> = if counts[j] > 0 {
-                sums[j * d..(j + 1) * d]
+        for j in 0..self.counts.len() {
+            let new: Vec<f64> = if self.counts[j] > 0 {
+                self.sums[j * d..(j + 1) * d]
                     .iter()
-                    .map(|s| s / counts[j] as f64)
+                    .map(|s| s / self.counts[j] as f64)
                     .collect()
             } else {
                 // An empty cluster takes the point farthest from its centre, which is then
                 // no longer far from anything.
+                let nearest = &self.nearest;
                 let far = nearest
                     .iter()
                     .enumerate()
                     .fold(0, |b, (i, v)| if *v > nearest[b] { i } else { b });
-                nearest[far] = 0.0;
-                point(far).to_vec()
+                self.nearest[far] = 0.0;
+                self.point(far).to_vec()
             };
             moved = moved.max(dist2(&new, &centres[j * d..(j + 1) * d]));
             centres[j * d..(j + 1) * d].copy_from_slice(&new);
         }
-        if moved <= tolerance * spread.max(f64::MIN_POSITIVE) {
-            break;
-        }
+        moved
     }
-    centres
 }
 
 #[cfg(test)]

@@ -4,16 +4,17 @@
 //!
 //! [`RbfNetwork`] is the model: standardised inputs, M Gaussian units with a shared or
 //! per-centre width, a bias unit, and linear or logistic outputs. Trainers follow linfa's
-//! pattern, parameters -> `check()` -> checked parameters -> `fit(&Dataset)`, so bad
+//! pattern, parameters -> [`ParamGuard::check`] -> checked parameters -> [`Fit::fit`], so bad
 //! parameters fail before any work and bad data fails at the start of `fit`:
 //! [`HybridParams`] (k-means++ centres, a width rule, ridge weights streamed in O(M^2)
 //! memory with a QR fallback), [`OlsParams`] (orthogonal least squares selection),
 //! [`FineTuneParams`] (gradient descent from a hybrid fit) and [`LogisticParams`]
 //! (probabilities by IRLS or gradient descent). [`cross_validate`] and
-//! [`GridSearchParams`] choose M, width and ridge by k-fold cross-validation.
+//! [`GridSearchParams`] choose M, width and ridge by k-fold cross-validation, scored by
+//! [`rmse`], [`log_loss`] and [`accuracy`].
 //!
 //! ```
-//! use hymas_rbf::{Dataset, HybridParams, RbfNetwork, WidthRule};
+//! use hymas_rbf::{Dataset, Fit, HybridParams, ParamGuard, RbfNetwork, WidthRule};
 //!
 //! // y = sin(x) on [0, 3], 200 samples.
 //! let xs: Vec<f64> = (0..200).map(|i| i as f64 * 0.015).collect();
@@ -31,29 +32,37 @@
 //! ```
 #![deny(missing_docs)]
 
+mod adam;
 mod dataset;
 mod error;
 mod fine_tune;
+mod fit;
 mod gaussian;
+mod grid_search;
 mod hybrid;
 mod kmeans;
 mod least_squares;
 mod logistic;
+mod metrics;
 mod network;
 mod ols;
+mod output_layer;
+mod range;
 mod validation;
 
 pub use dataset::Dataset;
 pub use error::{RbfError, Result};
 pub use fine_tune::{FineTuneParams, FineTuneValidParams};
+pub use fit::{Fit, ParamGuard};
+pub use grid_search::{
+    GridBase, GridPoint, GridSearchParams, GridSearchReport, GridSearchValidParams,
+};
 pub use hybrid::{HybridParams, HybridValidParams, WidthRule};
 pub use least_squares::{
     AUTO_QR_CONDITION, Accumulation, LeastSquaresSolution, Solver, StreamedLeastSquares,
 };
 pub use logistic::{LogisticParams, LogisticSolver, LogisticValidParams};
+pub use metrics::{accuracy, log_loss, rmse};
 pub use network::{FORMAT_VERSION, NetworkFile, OutputKind, RbfNetwork, Standardiser, Widths};
 pub use ols::{OlsParams, OlsStep, OlsValidParams};
-pub use validation::{
-    CvReport, Fit, FoldScore, GridBase, GridPoint, GridSearchParams, GridSearchReport,
-    GridSearchValidParams, accuracy, cross_validate, log_loss, rmse, score,
-};
+pub use validation::{CvReport, FoldScore, cross_validate, score};

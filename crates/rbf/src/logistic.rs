@@ -2,12 +2,15 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::adam::Adam;
 use crate::dataset::Dataset;
 use crate::error::{RbfError, Result, invalid};
-use crate::hybrid::{HybridParams, WidthRule, skeleton};
+use crate::fit::{Fit, ParamGuard};
+use crate::hybrid::{HybridParams, WidthRule};
 use crate::least_squares::{Accumulation, StreamedLeastSquares};
 use crate::network::{OutputKind, RbfNetwork, logistic};
-use crate::validation::Fit;
+use crate::output_layer::skeleton;
+use crate::range::{Range, check_range};
 
 /// How the logistic output weights are fitted.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -70,9 +73,13 @@ impl LogisticParams {
         self.solver = solver;
         self
     }
+}
+
+impl ParamGuard for LogisticParams {
+    type Checked = LogisticValidParams;
 
     /// Validates every parameter.
-    pub fn check(&self) -> Result<LogisticValidParams> {
+    fn check(&self) -> Result<LogisticValidParams> {
         self.hidden.check()?;
         if matches!(self.hidden.width_rule, WidthRule::Validated { .. }) {
             return Err(invalid(
@@ -85,23 +92,16 @@ impl LogisticParams {
                 max_iterations,
                 tolerance,
             } => {
-                if max_iterations == 0 {
-                    return Err(invalid("solver.max_iterations", "must be at least 1"));
-                }
-                if !(tolerance.is_finite() && tolerance > 0.0) {
-                    return Err(invalid("solver.tolerance", "must be a positive number"));
-                }
+                let iterations = max_iterations as f64;
+                check_range("solver.max_iterations", iterations, Range::AtLeast(1.0))?;
+                check_range("solver.tolerance", tolerance, Range::Positive)?;
             }
             LogisticSolver::GradientDescent {
                 epochs,
                 learning_rate,
             } => {
-                if epochs == 0 {
-                    return Err(invalid("solver.epochs", "must be at least 1"));
-                }
-                if !(learning_rate.is_finite() && learning_rate > 0.0) {
-                    return Err(invalid("solver.learning_rate", "must be a positive number"));
-                }
+                check_range("solver.epochs", epochs as f64, Range::AtLeast(1.0))?;
+                check_range("solver.learning_rate", learning_rate, Range::Positive)?;
             }
         }
         Ok(LogisticValidParams(self.clone()))
@@ -112,9 +112,9 @@ impl LogisticParams {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogisticValidParams(LogisticParams);
 
-impl LogisticValidParams {
-    /// Fits a classifier; fails unless every target is 0 or 1 and the data is finite.
-    pub fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+/// Fails unless every target is 0 or 1 and the data is finite.
+impl Fit for LogisticValidParams {
+    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
         let p = &self.0;
         data.check_for_fit(
             p.hidden.centres,
@@ -176,18 +176,6 @@ impl LogisticValidParams {
             data.n_outputs(),
         )?;
         net.with_output(weights, bias, OutputKind::Logistic)
-    }
-}
-
-impl Fit for LogisticValidParams {
-    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
-        LogisticValidParams::fit(self, data)
-    }
-}
-
-impl Fit for LogisticParams {
-    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
-        self.check()?.fit(data)
     }
 }
 
@@ -313,40 +301,4 @@ fn gradient_descent(
         adam.step(&mut w, &grad);
     }
     w
-}
-
-/// Adam (Kingma & Ba) with the usual constants, for full-batch deterministic descent.
-pub(crate) struct Adam {
-    rate: f64,
-    first: Vec<f64>,
-    second: Vec<f64>,
-    t: i32,
-}
-
-impl Adam {
-    pub(crate) fn new(n: usize, rate: f64) -> Self {
-        Self {
-            rate,
-            first: vec![0.0; n],
-            second: vec![0.0; n],
-            t: 0,
-        }
-    }
-
-    pub(crate) fn step(&mut self, params: &mut [f64], grad: &[f64]) {
-        const B1: f64 = 0.9;
-        const B2: f64 = 0.999;
-        self.t += 1;
-        let (c1, c2) = (1.0 - B1.powi(self.t), 1.0 - B2.powi(self.t));
-        for (((p, g), m), v) in params
-            .iter_mut()
-            .zip(grad)
-            .zip(&mut self.first)
-            .zip(&mut self.second)
-        {
-            *m = B1 * *m + (1.0 - B1) * g;
-            *v = B2 * *v + (1.0 - B2) * g * g;
-            *p -= self.rate * (*m / c1) / ((*v / c2).sqrt() + 1e-8);
-        }
-    }
 }

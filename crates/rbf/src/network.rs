@@ -109,6 +109,7 @@ impl Standardiser {
 pub struct RbfNetwork {
     n_inputs: usize,
     n_outputs: usize,
+    output: OutputKind,
     standardiser: Standardiser,
     /// Row-major, one row of `n_inputs` per centre, in standardised units.
     centres: Vec<f64>,
@@ -116,7 +117,6 @@ pub struct RbfNetwork {
     /// Row-major, one row of `n_outputs` per centre.
     weights: Vec<f64>,
     bias: Vec<f64>,
-    output: OutputKind,
     input_names: Vec<String>,
     output_names: Vec<String>,
     /// `-1 / (2 sigma_k^2)` per centre, cached for prediction.

@@ -6,11 +6,13 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::dataset::Dataset;
-use crate::error::{RbfError, Result, invalid};
-use crate::hybrid::{WidthRule, check_ridge, fit_output_weights, rule_widths, skeleton};
+use crate::error::{RbfError, Result};
+use crate::fit::{Fit, ParamGuard};
+use crate::hybrid::{WidthRule, rule_widths};
 use crate::least_squares::{Accumulation, Solver, StreamedLeastSquares};
 use crate::network::{RbfNetwork, Standardiser, Widths};
-use crate::validation::Fit;
+use crate::output_layer::{accumulate, fit_output_weights, skeleton};
+use crate::range::{Range, check_range};
 
 /// Parameters of OLS selection: candidate centres are training points (all, or a seeded
 /// sample of `max_candidates`); each step adds the candidate with the largest error
@@ -75,28 +77,22 @@ impl OlsParams {
             ..Self::default()
         }
     }
+}
+
+impl ParamGuard for OlsParams {
+    type Checked = OlsValidParams;
 
     /// Validates every parameter.
-    pub fn check(&self) -> Result<OlsValidParams> {
-        if self.max_centres == 0 {
-            return Err(invalid("max_centres", "must be at least 1"));
+    fn check(&self) -> Result<OlsValidParams> {
+        check_range("max_centres", self.max_centres as f64, Range::AtLeast(1.0))?;
+        check_range("tolerance", self.tolerance, Range::HalfOpen(0.0, 1.0))?;
+        if let Some(width) = self.width {
+            check_range("width", width, Range::Positive)?;
         }
-        if !(self.tolerance >= 0.0 && self.tolerance < 1.0) {
-            return Err(invalid(
-                "tolerance",
-                format!("must be in [0, 1), got {}", self.tolerance),
-            ));
-        }
-        if let Some(w) = self.width.filter(|w| !(w.is_finite() && *w > 0.0)) {
-            return Err(invalid("width", format!("must be positive, got {w}")));
-        }
-        if !(self.width_scale.is_finite() && self.width_scale > 0.0) {
-            return Err(invalid("width_scale", "must be a positive number"));
-        }
-        check_ridge(self.ridge)?;
-        if self.max_candidates == 0 {
-            return Err(invalid("max_candidates", "must be at least 1"));
-        }
+        check_range("width_scale", self.width_scale, Range::Positive)?;
+        check_range("ridge", self.ridge, Range::AtLeast(0.0))?;
+        let candidates = self.max_candidates as f64;
+        check_range("max_candidates", candidates, Range::AtLeast(1.0))?;
         Ok(OlsValidParams(self.clone()))
     }
 }
@@ -105,13 +101,15 @@ impl OlsParams {
 #[derive(Debug, Clone, PartialEq)]
 pub struct OlsValidParams(OlsParams);
 
-impl OlsValidParams {
-    /// Selects centres and fits their weights.
-    pub fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+/// Selects centres and fits their weights.
+impl Fit for OlsValidParams {
+    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
         Ok(self.fit_with_steps(data)?.0)
     }
+}
 
-    /// Like [`fit`](Self::fit), also returning the selection steps in order.
+impl OlsValidParams {
+    /// Like [`fit`](Fit::fit), also returning the selection steps in order.
     pub fn fit_with_steps(&self, data: &Dataset) -> Result<(RbfNetwork, Vec<OlsStep>)> {
         let p = &self.0;
         data.check_for_fit(
@@ -154,7 +152,7 @@ impl OlsValidParams {
             Widths::Shared(width),
             data.n_outputs(),
         )?;
-        let mut gram = crate::hybrid::accumulate(&all, data, Accumulation::NormalEquations);
+        let mut gram = accumulate(&all, data, Accumulation::NormalEquations);
         let steps = select(&mut gram, data, rows.len(), p.max_centres, p.tolerance)?;
         let chosen: Vec<f64> = steps
             .iter()
@@ -174,18 +172,6 @@ impl OlsValidParams {
             data.n_outputs(),
         )?;
         Ok((fit_output_weights(net, data, p.ridge, p.solver)?, steps))
-    }
-}
-
-impl Fit for OlsValidParams {
-    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
-        OlsValidParams::fit(self, data)
-    }
-}
-
-impl Fit for OlsParams {
-    fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
-        self.check()?.fit(data)
     }
 }
 

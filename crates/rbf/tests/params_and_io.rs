@@ -4,8 +4,8 @@ mod common;
 
 use common::{peer_data, uniform};
 use hymas_rbf::{
-    Dataset, Fit, GridBase, GridSearchParams, HybridParams, OlsParams, RbfError, RbfNetwork,
-    WidthRule, cross_validate,
+    Dataset, Fit, GridBase, GridSearchParams, HybridParams, OlsParams, ParamGuard, RbfError,
+    RbfNetwork, WidthRule, cross_validate,
 };
 
 #[test]

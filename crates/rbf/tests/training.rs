@@ -4,8 +4,9 @@ mod common;
 
 use common::{gaussian, peer_data, rng, uniform};
 use hymas_rbf::{
-    Accumulation, Dataset, FineTuneParams, HybridParams, LogisticParams, LogisticSolver, OlsParams,
-    RbfError, Solver, StreamedLeastSquares, WidthRule, Widths, accuracy, rmse,
+    Accumulation, Dataset, FineTuneParams, Fit, HybridParams, LogisticParams, LogisticSolver,
+    OlsParams, ParamGuard, RbfError, Solver, StreamedLeastSquares, WidthRule, Widths, accuracy,
+    rmse,
 };
 use nalgebra::{DMatrix, DVector};
 use rand::RngExt;
