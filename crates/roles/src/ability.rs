@@ -2,6 +2,7 @@
 //! weighted-sum reading of eqs. (1)-(4), the value of each.
 
 use crate::error::{Error, Result};
+use crate::range::{Range, check_all};
 
 /// The named unitary abilities a team reasons about (for soccer: speed, ball control,
 /// shooting, ...; the names are data). Every requirement and ability matrix has one
@@ -39,15 +40,9 @@ impl AbilitySet {
                 found: values.len(),
             });
         }
-        for (name, &value) in self.names.iter().zip(values) {
-            let place = format!("value of ability \"{name}\"");
-            if !value.is_finite() {
-                return Err(Error::NotFinite { place, value });
-            }
-            if value < 0.0 {
-                return Err(Error::Negative { place, value });
-            }
-        }
+        check_all(values, Range::Weight, |k| {
+            format!("value of ability \"{}\"", self.names[k])
+        })?;
         self.values = values.to_vec();
         Ok(self)
     }

@@ -1,9 +1,11 @@
 //! Dynamic reassignment with hysteresis.
 
 use crate::assignment::{Assignment, assign_by_tiers};
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::evaluation::Evaluation;
 use crate::lsap::Solver;
-use crate::problem::{Evaluation, Problem};
+use crate::problem::Problem;
+use crate::range::{Range, check};
 
 /// Keeps the team's current assignment and reassigns when states change. Each current
 /// (robot, task) pair that still has a benefit above 0 counts `switching_bonus` more in the
@@ -22,19 +24,9 @@ impl RoleAssigner {
     /// An assigner with no current assignment; `switching_bonus` is finite and `>= 0`, in
     /// the units of the benefit.
     pub fn new(switching_bonus: f64) -> Result<Self> {
-        let place = "switching bonus".to_owned();
-        if !switching_bonus.is_finite() {
-            return Err(Error::NotFinite {
-                place,
-                value: switching_bonus,
-            });
-        }
-        if switching_bonus < 0.0 {
-            return Err(Error::Negative {
-                place,
-                value: switching_bonus,
-            });
-        }
+        check(switching_bonus, Range::Weight, || {
+            "switching bonus".to_owned()
+        })?;
         Ok(Self {
             switching_bonus,
             current: Vec::new(),

@@ -3,9 +3,10 @@
 use serde::Serialize;
 
 use crate::error::Result;
+use crate::evaluation::Evaluation;
 use crate::lsap::Solver;
 use crate::matrix::Matrix;
-use crate::problem::{Evaluation, Problem};
+use crate::problem::Problem;
 
 /// One robot doing one task.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -45,6 +46,15 @@ impl Assignment {
     /// The robot doing task `task`, if any.
     pub fn robot_of(&self, task: usize) -> Option<usize> {
         self.pairs.iter().find(|p| p.task == task).map(|p| p.robot)
+    }
+}
+
+/// Written here, beside the solve it runs, so evaluations know nothing of assignments.
+impl Evaluation {
+    /// The assignment of greatest total benefit, tier by tier, without hysteresis (see
+    /// [`crate::RoleAssigner`] for that). `problem` is the one evaluated.
+    pub fn assign(&self, problem: &Problem) -> Result<Assignment> {
+        assign_by_tiers(problem, self, &[], 0.0, &mut Solver::new())
     }
 }
 

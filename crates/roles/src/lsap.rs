@@ -9,10 +9,7 @@
 
 use crate::error::{Error, Result};
 use crate::matrix::Matrix;
-
-/// Entries beyond this magnitude are refused: dual variables are sums and differences of
-/// entries, and must not overflow.
-pub const MAX_MAGNITUDE: f64 = 1e150;
+use crate::range::{Range, check_all};
 
 const NONE: u32 = u32::MAX;
 
@@ -86,13 +83,9 @@ impl Solver {
                 limit: f64::from(NONE - 1),
             });
         }
-        if let Some(&value) = matrix.as_slice().iter().find(|x| x.abs() > MAX_MAGNITUDE) {
-            return Err(Error::OutOfRange {
-                place: "assignment matrix entry".to_owned(),
-                value,
-                limit: MAX_MAGNITUDE,
-            });
-        }
+        check_all(matrix.as_slice(), Range::Solvable, |_| {
+            "assignment matrix entry".to_owned()
+        })?;
         let transposed = rows > cols;
         let (nr, nc) = if transposed {
             (cols, rows)

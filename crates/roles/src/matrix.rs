@@ -2,6 +2,7 @@
 //! ability matrices and the solver's cost or benefit tables.
 
 use crate::error::{Error, Result};
+use crate::range::{Range, check_all};
 
 /// A `rows x cols` matrix of finite numbers, stored row by row. Finite by construction, so
 /// code that receives one never checks again.
@@ -23,16 +24,13 @@ impl Matrix {
                 found: data.len(),
             });
         }
-        if let Some(k) = data.iter().position(|x| !x.is_finite()) {
-            return Err(Error::NotFinite {
-                place: format!(
-                    "{place}, row {}, column {}",
-                    k / cols.max(1),
-                    k % cols.max(1)
-                ),
-                value: data[k],
-            });
-        }
+        check_all(&data, Range::Finite, |k| {
+            format!(
+                "{place}, row {}, column {}",
+                k / cols.max(1),
+                k % cols.max(1)
+            )
+        })?;
         Ok(Self { rows, cols, data })
     }
 
@@ -90,12 +88,6 @@ impl Matrix {
     /// The row-major buffer, giving the matrix up.
     pub fn into_data(self) -> Vec<f64> {
         self.data
-    }
-
-    /// The first negative entry as `(row, col, value)`, if any.
-    pub fn first_negative(&self) -> Option<(usize, usize, f64)> {
-        let k = self.data.iter().position(|&x| x < 0.0)?;
-        Some((k / self.cols, k % self.cols, self.data[k]))
     }
 }
 

@@ -1,13 +1,10 @@
-//! A validated role-assignment problem and its evaluation: who is qualified for what, at
-//! which cost and reward, for which benefit.
+//! A validated role-assignment problem: abilities, tasks and robots, checked once.
 
 use crate::ability::AbilitySet;
-use crate::assignment::{Assignment, assign_by_tiers};
-use crate::benefit::{Cost, Reward, benefit};
 use crate::error::{Error, Result};
-use crate::lsap::Solver;
 use crate::matrix::Matrix;
-use crate::qualification::{Qualification, Shortfall};
+use crate::qualification::Qualification;
+use crate::range::{Range, check_all};
 use crate::robot::Robot;
 use crate::task::Task;
 
@@ -148,47 +145,6 @@ impl Problem {
     pub fn task_index(&self, name: &str) -> Option<usize> {
         self.tasks.iter().position(|t| t.name() == name)
     }
-
-    /// Qualification, cost, reward and benefit (eq. (5)) of every (robot, task) pair. Fails
-    /// if a cost, reward or their difference is not finite.
-    pub fn evaluate(&self, reward: &impl Reward, cost: &impl Cost) -> Result<Evaluation> {
-        let mut entries = Vec::with_capacity(self.robots.len() * self.tasks.len());
-        for (r, robot) in self.robots.iter().enumerate() {
-            for (t, task) in self.tasks.iter().enumerate() {
-                let shortfall = self.qualification.check(
-                    &self.abilities,
-                    task.requirements(),
-                    robot.abilities(t),
-                );
-                let (reward, cost) = (reward.reward(r, t), cost.cost(r, t));
-                for (function, value) in [
-                    ("reward", reward),
-                    ("cost", cost),
-                    ("reward - cost", reward - cost),
-                ] {
-                    if !value.is_finite() {
-                        return Err(Error::NonFiniteValue {
-                            function,
-                            robot: robot.name().to_owned(),
-                            task: task.name().to_owned(),
-                            value,
-                        });
-                    }
-                }
-                let benefit = benefit(shortfall.is_none(), reward, cost);
-                entries.push(Entry {
-                    shortfall,
-                    reward,
-                    cost,
-                    benefit,
-                });
-            }
-        }
-        Ok(Evaluation {
-            tasks: self.tasks.len(),
-            entries,
-        })
-    }
 }
 
 fn check_weights(matrix: &Matrix, stages: usize, abilities: usize, place: &str) -> Result<()> {
@@ -201,61 +157,12 @@ fn check_weights(matrix: &Matrix, stages: usize, abilities: usize, place: &str) 
             expected_cols: abilities,
         });
     }
-    if let Some((row, col, value)) = matrix.first_negative() {
-        return Err(Error::Negative {
-            place: format!("{place}, stage {row}, ability {col}"),
-            value,
-        });
-    }
+    check_all(matrix.as_slice(), Range::Weight, |k| {
+        format!(
+            "{place}, stage {}, ability {}",
+            k / abilities,
+            k % abilities
+        )
+    })?;
     Ok(())
-}
-
-/// One (robot, task) pair evaluated.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Entry {
-    /// The first unmet stage requirement; `None` when qualified.
-    pub shortfall: Option<Shortfall>,
-    /// f(rewd).
-    pub reward: f64,
-    /// f(cost).
-    pub cost: f64,
-    /// b of eq. (5), `>= 0`.
-    pub benefit: f64,
-}
-
-/// Every (robot, task) pair of a problem evaluated; a snapshot, taken again whenever the
-/// robots' states change.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Evaluation {
-    tasks: usize,
-    entries: Vec<Entry>,
-}
-
-impl Evaluation {
-    /// The pair (robot, task); panics when either is out of range, like slice indexing.
-    pub fn entry(&self, robot: usize, task: usize) -> &Entry {
-        assert!(task < self.tasks, "task {task} out of range");
-        &self.entries[robot * self.tasks + task]
-    }
-
-    /// Number of robots.
-    pub fn robots(&self) -> usize {
-        self.entries.len().checked_div(self.tasks).unwrap_or(0)
-    }
-
-    /// Number of tasks.
-    pub fn tasks(&self) -> usize {
-        self.tasks
-    }
-
-    /// The benefit b(robot, task); panics when either is out of range.
-    pub fn benefit(&self, robot: usize, task: usize) -> f64 {
-        self.entry(robot, task).benefit
-    }
-
-    /// The assignment of greatest total benefit, tier by tier, without hysteresis (see
-    /// [`crate::RoleAssigner`] for that). `problem` is the one evaluated.
-    pub fn assign(&self, problem: &Problem) -> Result<Assignment> {
-        assign_by_tiers(problem, self, &[], 0.0, &mut Solver::new())
-    }
 }

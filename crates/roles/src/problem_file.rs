@@ -7,11 +7,13 @@ use serde::Deserialize;
 use serde_json::Value;
 
 use crate::ability::AbilitySet;
+use crate::assigner::RoleAssigner;
 use crate::error::{Error, Result};
-use crate::lsap::MAX_MAGNITUDE;
 use crate::matrix::Matrix;
 use crate::problem::Problem;
 use crate::qualification::Qualification;
+use crate::range::{Range, check, check_all};
+use crate::report::Report;
 use crate::robot::Robot;
 use crate::task::Task;
 
@@ -89,151 +91,35 @@ impl ProblemFile {
             })?;
         raw.into_problem()
     }
+
+    /// The assignment of greatest total benefit for the file's reward and cost, the
+    /// current pairs favoured by the switching bonus, explained.
+    pub fn solve(self) -> Result<Report> {
+        let evaluation = self.problem.evaluate(&self.reward, &self.cost)?;
+        let mut assigner = RoleAssigner::new(self.switching_bonus)?;
+        assigner.set_current(self.current);
+        let assignment = assigner.reassign(&self.problem, &evaluation)?;
+        Ok(Report::new(&self.problem, &evaluation, &assignment))
+    }
 }
 
 impl RawFile {
     fn into_problem(self) -> Result<ProblemFile> {
-        let mut names = Vec::new();
-        let mut values = Vec::new();
-        for (k, entry) in self.abilities.iter().enumerate() {
-            let place = format!("abilities[{k}]");
-            match entry {
-                Value::String(name) => {
-                    names.push(name.clone());
-                    values.push(1.0);
-                }
-                Value::Object(fields) => {
-                    let name = fields.get("name").and_then(Value::as_str);
-                    let value = fields.get("value").map_or(Some(1.0), Value::as_f64);
-                    let unknown = fields.keys().find(|key| *key != "name" && *key != "value");
-                    match (name, value, unknown) {
-                        (Some(name), Some(value), None) => {
-                            names.push(name.to_owned());
-                            values.push(value);
-                        }
-                        _ => {
-                            return Err(expected(
-                                &place,
-                                "a name or {\"name\": ..., \"value\": number}",
-                            ));
-                        }
-                    }
-                }
-                _ => {
-                    return Err(expected(
-                        &place,
-                        "a name or {\"name\": ..., \"value\": number}",
-                    ));
-                }
-            }
-        }
-        let abilities = AbilitySet::new(names)?.with_values(&values)?;
-
-        let mut tasks = Vec::with_capacity(self.tasks.len());
-        for (k, raw) in self.tasks.iter().enumerate() {
-            let place = format!("tasks[{k}] (\"{}\").stages", raw.name);
-            let requirements = stage_matrix(&raw.stages, &abilities, &place)?;
-            tasks.push(Task::new(raw.name.clone(), requirements).with_tier(raw.tier));
-        }
-        let task_index = |name: &str| tasks.iter().position(|t| t.name() == name);
-
-        let mut robots = Vec::with_capacity(self.robots.len());
-        for (k, raw) in self.robots.iter().enumerate() {
-            let place = format!("robots[{k}] (\"{}\")", raw.name);
-            if let Some(task) = raw.tasks.keys().find(|name| task_index(name).is_none()) {
-                return Err(Error::UnknownName {
-                    place: format!("{place}.tasks"),
-                    kind: "task",
-                    name: task.clone(),
-                });
-            }
-            let everywhere = match &raw.abilities {
-                Some(row) => Some(stage_row(row, &abilities, &format!("{place}.abilities"))?),
-                None => None,
-            };
-            let mut matrices = Vec::with_capacity(tasks.len());
-            for task in &tasks {
-                let matrix = match (raw.tasks.get(task.name()), &everywhere) {
-                    (Some(stages), _) => stage_matrix(
-                        stages,
-                        &abilities,
-                        &format!("{place}.tasks.{}", task.name()),
-                    )?,
-                    (None, Some(row)) => {
-                        let rows = vec![row.clone(); task.stages()];
-                        Matrix::from_rows(&rows, &format!("{place}.abilities"))?
-                    }
-                    (None, None) => {
-                        return Err(Error::Json(format!(
-                            "{place}: no abilities for task \"{}\"; give `abilities` or `tasks.{}`",
-                            task.name(),
-                            task.name()
-                        )));
-                    }
-                };
-                matrices.push(matrix);
-            }
-            robots.push(Robot::new(raw.name.clone(), matrices));
-        }
+        let abilities = ability_set(&self.abilities)?;
+        let tasks = (self.tasks.iter().enumerate())
+            .map(|(k, raw)| raw.task(k, &abilities))
+            .collect::<Result<Vec<_>>>()?;
+        let robots = (self.robots.iter().enumerate())
+            .map(|(k, raw)| raw.robot(k, &abilities, &tasks))
+            .collect::<Result<Vec<_>>>()?;
         let problem =
             Problem::new(abilities, tasks, robots)?.with_qualification(self.qualification);
-
-        let table = |rows: &[Vec<f64>], place: &str| -> Result<Matrix> {
-            let matrix = Matrix::from_rows(rows, place)?;
-            let (robots, tasks) = (problem.robots().len(), problem.tasks().len());
-            // An empty table is 0 x 0 whatever the tasks; accept it when there are no robots.
-            let empty_ok = robots == 0 && matrix.rows() == 0;
-            if !empty_ok && (matrix.rows() != robots || matrix.cols() != tasks) {
-                return Err(Error::Shape {
-                    place: format!("{place} (robots x tasks)"),
-                    rows: matrix.rows(),
-                    cols: matrix.cols(),
-                    expected_rows: robots,
-                    expected_cols: tasks,
-                });
-            }
-            let magnitude = matrix
-                .as_slice()
-                .iter()
-                .position(|x| x.abs() > MAX_MAGNITUDE);
-            if let Some(k) = magnitude {
-                return Err(Error::OutOfRange {
-                    place: format!("{place}[{}][{}]", k / matrix.cols(), k % matrix.cols()),
-                    value: matrix.as_slice()[k],
-                    limit: MAX_MAGNITUDE,
-                });
-            }
-            Ok(matrix)
-        };
-        let reward = table(&self.reward, "reward")?;
-        let cost = table(&self.cost, "cost")?;
-
-        let mut current = Vec::with_capacity(self.current.len());
-        for (k, pair) in self.current.into_iter().enumerate() {
-            let place = format!("current[{k}]");
-            if problem.robot_index(&pair.robot).is_none() {
-                return Err(Error::UnknownName {
-                    place,
-                    kind: "robot",
-                    name: pair.robot,
-                });
-            }
-            if problem.task_index(&pair.task).is_none() {
-                return Err(Error::UnknownName {
-                    place,
-                    kind: "task",
-                    name: pair.task,
-                });
-            }
-            current.push((pair.robot, pair.task));
-        }
-        let place = "switching_bonus".to_owned();
-        if self.switching_bonus < 0.0 {
-            return Err(Error::Negative {
-                place,
-                value: self.switching_bonus,
-            });
-        }
+        let reward = table(&problem, &self.reward, "reward")?;
+        let cost = table(&problem, &self.cost, "cost")?;
+        let current = current_pairs(&problem, self.current)?;
+        check(self.switching_bonus, Range::Weight, || {
+            "switching_bonus".to_owned()
+        })?;
         Ok(ProblemFile {
             problem,
             reward,
@@ -242,6 +128,126 @@ impl RawFile {
             switching_bonus: self.switching_bonus,
         })
     }
+}
+
+/// The ability set from `abilities`: each entry a name or `{"name": ..., "value": number}`.
+fn ability_set(entries: &[Value]) -> Result<AbilitySet> {
+    let mut names = Vec::new();
+    let mut values = Vec::new();
+    for (k, entry) in entries.iter().enumerate() {
+        let (name, value) = match entry {
+            Value::String(name) => (Some(name.as_str()), Some(1.0)),
+            Value::Object(fields) if fields.keys().all(|key| key == "name" || key == "value") => (
+                fields.get("name").and_then(Value::as_str),
+                fields.get("value").map_or(Some(1.0), Value::as_f64),
+            ),
+            _ => (None, None),
+        };
+        let (Some(name), Some(value)) = (name, value) else {
+            return Err(expected(
+                &format!("abilities[{k}]"),
+                "a name or {\"name\": ..., \"value\": number}",
+            ));
+        };
+        names.push(name.to_owned());
+        values.push(value);
+    }
+    AbilitySet::new(names)?.with_values(&values)
+}
+
+impl RawTask {
+    /// Task `k` of the file.
+    fn task(&self, k: usize, abilities: &AbilitySet) -> Result<Task> {
+        let place = format!("tasks[{k}] (\"{}\").stages", self.name);
+        let requirements = stage_matrix(&self.stages, abilities, &place)?;
+        Ok(Task::new(self.name.clone(), requirements).with_tier(self.tier))
+    }
+}
+
+impl RawRobot {
+    /// Robot `k` of the file, with one ability matrix per task: its own for the task, or
+    /// its `abilities` row at every stage.
+    fn robot(&self, k: usize, abilities: &AbilitySet, tasks: &[Task]) -> Result<Robot> {
+        let place = format!("robots[{k}] (\"{}\")", self.name);
+        let known = |name: &String| tasks.iter().any(|t| t.name() == name);
+        if let Some(task) = self.tasks.keys().find(|name| !known(name)) {
+            return Err(Error::UnknownName {
+                place: format!("{place}.tasks"),
+                kind: "task",
+                name: task.clone(),
+            });
+        }
+        let everywhere = match &self.abilities {
+            Some(row) => Some(stage_row(row, abilities, &format!("{place}.abilities"))?),
+            None => None,
+        };
+        let mut matrices = Vec::with_capacity(tasks.len());
+        for task in tasks {
+            let matrix = match (self.tasks.get(task.name()), &everywhere) {
+                (Some(stages), _) => {
+                    stage_matrix(stages, abilities, &format!("{place}.tasks.{}", task.name()))?
+                }
+                (None, Some(row)) => {
+                    let rows = vec![row.clone(); task.stages()];
+                    Matrix::from_rows(&rows, &format!("{place}.abilities"))?
+                }
+                (None, None) => {
+                    return Err(Error::Json(format!(
+                        "{place}: no abilities for task \"{}\"; give `abilities` or `tasks.{}`",
+                        task.name(),
+                        task.name()
+                    )));
+                }
+            };
+            matrices.push(matrix);
+        }
+        Ok(Robot::new(self.name.clone(), matrices))
+    }
+}
+
+/// A reward or cost table of `problem`: robots x tasks, every entry one the solver takes.
+fn table(problem: &Problem, rows: &[Vec<f64>], place: &str) -> Result<Matrix> {
+    let matrix = Matrix::from_rows(rows, place)?;
+    let (robots, tasks) = (problem.robots().len(), problem.tasks().len());
+    // An empty table is 0 x 0 whatever the tasks; accept it when there are no robots.
+    let empty_ok = robots == 0 && matrix.rows() == 0;
+    if !empty_ok && (matrix.rows() != robots || matrix.cols() != tasks) {
+        return Err(Error::Shape {
+            place: format!("{place} (robots x tasks)"),
+            rows: matrix.rows(),
+            cols: matrix.cols(),
+            expected_rows: robots,
+            expected_cols: tasks,
+        });
+    }
+    check_all(matrix.as_slice(), Range::Solvable, |k| {
+        format!("{place}[{}][{}]", k / matrix.cols(), k % matrix.cols())
+    })?;
+    Ok(matrix)
+}
+
+/// The assignment in force, each pair naming a robot and a task of `problem`.
+fn current_pairs(problem: &Problem, pairs: Vec<RawPair>) -> Result<Vec<(String, String)>> {
+    let mut current = Vec::with_capacity(pairs.len());
+    for (k, pair) in pairs.into_iter().enumerate() {
+        let place = format!("current[{k}]");
+        if problem.robot_index(&pair.robot).is_none() {
+            return Err(Error::UnknownName {
+                place,
+                kind: "robot",
+                name: pair.robot,
+            });
+        }
+        if problem.task_index(&pair.task).is_none() {
+            return Err(Error::UnknownName {
+                place,
+                kind: "task",
+                name: pair.task,
+            });
+        }
+        current.push((pair.robot, pair.task));
+    }
+    Ok(current)
 }
 
 fn expected(place: &str, what: &str) -> Error {
@@ -302,13 +308,9 @@ fn stage_row(row: &Value, abilities: &AbilitySet, place: &str) -> Result<Vec<f64
             ));
         }
     };
-    if let Some(j) = weights.iter().position(|&w| w < 0.0) {
-        let name = &abilities.names()[j];
-        return Err(Error::Negative {
-            place: format!("{place}, ability \"{name}\""),
-            value: weights[j],
-        });
-    }
+    check_all(&weights, Range::Weight, |j| {
+        format!("{place}, ability \"{}\"", abilities.names()[j])
+    })?;
     Ok(weights)
 }
 

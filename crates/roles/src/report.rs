@@ -5,7 +5,8 @@ use std::fmt;
 use serde::Serialize;
 
 use crate::assignment::Assignment;
-use crate::problem::{Evaluation, Problem};
+use crate::evaluation::Evaluation;
+use crate::problem::Problem;
 
 /// A solved problem explained: the assignment by name, the total benefit, and for every
 /// robot its cost, reward and benefit per task and the first requirement it fails.
