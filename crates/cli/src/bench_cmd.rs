@@ -4,6 +4,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Args, Subcommand};
+use hymas_lab::{median, time_collection, time_reproduction};
 use hymas_sim::League;
 use hymas_sim::bench::{bare_rapier_realtime_factor, chase_realtime_factor};
 use serde::Serialize;
@@ -60,14 +61,13 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
         times.push(started.elapsed().as_secs_f64());
         simulated = report.seconds;
     }
-    times.sort_by(f64::total_cmp);
-    let median = times[times.len() / 2];
+    let median = median(&times);
     let report = MatchBenchReport {
         rounds: args.rounds,
         simulated_seconds: simulated,
         median_wall_seconds: median,
-        min_wall_seconds: times[0],
-        max_wall_seconds: times[times.len() - 1],
+        min_wall_seconds: times.iter().copied().fold(f64::INFINITY, f64::min),
+        max_wall_seconds: times.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         realtime_factor: simulated / median,
     };
     if args.json {
@@ -108,45 +108,25 @@ struct ShootBenchReport {
 }
 
 fn shoot_bench(args: ShootBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
-    let experiment = hymas_lab::ExperimentConfig {
-        sim: config.sim.clone(),
-        shoot: config.shoot.clone(),
-    };
+    let experiment = config.experiment();
     let arena = experiment.arena()?;
-    let mut collect = Vec::new();
-    for _ in 0..args.rounds {
-        let started = Instant::now();
-        hymas_lab::run_trials(
-            &arena,
-            1,
-            hymas_lab::Split::Collection,
-            1000,
-            &hymas_lab::RandomPolicy,
-            &|| {},
-        )?;
-        collect.push(started.elapsed().as_secs_f64());
-    }
+    let collect = (0..args.rounds)
+        .map(|_| time_collection(&arena, 1000))
+        .collect::<Result<Vec<f64>, _>>()?;
     let scratch = std::env::temp_dir().join(format!("hymas-bench-{}", std::process::id()));
     std::fs::create_dir_all(&scratch)?;
-    let mut whole = Vec::new();
-    for round in 0..args.reproduce_rounds {
-        let db = scratch.join(format!("bench-{round}.db"));
-        let started = Instant::now();
-        let mut store = hymas_lab::Store::open(&db)?;
-        let reproduction = hymas_lab::reproduce(
-            &mut store,
-            &experiment,
-            &hymas_lab::ReproduceOptions::default(),
-            &(),
-        )?;
-        hymas_lab::write_figures(&arena, &reproduction, &scratch.join("figures"))?;
-        whole.push(started.elapsed().as_secs_f64());
-    }
+    let figures = scratch.join("figures");
+    let whole = (0..args.reproduce_rounds)
+        .map(|round| {
+            let db = scratch.join(format!("bench-{round}.db"));
+            time_reproduction(&experiment, &arena, &db, &figures)
+        })
+        .collect::<Result<Vec<f64>, _>>()?;
     std::fs::remove_dir_all(&scratch)?;
     let report = ShootBenchReport {
         threads: rayon::current_num_threads(),
-        collect_1000_seconds: median(&mut collect),
-        reproduce_seconds: median(&mut whole),
+        collect_1000_seconds: median(&collect),
+        reproduce_seconds: median(&whole),
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -217,7 +197,7 @@ fn sim_bench(args: SimBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             );
         }
     }
-    let (three, five, bare) = (median(&mut three), median(&mut five), median(&mut bare));
+    let (three, five, bare) = (median(&three), median(&five), median(&bare));
     let report = SimBenchReport {
         physics_hz: sim.physics.control_hz * f64::from(sim.physics.substeps),
         rounds: args.rounds,
@@ -230,31 +210,25 @@ fn sim_bench(args: SimBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        println!(
-            "chase on the middle-league field, physics at {} Hz, one thread, median of {} rounds of {} simulated s",
-            report.physics_hz, report.rounds, report.seconds_per_round
-        );
-        println!("{:<28} {:>14}", "workload", "x real time");
-        println!("{:<28} {:>14.0}", "hymas 3v3", report.realtime_factor_3v3);
-        println!("{:<28} {:>14.0}", "hymas 5v5", report.realtime_factor_5v5);
-        println!(
-            "{:<28} {:>14.0}",
-            "bare rapier2d 3v3", report.rapier_only_3v3
-        );
-        println!(
-            "{:<28} {:>14.2}",
-            "hymas / bare rapier2d, 3v3", report.ratio_to_rapier_3v3
-        );
+        print_sim_bench(&report);
     }
     Ok(ExitCode::SUCCESS)
 }
 
-fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let mid = values.len() / 2;
-    if values.len() % 2 == 1 {
-        values[mid]
-    } else {
-        (values[mid - 1] + values[mid]) / 2.0
-    }
+fn print_sim_bench(report: &SimBenchReport) {
+    println!(
+        "chase on the middle-league field, physics at {} Hz, one thread, median of {} rounds of {} simulated s",
+        report.physics_hz, report.rounds, report.seconds_per_round
+    );
+    println!("{:<28} {:>14}", "workload", "x real time");
+    println!("{:<28} {:>14.0}", "hymas 3v3", report.realtime_factor_3v3);
+    println!("{:<28} {:>14.0}", "hymas 5v5", report.realtime_factor_5v5);
+    println!(
+        "{:<28} {:>14.0}",
+        "bare rapier2d 3v3", report.rapier_only_3v3
+    );
+    println!(
+        "{:<28} {:>14.2}",
+        "hymas / bare rapier2d, 3v3", report.ratio_to_rapier_3v3
+    );
 }

@@ -45,6 +45,14 @@ impl Config {
         config.team.validate().map_err(|e| invalid(&e))?;
         Ok(config)
     }
+
+    /// The settings of a shooting experiment.
+    pub fn experiment(&self) -> hymas_lab::ExperimentConfig {
+        hymas_lab::ExperimentConfig {
+            sim: self.sim.clone(),
+            shoot: self.shoot.clone(),
+        }
+    }
 }
 
 /// `hymas config ...`

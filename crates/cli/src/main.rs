@@ -5,6 +5,7 @@ mod bench_cmd;
 mod config;
 mod league_args;
 mod match_cmd;
+mod number_arg;
 mod rbf_cmd;
 mod roles_cmd;
 mod serve_cmd;

@@ -9,7 +9,8 @@ use anyhow::{Context, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use hymas_rbf::{
     CvReport, Dataset, FineTuneParams, Fit, GridBase, GridSearchParams, HybridParams,
-    LogisticParams, OlsParams, OutputKind, RbfNetwork, WidthRule, cross_validate, score,
+    LogisticParams, OlsParams, OutputKind, ParamGuard, RbfNetwork, WidthRule, cross_validate,
+    score,
 };
 
 /// `hymas rbf ...`
@@ -182,86 +183,7 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
         .try_into()
         .map_err(|_| anyhow::anyhow!("internal: two column groups"))?;
     let data = Dataset::new(args.inputs.len(), args.outputs.len(), inputs, targets)?;
-    let hybrid = HybridParams::new(args.centres.unwrap_or(50.min(rows)))
-        .width_rule(WidthRule::Haykin)
-        .width_scale(args.width_scale)
-        .ridge(
-            args.ridge
-                .unwrap_or(if args.classify { 1e-3 } else { 1e-6 }),
-        )
-        .seed(args.seed);
-    if args.classify && (args.method == Method::Ols || args.fine_tune.is_some()) {
-        bail!("--classify works with --method hybrid and without --fine-tune");
-    }
-    let trainer: Box<dyn Fit> = match args.method {
-        Method::Hybrid if args.cv.is_some() && args.centres.is_none() => {
-            let base = if args.classify {
-                GridBase::Logistic(LogisticParams::new(hybrid.clone()))
-            } else {
-                GridBase::Hybrid(hybrid.clone())
-            };
-            let grid = GridSearchParams {
-                folds: args.cv.unwrap_or(5),
-                seed: args.seed,
-                base,
-                ..GridSearchParams::default()
-            };
-            let grid = grid.check()?;
-            let bar = indicatif::ProgressBar::new(grid.combinations(&data) as u64);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "grid search {bar:30} {pos}/{len} settings, {elapsed} elapsed",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            let report = grid.run(&data, &mut |done, _| bar.set_position(done as u64))?;
-            bar.finish_and_clear();
-            for p in &report.points {
-                eprintln!(
-                    "  M {:>4}  width scale {:>5}  ridge {:>7.0e}  mean score {:.5}",
-                    p.centres,
-                    p.width_scale,
-                    p.ridge,
-                    p.cv.objective()
-                );
-            }
-            let best = &report.points[report.best];
-            print_cv(
-                &format!(
-                    "best: M {}, width scale {}, ridge {:e}",
-                    best.centres, best.width_scale, best.ridge
-                ),
-                &best.cv,
-            );
-            let chosen = report.best_trainer.hidden().clone();
-            match (args.fine_tune, report.best_trainer) {
-                (Some(epochs), GridBase::Hybrid(h)) => {
-                    Box::new(FineTuneParams::new(h).epochs(epochs).check()?)
-                }
-                (_, GridBase::Hybrid(h)) => Box::new(h.check()?),
-                (_, GridBase::Logistic(_)) => Box::new(LogisticParams::new(chosen).check()?),
-            }
-        }
-        Method::Hybrid if args.classify => Box::new(LogisticParams::new(hybrid).check()?),
-        Method::Hybrid => match args.fine_tune {
-            Some(epochs) => Box::new(FineTuneParams::new(hybrid).epochs(epochs).check()?),
-            None => Box::new(hybrid.check()?),
-        },
-        Method::Ols => {
-            if args.fine_tune.is_some() {
-                bail!("--fine-tune works with --method hybrid only");
-            }
-            let ols = OlsParams {
-                max_centres: args.centres.unwrap_or(50.min(rows)),
-                tolerance: args.tolerance,
-                width_scale: args.width_scale,
-                ridge: args.ridge.unwrap_or(1e-6),
-                seed: args.seed,
-                ..OlsParams::default()
-            };
-            Box::new(ols.check()?)
-        }
-    };
+    let trainer = trainer(&args, &data, rows)?;
     // With fixed settings, --cv reports how they generalise before the final fit.
     if let Some(k) = args
         .cv
@@ -293,6 +215,99 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("cannot write model {}", args.out.display()))?;
     eprintln!("model written to {}", args.out.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// The checked trainer the flags ask for, on `rows` samples of `data`.
+fn trainer(args: &FitArgs, data: &Dataset, rows: usize) -> anyhow::Result<Box<dyn Fit>> {
+    let hybrid = HybridParams::new(args.centres.unwrap_or(50.min(rows)))
+        .width_rule(WidthRule::Haykin)
+        .width_scale(args.width_scale)
+        .ridge(
+            args.ridge
+                .unwrap_or(if args.classify { 1e-3 } else { 1e-6 }),
+        )
+        .seed(args.seed);
+    if args.classify && (args.method == Method::Ols || args.fine_tune.is_some()) {
+        bail!("--classify works with --method hybrid and without --fine-tune");
+    }
+    Ok(match args.method {
+        Method::Hybrid if args.cv.is_some() && args.centres.is_none() => {
+            searched_trainer(args, data, hybrid)?
+        }
+        Method::Hybrid if args.classify => Box::new(LogisticParams::new(hybrid).check()?),
+        Method::Hybrid => match args.fine_tune {
+            Some(epochs) => Box::new(FineTuneParams::new(hybrid).epochs(epochs).check()?),
+            None => Box::new(hybrid.check()?),
+        },
+        Method::Ols => {
+            if args.fine_tune.is_some() {
+                bail!("--fine-tune works with --method hybrid only");
+            }
+            let ols = OlsParams {
+                max_centres: args.centres.unwrap_or(50.min(rows)),
+                tolerance: args.tolerance,
+                width_scale: args.width_scale,
+                ridge: args.ridge.unwrap_or(1e-6),
+                seed: args.seed,
+                ..OlsParams::default()
+            };
+            Box::new(ols.check()?)
+        }
+    })
+}
+
+/// The trainer a grid search around `hybrid` chooses, after printing every setting's score.
+fn searched_trainer(
+    args: &FitArgs,
+    data: &Dataset,
+    hybrid: HybridParams,
+) -> anyhow::Result<Box<dyn Fit>> {
+    let base = if args.classify {
+        GridBase::Logistic(LogisticParams::new(hybrid))
+    } else {
+        GridBase::Hybrid(hybrid)
+    };
+    let grid = GridSearchParams {
+        folds: args.cv.unwrap_or(5),
+        seed: args.seed,
+        base,
+        ..GridSearchParams::default()
+    };
+    let grid = grid.check()?;
+    let bar = indicatif::ProgressBar::new(grid.combinations(data) as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "grid search {bar:30} {pos}/{len} settings, {elapsed} elapsed",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let report = grid.run(data, &mut |done, _| bar.set_position(done as u64))?;
+    bar.finish_and_clear();
+    for p in &report.points {
+        eprintln!(
+            "  M {:>4}  width scale {:>5}  ridge {:>7.0e}  mean score {:.5}",
+            p.centres,
+            p.width_scale,
+            p.ridge,
+            p.cv.objective()
+        );
+    }
+    let best = &report.points[report.best];
+    print_cv(
+        &format!(
+            "best: M {}, width scale {}, ridge {:e}",
+            best.centres, best.width_scale, best.ridge
+        ),
+        &best.cv,
+    );
+    let chosen = report.best_trainer.hidden().clone();
+    Ok(match (args.fine_tune, report.best_trainer) {
+        (Some(epochs), GridBase::Hybrid(h)) => {
+            Box::new(FineTuneParams::new(h).epochs(epochs).check()?)
+        }
+        (_, GridBase::Hybrid(h)) => Box::new(h.check()?),
+        (_, GridBase::Logistic(_)) => Box::new(LogisticParams::new(chosen).check()?),
+    })
 }
 
 /// Shortest round-trip text of a value; scientific notation for tiny or huge magnitudes,

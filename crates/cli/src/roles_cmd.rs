@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Subcommand;
-use hymas_roles::{ProblemFile, Report, RoleAssigner};
+use hymas_roles::ProblemFile;
 
 /// `hymas roles ...`
 #[derive(Debug, Subcommand)]
@@ -27,11 +27,7 @@ pub fn run(command: RolesCommand) -> anyhow::Result<ExitCode> {
     let text = std::fs::read_to_string(&input)
         .with_context(|| format!("cannot read problem file {}", input.display()))?;
     let file = ProblemFile::from_json(&text).with_context(|| input.display().to_string())?;
-    let evaluation = file.problem.evaluate(&file.reward, &file.cost)?;
-    let mut assigner = RoleAssigner::new(file.switching_bonus)?;
-    assigner.set_current(file.current);
-    let assignment = assigner.reassign(&file.problem, &evaluation)?;
-    let report = Report::new(&file.problem, &evaluation, &assignment);
+    let report = file.solve()?;
     let text = if json {
         serde_json::to_string_pretty(&report)? + "\n"
     } else {

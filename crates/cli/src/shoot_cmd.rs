@@ -3,15 +3,18 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, Subcommand, ValueEnum};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use clap::{Args, Subcommand};
 use hymas_lab::{
-    CalibrationTarget, CenterPolicy, ExperimentConfig, GapPolicy, ModelKind, Progress,
-    RandomPolicy, Rate, ReproduceOptions, ReproduceReport, ShotModel, ShotPolicy, Split, Store,
-    TrialRecord, calibrate, collect, replay_trial, reproduce, run_experiment, write_figures,
+    CalibrationTarget, EvalRequest, ExperimentConfig, LabError, ModelKind, Outcome, PolicyKind,
+    Progress, ReproduceOptions, ReproduceReport, ShotModel, Store, TrainRequest, Trained,
+    TrialRecord, calibrate, check_replay, collect, evaluate, replay_trial, reproduce, train,
+    write_figures,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::config::Config;
+use crate::number_arg::number_in;
 
 /// `hymas shoot ...`
 #[derive(Debug, Subcommand)]
@@ -52,36 +55,41 @@ pub struct CollectArgs {
     db: DbArgs,
 }
 
-/// The policies `eval` can score.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum PolicyName {
-    /// Uniform over the goal mouth (the paper's baseline).
-    Random,
-    /// Aim at the goal's centre.
-    Center,
-    /// Aim at the widest angular gap the defenders cannot reach.
-    Gap,
-    /// The paper's RBF regression (needs --model).
-    RbfPaper,
-    /// The RBF success-probability model (needs --model).
-    RbfSuccess,
-}
+/// The policies `eval` can score (the oracle is a bound that `reproduce --oracle` runs).
+const EVAL_POLICIES: [PolicyKind; 5] = [
+    PolicyKind::Random,
+    PolicyKind::Center,
+    PolicyKind::Gap,
+    PolicyKind::RbfPaper,
+    PolicyKind::RbfSuccess,
+];
 
 /// The policies `train` can fit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ModelName {
-    /// theta_s regressed on the defenders' positions, from successful trials.
-    RbfPaper,
-    /// P(goal | state, theta_s), from every trial.
-    RbfSuccess,
+const LEARNED_POLICIES: [PolicyKind; 2] = [PolicyKind::RbfPaper, PolicyKind::RbfSuccess];
+
+/// A `--policy` value: one of `kinds`, each listed with what it does in `--help`.
+fn policy_parser(kinds: &'static [PolicyKind]) -> impl TypedValueParser<Value = PolicyKind> {
+    let values = kinds
+        .iter()
+        .map(|kind| PossibleValue::new(kind.name()).help(kind.description()));
+    PossibleValuesParser::new(values).map(|name| {
+        name.parse::<PolicyKind>()
+            .expect("a possible value names a policy")
+    })
+}
+
+/// `--policy` of `train`: a learned policy, as its model.
+fn model_parser() -> impl TypedValueParser<Value = ModelKind> {
+    policy_parser(&LEARNED_POLICIES)
+        .map(|kind| ModelKind::for_policy(kind).expect("a learned policy has a model"))
 }
 
 /// Flags of `hymas shoot train`.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
     /// The model to train.
-    #[arg(long, value_enum)]
-    policy: ModelName,
+    #[arg(long, value_parser = model_parser())]
+    policy: ModelKind,
     /// Where to write the model (JSON).
     #[arg(long, value_name = "MODEL.json")]
     out: PathBuf,
@@ -127,8 +135,8 @@ pub struct EvalArgs {
     #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     trials: u64,
     /// The policy to score.
-    #[arg(long, value_enum)]
-    policy: PolicyName,
+    #[arg(long, value_parser = policy_parser(&EVAL_POLICIES))]
+    policy: PolicyKind,
     /// The model file of rbf-paper or rbf-success (from `hymas shoot train`).
     #[arg(long, value_name = "MODEL.json")]
     model: Option<PathBuf>,
@@ -145,8 +153,8 @@ pub struct CalibrateArgs {
     /// Trials per step.
     #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(100..=10_000_000))]
     trials: u64,
-    /// The success rate to reach, in percent.
-    #[arg(long, default_value_t = 59.7)]
+    /// The success rate to reach, in percent (1 to 99).
+    #[arg(long, default_value_t = 59.7, value_parser = number_in(1.0, 99.0))]
     target: f64,
     /// Run seed.
     #[arg(long, default_value_t = 1)]
@@ -170,184 +178,148 @@ pub struct ShowArgs {
 }
 
 pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
-    let experiment = ExperimentConfig {
-        sim: config.sim.clone(),
-        shoot: config.shoot.clone(),
-    };
+    let experiment = config.experiment();
     match command {
-        ShootCommand::Collect(args) => {
-            let mut store = Store::open(&args.db.db)?;
-            let bar = progress_bar(args.trials, "collecting");
-            let outcome = collect(&mut store, &experiment, args.seed, args.trials, &|| {
-                bar.inc(1)
-            })?;
-            bar.finish_and_clear();
-            print_rate("collection (random)", outcome.id, &outcome.trials);
-        }
-        ShootCommand::Eval(args) => {
-            let mut store = Store::open(&args.db.db)?;
-            let arena = experiment.arena()?;
-            let (policy, model): (Box<dyn ShotPolicy>, Option<String>) = match args.policy {
-                PolicyName::Random => (Box::new(RandomPolicy), None),
-                PolicyName::Center => (Box::new(CenterPolicy), None),
-                PolicyName::Gap => (Box::new(GapPolicy::new(&arena)), None),
-                PolicyName::RbfPaper | PolicyName::RbfSuccess => {
-                    let wanted = if args.policy == PolicyName::RbfPaper {
-                        ModelKind::RbfPaper
-                    } else {
-                        ModelKind::RbfSuccess
-                    };
-                    let path = args.model.as_ref().ok_or_else(|| {
-                        anyhow::anyhow!(
-                            "--policy {} needs --model MODEL.json (see `hymas shoot train`)",
-                            wanted.name()
-                        )
-                    })?;
-                    let model = load_model(path)?;
-                    if model.kind() != wanted {
-                        anyhow::bail!(
-                            "{} holds a {} model, not {}",
-                            path.display(),
-                            model.kind().name(),
-                            wanted.name()
-                        );
-                    }
-                    let json = model.to_json()?;
-                    (Box::new(model), Some(json))
-                }
-            };
-            let bar = progress_bar(args.trials, "evaluating");
-            let outcome = run_experiment(
-                &mut store,
-                &experiment,
-                &arena,
-                "eval",
-                Split::Evaluation,
-                args.seed,
-                args.trials,
-                policy.as_ref(),
-                model,
-                &|| bar.inc(1),
-            )?;
-            bar.finish_and_clear();
-            print_rate(policy.name(), outcome.id, &outcome.trials);
-        }
-        ShootCommand::Train(args) => {
-            let store = Store::open(&args.db.db)?;
-            let source = match args.experiment {
-                Some(id) => store.experiment(id)?,
-                None => store.latest("collect")?.ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "{} holds no collection: run `hymas shoot collect` first",
-                        args.db.db.display()
-                    )
-                })?,
-            };
-            let trials = store.trials(source.id)?;
-            let (model, training) = match args.policy {
-                ModelName::RbfPaper => ShotModel::train_paper(&trials, args.seed)?,
-                ModelName::RbfSuccess => ShotModel::train_success(&trials, args.seed)?,
-            };
-            let json = model.to_json()?;
-            std::fs::write(&args.out, json)
-                .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", args.out.display()))?;
-            println!(
-                "{} trained on {} trials of experiment {}: {} centres, cross-validated {} {:.4}; written to {}",
-                model.kind().name(),
-                training.trials,
-                source.id,
-                training.centres,
-                if model.kind() == ModelKind::RbfPaper {
-                    "RMSE (rad)"
-                } else {
-                    "log-loss"
-                },
-                training.cv_score,
-                args.out.display()
-            );
-        }
-        ShootCommand::Reproduce(args) => {
-            let mut store = Store::open(&args.db.db)?;
-            let options = ReproduceOptions {
-                seed: args.seed,
-                oracle: args.oracle,
-                collect_trials: args.collect_trials,
-                eval_trials: args.eval_trials,
-                ..ReproduceOptions::default()
-            };
-            let bars = Bars::default();
-            let started = std::time::Instant::now();
-            let reproduction = reproduce(&mut store, &experiment, &options, &bars)?;
-            let figures = write_figures(&experiment.arena()?, &reproduction, &args.figures)?;
-            let report = &reproduction.report;
-            if args.json {
-                println!("{}", serde_json::to_string_pretty(&json_report(report))?);
-            } else {
-                print_table(report, args.oracle, options.first.min(options.eval_trials));
-                println!(
-                    "figures: {}",
-                    figures
-                        .iter()
-                        .map(|p| p.display().to_string())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-                println!(
-                    "database: {}; {:.1} s",
-                    args.db.db.display(),
-                    started.elapsed().as_secs_f64()
-                );
-            }
-        }
-        ShootCommand::Calibrate(args) => {
-            if !(args.target.is_finite() && (1.0..=99.0).contains(&args.target)) {
-                anyhow::bail!(
-                    "--target {} is outside the accepted range 1 to 99 (percent)",
-                    args.target
-                );
-            }
-            let target = CalibrationTarget {
-                rate: args.target / 100.0,
-                trials: args.trials,
-                seed: args.seed,
-                ..CalibrationTarget::default()
-            };
-            println!(
-                "bisecting shoot.defender_max_wheel_speed for {:.1}% with random angles, {} trials a step",
-                args.target, args.trials
-            );
-            let steps = calibrate(&experiment.sim, &experiment.shoot, &target, &mut |step| {
-                println!(
-                    "  defenders at {:.5} m/s: {:.2}%",
-                    step.defender_max_wheel_speed,
-                    step.rate * 100.0
-                );
-            })?;
-            let best = steps.last().expect("calibrate returns its best step last");
-            println!(
-                "closest: shoot.defender_max_wheel_speed = {:.5} ({:.2}%)",
-                best.defender_max_wheel_speed,
-                best.rate * 100.0
-            );
-        }
-        ShootCommand::Show(args) => {
-            let store = Store::open(&args.db.db)?;
-            let (stored, rerun) = replay_trial(&store, args.experiment, args.trial)?;
-            if args.json {
-                println!("{}", serde_json::to_string_pretty(&rerun)?);
-            } else {
-                print_trial(&stored, &rerun);
-            }
-            if (stored.success, stored.reason) != (rerun.success, rerun.reason) {
-                anyhow::bail!(
-                    "the re-run ended with {} but the database says {}: the trial does not reproduce",
-                    rerun.reason.name(),
-                    stored.reason.name()
-                );
-            }
-        }
-    }
+        ShootCommand::Collect(args) => collect_trials(&args, &experiment),
+        ShootCommand::Eval(args) => evaluate_policy(&args, &experiment),
+        ShootCommand::Train(args) => train_model(&args),
+        ShootCommand::Reproduce(args) => reproduce_paper(&args, &experiment),
+        ShootCommand::Calibrate(args) => calibrate_defenders(&args, &experiment),
+        ShootCommand::Show(args) => show_trial(&args),
+    }?;
     Ok(ExitCode::SUCCESS)
+}
+
+fn collect_trials(args: &CollectArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
+    let mut store = Store::open(&args.db.db)?;
+    let bar = progress_bar(args.trials, "collecting");
+    let outcome = collect(&mut store, experiment, args.seed, args.trials, &|| {
+        bar.inc(1)
+    })?;
+    bar.finish_and_clear();
+    print_rate("collection (random)", &outcome);
+    Ok(())
+}
+
+fn evaluate_policy(args: &EvalArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
+    let mut store = Store::open(&args.db.db)?;
+    let model = args.model.as_deref().map(load_model).transpose()?;
+    let request = EvalRequest {
+        policy: args.policy,
+        model,
+        seed: args.seed,
+        trials: args.trials,
+    };
+    let bar = progress_bar(args.trials, "evaluating");
+    let outcome = evaluate(&mut store, experiment, request, &|| bar.inc(1)).map_err(|error| {
+        // The library names the policies; say which flags to change.
+        match (error, &args.model) {
+            (LabError::MissingModel { policy }, _) => anyhow::anyhow!(
+                "--policy {policy} needs --model MODEL.json (see `hymas shoot train`)"
+            ),
+            (LabError::WrongModel { found, wanted }, Some(path)) => {
+                anyhow::anyhow!("{} holds a {found} model, not {wanted}", path.display())
+            }
+            (other, _) => other.into(),
+        }
+    })?;
+    bar.finish_and_clear();
+    print_rate(args.policy.name(), &outcome);
+    Ok(())
+}
+
+fn train_model(args: &TrainArgs) -> anyhow::Result<()> {
+    let store = Store::open(&args.db.db)?;
+    let request = TrainRequest {
+        model: args.policy,
+        experiment: args.experiment,
+        seed: args.seed,
+    };
+    let Trained {
+        model,
+        training,
+        experiment,
+    } = train(&store, &request)?;
+    std::fs::write(&args.out, model.to_json()?)
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", args.out.display()))?;
+    println!(
+        "{} trained on {} trials of experiment {experiment}: {} centres, cross-validated {} {:.4}; written to {}",
+        model.kind().name(),
+        training.trials,
+        training.centres,
+        model.kind().objective_name(),
+        training.cv_score,
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn reproduce_paper(args: &ReproduceArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
+    let mut store = Store::open(&args.db.db)?;
+    let options = ReproduceOptions {
+        seed: args.seed,
+        oracle: args.oracle,
+        collect_trials: args.collect_trials,
+        eval_trials: args.eval_trials,
+        ..ReproduceOptions::default()
+    };
+    let bars = Bars::default();
+    let started = std::time::Instant::now();
+    let reproduction = reproduce(&mut store, experiment, &options, &bars)?;
+    let figures = write_figures(&experiment.arena()?, &reproduction, &args.figures)?;
+    let report = &reproduction.report;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&json_report(report))?);
+        return Ok(());
+    }
+    print_table(report, args.oracle, options.first.min(options.eval_trials));
+    let figures: Vec<String> = figures.iter().map(|p| p.display().to_string()).collect();
+    println!("figures: {}", figures.join(", "));
+    println!(
+        "database: {}; {:.1} s",
+        args.db.db.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn calibrate_defenders(args: &CalibrateArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
+    let target = CalibrationTarget {
+        rate: args.target / 100.0,
+        trials: args.trials,
+        seed: args.seed,
+        ..CalibrationTarget::default()
+    };
+    println!(
+        "bisecting shoot.defender_max_wheel_speed for {:.1}% with random angles, {} trials a step",
+        args.target, args.trials
+    );
+    let steps = calibrate(&experiment.sim, &experiment.shoot, &target, &mut |step| {
+        println!(
+            "  defenders at {:.5} m/s: {:.2}%",
+            step.defender_max_wheel_speed,
+            step.rate * 100.0
+        );
+    })?;
+    let best = steps.last().expect("calibrate returns its best step last");
+    println!(
+        "closest: shoot.defender_max_wheel_speed = {:.5} ({:.2}%)",
+        best.defender_max_wheel_speed,
+        best.rate * 100.0
+    );
+    Ok(())
+}
+
+fn show_trial(args: &ShowArgs) -> anyhow::Result<()> {
+    let store = Store::open(&args.db.db)?;
+    let (stored, rerun) = replay_trial(&store, args.experiment, args.trial)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&rerun)?);
+    } else {
+        print_trial(&stored, &rerun);
+    }
+    check_replay(&stored, &rerun)?;
+    Ok(())
 }
 
 fn load_model(path: &std::path::Path) -> anyhow::Result<ShotModel> {
@@ -399,10 +371,12 @@ fn json_report(report: &ReproduceReport) -> serde_json::Value {
 }
 
 fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
-    let paper = |name: &str| match name {
-        "random" => "597/1000 (59.7%)".to_owned(),
-        "rbf-paper" => "224/300 (74.7%)".to_owned(),
-        _ => "-".to_owned(),
+    let paper = |policy: PolicyKind| match policy.paper_result() {
+        Some((successes, trials)) => format!(
+            "{successes}/{trials} ({:.1}%)",
+            successes as f64 / trials as f64 * 100.0
+        ),
+        None => "-".to_owned(),
     };
     let c = report.collection;
     println!(
@@ -414,7 +388,7 @@ fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
         c.ci95_low * 100.0,
         c.ci95_high * 100.0
     );
-    let evaluated = report.policies.get("random").map_or(0, |p| p.rate.trials);
+    let evaluated = (report.policies.get(&PolicyKind::Random)).map_or(0, |p| p.rate.trials);
     println!();
     println!(
         "| {:<11} | {:<16} | {:<16} | {:<26} | {:<12} |",
@@ -431,7 +405,7 @@ fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
     for name in &report.order {
         let p = &report.policies[name];
         let head = format!("{}/{first} ({:.1}%)", p.successes_300, p.rate_300 * 100.0);
-        let all = if name == "oracle" {
+        let all = if *name == PolicyKind::Oracle {
             "-".to_owned()
         } else {
             format!(
@@ -447,7 +421,7 @@ fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
             .map_or("-".to_owned(), |p| format!("{p:.2e}"));
         println!(
             "| {name:<11} | {:<16} | {head:<16} | {all:<26} | {mcnemar:<12} |",
-            paper(name)
+            paper(*name)
         );
     }
     if !oracle {
@@ -467,16 +441,16 @@ fn progress_bar(total: u64, what: &str) -> ProgressBar {
     bar
 }
 
-fn print_rate(what: &str, id: i64, trials: &[TrialRecord]) {
-    let successes = trials.iter().filter(|t| t.success).count() as u64;
-    let rate = Rate::new(successes, trials.len() as u64);
+fn print_rate(what: &str, outcome: &Outcome) {
+    let rate = outcome.rate();
     println!(
-        "{what}: {}/{} goals, {:.1}% (95% CI {:.1}-{:.1}%), stored as experiment {id}",
+        "{what}: {}/{} goals, {:.1}% (95% CI {:.1}-{:.1}%), stored as experiment {}",
         rate.successes,
         rate.trials,
         rate.rate * 100.0,
         rate.ci95_low * 100.0,
-        rate.ci95_high * 100.0
+        rate.ci95_high * 100.0,
+        outcome.id
     );
 }
 

@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::config::Config;
 use crate::league_args::LeagueArgs;
+use crate::number_arg::number_in;
 
 /// `hymas sim ...`
 #[derive(Debug, Subcommand)]
@@ -25,26 +26,13 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Simulated seconds to run.
-    #[arg(long, default_value_t = 10.0, value_parser = positive_seconds)]
+    #[arg(long, default_value_t = 10.0, value_parser = number_in(0.0, 86_400.0))]
     seconds: f64,
     #[command(flatten)]
     league: LeagueArgs,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
-}
-
-fn positive_seconds(text: &str) -> Result<f64, String> {
-    let seconds: f64 = text
-        .parse()
-        .map_err(|_| format!("`{text}` is not a number"))?;
-    if seconds.is_finite() && (0.0..=86_400.0).contains(&seconds) {
-        Ok(seconds)
-    } else {
-        Err(format!(
-            "{seconds} is outside the accepted range 0 to 86400"
-        ))
-    }
 }
 
 /// How often each robot picks new random wheel speeds (s).

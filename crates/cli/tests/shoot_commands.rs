@@ -28,6 +28,13 @@ fn collect_train_eval_and_show_work_together() {
         text(&collect.stdout)
     );
 
+    let model = train_success_model(&dir, db);
+    evaluate_with(&model, db);
+    show_trials(db);
+}
+
+/// `shoot train` of rbf-success on the newest collection of `db`; the model's path.
+fn train_success_model(dir: &std::path::Path, db: &str) -> PathBuf {
     let model = dir.join("success.json");
     let train = hymas(&[
         "shoot",
@@ -40,6 +47,11 @@ fn collect_train_eval_and_show_work_together() {
         db,
     ]);
     assert!(train.status.success(), "{}", text(&train.stderr));
+    model
+}
+
+/// `shoot eval` with `model`, with the wrong policy for it, and without it.
+fn evaluate_with(model: &std::path::Path, db: &str) {
     let eval = hymas(&[
         "shoot",
         "eval",
@@ -81,7 +93,10 @@ fn collect_train_eval_and_show_work_together() {
         "{}",
         text(&missing.stderr)
     );
+}
 
+/// `shoot show` of a stored trial, and of a trial of an experiment that is not there.
+fn show_trials(db: &str) {
     let show = hymas(&[
         "shoot",
         "show",

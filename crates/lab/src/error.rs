@@ -1,5 +1,7 @@
 //! Errors of the experiments and their store.
 
+use crate::policy_kind::PolicyKind;
+
 /// Everything that can go wrong running or storing an experiment.
 #[derive(Debug, thiserror::Error)]
 pub enum LabError {
@@ -28,9 +30,23 @@ pub enum LabError {
     /// An experiment or trial asked for is not in the database.
     #[error("{0}")]
     NotFound(String),
-    /// A decision model is missing, unreadable or of the wrong shape.
+    /// A decision model is unreadable or of the wrong shape.
     #[error("model: {0}")]
     Model(String),
+    /// A learned policy was asked for without its model.
+    #[error("{policy} needs a trained model")]
+    MissingModel {
+        /// The policy.
+        policy: PolicyKind,
+    },
+    /// A learned policy was given the model of another.
+    #[error("a {found} model cannot drive {wanted}")]
+    WrongModel {
+        /// The policy the model is for.
+        found: PolicyKind,
+        /// The policy asked for.
+        wanted: PolicyKind,
+    },
 }
 
 /// The lab's result type.

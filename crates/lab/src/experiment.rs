@@ -6,8 +6,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
 use crate::policy::{RandomPolicy, ShotPolicy};
-use crate::run::run_trials;
+use crate::policy_kind::PolicyKind;
+use crate::run::{run_trials, success_count};
 use crate::scenario::ShootConfig;
+use crate::stats::Rate;
 use crate::store::{ExperimentMeta, Store};
 use crate::streams::Split;
 use crate::trial::{ShootArena, TrialRecord};
@@ -30,8 +32,28 @@ impl ExperimentConfig {
         ShootArena::new(&self.sim, &self.shoot)
     }
 
-    pub(crate) fn to_json(&self) -> String {
+    fn to_json(&self) -> String {
         serde_json::to_string(self).expect("configs are plain data")
+    }
+
+    /// What is stored about an experiment of `kind` played under these settings by
+    /// `policy`, without a model.
+    pub(crate) fn meta(
+        &self,
+        kind: &str,
+        policy: PolicyKind,
+        seed: u64,
+        split: Split,
+    ) -> ExperimentMeta {
+        ExperimentMeta {
+            kind: kind.to_owned(),
+            policy: policy.name().to_owned(),
+            seed,
+            split,
+            config: self.to_json(),
+            program_version: PROGRAM_VERSION.to_owned(),
+            model: None,
+        }
     }
 
     /// Reads the configuration stored with an experiment.
@@ -51,29 +73,51 @@ pub struct Outcome {
     pub trials: Vec<TrialRecord>,
 }
 
-/// Plays `trials` of `split` with `policy` and stores them as an experiment of `kind`.
-#[allow(clippy::too_many_arguments)]
+impl Outcome {
+    /// The share of its trials that scored.
+    pub fn rate(&self) -> Rate {
+        Rate::new(success_count(&self.trials), self.trials.len() as u64)
+    }
+}
+
+/// One experiment to play and store: which trials, under which policy.
+#[derive(Clone, Copy)]
+pub struct ExperimentPlan<'a> {
+    /// The settings stored with it.
+    pub config: &'a ExperimentConfig,
+    /// The arena they describe, built once and shared by many plans.
+    pub arena: &'a ShootArena,
+    /// What the experiment is, as stored: `collect` or `eval`.
+    pub kind: &'a str,
+    /// The split its trials are drawn from.
+    pub split: Split,
+    /// The run seed.
+    pub seed: u64,
+    /// How many trials.
+    pub trials: u64,
+    /// The policy that picks the shot angles (its model, if any, is stored too).
+    pub policy: &'a dyn ShotPolicy,
+}
+
+/// Plays the trials of `plan` and stores them as one experiment.
 pub fn run_experiment(
     store: &mut Store,
-    config: &ExperimentConfig,
-    arena: &ShootArena,
-    kind: &str,
-    split: Split,
-    seed: u64,
-    trials: u64,
-    policy: &dyn ShotPolicy,
-    model: Option<String>,
+    plan: &ExperimentPlan<'_>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Outcome> {
-    let records = run_trials(arena, seed, split, trials, policy, progress)?;
+    let records = run_trials(
+        plan.arena,
+        plan.seed,
+        plan.split,
+        plan.trials,
+        plan.policy,
+        progress,
+    )?;
     let meta = ExperimentMeta {
-        kind: kind.to_owned(),
-        policy: policy.name().to_owned(),
-        seed,
-        split,
-        config: config.to_json(),
-        program_version: PROGRAM_VERSION.to_owned(),
-        model,
+        model: plan.policy.model_json()?,
+        ..plan
+            .config
+            .meta(plan.kind, plan.policy.policy_kind(), plan.seed, plan.split)
     };
     let id = store.insert_experiment(&meta, &records)?;
     Ok(Outcome {
@@ -91,18 +135,16 @@ pub fn collect(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Outcome> {
     let arena = config.arena()?;
-    run_experiment(
-        store,
+    let plan = ExperimentPlan {
         config,
-        &arena,
-        "collect",
-        Split::Collection,
+        arena: &arena,
+        kind: "collect",
+        split: Split::Collection,
         seed,
         trials,
-        &RandomPolicy,
-        None,
-        progress,
-    )
+        policy: &RandomPolicy,
+    };
+    run_experiment(store, &plan, progress)
 }
 
 /// Re-simulates trial `index` of experiment `experiment` from its stored seed,
@@ -129,4 +171,16 @@ pub fn replay_trial(
         true,
     )?;
     Ok((stored, rerun))
+}
+
+/// Fails unless a re-run trial ended as its stored record says.
+pub fn check_replay(stored: &TrialRecord, rerun: &TrialRecord) -> Result<()> {
+    if (stored.success, stored.reason) != (rerun.success, rerun.reason) {
+        return Err(LabError::Protocol(format!(
+            "the re-run ended with {} but the database says {}: the trial does not reproduce",
+            rerun.reason.name(),
+            stored.reason.name()
+        )));
+    }
+    Ok(())
 }

@@ -5,16 +5,16 @@
 use std::path::{Path, PathBuf};
 
 use hymas_sim::{FieldGeometry, Pose, WallShape};
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::error::{LabError, Result};
 use crate::models::ShotModel;
+use crate::policy_kind::PolicyKind;
 use crate::reproduce::Reproduction;
 use crate::streams::Split;
-use crate::trial::{ShootArena, TrialRecord};
-
-/// The paper's reported rates, for the bar chart.
-const PAPER: [(&str, f64); 2] = [("random", 0.597), ("rbf-paper", 224.0 / 300.0)];
+use crate::trial::{ShootArena, TraceFrame, TrialRecord};
 
 /// Writes the three figures into `dir` and returns their paths.
 pub fn write_figures(
@@ -24,7 +24,7 @@ pub fn write_figures(
 ) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|e| figure_error(dir, &e))?;
     let seed = reproduction.report.seed;
-    let successes = &reproduction.trials["rbf-success"];
+    let successes = &reproduction.trials[&PolicyKind::RbfSuccess];
     let fig5 = dir.join("fig5-successful-shots.svg");
     shots_figure(arena, seed, successes, &fig5)?;
     let bars = dir.join("policies.svg");
@@ -120,6 +120,17 @@ fn draw_shot(
         .y_desc("y (m)")
         .disable_mesh()
         .draw()?;
+    draw_walls(&mut chart, field)?;
+    draw_trace(&mut chart, trace)
+}
+
+type FieldChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+fn draw_walls(
+    chart: &mut FieldChart<'_, '_>,
+    field: &FieldGeometry,
+) -> std::result::Result<(), Box<dyn std::error::Error>> {
     for wall in field.walls() {
         match wall {
             WallShape::Box {
@@ -145,6 +156,14 @@ fn draw_shot(
             }
         }
     }
+    Ok(())
+}
+
+/// The robots where they started, the defenders' and the ball's paths, and where they ended.
+fn draw_trace(
+    chart: &mut FieldChart<'_, '_>,
+    trace: &[TraceFrame],
+) -> std::result::Result<(), Box<dyn std::error::Error>> {
     let robot = |pose: Pose, colour: RGBColor| {
         let half = 0.0375;
         let (sin, cos) = pose.theta.sin_cos();
@@ -231,7 +250,7 @@ fn policies_figure(reproduction: &Reproduction, path: &Path) -> Result<()> {
                 BLACK.stroke_width(2),
             ))?;
             for (line, y) in [
-                (name.clone(), policy.rate.ci95_high + 0.07),
+                (name.to_string(), policy.rate.ci95_high + 0.07),
                 (
                     format!("{:.1}%", policy.rate.rate * 100.0),
                     policy.rate.ci95_high + 0.035,
@@ -243,9 +262,9 @@ fn policies_figure(reproduction: &Reproduction, path: &Path) -> Result<()> {
                     ("sans-serif", 14).into_font().color(&BLACK),
                 )))?;
             }
-            if let Some((_, paper)) = PAPER.iter().find(|(n, _)| n == name) {
+            if let Some((successes, trials)) = name.paper_result() {
                 chart.draw_series(std::iter::once(Cross::new(
-                    (x + 0.5, *paper),
+                    (x + 0.5, successes as f64 / trials as f64),
                     8,
                     RED.stroke_width(3),
                 )))?;

@@ -16,34 +16,43 @@
 //! ```
 #![deny(missing_docs)]
 
+mod bench;
 mod calibrate;
 mod error;
+mod eval;
 mod experiment;
 mod figures;
 mod models;
 mod policy;
+mod policy_kind;
 mod reproduce;
 mod run;
 mod scenario;
 mod stats;
 mod store;
 mod streams;
+mod train;
 mod trial;
 
+pub use bench::{time_collection, time_reproduction};
 pub use calibrate::{CalibrationStep, CalibrationTarget, calibrate};
 pub use error::{LabError, Result};
+pub use eval::{EvalRequest, evaluate, policy_for};
 pub use experiment::{
-    ExperimentConfig, Outcome, PROGRAM_VERSION, collect, replay_trial, run_experiment,
+    ExperimentConfig, ExperimentPlan, Outcome, PROGRAM_VERSION, check_replay, collect,
+    replay_trial, run_experiment,
 };
 pub use figures::{goal_difference_figure, write_figures};
 pub use models::{MODEL_FORMAT_VERSION, ModelKind, ShotModel, Training};
 pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
+pub use policy_kind::{PolicyKind, UnknownPolicy};
 pub use reproduce::{
     PolicyReport, Progress, ReproduceOptions, ReproduceReport, Reproduction, oracle, reproduce,
 };
 pub use run::{run_trials, success_count};
 pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
-pub use stats::{Rate, mcnemar_exact};
+pub use stats::{Rate, mcnemar_exact, mcnemar_paired, median};
 pub use store::{Experiment, ExperimentMeta, Store};
 pub use streams::{Purpose, Split, stream};
+pub use train::{TrainRequest, Trained, train};
 pub use trial::{DefenderPhase, Reason, ShootArena, ShotView, TraceFrame, TrialRecord};

@@ -8,13 +8,15 @@
 //! a trial and its mirror, so it needs no such help.
 
 use hymas_rbf::{
-    Dataset, GridBase, GridSearchParams, HybridParams, LogisticParams, NetworkFile, RbfNetwork,
+    Dataset, Fit, GridBase, GridSearchParams, HybridParams, LogisticParams, NetworkFile,
+    ParamGuard, RbfNetwork,
 };
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
 use crate::policy::ShotPolicy;
+use crate::policy_kind::PolicyKind;
 use crate::scenario::ShotFeatures;
 use crate::trial::{ShotView, TrialRecord};
 
@@ -34,11 +36,31 @@ pub enum ModelKind {
 }
 
 impl ModelKind {
+    /// The policy the model drives.
+    pub fn policy(self) -> PolicyKind {
+        match self {
+            ModelKind::RbfPaper => PolicyKind::RbfPaper,
+            ModelKind::RbfSuccess => PolicyKind::RbfSuccess,
+        }
+    }
+
+    /// The model `policy` follows, if it follows one.
+    pub fn for_policy(policy: PolicyKind) -> Option<Self> {
+        [ModelKind::RbfPaper, ModelKind::RbfSuccess]
+            .into_iter()
+            .find(|model| model.policy() == policy)
+    }
+
     /// The policy's name.
     pub fn name(self) -> &'static str {
+        self.policy().name()
+    }
+
+    /// What the cross-validated score of the model measures.
+    pub fn objective_name(self) -> &'static str {
         match self {
-            ModelKind::RbfPaper => "rbf-paper",
-            ModelKind::RbfSuccess => "rbf-success",
+            ModelKind::RbfPaper => "RMSE (rad)",
+            ModelKind::RbfSuccess => "log-loss",
         }
     }
 }
@@ -74,6 +96,15 @@ pub struct Training {
 impl ShotModel {
     /// Candidate angles `rbf-success` scores across the mouth.
     pub const CANDIDATES: usize = 41;
+
+    /// Trains a model of `kind` on `trials`: [`ShotModel::train_paper`] or
+    /// [`ShotModel::train_success`].
+    pub fn train(kind: ModelKind, trials: &[TrialRecord], seed: u64) -> Result<(Self, Training)> {
+        match kind {
+            ModelKind::RbfPaper => Self::train_paper(trials, seed),
+            ModelKind::RbfSuccess => Self::train_success(trials, seed),
+        }
+    }
 
     /// Trains the paper's regression on the successful trials of `trials`.
     pub fn train_paper(trials: &[TrialRecord], seed: u64) -> Result<(Self, Training)> {
@@ -143,11 +174,7 @@ impl ShotModel {
             .run(data, &mut |_, _| {})
             .map_err(model_error)?;
         let cv_score = report.points[report.best].cv.objective();
-        let network = match &report.best_trainer {
-            GridBase::Hybrid(params) => params.check().and_then(|p| p.fit(data)),
-            GridBase::Logistic(params) => params.check().and_then(|p| p.fit(data)),
-        }
-        .map_err(model_error)?;
+        let network = report.best_trainer.fit(data).map_err(model_error)?;
         let training = Training {
             trials,
             centres: network.n_centres(),
@@ -253,8 +280,12 @@ impl ShotModel {
 }
 
 impl ShotPolicy for ShotModel {
-    fn name(&self) -> &str {
-        self.kind.name()
+    fn policy_kind(&self) -> PolicyKind {
+        self.kind.policy()
+    }
+
+    fn model_json(&self) -> Result<Option<String>> {
+        self.to_json().map(Some)
     }
 
     fn choose(&self, view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {

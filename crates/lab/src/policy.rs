@@ -5,13 +5,21 @@ use hymas_team::{BallPath, DriveLimits, time_to_reach};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
+use crate::error::Result;
+use crate::policy_kind::PolicyKind;
 use crate::scenario::shot_heading;
 use crate::trial::{ShootArena, ShotView};
 
 /// A rule for the shot angle.
 pub trait ShotPolicy: Sync {
-    /// The policy's name, as stored and printed.
-    fn name(&self) -> &str;
+    /// Which policy this is; its name is stored and printed.
+    fn policy_kind(&self) -> PolicyKind;
+
+    /// The decision model the policy follows, as JSON to store with its experiment; `None`
+    /// for a fixed rule.
+    fn model_json(&self) -> Result<Option<String>> {
+        Ok(None)
+    }
 
     /// The shot angle theta_s (rad, from the ball-to-goal-centre direction) for `view`;
     /// `rng` is the trial's own policy stream.
@@ -23,8 +31,8 @@ pub trait ShotPolicy: Sync {
 pub struct RandomPolicy;
 
 impl ShotPolicy for RandomPolicy {
-    fn name(&self) -> &str {
-        "random"
+    fn policy_kind(&self) -> PolicyKind {
+        PolicyKind::Random
     }
 
     fn choose(&self, view: &ShotView, rng: &mut ChaCha8Rng) -> f64 {
@@ -37,8 +45,8 @@ impl ShotPolicy for RandomPolicy {
 pub struct CenterPolicy;
 
 impl ShotPolicy for CenterPolicy {
-    fn name(&self) -> &str {
-        "center"
+    fn policy_kind(&self) -> PolicyKind {
+        PolicyKind::Center
     }
 
     fn choose(&self, _view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {
@@ -136,8 +144,8 @@ impl GapPolicy {
 }
 
 impl ShotPolicy for GapPolicy {
-    fn name(&self) -> &str {
-        "gap"
+    fn policy_kind(&self) -> PolicyKind {
+        PolicyKind::Gap
     }
 
     fn choose(&self, view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {

@@ -6,12 +6,14 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
-use crate::experiment::{ExperimentConfig, collect, run_experiment};
+use crate::error::{LabError, Result};
+use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, collect, run_experiment};
 use crate::models::{ShotModel, Training};
 use crate::policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
-use crate::stats::{Rate, mcnemar_exact};
-use crate::store::{ExperimentMeta, Store};
+use crate::policy_kind::PolicyKind;
+use crate::run::success_count;
+use crate::stats::{Rate, mcnemar_paired};
+use crate::store::Store;
 use crate::streams::Split;
 use crate::trial::{ShootArena, TrialRecord};
 
@@ -86,13 +88,13 @@ pub struct ReproduceReport {
     /// Its experiment id.
     pub collection_experiment: i64,
     /// How the two networks were trained.
-    pub training: BTreeMap<String, Training>,
-    /// Every policy, by name, over the same evaluation scenarios.
-    pub policies: BTreeMap<String, PolicyReport>,
+    pub training: BTreeMap<PolicyKind, Training>,
+    /// Every policy over the same evaluation scenarios.
+    pub policies: BTreeMap<PolicyKind, PolicyReport>,
     /// McNemar's exact p-value of rbf-success against each other policy on the paired trials.
-    pub mcnemar_p: BTreeMap<String, f64>,
+    pub mcnemar_p: BTreeMap<PolicyKind, f64>,
     /// The policies in the order of the paper's table.
-    pub order: Vec<String>,
+    pub order: Vec<PolicyKind>,
 }
 
 /// The trained networks, returned with the report for figures.
@@ -103,8 +105,8 @@ pub struct Reproduction {
     pub rbf_paper: ShotModel,
     /// The success model.
     pub rbf_success: ShotModel,
-    /// Each policy's evaluation trials, by name.
-    pub trials: BTreeMap<String, Vec<TrialRecord>>,
+    /// Each policy's evaluation trials.
+    pub trials: BTreeMap<PolicyKind, Vec<TrialRecord>>,
 }
 
 /// Runs the experiment end to end, storing every experiment in `store`.
@@ -115,132 +117,138 @@ pub fn reproduce(
     progress: &dyn Progress,
 ) -> Result<Reproduction> {
     let arena = config.arena()?;
-    progress.start("collecting", options.collect_trials);
-    let collection = collect(store, config, options.seed, options.collect_trials, &|| {
-        progress.tick()
+    let collection = step(progress, "collecting", options.collect_trials, || {
+        collect(store, config, options.seed, options.collect_trials, &|| {
+            progress.tick()
+        })
     })?;
-    progress.finish();
-    let collection_rate = Rate::new(
-        collection.trials.iter().filter(|t| t.success).count() as u64,
-        collection.trials.len() as u64,
-    );
-
-    progress.start("training rbf-paper and rbf-success", 2);
-    let (rbf_paper, paper_training) = ShotModel::train_paper(&collection.trials, options.seed)?;
-    progress.tick();
-    let (rbf_success, success_training) =
-        ShotModel::train_success(&collection.trials, options.seed)?;
-    progress.tick();
-    progress.finish();
-
+    let ((rbf_paper, paper_training), (rbf_success, success_training)) =
+        step(progress, "training rbf-paper and rbf-success", 2, || {
+            let paper = ShotModel::train_paper(&collection.trials, options.seed)?;
+            progress.tick();
+            let success = ShotModel::train_success(&collection.trials, options.seed)?;
+            progress.tick();
+            Ok::<_, LabError>((paper, success))
+        })?;
+    let mut results = Results::default();
     let gap = GapPolicy::new(&arena);
-    let policies: [(&dyn ShotPolicy, Option<&ShotModel>); 5] = [
-        (&RandomPolicy, None),
-        (&rbf_paper, Some(&rbf_paper)),
-        (&CenterPolicy, None),
-        (&gap, None),
-        (&rbf_success, Some(&rbf_success)),
-    ];
-    let mut reports = BTreeMap::new();
-    let mut trials = BTreeMap::new();
-    let mut order = Vec::new();
-    for (policy, model) in policies {
-        progress.start(
-            &format!("evaluating {}", policy.name()),
-            options.eval_trials,
-        );
-        let outcome = run_experiment(
-            store,
+    let policies: [&dyn ShotPolicy; 5] =
+        [&RandomPolicy, &rbf_paper, &CenterPolicy, &gap, &rbf_success];
+    for policy in policies {
+        let plan = ExperimentPlan {
             config,
-            &arena,
-            "eval",
-            Split::Evaluation,
-            options.seed,
-            options.eval_trials,
+            arena: &arena,
+            kind: "eval",
+            split: Split::Evaluation,
+            seed: options.seed,
+            trials: options.eval_trials,
             policy,
-            model.map(ShotModel::to_json).transpose()?,
-            &|| progress.tick(),
-        )?;
-        progress.finish();
-        reports.insert(
-            policy.name().to_owned(),
-            policy_report(&outcome.trials, options.first, outcome.id),
-        );
-        order.push(policy.name().to_owned());
-        trials.insert(policy.name().to_owned(), outcome.trials);
+        };
+        let name = format!("evaluating {}", policy.policy_kind());
+        let outcome = step(progress, &name, options.eval_trials, || {
+            run_experiment(store, &plan, &|| progress.tick())
+        })?;
+        results.push(policy.policy_kind(), outcome, options.first);
     }
     if options.oracle {
-        let count = options.first.min(options.eval_trials);
-        progress.start("oracle", count);
-        let records = oracle(
-            &arena,
-            options.seed,
-            count,
-            options.oracle_candidates,
-            progress,
-        )?;
-        progress.finish();
-        let meta = ExperimentMeta {
-            kind: "oracle".to_owned(),
-            policy: "oracle".to_owned(),
-            seed: options.seed,
-            split: Split::Evaluation,
-            config: config.to_json(),
-            program_version: crate::experiment::PROGRAM_VERSION.to_owned(),
-            model: None,
-        };
-        let id = store.insert_experiment(&meta, &records)?;
-        reports.insert("oracle".to_owned(), policy_report(&records, count, id));
-        order.push("oracle".to_owned());
-        trials.insert("oracle".to_owned(), records);
+        run_oracle(store, config, &arena, options, progress, &mut results)?;
     }
-    let best = &trials["rbf-success"];
-    let mcnemar_p = trials
-        .iter()
-        .filter(|(name, _)| *name != "rbf-success" && *name != "oracle")
-        .map(|(name, other)| {
-            let only_best = best
-                .iter()
-                .zip(other)
-                .filter(|(a, b)| a.success && !b.success)
-                .count();
-            let only_other = best
-                .iter()
-                .zip(other)
-                .filter(|(a, b)| !a.success && b.success)
-                .count();
-            (
-                name.clone(),
-                mcnemar_exact(only_best as u64, only_other as u64),
-            )
-        })
-        .collect();
+    let mcnemar_p = results.mcnemar_against(PolicyKind::RbfSuccess);
     let training = BTreeMap::from([
-        ("rbf-paper".to_owned(), paper_training),
-        ("rbf-success".to_owned(), success_training),
+        (PolicyKind::RbfPaper, paper_training),
+        (PolicyKind::RbfSuccess, success_training),
     ]);
     Ok(Reproduction {
         report: ReproduceReport {
             seed: options.seed,
-            collection: collection_rate,
+            collection: collection.rate(),
             collection_experiment: collection.id,
             training,
-            policies: reports,
+            policies: results.reports,
             mcnemar_p,
-            order,
+            order: results.order,
         },
         rbf_paper,
         rbf_success,
-        trials,
+        trials: results.trials,
     })
 }
 
+/// Runs `work` as a step of `total` units reported to `progress`.
+fn step<T>(progress: &dyn Progress, name: &str, total: u64, work: impl FnOnce() -> T) -> T {
+    progress.start(name, total);
+    let done = work();
+    progress.finish();
+    done
+}
+
+/// The oracle on the first evaluation scenarios, stored as an experiment of its own.
+fn run_oracle(
+    store: &mut Store,
+    config: &ExperimentConfig,
+    arena: &ShootArena,
+    options: &ReproduceOptions,
+    progress: &dyn Progress,
+    results: &mut Results,
+) -> Result<()> {
+    let count = options.first.min(options.eval_trials);
+    let trials = step(progress, "oracle", count, || {
+        oracle(
+            arena,
+            options.seed,
+            count,
+            options.oracle_candidates,
+            progress,
+        )
+    })?;
+    let meta = config.meta(
+        "oracle",
+        PolicyKind::Oracle,
+        options.seed,
+        Split::Evaluation,
+    );
+    let id = store.insert_experiment(&meta, &trials)?;
+    results.push(PolicyKind::Oracle, Outcome { id, trials }, count);
+    Ok(())
+}
+
+/// Each policy's report and trials, gathered in the order they were played.
+#[derive(Default)]
+struct Results {
+    reports: BTreeMap<PolicyKind, PolicyReport>,
+    trials: BTreeMap<PolicyKind, Vec<TrialRecord>>,
+    order: Vec<PolicyKind>,
+}
+
+impl Results {
+    fn push(&mut self, policy: PolicyKind, outcome: Outcome, first: u64) {
+        let report = policy_report(&outcome.trials, first, outcome.id);
+        self.reports.insert(policy, report);
+        self.order.push(policy);
+        self.trials.insert(policy, outcome.trials);
+    }
+
+    /// McNemar's p of `best` against every other policy but the oracle, trial by trial.
+    fn mcnemar_against(&self, best: PolicyKind) -> BTreeMap<PolicyKind, f64> {
+        let best_trials = &self.trials[&best];
+        (self.trials.iter())
+            .filter(|(policy, _)| **policy != best && **policy != PolicyKind::Oracle)
+            .map(|(policy, other)| {
+                let pairs = best_trials
+                    .iter()
+                    .zip(other)
+                    .map(|(a, b)| (a.success, b.success));
+                (*policy, mcnemar_paired(pairs))
+            })
+            .collect()
+    }
+}
+
 fn policy_report(trials: &[TrialRecord], first: u64, experiment: i64) -> PolicyReport {
-    let successes = trials.iter().filter(|t| t.success).count() as u64;
     let head = &trials[..(first as usize).min(trials.len())];
-    let successes_300 = head.iter().filter(|t| t.success).count() as u64;
+    let successes_300 = success_count(head);
     PolicyReport {
-        rate: Rate::new(successes, trials.len() as u64),
+        rate: Rate::new(success_count(trials), trials.len() as u64),
         successes_300,
         rate_300: if head.is_empty() {
             0.0

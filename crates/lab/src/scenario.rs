@@ -11,6 +11,7 @@ use hymas_sim::{FieldGeometry, Pose, RobotType, Side};
 use hymas_team::heading_to;
 pub use hymas_team::{ShotFeatures, goal_mouth, shot_heading};
 use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
@@ -144,6 +145,9 @@ pub struct Scenario {
     pub turns: [f64; 2],
 }
 
+/// How many draws a placement may take before the region is judged too small.
+const TRIES: usize = 10_000;
+
 impl Scenario {
     /// Draws trial `index` of `split` under run `seed`.
     pub fn draw(
@@ -158,67 +162,18 @@ impl Scenario {
         let mut rng = stream(seed, split, index, Purpose::Placement);
         let goal = field.goal_center(Side::Right);
         let half = robot_size / 2.0;
-        let margin = half + 0.03;
-        const TRIES: usize = 10_000;
-        let mut attacker = None;
-        for _ in 0..TRIES {
-            let distance =
-                rng.random_range(config.attacker_distance[0]..=config.attacker_distance[1]);
-            let bearing = rng.random_range(-config.attacker_cone..=config.attacker_cone);
-            let p = [
-                goal[0] - distance * bearing.cos(),
-                goal[1] + distance * bearing.sin(),
-            ];
-            if field.contains(p, margin) {
-                attacker = Some(p);
-                break;
-            }
-        }
-        let attacker = attacker.ok_or_else(|| LabError::Protocol(
-            "no attacker position inside the field: widen shoot.attacker_cone or shorten shoot.attacker_distance".into(),
-        ))?;
+        let attacker = draw_attacker(config, field, half + 0.03, &mut rng)?;
         let facing = heading_to(attacker, goal);
         let ahead = half + ball_radius + config.ball_gap;
         let ball = [
             attacker[0] + ahead * facing.cos(),
             attacker[1] + ahead * facing.sin(),
         ];
-        let axis = heading_to(ball, goal);
-        let ball_to_goal = (goal[0] - ball[0]).hypot(goal[1] - ball[1]);
-        let far = ball_to_goal - config.defender_goal_clearance;
-        let mut placed: Vec<(f64, [f64; 2])> = Vec::with_capacity(2);
-        for _ in 0..TRIES {
-            if placed.len() == 2 {
-                break;
-            }
-            let along = rng.random_range(0.0..=far);
-            let across = rng.random_range(-config.defender_lateral..=config.defender_lateral);
-            let p = [
-                ball[0] + along * axis.cos() - across * axis.sin(),
-                ball[1] + along * axis.sin() + across * axis.cos(),
-            ];
-            let angle = across.atan2(along);
-            let from_ball = along.hypot(across);
-            let clear_of_goal = p[0] <= field.length / 2.0 - half - 0.01;
-            let apart = placed
-                .iter()
-                .all(|(_, q)| (p[0] - q[0]).hypot(p[1] - q[1]) >= config.defender_separation);
-            let clear_of_ball = from_ball >= config.defender_min_distance;
-            if field.contains(p, half + 0.01) && clear_of_goal && clear_of_ball && apart {
-                placed.push((angle, p));
-            }
-        }
-        if placed.len() < 2 {
-            return Err(LabError::Protocol(
-                "the defenders' region has no room for two defenders: widen shoot.defender_lateral"
-                    .into(),
-            ));
-        }
-        placed.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let placed = draw_defenders(config, field, half, ball, &mut rng)?;
         let headings = [rng.random_range(-PI..PI), rng.random_range(-PI..PI)];
         let defenders = [
-            Pose::new(placed[0].1[0], placed[0].1[1], headings[0]),
-            Pose::new(placed[1].1[0], placed[1].1[1], headings[1]),
+            Pose::new(placed[0][0], placed[0][1], headings[0]),
+            Pose::new(placed[1][0], placed[1][1], headings[1]),
         ];
         let mut turn_rng = stream(seed, split, index, Purpose::Turn);
         let turns = [
@@ -232,6 +187,76 @@ impl Scenario {
             turns,
         })
     }
+}
+
+/// The attacker's position: at a drawn distance and bearing from the goal centre, at least
+/// `margin` inside the field.
+fn draw_attacker(
+    config: &ShootConfig,
+    field: &FieldGeometry,
+    margin: f64,
+    rng: &mut ChaCha8Rng,
+) -> Result<[f64; 2]> {
+    let goal = field.goal_center(Side::Right);
+    for _ in 0..TRIES {
+        let distance = rng.random_range(config.attacker_distance[0]..=config.attacker_distance[1]);
+        let bearing = rng.random_range(-config.attacker_cone..=config.attacker_cone);
+        let p = [
+            goal[0] - distance * bearing.cos(),
+            goal[1] + distance * bearing.sin(),
+        ];
+        if field.contains(p, margin) {
+            return Ok(p);
+        }
+    }
+    Err(LabError::Protocol(
+        "no attacker position inside the field: widen shoot.attacker_cone or shorten shoot.attacker_distance".into(),
+    ))
+}
+
+/// The two defenders' positions in the region between `ball` and the goal, defender 1 (the
+/// more clockwise seen from the ball) first; `half` is a robot's half size.
+fn draw_defenders(
+    config: &ShootConfig,
+    field: &FieldGeometry,
+    half: f64,
+    ball: [f64; 2],
+    rng: &mut ChaCha8Rng,
+) -> Result<[[f64; 2]; 2]> {
+    let goal = field.goal_center(Side::Right);
+    let axis = heading_to(ball, goal);
+    let ball_to_goal = (goal[0] - ball[0]).hypot(goal[1] - ball[1]);
+    let far = ball_to_goal - config.defender_goal_clearance;
+    let mut placed: Vec<(f64, [f64; 2])> = Vec::with_capacity(2);
+    for _ in 0..TRIES {
+        if placed.len() == 2 {
+            break;
+        }
+        let along = rng.random_range(0.0..=far);
+        let across = rng.random_range(-config.defender_lateral..=config.defender_lateral);
+        let p = [
+            ball[0] + along * axis.cos() - across * axis.sin(),
+            ball[1] + along * axis.sin() + across * axis.cos(),
+        ];
+        let angle = across.atan2(along);
+        let from_ball = along.hypot(across);
+        let clear_of_goal = p[0] <= field.length / 2.0 - half - 0.01;
+        let apart = placed
+            .iter()
+            .all(|(_, q)| (p[0] - q[0]).hypot(p[1] - q[1]) >= config.defender_separation);
+        let clear_of_ball = from_ball >= config.defender_min_distance;
+        if field.contains(p, half + 0.01) && clear_of_goal && clear_of_ball && apart {
+            placed.push((angle, p));
+        }
+    }
+    if placed.len() < 2 {
+        return Err(LabError::Protocol(
+            "the defenders' region has no room for two defenders: widen shoot.defender_lateral"
+                .into(),
+        ));
+    }
+    placed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok([placed[0].1, placed[1].1])
 }
 
 #[cfg(test)]

@@ -67,6 +67,32 @@ pub fn mcnemar_exact(only_first: u64, only_second: u64) -> f64 {
     (2.0 * tail).min(1.0)
 }
 
+/// [`mcnemar_exact`] of two policies' outcomes on the same trials, one `(first succeeded,
+/// second succeeded)` pair a trial.
+pub fn mcnemar_paired(pairs: impl IntoIterator<Item = (bool, bool)>) -> f64 {
+    let (mut only_first, mut only_second) = (0, 0);
+    for pair in pairs {
+        match pair {
+            (true, false) => only_first += 1,
+            (false, true) => only_second += 1,
+            _ => {}
+        }
+    }
+    mcnemar_exact(only_first, only_second)
+}
+
+/// The median of `values` (the mean of the middle two for an even count); NaN for none.
+pub fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let mid = sorted.len() / 2;
+    match sorted.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => sorted[mid],
+        _ => (sorted[mid - 1] + sorted[mid]) / 2.0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

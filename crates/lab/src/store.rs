@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use rusqlite::{Connection, ErrorCode, OpenFlags, params};
+use rusqlite::{Connection, ErrorCode, OpenFlags, Row, params};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
@@ -203,6 +203,11 @@ impl Store {
         Ok(id)
     }
 
+    /// The database file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// Every experiment, oldest first.
     pub fn experiments(&self) -> Result<Vec<Experiment>> {
         self.select_experiments("", [])
@@ -228,37 +233,13 @@ impl Store {
         condition: &str,
         params: impl rusqlite::Params,
     ) -> Result<Vec<Experiment>> {
-        let fail = |error: rusqlite::Error| store_error(&self.path, &error);
-        let mut query = self
-            .connection
-            .prepare(&format!(
-                "SELECT e.id, e.kind, e.policy, e.seed, e.split, e.config, e.program_version,
-                        e.model, COUNT(t.trial_index), COALESCE(SUM(t.success), 0)
-                 FROM experiments e LEFT JOIN trials t ON t.experiment_id = e.id
-                 {condition} GROUP BY e.id ORDER BY e.id"
-            ))
-            .map_err(fail)?;
-        let rows = query
-            .query_map(params, |row| {
-                let split: String = row.get(4)?;
-                Ok(Experiment {
-                    id: row.get(0)?,
-                    meta: ExperimentMeta {
-                        kind: row.get(1)?,
-                        policy: row.get(2)?,
-                        seed: row.get::<_, i64>(3)? as u64,
-                        split: split_named(&split)
-                            .ok_or_else(|| unknown_value(4, "experiments.split", &split))?,
-                        config: row.get(5)?,
-                        program_version: row.get(6)?,
-                        model: row.get(7)?,
-                    },
-                    trials: row.get::<_, i64>(8)? as u64,
-                    successes: row.get::<_, i64>(9)? as u64,
-                })
-            })
-            .map_err(fail)?;
-        rows.collect::<std::result::Result<_, _>>().map_err(fail)
+        let sql = format!(
+            "SELECT e.id, e.kind, e.policy, e.seed, e.split, e.config, e.program_version,
+                    e.model, COUNT(t.trial_index), COALESCE(SUM(t.success), 0)
+             FROM experiments e LEFT JOIN trials t ON t.experiment_id = e.id
+             {condition} GROUP BY e.id ORDER BY e.id"
+        );
+        self.select(&sql, params, experiment_from_row)
     }
 
     /// Trial `index` of experiment `id`, if it has one (without its trace).
@@ -279,60 +260,88 @@ impl Store {
         condition: &str,
         params: impl rusqlite::Params,
     ) -> Result<Vec<TrialRecord>> {
+        let sql = format!(
+            "SELECT trial_index, split, theta_s, d1, theta_d1, d2, theta_d2,
+                    step3_d1, step3_theta_d1, step3_d2, step3_theta_d2,
+                    turn_a1, turn_a2, success, reason, duration, mouth_low, mouth_high
+             FROM trials WHERE experiment_id = ?1 {condition} ORDER BY trial_index"
+        );
+        self.select(&sql, params, trial_from_row)
+    }
+
+    /// Every row `sql` selects, each read by `read`.
+    fn select<T>(
+        &self,
+        sql: &str,
+        params: impl rusqlite::Params,
+        read: impl FnMut(&Row<'_>) -> rusqlite::Result<T>,
+    ) -> Result<Vec<T>> {
         let fail = |error: rusqlite::Error| store_error(&self.path, &error);
-        let mut query = self
-            .connection
-            .prepare(&format!(
-                "SELECT trial_index, split, theta_s, d1, theta_d1, d2, theta_d2,
-                        step3_d1, step3_theta_d1, step3_d2, step3_theta_d2,
-                        turn_a1, turn_a2, success, reason, duration, mouth_low, mouth_high
-                 FROM trials WHERE experiment_id = ?1 {condition} ORDER BY trial_index"
-            ))
-            .map_err(fail)?;
-        let rows = query
-            .query_map(params, |row| {
-                let split: String = row.get(1)?;
-                let reason: String = row.get(14)?;
-                let step3 = match (
-                    row.get::<_, Option<f64>>(7)?,
-                    row.get::<_, Option<f64>>(8)?,
-                    row.get::<_, Option<f64>>(9)?,
-                    row.get::<_, Option<f64>>(10)?,
-                ) {
-                    (Some(d1), Some(theta_d1), Some(d2), Some(theta_d2)) => Some(ShotFeatures {
-                        d1,
-                        theta_d1,
-                        d2,
-                        theta_d2,
-                    }),
-                    _ => None,
-                };
-                let reason = Reason::from_name(&reason)
-                    .ok_or_else(|| unknown_value(14, "trials.reason", &reason))?;
-                Ok(TrialRecord {
-                    split: split_named(&split)
-                        .ok_or_else(|| unknown_value(1, "trials.split", &split))?,
-                    index: row.get::<_, i64>(0)? as u64,
-                    theta_s: row.get(2)?,
-                    step1: ShotFeatures {
-                        d1: row.get(3)?,
-                        theta_d1: row.get(4)?,
-                        d2: row.get(5)?,
-                        theta_d2: row.get(6)?,
-                    },
-                    mouth: [row.get(16)?, row.get(17)?],
-                    step3,
-                    turns: [row.get(11)?, row.get(12)?],
-                    success: row.get(13)?,
-                    reason,
-                    duration: row.get(15)?,
-                    trace: None,
-                    events: None,
-                })
-            })
-            .map_err(fail)?;
+        let mut query = self.connection.prepare(sql).map_err(fail)?;
+        let rows = query.query_map(params, read).map_err(fail)?;
         rows.collect::<std::result::Result<_, _>>().map_err(fail)
     }
+}
+
+/// An experiment from a row of [`Store::select_experiments`]'s query.
+fn experiment_from_row(row: &Row<'_>) -> rusqlite::Result<Experiment> {
+    let split: String = row.get(4)?;
+    Ok(Experiment {
+        id: row.get(0)?,
+        meta: ExperimentMeta {
+            kind: row.get(1)?,
+            policy: row.get(2)?,
+            seed: row.get::<_, i64>(3)? as u64,
+            split: split_named(&split)
+                .ok_or_else(|| unknown_value(4, "experiments.split", &split))?,
+            config: row.get(5)?,
+            program_version: row.get(6)?,
+            model: row.get(7)?,
+        },
+        trials: row.get::<_, i64>(8)? as u64,
+        successes: row.get::<_, i64>(9)? as u64,
+    })
+}
+
+/// A trial from a row of [`Store::select_trials`]'s query.
+fn trial_from_row(row: &Row<'_>) -> rusqlite::Result<TrialRecord> {
+    let split: String = row.get(1)?;
+    let reason: String = row.get(14)?;
+    let step3 = match (
+        row.get::<_, Option<f64>>(7)?,
+        row.get::<_, Option<f64>>(8)?,
+        row.get::<_, Option<f64>>(9)?,
+        row.get::<_, Option<f64>>(10)?,
+    ) {
+        (Some(d1), Some(theta_d1), Some(d2), Some(theta_d2)) => Some(ShotFeatures {
+            d1,
+            theta_d1,
+            d2,
+            theta_d2,
+        }),
+        _ => None,
+    };
+    let reason =
+        Reason::from_name(&reason).ok_or_else(|| unknown_value(14, "trials.reason", &reason))?;
+    Ok(TrialRecord {
+        split: split_named(&split).ok_or_else(|| unknown_value(1, "trials.split", &split))?,
+        index: row.get::<_, i64>(0)? as u64,
+        theta_s: row.get(2)?,
+        step1: ShotFeatures {
+            d1: row.get(3)?,
+            theta_d1: row.get(4)?,
+            d2: row.get(5)?,
+            theta_d2: row.get(6)?,
+        },
+        mouth: [row.get(16)?, row.get(17)?],
+        step3,
+        turns: [row.get(11)?, row.get(12)?],
+        success: row.get(13)?,
+        reason,
+        duration: row.get(15)?,
+        trace: None,
+        events: None,
+    })
 }
 
 fn split_named(name: &str) -> Option<Split> {

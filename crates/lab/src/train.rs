@@ -1,0 +1,47 @@
+//! Training a shooting model on a stored collection, as `hymas shoot train` does.
+
+use crate::error::{LabError, Result};
+use crate::models::{ModelKind, ShotModel, Training};
+use crate::store::Store;
+
+/// What to train on what.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TrainRequest {
+    /// The model.
+    pub model: ModelKind,
+    /// The collection experiment to learn from; `None` for the newest.
+    pub experiment: Option<i64>,
+    /// Seed of k-means and the cross-validation folds.
+    pub seed: u64,
+}
+
+/// A model trained on a stored experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trained {
+    /// The model.
+    pub model: ShotModel,
+    /// How it was chosen.
+    pub training: Training,
+    /// The experiment it learned from.
+    pub experiment: i64,
+}
+
+/// Trains `request.model` on the trials of the experiment it names.
+pub fn train(store: &Store, request: &TrainRequest) -> Result<Trained> {
+    let source = match request.experiment {
+        Some(id) => store.experiment(id)?,
+        None => store.latest("collect")?.ok_or_else(|| {
+            LabError::NotFound(format!(
+                "{} holds no collection: run `hymas shoot collect` first",
+                store.path().display()
+            ))
+        })?,
+    };
+    let trials = store.trials(source.id)?;
+    let (model, training) = ShotModel::train(request.model, &trials, request.seed)?;
+    Ok(Trained {
+        model,
+        training,
+        experiment: source.id,
+    })
+}
