@@ -3,7 +3,10 @@
 //!
 //! [`ShootArena`] plays one trial (Steps 1 to 5) on the simulator; [`Scenario`] draws a
 //! trial's placements from seeded streams ([`stream`]) so splits never share a scenario and
-//! policies are compared on identical ones.
+//! policies are compared on identical ones. Every policy has a [`PolicyKind`], the one name
+//! the store, the reports and the command line share. What `hymas shoot` runs is here, one
+//! function a mode: [`collect`], [`train`], [`evaluate`], [`reproduce`], [`calibrate`] and
+//! [`replay_trial`]; each plays its trials through an [`ExperimentPlan`] and stores them.
 //!
 //! ```
 //! use hymas_lab::{ShootArena, ShootConfig, Split};
