@@ -2,15 +2,19 @@
 //! keeps executing the last command when reasoning is late, and runs reflexes that need no
 //! reasoning.
 
+use hymas_geom::wrap_angle;
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{Agent, ContactKind, Context, Percept};
-use crate::error::{Result, check_range};
-use crate::geometry::{WheelSpeeds, wrap_angle};
+use crate::agent::Agent;
+use crate::check::check_range;
+use crate::context::Context;
+use crate::error::Result;
 use crate::hierarchy::ActionLevel;
 use crate::id::{AgentId, Recipient, RobotId};
 use crate::message::{ActuatorToReasoning, Envelope, Message, MotionCommand, ReasoningToActuator};
-use crate::trace::AgentRecord;
+use crate::percept::{ContactKind, Percept};
+use crate::trace::{ActuatorRecord, KindRecord};
+use crate::wheels::WheelSpeeds;
 
 /// Actuator parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -174,11 +178,15 @@ impl Agent for ActuatorAgent {
         }
     }
 
-    fn record(&self, record: &mut AgentRecord) {
-        record.wheels = Some(self.wheels);
-        record.reflex = self.reflex.map(str::to_owned);
-        if let MotionCommand::Target { pose, .. } = self.command {
-            record.target = Some(pose);
-        }
+    fn record(&self) -> KindRecord {
+        let target = match self.command {
+            MotionCommand::Target { pose, .. } => Some(pose),
+            _ => None,
+        };
+        KindRecord::Actuator(ActuatorRecord {
+            wheels: self.wheels,
+            reflex: self.reflex.map(str::to_owned),
+            target,
+        })
     }
 }

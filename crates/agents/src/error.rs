@@ -47,22 +47,3 @@ pub enum Error {
 
 /// `Result` with this crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
-
-/// `Ok(value)` when `value` is finite and within `[min, max]`.
-pub(crate) fn check_range(
-    field: &'static str,
-    value: f64,
-    min: f64,
-    max: f64,
-    expected: &'static str,
-) -> Result<f64> {
-    if value.is_finite() && value >= min && value <= max {
-        Ok(value)
-    } else {
-        Err(Error::Parameter {
-            field,
-            value,
-            expected,
-        })
-    }
-}

@@ -2,12 +2,13 @@
 //! action level, one small trait per level. A reasoning agent holds the first three, an
 //! actuator agent the fourth; a team plugs its own implementations in.
 
+use hymas_geom::{Point, Pose};
 use serde::{Deserialize, Serialize};
 
-use crate::agent::Percept;
-use crate::geometry::{Point, Pose, WheelSpeeds};
+use crate::knowledge::DynamicKnowledge;
 use crate::message::{Claim, MotionCommand};
-use crate::reasoning::DynamicKnowledge;
+use crate::percept::Percept;
+use crate::wheels::WheelSpeeds;
 
 /// Sensor level: turns the raw percept into the robot's view (filtering, prediction).
 pub trait SensorLevel: Send {

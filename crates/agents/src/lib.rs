@@ -29,7 +29,7 @@
 //! runtime.add(Box::new(reasoning))?;
 //! runtime.add(Box::new(ActuatorAgent::new(robot, ActuatorConfig::default(), Box::new(controller))?))?;
 //! let record = runtime.step();
-//! assert_eq!(record.agent(AgentId::Reasoning(robot)).unwrap().skill.as_deref(), Some("go_to_objective"));
+//! assert_eq!(record.agent(AgentId::Reasoning(robot)).unwrap().skill(), Some("go_to_objective"));
 //! runtime.run(240, |_| {});
 //! let x = runtime.world().robot(robot).unwrap().pose.x;
 //! assert!((x - 0.5).abs() < 0.02, "{x}");
@@ -40,42 +40,51 @@
 mod actuator;
 mod agent;
 mod bus;
+mod check;
+mod context;
 mod error;
-mod geometry;
 mod hierarchy;
 mod id;
+mod knowledge;
 mod lockstep;
 mod master;
 pub mod message;
+mod percept;
 mod realtime;
 mod reasoning;
 mod rules;
 mod trace;
 mod transport;
+mod wheels;
 mod world;
 
 pub mod toy;
 
 pub use actuator::{ActuatorAgent, ActuatorConfig};
-pub use agent::{Agent, Contact, ContactKind, Context, Percept};
+pub use agent::Agent;
 pub use bus::{Bus, Dropped};
+pub use context::{Clock, Context, CycleOutput};
 pub use error::{Error, Result};
-pub use geometry::{Point, Pose, WheelSpeeds, wrap_angle};
 pub use hierarchy::{
     ActionLevel, Decision, DecisionLevel, KeepOut, PassThrough, Plan, PlanningLevel, SensorLevel,
 };
+pub use hymas_geom::{Point, Pose, wrap_angle};
 pub use id::{AgentId, AgentKind, Recipient, RobotId};
+pub use knowledge::DynamicKnowledge;
 pub use lockstep::Lockstep;
-pub use master::{BenefitModel, FactSource, MasterAgent, MasterConfig, RobotView, TeamKnowledge};
+pub use master::{BenefitModel, MasterAgent, MasterConfig, RobotView, TeamKnowledge};
 pub use message::{
     ActuatorToReasoning, Claim, Envelope, Intention, MasterToReasoning, Message, MotionCommand,
-    ReasoningToActuator, ReasoningToMaster, ReasoningToReasoning, SharedEnvelope,
+    ReasoningToActuator, ReasoningToMaster, ReasoningToReasoning, SharedEnvelope, Wire,
 };
+pub use percept::{Contact, ContactKind, Percept};
 pub use realtime::{RealTime, RealTimeStats};
-pub use reasoning::{
-    DynamicKnowledge, Membership, ReasoningAgent, ReasoningConfig, closest_approach, plan_velocity,
+pub use reasoning::{Membership, ReasoningAgent, ReasoningConfig, closest_approach, plan_velocity};
+pub use rules::{Action, Condition, FactSource, Facts, Op, Rule, RuleBook, Strategy};
+pub use trace::{
+    ActuatorRecord, AgentRecord, CycleRecord, KindRecord, MasterRecord, RECORD_VERSION,
+    ReasoningRecord,
 };
-pub use rules::{Action, Condition, Facts, Op, Rule, RuleBook, Strategy};
-pub use trace::{AgentRecord, CycleRecord, RECORD_VERSION};
 pub use transport::{Delivery, InProcess, LinkFaults, Transport};
+pub use wheels::WheelSpeeds;
 pub use world::World;

@@ -3,14 +3,17 @@
 
 use rayon::prelude::*;
 
-use crate::agent::{Agent, Context, Percept};
+use crate::agent::Agent;
 use crate::bus::{Bus, Dropped};
-use crate::error::{Error, Result, check_range};
-use crate::geometry::WheelSpeeds;
-use crate::id::{AgentId, Recipient, RobotId};
-use crate::message::{Message, SharedEnvelope};
+use crate::check::check_range;
+use crate::context::{Clock, Context, CycleOutput};
+use crate::error::{Error, Result};
+use crate::id::{AgentId, RobotId};
+use crate::message::SharedEnvelope;
+use crate::percept::Percept;
 use crate::trace::{AgentRecord, CycleRecord, RECORD_VERSION};
 use crate::transport::Transport;
+use crate::wheels::WheelSpeeds;
 use crate::world::World;
 
 struct Slot {
@@ -19,26 +22,16 @@ struct Slot {
     alive: bool,
     robot: Option<usize>,
     inbox: Vec<SharedEnvelope>,
-    outbox: Vec<(Recipient, Message)>,
-    decisions: Vec<String>,
-    wheels: Option<WheelSpeeds>,
+    output: CycleOutput,
 }
 
 impl Slot {
-    fn run(&mut self, cycle: u64, time: f64, dt: f64, percepts: &[Percept], sensed: &[bool]) {
+    fn run(&mut self, clock: Clock, percepts: &[Percept], sensed: &[bool]) {
         if !self.alive {
             return;
         }
         let percept = self.robot.filter(|&r| sensed[r]).map(|r| &percepts[r]);
-        let mut ctx = Context::new(
-            cycle,
-            time,
-            dt,
-            percept,
-            &mut self.outbox,
-            &mut self.decisions,
-            &mut self.wheels,
-        );
+        let mut ctx = Context::new(clock, percept, &mut self.output);
         for envelope in &self.inbox {
             self.agent.on_message(envelope, &mut ctx);
         }
@@ -127,9 +120,7 @@ impl<W: World> Lockstep<W> {
             alive: true,
             robot,
             inbox: Vec::new(),
-            outbox: Vec::new(),
-            decisions: Vec::new(),
-            wheels: None,
+            output: CycleOutput::default(),
         };
         let at = self.slots.partition_point(|s| s.id < id);
         self.slots.insert(at, slot);
@@ -182,8 +173,22 @@ impl<W: World> Lockstep<W> {
 
     /// Runs one cycle and returns its record.
     pub fn step(&mut self) -> &CycleRecord {
-        let (cycle, dt) = (self.cycle, self.dt);
-        let time = cycle as f64 * dt;
+        let clock = Clock {
+            cycle: self.cycle,
+            time: self.cycle as f64 * self.dt,
+            dt: self.dt,
+        };
+        self.deliver_and_sense(clock.cycle);
+        self.run_agents(clock);
+        self.post_outputs(clock);
+        self.world.step(clock.dt);
+        self.cycle += 1;
+        &self.record
+    }
+
+    /// Fills every inbox with the messages due (a dead agent's are lost) and senses every
+    /// robot.
+    fn deliver_and_sense(&mut self, cycle: u64) {
         for slot in &mut self.slots {
             slot.inbox.clear();
             self.bus.collect(slot.id, cycle, &mut slot.inbox);
@@ -194,48 +199,58 @@ impl<W: World> Lockstep<W> {
         for (k, &robot) in self.robots.iter().enumerate() {
             self.sensed[k] = self.world.sense(robot, &mut self.percepts[k]);
         }
+    }
+
+    fn run_agents(&mut self, clock: Clock) {
         let (percepts, sensed) = (&self.percepts, &self.sensed);
         match &self.pool {
             Some(pool) => pool.install(|| {
                 self.slots
                     .par_iter_mut()
-                    .for_each(|s| s.run(cycle, time, dt, percepts, sensed));
+                    .for_each(|s| s.run(clock, percepts, sensed));
             }),
             None => {
                 for s in &mut self.slots {
-                    s.run(cycle, time, dt, percepts, sensed);
+                    s.run(clock, percepts, sensed);
                 }
             }
         }
+    }
+
+    /// In agent order: posts each outbox, applies each wheel command and records each agent.
+    fn post_outputs(&mut self, clock: Clock) {
         let record = &mut self.record;
-        record.cycle = cycle;
-        record.time = time;
+        record.cycle = clock.cycle;
+        record.time = clock.time;
         record.messages.clear();
         self.dropped.clear();
         record.agents.resize_with(self.slots.len(), || {
             AgentRecord::new(AgentId::Master, false)
         });
         for (slot, r) in self.slots.iter_mut().zip(&mut record.agents) {
-            for (to, message) in slot.outbox.drain(..) {
-                let envelope = self
-                    .bus
-                    .post(slot.id, to, message, cycle, time, &mut self.dropped);
+            let output = &mut slot.output;
+            for (to, message) in output.outbox.drain(..) {
+                let envelope = self.bus.post(
+                    slot.id,
+                    to,
+                    message,
+                    clock.cycle,
+                    clock.time,
+                    &mut self.dropped,
+                );
                 record.messages.push(envelope);
             }
-            if let (Some(w), Some(robot)) = (slot.wheels.take(), slot.id.robot()) {
+            if let (Some(w), Some(robot)) = (output.wheels.take(), slot.id.robot()) {
                 self.world.actuate(robot, w);
             }
             r.reset(slot.id, slot.alive);
             r.received = slot.inbox.len();
-            r.decisions.append(&mut slot.decisions);
+            r.decisions.append(&mut output.decisions);
             if slot.alive {
-                slot.agent.record(r);
+                r.kind = slot.agent.record();
             }
         }
         record.dropped.clone_from(&self.dropped);
-        self.world.step(dt);
-        self.cycle += 1;
-        &self.record
     }
 
     /// Runs `cycles` cycles, passing each record to `each`.

@@ -7,14 +7,17 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::agent::{Agent, Context, Percept};
+use crate::agent::Agent;
 use crate::bus::{Bus, Dropped};
-use crate::error::{Error, Result, check_range};
-use crate::geometry::WheelSpeeds;
+use crate::check::check_range;
+use crate::context::{Clock, Context, CycleOutput};
+use crate::error::{Error, Result};
 use crate::id::AgentId;
 use crate::message::SharedEnvelope;
+use crate::percept::Percept;
 use crate::trace::AgentRecord;
 use crate::transport::Transport;
+use crate::wheels::WheelSpeeds;
 use crate::world::World;
 
 /// Locks, ignoring poisoning (a panicking agent thread must not take the others down).
@@ -255,7 +258,8 @@ fn world_loop<W: World>(shared: &Shared<W>) {
 fn agent_loop<W: World>(shared: &Shared<W>, cell: &Cell) {
     let dt = shared.dt;
     let robot = cell.id.robot();
-    let (mut inbox, mut outbox, mut decisions) = (Vec::new(), Vec::new(), Vec::new());
+    let mut inbox = Vec::new();
+    let mut output = CycleOutput::default();
     let mut percept = Percept::default();
     let mut k = 0u64;
     while !shared.stop.load(Ordering::Relaxed) {
@@ -264,46 +268,27 @@ fn agent_loop<W: World>(shared: &Shared<W>, cell: &Cell) {
         lock(&shared.bus).collect(cell.id, k, &mut inbox);
         if cell.alive.load(Ordering::SeqCst) {
             let sensed = robot.is_some_and(|r| lock(&shared.world).sense(r, &mut percept));
-            let mut wheels = None;
+            let clock = Clock {
+                cycle: k,
+                time: k as f64 * dt,
+                dt,
+            };
             let mut agent = lock(&cell.agent);
             {
-                let mut ctx = Context::new(
-                    k,
-                    k as f64 * dt,
-                    dt,
-                    sensed.then_some(&percept),
-                    &mut outbox,
-                    &mut decisions,
-                    &mut wheels,
-                );
+                let mut ctx = Context::new(clock, sensed.then_some(&percept), &mut output);
                 for envelope in &inbox {
                     agent.on_message(envelope, &mut ctx);
                 }
                 agent.on_tick(&mut ctx);
             }
-            if !outbox.is_empty() {
-                let mut dropped = Vec::new();
-                let mut bus = lock(&shared.bus);
-                let mut sent = Vec::with_capacity(outbox.len());
-                for (to, message) in outbox.drain(..) {
-                    sent.push(bus.post(cell.id, to, message, k, k as f64 * dt, &mut dropped));
-                }
-                drop(bus);
-                lock(&shared.trace).extend(sent);
-                lock(&shared.dropped).extend(dropped);
-            }
-            if let (Some(w), Some(r)) = (wheels, robot)
-                && cell.alive.load(Ordering::SeqCst)
-            {
-                lock(&shared.world).actuate(r, w);
-            }
+            post(shared, cell, clock, &mut output);
             let mut record = lock(&cell.record);
             record.reset(cell.id, true);
             record.received = inbox.len();
-            record.decisions.clone_from(&decisions);
-            agent.record(&mut record);
+            record.decisions.clone_from(&output.decisions);
+            record.kind = agent.record();
             drop(record);
-            lock(&cell.decisions).extend(decisions.drain(..).map(|d| (k, d)));
+            lock(&cell.decisions).extend(output.decisions.drain(..).map(|d| (k, d)));
             cell.cycles.fetch_add(1, Ordering::Relaxed);
         } else {
             lock(&cell.record).alive = false;
@@ -315,5 +300,25 @@ fn agent_loop<W: World>(shared: &Shared<W>, cell: &Cell) {
         } else {
             k += 1;
         }
+    }
+}
+
+/// Posts an agent's outbox and applies its wheel command, unless it was killed meanwhile.
+fn post<W: World>(shared: &Shared<W>, cell: &Cell, clock: Clock, output: &mut CycleOutput) {
+    if !output.outbox.is_empty() {
+        let mut dropped = Vec::new();
+        let mut bus = lock(&shared.bus);
+        let mut sent = Vec::with_capacity(output.outbox.len());
+        for (to, message) in output.outbox.drain(..) {
+            sent.push(bus.post(cell.id, to, message, clock.cycle, clock.time, &mut dropped));
+        }
+        drop(bus);
+        lock(&shared.trace).extend(sent);
+        lock(&shared.dropped).extend(dropped);
+    }
+    if let (Some(w), Some(r)) = (output.wheels.take(), cell.id.robot())
+        && cell.alive.load(Ordering::SeqCst)
+    {
+        lock(&shared.world).actuate(r, w);
     }
 }

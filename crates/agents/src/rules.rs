@@ -5,11 +5,12 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::check::in_range;
 use crate::error::{Error, Result};
 
 /// Named numeric facts the rules are evaluated over (booleans are 0 or 1). The master sets
 /// `robots_alive`, `robots_lost`, `tasks_unassigned`, `time` and `cycle`; a
-/// [`crate::FactSource`] adds the team's own (say, `ball_in_own_half`).
+/// [`FactSource`] adds the team's own (say, `ball_in_own_half`).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Facts(BTreeMap<String, f64>);
 
@@ -33,6 +34,12 @@ impl Facts {
     pub fn get(&self, name: &str) -> Option<f64> {
         self.0.get(name).copied()
     }
+}
+
+/// Supplies the team's own facts to the rules, each cycle.
+pub trait FactSource: Send {
+    /// Updates `facts` at time `time` (seconds).
+    fn update(&mut self, time: f64, facts: &mut Facts);
 }
 
 /// A comparison in a condition.
@@ -164,7 +171,7 @@ impl RuleBook {
     /// Checks names and numbers against the team's task names.
     pub fn check(&self, task_names: &[&str]) -> Result<()> {
         let meaning = |place: String, reason: String| Error::RulesMeaning { place, reason };
-        if !(self.min_strategy_interval.is_finite() && self.min_strategy_interval >= 0.0) {
+        if !in_range(self.min_strategy_interval, 0.0, f64::MAX) {
             return Err(meaning(
                 "min_strategy_interval".into(),
                 format!(

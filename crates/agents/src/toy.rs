@@ -2,15 +2,16 @@
 //! robots in a walled rectangle, a go-to policy, a straight-line planner, a unicycle wheel
 //! controller and a distance-based benefit. No physics engine.
 
+use hymas_geom::{Point, Pose, wrap_angle};
 use hymas_roles::Task;
 
-use crate::agent::{Contact, ContactKind, Percept};
-use crate::geometry::{Point, Pose, WheelSpeeds, wrap_angle};
 use crate::hierarchy::{ActionLevel, Decision, DecisionLevel, KeepOut, Plan, PlanningLevel};
 use crate::id::RobotId;
+use crate::knowledge::DynamicKnowledge;
 use crate::master::{BenefitModel, RobotView};
 use crate::message::{Claim, MotionCommand};
-use crate::reasoning::DynamicKnowledge;
+use crate::percept::{Contact, ContactKind, Percept};
+use crate::wheels::WheelSpeeds;
 use crate::world::World;
 
 /// A robot of the toy world.

@@ -1,21 +1,22 @@
 //! Tracing: the per-cycle record of every agent and every message, which tests and the
 //! viewer read. Its JSON shape is versioned by [`RECORD_VERSION`].
 
+use hymas_geom::Pose;
 use serde::Serialize;
 
 use crate::bus::Dropped;
-use crate::geometry::{Pose, WheelSpeeds};
-use crate::id::{AgentId, RobotId};
+use crate::id::{AgentId, AgentKind, RobotId};
 use crate::message::SharedEnvelope;
+use crate::wheels::WheelSpeeds;
 
 /// The version of [`CycleRecord`]'s serialised shape; bumped on any change of its fields.
-pub const RECORD_VERSION: u32 = 1;
+pub const RECORD_VERSION: u32 = 2;
 
 /// One control cycle: each agent's state and decisions, every message sent and every
 /// delivery dropped.
 ///
 /// Serialised as JSON (one object per cycle, one line each in a `.jsonl` trace):
-/// `{"version": 1, "cycle", "time", "agents": [AgentRecord...], "messages": [Envelope...],
+/// `{"version": 2, "cycle", "time", "agents": [AgentRecord...], "messages": [Envelope...],
 /// "dropped": [{"from", "sequence", "to"}...]}`. Messages are those sent in this cycle,
 /// in send order; they are delivered in a later cycle.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -46,8 +47,11 @@ impl CycleRecord {
     }
 }
 
-/// One agent in one cycle. Fields an agent kind does not use stay empty (and are left out
-/// of the JSON).
+/// One agent in one cycle: what every agent has, and what its kind reports.
+///
+/// Serialised flat: `{"id", "alive", "received", "decisions", "kind", ...}` followed by the
+/// fields of its kind's record ([`MasterRecord`], [`ReasoningRecord`] or
+/// [`ActuatorRecord`]); empty fields are left out.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AgentRecord {
     /// The agent.
@@ -59,36 +63,77 @@ pub struct AgentRecord {
     /// Decisions taken this cycle, in words.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub decisions: Vec<String>,
-    /// Reasoning: the role it plays.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub role: Option<String>,
-    /// Reasoning: the stage within the role.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub stage: Option<usize>,
-    /// Reasoning: the skill chosen.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub skill: Option<String>,
-    /// Reasoning: the skill's target; actuator: the command's target.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub target: Option<Pose>,
-    /// Reasoning: the robot it gives way to.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub yielding_to: Option<RobotId>,
-    /// Actuator: the wheel speeds sent.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wheels: Option<WheelSpeeds>,
-    /// Actuator: the reflex overriding the command.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub reflex: Option<String>,
-    /// Master: the strategy in force.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub strategy: Option<String>,
-    /// Master: the role of every assigned robot.
+    /// What its kind reports; empty while the agent is not alive.
+    #[serde(flatten)]
+    pub kind: KindRecord,
+}
+
+/// What an agent reports of its own state, by kind.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum KindRecord {
+    /// The master agent.
+    Master(MasterRecord),
+    /// A reasoning agent.
+    Reasoning(ReasoningRecord),
+    /// An actuator agent.
+    Actuator(ActuatorRecord),
+}
+
+/// The master's state in one cycle.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct MasterRecord {
+    /// The strategy in force.
+    pub strategy: String,
+    /// The role of every assigned robot.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub assignment: Vec<(RobotId, String)>,
-    /// Master: robots currently considered lost.
+    /// Robots currently considered lost.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub lost: Vec<RobotId>,
+}
+
+/// A reasoning agent's state in one cycle.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct ReasoningRecord {
+    /// The role it plays.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub role: Option<String>,
+    /// The stage within the role.
+    pub stage: usize,
+    /// The skill chosen, once it has deliberated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub skill: Option<String>,
+    /// The skill's target, once it has deliberated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<Pose>,
+    /// The robot it gives way to.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub yielding_to: Option<RobotId>,
+}
+
+/// An actuator agent's state in one cycle.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct ActuatorRecord {
+    /// The wheel speeds sent.
+    pub wheels: WheelSpeeds,
+    /// The reflex overriding the command.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reflex: Option<String>,
+    /// The target of the command executed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<Pose>,
+}
+
+impl KindRecord {
+    /// The empty record of an agent of `kind`.
+    pub fn empty(kind: AgentKind) -> Self {
+        match kind {
+            AgentKind::Master => Self::Master(MasterRecord::default()),
+            AgentKind::Reasoning => Self::Reasoning(ReasoningRecord::default()),
+            AgentKind::Actuator => Self::Actuator(ActuatorRecord::default()),
+        }
+    }
 }
 
 impl AgentRecord {
@@ -99,34 +144,79 @@ impl AgentRecord {
             alive,
             received: 0,
             decisions: Vec::new(),
-            role: None,
-            stage: None,
-            skill: None,
-            target: None,
-            yielding_to: None,
-            wheels: None,
-            reflex: None,
-            strategy: None,
-            assignment: Vec::new(),
-            lost: Vec::new(),
+            kind: KindRecord::empty(id.kind()),
         }
     }
 
-    /// Empties the record for agent `id`, keeping its allocations.
+    /// Empties the record for agent `id`, keeping the decisions' allocation.
     pub fn reset(&mut self, id: AgentId, alive: bool) {
         self.id = id;
         self.alive = alive;
         self.received = 0;
         self.decisions.clear();
-        self.role = None;
-        self.stage = None;
-        self.skill = None;
-        self.target = None;
-        self.yielding_to = None;
-        self.wheels = None;
-        self.reflex = None;
-        self.strategy = None;
-        self.assignment.clear();
-        self.lost.clear();
+        self.kind = KindRecord::empty(id.kind());
+    }
+
+    /// The master's record, if this is the master's.
+    pub fn master(&self) -> Option<&MasterRecord> {
+        match &self.kind {
+            KindRecord::Master(master) => Some(master),
+            _ => None,
+        }
+    }
+
+    /// The reasoning agent's record, if this is a reasoning agent's.
+    pub fn reasoning(&self) -> Option<&ReasoningRecord> {
+        match &self.kind {
+            KindRecord::Reasoning(reasoning) => Some(reasoning),
+            _ => None,
+        }
+    }
+
+    /// The actuator's record, if this is an actuator's.
+    pub fn actuator(&self) -> Option<&ActuatorRecord> {
+        match &self.kind {
+            KindRecord::Actuator(actuator) => Some(actuator),
+            _ => None,
+        }
+    }
+
+    /// Reasoning: the role it plays.
+    pub fn role(&self) -> Option<&str> {
+        self.reasoning()?.role.as_deref()
+    }
+
+    /// Reasoning: the skill chosen.
+    pub fn skill(&self) -> Option<&str> {
+        self.reasoning()?.skill.as_deref()
+    }
+
+    /// Reasoning: the skill's target; actuator: the command's target.
+    pub fn target(&self) -> Option<Pose> {
+        match &self.kind {
+            KindRecord::Reasoning(reasoning) => reasoning.target,
+            KindRecord::Actuator(actuator) => actuator.target,
+            KindRecord::Master(_) => None,
+        }
+    }
+
+    /// Actuator: the wheel speeds sent.
+    pub fn wheels(&self) -> Option<WheelSpeeds> {
+        self.actuator().map(|actuator| actuator.wheels)
+    }
+
+    /// Actuator: the reflex overriding the command.
+    pub fn reflex(&self) -> Option<&str> {
+        self.actuator()?.reflex.as_deref()
+    }
+
+    /// Master: the role of every assigned robot (empty for other agents).
+    pub fn assignment(&self) -> &[(RobotId, String)] {
+        self.master().map_or(&[], |master| &master.assignment)
+    }
+
+    /// Master: robots currently considered lost (empty for other agents).
+    pub fn lost(&self) -> &[RobotId] {
+        self.master().map_or(&[], |master| &master.lost)
     }
 }

@@ -7,7 +7,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, check_range};
+use crate::check::check_range;
+use crate::error::Result;
 use crate::id::AgentId;
 use crate::message::SharedEnvelope;
 
@@ -78,13 +79,8 @@ impl LinkFaults {
     pub fn check(&self) -> Result<()> {
         check_range("loss", self.loss, 0.0, 1.0, "a probability in [0, 1]")?;
         check_range("reorder", self.reorder, 0.0, 1.0, "a probability in [0, 1]")?;
-        if self.latency_cycles[0] > self.latency_cycles[1] {
-            return Err(crate::Error::Parameter {
-                field: "latency_cycles",
-                value: f64::from(self.latency_cycles[0]),
-                expected: "min <= max",
-            });
-        }
+        let [min, max] = self.latency_cycles.map(f64::from);
+        check_range("latency_cycles", min, 0.0, max, "min <= max")?;
         Ok(())
     }
 }

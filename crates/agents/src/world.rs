@@ -1,9 +1,9 @@
 //! The world the robots live in, as the runtimes see it: something to sense, to drive and to
 //! step. A simulator, a toy world or real hardware implements it.
 
-use crate::agent::Percept;
-use crate::geometry::WheelSpeeds;
 use crate::id::RobotId;
+use crate::percept::Percept;
+use crate::wheels::WheelSpeeds;
 
 /// What a runtime needs of the world. In lockstep, every cycle the runtime senses every
 /// robot, runs the agents, applies the wheel commands and steps the world by one period.

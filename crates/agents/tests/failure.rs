@@ -9,7 +9,10 @@ use hymas_agents::{AgentId, CycleRecord, RobotId};
 const THREE: [&str; 3] = ["keeper", "striker", "support"];
 
 fn role_of(record: &CycleRecord, robot: RobotId) -> Option<String> {
-    record.agent(AgentId::Reasoning(robot))?.role.clone()
+    record
+        .agent(AgentId::Reasoning(robot))?
+        .role()
+        .map(str::to_owned)
 }
 
 #[test]
@@ -60,7 +63,7 @@ fn loss_and_reassignment_happen_in_the_same_master_cycle() {
     for _ in 0..60 {
         let record = rt.step();
         let master = record.agent(AgentId::Master).unwrap();
-        if master.lost.contains(&first) {
+        if master.lost().contains(&first) {
             assert!(master.decisions.iter().any(|d| d.contains("lost")));
             assert_ne!(holder(record, "keeper"), Some(first));
             assert!(holder(record, "keeper").is_some());
@@ -88,7 +91,7 @@ fn reported_fault_makes_the_robot_lost_at_once() {
     let mut lost_at = None;
     rt.run(90, |r| {
         let m = r.agent(AgentId::Master).unwrap();
-        if lost_at.is_none() && m.lost.contains(&RobotId(1)) {
+        if lost_at.is_none() && m.lost().contains(&RobotId(1)) {
             lost_at = Some(r.cycle);
         }
     });
@@ -114,7 +117,7 @@ fn a_robot_that_comes_back_rejoins_and_roles_do_not_flip_back_and_forth() {
     for _ in 0..240 {
         let record = rt.step();
         let master = record.agent(AgentId::Master).unwrap();
-        back |= master.lost.is_empty();
+        back |= master.lost().is_empty();
         let h = holder(record, "keeper");
         if h != last {
             changes += 1;
@@ -127,7 +130,7 @@ fn a_robot_that_comes_back_rejoins_and_roles_do_not_flip_back_and_forth() {
     let assigned = record
         .agent(AgentId::Master)
         .unwrap()
-        .assignment
+        .assignment()
         .iter()
         .find(|(r, _)| *r == first)
         .map(|(_, t)| t.clone());
@@ -153,12 +156,7 @@ fn with_the_master_dead_robots_keep_their_roles_and_reflexes() {
                 .iter()
                 .any(|d| d.starts_with("master silent"));
         }
-        reflex |= r
-            .agent(AgentId::Actuator(striker))
-            .unwrap()
-            .reflex
-            .as_deref()
-            == Some("stop_before_wall");
+        reflex |= r.agent(AgentId::Actuator(striker)).unwrap().reflex() == Some("stop_before_wall");
     });
     let after: Vec<_> = (1..=5).map(|r| role_of(rt.step(), RobotId(r))).collect();
     assert_eq!(before, after);

@@ -48,11 +48,7 @@ fn a_needed_and_qualified_robot_is_admitted_with_a_role() {
     let record = rt.step();
     assert_eq!(holder(record, "scout"), Some(RobotId(6)));
     assert_eq!(
-        record
-            .agent(AgentId::Reasoning(RobotId(6)))
-            .unwrap()
-            .role
-            .as_deref(),
+        record.agent(AgentId::Reasoning(RobotId(6))).unwrap().role(),
         Some("scout")
     );
 }
@@ -141,7 +137,12 @@ fn silent_reasoning_run(reflex_walls: bool) -> (ToyWorld, Vec<Option<String>>) {
     rt.kill(AgentId::Reasoning(robot));
     let mut reflexes = Vec::new();
     rt.run(90, |r| {
-        reflexes.push(r.agent(AgentId::Actuator(robot)).unwrap().reflex.clone())
+        reflexes.push(
+            r.agent(AgentId::Actuator(robot))
+                .unwrap()
+                .reflex()
+                .map(str::to_owned),
+        )
     });
     (rt.world().clone(), reflexes)
 }

@@ -11,7 +11,7 @@ use hymas_agents::{AgentId, Lockstep, Pose, RealTime, RobotId, toy::ToyWorld};
 fn keeper_of(rt: &RealTime<ToyWorld>) -> Option<RobotId> {
     let master = rt.record(AgentId::Master)?;
     master
-        .assignment
+        .assignment()
         .iter()
         .find(|(_, t)| t == "keeper")
         .map(|(r, _)| *r)
@@ -29,7 +29,7 @@ fn realtime_lost_keeper_is_reassigned_in_the_master_cycle_that_declares_it_lost(
             k != first
                 && rt
                     .record(AgentId::Reasoning(k))
-                    .and_then(|r| r.role)
+                    .and_then(|r| r.role().map(str::to_owned))
                     .as_deref()
                     == Some("keeper")
         })
@@ -68,7 +68,7 @@ fn realtime_join_admits_the_needed_robot_and_refuses_the_unqualified_one() {
     let six = rt.record(AgentId::Reasoning(RobotId(6))).unwrap();
     rt.stop();
     assert!(done);
-    assert_eq!(six.role.as_deref(), Some("scout"));
+    assert_eq!(six.role(), Some("scout"));
 }
 
 #[test]

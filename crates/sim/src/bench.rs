@@ -5,19 +5,20 @@
 
 use std::time::Instant;
 
-use rapier2d::prelude::{
-    BroadPhaseBvh, CCDSolver, ColliderBuilder, ColliderSet, ImpulseJointSet, IntegrationParameters,
-    IslandManager, MultibodyJointSet, NarrowPhase, PhysicsPipeline, RigidBodyBuilder,
-    RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
-};
+use hymas_geom::{Pose, wrap_angle};
+use rapier2d::prelude::{PhysicsPipeline, RigidBodyHandle, Vector};
 
-use crate::config::SimConfig;
+use crate::config::{RobotType, SimConfig};
 use crate::error::Result;
-use crate::field::League;
+use crate::field::{League, Side};
 use crate::lineup::{Lineup, kickoff_pose};
+use crate::physics::{
+    Physics, ball_body, ball_collider, robot_body, robot_collider, wall_collider,
+};
+use crate::player::PlayerId;
 use crate::robot::WheelCommand;
-use crate::state::{Pose, RobotId, WorldState, wrap_angle};
-use crate::world::{World, wall_collider};
+use crate::state::WorldState;
+use crate::world::World;
 
 /// Wheel speeds that turn `pose` toward `target` and drive at it.
 pub fn drive_toward(pose: Pose, target: [f64; 2], top_speed: f64, track: f64) -> WheelCommand {
@@ -31,7 +32,7 @@ pub fn drive_toward(pose: Pose, target: [f64; 2], top_speed: f64, track: f64) ->
 }
 
 /// The chase policy's commands for every robot in `state`.
-pub fn chase_commands(world: &World, state: &WorldState) -> Vec<(RobotId, WheelCommand)> {
+pub fn chase_commands(world: &World, state: &WorldState) -> Vec<(PlayerId, WheelCommand)> {
     state
         .robots
         .iter()
@@ -83,62 +84,23 @@ pub fn bare_rapier_realtime_factor(
     seconds: f64,
 ) -> f64 {
     let field = &config.league_spec(league).field;
-    let mut bodies = RigidBodySet::new();
-    let mut colliders = ColliderSet::new();
-    let ground = bodies.insert(RigidBodyBuilder::fixed());
-    for wall in field.walls() {
-        let collider = wall_collider(wall);
-        colliders.insert_with_parent(collider, ground, &mut bodies);
-    }
-    let ball = bodies.insert(
-        RigidBodyBuilder::dynamic()
-            .lock_rotations()
-            .ccd_enabled(true)
-            .can_sleep(false),
-    );
-    colliders.insert_with_parent(
-        ColliderBuilder::ball(config.ball.radius as f32).mass(config.ball.mass as f32),
-        ball,
-        &mut bodies,
-    );
-    let spec = &config.robot_types[crate::config::RobotType::STANDARD];
-    let half = spec.size as f32 / 2.0;
+    let mut physics = Physics::new(config);
+    physics.add_fixed(field.walls().into_iter().map(wall_collider));
+    let (ball, _) = physics.add_body(ball_body(), ball_collider(config));
+    let spec = &config.robot_types[RobotType::STANDARD];
     let mut robots: Vec<RigidBodyHandle> = Vec::new();
-    for side in [crate::field::Side::Left, crate::field::Side::Right] {
+    for side in [Side::Left, Side::Right] {
         for index in 0..team_size {
             let pose = kickoff_pose(field, side, index, team_size);
-            let body = bodies.insert(
-                RigidBodyBuilder::dynamic()
-                    .translation(Vector::new(pose.x as f32, pose.y as f32))
-                    .rotation(pose.theta as f32)
-                    .can_sleep(false),
-            );
-            colliders.insert_with_parent(
-                ColliderBuilder::cuboid(half, half).mass(spec.mass as f32),
-                body,
-                &mut bodies,
-            );
-            robots.push(body);
+            robots.push(physics.add_body(robot_body(pose), robot_collider(spec)).0);
         }
     }
-    let parameters = IntegrationParameters {
-        dt: config.physics_dt() as f32,
-        length_unit: 0.1,
-        num_solver_iterations: config.physics.solver_iterations,
-        ..IntegrationParameters::default()
-    };
     let mut pipeline = PhysicsPipeline::new();
-    let mut islands = IslandManager::new();
-    let mut broad_phase = BroadPhaseBvh::new();
-    let mut narrow_phase = NarrowPhase::new();
-    let mut impulse_joints = ImpulseJointSet::new();
-    let mut multibody_joints = MultibodyJointSet::new();
-    let mut soft_bodies = SoftBodySet::new();
-    let mut ccd_solver = CCDSolver::new();
     let steps = (seconds * config.physics.control_hz).round() as u64;
     let top = spec.max_wheel_speed as f32;
     let started = Instant::now();
     for _ in 0..steps {
+        let bodies = &mut physics.bodies;
         let target = bodies[ball].translation();
         for &robot in &robots {
             let body = &mut bodies[robot];
@@ -146,25 +108,11 @@ pub fn bare_rapier_realtime_factor(
             body.set_linvel(towards * top, true);
         }
         for _ in 0..config.physics.substeps {
-            pipeline.step(
-                Vector::ZERO,
-                &parameters,
-                &mut islands,
-                &mut broad_phase,
-                &mut narrow_phase,
-                &mut bodies,
-                &mut colliders,
-                &mut impulse_joints,
-                &mut multibody_joints,
-                &mut soft_bodies,
-                &mut ccd_solver,
-                &(),
-                &(),
-            );
+            physics.step(&mut pipeline);
         }
-        let p = bodies[ball].translation();
+        let p = physics.bodies[ball].translation();
         if p.x.abs() > field.length as f32 / 2.0 {
-            bodies[ball].set_translation(Vector::ZERO, true);
+            physics.bodies[ball].set_translation(Vector::ZERO, true);
         }
     }
     seconds / started.elapsed().as_secs_f64()

@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::check::Checker;
 use crate::error::{ConfigError, Result, SimError};
 use crate::field::{FieldGeometry, League};
 
@@ -108,7 +109,7 @@ pub struct RobotType {
     /// can be pushed by a stronger one and slides only when pushed hard.
     pub traction: f64,
     /// How well the robot controls the ball, in [0, 1]: sets its restitution and friction
-    /// against the ball (see `world::ball_contact`; 0.5 gives the ball's own values).
+    /// against the ball (see `physics::ball_contact`; 0.5 gives the ball's own values).
     pub ball_control: f64,
 }
 
@@ -305,140 +306,119 @@ impl SimConfig {
     pub fn validate(&self) -> std::result::Result<(), ConfigError> {
         let mut check = Checker::default();
         for (name, spec) in [("middle", &self.middle), ("small", &self.small)] {
-            check.range(
-                &format!("{name}.team_size"),
-                spec.team_size as f64,
-                1.0,
-                11.0,
-            );
+            let team_size = spec.team_size as f64;
+            check.range(&format!("{name}.team_size"), team_size, 1.0, 11.0);
             spec.field.validate(&format!("{name}.field"), &mut check);
         }
-        let p = &self.physics;
-        check.range("physics.control_hz", p.control_hz, 1.0, 1000.0);
-        check.range("physics.substeps", f64::from(p.substeps), 1.0, 64.0);
-        check.range(
-            "physics.solver_iterations",
-            p.solver_iterations as f64,
-            1.0,
-            64.0,
-        );
-        check.range("physics.gravity", p.gravity, 0.1, 100.0);
-        check.range(
-            "physics (control_hz * substeps)",
-            p.control_hz * f64::from(p.substeps),
-            120.0,
-            10_000.0,
-        );
-        let b = &self.ball;
-        check.range("ball.radius", b.radius, 0.005, 0.2);
-        check.range("ball.mass", b.mass, 0.001, 10.0);
-        check.range(
-            "ball.rolling_deceleration",
-            b.rolling_deceleration,
-            0.0,
-            20.0,
-        );
-        check.range("ball.wall_restitution", b.wall_restitution, 0.0, 1.0);
-        check.range("ball.robot_restitution", b.robot_restitution, 0.0, 1.0);
-        check.range("ball.friction", b.friction, 0.0, 2.0);
+        self.physics.validate(&mut check);
+        self.ball.validate(&mut check);
         if self.robot_types.is_empty() {
-            check.fail(
-                "robot_types",
-                "at least one robot type is needed".to_owned(),
-            );
+            let message = "at least one robot type is needed".to_owned();
+            check.fail("robot_types", message);
         }
-        for (name, t) in &self.robot_types {
-            let key = |field: &str| format!("robot_types.{name}.{field}");
-            check.range(&key("size"), t.size, 0.01, 0.5);
-            check.range(&key("mass"), t.mass, 0.01, 50.0);
-            check.range(&key("track_width"), t.track_width, 0.005, t.size.max(0.005));
-            check.range(&key("wheel_radius"), t.wheel_radius, 0.001, 0.25);
-            check.range(&key("max_wheel_speed"), t.max_wheel_speed, 0.01, 10.0);
-            check.range(
-                &key("max_wheel_acceleration"),
-                t.max_wheel_acceleration,
-                0.01,
-                200.0,
-            );
-            check.range(&key("traction"), t.traction, 0.01, 5.0);
-            check.range(&key("ball_control"), t.ball_control, 0.0, 1.0);
+        for (name, robot_type) in &self.robot_types {
+            robot_type.validate(&format!("robot_types.{name}."), &mut check);
         }
-        let bat = &self.battery;
-        check.range(
-            "battery.full_effort_seconds",
-            bat.full_effort_seconds,
-            1.0,
-            1e7,
-        );
-        check.range("battery.idle_fraction", bat.idle_fraction, 0.0, 1.0);
-        check.range(
-            "battery.empty_speed_fraction",
-            bat.empty_speed_fraction,
-            0.0,
-            1.0,
-        );
-        let v = &self.vision;
-        check.range(
-            "vision.robot_position_sigma",
-            v.robot_position_sigma,
-            0.0,
-            1.0,
-        );
-        check.range("vision.robot_angle_sigma", v.robot_angle_sigma, 0.0, 3.2);
-        check.range(
-            "vision.ball_position_sigma",
-            v.ball_position_sigma,
-            0.0,
-            1.0,
-        );
-        check.range("vision.drop_probability", v.drop_probability, 0.0, 1.0);
-        check.range("vision.noise_scale", v.noise_scale, 0.0, 100.0);
-        let r = &self.referee;
-        if let Some(limit) = r.time_limit {
-            check.range("referee.time_limit", limit, 0.0, 1e7);
-        }
-        check.range("referee.stuck_seconds", r.stuck_seconds, 0.0, 1e7);
-        check.range("referee.stuck_speed", r.stuck_speed, 0.0, 10.0);
+        self.battery.validate(&mut check);
+        self.vision.validate(&mut check);
+        self.referee.validate(&mut check);
         check.finish()
     }
 }
 
-/// Collects the first out-of-range value, so `validate` reads as a list of limits.
-#[derive(Default)]
-pub(crate) struct Checker {
-    first: Option<ConfigError>,
+impl PhysicsConfig {
+    fn validate(&self, check: &mut Checker) {
+        let iterations = self.solver_iterations as f64;
+        let substeps = f64::from(self.substeps);
+        check.ranges(
+            "physics.",
+            &[
+                ("control_hz", self.control_hz, 1.0, 1000.0),
+                ("substeps", substeps, 1.0, 64.0),
+                ("solver_iterations", iterations, 1.0, 64.0),
+                ("gravity", self.gravity, 0.1, 100.0),
+            ],
+        );
+        let rate = self.control_hz * substeps;
+        check.range("physics (control_hz * substeps)", rate, 120.0, 10_000.0);
+    }
 }
 
-impl Checker {
-    /// Records an error at `key` unless one is recorded already.
-    pub(crate) fn fail(&mut self, key: &str, message: String) {
-        if self.first.is_none() {
-            self.first = Some(ConfigError {
-                key: format!("sim.{key}"),
-                message,
-            });
-        }
+impl BallConfig {
+    fn validate(&self, check: &mut Checker) {
+        check.ranges(
+            "ball.",
+            &[
+                ("radius", self.radius, 0.005, 0.2),
+                ("mass", self.mass, 0.001, 10.0),
+                ("rolling_deceleration", self.rolling_deceleration, 0.0, 20.0),
+                ("wall_restitution", self.wall_restitution, 0.0, 1.0),
+                ("robot_restitution", self.robot_restitution, 0.0, 1.0),
+                ("friction", self.friction, 0.0, 2.0),
+            ],
+        );
     }
+}
 
-    /// Requires `min <= value <= max` and a finite value.
-    pub(crate) fn range(&mut self, key: &str, value: f64, min: f64, max: f64) {
-        if !(value.is_finite() && (min..=max).contains(&value)) {
-            self.fail(
-                key,
-                format!("{value} is outside the accepted range {min} to {max}"),
-            );
-        }
+impl RobotType {
+    /// Checks the type's values, at keys `{prefix}{field}`.
+    fn validate(&self, prefix: &str, check: &mut Checker) {
+        let acceleration = self.max_wheel_acceleration;
+        check.ranges(
+            prefix,
+            &[
+                ("size", self.size, 0.01, 0.5),
+                ("mass", self.mass, 0.01, 50.0),
+                ("track_width", self.track_width, 0.005, self.size.max(0.005)),
+                ("wheel_radius", self.wheel_radius, 0.001, 0.25),
+                ("max_wheel_speed", self.max_wheel_speed, 0.01, 10.0),
+                ("max_wheel_acceleration", acceleration, 0.01, 200.0),
+                ("traction", self.traction, 0.01, 5.0),
+                ("ball_control", self.ball_control, 0.0, 1.0),
+            ],
+        );
     }
+}
 
-    /// Requires `low < high`.
-    pub(crate) fn less(&mut self, key: &str, low: f64, high: f64, what: &str) {
-        if low >= high {
-            self.fail(key, format!("{low} must be less than {what} ({high})"));
-        }
+impl BatteryConfig {
+    fn validate(&self, check: &mut Checker) {
+        check.ranges(
+            "battery.",
+            &[
+                ("full_effort_seconds", self.full_effort_seconds, 1.0, 1e7),
+                ("idle_fraction", self.idle_fraction, 0.0, 1.0),
+                ("empty_speed_fraction", self.empty_speed_fraction, 0.0, 1.0),
+            ],
+        );
     }
+}
 
-    fn finish(self) -> std::result::Result<(), ConfigError> {
-        self.first.map_or(Ok(()), Err)
+impl VisionConfig {
+    fn validate(&self, check: &mut Checker) {
+        check.ranges(
+            "vision.",
+            &[
+                ("robot_position_sigma", self.robot_position_sigma, 0.0, 1.0),
+                ("robot_angle_sigma", self.robot_angle_sigma, 0.0, 3.2),
+                ("ball_position_sigma", self.ball_position_sigma, 0.0, 1.0),
+                ("drop_probability", self.drop_probability, 0.0, 1.0),
+                ("noise_scale", self.noise_scale, 0.0, 100.0),
+            ],
+        );
+    }
+}
+
+impl RefereeConfig {
+    fn validate(&self, check: &mut Checker) {
+        check.ranges(
+            "referee.",
+            &[
+                // No limit passes as 0 s.
+                ("time_limit", self.time_limit.unwrap_or(0.0), 0.0, 1e7),
+                ("stuck_seconds", self.stuck_seconds, 0.0, 1e7),
+                ("stuck_speed", self.stuck_speed, 0.0, 10.0),
+            ],
+        );
     }
 }
 

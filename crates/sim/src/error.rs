@@ -1,6 +1,6 @@
 //! Errors of the simulator.
 
-use crate::state::RobotId;
+use crate::player::PlayerId;
 
 /// A configuration value that is out of range, named by its full key.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -31,10 +31,10 @@ pub enum SimError {
     },
     /// A command or scenario call names a robot that is not on the field.
     #[error("no robot {0} on the field")]
-    UnknownRobot(RobotId),
+    UnknownRobot(PlayerId),
     /// The same robot is commanded twice in one step.
     #[error("robot {0} is commanded twice in one step")]
-    DuplicateCommand(RobotId),
+    DuplicateCommand(PlayerId),
     /// A number given to the world is NaN or infinite.
     #[error("{what} must be a finite number, got {value}")]
     NotFinite {
@@ -60,15 +60,3 @@ pub enum SimError {
 
 /// The simulator's result type.
 pub type Result<T> = std::result::Result<T, SimError>;
-
-/// Checks that `value` is finite, naming it otherwise.
-pub(crate) fn finite(what: &str, value: f64) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(SimError::NotFinite {
-            what: what.to_owned(),
-            value,
-        })
-    }
-}

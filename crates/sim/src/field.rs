@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::Checker;
+use crate::check::Checker;
 
 /// The two leagues hymas knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -206,10 +206,15 @@ impl FieldGeometry {
 
     pub(crate) fn validate(&self, key: &str, check: &mut Checker) {
         let k = |field: &str| format!("{key}.{field}");
-        check.range(&k("length"), self.length, 0.3, 100.0);
-        check.range(&k("width"), self.width, 0.3, 100.0);
-        check.range(&k("wall_thickness"), self.wall_thickness, 0.001, 1.0);
-        check.range(&k("corner_triangle"), self.corner_triangle, 0.0, 1.0);
+        check.ranges(
+            &k(""),
+            &[
+                ("length", self.length, 0.3, 100.0),
+                ("width", self.width, 0.3, 100.0),
+                ("wall_thickness", self.wall_thickness, 0.001, 1.0),
+                ("corner_triangle", self.corner_triangle, 0.0, 1.0),
+            ],
+        );
         check.less(
             &k("corner_triangle"),
             self.corner_triangle,
@@ -224,27 +229,24 @@ impl FieldGeometry {
             "the field width",
         );
         check.range(&k("goal_depth"), self.goal_depth, 0.01, 2.0);
+        let (half_length, width) = (self.length / 2.0, self.width);
         if let Some(area) = &self.goal_area {
-            check.range(&k("goal_area.width"), area.width, 0.0, self.width);
-            check.range(&k("goal_area.depth"), area.depth, 0.0, self.length / 2.0);
+            check.ranges(
+                &k("goal_area."),
+                &[
+                    ("width", area.width, 0.0, width),
+                    ("depth", area.depth, 0.0, half_length),
+                ],
+            );
         }
-        check.range(
-            &k("penalty_area.width"),
-            self.penalty_area.width,
-            0.0,
-            self.width,
-        );
-        check.range(
-            &k("penalty_area.depth"),
-            self.penalty_area.depth,
-            0.0,
-            self.length / 2.0,
-        );
-        check.range(
-            &k("center_circle_radius"),
-            self.center_circle_radius,
-            0.0,
-            self.width / 2.0,
+        let (penalty, circle) = (&self.penalty_area, self.center_circle_radius);
+        check.ranges(
+            &k(""),
+            &[
+                ("penalty_area.width", penalty.width, 0.0, width),
+                ("penalty_area.depth", penalty.depth, 0.0, half_length),
+                ("center_circle_radius", circle, 0.0, width / 2.0),
+            ],
         );
     }
 }

@@ -26,10 +26,13 @@
 #![deny(missing_docs)]
 
 pub mod bench;
+mod check;
 mod config;
 mod error;
 mod field;
 mod lineup;
+mod physics;
+mod player;
 mod referee;
 mod replay;
 mod robot;
@@ -43,13 +46,17 @@ pub use config::{
 };
 pub use error::{ConfigError, Result, SimError};
 pub use field::{FieldGeometry, League, MarkedArea, Side, WallShape};
+pub use hymas_geom::{Pose, wrap_angle};
 pub use lineup::{Lineup, MAX_TEAM_SIZE, kickoff_pose};
+pub use physics::ball_contact;
+pub use player::PlayerId as RobotId; // TEMP(merge): the lead removes this alias after converting the other crates
+pub use player::{PlayerId, Team};
 pub use referee::RefereeEvent;
 pub use replay::{
     Annotations, PlannedPath, REPLAY_FORMAT_VERSION, Replay, ReplayError, ReplayFrame,
     ReplayHeader, ReplayWriter, RoleLabel,
 };
 pub use robot::{Fault, RobotCondition, Wheel, WheelCommand, WheelHealth};
-pub use state::{BallState, Pose, RobotId, RobotState, Team, WorldState, wrap_angle};
+pub use state::{BallState, RobotState, WorldState};
 pub use vision::{RobotObservation, VisionFrame};
-pub use world::{Snapshot, StepOutput, World, ball_contact};
+pub use world::{Snapshot, StepOutput, World};

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::RobotType;
 use crate::field::{FieldGeometry, Side};
-use crate::state::Pose;
+use hymas_geom::Pose;
 
 /// The largest team a field holds in the kick-off formation.
 pub const MAX_TEAM_SIZE: usize = 11;
@@ -58,6 +58,8 @@ pub fn kickoff_pose(field: &FieldGeometry, side: Side, index: usize, team_size: 
 
 #[cfg(test)]
 mod tests {
+    use hymas_geom::distance;
+
     use super::*;
 
     #[test]
@@ -76,7 +78,10 @@ mod tests {
                         "{n} {a:?}"
                     );
                     for b in &poses[i + 1..] {
-                        assert!((a.x - b.x).hypot(a.y - b.y) > 0.12, "{n}: {a:?} {b:?}");
+                        assert!(
+                            distance(a.position(), b.position()) > 0.12,
+                            "{n}: {a:?} {b:?}"
+                        );
                     }
                 }
             }

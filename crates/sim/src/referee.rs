@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::RefereeConfig;
 use crate::field::{FieldGeometry, Side};
-use crate::state::{RobotId, Team};
+use crate::player::{PlayerId, Team};
 
 /// Something the referee saw.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -27,7 +27,7 @@ pub enum RefereeEvent {
         /// Simulated time (s).
         time: f64,
         /// Which robot.
-        robot: RobotId,
+        robot: PlayerId,
     },
     /// The ball has not moved for the configured time.
     BallStuck {
@@ -90,7 +90,7 @@ impl Referee {
     pub(crate) fn watch_touches(
         &mut self,
         time: f64,
-        touching: impl Iterator<Item = (usize, RobotId, bool)>,
+        touching: impl Iterator<Item = (usize, PlayerId, bool)>,
         events: &mut Vec<RefereeEvent>,
     ) {
         for (index, robot, now) in touching {

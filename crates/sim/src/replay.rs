@@ -12,8 +12,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::field::{FieldGeometry, League, Side};
 use crate::lineup::Lineup;
+use crate::player::PlayerId;
 use crate::referee::RefereeEvent;
-use crate::state::{RobotId, WorldState};
+use crate::state::WorldState;
 use crate::vision::VisionFrame;
 
 /// The replay format this build writes and reads.
@@ -61,7 +62,7 @@ pub struct Annotations {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RoleLabel {
     /// The robot.
-    pub robot: RobotId,
+    pub robot: PlayerId,
     /// Its role's name.
     pub role: String,
 }
@@ -70,7 +71,7 @@ pub struct RoleLabel {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlannedPath {
     /// The robot.
-    pub robot: RobotId,
+    pub robot: PlayerId,
     /// The points.
     pub points: Vec<[f64; 2]>,
 }

@@ -1,18 +1,20 @@
 //! The camera over the field: the true state plus seeded Gaussian noise, and lost frames.
 
+use hymas_geom::{Pose, wrap_angle};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::config::VisionConfig;
-use crate::state::{Pose, RobotId, WorldState, wrap_angle};
+use crate::player::PlayerId;
+use crate::state::WorldState;
 
 /// What the camera reports of one robot.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RobotObservation {
     /// Which robot.
-    pub id: RobotId,
+    pub id: PlayerId,
     /// Its measured pose.
     pub pose: Pose,
 }

@@ -7,31 +7,22 @@
 
 use std::sync::Arc;
 
+use hymas_geom::{Pose, norm};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rapier2d::prelude::{
-    BroadPhaseBvh, CCDSolver, CoefficientCombineRule, ColliderBuilder, ColliderHandle, ColliderSet,
-    ImpulseJointSet, IntegrationParameters, IslandManager, MultibodyJointSet, NarrowPhase,
-    PhysicsPipeline, RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
-};
+use rapier2d::prelude::{ColliderHandle, PhysicsPipeline, RigidBodyHandle, Vector};
 
+use crate::check::{check_range, finite};
 use crate::config::{RobotType, SimConfig};
-use crate::error::{Result, SimError, finite};
-use crate::field::{FieldGeometry, League, Side, WallShape};
+use crate::error::{Result, SimError};
+use crate::field::{FieldGeometry, League, Side};
 use crate::lineup::{Lineup, MAX_TEAM_SIZE, kickoff_pose};
+use crate::physics::{BallBody, Physics, apply_traction, roll_ball, to_array, to_vector};
+use crate::player::{PlayerId, Team};
 use crate::referee::{Referee, RefereeEvent};
 use crate::robot::{Fault, Motors, RobotCondition, WheelCommand, drain_battery};
-use crate::state::{BallState, Pose, RobotId, RobotState, Team, WorldState};
+use crate::state::{BallState, RobotState, WorldState};
 use crate::vision::{Camera, VisionFrame};
-
-/// A contact counts as a touch when the surfaces are this close (m): rapier reports
-/// contacts a little before the shapes meet.
-const TOUCH_DISTANCE: f32 = 5e-4;
-
-/// Rapier's length unit: our bodies are centimetres across, so its default tolerances,
-/// tuned for metre-sized bodies, would allow 5 mm of penetration. A tenth of a metre makes
-/// that 0.5 mm.
-const LENGTH_UNIT: f32 = 0.1;
 
 /// Noise-stream purpose for the camera, so later purposes can be added without shifting it.
 const VISION_STREAM: u64 = 1;
@@ -54,12 +45,12 @@ pub struct Snapshot(Core);
 /// The simulated robot-soccer world.
 ///
 /// ```
-/// use hymas_sim::{League, Lineup, RobotId, SimConfig, Team, WheelCommand, World};
+/// use hymas_sim::{League, Lineup, PlayerId, SimConfig, Team, WheelCommand, World};
 ///
 /// let config = SimConfig::default();
 /// let mut world = World::new(&config, League::Middle, &Lineup::uniform(5), 7)?;
 /// let forward = WheelCommand::new(0.5, 0.5);
-/// let output = world.step(&[(RobotId::new(Team::Blue, 1), forward)])?;
+/// let output = world.step(&[(PlayerId::new(Team::Blue, 1), forward)])?;
 /// assert_eq!(output.state.robots.len(), 10);
 /// # Ok::<(), hymas_sim::SimError>(())
 /// ```
@@ -82,28 +73,8 @@ struct Core {
 }
 
 #[derive(Clone)]
-struct Physics {
-    parameters: IntegrationParameters,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
-    ccd_solver: CCDSolver,
-}
-
-#[derive(Clone, Copy)]
-struct BallBody {
-    body: RigidBodyHandle,
-    collider: ColliderHandle,
-}
-
-#[derive(Clone)]
 struct RobotBody {
-    id: RobotId,
+    id: PlayerId,
     type_name: String,
     spec: RobotType,
     body: RigidBodyHandle,
@@ -154,7 +125,7 @@ impl World {
             let side = world.defended_side(team);
             for (number, name) in types.iter().enumerate() {
                 let pose = kickoff_pose(&field, side, number, types.len());
-                world.insert_robot(RobotId::new(team, number as u8), name, pose)?;
+                world.insert_robot(PlayerId::new(team, number as u8), name, pose)?;
             }
         }
         Ok(world)
@@ -163,7 +134,7 @@ impl World {
     /// Advances one control step. Robots not named in `commands` keep their last command.
     /// Every command is checked before anything moves: a NaN, an unknown robot or a robot
     /// commanded twice is an error and the world is left as it was.
-    pub fn step(&mut self, commands: &[(RobotId, WheelCommand)]) -> Result<StepOutput> {
+    pub fn step(&mut self, commands: &[(PlayerId, WheelCommand)]) -> Result<StepOutput> {
         let mut indices = Vec::with_capacity(commands.len());
         for &(id, command) in commands {
             let index = self.robot_index(id)?;
@@ -186,7 +157,7 @@ impl World {
         }
         self.core.step += 1;
         let state = self.state();
-        let speed = state.ball.velocity[0].hypot(state.ball.velocity[1]);
+        let speed = norm(state.ball.velocity);
         let config = &self.core.config;
         self.core.referee.watch_play(
             state.time,
@@ -222,45 +193,29 @@ impl World {
                 &config.battery,
                 dt,
             );
-            apply_traction(&mut core.physics.bodies, robot, config.physics.gravity, dt);
+            apply_traction(
+                &mut core.physics.bodies,
+                robot.body,
+                &robot.spec,
+                robot.motors.speeds,
+                config.physics.gravity,
+                dt,
+            );
         }
         roll_ball(
-            &mut core.physics,
+            &mut core.physics.bodies,
             core.ball,
             config.ball.rolling_deceleration,
             dt,
         );
         let p = &mut core.physics;
-        self.pipeline.step(
-            Vector::ZERO,
-            &p.parameters,
-            &mut p.islands,
-            &mut p.broad_phase,
-            &mut p.narrow_phase,
-            &mut p.bodies,
-            &mut p.colliders,
-            &mut p.impulse_joints,
-            &mut p.multibody_joints,
-            &mut p.soft_bodies,
-            &mut p.ccd_solver,
-            &(),
-            &(),
-        );
+        p.step(&mut self.pipeline);
         let ball = core.ball;
-        let narrow_phase = &p.narrow_phase;
-        let touching = core.robots.iter().enumerate().map(|(index, robot)| {
-            // A contact the solver pushed on is a touch even if the bounce it made
-            // happened before the shapes met (rapier's speculative contacts).
-            let touch = narrow_phase
-                .contact_pair(ball.collider, robot.collider)
-                .is_some_and(|pair| {
-                    pair.total_impulse_magnitude() > 0.0
-                        || pair
-                            .find_deepest_contact()
-                            .is_some_and(|(_, contact)| contact.dist <= TOUCH_DISTANCE)
-                });
-            (index, robot.id, touch)
-        });
+        let touching = core
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(index, robot)| (index, robot.id, p.touches(ball.collider, robot.collider)));
         core.referee.watch_touches(time, touching, events);
         let position = p.bodies[ball.body].translation();
         let field = &config.league_spec(core.league).field;
@@ -341,7 +296,7 @@ impl World {
     }
 
     /// The type of robot `id`.
-    pub fn robot_type(&self, id: RobotId) -> Result<&RobotType> {
+    pub fn robot_type(&self, id: PlayerId) -> Result<&RobotType> {
         Ok(&self.core.robots[self.robot_index(id)?].spec)
     }
 
@@ -358,7 +313,7 @@ impl World {
     }
 
     /// Moves robot `id` to `pose`, at rest, its wheels stopped.
-    pub fn place_robot(&mut self, id: RobotId, pose: Pose) -> Result<()> {
+    pub fn place_robot(&mut self, id: PlayerId, pose: Pose) -> Result<()> {
         let index = self.robot_index(id)?;
         let half = self.core.robots[index].spec.size / 2.0;
         self.check_placement(&format!("robot {id}"), pose.position(), half)?;
@@ -379,7 +334,7 @@ impl World {
     /// is left to the tyres' friction to stop.
     pub fn set_robot_velocity(
         &mut self,
-        id: RobotId,
+        id: PlayerId,
         velocity: [f64; 2],
         angular_velocity: f64,
     ) -> Result<()> {
@@ -400,13 +355,10 @@ impl World {
     }
 
     /// Injects `fault` into robot `id`.
-    pub fn inject_fault(&mut self, id: RobotId, fault: Fault) -> Result<()> {
-        if let Fault::WeakWheel { factor, .. } = fault
-            && !(factor.is_finite() && (0.0..=1.0).contains(&factor))
-        {
-            return Err(SimError::BadFault(format!(
-                "weak-wheel factor {factor} is outside the accepted range 0 to 1"
-            )));
+    pub fn inject_fault(&mut self, id: PlayerId, fault: Fault) -> Result<()> {
+        if let Fault::WeakWheel { factor, .. } = fault {
+            check_range(factor, 0.0, 1.0)
+                .map_err(|range| SimError::BadFault(format!("weak-wheel factor {range}")))?;
         }
         let index = self.robot_index(id)?;
         self.core.robots[index].condition.apply(fault);
@@ -414,7 +366,7 @@ impl World {
     }
 
     /// Repairs robot `id`: powered, both wheels healthy; the battery keeps its charge.
-    pub fn repair(&mut self, id: RobotId) -> Result<()> {
+    pub fn repair(&mut self, id: PlayerId) -> Result<()> {
         let index = self.robot_index(id)?;
         let condition = &mut self.core.robots[index].condition;
         *condition = RobotCondition {
@@ -425,20 +377,17 @@ impl World {
     }
 
     /// Sets robot `id`'s battery charge, from 0 to 1.
-    pub fn set_battery(&mut self, id: RobotId, charge: f64) -> Result<()> {
+    pub fn set_battery(&mut self, id: PlayerId, charge: f64) -> Result<()> {
         let index = self.robot_index(id)?;
-        if !(charge.is_finite() && (0.0..=1.0).contains(&charge)) {
-            return Err(SimError::BadFault(format!(
-                "battery charge {charge} is outside the accepted range 0 to 1"
-            )));
-        }
+        check_range(charge, 0.0, 1.0)
+            .map_err(|range| SimError::BadFault(format!("battery charge {range}")))?;
         self.core.robots[index].condition.battery = charge;
         Ok(())
     }
 
     /// Brings a new robot of type `robot_type` onto the field at `pose` for `team`, with
     /// the next free number.
-    pub fn add_robot(&mut self, team: Team, robot_type: &str, pose: Pose) -> Result<RobotId> {
+    pub fn add_robot(&mut self, team: Team, robot_type: &str, pose: Pose) -> Result<PlayerId> {
         let count = self
             .core
             .robots
@@ -451,7 +400,7 @@ impl World {
                 max: MAX_TEAM_SIZE,
             });
         }
-        let id = RobotId::new(team, count as u8);
+        let id = PlayerId::new(team, count as u8);
         let half = self.core.config.robot_type(robot_type)?.size / 2.0;
         self.check_placement(&format!("robot {id}"), pose.position(), half)?;
         finite(&format!("heading of robot {id}"), pose.theta)?;
@@ -474,7 +423,7 @@ impl World {
         self.core = snapshot.0.clone();
     }
 
-    fn insert_robot(&mut self, id: RobotId, type_name: &str, pose: Pose) -> Result<()> {
+    fn insert_robot(&mut self, id: PlayerId, type_name: &str, pose: Pose) -> Result<()> {
         let spec = self.core.config.robot_type(type_name)?.clone();
         let config = Arc::clone(&self.core.config);
         let (body, collider) = self.core.physics.add_robot(&spec, pose, &config);
@@ -497,7 +446,7 @@ impl World {
         Ok(())
     }
 
-    fn robot_index(&self, id: RobotId) -> Result<usize> {
+    fn robot_index(&self, id: PlayerId) -> Result<usize> {
         self.core
             .robots
             .binary_search_by(|r| r.id.cmp(&id))
@@ -528,171 +477,4 @@ impl World {
             Err(outside())
         }
     }
-}
-
-impl Physics {
-    fn new(config: &SimConfig) -> Self {
-        let mut parameters = IntegrationParameters {
-            dt: config.physics_dt() as f32,
-            length_unit: LENGTH_UNIT,
-            ..IntegrationParameters::default()
-        };
-        parameters.num_solver_iterations = config.physics.solver_iterations;
-        Self {
-            parameters,
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd_solver: CCDSolver::new(),
-        }
-    }
-
-    // Restitution and friction per pair come from the combine rules: the ball takes the
-    // larger value (its own is zero, so ball-wall uses the wall's and ball-robot the
-    // robot's), robots multiply (robot-wall and robot-robot contacts are nearly dead).
-    fn add_walls(&mut self, field: &FieldGeometry, config: &SimConfig) {
-        let body = self.bodies.insert(RigidBodyBuilder::fixed());
-        for wall in field.walls() {
-            let collider = wall_collider(wall)
-                .restitution(config.ball.wall_restitution as f32)
-                .restitution_combine_rule(CoefficientCombineRule::Multiply)
-                .friction(config.ball.friction as f32)
-                .friction_combine_rule(CoefficientCombineRule::Multiply);
-            self.colliders
-                .insert_with_parent(collider, body, &mut self.bodies);
-        }
-    }
-
-    fn add_ball(&mut self, config: &SimConfig) -> BallBody {
-        let body = self.bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .lock_rotations()
-                .ccd_enabled(true)
-                .can_sleep(false),
-        );
-        let collider = ColliderBuilder::ball(config.ball.radius as f32)
-            .mass(config.ball.mass as f32)
-            .restitution(0.0)
-            .restitution_combine_rule(CoefficientCombineRule::Max)
-            .friction(0.0)
-            .friction_combine_rule(CoefficientCombineRule::Max);
-        let collider = self
-            .colliders
-            .insert_with_parent(collider, body, &mut self.bodies);
-        BallBody { body, collider }
-    }
-
-    fn add_robot(
-        &mut self,
-        spec: &RobotType,
-        pose: Pose,
-        config: &SimConfig,
-    ) -> (RigidBodyHandle, ColliderHandle) {
-        let body = self.bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .translation(to_vector(pose.position()))
-                .rotation(pose.theta as f32)
-                .can_sleep(false),
-        );
-        let half = spec.size as f32 / 2.0;
-        let (restitution, friction) = ball_contact(spec, config);
-        let collider = ColliderBuilder::cuboid(half, half)
-            .mass(spec.mass as f32)
-            .restitution(restitution as f32)
-            .restitution_combine_rule(CoefficientCombineRule::Multiply)
-            .friction(friction as f32)
-            .friction_combine_rule(CoefficientCombineRule::Multiply);
-        let collider = self
-            .colliders
-            .insert_with_parent(collider, body, &mut self.bodies);
-        (body, collider)
-    }
-}
-
-/// A robot's restitution and friction against the ball, from its ball control `c`: the
-/// ball bounces off it with `robot_restitution x (1 - c) / 0.5` and grips it with
-/// `friction x c / 0.5`, so the standard robot (c = 0.5) has the ball's configured values,
-/// a good handler keeps the ball at its front and a poor one knocks it away.
-pub fn ball_contact(spec: &RobotType, config: &SimConfig) -> (f64, f64) {
-    let c = spec.ball_control;
-    (
-        (config.ball.robot_restitution * (1.0 - c) * 2.0).clamp(0.0, 1.0),
-        config.ball.friction * c * 2.0,
-    )
-}
-
-/// The collider of one piece of the field's boundary, before its material is set.
-pub(crate) fn wall_collider(wall: WallShape) -> ColliderBuilder {
-    match wall {
-        WallShape::Box {
-            center,
-            half_extents,
-        } => ColliderBuilder::cuboid(half_extents[0] as f32, half_extents[1] as f32)
-            .translation(to_vector(center)),
-        WallShape::Triangle { corners: [a, b, c] } => {
-            ColliderBuilder::triangle(to_vector(a), to_vector(b), to_vector(c))
-        }
-    }
-}
-
-/// The tyres: each wheel's friction impulse drives the body toward the motion its wheels'
-/// speeds dictate (no sideways slip, forward and turning speed from the two rims), bounded
-/// by Coulomb friction, so a robot grips the floor yet can be shoved by a stronger push.
-fn apply_traction(bodies: &mut RigidBodySet, robot: &RobotBody, gravity: f64, dt: f64) {
-    let body = &mut bodies[robot.body];
-    let theta = f64::from(body.rotation().angle());
-    let (sin, cos) = theta.sin_cos();
-    let [vx, vy] = to_array(body.linvel());
-    let omega = f64::from(body.angvel());
-    let spec = &robot.spec;
-    let (mass, track) = (spec.mass, spec.track_width);
-    let inertia = mass * spec.size * spec.size / 6.0;
-    let forward = vx * cos + vy * sin;
-    let sideways = -vx * sin + vy * cos;
-    let wheels = robot.motors.speeds;
-    // Impulses that would cancel every slip within this substep.
-    let push = mass * ((wheels.left + wheels.right) / 2.0 - forward);
-    let twist = 2.0 * inertia * ((wheels.right - wheels.left) / track - omega) / track;
-    let lateral = -mass * sideways / 2.0;
-    let limit = spec.traction * mass * gravity / 2.0 * dt;
-    let clamp = |longitudinal: f64| {
-        let magnitude = longitudinal.hypot(lateral);
-        let scale = if magnitude > limit {
-            limit / magnitude
-        } else {
-            1.0
-        };
-        (longitudinal * scale, lateral * scale)
-    };
-    let (left, left_lateral) = clamp((push - twist) / 2.0);
-    let (right, right_lateral) = clamp((push + twist) / 2.0);
-    let along = left + right;
-    let across = left_lateral + right_lateral;
-    let impulse = [along * cos - across * sin, along * sin + across * cos];
-    body.apply_impulse(to_vector(impulse), true);
-    body.apply_torque_impulse(((right - left) * track / 2.0) as f32, true);
-}
-
-/// Rolling resistance: the ball loses speed at a constant rate until it stops.
-fn roll_ball(physics: &mut Physics, ball: BallBody, deceleration: f64, dt: f64) {
-    let body = &mut physics.bodies[ball.body];
-    let velocity = body.linvel();
-    let speed = f64::from(velocity.length());
-    if speed > 0.0 {
-        let slower = (speed - deceleration * dt).max(0.0);
-        body.set_linvel(velocity * (slower / speed) as f32, true);
-    }
-}
-
-fn to_vector([x, y]: [f64; 2]) -> Vector {
-    Vector::new(x as f32, y as f32)
-}
-
-fn to_array(v: Vector) -> [f64; 2] {
-    [f64::from(v.x), f64::from(v.y)]
 }

@@ -1,17 +1,17 @@
 //! Reproducibility: a seed fixes every frame bit for bit, and a snapshot resumes a run
 //! exactly as if it had never been taken.
 
-use hymas_sim::{League, Lineup, RobotId, SimConfig, StepOutput, Team, WheelCommand, World};
+use hymas_sim::{League, Lineup, PlayerId, SimConfig, StepOutput, Team, WheelCommand, World};
 
 /// Commands that make robots collide with each other, the walls and the ball.
-fn commands(step: u64) -> Vec<(RobotId, WheelCommand)> {
+fn commands(step: u64) -> Vec<(PlayerId, WheelCommand)> {
     let mut out = Vec::new();
     for team in [Team::Blue, Team::Yellow] {
         for number in 0..3u8 {
             let phase = step as f64 * 0.05 + f64::from(number);
             let left = 1.2 * phase.sin();
             let right = 1.2 * (phase * 1.3).cos();
-            out.push((RobotId::new(team, number), WheelCommand::new(left, right)));
+            out.push((PlayerId::new(team, number), WheelCommand::new(left, right)));
         }
     }
     out

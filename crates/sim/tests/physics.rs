@@ -1,14 +1,14 @@
 //! Physical credibility: rolling, driving, wheel limits, walls and pushing.
 
 use hymas_sim::{
-    Fault, FieldGeometry, League, Lineup, Pose, RobotId, SimConfig, Team, WheelCommand, World,
+    Fault, FieldGeometry, League, Lineup, PlayerId, Pose, SimConfig, Team, WheelCommand, World,
 };
 
-const BLUE0: RobotId = RobotId {
+const BLUE0: PlayerId = PlayerId {
     team: Team::Blue,
     number: 0,
 };
-const BLUE1: RobotId = RobotId {
+const BLUE1: PlayerId = PlayerId {
     team: Team::Blue,
     number: 1,
 };
@@ -305,7 +305,7 @@ fn bad_commands_and_placements_are_errors_that_change_nothing() {
             .to_string()
             .contains("left wheel speed of robot blue:0")
     );
-    let unknown = world.step(&[(RobotId::new(Team::Yellow, 3), WheelCommand::STOP)]);
+    let unknown = world.step(&[(PlayerId::new(Team::Yellow, 3), WheelCommand::STOP)]);
     assert!(unknown.unwrap_err().to_string().contains("yellow:3"));
     let twice = world.step(&[(BLUE0, WheelCommand::STOP), (BLUE0, WheelCommand::STOP)]);
     assert!(twice.is_err());

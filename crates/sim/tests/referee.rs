@@ -1,7 +1,7 @@
 //! The referee in play: goals, posts, touches, a stuck ball and the time limit.
 
 use hymas_sim::{
-    League, Lineup, Pose, RefereeEvent, RobotId, Side, SimConfig, Team, WheelCommand, World,
+    League, Lineup, PlayerId, Pose, RefereeEvent, Side, SimConfig, Team, WheelCommand, World,
 };
 
 fn ball_only_world(config: &SimConfig) -> World {
@@ -84,7 +84,7 @@ fn touches_are_reported_with_the_robot_that_touched() {
         yellow: vec!["standard".into(); 2],
     };
     let mut world = World::new(&config, League::Middle, &lineup, 0).unwrap();
-    let yellow1 = RobotId::new(Team::Yellow, 1);
+    let yellow1 = PlayerId::new(Team::Yellow, 1);
     world
         .place_robot(yellow1, Pose::new(0.3, 0.0, std::f64::consts::PI))
         .unwrap();

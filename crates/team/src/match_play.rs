@@ -968,16 +968,16 @@ impl Match {
                 }
             }
             match agent.id {
-                AgentId::Master => h.assignment.clone_from(&agent.assignment),
+                AgentId::Master => h.assignment = agent.assignment().to_vec(),
                 AgentId::Reasoning(r) if agent.alive => {
                     let old = h.roles.get(&r.0).cloned().flatten();
-                    if old != agent.role {
-                        if old.is_some() && agent.role.is_some() {
+                    if old.as_deref() != agent.role() {
+                        if old.is_some() && agent.role().is_some() {
                             side.report.role_changes += 1;
                         }
-                        h.roles.insert(r.0, agent.role.clone());
+                        h.roles.insert(r.0, agent.role().map(str::to_owned));
                     }
-                    if want_frame && let Some(t) = agent.target {
+                    if want_frame && let Some(t) = agent.target() {
                         h.paths.push(PlannedPath {
                             robot: RobotId::new(team, r.0 as u8),
                             points: vec![[t.x, t.y]],

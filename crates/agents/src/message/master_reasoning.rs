@@ -1,9 +1,9 @@
 //! Master <-> reasoning: roles, heartbeats, faults and the join protocol.
 
+use hymas_geom::Pose;
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
-use crate::geometry::Pose;
+use super::wire::Wire;
 use crate::id::RobotId;
 
 /// From the master to reasoning agents.
@@ -62,24 +62,12 @@ pub enum ReasoningToMaster {
     },
 }
 
-/// Master to reasoning, as bytes.
-pub fn encode_to_reasoning(message: &MasterToReasoning) -> Vec<u8> {
-    super::encode_json(message)
+impl Wire for MasterToReasoning {
+    const WHAT: &'static str = "master-to-reasoning message";
 }
 
-/// Master to reasoning, from bytes.
-pub fn decode_to_reasoning(bytes: &[u8]) -> Result<MasterToReasoning> {
-    super::decode_json(bytes, "master-to-reasoning message")
-}
-
-/// Reasoning to master, as bytes.
-pub fn encode_to_master(message: &ReasoningToMaster) -> Vec<u8> {
-    super::encode_json(message)
-}
-
-/// Reasoning to master, from bytes.
-pub fn decode_to_master(bytes: &[u8]) -> Result<ReasoningToMaster> {
-    super::decode_json(bytes, "reasoning-to-master message")
+impl Wire for ReasoningToMaster {
+    const WHAT: &'static str = "reasoning-to-master message";
 }
 
 #[cfg(test)]
@@ -93,11 +81,11 @@ mod tests {
             health: 1.0,
             pose: Pose::new(0.0, 1.0, 0.0),
         };
-        assert_eq!(decode_to_master(&encode_to_master(&m)).unwrap(), m);
+        assert_eq!(ReasoningToMaster::decode(&m.encode()).unwrap(), m);
         let r = MasterToReasoning::Refused {
             reason: "no".into(),
         };
-        assert_eq!(decode_to_reasoning(&encode_to_reasoning(&r)).unwrap(), r);
+        assert_eq!(MasterToReasoning::decode(&r.encode()).unwrap(), r);
     }
 
     #[test]
@@ -108,6 +96,6 @@ mod tests {
             role: None,
             stage: 0,
         };
-        assert!(decode_to_master(&encode_to_master(&m)).is_err());
+        assert!(ReasoningToMaster::decode(&m.encode()).is_err());
     }
 }

@@ -1,21 +1,22 @@
 //! Typed messages, one module per direction (after dora's message crate), and the envelope
-//! every message travels in. Each direction has one `encode`/`decode` pair so its wire format
-//! can change in one place; the envelope has its own pair for a network transport.
+//! every message travels in. Every message type and the envelope (for a network transport)
+//! have one [`Wire`] `encode`/`decode` pair, so a wire format can change in one place.
 
 pub mod master_reasoning;
 pub mod reasoning_actuator;
 pub mod reasoning_reasoning;
+mod wire;
 
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
 use crate::id::{AgentId, Recipient};
 
 pub use master_reasoning::{MasterToReasoning, ReasoningToMaster};
 pub use reasoning_actuator::{ActuatorToReasoning, MotionCommand, ReasoningToActuator};
 pub use reasoning_reasoning::{Claim, Intention, ReasoningToReasoning};
+pub use wire::Wire;
 
 /// Any message of the architecture, tagged by direction.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,44 +57,21 @@ impl Envelope {
     pub fn order_key(&self) -> (u64, AgentId, u64) {
         (self.sent_cycle, self.from, self.sequence)
     }
+}
 
-    /// The envelope as bytes (JSON today).
-    pub fn encode(&self) -> Vec<u8> {
-        serde_json::to_vec(self).unwrap_or_default()
-    }
-
-    /// An envelope from bytes made by [`Envelope::encode`].
-    pub fn decode(bytes: &[u8]) -> Result<Self> {
-        serde_json::from_slice(bytes).map_err(|e| Error::Decode {
-            what: "envelope",
-            reason: e.to_string(),
-        })
-    }
+impl Wire for Envelope {
+    const WHAT: &'static str = "envelope";
 }
 
 /// An envelope shared by its recipients and the trace.
 pub type SharedEnvelope = Arc<Envelope>;
 
-/// JSON encoding shared by the per-direction pairs.
-pub(crate) fn encode_json<T: Serialize>(value: &T) -> Vec<u8> {
-    serde_json::to_vec(value).unwrap_or_default()
-}
-
-/// JSON decoding shared by the per-direction pairs; `what` names the message type.
-pub(crate) fn decode_json<T: for<'de> Deserialize<'de>>(
-    bytes: &[u8],
-    what: &'static str,
-) -> Result<T> {
-    serde_json::from_slice(bytes).map_err(|e| Error::Decode {
-        what,
-        reason: e.to_string(),
-    })
-}
-
 #[cfg(test)]
 mod tests {
+    use hymas_geom::Pose;
+
     use super::*;
-    use crate::geometry::Pose;
+    use crate::error::Error;
     use crate::id::{AgentKind, RobotId};
 
     #[test]

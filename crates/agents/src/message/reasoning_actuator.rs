@@ -1,9 +1,10 @@
 //! Reasoning <-> actuator: motion commands down, actuator status up.
 
+use hymas_geom::Pose;
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
-use crate::geometry::{Pose, WheelSpeeds};
+use super::wire::Wire;
+use crate::wheels::WheelSpeeds;
 
 /// What the actuator is to do until told otherwise.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -49,24 +50,12 @@ pub enum ActuatorToReasoning {
     },
 }
 
-/// Reasoning to actuator, as bytes.
-pub fn encode_to_actuator(message: &ReasoningToActuator) -> Vec<u8> {
-    super::encode_json(message)
+impl Wire for ReasoningToActuator {
+    const WHAT: &'static str = "reasoning-to-actuator message";
 }
 
-/// Reasoning to actuator, from bytes.
-pub fn decode_to_actuator(bytes: &[u8]) -> Result<ReasoningToActuator> {
-    super::decode_json(bytes, "reasoning-to-actuator message")
-}
-
-/// Actuator to reasoning, as bytes.
-pub fn encode_to_reasoning(message: &ActuatorToReasoning) -> Vec<u8> {
-    super::encode_json(message)
-}
-
-/// Actuator to reasoning, from bytes.
-pub fn decode_to_reasoning(bytes: &[u8]) -> Result<ActuatorToReasoning> {
-    super::decode_json(bytes, "actuator-to-reasoning message")
+impl Wire for ActuatorToReasoning {
+    const WHAT: &'static str = "actuator-to-reasoning message";
 }
 
 #[cfg(test)]
@@ -79,11 +68,11 @@ mod tests {
             v: 0.5,
             omega: -1.0,
         });
-        assert_eq!(decode_to_actuator(&encode_to_actuator(&c)).unwrap(), c);
+        assert_eq!(ReasoningToActuator::decode(&c.encode()).unwrap(), c);
         let s = ActuatorToReasoning::Status {
             wheels: WheelSpeeds::ZERO,
             reflex: Some("stop_before_wall".into()),
         };
-        assert_eq!(decode_to_reasoning(&encode_to_reasoning(&s)).unwrap(), s);
+        assert_eq!(ActuatorToReasoning::decode(&s.encode()).unwrap(), s);
     }
 }

@@ -1,9 +1,9 @@
 //! Reasoning <-> reasoning: shared intentions and the collision negotiation.
 
+use hymas_geom::{Point, Pose};
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
-use crate::geometry::{Point, Pose};
+use super::wire::Wire;
 use crate::id::RobotId;
 
 /// What a robot claims in a negotiation: the higher `priority` has the way, then the higher
@@ -70,14 +70,8 @@ pub enum ReasoningToReasoning {
     },
 }
 
-/// Reasoning to reasoning, as bytes.
-pub fn encode(message: &ReasoningToReasoning) -> Vec<u8> {
-    super::encode_json(message)
-}
-
-/// Reasoning to reasoning, from bytes.
-pub fn decode(bytes: &[u8]) -> Result<ReasoningToReasoning> {
-    super::decode_json(bytes, "reasoning-to-reasoning message")
+impl Wire for ReasoningToReasoning {
+    const WHAT: &'static str = "reasoning-to-reasoning message";
 }
 
 #[cfg(test)]
@@ -103,6 +97,6 @@ mod tests {
                 benefit: 0.5,
             },
         };
-        assert_eq!(decode(&encode(&m)).unwrap(), m);
+        assert_eq!(ReasoningToReasoning::decode(&m.encode()).unwrap(), m);
     }
 }

@@ -173,7 +173,7 @@ pub fn lossy(loss: f64, seed: u64) -> Box<dyn Transport> {
 pub fn holder(record: &CycleRecord, task: &str) -> Option<RobotId> {
     let master = record.agent(hymas_agents::AgentId::Master)?;
     master
-        .assignment
+        .assignment()
         .iter()
         .find(|(_, t)| t == task)
         .map(|(r, _)| *r)

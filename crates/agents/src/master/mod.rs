@@ -2,106 +2,30 @@
 //! rational rules), role assignment through `hymas-roles`, heartbeat monitoring and the
 //! join protocol.
 
+mod benefit;
+mod config;
+mod join;
+mod knowledge;
+
+pub use benefit::{BenefitModel, RobotView};
+pub use config::MasterConfig;
+pub use knowledge::TeamKnowledge;
+
+use join::{JoinRequest, ability_matrices, qualification_shortfalls};
+
 use std::collections::BTreeMap;
 
-use hymas_roles::{AbilitySet, Matrix, Problem, Robot, RoleAssigner, Task};
-use serde::{Deserialize, Serialize};
+use hymas_geom::Pose;
+use hymas_roles::{Matrix, Problem, Robot, RoleAssigner, Task};
 
-use crate::agent::{Agent, Context};
-use crate::error::{Result, check_range};
-use crate::geometry::Pose;
+use crate::agent::Agent;
+use crate::check::in_range;
+use crate::context::Context;
+use crate::error::Result;
 use crate::id::{AgentId, AgentKind, Recipient, RobotId};
 use crate::message::{Envelope, MasterToReasoning, Message, ReasoningToMaster};
-use crate::rules::{Action, Facts, RuleBook};
-use crate::trace::AgentRecord;
-
-/// Static knowledge: the ability set, every task the team knows (with requirement matrices
-/// and priority tiers) and the robots known from the start with their ability matrices A_r
-/// (one per task, in task order).
-#[derive(Debug, Clone)]
-pub struct TeamKnowledge {
-    /// The ability set C.
-    pub abilities: AbilitySet,
-    /// The tasks (roles).
-    pub tasks: Vec<Task>,
-    /// Founding members: robot and A_r per task.
-    pub members: Vec<(RobotId, Vec<Matrix>)>,
-}
-
-/// Master parameters.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct MasterConfig {
-    /// A robot unheard for longer than this (seconds) is lost (`> 0`).
-    pub heartbeat_timeout: f64,
-    /// Reassign every this many cycles, besides on events (0: on events only).
-    pub reassign_every: u32,
-    /// The assigner's switching bonus (hysteresis), in benefit units (`>= 0`).
-    pub switching_bonus: f64,
-    /// Re-broadcast the roles every this many cycles even if unchanged (0: only on change),
-    /// so a robot that missed a message catches up.
-    pub announce_every: u32,
-    /// The most robots the team admits.
-    pub max_team: usize,
-}
-
-impl Default for MasterConfig {
-    fn default() -> Self {
-        Self {
-            heartbeat_timeout: 0.5,
-            reassign_every: 1,
-            switching_bonus: 0.2,
-            announce_every: 30,
-            max_team: 11,
-        }
-    }
-}
-
-impl MasterConfig {
-    /// Checks every parameter's range.
-    pub fn check(&self) -> Result<()> {
-        check_range(
-            "heartbeat_timeout",
-            self.heartbeat_timeout,
-            1e-6,
-            1e6,
-            "seconds > 0",
-        )?;
-        check_range(
-            "switching_bonus",
-            self.switching_bonus,
-            0.0,
-            1e12,
-            "a finite number >= 0",
-        )?;
-        Ok(())
-    }
-}
-
-/// What the master knows of a robot when it evaluates cost and reward.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct RobotView {
-    /// The robot.
-    pub id: RobotId,
-    /// Its last reported pose.
-    pub pose: Pose,
-    /// Its last reported health in [0, 1].
-    pub health: f64,
-}
-
-/// f(rewd) and f(cost) of eq. (5) for the team's robots; a team plugs its own in.
-pub trait BenefitModel: Send {
-    /// What `robot` earns by doing `task`; finite.
-    fn reward(&self, robot: &RobotView, task: &Task) -> f64;
-    /// What it costs `robot` to do `task`; finite.
-    fn cost(&self, robot: &RobotView, task: &Task) -> f64;
-}
-
-/// Supplies the team's own facts to the rules, each cycle.
-pub trait FactSource: Send {
-    /// Updates `facts` at time `time` (seconds).
-    fn update(&mut self, time: f64, facts: &mut Facts);
-}
+use crate::rules::{Action, FactSource, Facts, RuleBook};
+use crate::trace::{KindRecord, MasterRecord};
 
 #[derive(Debug, Clone)]
 struct Member {
@@ -110,13 +34,6 @@ struct Member {
     last_heard: f64,
     lost: Option<String>,
     faulted: bool,
-}
-
-struct JoinRequest {
-    robot: RobotId,
-    abilities: Vec<(String, Vec<Vec<f64>>)>,
-    health: f64,
-    pose: Pose,
 }
 
 /// The master agent.
@@ -341,107 +258,19 @@ impl MasterAgent {
     }
 
     fn handle_join(&mut self, request: JoinRequest, ctx: &mut Context<'_>) {
+        if self.members.contains_key(&request.robot) {
+            return self.rejoin(&request, ctx);
+        }
         let JoinRequest {
             robot,
-            abilities,
             health,
             pose,
+            ..
         } = request;
-        if let Some(m) = self.members.get_mut(&robot) {
-            // A member asking again (after a fault, say) is back.
-            m.last_heard = ctx.time();
-            m.view.pose = pose;
-            m.view.health = health;
-            if m.lost.take().is_some() {
-                m.faulted = false;
-                ctx.decide(format!("{robot} rejoins"));
-                self.rebuild_or_report(ctx);
-                self.reassign(ctx);
-            }
-            let role = self.role_of(robot);
-            Self::reply(ctx, robot, MasterToReasoning::Admitted { role });
-            return;
-        }
-        let alive = self.members.values().filter(|m| m.lost.is_none()).count();
-        if alive >= self.config.max_team {
-            return Self::refuse(ctx, robot, format!("the team is full ({alive} robots)"));
-        }
-        if !((0.0..=1.0).contains(&health) && pose.is_finite()) {
-            return Self::refuse(ctx, robot, format!("health {health} or pose is not valid"));
-        }
-        let mut matrices = Vec::with_capacity(self.knowledge.tasks.len());
-        for task in &self.knowledge.tasks {
-            let Some((_, rows)) = abilities.iter().find(|(name, _)| name == task.name()) else {
-                let reason = format!("no ability matrix for task \"{}\"", task.name());
-                return Self::refuse(ctx, robot, reason);
-            };
-            match Matrix::from_rows(rows, &format!("abilities for task \"{}\"", task.name())) {
-                Ok(m) => matrices.push(m),
-                Err(e) => return Self::refuse(ctx, robot, e.to_string()),
-            }
-        }
-        let mut trial = self.problem.clone();
-        if let Err(e) = trial.add_robot(self.robot_for(robot, &matrices)) {
-            return Self::refuse(ctx, robot, e.to_string());
-        }
-        let new_index = trial.robots().len() - 1;
-        let strategy = self.strategy().to_owned();
-        let mut shortfalls = Vec::new();
-        for (t, task) in trial.tasks().iter().enumerate() {
-            let have = trial.robots()[new_index].abilities(t);
-            match trial
-                .qualification()
-                .check(trial.abilities(), task.requirements(), have)
-            {
-                None => shortfalls.clear(),
-                Some(s) => {
-                    let ability = s.ability.map_or("the weighted sum".to_owned(), |a| {
-                        trial.abilities().names()[a].clone()
-                    });
-                    shortfalls.push(format!(
-                        "{}: stage {} needs {ability} {}, has {}",
-                        task.name(),
-                        s.stage,
-                        s.required,
-                        s.available
-                    ));
-                }
-            }
-            if shortfalls.is_empty() {
-                break;
-            }
-        }
-        if !shortfalls.is_empty() {
-            let reason = format!(
-                "not qualified for any task of strategy \"{strategy}\" ({})",
-                shortfalls.join("; ")
-            );
-            return Self::refuse(ctx, robot, reason);
-        }
-        let mut views = self.views.clone();
-        views.clear();
-        views.extend(self.problem_robots.iter().map(|id| self.members[id].view));
-        views.push(RobotView {
-            id: robot,
-            pose,
-            health,
-        });
-        let mut assigner = self.assigner.clone();
-        let assignment = match self
-            .evaluate(&trial, &views)
-            .and_then(|e| assigner.reassign(&trial, &e))
-        {
-            Ok(a) => a,
-            Err(e) => return Self::refuse(ctx, robot, e.to_string()),
+        let (matrices, role) = match self.trial_admission(&request) {
+            Ok(admission) => admission,
+            Err(reason) => return Self::refuse(ctx, robot, reason),
         };
-        let Some(task) = assignment.task_of(new_index) else {
-            let reason = format!(
-                "not needed: every task of strategy \"{strategy}\" is held by a robot with at \
-                 least as much benefit"
-            );
-            return Self::refuse(ctx, robot, reason);
-        };
-        let role = trial.tasks()[task].name().to_owned();
         ctx.decide(format!("{robot} admitted as {role}"));
         self.members.insert(
             robot,
@@ -461,6 +290,83 @@ impl MasterAgent {
         self.reassign(ctx);
         let role = self.role_of(robot).or(Some(role));
         Self::reply(ctx, robot, MasterToReasoning::Admitted { role });
+    }
+
+    /// A member asking again (after a fault, say) is back.
+    fn rejoin(&mut self, request: &JoinRequest, ctx: &mut Context<'_>) {
+        let robot = request.robot;
+        let Some(m) = self.members.get_mut(&robot) else {
+            return;
+        };
+        m.last_heard = ctx.time();
+        m.view.pose = request.pose;
+        m.view.health = request.health;
+        if m.lost.take().is_some() {
+            m.faulted = false;
+            ctx.decide(format!("{robot} rejoins"));
+            self.rebuild_or_report(ctx);
+            self.reassign(ctx);
+        }
+        let role = self.role_of(robot);
+        Self::reply(ctx, robot, MasterToReasoning::Admitted { role });
+    }
+
+    /// A newcomer's ability matrices and the role a trial assignment with it gives it, or
+    /// why it is refused: the team is full, its report is not valid, it qualifies for no
+    /// task of the strategy, or every task is held by a robot with at least its benefit.
+    fn trial_admission(
+        &self,
+        request: &JoinRequest,
+    ) -> std::result::Result<(Vec<Matrix>, String), String> {
+        let JoinRequest {
+            robot,
+            ref abilities,
+            health,
+            pose,
+        } = *request;
+        let alive = self.members.values().filter(|m| m.lost.is_none()).count();
+        if alive >= self.config.max_team {
+            return Err(format!("the team is full ({alive} robots)"));
+        }
+        if !(in_range(health, 0.0, 1.0) && pose.is_finite()) {
+            return Err(format!("health {health} or pose is not valid"));
+        }
+        let matrices = ability_matrices(&self.knowledge.tasks, abilities)?;
+        let mut trial = self.problem.clone();
+        trial
+            .add_robot(self.robot_for(robot, &matrices))
+            .map_err(|e| e.to_string())?;
+        let new_index = trial.robots().len() - 1;
+        let strategy = self.strategy().to_owned();
+        let shortfalls = qualification_shortfalls(&trial, new_index);
+        if !shortfalls.is_empty() {
+            return Err(format!(
+                "not qualified for any task of strategy \"{strategy}\" ({})",
+                shortfalls.join("; ")
+            ));
+        }
+        let mut views: Vec<RobotView> = self
+            .problem_robots
+            .iter()
+            .map(|id| self.members[id].view)
+            .collect();
+        views.push(RobotView {
+            id: robot,
+            pose,
+            health,
+        });
+        let mut assigner = self.assigner.clone();
+        let assignment = self
+            .evaluate(&trial, &views)
+            .and_then(|e| assigner.reassign(&trial, &e))
+            .map_err(|e| e.to_string())?;
+        let Some(task) = assignment.task_of(new_index) else {
+            return Err(format!(
+                "not needed: every task of strategy \"{strategy}\" is held by a robot with at \
+                 least as much benefit"
+            ));
+        };
+        Ok((matrices, trial.tasks()[task].name().to_owned()))
     }
 
     fn role_of(&self, robot: RobotId) -> Option<String> {
@@ -611,14 +517,16 @@ impl Agent for MasterAgent {
         }
     }
 
-    fn record(&self, record: &mut AgentRecord) {
-        record.strategy = Some(self.strategy().to_owned());
-        record.assignment.clone_from(&self.roles);
-        record.lost.extend(
-            self.members
+    fn record(&self) -> KindRecord {
+        KindRecord::Master(MasterRecord {
+            strategy: self.strategy().to_owned(),
+            assignment: self.roles.clone(),
+            lost: self
+                .members
                 .iter()
                 .filter(|(_, m)| m.lost.is_some())
-                .map(|(id, _)| *id),
-        );
+                .map(|(id, _)| *id)
+                .collect(),
+        })
     }
 }
