@@ -3,7 +3,6 @@
 use hymas_geom::Pose;
 use serde::{Deserialize, Serialize};
 
-use super::wire::Wire;
 use crate::id::RobotId;
 
 /// From the master to reasoning agents.
@@ -62,17 +61,10 @@ pub enum ReasoningToMaster {
     },
 }
 
-impl Wire for MasterToReasoning {
-    const WHAT: &'static str = "master-to-reasoning message";
-}
-
-impl Wire for ReasoningToMaster {
-    const WHAT: &'static str = "reasoning-to-master message";
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::message::Wire;
 
     #[test]
     fn join_request_round_trips() {

@@ -59,8 +59,15 @@ impl Envelope {
     }
 }
 
-impl Wire for Envelope {
-    const WHAT: &'static str = "envelope";
+// Every message type, and the envelope, in the default (JSON) wire format, named for
+// decoding errors.
+wire::named! {
+    MasterToReasoning => "master-to-reasoning message",
+    ReasoningToMaster => "reasoning-to-master message",
+    ReasoningToReasoning => "reasoning-to-reasoning message",
+    ReasoningToActuator => "reasoning-to-actuator message",
+    ActuatorToReasoning => "actuator-to-reasoning message",
+    Envelope => "envelope",
 }
 
 /// An envelope shared by its recipients and the trace.

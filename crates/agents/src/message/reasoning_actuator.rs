@@ -3,7 +3,6 @@
 use hymas_geom::Pose;
 use serde::{Deserialize, Serialize};
 
-use super::wire::Wire;
 use crate::wheels::WheelSpeeds;
 
 /// What the actuator is to do until told otherwise.
@@ -50,17 +49,10 @@ pub enum ActuatorToReasoning {
     },
 }
 
-impl Wire for ReasoningToActuator {
-    const WHAT: &'static str = "reasoning-to-actuator message";
-}
-
-impl Wire for ActuatorToReasoning {
-    const WHAT: &'static str = "actuator-to-reasoning message";
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::message::Wire;
 
     #[test]
     fn commands_and_status_round_trip() {

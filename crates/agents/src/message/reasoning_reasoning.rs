@@ -3,7 +3,6 @@
 use hymas_geom::{Point, Pose};
 use serde::{Deserialize, Serialize};
 
-use super::wire::Wire;
 use crate::id::RobotId;
 
 /// What a robot claims in a negotiation: the higher `priority` has the way, then the higher
@@ -70,13 +69,10 @@ pub enum ReasoningToReasoning {
     },
 }
 
-impl Wire for ReasoningToReasoning {
-    const WHAT: &'static str = "reasoning-to-reasoning message";
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::message::Wire;
 
     #[test]
     fn yielder_is_lower_priority_then_lower_benefit_then_higher_number() {

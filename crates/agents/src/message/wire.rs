@@ -24,3 +24,15 @@ pub trait Wire: Serialize + DeserializeOwned {
         })
     }
 }
+
+/// Implements [`Wire`] with the default format for each `type => "name"`; the caller has
+/// `Wire` in scope.
+macro_rules! named {
+    ($($message:ty => $what:literal),* $(,)?) => {
+        $(impl Wire for $message {
+            const WHAT: &'static str = $what;
+        })*
+    };
+}
+
+pub(super) use named;
