@@ -84,6 +84,7 @@ pub enum KindRecord {
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct MasterRecord {
     /// The strategy in force.
+    #[serde(skip_serializing_if = "String::is_empty")]
     pub strategy: String,
     /// The role of every assigned robot.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -218,5 +219,31 @@ impl AgentRecord {
     /// Master: robots currently considered lost (empty for other agents).
     pub fn lost(&self) -> &[RobotId] {
         self.master().map_or(&[], |master| &master.lost)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_agent_record_serialises_flat_with_its_kind_and_without_empty_fields() {
+        let mut record = AgentRecord::new(AgentId::Reasoning(RobotId(2)), true);
+        record.kind = KindRecord::Reasoning(ReasoningRecord {
+            role: Some("keeper".into()),
+            stage: 1,
+            ..ReasoningRecord::default()
+        });
+        assert_eq!(
+            serde_json::to_string(&record).unwrap(),
+            r#"{"id":{"reasoning":2},"alive":true,"received":0,"kind":"reasoning","role":"keeper","stage":1}"#
+        );
+        assert_eq!(record.role(), Some("keeper"));
+        assert_eq!(record.assignment(), &[]);
+        let master = AgentRecord::new(AgentId::Master, false);
+        assert_eq!(
+            serde_json::to_string(&master).unwrap(),
+            r#"{"id":"master","alive":false,"received":0,"kind":"master"}"#
+        );
     }
 }
