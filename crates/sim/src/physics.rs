@@ -31,7 +31,7 @@ pub(crate) struct Physics {
     broad_phase: BroadPhaseBvh,
     narrow_phase: NarrowPhase,
     pub(crate) bodies: RigidBodySet,
-    pub(crate) colliders: ColliderSet,
+    colliders: ColliderSet,
     impulse_joints: ImpulseJointSet,
     multibody_joints: MultibodyJointSet,
     soft_bodies: SoftBodySet,

@@ -11,8 +11,6 @@ pub use benefit::{BenefitModel, RobotView};
 pub use config::MasterConfig;
 pub use knowledge::TeamKnowledge;
 
-use join::{JoinRequest, ability_matrices, qualification_shortfalls};
-
 use std::collections::BTreeMap;
 
 use hymas_geom::Pose;
@@ -26,6 +24,7 @@ use crate::id::{AgentId, AgentKind, Recipient, RobotId};
 use crate::message::{Envelope, MasterToReasoning, Message, ReasoningToMaster};
 use crate::rules::{Action, FactSource, Facts, RuleBook};
 use crate::trace::{KindRecord, MasterRecord};
+use join::{JoinRequest, ability_matrices, qualification_shortfalls};
 
 #[derive(Debug, Clone)]
 struct Member {

@@ -11,8 +11,6 @@ pub use config::ReasoningConfig;
 pub use membership::Membership;
 pub use motion::{closest_approach, plan_velocity};
 
-use negotiation::Negotiation;
-
 use hymas_geom::Pose;
 
 use crate::agent::Agent;
@@ -26,6 +24,7 @@ use crate::message::{
     ReasoningToActuator, ReasoningToMaster, ReasoningToReasoning,
 };
 use crate::trace::{KindRecord, ReasoningRecord};
+use negotiation::Negotiation;
 
 /// A robot's reasoning agent.
 pub struct ReasoningAgent {
