@@ -1,9 +1,8 @@
 //! Reasoning <-> reasoning: shared intentions and the collision negotiation.
 
+use hymas_geom::{Point, Pose};
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
-use crate::geometry::{Point, Pose};
 use crate::id::RobotId;
 
 /// What a robot claims in a negotiation: the higher `priority` has the way, then the higher
@@ -70,19 +69,10 @@ pub enum ReasoningToReasoning {
     },
 }
 
-/// Reasoning to reasoning, as bytes.
-pub fn encode(message: &ReasoningToReasoning) -> Vec<u8> {
-    super::encode_json(message)
-}
-
-/// Reasoning to reasoning, from bytes.
-pub fn decode(bytes: &[u8]) -> Result<ReasoningToReasoning> {
-    super::decode_json(bytes, "reasoning-to-reasoning message")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::message::Wire;
 
     #[test]
     fn yielder_is_lower_priority_then_lower_benefit_then_higher_number() {
@@ -103,6 +93,6 @@ mod tests {
                 benefit: 0.5,
             },
         };
-        assert_eq!(decode(&encode(&m)).unwrap(), m);
+        assert_eq!(ReasoningToReasoning::decode(&m.encode()).unwrap(), m);
     }
 }

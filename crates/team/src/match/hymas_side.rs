@@ -253,13 +253,13 @@ impl RoleWatch {
         match agent.id {
             AgentId::Master => {
                 self.assignment = agent
-                    .assignment
+                    .assignment()
                     .iter()
                     .map(|(r, name)| Ok((r.0 as u8, name.parse::<Role>()?)))
                     .collect::<Result<_>>()?;
             }
             AgentId::Reasoning(r) if agent.alive => {
-                let role = agent.role.as_deref().map(str::parse::<Role>).transpose()?;
+                let role = agent.role().map(str::parse::<Role>).transpose()?;
                 let number = r.0 as u8;
                 let old = self.roles.get(&number).copied().flatten();
                 if old != role {
@@ -268,7 +268,7 @@ impl RoleWatch {
                     }
                     self.roles.insert(number, role);
                 }
-                if want_frame && let Some(t) = agent.target {
+                if want_frame && let Some(t) = agent.target() {
                     output.paths.push(PlannedPath {
                         robot: player_id(self.team, r),
                         points: vec![[t.x, t.y]],
