@@ -3,7 +3,8 @@
 use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
-use hymas_sim::{Lineup, RefereeEvent, RobotId, WheelCommand, World, WorldState};
+use hymas_geom::norm;
+use hymas_sim::{Lineup, PlayerId, RefereeEvent, WheelCommand, World, WorldState};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -59,8 +60,8 @@ pub fn run(command: SimCommand, config: &Config) -> anyhow::Result<ExitCode> {
     let period = (POLICY_PERIOD * config.sim.physics.control_hz)
         .round()
         .max(1.0) as u64;
-    let ids: Vec<RobotId> = world.state().robots.iter().map(|r| r.id).collect();
-    let mut commands: Vec<(RobotId, WheelCommand)> = Vec::new();
+    let ids: Vec<PlayerId> = world.state().robots.iter().map(|r| r.id).collect();
+    let mut commands: Vec<(PlayerId, WheelCommand)> = Vec::new();
     let mut events = Vec::new();
     let mut dropped = 0;
     let mut state = world.state();
@@ -116,7 +117,7 @@ fn print_table(report: &RunReport<'_>) {
             robot.pose.x,
             robot.pose.y,
             robot.pose.theta,
-            robot.velocity[0].hypot(robot.velocity[1])
+            norm(robot.velocity)
         );
     }
     println!("{} referee events", report.events.len());

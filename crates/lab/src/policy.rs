@@ -1,5 +1,6 @@
 //! Shooting policies: how the attacker picks theta_s at Step 1 from what it sees.
 
+use hymas_geom::distance;
 use hymas_sim::{Pose, Side};
 use hymas_team::{BallPath, DriveLimits, time_to_reach};
 use rand::RngExt;
@@ -116,7 +117,7 @@ impl GapPolicy {
         let Some(arrival) = path.time_to_x(self.goal_line) else {
             return f64::NEG_INFINITY;
         };
-        let distance_to_goal = |p: [f64; 2]| (p[0] - self.goal[0]).hypot(p[1] - self.goal[1]);
+        let distance_to_goal = |p: [f64; 2]| distance(p, self.goal);
         let step = 1.0 / 120.0;
         let mut trigger_time = 0.0;
         while trigger_time < arrival
@@ -129,7 +130,7 @@ impl GapPolicy {
         let mut t = 0.0;
         while t <= arrival {
             let point = path.position_at(t);
-            let gap = (point[0] - pose.x).hypot(point[1] - pose.y);
+            let gap = distance(point, pose.position());
             if gap <= self.reach {
                 return -1.0;
             }

@@ -7,6 +7,7 @@
 
 use std::f64::consts::PI;
 
+use hymas_geom::distance;
 use hymas_sim::{FieldGeometry, Pose, RobotType, Side};
 use hymas_team::heading_to;
 pub use hymas_team::{ShotFeatures, goal_mouth, shot_heading};
@@ -225,7 +226,7 @@ fn draw_defenders(
 ) -> Result<[[f64; 2]; 2]> {
     let goal = field.goal_center(Side::Right);
     let axis = heading_to(ball, goal);
-    let ball_to_goal = (goal[0] - ball[0]).hypot(goal[1] - ball[1]);
+    let ball_to_goal = distance(goal, ball);
     let far = ball_to_goal - config.defender_goal_clearance;
     let mut placed: Vec<(f64, [f64; 2])> = Vec::with_capacity(2);
     for _ in 0..TRIES {
@@ -243,7 +244,7 @@ fn draw_defenders(
         let clear_of_goal = p[0] <= field.length / 2.0 - half - 0.01;
         let apart = placed
             .iter()
-            .all(|(_, q)| (p[0] - q[0]).hypot(p[1] - q[1]) >= config.defender_separation);
+            .all(|(_, q)| distance(p, *q) >= config.defender_separation);
         let clear_of_ball = from_ball >= config.defender_min_distance;
         if field.contains(p, half + 0.01) && clear_of_goal && clear_of_ball && apart {
             placed.push((angle, p));

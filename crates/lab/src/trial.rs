@@ -12,8 +12,9 @@
 //! out. Robots steer by the camera (noisy, sometimes missing frames); the referee judges
 //! by the true state.
 
+use hymas_geom::{distance, norm};
 use hymas_sim::{
-    League, Lineup, Pose, RefereeEvent, RobotId, RobotType, Side, SimConfig, Team, VisionFrame,
+    League, Lineup, PlayerId, Pose, RefereeEvent, RobotType, Side, SimConfig, Team, VisionFrame,
     WheelCommand, World, WorldState,
 };
 use hymas_team::{BallTracker, DriveLimits, heading_to, intercept_point};
@@ -24,16 +25,16 @@ use crate::error::{LabError, Result};
 use crate::scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
 use crate::streams::{Purpose, Split, stream};
 
-const ATTACKER: RobotId = RobotId {
+const ATTACKER: PlayerId = PlayerId {
     team: Team::Blue,
     number: 0,
 };
-const DEFENDERS: [RobotId; 2] = [
-    RobotId {
+const DEFENDERS: [PlayerId; 2] = [
+    PlayerId {
         team: Team::Yellow,
         number: 0,
     },
-    RobotId {
+    PlayerId {
         team: Team::Yellow,
         number: 1,
     },
@@ -316,7 +317,7 @@ impl ShootArena {
     }
 
     fn view(&self, frame: &VisionFrame, radius: f64) -> ShotView {
-        let seen = |id: RobotId| {
+        let seen = |id: PlayerId| {
             frame
                 .robots
                 .iter()
@@ -370,7 +371,7 @@ fn measure_shot_speed(sim: &SimConfig, shoot: &ShootConfig) -> Result<f64> {
             *steps += 1;
             if *steps == 3 {
                 let v = output.state.ball.velocity;
-                return Ok(v[0].hypot(v[1]));
+                return Ok(norm(v));
             }
         }
     }
@@ -456,14 +457,14 @@ impl Run<'_> {
                 // Turned back by a post or a wall: it can no longer go in.
                 return Ok((Reason::Missed, elapsed));
             }
-            let speed = state.ball.velocity[0].hypot(state.ball.velocity[1]);
+            let speed = norm(state.ball.velocity);
             if elapsed >= STOP_GRACE && speed < shoot.stop_speed {
                 return Ok((Reason::Stopped, elapsed));
             }
             if elapsed >= shoot.time_limit {
                 return Ok((Reason::TimeUp, elapsed));
             }
-            let to_goal = (goal[0] - ball[0]).hypot(goal[1] - ball[1]);
+            let to_goal = distance(goal, ball);
             if self.step3.is_none() && to_goal <= shoot.trigger_distance {
                 self.step3 = Some(ShotFeatures::measure(
                     &field,
@@ -487,7 +488,7 @@ impl Run<'_> {
         field: &hymas_sim::FieldGeometry,
         deceleration: f64,
         reach: f64,
-    ) -> Vec<(RobotId, WheelCommand)> {
+    ) -> Vec<(PlayerId, WheelCommand)> {
         let attacker = if self.kicked {
             WheelCommand::STOP
         } else {
@@ -527,7 +528,7 @@ impl Run<'_> {
         commands
     }
 
-    fn seen_pose(&self, id: RobotId) -> Pose {
+    fn seen_pose(&self, id: PlayerId) -> Pose {
         self.seen
             .robots
             .iter()

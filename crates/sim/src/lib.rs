@@ -49,7 +49,6 @@ pub use field::{FieldGeometry, League, MarkedArea, Side, WallShape};
 pub use hymas_geom::{Pose, wrap_angle};
 pub use lineup::{Lineup, MAX_TEAM_SIZE, kickoff_pose};
 pub use physics::ball_contact;
-pub use player::PlayerId as RobotId; // TEMP(merge): the lead removes this alias after converting the other crates
 pub use player::{PlayerId, Team};
 pub use referee::RefereeEvent;
 pub use replay::{

@@ -3,6 +3,8 @@
 
 use std::collections::VecDeque;
 
+use hymas_geom::{distance, norm};
+
 /// Estimates the ball's position and velocity from camera frames by a least-squares line
 /// through the last few, restarting the window when the ball jumps (a kick or a bounce).
 #[derive(Debug, Clone)]
@@ -104,7 +106,7 @@ impl BallPath {
 
     /// Speed now (m/s).
     pub fn speed(&self) -> f64 {
-        self.velocity[0].hypot(self.velocity[1])
+        norm(self.velocity)
     }
 
     /// Seconds until it stops; infinite without deceleration.
@@ -150,10 +152,6 @@ impl BallPath {
         let discriminant = speed * speed - 2.0 * a * along;
         (discriminant >= 0.0).then(|| (speed - discriminant.sqrt()) / a)
     }
-}
-
-fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! The action level of Fig. 2: a target pose to wheel speeds within the robot's limits.
 
 use hymas_agents::{ActionLevel, MotionCommand, WheelSpeeds};
+use hymas_geom::distance;
 use hymas_sim::{Pose, WheelCommand};
 
 use crate::drive::DriveLimits;
@@ -14,7 +15,7 @@ pub struct SoccerController {
 
 /// Wheel commands for `target` at up to `speed` from `pose`.
 pub fn drive_to(limits: &DriveLimits, pose: Pose, target: Pose, speed: f64) -> WheelCommand {
-    let d = (target.x - pose.x).hypot(target.y - pose.y);
+    let d = distance(target.position(), pose.position());
     let command = if d > 0.015 {
         limits.go_to(pose, target.position())
     } else {
@@ -30,22 +31,12 @@ pub fn drive_to(limits: &DriveLimits, pose: Pose, target: Pose, speed: f64) -> W
 }
 
 impl ActionLevel for SoccerController {
-    fn wheels(
-        &mut self,
-        pose: hymas_agents::Pose,
-        command: &MotionCommand,
-        _dt: f64,
-    ) -> WheelSpeeds {
+    fn wheels(&mut self, pose: Pose, command: &MotionCommand, _dt: f64) -> WheelSpeeds {
         let w = match *command {
             MotionCommand::Target {
                 pose: target,
                 speed,
-            } => drive_to(
-                &self.limits,
-                crate::convert::to_sim(pose),
-                crate::convert::to_sim(target),
-                speed,
-            ),
+            } => drive_to(&self.limits, pose, target, speed),
             MotionCommand::Velocity { v, omega } => self.limits.wheels(v, omega),
             MotionCommand::Stop => WheelCommand::STOP,
         };

@@ -1,7 +1,8 @@
-//! The one place where the simulator's types meet the agents' generic ones: a robot's
-//! number in its team and the agents' robot id.
+//! The one place where the simulator's ids meet the agents' generic ones: a player (team
+//! and number) and the agents' robot id, which names no team. Poses are one type for both
+//! (`hymas_geom::Pose`).
 
-use hymas_sim::{RobotId, Team};
+use hymas_sim::{PlayerId, Team};
 
 /// The agents' id of robot `number` (the runtime of one team knows no colours).
 pub fn agent_id(number: u8) -> hymas_agents::RobotId {
@@ -9,16 +10,6 @@ pub fn agent_id(number: u8) -> hymas_agents::RobotId {
 }
 
 /// The robot of `team` that the agents of that team call `id`.
-pub fn player_id(team: Team, id: hymas_agents::RobotId) -> RobotId {
-    RobotId::new(team, id.0 as u8)
-}
-
-/// A sim pose as an agents pose.
-pub fn to_agents(p: hymas_sim::Pose) -> hymas_agents::Pose {
-    hymas_agents::Pose::new(p.x, p.y, p.theta)
-}
-
-/// An agents pose as a sim pose.
-pub fn to_sim(p: hymas_agents::Pose) -> hymas_sim::Pose {
-    hymas_sim::Pose::new(p.x, p.y, p.theta)
+pub fn player_id(team: Team, id: hymas_agents::RobotId) -> PlayerId {
+    PlayerId::new(team, id.0 as u8)
 }

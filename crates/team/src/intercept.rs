@@ -1,5 +1,6 @@
 //! Interception: the best point of the ball's predicted path a robot can reach in time.
 
+use hymas_geom::distance;
 use hymas_sim::{Pose, wrap_angle};
 
 use crate::ball_track::BallPath;
@@ -27,7 +28,7 @@ impl Interception {
 /// turn on the spot to face it (either end first) at its top turn rate, then a
 /// trapezoidal speed profile over the distance.
 pub fn time_to_reach(pose: Pose, point: [f64; 2], reach: f64, limits: &DriveLimits) -> f64 {
-    let distance = ((point[0] - pose.x).hypot(point[1] - pose.y) - reach).max(0.0);
+    let distance = (distance(point, pose.position()) - reach).max(0.0);
     if distance == 0.0 {
         return 0.0;
     }

@@ -3,6 +3,7 @@
 //! strategies and the rules that choose them, and f(rewd) and f(cost) from the game state.
 
 use hymas_agents::{BenefitModel, FactSource, Facts, RobotView, RuleBook};
+use hymas_geom::distance;
 use hymas_roles::{AbilitySet, Matrix, Task};
 use hymas_sim::RobotType;
 
@@ -217,7 +218,7 @@ pub fn role_cost(view: &GameView, number: u8, pose: hymas_sim::Pose, role: Role)
         .iter()
         .filter(|m| m.number != number && m.powered)
         .map(|m| {
-            let d = (m.estimate.pose.x - spot[0]).hypot(m.estimate.pose.y - spot[1]);
+            let d = distance(m.estimate.pose.position(), spot);
             (0.25 - d).max(0.0) * 4.0
         })
         .sum();
@@ -239,8 +240,7 @@ impl BenefitModel for SoccerBenefit {
         };
         let view = GameView::read(&self.view);
         let reward = role_spec(role).reward;
-        let pose = hymas_sim::Pose::new(robot.pose.x, robot.pose.y, robot.pose.theta);
-        let cost = role_cost(&view, robot.id.0 as u8, pose, role);
+        let cost = role_cost(&view, robot.id.0 as u8, robot.pose, role);
         // Capped below the reward: a needed role is never left empty for being costly.
         if cost.is_finite() {
             cost.min(0.95 * reward)

@@ -41,7 +41,7 @@ mod world_model;
 
 pub use ball_track::{BallPath, BallTracker};
 pub use controller::{SoccerController, drive_to};
-pub use convert::{agent_id, player_id, to_agents, to_sim};
+pub use convert::{agent_id, player_id};
 pub use drive::{DriveLimits, angle_between, heading_to};
 pub use error::{MatchField, Result, TeamError};
 pub use intercept::{Interception, intercept_point, time_to_reach};

@@ -1,7 +1,8 @@
 //! The planning level of Fig. 2: a path around robots, the ball and the negotiation's
 //! keep-out regions, inside the walls.
 
-use hymas_agents::{Decision, KeepOut, Plan, PlanningLevel, Point};
+use hymas_agents::{Decision, KeepOut, Plan, PlanningLevel};
+use hymas_geom::{Point, Pose, distance, norm};
 
 use crate::drive::heading_to;
 use crate::skill::Skill;
@@ -88,7 +89,7 @@ pub fn plan_path(
         return vec![to];
     };
     let d = [to[0] - from[0], to[1] - from[1]];
-    let n = d[0].hypot(d[1]).max(1e-9);
+    let n = norm(d).max(1e-9);
     let normal = [-d[1] / n, d[0] / n];
     let side = |k: f64| {
         let w = [
@@ -107,19 +108,13 @@ pub fn plan_path(
     } else {
         (side(-1.0), side(1.0))
     };
-    let room = |w: [f64; 2]| (w[0] - c[0]).hypot(w[1] - c[1]) >= r;
+    let room = |w: [f64; 2]| distance(w, c) >= r;
     let waypoint = if room(a) { a } else { b };
     vec![waypoint, to]
 }
 
 impl PlanningLevel for FieldPlanner {
-    fn plan(
-        &mut self,
-        from: hymas_agents::Pose,
-        decision: &Decision,
-        keep_out: &[KeepOut],
-        plan: &mut Plan,
-    ) {
+    fn plan(&mut self, from: Pose, decision: &Decision, keep_out: &[KeepOut], plan: &mut Plan) {
         plan.speed = decision.speed;
         let skill = decision.skill.parse::<Skill>().ok();
         if skill == Some(Skill::Hold) || decision.speed == 0.0 {
@@ -141,8 +136,7 @@ impl PlanningLevel for FieldPlanner {
             } else {
                 heading_to([from.x, from.y], w)
             };
-            plan.waypoints
-                .push(hymas_agents::Pose::new(w[0], w[1], theta));
+            plan.waypoints.push(Pose::new(w[0], w[1], theta));
         }
     }
 }

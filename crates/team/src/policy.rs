@@ -4,6 +4,7 @@
 use std::sync::Arc;
 
 use hymas_agents::{Claim, Decision, DecisionLevel, DynamicKnowledge};
+use hymas_geom::distance;
 use hymas_sim::Pose;
 
 use crate::drive::{DriveLimits, heading_to};
@@ -103,7 +104,7 @@ impl SoccerPolicy {
         let ball = view.ball_position();
         let f = &view.field;
         let by_wall = ball[0].abs() > f.length / 2.0 - 0.08 || ball[1].abs() > f.width / 2.0 - 0.08;
-        let near = by_wall && (ball[0] - pose.x).hypot(ball[1] - pose.y) < 0.15;
+        let near = by_wall && distance(ball, pose.position()) < 0.15;
         if view.time < self.back_off_until {
             let away = heading_to(ball, [0.0, 0.0]);
             let (dy, dx) = away.sin_cos();
@@ -111,9 +112,7 @@ impl SoccerPolicy {
             return Some(Pose::new(p[0], p[1], heading_to(p, ball)));
         }
         match self.contest {
-            Some((anchor, since))
-                if near && (anchor[0] - ball[0]).hypot(anchor[1] - ball[1]) < 0.04 =>
-            {
+            Some((anchor, since)) if near && distance(anchor, ball) < 0.04 => {
                 if view.time - since > DEADLOCK {
                     self.back_off_until = view.time + BACK_OFF;
                     self.contest = None;
@@ -129,7 +128,7 @@ impl DecisionLevel for SoccerPolicy {
     fn decide(&mut self, knowledge: &DynamicKnowledge) -> Decision {
         let shared = self.view.clone();
         let view = GameView::read(&shared);
-        let pose = Pose::new(knowledge.pose.x, knowledge.pose.y, knowledge.pose.theta);
+        let pose = knowledge.pose;
         // The master assigns only the tasks built from `Role::ALL`, so every name parses.
         let role = knowledge.role.as_deref().and_then(|name| name.parse().ok());
         let Some(mate) = view.mate(self.number) else {
@@ -167,7 +166,7 @@ impl DecisionLevel for SoccerPolicy {
 fn decision(target: SkillTarget, priority: i32) -> Decision {
     Decision {
         skill: target.skill.name().to_owned(),
-        target: crate::convert::to_agents(target.pose),
+        target: target.pose,
         speed: target.speed,
         stage: target.stage,
         claim: Claim {

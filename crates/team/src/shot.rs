@@ -3,6 +3,7 @@
 //! implements so the attacker can ask it for a shot angle. Angles are measured toward the
 //! right-hand goal; a team attacking the left goal turns the field by half a turn first.
 
+use hymas_geom::distance;
 use hymas_sim::{FieldGeometry, Side, wrap_angle};
 use serde::{Deserialize, Serialize};
 
@@ -64,7 +65,7 @@ impl ShotFeatures {
     pub fn measure(field: &FieldGeometry, ball: [f64; 2], defenders: [[f64; 2]; 2]) -> Self {
         let axis = heading_to(ball, field.goal_center(Side::Right));
         let polar = |p: [f64; 2]| {
-            let d = (p[0] - ball[0]).hypot(p[1] - ball[1]);
+            let d = distance(p, ball);
             (d, angle_between(axis, heading_to(ball, p)))
         };
         let (d1, theta_d1) = polar(defenders[0]);

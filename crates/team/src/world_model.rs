@@ -4,7 +4,8 @@
 
 use std::collections::BTreeMap;
 
-use hymas_sim::{Pose, RobotId, VisionFrame, WheelCommand, wrap_angle};
+use hymas_geom::{distance, norm};
+use hymas_sim::{PlayerId, Pose, VisionFrame, WheelCommand, wrap_angle};
 use serde::{Deserialize, Serialize};
 
 use crate::ball_track::BallPath;
@@ -167,7 +168,7 @@ pub struct WorldModel {
     time: Option<f64>,
     ball: Option<PlaneFilter>,
     ball_seen: f64,
-    robots: BTreeMap<RobotId, RobotTrack>,
+    robots: BTreeMap<PlayerId, RobotTrack>,
 }
 
 impl WorldModel {
@@ -184,7 +185,7 @@ impl WorldModel {
 
     /// Notes the wheel command sent to robot `id` (rim speeds, m/s) and its track width
     /// (m): the command data the next prediction uses.
-    pub fn command(&mut self, id: RobotId, wheels: WheelCommand, track_width: f64) {
+    pub fn command(&mut self, id: PlayerId, wheels: WheelCommand, track_width: f64) {
         if let Some(track) = self.robots.get_mut(&id) {
             track.command = Some((wheels, track_width));
         }
@@ -197,7 +198,7 @@ impl WorldModel {
         self.time = Some(time);
         if let Some(ball) = &mut self.ball {
             let v = ball.velocity();
-            let speed = v[0].hypot(v[1]);
+            let speed = norm(v);
             // Rolling friction as a known input, never reversing the ball.
             let decel = c.rolling_deceleration.min(speed / dt.max(1e-9));
             let accel = if speed > 1e-9 {
@@ -276,7 +277,7 @@ impl WorldModel {
     }
 
     /// Robot `id`'s filtered state, once it has been seen.
-    pub fn robot(&self, id: RobotId) -> Option<RobotEstimate> {
+    pub fn robot(&self, id: PlayerId) -> Option<RobotEstimate> {
         let time = self.time.unwrap_or(0.0);
         self.robots.get(&id).map(|t| {
             let [x, y] = t.plane.position();
@@ -290,15 +291,11 @@ impl WorldModel {
     }
 
     /// Every robot's filtered state, blue first, each team by number.
-    pub fn robots(&self) -> impl Iterator<Item = (RobotId, RobotEstimate)> + '_ {
+    pub fn robots(&self) -> impl Iterator<Item = (PlayerId, RobotEstimate)> + '_ {
         self.robots
             .keys()
             .filter_map(|&id| self.robot(id).map(|e| (id, e)))
     }
-}
-
-fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
 #[cfg(test)]

@@ -77,7 +77,7 @@ impl hymas_agents::World for SimPort {
             .iter()
             .map(|(&k, w)| {
                 (
-                    hymas_sim::RobotId::new(Team::Blue, k as u8),
+                    hymas_sim::PlayerId::new(Team::Blue, k as u8),
                     WheelCommand::new(w.left, w.right),
                 )
             })
@@ -145,7 +145,7 @@ fn teammates_on_crossing_paths_do_not_collide_and_both_arrive() {
     let starts = [(-0.4, -0.3), (-0.4, 0.3)];
     let goals = [Pose::new(0.4, 0.3, 0.0), Pose::new(0.4, -0.3, 0.0)];
     for (k, &(x, y)) in starts.iter().enumerate() {
-        let id = hymas_sim::RobotId::new(Team::Blue, k as u8);
+        let id = hymas_sim::PlayerId::new(Team::Blue, k as u8);
         world
             .place_robot(id, hymas_sim::Pose::new(x, y, (-y).atan2(0.8)))
             .unwrap();

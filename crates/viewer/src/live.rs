@@ -8,8 +8,8 @@
 //! which a test can re-simulate step for step.
 
 use hymas_sim::{
-    Annotations, Fault, League, Lineup, PlannedPath, REPLAY_FORMAT_VERSION, ReplayFrame,
-    ReplayHeader, RobotId, RoleLabel, SimConfig, Team, Wheel, World,
+    Annotations, Fault, League, Lineup, PlannedPath, PlayerId, REPLAY_FORMAT_VERSION, ReplayFrame,
+    ReplayHeader, RoleLabel, SimConfig, Team, Wheel, World,
 };
 use serde::{Deserialize, Serialize};
 
@@ -139,7 +139,7 @@ impl LiveMatch for TeamMatch {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FailurePlan {
     /// The robot that fails.
-    pub robot: RobotId,
+    pub robot: PlayerId,
     /// The fault.
     pub fault: Fault,
     /// When (s of simulated time).
@@ -220,7 +220,7 @@ fn parse_one(item: &str) -> Result<FailurePlan> {
         _ => return Err(bad("unknown fault")),
     };
     Ok(FailurePlan {
-        robot: RobotId::new(team, number),
+        robot: PlayerId::new(team, number),
         fault,
         at,
     })
@@ -383,7 +383,7 @@ mod tests {
         }
         assert_eq!(frame.state.robots.len(), 6);
         assert!(!frame.annotations.roles.is_empty(), "no roles drawn");
-        let blue1 = frame.state.robot(RobotId::new(Team::Blue, 1)).unwrap();
+        let blue1 = frame.state.robot(PlayerId::new(Team::Blue, 1)).unwrap();
         assert!(!blue1.condition.powered, "the failure was not injected");
         for (teams, failures) in [
             ("hymas", ""),
@@ -442,7 +442,7 @@ mod tests {
         assert!(noted);
         assert_eq!(game.header().lineup.blue.len(), 3);
         let frame = game.step().unwrap();
-        let off = frame.state.robot(RobotId::new(Team::Blue, 2)).unwrap();
+        let off = frame.state.robot(PlayerId::new(Team::Blue, 2)).unwrap();
         assert!(!off.condition.powered);
         assert_eq!(frame.annotations.roles.len(), 6);
     }

@@ -3,8 +3,8 @@
 
 use hymas_lab::{DefenderPhase, Reason, Store, TraceFrame, TrialRecord};
 use hymas_sim::{
-    Annotations, FieldGeometry, League, Lineup, REPLAY_FORMAT_VERSION, RefereeEvent, Replay,
-    ReplayFrame, ReplayHeader, RobotId, RobotState, RoleLabel, Side, Team, WallShape, WorldState,
+    Annotations, FieldGeometry, League, Lineup, PlayerId, REPLAY_FORMAT_VERSION, RefereeEvent,
+    Replay, ReplayFrame, ReplayHeader, RobotState, RoleLabel, Side, Team, WallShape, WorldState,
 };
 use serde::Serialize;
 
@@ -150,7 +150,7 @@ fn phase_name(phase: DefenderPhase) -> &'static str {
     }
 }
 
-fn robot(id: RobotId, robot_type: &str, pose: hymas_sim::Pose) -> RobotState {
+fn robot(id: PlayerId, robot_type: &str, pose: hymas_sim::Pose) -> RobotState {
     RobotState {
         id,
         robot_type: robot_type.to_owned(),
@@ -166,8 +166,11 @@ fn robot(id: RobotId, robot_type: &str, pose: hymas_sim::Pose) -> RobotState {
 /// Turns a trial's trace into replay frames: roles from the defenders' stages, a note at
 /// each stage change, each referee event on the first frame at or after its time.
 fn trace_frames(trace: &[TraceFrame], events: &[RefereeEvent]) -> Vec<ReplayFrame> {
-    let attacker = RobotId::new(Team::Blue, 0);
-    let defenders = [RobotId::new(Team::Yellow, 0), RobotId::new(Team::Yellow, 1)];
+    let attacker = PlayerId::new(Team::Blue, 0);
+    let defenders = [
+        PlayerId::new(Team::Yellow, 0),
+        PlayerId::new(Team::Yellow, 1),
+    ];
     let mut pending: Vec<RefereeEvent> = events.to_vec();
     let mut previous: Option<[DefenderPhase; 2]> = None;
     let mut frames = Vec::with_capacity(trace.len());

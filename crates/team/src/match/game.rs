@@ -4,9 +4,10 @@
 use std::collections::BTreeMap;
 use std::sync::{Arc, RwLock};
 
+use hymas_geom::norm;
 use hymas_sim::{
-    Annotations, Fault, Lineup, Pose, REPLAY_FORMAT_VERSION, RefereeEvent, ReplayFrame,
-    ReplayHeader, RobotId, Side, SimConfig, StepOutput, Team, World, WorldState, kickoff_pose,
+    Annotations, Fault, Lineup, PlayerId, Pose, REPLAY_FORMAT_VERSION, RefereeEvent, ReplayFrame,
+    ReplayHeader, Side, SimConfig, StepOutput, Team, World, WorldState, kickoff_pose,
 };
 
 use crate::drive::DriveLimits;
@@ -149,7 +150,7 @@ impl Match {
     fn side(context: &SideContext<'_>, kind: TeamKind) -> Result<SideSlot> {
         let mut limits = BTreeMap::new();
         for k in 0..context.setup.team_size {
-            let id = RobotId::new(context.colour, k as u8);
+            let id = PlayerId::new(context.colour, k as u8);
             limits.insert(k as u8, DriveLimits::of(context.world.robot_type(id)?));
         }
         let play: Box<dyn MatchSide> = match kind {
@@ -296,7 +297,7 @@ impl Match {
     fn apply_schedule(&mut self, time: f64) -> Result<()> {
         let (failures, joins) = self.schedule.due(time);
         for f in failures {
-            let id = RobotId::new(f.team, f.number);
+            let id = PlayerId::new(f.team, f.number);
             self.world.inject_fault(id, Fault::SwitchedOff)?;
             let side = &mut self.sides[side_index(f.team)];
             side.failed.push(f.number);
@@ -469,7 +470,7 @@ impl Match {
                         .state
                         .robots
                         .iter()
-                        .all(|r| r.pose.x.hypot(r.pose.y) > 0.1);
+                        .all(|r| norm(r.pose.position()) > 0.1);
                     if clear {
                         self.world.place_ball([0.0, 0.0], [0.0, 0.0])?;
                         self.world.reset_referee();
@@ -488,7 +489,7 @@ impl Match {
     fn count_shots(&mut self, state: &WorldState) {
         let field = self.world.field();
         let v = state.ball.velocity;
-        let speed = v[0].hypot(v[1]);
+        let speed = norm(v);
         if speed < 0.8 {
             return;
         }

@@ -10,10 +10,11 @@ use hymas_agents::{
     LinkFaults, Lockstep, MasterAgent, MasterConfig, Percept, Point, ReasoningAgent,
     ReasoningConfig, TeamKnowledge, WheelSpeeds,
 };
-use hymas_sim::{PlannedPath, Pose, RobotId, RobotType, RoleLabel, Team, WheelCommand, World};
+use hymas_geom::distance;
+use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::controller::SoccerController;
-use crate::convert::{agent_id, player_id, to_agents};
+use crate::convert::{agent_id, player_id};
 use crate::drive::DriveLimits;
 use crate::error::Result;
 use crate::knowledge::{
@@ -115,7 +116,7 @@ impl HymasSide {
         };
         side.add_master(world, team, setup)?;
         for k in 0..setup.team_size {
-            let robot_type = world.robot_type(RobotId::new(colour, k as u8))?.clone();
+            let robot_type = world.robot_type(PlayerId::new(colour, k as u8))?.clone();
             side.add_robot_agents(k as u8, &robot_type, false)?;
         }
         Ok(side)
@@ -124,7 +125,7 @@ impl HymasSide {
     fn add_master(&mut self, world: &World, team: &TeamConfig, setup: &MatchSetup) -> Result<()> {
         let mut members = Vec::new();
         for k in 0..setup.team_size {
-            let robot_type = world.robot_type(RobotId::new(self.team, k as u8))?;
+            let robot_type = world.robot_type(PlayerId::new(self.team, k as u8))?;
             members.push((agent_id(k as u8), ability_matrices(robot_type)?));
         }
         let knowledge = TeamKnowledge {
@@ -216,20 +217,15 @@ impl HymasSide {
         for &(k, pose) in &mates {
             let contacts = mates
                 .iter()
-                .filter(|(j, p)| *j != k && (p.x - pose.x).hypot(p.y - pose.y) < 0.3)
+                .filter(|(j, p)| *j != k && distance(p.position(), pose.position()) < 0.3)
                 .map(|&(j, p)| Contact {
                     point: Point::new(p.x, p.y),
                     radius: 0.05,
                     kind: ContactKind::Robot(agent_id(j)),
                 })
                 .collect();
-            port.percepts.insert(
-                u32::from(k),
-                Percept {
-                    pose: to_agents(pose),
-                    contacts,
-                },
-            );
+            port.percepts
+                .insert(u32::from(k), Percept { pose, contacts });
         }
     }
 }
@@ -318,7 +314,7 @@ impl MatchSide for HymasSide {
             for (&number, role) in &self.roles.roles {
                 if let Some(role) = role {
                     output.roles.push(RoleLabel {
-                        robot: RobotId::new(self.team, number),
+                        robot: PlayerId::new(self.team, number),
                         role: role.to_string(),
                     });
                 }
@@ -331,7 +327,7 @@ impl MatchSide for HymasSide {
             .filter(|(k, _)| !failed.contains(&(*k as u8)))
             .map(|(k, w)| {
                 (
-                    RobotId::new(team, k as u8),
+                    PlayerId::new(team, k as u8),
                     WheelCommand::new(w.left, w.right),
                 )
             })

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use hymas_sim::{PlannedPath, Pose, RobotId, RobotType, RoleLabel, Team, WheelCommand, World};
+use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::error::Result;
 use crate::r#match::report::SideTally;
@@ -28,7 +28,7 @@ pub struct SideInput<'a> {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SideOutput {
     /// Wheel commands for its robots.
-    pub commands: Vec<(RobotId, WheelCommand)>,
+    pub commands: Vec<(PlayerId, WheelCommand)>,
     /// Its robots' roles, for the replay.
     pub roles: Vec<RoleLabel>,
     /// Where its robots are going, for the replay.

@@ -5,7 +5,8 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use hymas_sim::{Pose, RobotId, RobotType, kickoff_pose, wrap_angle};
+use hymas_geom::distance;
+use hymas_sim::{PlayerId, Pose, RobotType, kickoff_pose, wrap_angle};
 
 use crate::controller::drive_to;
 use crate::drive::heading_to;
@@ -79,8 +80,8 @@ impl MatchSide for SimpleSide {
             .iter()
             .filter(|m| m.powered)
             .min_by(|a, b| {
-                let da = (a.estimate.pose.x - ball[0]).hypot(a.estimate.pose.y - ball[1]);
-                let db = (b.estimate.pose.x - ball[0]).hypot(b.estimate.pose.y - ball[1]);
+                let da = distance(a.estimate.pose.position(), ball);
+                let db = distance(b.estimate.pose.position(), ball);
                 da.total_cmp(&db)
             })
             .map(|m| m.number);
@@ -96,7 +97,7 @@ impl MatchSide for SimpleSide {
             let wheels = self.drive(&view, m, target);
             output
                 .commands
-                .push((RobotId::new(self.colour, m.number), wheels));
+                .push((PlayerId::new(self.colour, m.number), wheels));
         }
         Ok(output)
     }

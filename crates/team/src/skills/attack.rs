@@ -2,6 +2,7 @@
 //! through it, never into the own goal; dribble from afar, shoot within range along the
 //! angle the shooting decision picks.
 
+use hymas_geom::distance;
 use hymas_sim::{Pose, Side, wrap_angle};
 
 use crate::drive::{DriveLimits, angle_between, heading_to};
@@ -39,7 +40,7 @@ pub fn shoot_through(
         wanted[0].clamp(-f.length / 2.0 + m, f.length / 2.0 - m),
         wanted[1].clamp(-f.width / 2.0 + m, f.width / 2.0 - m),
     ];
-    let cramped = behind != wanted && (behind[0] - ball[0]).hypot(behind[1] - ball[1]) >= 0.01;
+    let cramped = behind != wanted && distance(behind, ball) >= 0.01;
     let direction = if cramped {
         heading_to(behind, ball)
     } else {
@@ -79,7 +80,7 @@ fn push_along(
 ) -> SkillTarget {
     let (dy, dx) = direction.sin_cos();
     let to_ball = heading_to(pose.position(), ball);
-    let offset = (pose.x - behind[0]).hypot(pose.y - behind[1]);
+    let offset = distance(pose.position(), behind);
     // Behind the ball: the robot is on the far side of it from the goal, facing along.
     let along = (pose.x - ball[0]) * dx + (pose.y - ball[1]) * dy;
     let aligned = angle_between(direction, to_ball).abs() < 0.35 && along < -0.03;
@@ -163,7 +164,7 @@ pub fn attack(
 ) -> SkillTarget {
     let ball = view.ball_position();
     let goal = view.their_goal();
-    let distance = (goal[0] - ball[0]).hypot(goal[1] - ball[1]);
+    let distance = distance(goal, ball);
     if distance > SHOOTING_RANGE {
         let mut target = shoot_through(view, pose, limits, heading_to(ball, goal));
         if target.skill == Skill::Shoot {
@@ -184,8 +185,8 @@ pub fn shot_direction(view: &GameView, ball: [f64; 2], shot: &dyn ShotDecision) 
     let b = turn(ball);
     let mut nearest: Vec<[f64; 2]> = view.opponents.iter().map(|p| turn(p.position())).collect();
     nearest.sort_by(|p, q| {
-        let dp = (p[0] - b[0]).hypot(p[1] - b[1]);
-        let dq = (q[0] - b[0]).hypot(q[1] - b[1]);
+        let dp = distance(*p, b);
+        let dq = distance(*q, b);
         dp.total_cmp(&dq)
     });
     let far = [view.field.length, 0.0];

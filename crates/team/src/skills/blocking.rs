@@ -1,6 +1,7 @@
 //! Blocking: a wall player stands between the ball and the own goal and goes for a ball
 //! that comes within its reach.
 
+use hymas_geom::distance;
 use hymas_sim::Pose;
 
 use crate::drive::{DriveLimits, heading_to};
@@ -19,7 +20,7 @@ pub fn block(
     reach: f64,
 ) -> SkillTarget {
     let ball = view.ball_position();
-    let d = (ball[0] - pose.x).hypot(ball[1] - pose.y);
+    let d = distance(ball, pose.position());
     if d < reach && (ball[0] - pose.x) * view.attack_sign() > -0.02 {
         let mut target = shoot_through(view, pose, limits, heading_to(ball, view.their_goal()));
         if target.skill == Skill::Shoot {
