@@ -4,10 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
 use hymas_geom::norm;
-use hymas_sim::{Lineup, PlayerId, RefereeEvent, WheelCommand, World, WorldState};
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
+use hymas_sim::{RandomRun, RefereeEvent};
 
 use crate::config::Config;
 use crate::league_args::LeagueArgs;
@@ -36,57 +33,10 @@ pub struct RunArgs {
     json: bool,
 }
 
-/// How often each robot picks new random wheel speeds (s).
-const POLICY_PERIOD: f64 = 0.5;
-/// Seed stream of the wheel policy; the camera uses its own.
-const POLICY_STREAM: u64 = 2;
-
-#[derive(Serialize)]
-struct RunReport<'a> {
-    seed: u64,
-    seconds: f64,
-    frames_dropped: u64,
-    final_state: &'a WorldState,
-    events: &'a [RefereeEvent],
-}
-
 pub fn run(command: SimCommand, config: &Config) -> anyhow::Result<ExitCode> {
     let SimCommand::Run(args) = command;
     let (league, team_size) = args.league.resolve(&config.sim);
-    let mut world = World::new(&config.sim, league, &Lineup::uniform(team_size), args.seed)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-    rng.set_stream(POLICY_STREAM);
-    let steps = (args.seconds * config.sim.physics.control_hz).round() as u64;
-    let period = (POLICY_PERIOD * config.sim.physics.control_hz)
-        .round()
-        .max(1.0) as u64;
-    let ids: Vec<PlayerId> = world.state().robots.iter().map(|r| r.id).collect();
-    let mut commands: Vec<(PlayerId, WheelCommand)> = Vec::new();
-    let mut events = Vec::new();
-    let mut dropped = 0;
-    let mut state = world.state();
-    for step in 0..steps {
-        if step % period == 0 {
-            commands.clear();
-            for &id in &ids {
-                let top = world.robot_type(id)?.max_wheel_speed;
-                let left = rng.random_range(-top..=top);
-                let right = rng.random_range(-top..=top);
-                commands.push((id, WheelCommand::new(left, right)));
-            }
-        }
-        let output = world.step(&commands)?;
-        dropped += u64::from(output.vision.is_none());
-        events.extend(output.events);
-        state = output.state;
-    }
-    let report = RunReport {
-        seed: args.seed,
-        seconds: state.time,
-        frames_dropped: dropped,
-        final_state: &state,
-        events: &events,
-    };
+    let report = RandomRun::play(&config.sim, league, team_size, args.seed, args.seconds)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
@@ -95,8 +45,8 @@ pub fn run(command: SimCommand, config: &Config) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_table(report: &RunReport<'_>) {
-    let state = report.final_state;
+fn print_table(report: &RandomRun) {
+    let state = &report.final_state;
     println!(
         "seed {}, {:.2} s simulated ({} steps), {} vision frames dropped",
         report.seed, state.time, state.step, report.frames_dropped
@@ -121,7 +71,7 @@ fn print_table(report: &RunReport<'_>) {
         );
     }
     println!("{} referee events", report.events.len());
-    for event in report.events {
+    for event in &report.events {
         let line = match event {
             RefereeEvent::Goal {
                 time,

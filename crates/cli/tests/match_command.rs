@@ -3,21 +3,23 @@
 
 mod support;
 
-use support::{hymas, one_clear_error};
+use support::{hymas, one_clear_error, train_success_model};
 
 fn error_for(args: &[&str]) -> String {
     one_clear_error(&hymas(args))
 }
 
+/// `hymas match` of six seconds in the small league, with `args`.
+fn short_match(args: &[&str]) -> std::process::Output {
+    let mut all = vec!["match", "--league", "small", "--minutes", "0.1"];
+    all.extend_from_slice(args);
+    hymas(&all)
+}
+
 #[test]
 fn a_short_match_reports_score_and_writes_a_replay() {
     let path = std::env::temp_dir().join(format!("hymas-match-{}.jsonl", std::process::id()));
-    let output = hymas(&[
-        "match",
-        "--league",
-        "small",
-        "--minutes",
-        "0.1",
+    let output = short_match(&[
         "--seed",
         "3",
         "--fail",
@@ -108,40 +110,15 @@ fn a_trained_shooting_model_drives_the_attackers_decision() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let db = dir.join("shots.db");
-    let model = dir.join("success.json");
-    let (db, model) = (db.to_str().unwrap(), model.to_str().unwrap());
+    let db = db.to_str().unwrap();
     assert!(
         hymas(&["shoot", "collect", "--trials", "80", "--db", db])
             .status
             .success()
     );
-    let train = hymas(&[
-        "shoot",
-        "train",
-        "--policy",
-        "rbf-success",
-        "--out",
-        model,
-        "--db",
-        db,
-    ]);
-    assert!(
-        train.status.success(),
-        "{}",
-        String::from_utf8_lossy(&train.stderr)
-    );
-    let output = hymas(&[
-        "match",
-        "--league",
-        "small",
-        "--minutes",
-        "0.1",
-        "--seed",
-        "4",
-        "--shot-model",
-        model,
-        "--json",
-    ]);
+    let model = train_success_model(&dir, db);
+    let model = model.to_str().unwrap();
+    let output = short_match(&["--seed", "4", "--shot-model", model, "--json"]);
     assert!(
         output.status.success(),
         "{}",

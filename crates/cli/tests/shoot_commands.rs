@@ -4,7 +4,7 @@ mod support;
 
 use std::path::PathBuf;
 
-use support::{hymas, text};
+use support::{hymas, text, train_success_model};
 
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hymas-shoot-{name}-{}", std::process::id()));
@@ -31,23 +31,6 @@ fn collect_train_eval_and_show_work_together() {
     let model = train_success_model(&dir, db);
     evaluate_with(&model, db);
     show_trials(db);
-}
-
-/// `shoot train` of rbf-success on the newest collection of `db`; the model's path.
-fn train_success_model(dir: &std::path::Path, db: &str) -> PathBuf {
-    let model = dir.join("success.json");
-    let train = hymas(&[
-        "shoot",
-        "train",
-        "--policy",
-        "rbf-success",
-        "--out",
-        model.to_str().unwrap(),
-        "--db",
-        db,
-    ]);
-    assert!(train.status.success(), "{}", text(&train.stderr));
-    model
 }
 
 /// `shoot eval` with `model`, with the wrong policy for it, and without it.

@@ -33,6 +33,7 @@ mod field;
 mod lineup;
 mod physics;
 mod player;
+mod random_run;
 mod referee;
 mod replay;
 mod robot;
@@ -50,6 +51,7 @@ pub use hymas_geom::{Pose, wrap_angle};
 pub use lineup::{Lineup, MAX_TEAM_SIZE, kickoff_pose};
 pub use physics::ball_contact;
 pub use player::{PlayerId, Team};
+pub use random_run::RandomRun;
 pub use referee::RefereeEvent;
 pub use replay::{
     Annotations, PlannedPath, REPLAY_FORMAT_VERSION, Replay, ReplayError, ReplayFrame,

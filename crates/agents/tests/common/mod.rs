@@ -118,19 +118,30 @@ pub fn team(active: &[&str]) -> (ToyWorld, Vec<Box<dyn Agent>>) {
     let mut agents: Vec<Box<dyn Agent>> = vec![Box::new(master(active, STARTS.len()))];
     for (k, (x, y)) in STARTS.iter().enumerate() {
         let robot = RobotId(k as u32 + 1);
-        world.add_robot(robot, Pose::new(*x, *y, 0.0), RADIUS);
-        let claim = Claim {
-            priority: 0,
-            benefit: 0.0,
-        };
-        agents.push(Box::new(reasoning(
-            robot,
-            ReasoningConfig::default(),
-            claim,
-        )));
-        agents.push(Box::new(actuator(robot, ActuatorConfig::default())));
+        add_robot(&mut world, &mut agents, robot, Pose::new(*x, *y, 0.0), 0.0);
     }
     (world, agents)
+}
+
+/// `robot` placed at `pose` with its reasoning agent (claiming `benefit`) and actuator.
+fn add_robot(
+    world: &mut ToyWorld,
+    agents: &mut Vec<Box<dyn Agent>>,
+    robot: RobotId,
+    pose: Pose,
+    benefit: f64,
+) {
+    world.add_robot(robot, pose, RADIUS);
+    let claim = Claim {
+        priority: 0,
+        benefit,
+    };
+    agents.push(Box::new(reasoning(
+        robot,
+        ReasoningConfig::default(),
+        claim,
+    )));
+    agents.push(Box::new(actuator(robot, ActuatorConfig::default())));
 }
 
 /// A newcomer asking to join with (speed, sensing); add it to the world separately.
@@ -252,17 +263,13 @@ pub fn grid_team(n: usize, active: &[&str]) -> (ToyWorld, Vec<Box<dyn Agent>>) {
     for k in 0..n {
         let robot = RobotId(k as u32 + 1);
         let (x, y) = (-1.5 + 0.6 * (k % 5) as f64, -0.6 + 0.8 * (k / 5) as f64);
-        world.add_robot(robot, Pose::new(x, y, 0.0), RADIUS);
-        let claim = Claim {
-            priority: 0,
-            benefit: k as f64,
-        };
-        agents.push(Box::new(reasoning(
+        add_robot(
+            &mut world,
+            &mut agents,
             robot,
-            ReasoningConfig::default(),
-            claim,
-        )));
-        agents.push(Box::new(actuator(robot, ActuatorConfig::default())));
+            Pose::new(x, y, 0.0),
+            k as f64,
+        );
     }
     (world, agents)
 }

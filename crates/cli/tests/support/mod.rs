@@ -25,3 +25,20 @@ pub fn one_clear_error(output: &Output) -> String {
     assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
     stderr
 }
+
+/// `shoot train` of rbf-success on the newest collection of `db`; the model's path.
+pub fn train_success_model(dir: &std::path::Path, db: &str) -> std::path::PathBuf {
+    let model = dir.join("success.json");
+    let train = hymas(&[
+        "shoot",
+        "train",
+        "--policy",
+        "rbf-success",
+        "--out",
+        model.to_str().unwrap(),
+        "--db",
+        db,
+    ]);
+    assert!(train.status.success(), "{}", text(&train.stderr));
+    model
+}
