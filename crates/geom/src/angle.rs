@@ -3,6 +3,7 @@
 use std::f64::consts::{PI, TAU};
 
 /// Wraps an angle into (-pi, pi].
+#[inline]
 pub fn wrap_angle(angle: f64) -> f64 {
     let wrapped = angle.rem_euclid(TAU);
     if wrapped > PI { wrapped - TAU } else { wrapped }

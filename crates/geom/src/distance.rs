@@ -2,11 +2,13 @@
 //! states use.
 
 /// The Euclidean distance between positions `a` and `b` (m).
+#[inline]
 pub fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
 /// The length of vector `v`: a speed for a velocity (m/s).
+#[inline]
 pub fn norm(v: [f64; 2]) -> f64 {
     v[0].hypot(v[1])
 }

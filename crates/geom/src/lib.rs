@@ -15,6 +15,8 @@
 //! ```
 #![deny(missing_docs)]
 
+// Every function here is `#[inline]`: they are tiny and called from other crates in the
+// control loop, where a call each would cost more than the arithmetic.
 mod angle;
 mod distance;
 mod point;

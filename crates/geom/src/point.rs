@@ -12,36 +12,43 @@ pub struct Point {
 
 impl Point {
     /// The point (x, y).
+    #[inline]
     pub const fn new(x: f64, y: f64) -> Self {
         Self { x, y }
     }
 
     /// Euclidean distance to `other`.
+    #[inline]
     pub fn distance(self, other: Point) -> f64 {
         (self - other).norm()
     }
 
     /// Length of the vector.
+    #[inline]
     pub fn norm(self) -> f64 {
         crate::distance::norm([self.x, self.y])
     }
 
     /// Dot product.
+    #[inline]
     pub fn dot(self, other: Point) -> f64 {
         self.x * other.x + self.y * other.y
     }
 
     /// The vector scaled by `k`.
+    #[inline]
     pub fn scale(self, k: f64) -> Point {
         Point::new(self.x * k, self.y * k)
     }
 
     /// Whether both coordinates are finite.
+    #[inline]
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite()
     }
 
     /// The distance from this point to the segment `a`-`b`.
+    #[inline]
     pub fn distance_to_segment(self, a: Point, b: Point) -> f64 {
         let ab = b - a;
         let len2 = ab.dot(ab);
@@ -56,6 +63,7 @@ impl Point {
 
 impl std::ops::Add for Point {
     type Output = Point;
+    #[inline]
     fn add(self, o: Point) -> Point {
         Point::new(self.x + o.x, self.y + o.y)
     }
@@ -63,6 +71,7 @@ impl std::ops::Add for Point {
 
 impl std::ops::Sub for Point {
     type Output = Point;
+    #[inline]
     fn sub(self, o: Point) -> Point {
         Point::new(self.x - o.x, self.y - o.y)
     }
