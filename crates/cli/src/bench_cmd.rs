@@ -1,4 +1,5 @@
-//! `hymas bench sim`: the simulator's speed, side by side with bare rapier2d in one run.
+//! `hymas bench sim`, `bench shoot` and `bench match`: the simulator against bare rapier2d,
+//! the shooting experiment and a match, timed on this machine; the work is in the crates.
 
 use std::process::ExitCode;
 use std::time::Instant;
