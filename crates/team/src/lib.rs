@@ -30,6 +30,7 @@ mod error;
 mod intercept;
 mod knowledge;
 mod r#match;
+mod names;
 mod planner;
 mod policy;
 mod role;

@@ -6,6 +6,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::error::TeamError;
+use crate::names::from_name;
 
 /// A soccer role: a task of the role-assignment model (its requirement matrix and reward
 /// are in [`crate::ROLES`]).
@@ -59,14 +60,7 @@ impl fmt::Display for Role {
 impl FromStr for Role {
     type Err = TeamError;
     fn from_str(s: &str) -> Result<Self, TeamError> {
-        Role::ALL
-            .into_iter()
-            .find(|r| r.name() == s)
-            .ok_or_else(|| TeamError::UnknownName {
-                kind: "role",
-                name: s.to_owned(),
-                known: Role::ALL.map(Role::name).join(", "),
-            })
+        from_name("role", &Role::ALL, Role::name, s)
     }
 }
 

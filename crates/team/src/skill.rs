@@ -7,6 +7,7 @@ use std::str::FromStr;
 use hymas_sim::Pose;
 
 use crate::error::TeamError;
+use crate::names::from_name;
 
 /// A skill of a soccer robot. MiroSot robots have no kicker: every push, dribble and shot
 /// is driving through the ball.
@@ -87,14 +88,7 @@ impl fmt::Display for Skill {
 impl FromStr for Skill {
     type Err = TeamError;
     fn from_str(s: &str) -> Result<Self, TeamError> {
-        Skill::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| TeamError::UnknownName {
-                kind: "skill",
-                name: s.to_owned(),
-                known: Skill::ALL.map(Skill::name).join(", "),
-            })
+        from_name("skill", &Skill::ALL, Skill::name, s)
     }
 }
 
