@@ -10,8 +10,9 @@ use crate::names::from_name;
 
 /// A soccer role: a task of the role-assignment model (its requirement matrix and reward
 /// are in [`crate::ROLES`]).
+// Serialised by `name` and read back by `FromStr`: one spelling for every format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(into = "&'static str", try_from = "String")]
 pub enum Role {
     /// Keeps the goal line and clears the ball from the goal area.
     Goalkeeper,
@@ -51,6 +52,19 @@ impl Role {
     }
 }
 
+impl From<Role> for &'static str {
+    fn from(role: Role) -> Self {
+        role.name()
+    }
+}
+
+impl TryFrom<String> for Role {
+    type Error = TeamError;
+    fn try_from(name: String) -> Result<Self, TeamError> {
+        name.parse()
+    }
+}
+
 impl fmt::Display for Role {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -78,5 +92,16 @@ mod tests {
             error.contains("goalie") && error.contains("goalkeeper"),
             "{error}"
         );
+    }
+
+    #[test]
+    fn a_role_serialises_as_its_name() {
+        let json = serde_json::to_string(&Role::Goalkeeper).unwrap();
+        assert_eq!(json, "\"goalkeeper\"");
+        assert_eq!(
+            serde_json::from_str::<Role>(&json).unwrap(),
+            Role::Goalkeeper
+        );
+        assert!(serde_json::from_str::<Role>("\"goalie\"").is_err());
     }
 }
