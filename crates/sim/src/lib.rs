@@ -54,8 +54,9 @@ pub use player::{PlayerId, Team};
 pub use random_run::RandomRun;
 pub use referee::RefereeEvent;
 pub use replay::{
-    Annotations, PlannedPath, REPLAY_FORMAT_VERSION, Replay, ReplayError, ReplayFrame,
-    ReplayHeader, ReplayWriter, RoleLabel,
+    Annotations, DEFAULT_MAX_EVENTS, DEFAULT_MAX_LINE_BYTES, Expected, IndexError, IndexLimits,
+    IndexWarning, IndexedEvent, PlannedPath, REPLAY_FORMAT_VERSION, Replay, ReplayError,
+    ReplayFrame, ReplayHeader, ReplayIndex, ReplayWriter, RoleLabel,
 };
 pub use robot::{Fault, RobotCondition, Wheel, WheelCommand, WheelHealth};
 pub use state::{BallState, RobotState, WorldState};

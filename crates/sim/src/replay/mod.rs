@@ -6,7 +6,14 @@
 //! planned paths, notes). JSON Lines keeps a long match streamable and a damaged file
 //! readable up to the damage; a bad line is reported with its number.
 
+mod index;
+
 use std::io::{BufRead, Write};
+
+pub use index::{
+    DEFAULT_MAX_EVENTS, DEFAULT_MAX_LINE_BYTES, Expected, IndexError, IndexLimits, IndexWarning,
+    IndexedEvent, ReplayIndex,
+};
 
 use serde::{Deserialize, Serialize};
 
@@ -191,7 +198,7 @@ mod tests {
     use super::*;
     use crate::{SimConfig, World};
 
-    fn record(steps: usize) -> Vec<u8> {
+    pub(super) fn record(steps: usize) -> Vec<u8> {
         let config = SimConfig::default();
         let lineup = Lineup::uniform(2);
         let mut world = World::new(&config, League::Small, &lineup, 4).unwrap();
