@@ -19,3 +19,51 @@ pub fn number_in(
         }
     }
 }
+
+/// A value parser for a size in bytes: a whole number, optionally with a binary unit
+/// (`512`, `64KiB`, `200MiB`, `4GiB`; `K`, `M`, `G` mean the same), at least 1.
+pub fn byte_size(text: &str) -> Result<u64, String> {
+    let trimmed = text.trim();
+    let split = trimmed
+        .find(|c: char| !c.is_ascii_digit())
+        .unwrap_or(trimmed.len());
+    let (digits, unit) = trimmed.split_at(split);
+    let shift = match unit.trim() {
+        "" | "B" => 0,
+        "K" | "KiB" => 10,
+        "M" | "MiB" => 20,
+        "G" | "GiB" => 30,
+        "T" | "TiB" => 40,
+        _ => {
+            return Err(format!(
+                "`{text}` is not a size: write bytes, or N KiB, MiB, GiB"
+            ));
+        }
+    };
+    let value: u64 = digits
+        .parse()
+        .map_err(|_| format!("`{text}` is not a size: write bytes, or N KiB, MiB, GiB"))?;
+    let bytes = value
+        .checked_mul(1 << shift)
+        .ok_or_else(|| format!("`{text}` is too large a size"))?;
+    if bytes == 0 {
+        return Err("the size must be at least 1 byte".into());
+    }
+    Ok(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_read_with_binary_units() {
+        assert_eq!(byte_size("512"), Ok(512));
+        assert_eq!(byte_size("64KiB"), Ok(64 << 10));
+        assert_eq!(byte_size("200 MiB"), Ok(200 << 20));
+        assert_eq!(byte_size("4G"), Ok(4 << 30));
+        for bad in ["", "0", "-1", "1.5GiB", "4 gallons", "99999999999999TiB"] {
+            assert!(byte_size(bad).is_err(), "{bad}");
+        }
+    }
+}

@@ -1,9 +1,12 @@
 // The hymas viewer page: draws a field, robots, ball and overlays on a canvas, from live
-// frames over a WebSocket or from a whole scene (replay or shooting trial) with a timeline.
+// frames over a WebSocket, from a replay whose frames it fetches as it plays and scrubs, or
+// from a whole shooting trial, with a timeline.
 // window.hymasViewer exposes what was last drawn, for tests and curious users.
 'use strict';
 
 const $ = (id) => document.getElementById(id);
+// The server's token, in this page only: what opens a file or starts work must carry it.
+const TOKEN = document.querySelector('meta[name="hymas-token"]').content;
 const canvas = $('field');
 const ctx = canvas.getContext('2d');
 const TEAM_COLOUR = { blue: '#1e63ff', yellow: '#f5d000' };
@@ -12,7 +15,8 @@ const ROBOT_SIZE = 0.075;
 const V = (window.hymasViewer = {
   mode: 'idle',        // idle | live | replay
   header: null,        // SceneHeader of what is shown
-  scene: null,         // whole scene in replay mode
+  scene: null,         // replay mode: {header, walls, count, trial?, id?}
+  source: null,        // replay mode: where frames come from (see wholeFrames, streamedFrames)
   index: 0,            // replay frame index
   framesReceived: 0,
   framesDrawn: 0,
@@ -209,14 +213,21 @@ function animate(now) {
     const latency = Date.now() - msg.made_ms;
     V.latencies.push(latency); if (V.latencies.length > 20000) V.latencies.shift();
     $('latency').textContent = `sim-to-screen ${latency.toFixed(0)} ms`;
-  } else if (V.mode === 'replay' && V.scene) {
+  } else if (V.mode === 'replay' && V.source) {
     if (playing) {
       playClock += V.header.header.control_hz * (V.rafGaps.length ? V.rafGaps[V.rafGaps.length - 1] : 16.7) / 1000;
       const stepBy = Math.floor(playClock);
-      if (stepBy > 0) { playClock -= stepBy; seek(Math.min(V.index + stepBy, V.scene.frames.length - 1)); }
-      if (V.index >= V.scene.frames.length - 1) setPlaying(false);
+      if (stepBy > 0) {
+        const next = Math.min(V.index + stepBy, V.source.count - 1);
+        // Frames not fetched yet: wait for them rather than skip.
+        if (V.source.get(next)) { playClock -= stepBy; seek(next); } else { V.source.want(next); playClock = stepBy; }
+      }
+      if (V.index >= V.source.count - 1) setPlaying(false);
     }
-    if (dirty) { dirty = false; drawFrame(V.scene.frames[V.index], V.index); }
+    if (dirty) {
+      const frame = V.source.get(V.index);
+      if (frame) { dirty = false; drawFrame(frame, V.index); }
+    }
   }
   requestAnimationFrame(animate);
 }
@@ -226,7 +237,7 @@ requestAnimationFrame(animate);
 function connect() {
   return new Promise((resolve) => {
     if (V.socket && V.socket.readyState === WebSocket.OPEN) return resolve(V.socket);
-    const socket = new WebSocket(`ws://${location.host}/ws`);
+    const socket = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
     V.socket = socket;
     socket.onopen = () => { $('live-status').textContent = 'connected'; resolve(socket); };
     socket.onclose = () => { $('live-status').textContent = 'disconnected'; V.socket = null; };
@@ -255,7 +266,7 @@ function connect() {
 }
 async function sendCommand(command) {
   const socket = await connect();
-  socket.send(JSON.stringify(command));
+  socket.send(JSON.stringify({ ...command, token: TOKEN }));
 }
 function liveSettings() {
   return {
@@ -282,67 +293,144 @@ $('reset').onclick = () => sendCommand({ cmd: 'reset' });
 $('speed').onchange = () => sendCommand({ cmd: 'speed', value: Number($('speed').value) });
 
 // ---- replays and trials ----
+// A trial comes whole; a replay's frames come from the server in chunks as the page plays
+// and scrubs, the chunks near the current frame kept. Either way the page asks the source
+// for frame i and draws it once it is there.
+const CHUNK = 600;
+const KEEP_CHUNKS = 8;
+function wholeFrames(frames) {
+  return { count: frames.length, get: (i) => frames[i] || null, want() {}, chunksHeld: () => 1 };
+}
+function streamedFrames(id, count) {
+  const chunks = new Map();
+  const loading = new Set();
+  let notedUpTo = -1;
+  const source = {
+    count,
+    get(i) { const c = chunks.get(Math.floor(i / CHUNK)); return (c && c[i % CHUNK]) || null; },
+    want(i) { const k = Math.floor(i / CHUNK); load(k); if (i % CHUNK >= CHUNK / 2) load(k + 1); },
+    chunksHeld: () => chunks.size,
+  };
+  async function load(k) {
+    const want = Math.min(CHUNK, count - k * CHUNK);
+    const have = chunks.get(k);
+    if (k < 0 || want <= 0 || loading.has(k) || (have && have.length >= want)) return;
+    loading.add(k);
+    const frames = have || [];
+    chunks.set(k, frames);
+    try {
+      // The server may send fewer than asked (large frames): ask again for the rest.
+      while (frames.length < want) {
+        const from = k * CHUNK + frames.length;
+        const page = await getJson(`/api/replay/${id}/frames?from=${from}&count=${want - frames.length}`);
+        if (V.source !== source || !page.frames.length) return;
+        frames.push(...page.frames);
+        dirty = true;
+      }
+      noteFrames(k * CHUNK, frames);
+      forgetFarChunks(k);
+    } catch (e) { showError(e.message); } finally { loading.delete(k); }
+  }
+  // Notes of the frames read so far, in order, each once.
+  function noteFrames(first, frames) {
+    frames.forEach((f, j) => {
+      if (first + j <= notedUpTo) return;
+      for (const n of f.annotations.notes || []) addNote(f.state.time, n);
+    });
+    notedUpTo = Math.max(notedUpTo, first + frames.length - 1);
+  }
+  function forgetFarChunks(keep) {
+    const here = Math.floor(V.index / CHUNK);
+    while (chunks.size > KEEP_CHUNKS) {
+      let farthest = null;
+      for (const k of chunks.keys()) {
+        if (k !== keep && k !== here && !loading.has(k) && (farthest === null || Math.abs(k - here) > Math.abs(farthest - here))) farthest = k;
+      }
+      if (farthest === null) break;
+      chunks.delete(farthest);
+    }
+  }
+  return source;
+}
+V.frameAt = (i) => V.source && V.source.get(i);
 function leaveReplay() {
   setPlaying(false);
-  V.scene = null;
+  V.scene = null; V.source = null;
   $('timeline').disabled = true; $('replay-play').disabled = true;
-  $('verdict').textContent = ''; $('verdict').className = '';
+  $('verdict').textContent = ''; $('verdict').className = ''; $('warning').textContent = '';
 }
 function setPlaying(on) { playing = on; playClock = 0; $('replay-play').textContent = on ? 'pause' : 'play'; }
 function seek(index) {
-  if (!V.scene) return;
-  const n = V.scene.frames.length;
+  if (!V.source) return;
+  const n = V.source.count;
   V.index = Math.max(0, Math.min(n - 1, Math.floor(index)));
   $('timeline').value = String(V.index);
   $('timeline-label').textContent = `${V.index + 1} / ${n}`;
+  V.source.want(V.index);
   dirty = true;
 }
 V.seek = seek;
-function openScene(scene) {
-  if (V.socket && V.mode === 'live') V.socket.send(JSON.stringify({ cmd: 'pause' }));
+// Leaves whatever was shown for a replay of `count` frames from `source`.
+function showReplay(scene, source) {
+  if (V.socket && V.mode === 'live') V.socket.send(JSON.stringify({ cmd: 'pause', token: TOKEN }));
   leaveReplay();
   clearLists(); clearError();
-  if (!scene.frames.length) { showError('the replay has no frames'); return; }
-  V.mode = 'replay'; V.scene = scene; V.header = { header: scene.header, walls: scene.walls };
+  if (!source.count) { showError('the replay has no frames'); return false; }
+  V.mode = 'replay'; V.scene = scene; V.source = source;
+  V.header = { header: scene.header, walls: scene.walls };
   $('mode').textContent = scene.trial ? 'trial' : 'replay';
   $('title').textContent = scene.header.title;
+  const t = $('timeline');
+  t.min = '0'; t.max = String(source.count - 1); t.disabled = false; $('replay-play').disabled = false;
+  return true;
+}
+function openReplay(opened) {
+  const scene = { header: opened.header, walls: opened.walls, id: opened.id, count: opened.frame_count };
+  const shown = showReplay(scene, streamedFrames(opened.id, opened.frame_count));
+  if (opened.warning) $('warning').textContent = opened.warning;
+  if (!shown) return;
+  for (const e of opened.events) addEvent(e.event, e.frame);
+  if (opened.events_left_out) queueLine('events', `... and ${opened.events_left_out} more events, not listed`, null);
+  flushLists(performance.now());
+  seek(0);
+}
+function openTrialScene(scene) {
+  const source = wholeFrames(scene.frames);
+  if (!showReplay({ header: scene.header, walls: scene.walls, trial: scene.trial, count: source.count }, source)) return;
   scene.frames.forEach((f, i) => {
     for (const e of f.events || []) addEvent(e, i);
     for (const n of f.annotations.notes || []) addNote(f.state.time, n);
   });
   flushLists(performance.now());
-  const t = $('timeline');
-  t.min = '0'; t.max = String(scene.frames.length - 1); t.disabled = false; $('replay-play').disabled = false;
-  if (scene.trial) {
-    const tr = scene.trial;
-    const stored = `${tr.stored_success ? 'goal' : 'no goal'} (${tr.stored_reason})`;
-    const rerun = `${tr.rerun_success ? 'goal' : 'no goal'} (${tr.rerun_reason})`;
-    $('verdict').className = tr.reproduced ? 'ok' : 'bad';
-    $('verdict').textContent = tr.reproduced
-      ? `The re-run reached the stored outcome: ${stored}.`
-      : `The re-run did NOT reach the stored outcome: stored ${stored}, re-run ${rerun}.`;
-  }
+  const tr = scene.trial;
+  const stored = `${tr.stored_success ? 'goal' : 'no goal'} (${tr.stored_reason})`;
+  const rerun = `${tr.rerun_success ? 'goal' : 'no goal'} (${tr.rerun_reason})`;
+  $('verdict').className = tr.reproduced ? 'ok' : 'bad';
+  $('verdict').textContent = tr.reproduced
+    ? `The re-run reached the stored outcome: ${stored}.`
+    : `The re-run did NOT reach the stored outcome: stored ${stored}, re-run ${rerun}.`;
   seek(0);
 }
-async function fetchScene(request) {
+async function fetchInto(request, open) {
   try {
     const response = await request;
     const body = await response.json().catch(() => ({ error: `the server answered ${response.status}` }));
     if (!response.ok || body.error) { showError(body.error || `the server answered ${response.status}`); return; }
-    openScene(body);
+    open(body);
   } catch (e) { showError(`request failed: ${e}`); }
 }
-V.openReplayPath = (path) => fetchScene(fetch('/api/replay?path=' + encodeURIComponent(path)));
-V.openTrial = (experiment, index) => fetchScene(fetch(`/api/trial/${experiment}/${index}`));
+const withToken = { 'X-Hymas-Token': TOKEN };
+V.openReplayPath = (path) => fetchInto(fetch('/api/replay?path=' + encodeURIComponent(path), { headers: withToken }), openReplay);
+V.openTrial = (experiment, index) => fetchInto(fetch(`/api/trial/${experiment}/${index}`), openTrialScene);
 $('open-path').onclick = () => V.openReplayPath($('replay-path').value);
 $('replay-file').onchange = () => {
   const file = $('replay-file').files[0];
-  if (file) fetchScene(fetch('/api/replay', { method: 'POST', body: file }));
+  if (file) fetchInto(fetch('/api/replay', { method: 'POST', body: file, headers: withToken }), openReplay);
 };
 $('timeline').oninput = () => { setPlaying(false); seek(Number($('timeline').value)); };
 $('replay-play').onclick = () => {
-  if (!V.scene) return;
-  if (!playing && V.index >= V.scene.frames.length - 1) seek(0);
+  if (!V.source) return;
+  if (!playing && V.index >= V.source.count - 1) seek(0);
   setPlaying(!playing);
 };
 $('open-trial').onclick = () => V.openTrial($('trial-experiment').value, $('trial-index').value);

@@ -94,7 +94,7 @@ async fn main() {
     let Some(browser) = support::browser("bench").await else {
         return;
     };
-    let address = support::start_viewer(Viewer::new(SimConfig::default(), None)).await;
+    let address = support::start_viewer(Viewer::new(SimConfig::default(), None).unwrap()).await;
     browser.open_page(address).await;
     browser.type_into("#seed", "1").await;
     browser.click("#start").await;

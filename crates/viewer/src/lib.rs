@@ -8,7 +8,12 @@
 //! `hymas-team` (`hymas` or `simple` on each side, as `hymas match` plays them) in a
 //! [`TeamMatch`], or, with `teams = "chase"`, a bare [`ChaseMatch`] in which every robot
 //! drives at the ball. [`Session`] paces a match for one page; [`Scene`] is a whole
-//! recording as the page takes it.
+//! shooting trial as the page takes it.
+//!
+//! The server is closed to other origins ([`access`]): it answers only to its own host
+//! names, and whatever opens a file or starts work needs the token its page carries.
+//! Replays open from under one folder within [`ReplayLimits`], indexed rather than read
+//! into memory; the page fetches their frames by range.
 //!
 //! ```
 //! use hymas_sim::{League, SimConfig};
@@ -19,13 +24,17 @@
 //! let frame = game.step()?;
 //! assert_eq!(frame.state.robots.len(), 6);
 //! assert_eq!(game.header().control_hz, 60.0);
-//! let _routes = Viewer::new(SimConfig::default(), None).router();
+//! let viewer = Viewer::new(SimConfig::default(), None)?.allow_host("localhost:9000")?;
+//! assert_eq!(viewer.token().len(), 32);
+//! let _routes = viewer.router(8000);
 //! # Ok::<(), hymas_viewer::ViewerError>(())
 //! ```
 #![deny(missing_docs)]
 
+pub mod access;
 mod error;
 mod live;
+mod replays;
 mod scene;
 mod server;
 mod session;
@@ -35,6 +44,10 @@ pub use live::{
     ChaseFactory, ChaseMatch, FailurePlan, LiveFactory, LiveMatch, MatchFactory, MatchSettings,
     TeamMatch,
 };
+pub use replays::{
+    DEFAULT_MAX_REPLAY_BYTES, DEFAULT_REPLAY_TIME_LIMIT, FramePage, MAX_FRAMES_PER_REQUEST,
+    MAX_OPEN, MAX_OPENING, MAX_UPLOADING, OpenedReplay, ReplayLimits,
+};
 pub use scene::{Scene, SceneHeader, TrialSummary, trial_scene};
-pub use server::{MAX_UPLOAD, Viewer, bind};
+pub use server::{Viewer, bind};
 pub use session::{Command, MAX_SPEED, Message, Session, now_ms};

@@ -1,26 +1,28 @@
 //! The HTTP server: the embedded page, the JSON API over replays and the experiment store,
-//! and the live WebSocket.
+//! and the live WebSocket, behind the checks of [`crate::access`].
 
 use std::net::{Ipv4Addr, SocketAddr};
 use std::path::{Path as FsPath, PathBuf};
 use std::sync::Arc;
 
 use axum::Router;
-use axum::body::Bytes;
+use axum::body::Body;
 use axum::extract::rejection::{PathRejection, QueryRejection};
 use axum::extract::ws::{self, WebSocket, WebSocketUpgrade};
-use axum::extract::{DefaultBodyLimit, Path, Query, State};
-use axum::http::{StatusCode, header};
+use axum::extract::{Path, Query, State};
+use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::{Html, IntoResponse, Response};
 use axum::routing::get;
 use hymas_lab::{Rate, Store};
-use hymas_sim::{Replay, SimConfig};
+use hymas_sim::{IndexError, SimConfig};
 use serde::{Deserialize, Serialize};
 use tokio::net::TcpListener;
 use tokio::time::Instant;
 
+use crate::access::{self, HostCheck};
 use crate::error::{Result, ViewerError};
 use crate::live::{LiveFactory, MatchFactory};
+use crate::replays::{FramePage, MAX_FRAMES_PER_REQUEST, OpenedReplay, ReplayLimits, Replays};
 use crate::scene::{Scene, trial_scene};
 use crate::session::{Command, Message, Session};
 
@@ -28,27 +30,35 @@ const INDEX_HTML: &str = include_str!("../assets/index.html");
 const VIEWER_JS: &str = include_str!("../assets/viewer.js");
 const VIEWER_CSS: &str = include_str!("../assets/viewer.css");
 
-/// The largest replay the page may upload (bytes): about an hour of 5v5 at 60 Hz.
-pub const MAX_UPLOAD: usize = 512 * 1024 * 1024;
+/// Where the page's token goes in `index.html`.
+const TOKEN_PLACEHOLDER: &str = "HYMAS-TOKEN";
 
-/// The viewer server: what it serves and where live matches come from.
+/// The viewer server: what it serves, where live matches and replays come from, and who
+/// may reach it.
 #[derive(Clone)]
 pub struct Viewer {
     db: Option<PathBuf>,
     factory: Arc<dyn LiveFactory>,
+    replays: Arc<Replays>,
+    token: Arc<str>,
+    hosts: Vec<String>,
 }
 
 impl Viewer {
     /// A viewer over the experiment store at `db` (if any), whose live matches are the
-    /// soccer teams with default settings on `config`'s fields ([`MatchFactory`]).
-    pub fn new(config: SimConfig, db: Option<PathBuf>) -> Self {
-        Self {
+    /// soccer teams with default settings on `config`'s fields ([`MatchFactory`]) and whose
+    /// replays are opened from the current directory ([`ReplayLimits::default`]).
+    pub fn new(config: SimConfig, db: Option<PathBuf>) -> Result<Self> {
+        Ok(Self {
             db,
             factory: Arc::new(MatchFactory {
                 sim: config,
                 team: hymas_team::TeamConfig::default(),
             }),
-        }
+            replays: Arc::new(Replays::new(ReplayLimits::default())?),
+            token: access::new_token()?.into(),
+            hosts: Vec::new(),
+        })
     }
 
     /// The same viewer with live matches from `factory`.
@@ -57,8 +67,36 @@ impl Viewer {
         self
     }
 
-    /// The routes: `/` (the page), `/api/...` (JSON), `/ws` (live).
-    pub fn router(self) -> Router {
+    /// The same viewer with replays opened under `limits` (its root must be a folder).
+    pub fn with_replays(mut self, limits: ReplayLimits) -> Result<Self> {
+        self.replays = Arc::new(Replays::new(limits)?);
+        Ok(self)
+    }
+
+    /// Also answers to the host `name` (`NAME` or `NAME:PORT`), as a browser names the
+    /// server behind an SSH tunnel or a proxy.
+    pub fn allow_host(mut self, name: &str) -> Result<Self> {
+        self.hosts.push(access::check_host_name(name)?);
+        Ok(self)
+    }
+
+    /// The token the page sends with whatever opens a file or starts work.
+    pub fn token(&self) -> &str {
+        &self.token
+    }
+
+    /// The replays folder and limits.
+    pub fn replay_limits(&self) -> &ReplayLimits {
+        self.replays.limits()
+    }
+
+    /// The routes, for a server listening on `port`: `/` (the page), `/api/...` (JSON),
+    /// `/ws` (live).
+    pub fn router(self, port: u16) -> Router {
+        let hosts = HostCheck {
+            port,
+            extra: self.hosts.clone(),
+        };
         Router::new()
             .route("/", get(index))
             .route(
@@ -73,15 +111,20 @@ impl Viewer {
             .route("/api/experiments/{id}/trials", get(trials))
             .route("/api/trial/{experiment}/{index}", get(trial))
             .route("/api/replay", get(replay_by_path).post(replay_upload))
+            .route("/api/replay/{id}/frames", get(replay_frames))
             .route("/ws", get(live))
             .fallback(not_found)
-            .layer(DefaultBodyLimit::max(MAX_UPLOAD))
             .with_state(self)
+            .layer(axum::middleware::from_fn_with_state(
+                hosts,
+                access::check_host,
+            ))
     }
 
     /// Serves on `listener` until the process ends.
     pub async fn serve(self, listener: TcpListener) -> Result<()> {
-        axum::serve(listener, self.router())
+        let port = listener.local_addr().map_err(ViewerError::Server)?.port();
+        axum::serve(listener, self.router(port))
             .await
             .map_err(ViewerError::Server)
     }
@@ -106,16 +149,29 @@ fn json_error(status: StatusCode, message: String) -> Response {
 
 impl IntoResponse for ViewerError {
     fn into_response(self) -> Response {
-        let status = match &self {
-            ViewerError::BadRequest(_) | ViewerError::Replay(_) | ViewerError::Sim(_) => {
-                StatusCode::BAD_REQUEST
-            }
-            ViewerError::Lab(hymas_lab::LabError::NotFound(_))
-            | ViewerError::NoDatabase
-            | ViewerError::Io { .. } => StatusCode::NOT_FOUND,
-            ViewerError::Lab(_) | ViewerError::Server(_) => StatusCode::INTERNAL_SERVER_ERROR,
-        };
-        json_error(status, self.to_string())
+        json_error(status_of(&self), self.to_string())
+    }
+}
+
+fn status_of(error: &ViewerError) -> StatusCode {
+    match error {
+        ViewerError::BadRequest(_) | ViewerError::Sim(_) | ViewerError::NotAFile { .. } => {
+            StatusCode::BAD_REQUEST
+        }
+        ViewerError::Replay(IndexError::Io(_)) => StatusCode::INTERNAL_SERVER_ERROR,
+        ViewerError::Replay(IndexError::TimedOut)
+        | ViewerError::Busy(_)
+        | ViewerError::TimedOut { .. } => StatusCode::SERVICE_UNAVAILABLE,
+        ViewerError::Replay(_) => StatusCode::BAD_REQUEST,
+        ViewerError::WrongHost { .. } => StatusCode::MISDIRECTED_REQUEST,
+        ViewerError::WrongOrigin | ViewerError::MissingToken => StatusCode::FORBIDDEN,
+        ViewerError::TooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
+        ViewerError::Lab(hymas_lab::LabError::NotFound(_))
+        | ViewerError::NoSuchReplay { .. }
+        | ViewerError::NotOpen(_)
+        | ViewerError::NoDatabase
+        | ViewerError::Io { .. } => StatusCode::NOT_FOUND,
+        ViewerError::Lab(_) | ViewerError::Server(_) => StatusCode::INTERNAL_SERVER_ERROR,
     }
 }
 
@@ -123,8 +179,10 @@ fn asset(content_type: &'static str, body: &'static str) -> Response {
     ([(header::CONTENT_TYPE, content_type)], body).into_response()
 }
 
-async fn index() -> Html<&'static str> {
-    Html(INDEX_HTML)
+/// The page, carrying this server's token: only a page of this origin can read it.
+async fn index(State(viewer): State<Viewer>) -> Response {
+    let page = INDEX_HTML.replace(TOKEN_PLACEHOLDER, &viewer.token);
+    ([(header::CACHE_CONTROL, "no-store")], Html(page)).into_response()
 }
 
 async fn not_found(uri: axum::http::Uri) -> Response {
@@ -252,35 +310,80 @@ struct ReplayQuery {
 }
 
 async fn replay_by_path(
+    State(viewer): State<Viewer>,
+    headers: HeaderMap,
     query: std::result::Result<Query<ReplayQuery>, QueryRejection>,
-) -> Result<axum::Json<Scene>> {
+) -> Result<axum::Json<OpenedReplay>> {
+    access::require_token(&headers, &viewer.token)?;
     let Query(query) = query.map_err(|_| {
         ViewerError::BadRequest("name the replay file: /api/replay?path=FILE".into())
     })?;
-    let path = query.path;
-    let scene = tokio::task::spawn_blocking(move || -> Result<Scene> {
-        let file = std::fs::File::open(&path).map_err(|source| ViewerError::Io {
-            path: path.clone(),
-            source,
-        })?;
-        Ok(Replay::read(std::io::BufReader::new(file))?.into())
-    })
-    .await
-    .map_err(|e| ViewerError::Server(std::io::Error::other(e)))??;
-    Ok(axum::Json(scene))
+    Ok(axum::Json(viewer.replays.open_path(query.path).await?))
 }
 
-async fn replay_upload(body: Bytes) -> Result<axum::Json<Scene>> {
-    let scene = tokio::task::spawn_blocking(move || -> Result<Scene> {
-        Ok(Replay::read(body.as_ref())?.into())
-    })
-    .await
-    .map_err(|e| ViewerError::Server(std::io::Error::other(e)))??;
-    Ok(axum::Json(scene))
+async fn replay_upload(
+    State(viewer): State<Viewer>,
+    headers: HeaderMap,
+    body: Body,
+) -> Result<axum::Json<OpenedReplay>> {
+    access::require_token(&headers, &viewer.token)?;
+    let declared = headers
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse().ok());
+    Ok(axum::Json(
+        viewer.replays.open_upload(declared, body).await?,
+    ))
 }
 
-async fn live(State(viewer): State<Viewer>, upgrade: WebSocketUpgrade) -> Response {
-    upgrade.on_upgrade(move |socket| run_live(socket, viewer.factory))
+#[derive(Deserialize)]
+struct FramesQuery {
+    #[serde(default)]
+    from: usize,
+    #[serde(default = "default_count")]
+    count: usize,
+}
+
+fn default_count() -> usize {
+    MAX_FRAMES_PER_REQUEST
+}
+
+async fn replay_frames(
+    State(viewer): State<Viewer>,
+    id: std::result::Result<Path<u64>, PathRejection>,
+    query: std::result::Result<Query<FramesQuery>, QueryRejection>,
+) -> Result<axum::Json<FramePage>> {
+    let Path(id) = id.map_err(path_error)?;
+    let Query(query) = query.map_err(|_| {
+        ViewerError::BadRequest(format!(
+            "frames are asked for as ?from=FIRST&count=N, N at most {MAX_FRAMES_PER_REQUEST}"
+        ))
+    })?;
+    let page = viewer.replays.frames(id, query.from, query.count).await?;
+    Ok(axum::Json(page))
+}
+
+/// The live connection, for pages of this server only.
+async fn live(
+    State(viewer): State<Viewer>,
+    headers: HeaderMap,
+    upgrade: WebSocketUpgrade,
+) -> Response {
+    if let Err(refused) = access::same_origin(&headers) {
+        return refused.into_response();
+    }
+    upgrade.on_upgrade(move |socket| run_live(socket, viewer.factory, viewer.token))
+}
+
+/// A command as the page sends it: the command's fields and the token.
+fn parse_command(text: &str, token: &str) -> std::result::Result<Command, ViewerError> {
+    let mut value: serde_json::Value = serde_json::from_str(text)
+        .map_err(|e| ViewerError::BadRequest(format!("bad command: {e}")))?;
+    let given = value
+        .as_object_mut()
+        .and_then(|fields| fields.remove("token"));
+    access::check_token(given.as_ref().and_then(serde_json::Value::as_str), token)?;
+    serde_json::from_value(value).map_err(|e| ViewerError::BadRequest(format!("bad command: {e}")))
 }
 
 async fn send(socket: &mut WebSocket, messages: Vec<Message>) -> bool {
@@ -296,7 +399,7 @@ async fn send(socket: &mut WebSocket, messages: Vec<Message>) -> bool {
 }
 
 /// One page's live loop: commands in, frames out on a fixed display tick.
-async fn run_live(mut socket: WebSocket, factory: Arc<dyn LiveFactory>) {
+async fn run_live(mut socket: WebSocket, factory: Arc<dyn LiveFactory>, token: Arc<str>) {
     let mut session = Session::default();
     let mut next = Instant::now();
     loop {
@@ -305,9 +408,9 @@ async fn run_live(mut socket: WebSocket, factory: Arc<dyn LiveFactory>) {
             incoming = socket.recv() => match incoming {
                 Some(Ok(ws::Message::Text(text))) => {
                     let was_running = session.running();
-                    let out = match serde_json::from_str::<Command>(&text) {
+                    let out = match parse_command(&text, &token) {
                         Ok(command) => session.command(factory.as_ref(), command),
-                        Err(e) => vec![Message::Error { message: format!("bad command: {e}") }],
+                        Err(e) => vec![Message::Error { message: e.to_string() }],
                     };
                     if session.running() && !was_running {
                         next = Instant::now();
@@ -345,5 +448,31 @@ mod tests {
         let bad = ViewerError::BadRequest("x".into());
         assert_eq!(bad.into_response().status(), StatusCode::BAD_REQUEST);
         assert_eq!(html_escape("<a&\">"), "&lt;a&amp;&quot;&gt;");
+        let host = ViewerError::WrongHost {
+            allowed: "x".into(),
+        };
+        assert_eq!(
+            host.into_response().status(),
+            StatusCode::MISDIRECTED_REQUEST
+        );
+        let token = ViewerError::MissingToken;
+        assert_eq!(token.into_response().status(), StatusCode::FORBIDDEN);
+    }
+
+    #[test]
+    fn a_live_command_without_the_token_is_refused() {
+        let token = "0123";
+        let pause = parse_command(r#"{"cmd":"pause","token":"0123"}"#, token).unwrap();
+        assert_eq!(pause, Command::Pause);
+        for text in [
+            r#"{"cmd":"pause"}"#,
+            r#"{"cmd":"pause","token":"0124"}"#,
+            r#"{"cmd":"pause","token":123}"#,
+        ] {
+            let error = parse_command(text, token).unwrap_err();
+            assert!(matches!(error, ViewerError::MissingToken), "{text}");
+        }
+        let error = parse_command("{", token).unwrap_err().to_string();
+        assert!(error.starts_with("bad command:"), "{error}");
     }
 }

@@ -6,9 +6,12 @@ mod support;
 
 use hymas_lab::{ExperimentConfig, ShootConfig, Store};
 use hymas_sim::{League, ReplayWriter, SimConfig};
-use hymas_viewer::{ChaseMatch, LiveMatch, MatchSettings, Viewer};
+use hymas_viewer::{ChaseMatch, LiveMatch, MatchSettings, ReplayLimits, Viewer};
 use serde_json::Value;
 use support::{Scratch, browser, start_viewer};
+
+/// The replay's length: more than two of the page's chunks of 600 frames.
+const FRAMES: usize = 1300;
 
 fn settings(seed: u64) -> MatchSettings {
     MatchSettings {
@@ -96,7 +99,7 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
     let Some(browser) = browser("live").await else {
         return;
     };
-    let address = start_viewer(Viewer::new(SimConfig::default(), None)).await;
+    let address = start_viewer(Viewer::new(SimConfig::default(), None).unwrap()).await;
     browser.open_page(address).await;
 
     browser.type_into("#seed", "4").await;
@@ -178,7 +181,7 @@ async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
     let mut writer =
         ReplayWriter::new(std::fs::File::create(&file).unwrap(), &game.header()).unwrap();
     let mut frames = Vec::new();
-    for _ in 0..240 {
+    for _ in 0..FRAMES {
         let frame = game.step().unwrap();
         writer.frame(&frame).unwrap();
         frames.push(frame);
@@ -188,8 +191,19 @@ async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
     assert!(events > 0, "a chase touches the ball");
     let bad = scratch.0.join("bad.jsonl");
     std::fs::write(&bad, "{\"format_version\":1}\n").unwrap();
+    // As a crash leaves it: the last frame cut mid-line.
+    let cut = scratch.0.join("cut.jsonl");
+    let whole = std::fs::read(&file).unwrap();
+    std::fs::write(&cut, &whole[..whole.len() - 40]).unwrap();
 
-    let address = start_viewer(Viewer::new(SimConfig::default(), None)).await;
+    let viewer = Viewer::new(SimConfig::default(), None)
+        .unwrap()
+        .with_replays(ReplayLimits {
+            root: scratch.0.clone(),
+            ..ReplayLimits::default()
+        })
+        .unwrap();
+    let address = start_viewer(viewer).await;
     browser.open_page(address).await;
     browser
         .type_into("#replay-path", &file.display().to_string())
@@ -198,8 +212,8 @@ async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
     browser.wait_for("hymasViewer.mode === 'replay' && hymasViewer.lastDrawn && hymasViewer.lastDrawn.step === 1", 10.0).await;
     assert_drawn_equals(&browser.eval("hymasViewer.lastDrawn").await, &frames[0]);
 
-    // Scrub with the timeline as a user would drag it.
-    for index in [150usize, 37, 239] {
+    // Scrub with the timeline as a user would drag it: the page fetches the frames there.
+    for index in [150usize, 37, FRAMES - 1, 700] {
         browser.client.execute(
             &format!("const t = document.getElementById('timeline'); t.value = '{index}'; t.dispatchEvent(new Event('input'));"),
             vec![],
@@ -215,21 +229,41 @@ async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
             .await;
         assert_drawn_equals(&browser.eval("hymasViewer.lastDrawn").await, &frames[index]);
     }
+    let held = browser.eval("hymasViewer.source.chunksHeld()").await;
+    assert!(held.as_u64().unwrap() >= 2, "frames came in chunks: {held}");
     let listed = browser
         .eval("document.querySelectorAll('#events li').length")
         .await;
-    assert_eq!(listed.as_u64(), Some(events as u64));
+    assert_eq!(listed.as_u64(), Some(events.min(500) as u64));
     browser.click("#events li").await;
     let jumped = browser.eval("hymasViewer.lastDrawn.step").await;
-    assert!(jumped.as_u64().unwrap() <= 240);
+    assert!(jumped.as_u64().unwrap() <= FRAMES as u64);
     browser.screenshot("replay").await;
 
     // Play runs to the end.
-    browser.client.execute("const t = document.getElementById('timeline'); t.value = '200'; t.dispatchEvent(new Event('input'));", vec![]).await.unwrap();
+    browser.client.execute("const t = document.getElementById('timeline'); t.value = '1250'; t.dispatchEvent(new Event('input'));", vec![]).await.unwrap();
     browser.click("#replay-play").await;
     browser
-        .wait_for("hymasViewer.lastDrawn.step === 240", 10.0)
+        .wait_for(&format!("hymasViewer.lastDrawn.step === {FRAMES}"), 10.0)
         .await;
+
+    // A replay cut by a crash opens with its whole frames and says what was left out.
+    browser
+        .type_into("#replay-path", &cut.display().to_string())
+        .await;
+    browser.click("#open-path").await;
+    let warning = browser
+        .wait_for("document.getElementById('warning').textContent", 10.0)
+        .await;
+    assert_eq!(
+        warning.as_str().unwrap(),
+        format!(
+            "replay ends mid-line at line {}: the last frame is incomplete and was left out",
+            FRAMES + 1
+        )
+    );
+    let count = browser.eval("hymasViewer.source.count").await;
+    assert_eq!(count.as_u64(), Some(FRAMES as u64 - 1));
 
     // A malformed replay is an error on the page, and the page still works.
     browser
@@ -240,7 +274,10 @@ async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
         .wait_for("document.getElementById('error').textContent", 5.0)
         .await;
     assert!(
-        error.as_str().unwrap().starts_with("replay line 1:"),
+        error
+            .as_str()
+            .unwrap()
+            .starts_with("line 1 is not a hymas replay header:"),
         "{error}"
     );
     browser.close().await;
@@ -263,7 +300,7 @@ async fn stored_trials_re_run_on_the_page_and_experiments_list_their_rates() {
     };
     let successes = outcome.trials.iter().filter(|t| t.success).count();
 
-    let address = start_viewer(Viewer::new(SimConfig::default(), Some(db.clone()))).await;
+    let address = start_viewer(Viewer::new(SimConfig::default(), Some(db.clone())).unwrap()).await;
     browser.open_page(address).await;
     browser.click("#refresh-experiments").await;
     browser

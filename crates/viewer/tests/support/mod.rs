@@ -17,10 +17,71 @@ pub const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
 
 /// Starts `viewer` on 127.0.0.1 on a free port in the current runtime; returns its address.
 pub async fn start_viewer(viewer: hymas_viewer::Viewer) -> SocketAddr {
+    start(viewer).await.address
+}
+
+/// Starts `viewer` as [`start_viewer`] does; returns a client that speaks to it as its own
+/// page would (its host name, its token).
+pub async fn start(viewer: hymas_viewer::Viewer) -> Http {
+    let token = viewer.token().to_owned();
     let listener = hymas_viewer::bind(0).await.expect("bind a free port");
     let address = listener.local_addr().unwrap();
     tokio::spawn(viewer.serve(listener));
-    address
+    Http { address, token }
+}
+
+/// An answer: the status and the body.
+#[derive(Debug)]
+pub struct Answer {
+    pub status: u16,
+    pub body: String,
+}
+
+/// Plain HTTP/1.1 over a socket, so a test can send any header a hostile page could.
+pub struct Http {
+    pub address: SocketAddr,
+    pub token: String,
+}
+
+impl Http {
+    /// The server's own host name, as a browser on this machine sends it.
+    pub fn host(&self) -> String {
+        format!("localhost:{}", self.address.port())
+    }
+
+    /// A request as the page sends it: its host and its token.
+    pub async fn request(&self, method: &str, path: &str, body: &str) -> Answer {
+        let headers = format!("Host: {}\r\nX-Hymas-Token: {}\r\n", self.host(), self.token);
+        self.send(method, path, &headers, body.as_bytes()).await
+    }
+
+    /// A request with exactly `headers` (each line ending in CRLF) besides the length.
+    pub async fn send(&self, method: &str, path: &str, headers: &str, body: &[u8]) -> Answer {
+        use tokio::io::{AsyncReadExt, AsyncWriteExt};
+        let mut stream = tokio::net::TcpStream::connect(self.address).await.unwrap();
+        let head = format!(
+            "{method} {path} HTTP/1.1\r\n{headers}Connection: close\r\nContent-Length: {}\r\n\r\n",
+            body.len()
+        );
+        stream.write_all(head.as_bytes()).await.unwrap();
+        stream.write_all(body).await.unwrap();
+        let mut answer = Vec::new();
+        stream.read_to_end(&mut answer).await.unwrap();
+        let answer = String::from_utf8_lossy(&answer).into_owned();
+        let status = answer[9..12].parse().unwrap();
+        let body = answer
+            .split_once("\r\n\r\n")
+            .map(|(_, b)| b.to_owned())
+            .unwrap_or_default();
+        Answer { status, body }
+    }
+
+    /// The JSON of a 200 answer to the page's request.
+    pub async fn json(&self, method: &str, path: &str, body: &str) -> Value {
+        let answer = self.request(method, path, body).await;
+        assert_eq!(answer.status, 200, "{method} {path}: {}", answer.body);
+        serde_json::from_str(&answer.body).expect("JSON")
+    }
 }
 
 /// A scratch folder under the system's temp dir, removed on drop.
