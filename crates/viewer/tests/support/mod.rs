@@ -38,6 +38,7 @@ pub struct Answer {
 }
 
 /// Plain HTTP/1.1 over a socket, so a test can send any header a hostile page could.
+#[derive(Clone)]
 pub struct Http {
     pub address: SocketAddr,
     pub token: String,
@@ -302,4 +303,48 @@ impl Drop for Browser {
         let _ = self.driver.kill();
         let _ = self.driver.wait();
     }
+}
+
+/// The step number in [`write_replay`]'s frame template, replaced line by line.
+const STEP_MARK: &str = "987654321";
+
+/// Writes a 5v5 replay of `frames` frames (a real frame of the chase, renumbered), at least
+/// `min_bytes` long if that is more; a timeout event in every `event_every`th frame.
+/// Returns the frames written.
+pub fn write_replay(path: &Path, frames: usize, min_bytes: u64, event_every: usize) -> usize {
+    use hymas_viewer::LiveMatch;
+    use std::io::Write;
+    let settings = hymas_viewer::MatchSettings {
+        league: hymas_sim::League::Middle,
+        team_size: 5,
+        seed: 1,
+        failures: String::new(),
+        teams: "chase".into(),
+    };
+    let mut game =
+        hymas_viewer::ChaseMatch::new(&hymas_sim::SimConfig::default(), &settings).unwrap();
+    let mut frame = game.step().unwrap();
+    frame.state.step = STEP_MARK.parse().unwrap();
+    let plain = serde_json::to_string(&frame).unwrap();
+    frame.events = vec![hymas_sim::RefereeEvent::Timeout { time: 1.0 }];
+    let with_event = serde_json::to_string(&frame).unwrap();
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    serde_json::to_writer(&mut out, &game.header()).unwrap();
+    out.write_all(b"\n").unwrap();
+    let mut written = 0u64;
+    let mut count = 0;
+    while count < frames || written < min_bytes {
+        let template = if count % event_every == 0 {
+            &with_event
+        } else {
+            &plain
+        };
+        let line = template.replacen(STEP_MARK, &(count + 1).to_string(), 1);
+        out.write_all(line.as_bytes()).unwrap();
+        out.write_all(b"\n").unwrap();
+        written += line.len() as u64 + 1;
+        count += 1;
+    }
+    out.flush().unwrap();
+    count
 }
