@@ -76,12 +76,20 @@ pub enum ViewerError {
     #[error("no database: start the server with `hymas serve --db FILE`")]
     NoDatabase,
     /// A file the server was given could not be opened.
-    #[error("cannot open {path}: {source}")]
+    #[error("cannot open {path}: {reason}")]
     Io {
         /// The path as given.
         path: String,
         /// What the system said.
-        source: std::io::Error,
+        reason: std::io::Error,
+    },
+    /// The replays folder is missing or not a folder.
+    #[error("the replays folder {path} cannot be used: {reason}")]
+    ReplayFolder {
+        /// The folder as given.
+        path: String,
+        /// What the system said.
+        reason: std::io::Error,
     },
     /// The server could not bind or serve, or a temporary file failed.
     #[error("server: {0}")]

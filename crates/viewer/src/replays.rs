@@ -114,12 +114,12 @@ impl Replays {
                 if root.is_dir() {
                     Ok(root)
                 } else {
-                    Err(std::io::Error::other("not a folder"))
+                    Err(std::io::Error::other("it is not a folder"))
                 }
             })
-            .map_err(|source| ViewerError::Io {
+            .map_err(|reason| ViewerError::ReplayFolder {
                 path: limits.root.display().to_string(),
-                source,
+                reason,
             })?;
         Ok(Self {
             limits,
@@ -292,16 +292,16 @@ impl Replays {
             .ok()
             .filter(|path| path.starts_with(&self.limits.root))
             .ok_or_else(no_such)?;
-        let file = open_without_blocking(&path).map_err(|source| match source.kind() {
+        let file = open_without_blocking(&path).map_err(|reason| match reason.kind() {
             std::io::ErrorKind::NotFound => no_such(),
             _ => ViewerError::Io {
                 path: requested.to_owned(),
-                source,
+                reason,
             },
         })?;
-        let metadata = file.metadata().map_err(|source| ViewerError::Io {
+        let metadata = file.metadata().map_err(|reason| ViewerError::Io {
             path: requested.to_owned(),
-            source,
+            reason,
         })?;
         if !metadata.is_file() {
             return Err(ViewerError::NotAFile {

@@ -171,6 +171,7 @@ fn status_of(error: &ViewerError) -> StatusCode {
         | ViewerError::NotOpen(_)
         | ViewerError::NoDatabase
         | ViewerError::Io { .. } => StatusCode::NOT_FOUND,
+        ViewerError::ReplayFolder { .. } => StatusCode::INTERNAL_SERVER_ERROR,
         ViewerError::Lab(_) | ViewerError::Server(_) => StatusCode::INTERNAL_SERVER_ERROR,
     }
 }
@@ -220,7 +221,7 @@ fn open_store(db: &FsPath) -> Result<Store> {
     if !db.is_file() {
         return Err(ViewerError::Io {
             path: db.display().to_string(),
-            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such database file"),
+            reason: std::io::Error::new(std::io::ErrorKind::NotFound, "no such database file"),
         });
     }
     Ok(Store::open(db)?)
