@@ -98,12 +98,19 @@ struct Open {
     _upload: Option<tempfile::NamedTempFile>,
 }
 
+/// The open replays by id, least recently used first, and the last id given.
+#[derive(Default)]
+struct OpenList {
+    last_id: u64,
+    entries: VecDeque<(u64, Arc<Open>)>,
+}
+
 /// The replays a server has open.
 pub(crate) struct Replays {
     limits: ReplayLimits,
     opening: Arc<Semaphore>,
     uploading: Arc<Semaphore>,
-    open: Mutex<(u64, VecDeque<(u64, Arc<Open>)>)>,
+    open: Mutex<OpenList>,
 }
 
 impl Replays {
@@ -125,7 +132,7 @@ impl Replays {
             limits,
             opening: Arc::new(Semaphore::new(MAX_OPENING)),
             uploading: Arc::new(Semaphore::new(MAX_UPLOADING)),
-            open: Mutex::new((0, VecDeque::new())),
+            open: Mutex::new(OpenList::default()),
         })
     }
 
@@ -234,12 +241,12 @@ impl Replays {
             warning: index.warning().map(|w| w.to_string()),
         };
         let mut open = self.open.lock().unwrap_or_else(PoisonError::into_inner);
-        open.0 += 1;
-        let id = open.0;
+        open.last_id += 1;
+        let id = open.last_id;
         let reply = summary(id);
-        open.1.push_back((id, Arc::new(opened)));
-        while open.1.len() > MAX_OPEN {
-            open.1.pop_front();
+        open.entries.push_back((id, Arc::new(opened)));
+        while open.entries.len() > MAX_OPEN {
+            open.entries.pop_front();
         }
         reply
     }
@@ -254,14 +261,14 @@ impl Replays {
         let replay = {
             let mut open = self.open.lock().unwrap_or_else(PoisonError::into_inner);
             let at = open
-                .1
+                .entries
                 .iter()
                 .position(|(open_id, _)| *open_id == id)
                 .ok_or(ViewerError::NotOpen(id))?;
             // The most recently used stays open longest.
-            let entry = open.1.remove(at).ok_or(ViewerError::NotOpen(id))?;
+            let entry = open.entries.remove(at).ok_or(ViewerError::NotOpen(id))?;
             let replay = entry.1.clone();
-            open.1.push_back(entry);
+            open.entries.push_back(entry);
             replay
         };
         let frames = tokio::task::spawn_blocking(move || {

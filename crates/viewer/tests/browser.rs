@@ -170,14 +170,10 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
     browser.close().await;
 }
 
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
-    let Some(browser) = browser("replay").await else {
-        return;
-    };
-    let scratch = Scratch::new("replay-test");
+/// A chase of [`FRAMES`] frames recorded in `folder`: the file and the frames.
+fn record_chase(folder: &std::path::Path) -> (std::path::PathBuf, Vec<hymas_sim::ReplayFrame>) {
     let mut game = ChaseMatch::new(&SimConfig::default(), &settings(2)).unwrap();
-    let file = scratch.0.join("match.jsonl");
+    let file = folder.join("match.jsonl");
     let mut writer =
         ReplayWriter::new(std::fs::File::create(&file).unwrap(), &game.header()).unwrap();
     let mut frames = Vec::new();
@@ -187,6 +183,56 @@ async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
         frames.push(frame);
     }
     writer.finish().unwrap();
+    (file, frames)
+}
+
+/// A replay cut by a crash opens with its whole frames and says what was left out; a
+/// malformed one is an error on the page, and the page still works.
+async fn damaged_replays_open_with_a_warning_or_an_error(
+    browser: &support::Browser,
+    cut: &std::path::Path,
+    bad: &std::path::Path,
+) {
+    browser
+        .type_into("#replay-path", &cut.display().to_string())
+        .await;
+    browser.click("#open-path").await;
+    let warning = browser
+        .wait_for("document.getElementById('warning').textContent", 10.0)
+        .await;
+    assert_eq!(
+        warning.as_str().unwrap(),
+        format!(
+            "replay ends mid-line at line {}: the last frame is incomplete and was left out",
+            FRAMES + 1
+        )
+    );
+    let count = browser.eval("hymasViewer.source.count").await;
+    assert_eq!(count.as_u64(), Some(FRAMES as u64 - 1));
+
+    browser
+        .type_into("#replay-path", &bad.display().to_string())
+        .await;
+    browser.click("#open-path").await;
+    let error = browser
+        .wait_for("document.getElementById('error').textContent", 5.0)
+        .await;
+    assert!(
+        error
+            .as_str()
+            .unwrap()
+            .starts_with("line 1 is not a hymas replay header:"),
+        "{error}"
+    );
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
+    let Some(browser) = browser("replay").await else {
+        return;
+    };
+    let scratch = Scratch::new("replay-test");
+    let (file, frames) = record_chase(&scratch.0);
     let events: usize = frames.iter().map(|f| f.events.len()).sum();
     assert!(events > 0, "a chase touches the ball");
     let bad = scratch.0.join("bad.jsonl");
@@ -247,39 +293,7 @@ async fn a_replay_opens_scrubs_and_lists_the_referees_events() {
         .wait_for(&format!("hymasViewer.lastDrawn.step === {FRAMES}"), 10.0)
         .await;
 
-    // A replay cut by a crash opens with its whole frames and says what was left out.
-    browser
-        .type_into("#replay-path", &cut.display().to_string())
-        .await;
-    browser.click("#open-path").await;
-    let warning = browser
-        .wait_for("document.getElementById('warning').textContent", 10.0)
-        .await;
-    assert_eq!(
-        warning.as_str().unwrap(),
-        format!(
-            "replay ends mid-line at line {}: the last frame is incomplete and was left out",
-            FRAMES + 1
-        )
-    );
-    let count = browser.eval("hymasViewer.source.count").await;
-    assert_eq!(count.as_u64(), Some(FRAMES as u64 - 1));
-
-    // A malformed replay is an error on the page, and the page still works.
-    browser
-        .type_into("#replay-path", &bad.display().to_string())
-        .await;
-    browser.click("#open-path").await;
-    let error = browser
-        .wait_for("document.getElementById('error').textContent", 5.0)
-        .await;
-    assert!(
-        error
-            .as_str()
-            .unwrap()
-            .starts_with("line 1 is not a hymas replay header:"),
-        "{error}"
-    );
+    damaged_replays_open_with_a_warning_or_an_error(&browser, &cut, &bad).await;
     browser.close().await;
 }
 

@@ -482,7 +482,7 @@ mod tests {
             .flat_map(|(frame, f)| {
                 f.events.iter().map(move |event| IndexedEvent {
                     frame,
-                    event: event.clone(),
+                    event: *event,
                 })
             })
             .collect();
