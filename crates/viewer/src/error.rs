@@ -61,8 +61,13 @@ pub enum ViewerError {
         seconds: f64,
     },
     /// A replay id that is not (or no longer) open.
-    #[error("replay {0} is not open (the viewer keeps the last {MAX_OPEN} it opened): open it again", MAX_OPEN = crate::replays::MAX_OPEN)]
-    NotOpen(u64),
+    #[error("replay {id} is not open (the viewer keeps the last {kept} it opened): open it again")]
+    NotOpen {
+        /// The id asked for.
+        id: u64,
+        /// How many opened replays the viewer keeps.
+        kept: usize,
+    },
     /// A replay is not in the replay format, or could not be read.
     #[error("{0}")]
     Replay(#[from] hymas_sim::IndexError),

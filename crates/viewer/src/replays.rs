@@ -264,9 +264,12 @@ impl Replays {
                 .entries
                 .iter()
                 .position(|(open_id, _)| *open_id == id)
-                .ok_or(ViewerError::NotOpen(id))?;
+                .ok_or(ViewerError::NotOpen { id, kept: MAX_OPEN })?;
             // The most recently used stays open longest.
-            let entry = open.entries.remove(at).ok_or(ViewerError::NotOpen(id))?;
+            let entry = open
+                .entries
+                .remove(at)
+                .ok_or(ViewerError::NotOpen { id, kept: MAX_OPEN })?;
             let replay = entry.1.clone();
             open.entries.push_back(entry);
             replay

@@ -168,7 +168,7 @@ fn status_of(error: &ViewerError) -> StatusCode {
         ViewerError::TooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
         ViewerError::Lab(hymas_lab::LabError::NotFound(_))
         | ViewerError::NoSuchReplay { .. }
-        | ViewerError::NotOpen(_)
+        | ViewerError::NotOpen { .. }
         | ViewerError::NoDatabase
         | ViewerError::Io { .. } => StatusCode::NOT_FOUND,
         ViewerError::ReplayFolder { .. } => StatusCode::INTERNAL_SERVER_ERROR,
