@@ -180,6 +180,14 @@ impl RuleBook {
                 ),
             ));
         }
+        if let Some((k, name)) =
+            (task_names.iter().enumerate()).find(|(k, name)| task_names[..*k].contains(name))
+        {
+            return Err(meaning(
+                format!("tasks[{k}]"),
+                format!("the task name \"{name}\" is used twice; names must be unique"),
+            ));
+        }
         if self.strategies.is_empty() {
             return Err(meaning(
                 "strategy".into(),
@@ -191,7 +199,13 @@ impl RuleBook {
             if self.strategies[..k].iter().any(|o| o.name == s.name) {
                 return Err(meaning(place, "the name is used twice".into()));
             }
-            for task in &s.tasks {
+            for (j, task) in s.tasks.iter().enumerate() {
+                if s.tasks[..j].contains(task) {
+                    return Err(meaning(
+                        format!("{place}.tasks"),
+                        format!("task \"{task}\" is listed twice"),
+                    ));
+                }
                 if !task_names.contains(&task.as_str()) {
                     return Err(meaning(
                         format!("{place}.tasks"),
@@ -319,6 +333,23 @@ action = { strategy = "balanced" }
         let text = TEXT.replace("value = 3", "value = nan");
         let err = RuleBook::from_toml(&text, TASKS).unwrap_err().to_string();
         assert!(err.contains("when[0].value"), "{err}");
+    }
+
+    #[test]
+    fn a_task_twice_in_a_strategy_or_in_the_team_is_refused() {
+        let text = TEXT.replace(
+            "tasks = [\"keeper\", \"support\"]",
+            "tasks = [\"keeper\", \"keeper\"]",
+        );
+        let err = RuleBook::from_toml(&text, TASKS).unwrap_err().to_string();
+        assert!(err.contains("task \"keeper\" is listed twice"), "{err}");
+        let err = RuleBook::from_toml(TEXT, &["keeper", "support", "keeper"])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("tasks[2]: the task name \"keeper\" is used twice"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -24,7 +24,7 @@ pub struct MatchArgs {
     #[arg(long, default_value_t = 5.0)]
     minutes: f64,
     /// Seed of the match (the first of a series).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
     /// Blue's team: hymas or simple.
     #[arg(long, default_value = "hymas")]
@@ -77,6 +77,7 @@ fn flag(field: MatchField) -> &'static str {
         MatchField::Noise => "--noise",
         MatchField::Failures => "--fail",
         MatchField::Joins => "--join",
+        MatchField::Seed => "--seed",
     }
 }
 
@@ -157,6 +158,14 @@ fn series(
 ) -> anyhow::Result<ExitCode> {
     if args.record.is_some() {
         anyhow::bail!("--record writes one match; leave it out with --series");
+    }
+    let last_seed = setup.seed.saturating_add(u64::from(n) - 1);
+    if last_seed > crate::number_arg::MAX_SEED {
+        anyhow::bail!(
+            "--series {n} from --seed {} would reach seed {last_seed}, above {}, the largest seed",
+            setup.seed,
+            crate::number_arg::MAX_SEED
+        );
     }
     if let Some(path) = &args.figure
         && path.extension().is_none_or(|e| e != "svg")

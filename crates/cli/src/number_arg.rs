@@ -52,6 +52,24 @@ pub fn byte_size(text: &str) -> Result<u64, String> {
     Ok(bytes)
 }
 
+/// The largest seed: the experiment database stores seeds as SQLite's signed 64-bit
+/// integers, so every command keeps to the seeds it can store.
+pub const MAX_SEED: u64 = i64::MAX as u64;
+
+/// A value parser for a seed: a whole number from 0 to [`MAX_SEED`].
+pub fn seed(text: &str) -> Result<u64, String> {
+    let value: u64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a seed: a whole number from 0 to {MAX_SEED}"))?;
+    if value > MAX_SEED {
+        return Err(format!(
+            "{value} is above {MAX_SEED} (2^63 - 1), the largest seed the database stores"
+        ));
+    }
+    Ok(value)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -65,5 +83,15 @@ mod tests {
         for bad in ["", "0", "-1", "1.5GiB", "4 gallons", "99999999999999TiB"] {
             assert!(byte_size(bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn seeds_stop_at_the_largest_the_database_stores() {
+        assert_eq!(seed("0"), Ok(0));
+        assert_eq!(seed("9223372036854775807"), Ok(MAX_SEED));
+        let error = seed("9223372036854775808").unwrap_err();
+        assert!(error.contains("above 9223372036854775807"), "{error}");
+        assert!(seed("18446744073709551615").is_err());
+        assert!(seed("-1").is_err());
     }
 }

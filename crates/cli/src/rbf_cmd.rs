@@ -71,7 +71,7 @@ pub struct FitArgs {
     #[arg(long)]
     classify: bool,
     /// Seed of every random draw (k-means++, fold split, candidate sample).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = crate::number_arg::seed)]
     seed: u64,
     /// Where to write the model (JSON).
     #[arg(long, value_name = "FILE")]

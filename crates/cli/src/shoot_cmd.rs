@@ -49,7 +49,7 @@ pub struct CollectArgs {
     #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     trials: u64,
     /// Run seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
     #[command(flatten)]
     db: DbArgs,
@@ -97,7 +97,7 @@ pub struct TrainArgs {
     #[arg(long)]
     experiment: Option<i64>,
     /// Seed of k-means and the cross-validation folds.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
     #[command(flatten)]
     db: DbArgs,
@@ -107,7 +107,7 @@ pub struct TrainArgs {
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
     /// Run seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
     /// Also run the oracle (32 candidate angles on each of the first 300 scenarios).
     #[arg(long)]
@@ -141,7 +141,7 @@ pub struct EvalArgs {
     #[arg(long, value_name = "MODEL.json")]
     model: Option<PathBuf>,
     /// Run seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
     #[command(flatten)]
     db: DbArgs,
@@ -157,7 +157,7 @@ pub struct CalibrateArgs {
     #[arg(long, default_value_t = 59.7, value_parser = number_in(1.0, 99.0))]
     target: f64,
     /// Run seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
 }
 

@@ -21,7 +21,7 @@ pub enum SimCommand {
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Seed of the wheel policy and the camera noise.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
     /// Simulated seconds to run.
     #[arg(long, default_value_t = 10.0, value_parser = number_in(0.0, 86_400.0))]

@@ -93,10 +93,13 @@ fn malformed_flags_name_the_flag() {
     assert!(error_for(&["match", "--fail", "blue2@30s"]).contains("--fail"));
     assert!(error_for(&["match", "--fail", "blue:9@30s"]).contains("--fail"));
     assert!(error_for(&["match", "--join", "red@30s"]).contains("--join"));
-    let three_joins = [
-        "match", "--join", "blue@1s", "--join", "blue@2s", "--join", "blue@3s",
-    ];
-    assert!(error_for(&three_joins).contains("team.max_team"));
+    let mut seven_joins = vec!["match"];
+    seven_joins.extend(["--join", "blue@1s"].repeat(7));
+    let error = error_for(&seven_joins);
+    assert!(
+        error.contains("--join: blue would have 12 robots; at most 11 play"),
+        "{error}"
+    );
     assert!(error_for(&["match", "--blue", "robots"]).contains("--blue"));
     assert!(error_for(&["match", "--minutes", "NaN"]).contains("--minutes"));
     assert!(error_for(&["match", "--noise=-1"]).contains("--noise"));

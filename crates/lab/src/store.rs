@@ -145,6 +145,14 @@ impl Store {
         trials: &[TrialRecord],
     ) -> Result<i64> {
         let path = self.path.clone();
+        let seed = i64::try_from(meta.seed).map_err(|_| LabError::Store {
+            path: path.display().to_string(),
+            message: format!(
+                "seed {} is above {}, the largest the database stores",
+                meta.seed,
+                i64::MAX
+            ),
+        })?;
         let fail = |error: rusqlite::Error| store_error(&path, &error);
         let transaction = self.connection.transaction().map_err(fail)?;
         transaction
@@ -154,7 +162,7 @@ impl Store {
                 params![
                     meta.kind,
                     meta.policy,
-                    meta.seed as i64,
+                    seed,
                     meta.split.name(),
                     meta.config,
                     meta.program_version,
@@ -177,7 +185,7 @@ impl Store {
                     .execute(params![
                         id,
                         trial.index as i64,
-                        meta.seed as i64,
+                        seed,
                         trial.split.name(),
                         trial.theta_s,
                         trial.step1.d1,

@@ -245,6 +245,13 @@ fn current_pairs(problem: &Problem, pairs: Vec<RawPair>) -> Result<Vec<(String, 
                 name: pair.task,
             });
         }
+        if let Some(j) = current.iter().position(|(robot, _)| *robot == pair.robot) {
+            return Err(Error::Json(format!(
+                "{place}: robot \"{}\" already has task \"{}\" in current[{j}]; a robot \
+                 holds one task",
+                pair.robot, current[j].1
+            )));
+        }
         current.push((pair.robot, pair.task));
     }
     Ok(current)
@@ -349,6 +356,21 @@ mod tests {
     fn unknown_ability_name_is_named() {
         let text = MINIMAL.replace("[[0.5, 0.5]]", r#"[{"shooting": 1}]"#);
         assert!(error_of(&text).contains("unknown ability \"shooting\""));
+    }
+
+    #[test]
+    fn a_robot_with_two_current_tasks_is_refused() {
+        let text = MINIMAL.replace(
+            r#""reward": [[2]], "cost": [[1]]"#,
+            r#""tasks": [{"name": "striker", "stages": [[0.5, 0.5]]}, {"name": "keeper", "stages": [[0.5, 0.5]]}],
+               "reward": [[2, 1]], "cost": [[1, 1]],
+               "current": [{"robot": "a", "task": "striker"}, {"robot": "a", "task": "keeper"}]"#,
+        ).replace(r#""tasks": [{"name": "striker", "stages": [[0.5, 0.5]]}],"#, "");
+        let error = error_of(&text);
+        assert!(
+            error.contains("current[1]: robot \"a\" already has task \"striker\" in current[0]"),
+            "{error}"
+        );
     }
 
     #[test]

@@ -18,9 +18,13 @@ use crate::field::{FieldGeometry, League};
 pub struct SimConfig {
     /// The league played when a command does not say (`--league`).
     pub league: League,
-    /// The FIRA MiroSot middle league, 2.20 x 1.80 m, 5 robots a side.
+    /// The FIRA MiroSot middle league, 2.20 x 1.80 m, 5 robots a side. A config file may
+    /// give any of its keys; the rest keep the defaults.
+    #[serde(deserialize_with = "middle_over_defaults")]
     pub middle: LeagueSpec,
-    /// The small league (IEEE Very Small Size), 1.50 x 1.30 m, 3 robots a side.
+    /// The small league (IEEE Very Small Size), 1.50 x 1.30 m, 3 robots a side, as
+    /// `middle`.
+    #[serde(deserialize_with = "small_over_defaults")]
     pub small: LeagueSpec,
     /// Time stepping and solver settings.
     pub physics: PhysicsConfig,
@@ -210,6 +214,50 @@ impl Default for BallConfig {
 }
 
 /// Reads `robot_types` on top of the defaults, so naming a new type keeps `standard`.
+fn middle_over_defaults<'de, D>(deserializer: D) -> std::result::Result<LeagueSpec, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    over_defaults(deserializer, SimConfig::default().middle)
+}
+
+fn small_over_defaults<'de, D>(deserializer: D) -> std::result::Result<LeagueSpec, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    over_defaults(deserializer, SimConfig::default().small)
+}
+
+/// A section given in part: the keys given over `defaults`, at any depth.
+fn over_defaults<'de, D, T>(deserializer: D, defaults: T) -> std::result::Result<T, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Serialize + serde::de::DeserializeOwned,
+{
+    use serde::de::Error;
+    let given = serde_json::Value::deserialize(deserializer)?;
+    let mut merged = serde_json::to_value(defaults).map_err(D::Error::custom)?;
+    merge(&mut merged, given);
+    serde_path_to_error::deserialize(merged)
+        .map_err(|error| D::Error::custom(format!("key `{}`: {}", error.path(), error.inner())))
+}
+
+fn merge(base: &mut serde_json::Value, given: serde_json::Value) {
+    match (base, given) {
+        (serde_json::Value::Object(base), serde_json::Value::Object(given)) => {
+            for (key, value) in given {
+                match base.get_mut(&key) {
+                    Some(slot) => merge(slot, value),
+                    None => {
+                        base.insert(key, value);
+                    }
+                }
+            }
+        }
+        (base, given) => *base = given,
+    }
+}
+
 fn robot_types_over_defaults<'de, D>(
     deserializer: D,
 ) -> std::result::Result<BTreeMap<String, RobotType>, D::Error>
@@ -451,5 +499,28 @@ mod tests {
             config.validate().unwrap_err().key,
             "sim.robot_types.standard.mass"
         );
+    }
+
+    #[test]
+    fn a_league_section_may_give_any_subset_of_its_keys() {
+        let config: SimConfig =
+            toml::from_str("[middle]\nteam_size = 4\n[small.field]\nlength = 1.6\n").unwrap();
+        let defaults = SimConfig::default();
+        assert_eq!(config.middle.team_size, 4);
+        assert_eq!(config.middle.field, defaults.middle.field);
+        assert_eq!(config.small.field.length, 1.6);
+        assert_eq!(config.small.field.width, defaults.small.field.width);
+        assert_eq!(config.small.team_size, defaults.small.team_size);
+        let error = toml::from_str::<SimConfig>("[middle.field]\nlenght = 2.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains("key `field.lenght`: unknown field `lenght`"),
+            "{error}"
+        );
+        let error = toml::from_str::<SimConfig>("[small.field.goal_area]\nwidth = \"wide\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("key `field.goal_area.width`"), "{error}");
     }
 }

@@ -72,6 +72,8 @@ pub enum MatchField {
     Failures,
     /// [`crate::MatchSetup::joins`].
     Joins,
+    /// [`crate::MatchSetup::seed`].
+    Seed,
 }
 
 impl fmt::Display for MatchField {
@@ -84,6 +86,7 @@ impl fmt::Display for MatchField {
             MatchField::Noise => "noise",
             MatchField::Failures => "failures",
             MatchField::Joins => "joins",
+            MatchField::Seed => "seed",
         })
     }
 }

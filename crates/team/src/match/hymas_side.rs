@@ -139,7 +139,7 @@ impl HymasSide {
             } else {
                 0.0
             },
-            max_team: team.max_team,
+            max_team: team.max_team_for(setup, self.team),
             ..MasterConfig::default()
         };
         let master = MasterAgent::new(

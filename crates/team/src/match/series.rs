@@ -123,6 +123,16 @@ pub fn play_series(
     shot: &Arc<dyn ShotDecision>,
     n: u64,
 ) -> Result<Vec<MatchReport>> {
+    if n > 0 && setup.seed.checked_add(n - 1).is_none() {
+        return Err(crate::TeamError::Match {
+            field: crate::MatchField::Seed,
+            message: format!(
+                "a series of {n} from seed {} would pass the largest seed, {}",
+                setup.seed,
+                u64::MAX
+            ),
+        });
+    }
     (0..n)
         .into_par_iter()
         .map(|k| {

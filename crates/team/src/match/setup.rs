@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::str::FromStr;
 
-use hymas_sim::{League, RobotType};
+use hymas_sim::{League, MAX_TEAM_SIZE, RobotType};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{MatchField, Result, TeamError, parameter};
@@ -53,8 +53,10 @@ pub struct TeamConfig {
     pub join_type: String,
     /// The assigner's switching bonus (hysteresis), in benefit units.
     pub switching_bonus: f64,
-    /// The most robots a hymas team admits.
-    pub max_team: usize,
+    /// The most robots a hymas team admits, 1 to 11. Left out, a team admits its starting
+    /// size plus its scheduled joins (at most 11).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_team: Option<usize>,
     /// Whether batteries drain during matches (the robots then slow down and their cost
     /// rises).
     pub batteries: bool,
@@ -91,7 +93,7 @@ impl Default for TeamConfig {
                 .to_vec(),
             join_type: "standard".to_owned(),
             switching_bonus: 1.0,
-            max_team: 7,
+            max_team: None,
             batteries: true,
             filter: FilterConfig::default(),
             robot_types,
@@ -99,20 +101,41 @@ impl Default for TeamConfig {
     }
 }
 
+/// The largest switching bonus: a role's benefit is a few units, and a bonus far larger
+/// only freezes the first assignment (and, near f64's limit, overflows the solver's sums).
+pub const MAX_SWITCHING_BONUS: f64 = 1e6;
+
 impl TeamConfig {
+    /// The most robots `team`'s side admits in `setup`: `max_team`, or its starting size
+    /// plus its joins.
+    pub fn max_team_for(&self, setup: &MatchSetup, team: hymas_sim::Team) -> usize {
+        self.max_team.unwrap_or_else(|| {
+            let joining = setup.joins.iter().filter(|j| j.team == team).count();
+            (setup.team_size + joining).min(MAX_TEAM_SIZE)
+        })
+    }
+
     /// Checks the ranges.
     pub fn validate(&self) -> Result<()> {
         if self.lineup.is_empty() {
             return Err(parameter("team.lineup", "needs at least one robot type"));
         }
-        if !(self.switching_bonus.is_finite() && self.switching_bonus >= 0.0) {
+        if !(self.switching_bonus.is_finite()
+            && (0.0..=MAX_SWITCHING_BONUS).contains(&self.switching_bonus))
+        {
             return Err(parameter(
                 "team.switching_bonus",
-                "must be a finite number >= 0",
+                format!("must be a number from 0 to {MAX_SWITCHING_BONUS:e}"),
             ));
         }
-        if !(1..=11).contains(&self.max_team) {
-            return Err(parameter("team.max_team", "must be 1 to 11"));
+        if self
+            .max_team
+            .is_some_and(|max| !(1..=MAX_TEAM_SIZE).contains(&max))
+        {
+            return Err(parameter(
+                "team.max_team",
+                format!("must be 1 to {MAX_TEAM_SIZE}"),
+            ));
         }
         Ok(())
     }
@@ -178,8 +201,11 @@ impl MatchSetup {
 
     /// Checks the ranges, and that every failing robot is on the field.
     pub fn validate(&self) -> Result<()> {
-        if !(1..=11).contains(&self.team_size) {
-            return Err(out_of_range(MatchField::TeamSize, "must be 1 to 11"));
+        if !(1..=MAX_TEAM_SIZE).contains(&self.team_size) {
+            return Err(out_of_range(
+                MatchField::TeamSize,
+                format!("must be 1 to {MAX_TEAM_SIZE}"),
+            ));
         }
         if !(self.minutes.is_finite() && self.minutes > 0.0 && self.minutes <= 600.0) {
             return Err(out_of_range(
@@ -202,6 +228,25 @@ impl MatchSetup {
                 "must be a finite scale from 0 to 100",
             ));
         }
+        let end = self.minutes * 60.0;
+        if let Some(f) = self.failures.iter().find(|f| f.at > end) {
+            return Err(out_of_range(
+                MatchField::Failures,
+                format!(
+                    "{}:{} at {} s is after the end of the match, at {end} s",
+                    f.team, f.number, f.at
+                ),
+            ));
+        }
+        if let Some(j) = self.joins.iter().find(|j| j.at > end) {
+            return Err(out_of_range(
+                MatchField::Joins,
+                format!(
+                    "{} at {} s is after the end of the match, at {end} s",
+                    j.team, j.at
+                ),
+            ));
+        }
         if let Some(f) = self
             .failures
             .iter()
@@ -220,17 +265,33 @@ impl MatchSetup {
         Ok(())
     }
 
-    /// Checks that no side grows past the team's `max_team` with its joins.
+    /// Checks that no side starts with more than the team's `max_team`, nor grows past it
+    /// (or past 11) with its joins.
     pub fn validate_joins(&self, team: &TeamConfig) -> Result<()> {
+        if let Some(max) = team.max_team
+            && self.team_size > max
+        {
+            return Err(out_of_range(
+                MatchField::TeamSize,
+                format!(
+                    "{} robots a side is more than team.max_team, {max}",
+                    self.team_size
+                ),
+            ));
+        }
         for colour in [hymas_sim::Team::Blue, hymas_sim::Team::Yellow] {
             let joining = self.joins.iter().filter(|j| j.team == colour).count();
-            if self.team_size + joining > team.max_team {
+            let max = team.max_team_for(self, colour);
+            if self.team_size + joining > max {
+                let limit = match team.max_team {
+                    Some(max) => format!("team.max_team is {max}"),
+                    None => format!("at most {MAX_TEAM_SIZE} play"),
+                };
                 return Err(out_of_range(
                     MatchField::Joins,
                     format!(
-                        "{colour} would have {} robots; team.max_team is {}",
-                        self.team_size + joining,
-                        team.max_team
+                        "{colour} would have {} robots; {limit}",
+                        self.team_size + joining
                     ),
                 ));
             }
