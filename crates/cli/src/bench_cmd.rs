@@ -11,6 +11,7 @@ use hymas_sim::bench::{bare_rapier_realtime_factor, chase_realtime_factor};
 use serde::Serialize;
 
 use crate::config::Config;
+use crate::say::say;
 
 /// `hymas bench ...`
 #[derive(Debug, Subcommand)]
@@ -72,9 +73,9 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
         realtime_factor: simulated / median,
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        println!(
+        say!(
             "5-minute 5v5 match, hymas vs simple, one thread, {} rounds: median {:.3} s \
              (min {:.3}, max {:.3}), {:.0}x real time",
             report.rounds,
@@ -130,16 +131,18 @@ fn shoot_bench(args: ShootBenchArgs, config: &Config) -> anyhow::Result<ExitCode
         reproduce_seconds: median(&whole),
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        println!("shooting experiment on {} threads", report.threads);
-        println!(
+        say!("shooting experiment on {} threads", report.threads);
+        say!(
             "collect 1000 trials (median of {}): {:.3} s",
-            args.rounds, report.collect_1000_seconds
+            args.rounds,
+            report.collect_1000_seconds
         );
-        println!(
+        say!(
             "shoot reproduce, no oracle (median of {}): {:.2} s",
-            args.reproduce_rounds, report.reproduce_seconds
+            args.reproduce_rounds,
+            report.reproduce_seconds
         );
     }
     Ok(ExitCode::SUCCESS)
@@ -209,7 +212,7 @@ fn sim_bench(args: SimBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
         ratio_to_rapier_3v3: three / bare,
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         print_sim_bench(&report);
     }
@@ -217,19 +220,23 @@ fn sim_bench(args: SimBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
 }
 
 fn print_sim_bench(report: &SimBenchReport) {
-    println!(
+    say!(
         "chase on the middle-league field, physics at {} Hz, one thread, median of {} rounds of {} simulated s",
-        report.physics_hz, report.rounds, report.seconds_per_round
+        report.physics_hz,
+        report.rounds,
+        report.seconds_per_round
     );
-    println!("{:<28} {:>14}", "workload", "x real time");
-    println!("{:<28} {:>14.0}", "hymas 3v3", report.realtime_factor_3v3);
-    println!("{:<28} {:>14.0}", "hymas 5v5", report.realtime_factor_5v5);
-    println!(
+    say!("{:<28} {:>14}", "workload", "x real time");
+    say!("{:<28} {:>14.0}", "hymas 3v3", report.realtime_factor_3v3);
+    say!("{:<28} {:>14.0}", "hymas 5v5", report.realtime_factor_5v5);
+    say!(
         "{:<28} {:>14.0}",
-        "bare rapier2d 3v3", report.rapier_only_3v3
+        "bare rapier2d 3v3",
+        report.rapier_only_3v3
     );
-    println!(
+    say!(
         "{:<28} {:>14.2}",
-        "hymas / bare rapier2d, 3v3", report.ratio_to_rapier_3v3
+        "hymas / bare rapier2d, 3v3",
+        report.ratio_to_rapier_3v3
     );
 }

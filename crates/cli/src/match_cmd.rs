@@ -14,6 +14,8 @@ use hymas_team::{
 
 use crate::config::Config;
 use crate::league_args::LeagueArgs;
+use crate::output::{self, Kind};
+use crate::say::say;
 
 /// Flags of `hymas match`.
 #[derive(Debug, Args)]
@@ -65,6 +67,9 @@ pub struct MatchArgs {
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// Write --record or --figure even over an input or a file of another kind.
+    #[arg(long)]
+    force: bool,
 }
 
 /// The flag that sets `field`.
@@ -97,6 +102,14 @@ where
     specs
         .iter()
         .map(|s| s.parse::<T>().with_context(|| flag.to_owned()))
+        .collect()
+}
+
+/// The files the match reads, which its outputs must not replace.
+fn inputs(args: &MatchArgs) -> Vec<(&'static str, &Path)> {
+    args.shot_model
+        .iter()
+        .map(|path| ("--shot-model", path.as_path()))
         .collect()
 }
 
@@ -135,13 +148,24 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     if args.figure.is_some() {
         anyhow::bail!("--figure draws a series; add --series N");
     }
+    if let Some(path) = &args.record {
+        let inputs = inputs(&args);
+        output::check("--record", path, &Kind::Replay, &inputs, args.force)?;
+        output::check(
+            "--record",
+            &partial_path(path),
+            &Kind::Replay,
+            &inputs,
+            args.force,
+        )?;
+    }
     let game = Match::new(&config.sim, &config.team, &setup, shot).map_err(with_flag)?;
     let report = match &args.record {
         Some(path) => record(game, path)?,
         None => game.play()?,
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         print_match(&report);
     }
@@ -175,6 +199,9 @@ fn series(
             path.display()
         );
     }
+    if let Some(path) = &args.figure {
+        output::check("--figure", path, &Kind::Svg, &inputs(args), args.force)?;
+    }
     let reports =
         play_series(&config.sim, &config.team, setup, shot, u64::from(n)).map_err(with_flag)?;
     let series = SeriesReport::of(setup, &reports);
@@ -195,42 +222,71 @@ fn series(
         )?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&series)?);
+        say!("{}", serde_json::to_string_pretty(&series)?);
     } else {
         print_series(&series, &seeds);
     }
     Ok(ExitCode::SUCCESS)
 }
 
-/// Plays `game` to the end, writing every frame to the replay at `path`.
+/// Where `--record FILE` writes while the match runs: renamed to FILE at its end.
+fn partial_path(path: &Path) -> PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".partial");
+    PathBuf::from(name)
+}
+
+/// How often the replay reaches the disk while the match runs.
+const RECORD_FLUSH: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// Plays `game` to the end, writing every frame to `FILE.partial` in whole lines, flushed
+/// every second, and renames it to `path` at the end. A match stopped on the way leaves
+/// the `.partial` replay, which opens with every whole frame.
 fn record(mut game: Match, path: &Path) -> anyhow::Result<MatchReport> {
-    let file = std::fs::File::create(path)
-        .with_context(|| format!("--record: cannot create {}", path.display()))?;
+    let partial = partial_path(path);
+    let shown = partial.display();
+    let file = std::fs::File::create(&partial)
+        .with_context(|| format!("--record: cannot create {shown}"))?;
     let header = game.replay_header(&format!("hymas {}", env!("CARGO_PKG_VERSION")));
     let mut writer = hymas_sim::ReplayWriter::new(BufWriter::new(file), &header)
-        .with_context(|| format!("--record {}", path.display()))?;
+        .with_context(|| format!("--record {shown}"))?;
+    let mut flushed = std::time::Instant::now();
     while !game.is_over() {
         if let Some(frame) = game.step(true)? {
             writer
                 .frame(&frame)
-                .with_context(|| format!("--record {}", path.display()))?;
+                .with_context(|| format!("--record {shown}"))?;
+            if flushed.elapsed() >= RECORD_FLUSH {
+                writer
+                    .flush()
+                    .with_context(|| format!("--record {shown}"))?;
+                flushed = std::time::Instant::now();
+            }
         }
     }
-    writer
+    let file = writer
         .finish()
-        .with_context(|| format!("--record {}", path.display()))?;
+        .with_context(|| format!("--record {shown}"))?
+        .into_inner()
+        .map_err(|e| anyhow::anyhow!("--record {shown}: {}", e.error()))?;
+    file.sync_all()
+        .with_context(|| format!("--record {shown}"))?;
+    std::fs::rename(&partial, path)
+        .with_context(|| format!("--record: cannot rename {shown} to {}", path.display()))?;
     Ok(game.report())
 }
 
 fn print_series(series: &SeriesReport, seeds: &str) {
     let line = |name: &str, m: MeanInterval| {
-        println!("{name:<28} {:>7.3}  [{:.3}, {:.3}]", m.mean, m.low, m.high);
+        say!("{name:<28} {:>7.3}  [{:.3}, {:.3}]", m.mean, m.low, m.high);
     };
-    println!(
+    say!(
         "{} matches, {} (blue) vs {} (yellow), {seeds}",
-        series.matches, series.blue, series.yellow,
+        series.matches,
+        series.blue,
+        series.yellow,
     );
-    println!("{:<28} {:>7}  95% interval", "", "mean");
+    say!("{:<28} {:>7}  95% interval", "", "mean");
     line("goal difference (blue)", series.goal_difference);
     line("blue goals", series.blue_goals);
     line("yellow goals", series.yellow_goals);
@@ -245,19 +301,22 @@ fn print_series(series: &SeriesReport, seeds: &str) {
         line("blue reassignment (s)", latency);
     }
     if series.blue_breakdowns > 0 {
-        println!(
+        say!(
             "blue breakdowns {}, roles refilled {}",
-            series.blue_breakdowns, series.blue_roles_refilled
+            series.blue_breakdowns,
+            series.blue_roles_refilled
         );
     }
-    println!(
+    say!(
         "blue wins {}, draws {}, losses {}",
-        series.wins, series.draws, series.losses
+        series.wins,
+        series.draws,
+        series.losses
     );
 }
 
 fn print_match(report: &MatchReport) {
-    println!(
+    say!(
         "{} (blue) {} - {} {} (yellow), {:.0} s, seed {}",
         report.blue.team,
         report.blue.goals,
@@ -267,7 +326,7 @@ fn print_match(report: &MatchReport) {
         report.seed
     );
     for (name, side) in [("blue", &report.blue), ("yellow", &report.yellow)] {
-        println!(
+        say!(
             "{name:<7} possession {:>5.1}%  shots {:>3}  role changes {:>4} ({:.2}/min)",
             100.0 * side.possession,
             side.shots,
@@ -275,16 +334,16 @@ fn print_match(report: &MatchReport) {
             side.role_changes_per_minute
         );
         for latency in &side.reassignment_latencies {
-            println!("        a failed robot's role reassigned after {latency:.3} s");
+            say!("        a failed robot's role reassigned after {latency:.3} s");
         }
         for (number, role) in &side.joined {
-            println!(
+            say!(
                 "        robot {number} joined: {}",
                 role.map_or("no role", |r| r.name())
             );
         }
     }
     for (time, team) in &report.goals {
-        println!("goal  {time:>7.2} s  {team}");
+        say!("goal  {time:>7.2} s  {team}");
     }
 }

@@ -13,6 +13,8 @@ use hymas_rbf::{
     score,
 };
 
+use crate::output::{self, Kind};
+
 /// `hymas rbf ...`
 #[derive(Debug, Subcommand)]
 pub enum RbfCommand {
@@ -76,6 +78,9 @@ pub struct FitArgs {
     /// Where to write the model (JSON).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
+    /// Write --out even over the data or a file that is not a model.
+    #[arg(long)]
+    force: bool,
 }
 
 /// Flags of `hymas rbf predict`.
@@ -90,6 +95,9 @@ pub struct PredictArgs {
     /// Where to write predictions (CSV); standard output if absent.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Write --out even over an input or a file that is not a CSV of the model's outputs.
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(command: RbfCommand) -> anyhow::Result<ExitCode> {
@@ -178,6 +186,13 @@ fn print_cv(label: &str, report: &CvReport) {
 }
 
 fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
+    output::check(
+        "--out",
+        &args.out,
+        &Kind::Model,
+        &[("--data", &args.data)],
+        args.force,
+    )?;
     let (columns, rows) = read_columns(&args.data, &[&args.inputs, &args.outputs])?;
     let [inputs, targets]: [Vec<f64>; 2] = columns
         .try_into()
@@ -211,8 +226,7 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
             train.accuracy.unwrap_or(f64::NAN)
         ),
     }
-    net.save(&args.out)
-        .with_context(|| format!("cannot write model {}", args.out.display()))?;
+    output::write("--out", &args.out, net.to_json()?.as_bytes())?;
     eprintln!("model written to {}", args.out.display());
     Ok(ExitCode::SUCCESS)
 }
@@ -329,6 +343,14 @@ fn predict(args: PredictArgs) -> anyhow::Result<ExitCode> {
             args.model.display()
         );
     }
+    if let Some(path) = &args.out {
+        let columns = Kind::Csv(net.output_names().to_vec());
+        let inputs = [
+            ("--model", args.model.as_path()),
+            ("--data", args.data.as_path()),
+        ];
+        output::check("--out", path, &columns, &inputs, args.force)?;
+    }
     let inputs_only = read_columns(&args.data, &[net.input_names()])?;
     // When the file also holds the outputs, report how well they are predicted.
     let with_targets = read_columns(&args.data, &[net.input_names(), net.output_names()]).ok();
@@ -344,8 +366,7 @@ fn predict(args: PredictArgs) -> anyhow::Result<ExitCode> {
         text.push('\n');
     }
     match &args.out {
-        Some(path) => std::fs::write(path, text)
-            .with_context(|| format!("cannot write {}", path.display()))?,
+        Some(path) => output::write("--out", path, text.as_bytes())?,
         None => std::io::stdout()
             .lock()
             .write_all(text.as_bytes())

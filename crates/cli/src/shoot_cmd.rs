@@ -1,20 +1,22 @@
 //! `hymas shoot ...`: the shooting experiment of Section 4.3 of the paper.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Subcommand};
 use hymas_lab::{
-    CalibrationTarget, EvalRequest, ExperimentConfig, LabError, ModelKind, Outcome, PolicyKind,
-    Progress, ReproduceOptions, ReproduceReport, ShotModel, Store, TrainRequest, Trained,
-    TrialRecord, calibrate, check_replay, collect, evaluate, replay_trial, reproduce, train,
-    write_figures,
+    CalibrationTarget, EvalRequest, ExperimentConfig, FIGURE_FILES, LabError, ModelKind, Outcome,
+    PolicyKind, Progress, ReproduceOptions, ReproduceReport, ShotModel, Store, TrainRequest,
+    Trained, TrialRecord, calibrate, check_replay, collect, evaluate, replay_trial, reproduce,
+    train, write_figures,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::config::Config;
 use crate::number_arg::number_in;
+use crate::output::{self, Kind};
+use crate::say::say;
 
 /// `hymas shoot ...`
 #[derive(Debug, Subcommand)]
@@ -96,6 +98,9 @@ pub struct TrainArgs {
     /// The collection experiment to learn from [default: the newest].
     #[arg(long)]
     experiment: Option<i64>,
+    /// Write --out even over the database or a file that is not a model.
+    #[arg(long)]
+    force: bool,
     /// Seed of k-means and the cross-validation folds.
     #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
@@ -124,6 +129,9 @@ pub struct ReproduceArgs {
     /// Where to write the figures (SVG).
     #[arg(long, default_value = "hymas-figures")]
     figures: PathBuf,
+    /// Write the figures even over files there that are not SVG.
+    #[arg(long)]
+    force: bool,
     #[command(flatten)]
     db: DbArgs,
 }
@@ -229,7 +237,14 @@ fn evaluate_policy(args: &EvalArgs, experiment: &ExperimentConfig) -> anyhow::Re
 }
 
 fn train_model(args: &TrainArgs) -> anyhow::Result<()> {
-    let store = Store::open(&args.db.db)?;
+    output::check(
+        "--out",
+        &args.out,
+        &Kind::Model,
+        &[("the database (--db)", &args.db.db)],
+        args.force,
+    )?;
+    let store = Store::open_existing(&args.db.db)?;
     let request = TrainRequest {
         model: args.policy,
         experiment: args.experiment,
@@ -240,9 +255,8 @@ fn train_model(args: &TrainArgs) -> anyhow::Result<()> {
         training,
         experiment,
     } = train(&store, &request)?;
-    std::fs::write(&args.out, model.to_json()?)
-        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", args.out.display()))?;
-    println!(
+    output::write("--out", &args.out, model.to_json()?.as_bytes())?;
+    say!(
         "{} trained on {} trials of experiment {experiment}: {} centres, cross-validated {} {:.4}; written to {}",
         model.kind().name(),
         training.trials,
@@ -255,6 +269,7 @@ fn train_model(args: &TrainArgs) -> anyhow::Result<()> {
 }
 
 fn reproduce_paper(args: &ReproduceArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
+    check_figures(&args.figures, &args.db.db, args.force)?;
     let mut store = Store::open(&args.db.db)?;
     let options = ReproduceOptions {
         seed: args.seed,
@@ -269,17 +284,39 @@ fn reproduce_paper(args: &ReproduceArgs, experiment: &ExperimentConfig) -> anyho
     let figures = write_figures(&experiment.arena()?, &reproduction, &args.figures)?;
     let report = &reproduction.report;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&json_report(report))?);
+        say!("{}", serde_json::to_string_pretty(&json_report(report))?);
         return Ok(());
     }
     print_table(report, args.oracle, options.first.min(options.eval_trials));
     let figures: Vec<String> = figures.iter().map(|p| p.display().to_string()).collect();
-    println!("figures: {}", figures.join(", "));
-    println!(
+    say!("figures: {}", figures.join(", "));
+    say!(
         "database: {}; {:.1} s",
         args.db.db.display(),
         started.elapsed().as_secs_f64()
     );
+    Ok(())
+}
+
+/// Before any work: the figures' folder exists (or is made) and takes files, and every
+/// figure already there is an SVG.
+fn check_figures(folder: &Path, db: &Path, force: bool) -> anyhow::Result<()> {
+    std::fs::create_dir_all(folder).map_err(|e| {
+        anyhow::anyhow!(
+            "--figures {}: cannot make the folder: {e}",
+            folder.display()
+        )
+    })?;
+    for name in FIGURE_FILES {
+        let path = folder.join(name);
+        output::check(
+            "--figures",
+            &path,
+            &Kind::Svg,
+            &[("the database (--db)", db)],
+            force,
+        )?;
+    }
     Ok(())
 }
 
@@ -290,19 +327,20 @@ fn calibrate_defenders(args: &CalibrateArgs, experiment: &ExperimentConfig) -> a
         seed: args.seed,
         ..CalibrationTarget::default()
     };
-    println!(
+    say!(
         "bisecting shoot.defender_max_wheel_speed for {:.1}% with random angles, {} trials a step",
-        args.target, args.trials
+        args.target,
+        args.trials
     );
     let steps = calibrate(&experiment.sim, &experiment.shoot, &target, &mut |step| {
-        println!(
+        say!(
             "  defenders at {:.5} m/s: {:.2}%",
             step.defender_max_wheel_speed,
             step.rate * 100.0
         );
     })?;
     let best = steps.last().expect("calibrate returns its best step last");
-    println!(
+    say!(
         "closest: shoot.defender_max_wheel_speed = {:.5} ({:.2}%)",
         best.defender_max_wheel_speed,
         best.rate * 100.0
@@ -311,10 +349,10 @@ fn calibrate_defenders(args: &CalibrateArgs, experiment: &ExperimentConfig) -> a
 }
 
 fn show_trial(args: &ShowArgs) -> anyhow::Result<()> {
-    let store = Store::open(&args.db.db)?;
+    let store = Store::open_existing(&args.db.db)?;
     let (stored, rerun) = replay_trial(&store, args.experiment, args.trial)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&rerun)?);
+        say!("{}", serde_json::to_string_pretty(&rerun)?);
     } else {
         print_trial(&stored, &rerun);
     }
@@ -379,7 +417,7 @@ fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
         None => "-".to_owned(),
     };
     let c = report.collection;
-    println!(
+    say!(
         "collection (random angles, seed {}): {}/{} = {:.1}% (95% CI {:.1}-{:.1}%); paper 597/1000 (59.7%)",
         report.seed,
         c.successes,
@@ -389,8 +427,8 @@ fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
         c.ci95_high * 100.0
     );
     let evaluated = (report.policies.get(&PolicyKind::Random)).map_or(0, |p| p.rate.trials);
-    println!();
-    println!(
+    say!();
+    say!(
         "| {:<11} | {:<16} | {:<16} | {:<26} | {:<12} |",
         "policy",
         "paper",
@@ -398,9 +436,13 @@ fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
         format!("hymas, {evaluated} (95% CI)"),
         "McNemar p"
     );
-    println!(
+    say!(
         "|{:-<13}|{:-<18}|{:-<18}|{:-<28}|{:-<14}|",
-        "", "", "", "", ""
+        "",
+        "",
+        "",
+        "",
+        ""
     );
     for name in &report.order {
         let p = &report.policies[name];
@@ -419,15 +461,15 @@ fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
             .mcnemar_p
             .get(name)
             .map_or("-".to_owned(), |p| format!("{p:.2e}"));
-        println!(
+        say!(
             "| {name:<11} | {:<16} | {head:<16} | {all:<26} | {mcnemar:<12} |",
             paper(*name)
         );
     }
     if !oracle {
-        println!("(oracle: run with --oracle)");
+        say!("(oracle: run with --oracle)");
     }
-    println!("McNemar p: rbf-success against that policy on the same {evaluated} scenarios.");
+    say!("McNemar p: rbf-success against that policy on the same {evaluated} scenarios.");
 }
 
 fn progress_bar(total: u64, what: &str) -> ProgressBar {
@@ -443,7 +485,7 @@ fn progress_bar(total: u64, what: &str) -> ProgressBar {
 
 fn print_rate(what: &str, outcome: &Outcome) {
     let rate = outcome.rate();
-    println!(
+    say!(
         "{what}: {}/{} goals, {:.1}% (95% CI {:.1}-{:.1}%), stored as experiment {}",
         rate.successes,
         rate.trials,
@@ -455,7 +497,7 @@ fn print_rate(what: &str, outcome: &Outcome) {
 }
 
 fn print_trial(stored: &TrialRecord, rerun: &TrialRecord) {
-    println!(
+    say!(
         "trial {} ({}): theta_s = {:+.4} rad ({:+.2} deg)",
         stored.index,
         stored.split.name(),
@@ -463,12 +505,15 @@ fn print_trial(stored: &TrialRecord, rerun: &TrialRecord) {
         stored.theta_s.to_degrees()
     );
     let f = stored.step1;
-    println!(
+    say!(
         "  step 1 (seen): d1 = {:.3} m, theta_d1 = {:+.4} rad, d2 = {:.3} m, theta_d2 = {:+.4} rad",
-        f.d1, f.theta_d1, f.d2, f.theta_d2
+        f.d1,
+        f.theta_d1,
+        f.d2,
+        f.theta_d2
     );
     match stored.step3 {
-        Some(f) => println!(
+        Some(f) => say!(
             "  step 3 (true): d1 = {:.3} m, theta_d1 = {:+.4} rad, d2 = {:.3} m, theta_d2 = {:+.4} rad; turns A = {:+.1}, {:+.1} deg",
             f.d1,
             f.theta_d1,
@@ -477,9 +522,9 @@ fn print_trial(stored: &TrialRecord, rerun: &TrialRecord) {
             stored.turns[0].to_degrees(),
             stored.turns[1].to_degrees()
         ),
-        None => println!("  step 3: the ball never came within the trigger distance"),
+        None => say!("  step 3: the ball never came within the trigger distance"),
     }
-    println!(
+    say!(
         "  stored: {} after {:.3} s; re-run: {} after {:.3} s",
         stored.reason.name(),
         stored.duration,
@@ -487,17 +532,20 @@ fn print_trial(stored: &TrialRecord, rerun: &TrialRecord) {
         rerun.duration
     );
     for event in rerun.events.iter().flatten() {
-        println!(
+        say!(
             "  event: {}",
             serde_json::to_string(event).unwrap_or_default()
         );
     }
-    println!(
+    say!(
         "  {:>6} {:>15} {:>22} {:>22}",
-        "t s", "ball", "defender 1", "defender 2"
+        "t s",
+        "ball",
+        "defender 1",
+        "defender 2"
     );
     for frame in rerun.trace.iter().flatten().step_by(6) {
-        println!(
+        say!(
             "  {:>6.3} ({:+.3}, {:+.3}) ({:+.3}, {:+.3}) {:<9} ({:+.3}, {:+.3}) {:<9}",
             frame.time,
             frame.ball[0],

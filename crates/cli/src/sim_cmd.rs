@@ -9,6 +9,7 @@ use hymas_sim::{RandomRun, RefereeEvent};
 use crate::config::Config;
 use crate::league_args::LeagueArgs;
 use crate::number_arg::number_in;
+use crate::say::say;
 
 /// `hymas sim ...`
 #[derive(Debug, Subcommand)]
@@ -38,7 +39,7 @@ pub fn run(command: SimCommand, config: &Config) -> anyhow::Result<ExitCode> {
     let (league, team_size) = args.league.resolve(&config.sim);
     let report = RandomRun::play(&config.sim, league, team_size, args.seed, args.seconds)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         print_table(&report);
     }
@@ -47,21 +48,31 @@ pub fn run(command: SimCommand, config: &Config) -> anyhow::Result<ExitCode> {
 
 fn print_table(report: &RandomRun) {
     let state = &report.final_state;
-    println!(
+    say!(
         "seed {}, {:.2} s simulated ({} steps), {} vision frames dropped",
-        report.seed, state.time, state.step, report.frames_dropped
+        report.seed,
+        state.time,
+        state.step,
+        report.frames_dropped
     );
     let ball = state.ball;
-    println!(
+    say!(
         "ball at ({:+.3}, {:+.3}) m, moving ({:+.3}, {:+.3}) m/s",
-        ball.position[0], ball.position[1], ball.velocity[0], ball.velocity[1]
+        ball.position[0],
+        ball.position[1],
+        ball.velocity[0],
+        ball.velocity[1]
     );
-    println!(
+    say!(
         "{:<10} {:>8} {:>8} {:>8} {:>8}",
-        "robot", "x m", "y m", "theta", "speed"
+        "robot",
+        "x m",
+        "y m",
+        "theta",
+        "speed"
     );
     for robot in &state.robots {
-        println!(
+        say!(
             "{:<10} {:>+8.3} {:>+8.3} {:>+8.3} {:>8.3}",
             robot.id.to_string(),
             robot.pose.x,
@@ -70,7 +81,7 @@ fn print_table(report: &RandomRun) {
             norm(robot.velocity)
         );
     }
-    println!("{} referee events", report.events.len());
+    say!("{} referee events", report.events.len());
     for event in &report.events {
         let line = match event {
             RefereeEvent::Goal {
@@ -87,6 +98,6 @@ fn print_table(report: &RandomRun) {
             ),
             RefereeEvent::Timeout { time } => format!("{time:8.3} s  time is up"),
         };
-        println!("{line}");
+        say!("{line}");
     }
 }

@@ -10,11 +10,32 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::error::{LabError, Result};
+use crate::files::write_whole;
 use crate::models::ShotModel;
 use crate::policy_kind::PolicyKind;
 use crate::reproduce::Reproduction;
 use crate::streams::Split;
 use crate::trial::{ShootArena, TraceFrame, TrialRecord};
+
+/// The files [`write_figures`] writes in its folder.
+pub const FIGURE_FILES: [&str; 3] = [
+    "fig5-successful-shots.svg",
+    "policies.svg",
+    "rbf-success-probability.svg",
+];
+
+/// Draws an SVG in memory, then writes it whole ([`write_whole`]): a crash leaves the old
+/// figure or the new one.
+fn save_svg(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(Area<'_>) -> std::result::Result<(), Box<dyn std::error::Error>>,
+) -> Result<()> {
+    let mut svg = String::new();
+    draw(SVGBackend::with_string(&mut svg, size).into_drawing_area())
+        .map_err(|e| figure_error(path, &e))?;
+    write_whole(path, svg.as_bytes()).map_err(|e| figure_error(path, &e))
+}
 
 /// Writes the three figures into `dir` and returns their paths.
 pub fn write_figures(
@@ -25,11 +46,12 @@ pub fn write_figures(
     std::fs::create_dir_all(dir).map_err(|e| figure_error(dir, &e))?;
     let seed = reproduction.report.seed;
     let successes = &reproduction.trials[&PolicyKind::RbfSuccess];
-    let fig5 = dir.join("fig5-successful-shots.svg");
+    let [fig5_name, bars_name, curve_name] = FIGURE_FILES;
+    let fig5 = dir.join(fig5_name);
     shots_figure(arena, seed, successes, &fig5)?;
-    let bars = dir.join("policies.svg");
+    let bars = dir.join(bars_name);
     policies_figure(reproduction, &bars)?;
-    let curve = dir.join("rbf-success-probability.svg");
+    let curve = dir.join(curve_name);
     let model = &reproduction.rbf_success;
     // The scenario, among the first fifty, where the predicted chance varies most across
     // the mouth: the one where the choice of angle matters.
@@ -73,21 +95,31 @@ fn shots_figure(arena: &ShootArena, seed: u64, trials: &[TrialRecord], path: &Pa
         ("(a) defenders in different phases", different),
         ("(b) defenders in the same phase", same),
     ];
-    let root = SVGBackend::new(path, (1200, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| figure_error(path, &e))?;
-    let halves = root.split_evenly((1, 2));
-    for ((title, trial), area) in panels.into_iter().zip(&halves) {
-        let Some(trial) = trial else { continue };
-        let rerun = arena.run(
-            seed,
-            Split::Evaluation,
-            trial.index,
-            |_| trial.theta_s,
-            true,
-        )?;
-        draw_shot(arena.field(), &rerun, title, area).map_err(|e| figure_error(path, &e))?;
+    let mut reruns = Vec::new();
+    for (title, trial) in panels {
+        let rerun = match trial {
+            Some(trial) => Some(arena.run(
+                seed,
+                Split::Evaluation,
+                trial.index,
+                |_| trial.theta_s,
+                true,
+            )?),
+            None => None,
+        };
+        reruns.push((title, rerun));
     }
-    root.present().map_err(|e| figure_error(path, &e))
+    save_svg(path, (1200, 560), |root| {
+        root.fill(&WHITE)?;
+        let halves = root.split_evenly((1, 2));
+        for ((title, rerun), area) in reruns.iter().zip(&halves) {
+            if let Some(rerun) = rerun {
+                draw_shot(arena.field(), rerun, title, area)?;
+            }
+        }
+        root.present()?;
+        Ok(())
+    })
 }
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
@@ -216,8 +248,7 @@ fn draw_trace(
 /// paper's reported rates.
 fn policies_figure(reproduction: &Reproduction, path: &Path) -> Result<()> {
     let report = &reproduction.report;
-    let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
-        let root = SVGBackend::new(path, (800, 480)).into_drawing_area();
+    let draw = |root: Area<'_>| -> std::result::Result<(), Box<dyn std::error::Error>> {
         root.fill(&WHITE)?;
         let names = &report.order;
         let mut chart = ChartBuilder::on(&root)
@@ -278,13 +309,12 @@ fn policies_figure(reproduction: &Reproduction, path: &Path) -> Result<()> {
         root.present()?;
         Ok(())
     };
-    draw().map_err(|e| figure_error(path, &e))
+    save_svg(path, (800, 480), draw)
 }
 
 /// rbf-success's predicted probability of scoring across the mouth for `trial`'s scenario.
 fn probability_figure(model: &ShotModel, trial: &TrialRecord, path: &Path) -> Result<()> {
-    let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
-        let root = SVGBackend::new(path, (800, 420)).into_drawing_area();
+    let draw = |root: Area<'_>| -> std::result::Result<(), Box<dyn std::error::Error>> {
         root.fill(&WHITE)?;
         let (low, high) = (trial.mouth[0], trial.mouth[1]);
         let to_deg = |a: f64| a.to_degrees();
@@ -324,7 +354,7 @@ fn probability_figure(model: &ShotModel, trial: &TrialRecord, path: &Path) -> Re
         root.present()?;
         Ok(())
     };
-    draw().map_err(|e| figure_error(path, &e))
+    save_svg(path, (800, 420), draw)
 }
 
 /// A series of matches as a histogram of the goal differences (blue - yellow), with the
@@ -342,8 +372,7 @@ pub fn goal_difference_figure(
     let (mean, low, high) = mean_interval;
     let counts = |d: i64| differences.iter().filter(|&&x| x == d).count();
     let tallest = (lowest..=highest).map(counts).max().unwrap_or(1);
-    let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
-        let root = SVGBackend::new(path, (800, 440)).into_drawing_area();
+    let draw = |root: Area<'_>| -> std::result::Result<(), Box<dyn std::error::Error>> {
         root.fill(&WHITE)?;
         let (x0, x1) = ((lowest.min(-1) as f64) - 0.5, (highest.max(1) as f64) + 0.5);
         let y1 = tallest as f64 * 1.25 + 0.5;
@@ -398,5 +427,5 @@ pub fn goal_difference_figure(
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| figure_error(path, &e))?;
     }
-    draw().map_err(|e| figure_error(path, &e))
+    save_svg(path, (800, 440), draw)
 }

@@ -25,6 +25,7 @@ mod error;
 mod eval;
 mod experiment;
 mod figures;
+mod files;
 mod models;
 mod policy;
 mod policy_kind;
@@ -45,7 +46,8 @@ pub use experiment::{
     ExperimentConfig, ExperimentPlan, Outcome, PROGRAM_VERSION, check_replay, collect,
     replay_trial, run_experiment,
 };
-pub use figures::{goal_difference_figure, write_figures};
+pub use figures::{FIGURE_FILES, goal_difference_figure, write_figures};
+pub use files::write_whole;
 pub use models::{MODEL_FORMAT_VERSION, ModelKind, ShotModel, Training};
 pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 pub use policy_kind::{PolicyKind, UnknownPolicy};

@@ -85,6 +85,27 @@ impl Store {
         Ok(store)
     }
 
+    /// Opens the database at `path` for reading, failing when there is none: a command
+    /// that only reads never leaves an empty database behind.
+    pub fn open_existing(path: &Path) -> Result<Self> {
+        let fail = |error: rusqlite::Error| store_error(path, &error);
+        if !path.is_file() {
+            return Err(LabError::Store {
+                path: path.display().to_string(),
+                message: "no such database (`hymas shoot collect` makes one)".into(),
+            });
+        }
+        let flags = OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX;
+        let connection = Connection::open_with_flags(path, flags).map_err(fail)?;
+        connection.busy_timeout(BUSY_TIMEOUT).map_err(fail)?;
+        let store = Self {
+            connection,
+            path: path.to_owned(),
+        };
+        store.prepare_schema(true)?;
+        Ok(store)
+    }
+
     fn prepare_schema(&self, read_only: bool) -> Result<()> {
         let fail = |error: rusqlite::Error| store_error(&self.path, &error);
         let version: i64 = self

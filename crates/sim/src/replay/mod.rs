@@ -138,6 +138,12 @@ impl<W: Write> ReplayWriter<W> {
         write_line(&mut self.out, frame)
     }
 
+    /// Sends what is buffered to the output: every frame written so far, in whole lines.
+    pub fn flush(&mut self) -> Result<(), ReplayError> {
+        self.out.flush()?;
+        Ok(())
+    }
+
     /// Flushes and returns the writer.
     pub fn finish(mut self) -> Result<W, ReplayError> {
         self.out.flush()?;
@@ -145,9 +151,12 @@ impl<W: Write> ReplayWriter<W> {
     }
 }
 
+/// One line in one write, so a buffered writer flushes whole lines and a file cut by a
+/// crash ends at most one line short.
 fn write_line<T: Serialize>(out: &mut impl Write, value: &T) -> Result<(), ReplayError> {
-    serde_json::to_writer(&mut *out, value).map_err(|e| ReplayError::Io(e.into()))?;
-    out.write_all(b"\n")?;
+    let mut line = serde_json::to_vec(value).map_err(|e| ReplayError::Io(e.into()))?;
+    line.push(b'\n');
+    out.write_all(&line)?;
     Ok(())
 }
 
@@ -161,33 +170,57 @@ pub struct Replay {
 }
 
 impl Replay {
-    /// Reads a replay, failing on the first malformed line with its number.
+    /// Reads a replay, failing on the first malformed line with its number. A last line
+    /// cut mid-way, as a crash leaves a `.partial` recording, is left out:
+    /// [`Replay::read_with_warning`] says so.
     pub fn read(input: impl BufRead) -> Result<Self, ReplayError> {
-        let mut lines = input.lines();
-        let first = lines.next().ok_or(ReplayError::Malformed {
-            line: 1,
-            message: "the file is empty".into(),
-        })??;
-        let header: ReplayHeader = parse(1, &first)?;
+        Ok(Self::read_with_warning(input)?.0)
+    }
+
+    /// [`Replay::read`], and the warning when the last line was cut and left out.
+    pub fn read_with_warning(
+        mut input: impl BufRead,
+    ) -> Result<(Self, Option<IndexWarning>), ReplayError> {
+        let mut line = Vec::new();
+        if input.read_until(b'\n', &mut line)? == 0 {
+            return Err(ReplayError::Malformed {
+                line: 1,
+                message: "the file is empty".into(),
+            });
+        }
+        let header: ReplayHeader = parse(1, &line)?;
         if header.format_version != REPLAY_FORMAT_VERSION {
             return Err(ReplayError::Version {
                 found: header.format_version,
             });
         }
         let mut frames = Vec::new();
-        for (index, line) in lines.enumerate() {
-            let line = line?;
-            if line.trim().is_empty() {
+        let mut number = 1;
+        loop {
+            line.clear();
+            if input.read_until(b'\n', &mut line)? == 0 {
+                return Ok((Self { header, frames }, None));
+            }
+            number += 1;
+            if line.trim_ascii().is_empty() {
                 continue;
             }
-            frames.push(parse(index + 2, &line)?);
+            match parse(number, &line) {
+                Ok(frame) => frames.push(frame),
+                Err(_) if line.last() != Some(&b'\n') => {
+                    let warning = IndexWarning::EndsMidLine {
+                        line: number as u64,
+                    };
+                    return Ok((Self { header, frames }, Some(warning)));
+                }
+                Err(error) => return Err(error),
+            }
         }
-        Ok(Self { header, frames })
     }
 }
 
-fn parse<T: for<'de> Deserialize<'de>>(line: usize, text: &str) -> Result<T, ReplayError> {
-    serde_json::from_str(text).map_err(|e| ReplayError::Malformed {
+fn parse<T: for<'de> Deserialize<'de>>(line: usize, text: &[u8]) -> Result<T, ReplayError> {
+    serde_json::from_slice(text).map_err(|e| ReplayError::Malformed {
         line,
         message: e.to_string(),
     })
@@ -235,6 +268,16 @@ mod tests {
         assert_eq!(replay.frames.len(), 30);
         assert_eq!(replay.frames[29].state.step, 30);
         assert_eq!(replay.header.seed, 4);
+    }
+
+    #[test]
+    fn a_recording_cut_mid_line_reads_with_its_whole_frames_and_a_warning() {
+        let bytes = record(5);
+        let (replay, warning) = Replay::read_with_warning(&bytes[..bytes.len() - 20]).unwrap();
+        assert_eq!(replay.frames.len(), 4);
+        assert_eq!(warning, Some(IndexWarning::EndsMidLine { line: 6 }));
+        let (whole, warning) = Replay::read_with_warning(bytes.as_slice()).unwrap();
+        assert_eq!((whole.frames.len(), warning), (5, None));
     }
 
     #[test]
