@@ -67,6 +67,12 @@ fn an_output_over_the_database_or_an_input_is_refused_and_nothing_is_lost() {
         "the database is untouched"
     );
 
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_rbf_output_over_its_data_or_another_kind_is_refused_unless_forced() {
+    let dir = folder("rbf-clobber");
     let data = dir.join("data.csv");
     let rows: String = (0..30).map(|k| format!("{k},{}\n", k * 2)).collect();
     std::fs::write(&data, format!("x,y\n{rows}")).unwrap();
