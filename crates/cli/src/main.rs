@@ -3,6 +3,7 @@
 
 mod bench_cmd;
 mod config;
+mod interrupt;
 mod league_args;
 mod match_cmd;
 mod number_arg;

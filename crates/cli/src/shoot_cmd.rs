@@ -8,12 +8,13 @@ use clap::{Args, Subcommand};
 use hymas_lab::{
     CalibrationTarget, EvalRequest, ExperimentConfig, FIGURE_FILES, LabError, ModelKind, Outcome,
     PolicyKind, Progress, ReproduceOptions, ReproduceReport, ShotModel, Store, TrainRequest,
-    Trained, TrialRecord, calibrate, check_replay, collect, evaluate, replay_trial, reproduce,
-    train, write_figures,
+    Trained, TrialRecord, Watch, calibrate, check_replay, collect, evaluate, replay_trial,
+    reproduce, train, write_figures,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::config::Config;
+use crate::interrupt;
 use crate::number_arg::number_in;
 use crate::output::{self, Kind};
 use crate::say::say;
@@ -187,23 +188,60 @@ pub struct ShowArgs {
 
 pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
     let experiment = config.experiment();
-    match command {
+    let long = matches!(
+        command,
+        ShootCommand::Collect(_) | ShootCommand::Eval(_) | ShootCommand::Reproduce(_)
+    );
+    if long {
+        interrupt::catch();
+    }
+    let json = matches!(&command, ShootCommand::Reproduce(args) if args.json);
+    let done = match command {
         ShootCommand::Collect(args) => collect_trials(&args, &experiment),
         ShootCommand::Eval(args) => evaluate_policy(&args, &experiment),
         ShootCommand::Train(args) => train_model(&args),
         ShootCommand::Reproduce(args) => reproduce_paper(&args, &experiment),
         ShootCommand::Calibrate(args) => calibrate_defenders(&args, &experiment),
         ShootCommand::Show(args) => show_trial(&args),
-    }?;
-    Ok(ExitCode::SUCCESS)
+    };
+    match done {
+        Err(error) if matches!(error.downcast_ref(), Some(LabError::Interrupted)) => {
+            if json {
+                say!("{}", serde_json::json!({ "interrupted": true }));
+            }
+            eprintln!(
+                "interrupted: every experiment finished before Ctrl-C is stored; the one \
+                 under way was not (an experiment is stored whole)"
+            );
+            Ok(interrupt::exit_code())
+        }
+        Err(error) => Err(error),
+        Ok(()) => Ok(ExitCode::SUCCESS),
+    }
+}
+
+/// A progress bar that also passes on Ctrl-C.
+struct BarWatch<'a>(&'a ProgressBar);
+
+impl Watch for BarWatch<'_> {
+    fn tick(&self) {
+        self.0.inc(1);
+    }
+    fn stopped(&self) -> bool {
+        interrupt::requested()
+    }
 }
 
 fn collect_trials(args: &CollectArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
     let mut store = Store::open(&args.db.db)?;
     let bar = progress_bar(args.trials, "collecting");
-    let outcome = collect(&mut store, experiment, args.seed, args.trials, &|| {
-        bar.inc(1)
-    })?;
+    let outcome = collect(
+        &mut store,
+        experiment,
+        args.seed,
+        args.trials,
+        &BarWatch(&bar),
+    )?;
     bar.finish_and_clear();
     print_rate("collection (random)", &outcome);
     Ok(())
@@ -219,7 +257,7 @@ fn evaluate_policy(args: &EvalArgs, experiment: &ExperimentConfig) -> anyhow::Re
         trials: args.trials,
     };
     let bar = progress_bar(args.trials, "evaluating");
-    let outcome = evaluate(&mut store, experiment, request, &|| bar.inc(1)).map_err(|error| {
+    let outcome = evaluate(&mut store, experiment, request, &BarWatch(&bar)).map_err(|error| {
         // The library names the policies; say which flags to change.
         match (error, &args.model) {
             (LabError::MissingModel { policy }, _) => anyhow::anyhow!(
@@ -382,6 +420,10 @@ impl Progress for Bars {
         if let Some(bar) = &*self.current.lock().unwrap_or_else(|e| e.into_inner()) {
             bar.inc(1);
         }
+    }
+
+    fn stopped(&self) -> bool {
+        interrupt::requested()
     }
 
     fn finish(&self) {

@@ -344,3 +344,94 @@ fn output_into_a_closed_pipe_ends_quietly() {
     assert_eq!(output.status.code(), Some(0), "{stderr}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Sends Ctrl-C's signal to `child` and waits for it, at most 60 s.
+fn interrupt(child: &mut std::process::Child) -> std::process::ExitStatus {
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let started = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status;
+        }
+        assert!(started.elapsed() < Duration::from_secs(60), "it stops");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn ctrl_c_stops_after_the_trial_under_way_keeping_whole_experiments() {
+    let dir = folder("ctrl-c");
+    let db = dir.join("hymas.db");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args(["shoot", "reproduce", "--json", "--collect-trials", "60"])
+        .args(["--eval-trials", "10000000", "--db", arg(&db)])
+        .args(["--figures", arg(&dir.join("figures"))])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Once the collection is stored, a model trains from it.
+    let model = dir.join("model.json");
+    let train = || {
+        let args = [
+            "shoot",
+            "train",
+            "--policy",
+            "rbf-paper",
+            "--out",
+            arg(&model),
+        ];
+        hymas(&[&args[..], &["--db", arg(&db)]].concat())
+    };
+    let started = Instant::now();
+    while !train().status.success() {
+        assert!(
+            started.elapsed() < Duration::from_secs(120),
+            "the collection is stored"
+        );
+        std::thread::sleep(Duration::from_millis(300));
+    }
+    let status = interrupt(&mut child);
+    let output = child.wait_with_output().unwrap();
+    let stderr = text(&output.stderr);
+    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("the one under way was not"), "{stderr}");
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(report["interrupted"], true);
+    assert!(train().status.success(), "the finished collection is kept");
+
+    // A collection stopped half way stores nothing.
+    let half = dir.join("half.db");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args([
+            "shoot",
+            "collect",
+            "--trials",
+            "10000000",
+            "--db",
+            arg(&half),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_secs(2));
+    assert_eq!(interrupt(&mut child).code(), Some(130));
+    let error = refused(&[
+        "shoot",
+        "train",
+        "--policy",
+        "rbf-paper",
+        "--out",
+        arg(&model),
+        "--force",
+        "--db",
+        arg(&half),
+    ]);
+    assert!(error.contains("holds no collection"), "{error}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -27,6 +27,9 @@ pub enum LabError {
         /// What went wrong, in words.
         message: String,
     },
+    /// The work was asked to stop (Ctrl-C); the experiment under way was not stored.
+    #[error("interrupted: the experiment under way was not stored (one is stored whole)")]
+    Interrupted,
     /// An experiment or trial asked for is not in the database.
     #[error("{0}")]
     NotFound(String),

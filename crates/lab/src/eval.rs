@@ -8,6 +8,7 @@ use crate::policy_kind::PolicyKind;
 use crate::store::Store;
 use crate::streams::Split;
 use crate::trial::ShootArena;
+use crate::watch::Watch;
 
 /// What an evaluation plays.
 #[derive(Debug, Clone)]
@@ -27,7 +28,7 @@ pub fn evaluate(
     store: &mut Store,
     config: &ExperimentConfig,
     request: EvalRequest,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn Watch,
 ) -> Result<Outcome> {
     let arena = config.arena()?;
     let policy = policy_for(request.policy, &arena, request.model)?;

@@ -13,6 +13,7 @@ use crate::stats::Rate;
 use crate::store::{ExperimentMeta, Store};
 use crate::streams::Split;
 use crate::trial::{ShootArena, TrialRecord};
+use crate::watch::Watch;
 
 /// The program that runs the experiments, as stored with each one.
 pub const PROGRAM_VERSION: &str = concat!("hymas ", env!("CARGO_PKG_VERSION"));
@@ -103,7 +104,7 @@ pub struct ExperimentPlan<'a> {
 pub fn run_experiment(
     store: &mut Store,
     plan: &ExperimentPlan<'_>,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn Watch,
 ) -> Result<Outcome> {
     let records = run_trials(
         plan.arena,
@@ -132,7 +133,7 @@ pub fn collect(
     config: &ExperimentConfig,
     seed: u64,
     trials: u64,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn Watch,
 ) -> Result<Outcome> {
     let arena = config.arena()?;
     let plan = ExperimentPlan {

@@ -37,6 +37,7 @@ mod store;
 mod streams;
 mod train;
 mod trial;
+mod watch;
 
 pub use bench::{time_collection, time_reproduction};
 pub use calibrate::{CalibrationStep, CalibrationTarget, calibrate};
@@ -61,3 +62,4 @@ pub use store::{Experiment, ExperimentMeta, Store};
 pub use streams::{Purpose, Split, stream};
 pub use train::{TrainRequest, Trained, train};
 pub use trial::{DefenderPhase, Reason, ShootArena, ShotView, TraceFrame, TrialRecord};
+pub use watch::Watch;

@@ -16,6 +16,7 @@ use crate::stats::{Rate, mcnemar_paired};
 use crate::store::Store;
 use crate::streams::Split;
 use crate::trial::{ShootArena, TrialRecord};
+use crate::watch::Watch;
 
 /// Reports the progress of long steps.
 pub trait Progress: Sync {
@@ -25,6 +26,22 @@ pub trait Progress: Sync {
     fn tick(&self);
     /// The step is done.
     fn finish(&self);
+    /// Whether to stop before the next trial (a user's Ctrl-C); never, unless said.
+    fn stopped(&self) -> bool {
+        false
+    }
+}
+
+/// The trials of a step, watched through its [`Progress`].
+struct Trials<'a>(&'a dyn Progress);
+
+impl Watch for Trials<'_> {
+    fn tick(&self) {
+        self.0.tick();
+    }
+    fn stopped(&self) -> bool {
+        self.0.stopped()
+    }
 }
 
 /// No progress reports.
@@ -118,9 +135,13 @@ pub fn reproduce(
 ) -> Result<Reproduction> {
     let arena = config.arena()?;
     let collection = step(progress, "collecting", options.collect_trials, || {
-        collect(store, config, options.seed, options.collect_trials, &|| {
-            progress.tick()
-        })
+        collect(
+            store,
+            config,
+            options.seed,
+            options.collect_trials,
+            &Trials(progress),
+        )
     })?;
     let ((rbf_paper, paper_training), (rbf_success, success_training)) =
         step(progress, "training rbf-paper and rbf-success", 2, || {
@@ -146,7 +167,7 @@ pub fn reproduce(
         };
         let name = format!("evaluating {}", policy.policy_kind());
         let outcome = step(progress, &name, options.eval_trials, || {
-            run_experiment(store, &plan, &|| progress.tick())
+            run_experiment(store, &plan, &Trials(progress))
         })?;
         results.push(policy.policy_kind(), outcome, options.first);
     }
@@ -273,6 +294,9 @@ pub fn oracle(
     (0..count)
         .into_par_iter()
         .map(|index| {
+            if progress.stopped() {
+                return Err(LabError::Interrupted);
+            }
             let mut last = None;
             for k in 0..n {
                 let trial = arena.run(

@@ -2,10 +2,11 @@
 
 use rayon::prelude::*;
 
-use crate::error::Result;
+use crate::error::{LabError, Result};
 use crate::policy::ShotPolicy;
 use crate::streams::{Purpose, Split, stream};
 use crate::trial::{ShootArena, TrialRecord};
+use crate::watch::Watch;
 
 /// Plays trials `0..count` of `split` under `seed` with `policy`, in parallel on the
 /// current rayon pool. The records come back in trial order and do not depend on the
@@ -16,11 +17,14 @@ pub fn run_trials(
     split: Split,
     count: u64,
     policy: &dyn ShotPolicy,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn Watch,
 ) -> Result<Vec<TrialRecord>> {
     (0..count)
         .into_par_iter()
         .map(|index| {
+            if progress.stopped() {
+                return Err(LabError::Interrupted);
+            }
             let mut rng = stream(seed, split, index, Purpose::Policy);
             let record = arena.run(
                 seed,
@@ -29,7 +33,7 @@ pub fn run_trials(
                 |view| policy.choose(view, &mut rng),
                 false,
             );
-            progress();
+            progress.tick();
             record
         })
         .collect()

@@ -1,0 +1,32 @@
+//! Ctrl-C for long commands: the first asks the work to stop after the unit under way (a
+//! trial), keeping what is complete; a second stops the program at once. Either way the
+//! exit code is 130, as a shell reports an interrupted program.
+
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+static REQUESTED: AtomicBool = AtomicBool::new(false);
+
+/// The exit code of an interrupted command.
+pub const EXIT_CODE: u8 = 130;
+
+/// Catches Ctrl-C from now on. A handler that cannot be installed leaves Ctrl-C as it is
+/// (it then stops the program at once, losing only the experiment under way).
+pub fn catch() {
+    let _ = ctrlc::set_handler(|| {
+        if REQUESTED.swap(true, Ordering::SeqCst) {
+            std::process::exit(i32::from(EXIT_CODE));
+        }
+        eprintln!("interrupted: finishing the trial under way (Ctrl-C again to stop at once)");
+    });
+}
+
+/// Whether Ctrl-C was pressed.
+pub fn requested() -> bool {
+    REQUESTED.load(Ordering::SeqCst)
+}
+
+/// The exit code for an interrupted command.
+pub fn exit_code() -> ExitCode {
+    ExitCode::from(EXIT_CODE)
+}
