@@ -9,7 +9,8 @@ use anyhow::Context;
 use clap::Args;
 use hymas_team::{
     Failure, GeometricShot, Join, Match, MatchField, MatchReport, MatchSetup, MeanInterval,
-    SeriesReport, ShotDecision, TeamError, TeamKind, parse_duration, play_series,
+    SeriesReport, SeriesWatch, ShotDecision, TeamError, TeamKind, parse_duration,
+    play_series_watched,
 };
 
 use crate::config::Config;
@@ -202,10 +203,39 @@ fn series(
     if let Some(path) = &args.figure {
         output::check("--figure", path, &Kind::Svg, &inputs(args), args.force)?;
     }
-    let reports =
-        play_series(&config.sim, &config.team, setup, shot, u64::from(n)).map_err(with_flag)?;
+    crate::interrupt::catch();
+    let bar = indicatif::ProgressBar::new(u64::from(n));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "playing [{bar:40}] {pos}/{len} matches, {eta} left",
+        )
+        .expect("the template is valid")
+        .progress_chars("=> "),
+    );
+    let watch = SeriesWatch {
+        played: Some(&|| bar.inc(1)),
+        stop: Some(&crate::interrupt::requested),
+    };
+    let reports = play_series_watched(&config.sim, &config.team, setup, shot, u64::from(n), &watch)
+        .map_err(with_flag)?;
+    bar.finish_and_clear();
+    let interrupted = reports.len() < n as usize;
+    if reports.is_empty() {
+        if args.json {
+            say!(
+                "{}",
+                serde_json::json!({ "interrupted": true, "matches": 0 })
+            );
+        }
+        eprintln!("interrupted before the first match was over: nothing to report");
+        return Ok(crate::interrupt::exit_code());
+    }
     let series = SeriesReport::of(setup, &reports);
-    let seeds = format!("seeds {}..{}", setup.seed, setup.seed + u64::from(n) - 1);
+    let seeds = format!(
+        "seeds {}..{}",
+        setup.seed,
+        setup.seed + reports.len() as u64 - 1
+    );
     if let Some(path) = &args.figure {
         let gd = series.goal_difference;
         hymas_lab::goal_difference_figure(
@@ -222,9 +252,20 @@ fn series(
         )?;
     }
     if args.json {
-        say!("{}", serde_json::to_string_pretty(&series)?);
+        let mut json = serde_json::to_value(&series)?;
+        if interrupted && let Some(fields) = json.as_object_mut() {
+            fields.insert("interrupted".into(), true.into());
+        }
+        say!("{}", serde_json::to_string_pretty(&json)?);
     } else {
         print_series(&series, &seeds);
+    }
+    if interrupted {
+        eprintln!(
+            "interrupted: {} of {n} matches played ({seeds}), reported above",
+            reports.len()
+        );
+        return Ok(crate::interrupt::exit_code());
     }
     Ok(ExitCode::SUCCESS)
 }

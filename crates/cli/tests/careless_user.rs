@@ -435,3 +435,21 @@ fn ctrl_c_stops_after_the_trial_under_way_keeping_whole_experiments() {
     assert!(error.contains("holds no collection"), "{error}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn ctrl_c_ends_a_series_with_the_matches_played() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args(["match", "--series", "10000", "--minutes", "0.05", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_secs(3));
+    let status = interrupt(&mut child);
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(status.code(), Some(130), "{}", text(&output.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(report["interrupted"], true, "{report}");
+    let played = report["matches"].as_u64().unwrap();
+    assert!(played < 10000, "{played}");
+}

@@ -53,8 +53,8 @@ pub use knowledge::{
 };
 pub use r#match::{
     Failure, HymasSide, Join, Match, MatchReport, MatchSetup, MatchSide, MeanInterval,
-    SeriesReport, SideContext, SideInput, SideOutput, SideReport, SideTally, SimpleSide, SpecError,
-    TeamConfig, TeamKind, parse_duration, play_series,
+    SeriesReport, SeriesWatch, SideContext, SideInput, SideOutput, SideReport, SideTally,
+    SimpleSide, SpecError, TeamConfig, TeamKind, parse_duration, play_series, play_series_watched,
 };
 pub use planner::{FieldPlanner, plan_path};
 pub use policy::{SoccerPolicy, role_skill};

@@ -18,7 +18,7 @@ mod spec;
 pub use game::Match;
 pub use hymas_side::HymasSide;
 pub use report::{MatchReport, SideReport, SideTally};
-pub use series::{MeanInterval, SeriesReport, play_series};
+pub use series::{MeanInterval, SeriesReport, SeriesWatch, play_series, play_series_watched};
 pub use setup::{MatchSetup, TeamConfig, TeamKind};
 pub use side::{MatchSide, SideContext, SideInput, SideOutput};
 pub use simple_side::SimpleSide;

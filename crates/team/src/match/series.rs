@@ -123,6 +123,29 @@ pub fn play_series(
     shot: &Arc<dyn ShotDecision>,
     n: u64,
 ) -> Result<Vec<MatchReport>> {
+    play_series_watched(sim, team, setup, shot, n, &SeriesWatch::default())
+}
+
+/// What watches a series: told of each match played, asked before each whether to stop.
+#[derive(Default)]
+pub struct SeriesWatch<'a> {
+    /// Called after each match.
+    pub played: Option<&'a (dyn Fn() + Sync)>,
+    /// Whether to start no more matches.
+    pub stop: Option<&'a (dyn Fn() -> bool + Sync)>,
+}
+
+/// [`play_series`], watched. Stopped, it returns the matches played from the first seed
+/// on without a gap (a match still running is finished first), so the seeds reported stay
+/// `setup.seed..`; fewer than `n` tell it was stopped.
+pub fn play_series_watched(
+    sim: &SimConfig,
+    team: &TeamConfig,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    n: u64,
+    watch: &SeriesWatch<'_>,
+) -> Result<Vec<MatchReport>> {
     if n > 0 && setup.seed.checked_add(n - 1).is_none() {
         return Err(crate::TeamError::Match {
             field: crate::MatchField::Seed,
@@ -133,14 +156,22 @@ pub fn play_series(
             ),
         });
     }
-    (0..n)
+    let played: Vec<Option<MatchReport>> = (0..n)
         .into_par_iter()
         .map(|k| {
+            if watch.stop.is_some_and(|stop| stop()) {
+                return Ok(None);
+            }
             let mut s = setup.clone();
             s.seed = setup.seed + k;
-            Match::new(sim, team, &s, shot.clone())?.play()
+            let report = Match::new(sim, team, &s, shot.clone())?.play()?;
+            if let Some(played) = watch.played {
+                played();
+            }
+            Ok(Some(report))
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    Ok(played.into_iter().map_while(|report| report).collect())
 }
 
 impl SeriesReport {
