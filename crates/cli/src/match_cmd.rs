@@ -173,6 +173,32 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Plays the series with a progress bar, stopping on Ctrl-C after the matches under way.
+fn play_with_a_bar(
+    config: &Config,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    n: u32,
+) -> anyhow::Result<Vec<MatchReport>> {
+    crate::interrupt::catch();
+    let bar = indicatif::ProgressBar::new(u64::from(n));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "playing [{bar:40}] {pos}/{len} matches, {eta} left",
+        )
+        .expect("the template is valid")
+        .progress_chars("=> "),
+    );
+    let watch = SeriesWatch {
+        played: Some(&|| bar.inc(1)),
+        stop: Some(&crate::interrupt::requested),
+    };
+    let reports = play_series_watched(&config.sim, &config.team, setup, shot, u64::from(n), &watch)
+        .map_err(with_flag)?;
+    bar.finish_and_clear();
+    Ok(reports)
+}
+
 /// `--series N`: plays the series and prints (and draws) its summary.
 fn series(
     args: &MatchArgs,
@@ -203,22 +229,7 @@ fn series(
     if let Some(path) = &args.figure {
         output::check("--figure", path, &Kind::Svg, &inputs(args), args.force)?;
     }
-    crate::interrupt::catch();
-    let bar = indicatif::ProgressBar::new(u64::from(n));
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "playing [{bar:40}] {pos}/{len} matches, {eta} left",
-        )
-        .expect("the template is valid")
-        .progress_chars("=> "),
-    );
-    let watch = SeriesWatch {
-        played: Some(&|| bar.inc(1)),
-        stop: Some(&crate::interrupt::requested),
-    };
-    let reports = play_series_watched(&config.sim, &config.team, setup, shot, u64::from(n), &watch)
-        .map_err(with_flag)?;
-    bar.finish_and_clear();
+    let reports = play_with_a_bar(config, setup, shot, n)?;
     let interrupted = reports.len() < n as usize;
     if reports.is_empty() {
         if args.json {
