@@ -27,19 +27,24 @@ impl Config {
         };
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read config file {}", path.display()))?;
-        let document = toml::Deserializer::parse(&text)
-            .with_context(|| format!("config file {} is not valid TOML", path.display()))?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// The defaults, overridden by `text`, a TOML document; `name` (the file's name) starts
+    /// every error. A document naming an unknown key, a wrong type or an out-of-range value
+    /// is refused, so a config this returns passes every crate's `validate`.
+    pub fn parse(text: &str, name: &str) -> anyhow::Result<Self> {
+        let document = toml::Deserializer::parse(text)
+            .with_context(|| format!("config file {name} is not valid TOML"))?;
         let config: Self = serde_path_to_error::deserialize(document).map_err(|error| {
             anyhow::anyhow!(
-                "config file {}: key `{}`: {}",
-                path.display(),
+                "config file {name}: key `{}`: {}",
                 error.path(),
                 error.inner()
             )
         })?;
-        let invalid = |error: &dyn std::fmt::Display| {
-            anyhow::anyhow!("config file {}: {error}", path.display())
-        };
+        let invalid =
+            |error: &dyn std::fmt::Display| anyhow::anyhow!("config file {name}: {error}");
         config.sim.validate().map_err(|e| invalid(&e))?;
         config.shoot.validate().map_err(|e| invalid(&e))?;
         config.team.validate().map_err(|e| invalid(&e))?;
@@ -62,6 +67,7 @@ pub enum ConfigCommand {
     Show,
 }
 
+/// Runs `hymas config ...`.
 pub fn run(command: ConfigCommand, config: &Config) -> anyhow::Result<std::process::ExitCode> {
     match command {
         ConfigCommand::Show => print!("{}", toml::to_string(config)?),

@@ -99,25 +99,39 @@ pub fn run(command: RbfCommand) -> anyhow::Result<ExitCode> {
     }
 }
 
-/// The columns `wanted` of a CSV file, row-major, plus the header. Every failure names the
-/// file, and the line for a bad row.
-fn read_columns(path: &Path, wanted: &[&[String]]) -> anyhow::Result<(Vec<Vec<f64>>, usize)> {
+/// The columns `wanted` of a CSV file, row-major, plus the number of rows. Every failure
+/// names the file, and the line and column for a bad cell.
+pub fn read_columns(path: &Path, wanted: &[&[String]]) -> anyhow::Result<(Vec<Vec<f64>>, usize)> {
+    let file =
+        std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    read_columns_from(file, &path.display().to_string(), wanted)
+}
+
+/// The largest magnitude a cell may have. Training squares differences of values and sums
+/// them over columns and rows; from about 1e150 that overflows to infinity and fails far
+/// from the cell that caused it, so cells are kept well below.
+pub const MAX_CELL_MAGNITUDE: f64 = 1e100;
+
+/// [`read_columns`] over CSV text from `input`; `name` (the file's name) starts every error.
+pub fn read_columns_from(
+    input: impl std::io::Read,
+    name: &str,
+    wanted: &[&[String]],
+) -> anyhow::Result<(Vec<Vec<f64>>, usize)> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_path(path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
+        .from_reader(input);
     let header = reader
         .headers()
-        .with_context(|| format!("{}: cannot read the header row", path.display()))?
+        .with_context(|| format!("{name}: cannot read the header row"))?
         .clone();
     let mut index = Vec::new();
     for group in wanted {
         let mut columns = Vec::new();
-        for name in *group {
-            let Some(i) = header.iter().position(|h| h == name) else {
+        for column in *group {
+            let Some(i) = header.iter().position(|h| h == column) else {
                 bail!(
-                    "{} has no column `{name}` (its columns: {})",
-                    path.display(),
+                    "{name} has no column `{column}` (its columns: {})",
                     header.iter().collect::<Vec<_>>().join(", ")
                 );
             };
@@ -128,34 +142,58 @@ fn read_columns(path: &Path, wanted: &[&[String]]) -> anyhow::Result<(Vec<Vec<f6
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); wanted.len()];
     let mut rows = 0;
     for record in reader.records() {
-        let record = record.with_context(|| format!("{}: malformed row", path.display()))?;
+        let record = record.map_err(|error| malformed(name, &header, error))?;
         let line = record.position().map_or(0, |p| p.line());
         for (columns, out) in index.iter().zip(&mut values) {
             for &i in columns {
-                let cell = record.get(i).unwrap_or("");
-                let value: f64 = cell.parse().map_err(|_| {
-                    anyhow::anyhow!(
-                        "{} line {line}: column `{}`: `{cell}` is not a number",
-                        path.display(),
-                        &header[i]
-                    )
-                })?;
-                if !value.is_finite() {
-                    bail!(
-                        "{} line {line}: column `{}`: `{cell}` is not a finite number",
-                        path.display(),
-                        &header[i]
-                    );
-                }
-                out.push(value);
+                out.push(cell_value(
+                    name,
+                    line,
+                    &header[i],
+                    record.get(i).unwrap_or(""),
+                )?);
             }
         }
         rows += 1;
     }
     if rows == 0 {
-        bail!("{} has a header but no data rows", path.display());
+        bail!("{name} has a header but no data rows");
     }
     Ok((values, rows))
+}
+
+/// The number in `cell`, at `line` of column `column` of file `name`: finite and at most
+/// [`MAX_CELL_MAGNITUDE`] in size.
+fn cell_value(name: &str, line: u64, column: &str, cell: &str) -> anyhow::Result<f64> {
+    let place = || format!("{name} line {line}: column `{column}`");
+    let value: f64 = cell
+        .parse()
+        .map_err(|_| anyhow::anyhow!("{}: `{cell}` is not a number", place()))?;
+    if !value.is_finite() {
+        bail!("{}: `{cell}` is not a finite number", place());
+    }
+    if value.abs() > MAX_CELL_MAGNITUDE {
+        bail!(
+            "{}: `{cell}` is too large to compute with (at most {MAX_CELL_MAGNITUDE:e} in size)",
+            place()
+        );
+    }
+    Ok(value)
+}
+
+/// A row the CSV reader refused, named by its line and, for a bad field, its column.
+fn malformed(name: &str, header: &csv::StringRecord, error: csv::Error) -> anyhow::Error {
+    let line = error.position().map(csv::Position::line);
+    let column = match error.kind() {
+        csv::ErrorKind::Utf8 { err, .. } => header.get(err.field()),
+        _ => None,
+    };
+    let place = match (line, column) {
+        (Some(line), Some(column)) => format!("{name} line {line}: column `{column}`"),
+        (Some(line), None) => format!("{name} line {line}"),
+        _ => name.to_owned(),
+    };
+    anyhow::Error::new(error).context(format!("{place}: malformed row"))
 }
 
 fn print_cv(label: &str, report: &CvReport) {

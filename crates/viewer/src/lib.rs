@@ -49,5 +49,5 @@ pub use replays::{
     MAX_OPEN, MAX_OPENING, MAX_UPLOADING, OpenedReplay, ReplayLimits,
 };
 pub use scene::{Scene, SceneHeader, TrialSummary, trial_scene};
-pub use server::{Viewer, bind};
+pub use server::{Viewer, bind, parse_command};
 pub use session::{Command, MAX_SPEED, Message, Session, now_ms};

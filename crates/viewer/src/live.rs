@@ -8,8 +8,8 @@
 //! which a test can re-simulate step for step.
 
 use hymas_sim::{
-    Annotations, Fault, League, Lineup, PlannedPath, PlayerId, REPLAY_FORMAT_VERSION, ReplayFrame,
-    ReplayHeader, RoleLabel, SimConfig, Team, Wheel, World,
+    Annotations, Fault, League, Lineup, MAX_TEAM_SIZE, PlannedPath, PlayerId,
+    REPLAY_FORMAT_VERSION, ReplayFrame, ReplayHeader, RoleLabel, SimConfig, Team, Wheel, World,
 };
 use serde::{Deserialize, Serialize};
 
@@ -251,6 +251,14 @@ impl ChaseMatch {
     /// A chase with `settings` on `config`'s field; unknown robots in the failures are
     /// refused here, before the match starts.
     pub fn new(config: &SimConfig, settings: &MatchSettings) -> Result<Self> {
+        // Checked before the lineup is built: a page asking for 10^14 robots must get an
+        // error, not abort the server on an allocation that cannot succeed.
+        if !(1..=MAX_TEAM_SIZE).contains(&settings.team_size) {
+            return Err(ViewerError::BadRequest(format!(
+                "team_size {} is not 1 to {MAX_TEAM_SIZE}",
+                settings.team_size
+            )));
+        }
         let lineup = Lineup::uniform(settings.team_size);
         let world = World::new(config, settings.league, &lineup, settings.seed)?;
         let failures = FailurePlan::parse(&settings.failures)?;

@@ -376,8 +376,9 @@ async fn live(
     upgrade.on_upgrade(move |socket| run_live(socket, viewer.factory, viewer.token))
 }
 
-/// A command as the page sends it: the command's fields and the token.
-fn parse_command(text: &str, token: &str) -> std::result::Result<Command, ViewerError> {
+/// A live command as the page sends it over the WebSocket: the command's fields and
+/// `token`, which must be this server's. Anything else is a [`ViewerError`], never a panic.
+pub fn parse_command(text: &str, token: &str) -> std::result::Result<Command, ViewerError> {
     let mut value: serde_json::Value = serde_json::from_str(text)
         .map_err(|e| ViewerError::BadRequest(format!("bad command: {e}")))?;
     let given = value

@@ -1,0 +1,93 @@
+//! `hymas`: the command-line program over the hymas crates. Each subcommand lives in its own
+//! module and only parses flags, calls a library and prints; the work is in the crates.
+//!
+//! The program is this library plus a thin binary (`src/main.rs`), so the parsers of its
+//! inputs (the `--config` TOML, the CSV files of `hymas rbf`) can be fuzzed and tested from
+//! other crates: [`config::Config::parse`] and [`read_columns_from`].
+
+mod bench_cmd;
+pub mod config;
+mod league_args;
+mod match_cmd;
+mod number_arg;
+mod rbf_cmd;
+mod roles_cmd;
+mod serve_cmd;
+mod shoot_cmd;
+mod sim_cmd;
+
+pub use rbf_cmd::{MAX_CELL_MAGNITUDE, read_columns, read_columns_from};
+
+use std::ffi::OsString;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// hymas: a hybrid multi-agent architecture for cooperating robot teams.
+#[derive(Debug, Parser)]
+#[command(name = "hymas", version, about)]
+struct Cli {
+    /// A TOML file overriding any default parameter (see `hymas config show`).
+    #[arg(long, global = true, value_name = "FILE")]
+    config: Option<PathBuf>,
+
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the simulator.
+    #[command(subcommand)]
+    Sim(sim_cmd::SimCommand),
+    /// Measure speed.
+    #[command(subcommand)]
+    Bench(bench_cmd::BenchCommand),
+    /// Show the configuration.
+    #[command(subcommand)]
+    Config(config::ConfigCommand),
+    /// The shooting experiment of Section 4.3 of the paper.
+    #[command(subcommand)]
+    Shoot(shoot_cmd::ShootCommand),
+    /// Assign roles to robots from abilities, cost and reward.
+    #[command(subcommand)]
+    Roles(roles_cmd::RolesCommand),
+    /// Train and use Gaussian RBF networks.
+    #[command(subcommand)]
+    Rbf(rbf_cmd::RbfCommand),
+    /// Serve the web viewer: live matches, replays and experiment trials.
+    Serve(serve_cmd::ServeArgs),
+    /// Play a robot-soccer match (or a seeded series): hymas or simple on each side.
+    Match(match_cmd::MatchArgs),
+}
+
+/// Runs the program on its command line, `args` with the program's name first (as
+/// `std::env::args_os()` gives it): what the `hymas` binary does.
+pub fn main_with<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    match run(Cli::parse_from(args)) {
+        Ok(code) => code,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    let config = config::Config::load(cli.config.as_deref())?;
+    match cli.command {
+        Command::Sim(command) => sim_cmd::run(command, &config),
+        Command::Bench(command) => bench_cmd::run(command, &config),
+        Command::Config(command) => config::run(command, &config),
+        Command::Roles(command) => roles_cmd::run(command),
+        Command::Shoot(command) => shoot_cmd::run(command, &config),
+        Command::Rbf(command) => rbf_cmd::run(command),
+        Command::Serve(args) => serve_cmd::run(args, &config),
+        Command::Match(args) => match_cmd::run(args, &config),
+    }
+}
