@@ -224,7 +224,11 @@ impl ReplayIndex {
                 line: line.number,
                 expected,
             })?;
-            if memchr::memmem::find(text, b"\"events\"").is_none() {
+            // A key may be spelled with escapes (`"\u0065vents"`): a line with any `\u` is
+            // parsed too, so the index finds every event `Replay::read` does.
+            if memchr::memmem::find(text, b"\"events\"").is_none()
+                && memchr::memmem::find(text, b"\\u").is_none()
+            {
                 Vec::new()
             } else {
                 parse_frame::<EventsOnly>(line.number, text)?.events

@@ -177,8 +177,18 @@ impl Replay {
         let mut frames = Vec::new();
         for (index, line) in lines.enumerate() {
             let line = line?;
-            if line.trim().is_empty() {
+            // Blank and object lines as `ReplayIndex::build` sees them, so the two readers
+            // accept the same files: only ASCII whitespace is blank (not U+00A0), and a frame
+            // is a JSON object (serde would also take a struct as an array).
+            let text = line.trim_ascii();
+            if text.is_empty() {
                 continue;
+            }
+            if !text.starts_with('{') {
+                return Err(ReplayError::Malformed {
+                    line: index + 2,
+                    message: "a frame is a JSON object, and this line is not one".into(),
+                });
             }
             frames.push(parse(index + 2, &line)?);
         }
