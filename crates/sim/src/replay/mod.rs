@@ -202,8 +202,18 @@ impl Replay {
                 return Ok((Self { header, frames }, None));
             }
             number += 1;
-            if line.trim_ascii().is_empty() {
+            // Blank and object lines as `ReplayIndex::build` sees them, so the two readers
+            // accept the same files: only ASCII whitespace is blank (not U+00A0), and a frame
+            // is a JSON object (serde would also take a struct as an array).
+            let text = line.trim_ascii();
+            if text.is_empty() {
                 continue;
+            }
+            if !text.starts_with(b"{") {
+                return Err(ReplayError::Malformed {
+                    line: number,
+                    message: "a frame is a JSON object, and this line is not one".into(),
+                });
             }
             match parse(number, &line) {
                 Ok(frame) => frames.push(frame),
