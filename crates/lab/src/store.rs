@@ -74,6 +74,11 @@ impl Store {
                 | OpenFlags::SQLITE_OPEN_CREATE
                 | OpenFlags::SQLITE_OPEN_NO_MUTEX
         };
+        Self::connect(path, flags, read_only)
+    }
+
+    /// A connection with `flags`, its schema made or checked.
+    fn connect(path: &Path, flags: OpenFlags, read_only: bool) -> Result<Self> {
         let fail = |error: rusqlite::Error| store_error(path, &error);
         let connection = Connection::open_with_flags(path, flags).map_err(fail)?;
         connection.busy_timeout(BUSY_TIMEOUT).map_err(fail)?;
@@ -88,7 +93,6 @@ impl Store {
     /// Opens the database at `path` for reading, failing when there is none: a command
     /// that only reads never leaves an empty database behind.
     pub fn open_existing(path: &Path) -> Result<Self> {
-        let fail = |error: rusqlite::Error| store_error(path, &error);
         if !path.is_file() {
             return Err(LabError::Store {
                 path: path.display().to_string(),
@@ -96,14 +100,7 @@ impl Store {
             });
         }
         let flags = OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX;
-        let connection = Connection::open_with_flags(path, flags).map_err(fail)?;
-        connection.busy_timeout(BUSY_TIMEOUT).map_err(fail)?;
-        let store = Self {
-            connection,
-            path: path.to_owned(),
-        };
-        store.prepare_schema(true)?;
-        Ok(store)
+        Self::connect(path, flags, true)
     }
 
     fn prepare_schema(&self, read_only: bool) -> Result<()> {

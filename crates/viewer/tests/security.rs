@@ -52,6 +52,12 @@ fn folders(name: &str) -> Folders {
     }
 }
 
+/// A FIFO at `path`: opening it for reading waits for a writer.
+fn mkfifo(path: &Path) {
+    let made = std::process::Command::new("mkfifo").arg(path).status();
+    assert!(made.unwrap().success(), "mkfifo {}", path.display());
+}
+
 fn encode(path: &str) -> String {
     path.bytes()
         .map(|b| match b {
@@ -294,13 +300,7 @@ async fn files_outside_the_folder_and_missing_ones_get_the_same_error() {
     std::os::unix::fs::symlink(&folders.secret, &link).unwrap();
     std::os::unix::fs::symlink(folders.scratch.0.join("private"), root.join("dir-link")).unwrap();
     let fifo = folders.scratch.0.join("private/outside.fifo");
-    assert!(
-        std::process::Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .unwrap()
-            .success()
-    );
+    mkfifo(&fifo);
     let outside = [
         folders.secret.display().to_string(),
         "../private/passwords.txt".to_owned(),
@@ -332,13 +332,7 @@ async fn a_fifo_a_folder_and_a_large_file_in_the_folder_are_refused_at_once() {
     let folders = folders("kinds");
     let root = &folders.root;
     let fifo = root.join("pipe.jsonl");
-    assert!(
-        std::process::Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .unwrap()
-            .success()
-    );
+    mkfifo(&fifo);
     std::fs::create_dir(root.join("folder.jsonl")).unwrap();
     support::write_replay(&root.join("large.jsonl"), 100, 0, 10);
     let limit = std::fs::metadata(root.join("good.jsonl")).unwrap().len();
@@ -459,13 +453,7 @@ async fn fifty_slow_requests_leave_the_api_answering_within_a_second() {
     let folders = folders("slowloris");
     let root = &folders.root;
     let fifo = root.join("pipe.jsonl");
-    assert!(
-        std::process::Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .unwrap()
-            .success()
-    );
+    mkfifo(&fifo);
     let db = folders.scratch.0.join("hymas.db");
     hymas_lab::Store::open(&db).unwrap();
     let viewer = Viewer::new(SimConfig::default(), Some(db))
