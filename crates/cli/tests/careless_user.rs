@@ -31,6 +31,17 @@ fn refused(args: &[&str]) -> String {
     stderr
 }
 
+/// `hymas args` running, its output piped to this test or dropped.
+fn start(args: &[&str], piped: bool) -> std::process::Child {
+    let output = || if piped { Stdio::piped() } else { Stdio::null() };
+    Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args(args)
+        .stdout(output())
+        .stderr(output())
+        .spawn()
+        .unwrap()
+}
+
 /// A database with one small collection.
 fn collected(dir: &Path) -> PathBuf {
     let db = dir.join("hymas.db");
@@ -223,12 +234,10 @@ fn an_unwritable_output_is_refused_before_any_work() {
 fn a_match_killed_while_recording_leaves_a_partial_replay_of_whole_frames() {
     let dir = folder("killed");
     let replay = dir.join("match.jsonl");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hymas"))
-        .args(["match", "--minutes", "5", "--record", arg(&replay)])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = start(
+        &["match", "--minutes", "5", "--record", arg(&replay)],
+        false,
+    );
     let partial = dir.join("match.jsonl.partial");
     // Flushed every second: whole frames are on disk while it plays.
     let started = Instant::now();
@@ -321,8 +330,8 @@ fn settings_at_the_edges_are_taken_or_refused_naming_what_is_wrong() {
 fn output_into_a_closed_pipe_ends_quietly() {
     let dir = folder("pipe");
     let db = collected(&dir);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hymas"))
-        .args([
+    let mut child = start(
+        &[
             "shoot",
             "show",
             "--experiment",
@@ -331,11 +340,9 @@ fn output_into_a_closed_pipe_ends_quietly() {
             "0",
             "--db",
             arg(&db),
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+        ],
+        true,
+    );
     // The reader goes away at once, as `| head -0` would.
     drop(child.stdout.take());
     let output = child.wait_with_output().unwrap();
@@ -366,14 +373,22 @@ fn interrupt(child: &mut std::process::Child) -> std::process::ExitStatus {
 fn ctrl_c_stops_after_the_trial_under_way_keeping_whole_experiments() {
     let dir = folder("ctrl-c");
     let db = dir.join("hymas.db");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hymas"))
-        .args(["shoot", "reproduce", "--json", "--collect-trials", "60"])
-        .args(["--eval-trials", "10000000", "--db", arg(&db)])
-        .args(["--figures", arg(&dir.join("figures"))])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = start(
+        &[
+            "shoot",
+            "reproduce",
+            "--json",
+            "--collect-trials",
+            "60",
+            "--eval-trials",
+            "10000000",
+            "--db",
+            arg(&db),
+            "--figures",
+            arg(&dir.join("figures")),
+        ],
+        true,
+    );
     // Once the collection is stored, a model trains from it.
     let model = dir.join("model.json");
     let train = || {
@@ -406,19 +421,17 @@ fn ctrl_c_stops_after_the_trial_under_way_keeping_whole_experiments() {
 
     // A collection stopped half way stores nothing.
     let half = dir.join("half.db");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hymas"))
-        .args([
+    let mut child = start(
+        &[
             "shoot",
             "collect",
             "--trials",
             "10000000",
             "--db",
             arg(&half),
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+        ],
+        false,
+    );
     std::thread::sleep(Duration::from_secs(2));
     assert_eq!(interrupt(&mut child).code(), Some(130));
     let error = refused(&[
@@ -438,12 +451,10 @@ fn ctrl_c_stops_after_the_trial_under_way_keeping_whole_experiments() {
 
 #[test]
 fn ctrl_c_ends_a_series_with_the_matches_played() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hymas"))
-        .args(["match", "--series", "10000", "--minutes", "0.05", "--json"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = start(
+        &["match", "--series", "10000", "--minutes", "0.05", "--json"],
+        true,
+    );
     std::thread::sleep(Duration::from_secs(3));
     let status = interrupt(&mut child);
     let output = child.wait_with_output().unwrap();
