@@ -1,5 +1,5 @@
 //! Ctrl-C for long commands: the first asks the work to stop after the unit under way (a
-//! trial), keeping what is complete; a second stops the program at once. Either way the
+//! trial, a match, a training step), keeping what is complete; a second stops the program at once. Either way the
 //! exit code is 130, as a shell reports an interrupted program.
 
 use std::process::ExitCode;
@@ -12,12 +12,13 @@ pub const EXIT_CODE: u8 = 130;
 
 /// Catches Ctrl-C from now on. A handler that cannot be installed leaves Ctrl-C as it is
 /// (it then stops the program at once, losing only the experiment under way).
-pub fn catch() {
-    let _ = ctrlc::set_handler(|| {
+/// `unit` names what is finished before stopping.
+pub fn catch(unit: &'static str) {
+    let _ = ctrlc::set_handler(move || {
         if REQUESTED.swap(true, Ordering::SeqCst) {
             std::process::exit(i32::from(EXIT_CODE));
         }
-        eprintln!("interrupted: finishing the trial under way (Ctrl-C again to stop at once)");
+        eprintln!("interrupted: finishing the {unit} under way (Ctrl-C again to stop at once)");
     });
 }
 

@@ -83,6 +83,7 @@ where
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     let config = config::Config::load(cli.config.as_deref())?;
+    output::protect_config(cli.config.as_deref());
     match cli.command {
         Command::Sim(command) => sim_cmd::run(command, &config),
         Command::Bench(command) => bench_cmd::run(command, &config),

@@ -180,7 +180,7 @@ fn play_with_a_bar(
     shot: &Arc<dyn ShotDecision>,
     n: u32,
 ) -> anyhow::Result<Vec<MatchReport>> {
-    crate::interrupt::catch();
+    crate::interrupt::catch("match");
     let bar = indicatif::ProgressBar::new(u64::from(n));
     bar.set_style(
         indicatif::ProgressStyle::with_template(

@@ -5,6 +5,7 @@
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use anyhow::bail;
 
@@ -113,9 +114,18 @@ fn resolved(path: &Path) -> PathBuf {
     }
 }
 
+/// The `--config` file of this run, an input of every command.
+static CONFIG_FILE: Mutex<Option<PathBuf>> = Mutex::new(None);
+
+/// Makes `path` (the `--config` file) an input no output may replace.
+pub fn protect_config(path: Option<&Path>) {
+    *CONFIG_FILE.lock().unwrap_or_else(|e| e.into_inner()) = path.map(Path::to_path_buf);
+}
+
 /// Checks, before any work, that `flag`'s `path` may receive a file of `kind`: not one of
-/// `others` (the database, the command's inputs, each with its flag), not an existing file
-/// of another kind, and in a folder that takes a new file. `--force` lifts the first two.
+/// `others` (the database, the command's inputs, each with its flag) nor the `--config`
+/// file, not an existing file of another kind, and in a folder that takes a new file.
+/// `--force` lifts the first two.
 pub fn check(
     flag: &str,
     path: &Path,
@@ -126,7 +136,17 @@ pub fn check(
     let shown = path.display();
     if !force {
         let target = resolved(path);
-        if let Some((other, _)) = others.iter().find(|(_, p)| resolved(p) == target) {
+        let config = CONFIG_FILE
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone();
+        let config = config.as_deref().map(|p| ("--config", p));
+        if let Some((other, _)) = others
+            .iter()
+            .copied()
+            .chain(config)
+            .find(|(_, p)| resolved(p) == target)
+        {
             bail!(
                 "{flag} {shown} is also {other}: writing it would destroy it (give --force to \
                  replace it anyway)"

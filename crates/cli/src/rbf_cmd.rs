@@ -8,11 +8,12 @@ use std::process::ExitCode;
 use anyhow::{Context, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use hymas_rbf::{
-    CvReport, Dataset, FineTuneParams, Fit, GridBase, GridSearchParams, HybridParams,
-    LogisticParams, OlsParams, OutputKind, ParamGuard, RbfNetwork, WidthRule, cross_validate,
-    score,
+    CvReport, Dataset, FineTuneParams, FineTuneValidParams, Fit, GridBase, GridSearchParams,
+    HybridParams, LogisticParams, OlsParams, OutputKind, ParamGuard, RbfError, RbfNetwork,
+    TuneWatch, WidthRule, cross_validate, score,
 };
 
+use crate::interrupt;
 use crate::output::{self, Kind};
 
 /// `hymas rbf ...`
@@ -236,20 +237,31 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
         .try_into()
         .map_err(|_| anyhow::anyhow!("internal: two column groups"))?;
     let data = Dataset::new(args.inputs.len(), args.outputs.len(), inputs, targets)?;
-    let trainer = trainer(&args, &data, rows)?;
     // With fixed settings, --cv reports how they generalise before the final fit.
-    if let Some(k) = args
+    let folds = args
         .cv
-        .filter(|_| args.centres.is_some() || args.method == Method::Ols)
-    {
-        print_cv(
-            &format!("{k}-fold cross-validation"),
-            &cross_validate(trainer.as_ref(), &data, k, args.seed)?,
-        );
+        .filter(|_| args.centres.is_some() || args.method == Method::Ols);
+    let trainer = trainer(&args, &data, rows, 1 + folds.unwrap_or(0))?;
+    if args.fine_tune.is_some() {
+        interrupt::catch("step");
     }
-    let net = trainer
-        .fit(&data)?
-        .with_names(args.inputs.clone(), args.outputs.clone())?;
+    let fitted = folds
+        .map(|k| {
+            let report = cross_validate(trainer.as_fit(), &data, k, args.seed)?;
+            print_cv(&format!("{k}-fold cross-validation"), &report);
+            Ok(())
+        })
+        .transpose()
+        .and_then(|_| trainer.as_fit().fit(&data));
+    let net = match fitted {
+        Err(RbfError::Interrupted) => {
+            trainer.finish();
+            eprintln!("interrupted: no model written");
+            return Ok(interrupt::exit_code());
+        }
+        fitted => fitted?.with_names(args.inputs.clone(), args.outputs.clone())?,
+    };
+    trainer.finish();
     let train = score(&net, &data, 0)?;
     match net.output_kind() {
         OutputKind::Linear => eprintln!(
@@ -266,11 +278,96 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
     }
     output::write("--out", &args.out, net.to_json()?.as_bytes())?;
     eprintln!("model written to {}", args.out.display());
+    if let Some(steps) = trainer.interrupted_after() {
+        eprintln!(
+            "interrupted: fine-tuning stopped after {steps} of {} steps; the model written is \
+             the best it had seen",
+            args.fine_tune.unwrap_or(0) + 1
+        );
+        return Ok(interrupt::exit_code());
+    }
     Ok(ExitCode::SUCCESS)
 }
 
+/// The trainer `rbf fit` runs: fine-tuning is watched, with a progress bar and Ctrl-C.
+enum Trainer {
+    Plain(Box<dyn Fit>),
+    Tuning(WatchedTuning),
+}
+
+impl Trainer {
+    fn as_fit(&self) -> &dyn Fit {
+        match self {
+            Trainer::Plain(fit) => fit.as_ref(),
+            Trainer::Tuning(tuning) => tuning,
+        }
+    }
+
+    /// The steps the last fine-tuning took, when Ctrl-C stopped it.
+    fn interrupted_after(&self) -> Option<usize> {
+        match self {
+            Trainer::Tuning(tuning) => tuning.interrupted_after.get(),
+            Trainer::Plain(_) => None,
+        }
+    }
+
+    fn finish(&self) {
+        if let Trainer::Tuning(tuning) = self {
+            tuning.bar.finish_and_clear();
+        }
+    }
+}
+
+/// Fine-tuning with one progress bar over every fit (the folds of --cv, then the final one).
+struct WatchedTuning {
+    params: FineTuneValidParams,
+    bar: indicatif::ProgressBar,
+    interrupted_after: std::cell::Cell<Option<usize>>,
+}
+
+impl WatchedTuning {
+    fn new(params: FineTuneValidParams, fits: usize) -> Self {
+        let bar = indicatif::ProgressBar::new((params.steps() * fits) as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "fine-tuning [{bar:40}] {pos}/{len} steps, objective {msg}, {eta} left",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Self {
+            params,
+            bar,
+            interrupted_after: std::cell::Cell::new(None),
+        }
+    }
+}
+
+impl Fit for WatchedTuning {
+    fn fit(&self, data: &Dataset) -> hymas_rbf::Result<RbfNetwork> {
+        if interrupt::requested() {
+            return Err(RbfError::Interrupted);
+        }
+        let tuned = self.params.fit_watched(data, self)?;
+        self.interrupted_after
+            .set(tuned.interrupted.then_some(tuned.steps));
+        Ok(tuned.network)
+    }
+}
+
+impl TuneWatch for WatchedTuning {
+    fn step(&self, objective: f64) {
+        self.bar.inc(1);
+        self.bar.set_message(format!("{objective:.3e}"));
+    }
+
+    fn stopped(&self) -> bool {
+        interrupt::requested()
+    }
+}
+
 /// The checked trainer the flags ask for, on `rows` samples of `data`.
-fn trainer(args: &FitArgs, data: &Dataset, rows: usize) -> anyhow::Result<Box<dyn Fit>> {
+/// `fits` is how many times it will be fitted, for the progress bar.
+fn trainer(args: &FitArgs, data: &Dataset, rows: usize, fits: usize) -> anyhow::Result<Trainer> {
     let hybrid = HybridParams::new(args.centres.unwrap_or(50.min(rows)))
         .width_rule(WidthRule::Haykin)
         .width_scale(args.width_scale)
@@ -282,14 +379,18 @@ fn trainer(args: &FitArgs, data: &Dataset, rows: usize) -> anyhow::Result<Box<dy
     if args.classify && (args.method == Method::Ols || args.fine_tune.is_some()) {
         bail!("--classify works with --method hybrid and without --fine-tune");
     }
+    let plain = Trainer::Plain;
     Ok(match args.method {
         Method::Hybrid if args.cv.is_some() && args.centres.is_none() => {
             searched_trainer(args, data, hybrid)?
         }
-        Method::Hybrid if args.classify => Box::new(LogisticParams::new(hybrid).check()?),
+        Method::Hybrid if args.classify => plain(Box::new(LogisticParams::new(hybrid).check()?)),
         Method::Hybrid => match args.fine_tune {
-            Some(epochs) => Box::new(FineTuneParams::new(hybrid).epochs(epochs).check()?),
-            None => Box::new(hybrid.check()?),
+            Some(epochs) => Trainer::Tuning(WatchedTuning::new(
+                FineTuneParams::new(hybrid).epochs(epochs).check()?,
+                fits,
+            )),
+            None => plain(Box::new(hybrid.check()?)),
         },
         Method::Ols => {
             if args.fine_tune.is_some() {
@@ -303,7 +404,7 @@ fn trainer(args: &FitArgs, data: &Dataset, rows: usize) -> anyhow::Result<Box<dy
                 seed: args.seed,
                 ..OlsParams::default()
             };
-            Box::new(ols.check()?)
+            plain(Box::new(ols.check()?))
         }
     })
 }
@@ -313,7 +414,7 @@ fn searched_trainer(
     args: &FitArgs,
     data: &Dataset,
     hybrid: HybridParams,
-) -> anyhow::Result<Box<dyn Fit>> {
+) -> anyhow::Result<Trainer> {
     let base = if args.classify {
         GridBase::Logistic(LogisticParams::new(hybrid))
     } else {
@@ -354,11 +455,14 @@ fn searched_trainer(
     );
     let chosen = report.best_trainer.hidden().clone();
     Ok(match (args.fine_tune, report.best_trainer) {
-        (Some(epochs), GridBase::Hybrid(h)) => {
-            Box::new(FineTuneParams::new(h).epochs(epochs).check()?)
+        (Some(epochs), GridBase::Hybrid(h)) => Trainer::Tuning(WatchedTuning::new(
+            FineTuneParams::new(h).epochs(epochs).check()?,
+            1,
+        )),
+        (_, GridBase::Hybrid(h)) => Trainer::Plain(Box::new(h.check()?)),
+        (_, GridBase::Logistic(_)) => {
+            Trainer::Plain(Box::new(LogisticParams::new(chosen).check()?))
         }
-        (_, GridBase::Hybrid(h)) => Box::new(h.check()?),
-        (_, GridBase::Logistic(_)) => Box::new(LogisticParams::new(chosen).check()?),
     })
 }
 

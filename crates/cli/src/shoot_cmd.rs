@@ -190,12 +190,16 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
     let experiment = config.experiment();
     let long = matches!(
         command,
-        ShootCommand::Collect(_) | ShootCommand::Eval(_) | ShootCommand::Reproduce(_)
+        ShootCommand::Collect(_)
+            | ShootCommand::Eval(_)
+            | ShootCommand::Reproduce(_)
+            | ShootCommand::Calibrate(_)
     );
     if long {
-        interrupt::catch();
+        interrupt::catch("trial");
     }
     let json = matches!(&command, ShootCommand::Reproduce(args) if args.json);
+    let stores = !matches!(&command, ShootCommand::Calibrate(_));
     let done = match command {
         ShootCommand::Collect(args) => collect_trials(&args, &experiment),
         ShootCommand::Eval(args) => evaluate_policy(&args, &experiment),
@@ -209,10 +213,14 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
             if json {
                 say!("{}", serde_json::json!({ "interrupted": true }));
             }
-            eprintln!(
-                "interrupted: every experiment finished before Ctrl-C is stored; the one \
-                 under way was not (an experiment is stored whole)"
-            );
+            if stores {
+                eprintln!(
+                    "interrupted: every experiment finished before Ctrl-C is stored; the one \
+                     under way was not (an experiment is stored whole)"
+                );
+            } else {
+                eprintln!("interrupted: the steps above were measured; the one under way was not");
+            }
             Ok(interrupt::exit_code())
         }
         Err(error) => Err(error),
@@ -370,19 +378,39 @@ fn calibrate_defenders(args: &CalibrateArgs, experiment: &ExperimentConfig) -> a
         args.target,
         args.trials
     );
-    let steps = calibrate(&experiment.sim, &experiment.shoot, &target, &mut |step| {
-        say!(
-            "  defenders at {:.5} m/s: {:.2}%",
-            step.defender_max_wheel_speed,
-            step.rate * 100.0
-        );
-    })?;
-    let best = steps.last().expect("calibrate returns its best step last");
-    say!(
-        "closest: shoot.defender_max_wheel_speed = {:.5} ({:.2}%)",
-        best.defender_max_wheel_speed,
-        best.rate * 100.0
+    let bar = progress_bar(args.trials, "step 1");
+    let mut measured = 0;
+    let search = calibrate(
+        &experiment.sim,
+        &experiment.shoot,
+        &target,
+        &BarWatch(&bar),
+        &mut |step| {
+            measured += 1;
+            bar.suspend(|| {
+                say!(
+                    "  defenders at {:.5} m/s: {:.2}%",
+                    step.defender_max_wheel_speed,
+                    step.rate * 100.0
+                );
+            });
+            bar.reset();
+            bar.set_message(format!("step {}", measured + 1));
+        },
     );
+    bar.finish_and_clear();
+    let search = search?;
+    match search.closest {
+        Some(best) => say!(
+            "closest: shoot.defender_max_wheel_speed = {:.5} ({:.2}%)",
+            best.defender_max_wheel_speed,
+            best.rate * 100.0
+        ),
+        None => say!("no step was measured"),
+    }
+    if search.interrupted {
+        return Err(LabError::Interrupted.into());
+    }
     Ok(())
 }
 

@@ -464,3 +464,89 @@ fn ctrl_c_ends_a_series_with_the_matches_played() {
     let played = report["matches"].as_u64().unwrap();
     assert!(played < 10000, "{played}");
 }
+
+#[test]
+fn an_output_over_the_config_file_is_refused() {
+    let dir = folder("config-clobber");
+    let config = dir.join("hymas.toml");
+    let settings = "[team]\nswitching_bonus = 0.5\n";
+    std::fs::write(&config, settings).unwrap();
+    let data = dir.join("data.csv");
+    std::fs::write(&data, "x,y\n0,0\n1,2\n2,4\n3,6\n").unwrap();
+    let record = ["match", "--minutes", "0.01", "--record", arg(&config)];
+    let fit = [
+        "rbf",
+        "fit",
+        "--data",
+        arg(&data),
+        "--inputs",
+        "x",
+        "--outputs",
+        "y",
+        "--centres",
+        "2",
+        "--out",
+        arg(&config),
+    ];
+    for command in [&record[..], &fit[..]] {
+        let error = refused(&[&["--config", arg(&config)], command].concat());
+        assert!(error.contains("is also --config"), "{command:?}: {error}");
+    }
+    assert_eq!(std::fs::read_to_string(&config).unwrap(), settings);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn ctrl_c_stops_fine_tuning_after_the_step_under_way_keeping_the_best_model() {
+    let dir = folder("ctrl-c-tune");
+    let data = dir.join("data.csv");
+    let rows: String = (0..200)
+        .map(|k| format!("{},{}\n", k as f64 * 0.015, (k as f64 * 0.015).sin()))
+        .collect();
+    std::fs::write(&data, format!("x,y\n{rows}")).unwrap();
+    let model = dir.join("model.json");
+    let mut child = start(
+        &[
+            "rbf",
+            "fit",
+            "--data",
+            arg(&data),
+            "--inputs",
+            "x",
+            "--outputs",
+            "y",
+            "--centres",
+            "8",
+            "--fine-tune",
+            "1000000000",
+            "--out",
+            arg(&model),
+        ],
+        true,
+    );
+    std::thread::sleep(Duration::from_secs(3));
+    let status = interrupt(&mut child);
+    let output = child.wait_with_output().unwrap();
+    let stderr = text(&output.stderr);
+    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.contains("fine-tuning stopped after") && stderr.contains("of 1000000001 steps"),
+        "{stderr}"
+    );
+    let written = std::fs::read_to_string(&model).unwrap();
+    let net = hymas_rbf::RbfNetwork::from_json(&written).unwrap();
+    assert_eq!(net.n_centres(), 8);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn ctrl_c_stops_a_calibration_between_trials() {
+    let mut child = start(&["shoot", "calibrate", "--trials", "10000000"], true);
+    std::thread::sleep(Duration::from_secs(3));
+    let status = interrupt(&mut child);
+    let output = child.wait_with_output().unwrap();
+    let stderr = text(&output.stderr);
+    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("the one under way was not"), "{stderr}");
+    assert!(text(&output.stdout).contains("no step was measured"));
+}

@@ -9,6 +9,7 @@ use crate::run::{run_trials, success_count};
 use crate::scenario::ShootConfig;
 use crate::streams::Split;
 use crate::trial::ShootArena;
+use crate::watch::Watch;
 
 /// One step of the search.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -49,15 +50,58 @@ impl Default for CalibrationTarget {
     }
 }
 
+/// What a search found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Calibration {
+    /// Every step measured, in order.
+    pub steps: Vec<CalibrationStep>,
+    /// The step closest to the target rate, once one is measured.
+    pub closest: Option<CalibrationStep>,
+    /// Whether the watch stopped the search (the step under way is not among `steps`).
+    pub interrupted: bool,
+}
+
 /// Bisects the defenders' top speed (faster defenders, fewer goals) and reports every step
-/// to `on_step` as it is measured. Returns the steps; the last is the closest found. Fails
-/// when the target lies outside what the region allows at the ends of the speed range.
+/// to `on_step` as it is measured, and every trial to `watch`, which may stop the search
+/// between trials. Fails when the target lies outside what the region allows at the ends
+/// of the speed range.
 pub fn calibrate(
     sim: &hymas_sim::SimConfig,
     shoot: &ShootConfig,
     target: &CalibrationTarget,
+    watch: &dyn Watch,
     on_step: &mut dyn FnMut(&CalibrationStep),
-) -> Result<Vec<CalibrationStep>> {
+) -> Result<Calibration> {
+    let mut search = Calibration {
+        steps: Vec::new(),
+        closest: None,
+        interrupted: false,
+    };
+    let outcome = bisect(sim, shoot, target, watch, &mut |step| {
+        on_step(&step);
+        search.steps.push(step);
+    });
+    match outcome {
+        Ok(()) => {}
+        Err(LabError::Interrupted) => search.interrupted = true,
+        Err(error) => return Err(error),
+    }
+    search.closest = search.steps.iter().copied().min_by(|a, b| {
+        (a.rate - target.rate)
+            .abs()
+            .total_cmp(&(b.rate - target.rate).abs())
+    });
+    Ok(search)
+}
+
+/// The search itself, telling `measured` of each step.
+fn bisect(
+    sim: &hymas_sim::SimConfig,
+    shoot: &ShootConfig,
+    target: &CalibrationTarget,
+    watch: &dyn Watch,
+    measured: &mut dyn FnMut(CalibrationStep),
+) -> Result<()> {
     let mut measure = |speed: f64| -> Result<CalibrationStep> {
         let config = ShootConfig {
             defender_max_wheel_speed: speed,
@@ -70,30 +114,30 @@ pub fn calibrate(
             Split::Calibration,
             target.trials,
             &RandomPolicy,
-            &|| {},
+            watch,
         )?;
         let step = CalibrationStep {
             defender_max_wheel_speed: speed,
             rate: success_count(&records) as f64 / target.trials as f64,
         };
-        on_step(&step);
+        measured(step);
         Ok(step)
     };
     let [mut slow, mut fast] = target.speeds;
-    let mut steps = vec![measure(slow)?, measure(fast)?];
-    if steps[0].rate < target.rate - target.tolerance
-        || steps[1].rate > target.rate + target.tolerance
+    let slowest = measure(slow)?;
+    let fastest = measure(fast)?;
+    if slowest.rate < target.rate - target.tolerance
+        || fastest.rate > target.rate + target.tolerance
     {
         return Err(LabError::Protocol(format!(
             "the defenders' region makes {:.1}% unreachable: the random policy scores {:.1}% with the slowest defenders ({slow} m/s) and {:.1}% with the fastest ({fast} m/s); change the region (shoot.defender_lateral) first",
             target.rate * 100.0,
-            steps[0].rate * 100.0,
-            steps[1].rate * 100.0,
+            slowest.rate * 100.0,
+            fastest.rate * 100.0,
         )));
     }
     for _ in 0..target.max_steps {
         let step = measure((slow + fast) / 2.0)?;
-        steps.push(step);
         if (step.rate - target.rate).abs() <= target.tolerance {
             break;
         }
@@ -103,15 +147,5 @@ pub fn calibrate(
             fast = step.defender_max_wheel_speed;
         }
     }
-    let best = steps
-        .iter()
-        .copied()
-        .min_by(|a, b| {
-            (a.rate - target.rate)
-                .abs()
-                .total_cmp(&(b.rate - target.rate).abs())
-        })
-        .expect("two steps at least");
-    steps.push(best);
-    Ok(steps)
+    Ok(())
 }

@@ -40,7 +40,7 @@ mod trial;
 mod watch;
 
 pub use bench::{time_collection, time_reproduction};
-pub use calibrate::{CalibrationStep, CalibrationTarget, calibrate};
+pub use calibrate::{Calibration, CalibrationStep, CalibrationTarget, calibrate};
 pub use error::{LabError, Result};
 pub use eval::{EvalRequest, evaluate, policy_for};
 pub use experiment::{

@@ -51,6 +51,9 @@ pub enum RbfError {
         /// Version this build reads and writes.
         supported: u32,
     },
+    /// The work was stopped (a user's Ctrl-C) before a network was fitted.
+    #[error("interrupted before a network was fitted")]
+    Interrupted,
 }
 
 /// Result with an [`RbfError`].

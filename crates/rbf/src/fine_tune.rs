@@ -73,17 +73,66 @@ impl ParamGuard for FineTuneParams {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FineTuneValidParams(FineTuneParams);
 
+/// What watches fine-tuning: told of each step done, and asked before each whether to stop
+/// (a user's Ctrl-C).
+pub trait TuneWatch {
+    /// One more step is done; `objective` is the lowest seen so far.
+    fn step(&self, objective: f64);
+    /// Whether to stop before the next step; never, unless said.
+    fn stopped(&self) -> bool {
+        false
+    }
+}
+
+/// A closure is told of each step and never stops the work.
+impl<F: Fn(f64)> TuneWatch for F {
+    fn step(&self, objective: f64) {
+        self(objective)
+    }
+}
+
+/// The outcome of watched fine-tuning.
+#[derive(Debug, Clone)]
+pub struct Tuned {
+    /// The best parameters seen, as a network.
+    pub network: RbfNetwork,
+    /// The steps taken: the asked number plus one, or fewer when stopped.
+    pub steps: usize,
+    /// Whether the watch stopped the work before the last step.
+    pub interrupted: bool,
+}
+
 /// Fits the hybrid start, then tunes it.
 impl Fit for FineTuneValidParams {
     fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
-        let start = self.0.start.check()?.fit(data)?;
-        self.tune(start, data)
+        Ok(self.fit_watched(data, &|_: f64| {})?.network)
     }
 }
 
 impl FineTuneValidParams {
+    /// The steps a whole tuning takes: the objective is measured `epochs + 1` times.
+    pub fn steps(&self) -> usize {
+        self.0.epochs + 1
+    }
+
+    /// Fits the hybrid start, then tunes it under `watch`.
+    pub fn fit_watched(&self, data: &Dataset, watch: &dyn TuneWatch) -> Result<Tuned> {
+        let start = self.0.start.check()?.fit(data)?;
+        self.tune_watched(start, data, watch)
+    }
+
     /// Tunes an existing linear network on `data` (same input and output counts).
     pub fn tune(&self, start: RbfNetwork, data: &Dataset) -> Result<RbfNetwork> {
+        Ok(self.tune_watched(start, data, &|_: f64| {})?.network)
+    }
+
+    /// Tunes an existing linear network under `watch`; stopped, it keeps the best seen.
+    pub fn tune_watched(
+        &self,
+        start: RbfNetwork,
+        data: &Dataset,
+        watch: &dyn TuneWatch,
+    ) -> Result<Tuned> {
         check_tunable(&start, data)?;
         let layout = Layout::of(&start);
         let mut z_all = vec![0.0; data.inputs().len()];
@@ -91,18 +140,24 @@ impl FineTuneValidParams {
         for (x, z) in data.inputs().chunks_exact(d).zip(z_all.chunks_exact_mut(d)) {
             start.standardiser().apply(x, z);
         }
-        let best = self.descend(&layout, layout.flatten(&start), &z_all, data);
-        layout.rebuild(start, &best)
+        let (best, steps) = self.descend(&layout, layout.flatten(&start), &z_all, data, watch);
+        Ok(Tuned {
+            network: layout.rebuild(start, &best)?,
+            steps,
+            interrupted: steps < self.steps(),
+        })
     }
 
-    /// Full-batch Adam from `params`; returns the parameters of the lowest objective seen.
+    /// Full-batch Adam from `params`; returns the parameters of the lowest objective seen
+    /// and the number of steps taken.
     fn descend(
         &self,
         layout: &Layout,
         mut params: Vec<f64>,
         z_all: &[f64],
         data: &Dataset,
-    ) -> Vec<f64> {
+        watch: &dyn TuneWatch,
+    ) -> (Vec<f64>, usize) {
         let ridge = self.0.start.ridge;
         let scale = 1.0 / (data.len() * layout.out) as f64;
         let weights = layout.weights();
@@ -113,7 +168,8 @@ impl FineTuneValidParams {
         };
         let mut adam = Adam::new(params.len(), self.0.learning_rate);
         let mut best = (f64::INFINITY, params.clone());
-        for _ in 0..=self.0.epochs {
+        let mut steps = 0;
+        while steps < self.steps() && !(steps > 0 && watch.stopped()) {
             let loss = layout.squared_error_gradient(&params, z_all, data, &mut grad, &mut scratch);
             let penalty: f64 = params[weights.clone()].iter().map(|w| w * w).sum();
             let objective = 0.5 * (loss + ridge * penalty) * scale;
@@ -128,8 +184,10 @@ impl FineTuneValidParams {
             }
             grad.iter_mut().for_each(|g| *g *= scale);
             adam.step(&mut params, &grad);
+            steps += 1;
+            watch.step(best.0);
         }
-        best.1
+        (best.1, steps)
     }
 }
 

@@ -5,8 +5,8 @@ mod common;
 use common::{gaussian, peer_data, rng, uniform};
 use hymas_rbf::{
     Accumulation, Dataset, FineTuneParams, Fit, HybridParams, LogisticParams, LogisticSolver,
-    OlsParams, ParamGuard, RbfError, Solver, StreamedLeastSquares, WidthRule, Widths, accuracy,
-    rmse,
+    OlsParams, ParamGuard, RbfError, Solver, StreamedLeastSquares, TuneWatch, WidthRule, Widths,
+    accuracy, rmse,
 };
 use nalgebra::{DMatrix, DVector};
 use rand::RngExt;
@@ -299,6 +299,52 @@ fn fine_tuning_lowers_training_error() {
     let e0 = rmse(&before.predict_dataset(&data).unwrap(), data.targets());
     let e1 = rmse(&after.predict_dataset(&data).unwrap(), data.targets());
     assert!(e1 < 0.9 * e0, "before {e0}, after {e1}");
+}
+
+/// Stops fine-tuning once `limit` steps are done, keeping the objectives it was told.
+struct StopAfter {
+    limit: usize,
+    told: std::cell::RefCell<Vec<f64>>,
+}
+
+impl TuneWatch for StopAfter {
+    fn step(&self, objective: f64) {
+        self.told.borrow_mut().push(objective);
+    }
+    fn stopped(&self) -> bool {
+        self.told.borrow().len() >= self.limit
+    }
+}
+
+#[test]
+fn stopped_fine_tuning_keeps_the_best_of_the_steps_taken() {
+    let data = peer_data(300, 3);
+    let tune = |epochs| {
+        FineTuneParams::new(HybridParams::new(15).seed(2))
+            .epochs(epochs)
+            .learning_rate(0.01)
+            .check()
+            .unwrap()
+    };
+    let watch = StopAfter {
+        limit: 21,
+        told: std::cell::RefCell::new(Vec::new()),
+    };
+    let stopped = tune(1_000_000).fit_watched(&data, &watch).unwrap();
+    assert!(stopped.interrupted);
+    assert_eq!(stopped.steps, 21);
+    let told = watch.told.into_inner();
+    assert_eq!(told.len(), 21);
+    assert!(
+        told.windows(2).all(|w| w[1] <= w[0]),
+        "the best never rises: {told:?}"
+    );
+    // Twenty epochs measure the objective 21 times: the same descent, bit for bit.
+    let whole = tune(20).fit_watched(&data, &|_: f64| {}).unwrap();
+    assert!(!whole.interrupted);
+    assert_eq!(whole.steps, 21);
+    assert_eq!(stopped.network, whole.network);
+    assert_eq!(whole.network, tune(20).fit(&data).unwrap());
 }
 
 #[test]
