@@ -1,0 +1,25 @@
+//! The league's wire protocol: the protobuf messages of FIRASim (the IEEE Very Small Size
+//! league's simulator) and of VSSReferee (its referee), and the decoding and encoding of
+//! the UDP datagrams that carry them, within limits.
+//!
+//! The messages are derived by hand with prost, tag for tag as upstream's `.proto` files
+//! (no protoc, no build script): [`fira`] for FIRASim's, [`referee`] for VSSReferee's.
+//! [`decode`] and the four `decode_*` functions refuse a datagram over [`MAX_DATAGRAM`]
+//! bytes, one that is not a valid encoding, and one holding a NaN or infinite number;
+//! [`encode`] refuses to send what the other end would refuse. `tests/golden/` holds
+//! datagrams made by the reference implementations (rSoccer's Python modules, protoc).
+//!
+//! This is the protocol layer only; a FIRASim-compatible server and a client built on it
+//! come later. `docs/league.md` has the message tables, units and sources.
+
+#![deny(missing_docs)]
+
+mod finite;
+pub mod fira;
+pub mod referee;
+mod wire;
+
+pub use wire::{
+    Datagram, MAX_DATAGRAM, WireError, decode, decode_command, decode_environment, decode_packet,
+    decode_placement, encode,
+};
