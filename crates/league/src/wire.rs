@@ -38,7 +38,7 @@ pub enum WireError {
 }
 
 /// A message sent as one UDP datagram.
-pub trait Datagram: prost::Message + Default + Sized {
+pub trait Datagram: prost::Message + Default + Clone + PartialEq + std::fmt::Debug {
     /// The message's full protobuf name, for errors.
     const KIND: &'static str;
 
