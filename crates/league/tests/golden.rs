@@ -99,7 +99,7 @@ fn protoc_environment_with_the_whole_field() {
             }),
             robots_yellow: vec![Robot {
                 x: 0.7,
-                orientation: 3.14159,
+                orientation: 2.875,
                 ..Robot::default()
             }],
             robots_blue: vec![Robot {
