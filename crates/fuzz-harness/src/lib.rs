@@ -12,11 +12,13 @@
 #![deny(missing_docs)]
 
 mod lab;
+mod league;
 mod model;
 mod replay;
 mod text;
 
 pub use lab::{lab_columns, lab_store};
+pub use league::league_datagram;
 pub use model::{rbf_csv, rbf_model, roles_problem};
 pub use replay::replay_jsonl;
 pub use text::{config_toml, rules_toml, viewer_command};
@@ -36,4 +38,5 @@ pub const TARGETS: &[(&str, Harness)] = &[
     ("lab_store", lab_store),
     ("lab_columns", lab_columns),
     ("viewer_command", viewer_command),
+    ("league_datagram", league_datagram),
 ];
