@@ -30,7 +30,10 @@ pub fn league_datagram(data: &[u8]) {
 }
 
 fn round_trip<M: Datagram>(msg: &M) {
-    assert!(msg.non_finite().is_none(), "a non-finite number was accepted");
+    assert!(
+        msg.non_finite().is_none(),
+        "a non-finite number was accepted"
+    );
     match encode(msg) {
         Ok(bytes) => {
             let again = hymas_league::decode::<M>(&bytes)
