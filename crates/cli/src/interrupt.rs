@@ -22,6 +22,11 @@ pub fn catch(unit: &'static str) {
     });
 }
 
+/// The flag Ctrl-C sets, for work that polls it.
+pub fn flag() -> &'static AtomicBool {
+    &REQUESTED
+}
+
 /// Whether Ctrl-C was pressed.
 pub fn requested() -> bool {
     REQUESTED.load(Ordering::SeqCst)

@@ -16,6 +16,7 @@ mod rbf_cmd;
 mod roles_cmd;
 mod say;
 mod serve_cmd;
+mod serve_sim_cmd;
 mod shoot_cmd;
 mod sim_cmd;
 

@@ -16,6 +16,8 @@ use crate::say::say;
 pub enum SimCommand {
     /// Play every robot with random wheel speeds, then print the final state and events.
     Run(RunArgs),
+    /// Serve the simulator on FIRASim's interface (protobuf over UDP) to any VSSS client.
+    Serve(crate::serve_sim_cmd::ServeArgs),
 }
 
 /// Flags of `hymas sim run`.
@@ -35,7 +37,10 @@ pub struct RunArgs {
 }
 
 pub fn run(command: SimCommand, config: &Config) -> anyhow::Result<ExitCode> {
-    let SimCommand::Run(args) = command;
+    let args = match command {
+        SimCommand::Run(args) => args,
+        SimCommand::Serve(args) => return crate::serve_sim_cmd::run(&args, config),
+    };
     let (league, team_size) = args.league.resolve(&config.sim);
     let report = RandomRun::play(&config.sim, league, team_size, args.seed, args.seconds)?;
     if args.json {

@@ -14,10 +14,19 @@
 
 #![deny(missing_docs)]
 
+mod arena;
 mod finite;
 pub mod fira;
+mod flow;
 pub mod referee;
+mod serve;
 mod wire;
+
+pub use arena::{
+    Applied, Arena, ArenaConfig, Dropped, FIRASIM_WHEEL_RADIUS, MAX_TEAM_SIZE, RefereeMode,
+};
+pub use flow::{Decision, Flow, FlowTimings, Placements, quadrant};
+pub use serve::{Endpoints, Mode, ServeOptions, ServeReport, Status, listen, sender, serve};
 
 pub use wire::{
     Datagram, MAX_DATAGRAM, WireError, decode, decode_command, decode_environment, decode_packet,

@@ -20,8 +20,15 @@ pub enum WireError {
         /// The datagram's (or the encoding's) length in bytes.
         len: usize,
     },
-    /// Not a valid protobuf encoding of the message (bad wire type, a varint or length
-    /// running past the end, a field cut short). Holds nothing of the bytes.
+    /// The datagram ends inside a field (a length, fixed-width number or varint running
+    /// past the end): cut short on the way. Holds nothing of the bytes.
+    #[error("{kind}: cut short inside a field")]
+    Truncated {
+        /// The message expected.
+        kind: &'static str,
+    },
+    /// Not a valid protobuf encoding of the message (a bad wire type or tag, a varint too
+    /// long). Holds nothing of the bytes.
     #[error("{kind}: not a valid encoding")]
     Malformed {
         /// The message expected.
@@ -69,14 +76,14 @@ datagram!(
 /// Decodes one datagram as `M`: refused when longer than [`MAX_DATAGRAM`], not a valid
 /// encoding, or holding a NaN or infinite double.
 ///
-/// A datagram cut short (truncated) is refused as malformed when the cut falls inside a
-/// field. When it falls between two fields, what is left is a valid encoding of fewer
+/// A datagram cut short is refused as truncated when the cut falls inside a field. When it falls between two fields, what is left is a valid encoding of fewer
 /// fields, and prost decodes it: protobuf has no end marker, so this cannot be told from a
 /// message that had fewer fields to begin with.
 ///
 /// # Errors
 ///
-/// [`WireError::Oversized`], [`WireError::Malformed`] or [`WireError::NonFinite`].
+/// [`WireError::Oversized`], [`WireError::Truncated`], [`WireError::Malformed`] or
+/// [`WireError::NonFinite`].
 pub fn decode<M: Datagram>(bytes: &[u8]) -> Result<M, WireError> {
     let kind = M::KIND;
     if bytes.len() > MAX_DATAGRAM {
@@ -85,11 +92,63 @@ pub fn decode<M: Datagram>(bytes: &[u8]) -> Result<M, WireError> {
             len: bytes.len(),
         });
     }
-    let msg = M::decode(bytes).map_err(|_| WireError::Malformed { kind })?;
+    let msg = M::decode(bytes).map_err(|_| {
+        if cut_short(bytes) {
+            WireError::Truncated { kind }
+        } else {
+            WireError::Malformed { kind }
+        }
+    })?;
     match msg.non_finite() {
         Some(path) => Err(WireError::NonFinite { kind, path }),
         None => Ok(msg),
     }
+}
+
+/// Whether bytes that failed to decode end inside a top-level field: a key, varint,
+/// fixed-width number or length-delimited field running past the end. Nested messages lie
+/// within their field's length, so a datagram cut on the way shows at the top level.
+fn cut_short(bytes: &[u8]) -> bool {
+    /// A varint: `None` when the bytes end inside it, `Some(None)` when it is too long.
+    fn varint(buf: &mut &[u8]) -> Option<Option<u64>> {
+        let mut value = 0u64;
+        for shift in 0..10 {
+            let (&byte, rest) = buf.split_first()?;
+            *buf = rest;
+            value |= u64::from(byte & 0x7f) << (7 * shift);
+            if byte & 0x80 == 0 {
+                return Some(Some(value));
+            }
+        }
+        Some(None)
+    }
+    let mut buf = bytes;
+    while !buf.is_empty() {
+        let Some(key) = varint(&mut buf) else {
+            return true;
+        };
+        let Some(key) = key else { return false };
+        let width = match key & 7 {
+            0 => match varint(&mut buf) {
+                None => return true,
+                Some(None) => return false,
+                Some(Some(_)) => 0,
+            },
+            1 => 8,
+            2 => match varint(&mut buf) {
+                None => return true,
+                Some(None) => return false,
+                Some(Some(len)) => usize::try_from(len).unwrap_or(usize::MAX),
+            },
+            5 => 4,
+            _ => return false,
+        };
+        if width > buf.len() {
+            return true;
+        }
+        buf = &buf[width..];
+    }
+    false
 }
 
 /// Encodes `msg` as one datagram, refusing it when a double is NaN or infinite (the other

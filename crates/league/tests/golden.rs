@@ -277,14 +277,14 @@ fn protoc_placement() {
 
 #[test]
 fn a_golden_datagram_cut_short() {
-    // Cut inside a field: malformed. Cut between two fields: a valid shorter message.
+    // Cut inside a field: truncated. Cut between two fields: a valid shorter message.
     let bytes = golden("fira_packet_yellow.bin");
     let whole = decode_packet(&bytes).unwrap();
     for len in 0..bytes.len() {
         match decode_packet(&bytes[..len]) {
             Ok(prefix) => assert_ne!(prefix, whole, "{len} bytes"),
             Err(e) => assert!(
-                matches!(e, hymas_league::WireError::Malformed { .. }),
+                matches!(e, hymas_league::WireError::Truncated { .. }),
                 "{len}: {e}"
             ),
         }

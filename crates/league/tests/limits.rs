@@ -148,6 +148,11 @@ fn errors_say_what_and_where_but_not_the_bytes() {
     let e = decode_packet(&[0x0a, 0x05, 0x01]).unwrap_err();
     assert_eq!(
         e.to_string(),
+        "fira_message.sim_to_ref.Packet: cut short inside a field"
+    );
+    let e = decode_packet(&[0x0f, 0x05, 0x01]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
         "fira_message.sim_to_ref.Packet: not a valid encoding"
     );
     let e = decode_packet(&[0; 2000]).unwrap_err();

@@ -1,0 +1,226 @@
+//! `hymas sim serve`: hymas's simulator behind FIRASim's interface, for any VSSS team's
+//! client. Parsing and printing only; the server is in `hymas-league`.
+
+use std::io::IsTerminal;
+use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
+use std::process::ExitCode;
+use std::time::Duration;
+
+use clap::{Args, ValueEnum};
+use hymas_league::{
+    Arena, ArenaConfig, Endpoints, FIRASIM_WHEEL_RADIUS, FlowTimings, MAX_TEAM_SIZE, Mode,
+    RefereeMode, ServeOptions, serve,
+};
+use hymas_sim::League;
+
+use crate::config::Config;
+use crate::league_args::LeagueName;
+use crate::number_arg::number_in;
+use crate::say::say;
+
+/// How the server keeps time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModeName {
+    /// 60 steps a second of wall time (times --speed), as FIRASim.
+    Realtime,
+    /// A step waits for a command, up to ten ticks (FIRASim's SyncWithPython).
+    Sync,
+    /// A step runs as soon as every connected team has sent its commands: full speed.
+    Lockstep,
+}
+
+/// Who runs the set pieces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RefereeName {
+    /// hymas's referee, speaking VSSReferee's protocol.
+    Internal,
+    /// An external referee (VSSReferee) sends replacements; goals are still counted.
+    External,
+    /// No set pieces at all.
+    Off,
+}
+
+/// Flags of `hymas sim serve`.
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    /// The field: small is FIRASim's default (1.50 x 1.30 m), middle its --5v5.
+    #[arg(long, value_enum, default_value_t = LeagueName::Small)]
+    league: LeagueName,
+    /// Robots a side, 1 to 7 (a larger frame would not fit in 1024 bytes) [default: 3 on
+    /// the small field, 5 on the middle one].
+    #[arg(long)]
+    team_size: Option<usize>,
+    /// How time runs.
+    #[arg(long, value_enum, default_value_t = ModeName::Realtime)]
+    mode: ModeName,
+    /// Real-time and sync modes: simulated seconds per wall second.
+    #[arg(long, default_value_t = 1.0, value_parser = number_in(0.01, 1000.0))]
+    speed: f64,
+    /// Length of the match in simulated minutes [default: two halves of 5].
+    #[arg(long, default_value_t = 10.0, value_parser = number_in(0.001, 1440.0))]
+    minutes: f64,
+    /// Vision out: a multicast group or a unicast address.
+    #[arg(long, default_value = "224.0.0.1:10002", value_name = "ADDR:PORT")]
+    vision: SocketAddrV4,
+    /// Also send each frame to this address (repeatable).
+    #[arg(long, value_name = "ADDR:PORT")]
+    vision_unicast: Vec<SocketAddr>,
+    /// Where commands and replacements arrive.
+    #[arg(long, default_value = "0.0.0.0:20011", value_name = "ADDR:PORT")]
+    commands: SocketAddr,
+    /// Who runs the set pieces.
+    #[arg(long, value_enum, default_value_t = RefereeName::Internal)]
+    referee: RefereeName,
+    /// Referee commands out (internal referee).
+    #[arg(long, default_value = "224.5.23.2:10003", value_name = "ADDR:PORT")]
+    referee_addr: SocketAddrV4,
+    /// Team placements in (internal referee).
+    #[arg(long, default_value = "224.5.23.2:10004", value_name = "ADDR:PORT")]
+    placements_addr: SocketAddrV4,
+    /// The interface multicast goes out on and is joined on.
+    #[arg(long, default_value = "127.0.0.1", value_name = "ADDR")]
+    interface: Ipv4Addr,
+    /// Lockstep: seconds of silence after which a team is no longer waited for.
+    #[arg(long, default_value_t = 1.0, value_parser = number_in(0.01, 3600.0))]
+    lockstep_timeout: f64,
+    /// Placement window of a kick-off or free ball, simulated s [default: 4, or 0.25 in
+    /// lockstep].
+    #[arg(long, value_parser = number_in(0.0, 600.0))]
+    placement_seconds: Option<f64>,
+    /// Placement window after a goal, simulated s [default: 8, or 0.5 in lockstep].
+    #[arg(long, value_parser = number_in(0.0, 600.0))]
+    goal_placement_seconds: Option<f64>,
+    /// From STOP to GAME_ON, simulated s [default: 4, or 0.25 in lockstep].
+    #[arg(long, value_parser = number_in(0.0, 600.0))]
+    stop_seconds: Option<f64>,
+    /// Wheel radius (m) turning the commands' rad/s into rim speed [default: FIRASim's
+    /// VSSS robot, 0.02].
+    #[arg(long, default_value_t = FIRASIM_WHEEL_RADIUS, value_parser = number_in(0.001, 1.0))]
+    wheel_radius: f64,
+    /// Seed of the world (camera noise and anything random in the physics).
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
+    seed: u64,
+    /// Print a JSON report at the end.
+    #[arg(long)]
+    json: bool,
+}
+
+impl ServeArgs {
+    fn timings(&self) -> FlowTimings {
+        let base = if self.mode == ModeName::Lockstep {
+            FlowTimings::LOCKSTEP
+        } else {
+            FlowTimings::VSSREFEREE
+        };
+        FlowTimings {
+            placement: self.placement_seconds.unwrap_or(base.placement),
+            after_goal: self.goal_placement_seconds.unwrap_or(base.after_goal),
+            stop: self.stop_seconds.unwrap_or(base.stop),
+        }
+    }
+}
+
+/// The arena the flags ask for, checked before any socket opens.
+fn arena(args: &ServeArgs, config: &Config, referee: RefereeMode) -> anyhow::Result<Arena> {
+    let league = match args.league {
+        LeagueName::Small => League::Small,
+        LeagueName::Middle => League::Middle,
+    };
+    let team_size = args.team_size.unwrap_or(match league {
+        League::Small => 3,
+        League::Middle => 5,
+    });
+    if !(1..=MAX_TEAM_SIZE).contains(&team_size) {
+        anyhow::bail!(
+            "--team-size {team_size}: 1 to {MAX_TEAM_SIZE} here (a frame of more robots is \
+             over the 1024 bytes FIRASim's clients read)"
+        );
+    }
+    Arena::new(ArenaConfig {
+        sim: config.sim.clone(),
+        league,
+        team_size,
+        seed: args.seed,
+        wheel_radius: args.wheel_radius,
+        duration: args.minutes * 60.0,
+        referee,
+        timings: args.timings(),
+    })
+    .map_err(anyhow::Error::msg)
+}
+
+fn options(args: &ServeArgs, referee: RefereeMode) -> ServeOptions {
+    ServeOptions {
+        mode: match args.mode {
+            ModeName::Realtime => Mode::Realtime,
+            ModeName::Sync => Mode::Sync,
+            ModeName::Lockstep => Mode::Lockstep,
+        },
+        speed: args.speed,
+        lockstep_timeout: Duration::from_secs_f64(args.lockstep_timeout),
+        referee_on_wire: referee == RefereeMode::Internal,
+        endpoints: Endpoints {
+            vision: args.vision,
+            vision_unicast: args.vision_unicast.clone(),
+            commands: args.commands,
+            referee: args.referee_addr,
+            placements: args.placements_addr,
+            interface: args.interface,
+        },
+    }
+}
+
+pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
+    let referee = match args.referee {
+        RefereeName::Internal => RefereeMode::Internal,
+        RefereeName::External => RefereeMode::External,
+        RefereeName::Off => RefereeMode::Off,
+    };
+    let arena = arena(args, config, referee)?;
+    let options = options(args, referee);
+    let team_size = arena.world().state().robots.len() / 2;
+    crate::interrupt::catch("step");
+    if !args.json {
+        eprintln!(
+            "serving {team_size} a side, {} mode: vision {}, commands {}",
+            format!("{:?}", args.mode).to_lowercase(),
+            args.vision,
+            args.commands
+        );
+    }
+    let shows_status = std::io::stderr().is_terminal();
+    let report = serve(arena, &options, crate::interrupt::flag(), &mut |status| {
+        if shows_status {
+            eprint!(
+                "\r{:.1} s simulated, {} steps, blue {} - {} yellow, {} dropped, {:.1}x real time  ",
+                status.sim_seconds,
+                status.steps,
+                status.goals[0],
+                status.goals[1],
+                status.dropped,
+                status.speed
+            );
+        }
+    })?;
+    if shows_status {
+        eprintln!();
+    }
+    if args.json {
+        say!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        say!(
+            "{} steps ({:.1} s simulated in {:.1} s), blue {} - {} yellow, {} datagrams dropped",
+            report.steps,
+            report.sim_seconds,
+            report.wall_seconds,
+            report.goals_blue,
+            report.goals_yellow,
+            report.dropped.total()
+        );
+    }
+    Ok(if report.interrupted {
+        crate::interrupt::exit_code()
+    } else {
+        ExitCode::SUCCESS
+    })
+}

@@ -1,0 +1,445 @@
+//! The hymas simulator as FIRASim shows it: wheel commands in rad/s, replacements in
+//! degrees, frames with ids from 0 and the field, goals from hymas's referee. No sockets
+//! here: [`Arena`] takes decoded messages and gives the messages to send, so the server's
+//! modes and the tests drive the same code.
+
+use hymas_sim::{
+    League, Lineup, PlayerId, Pose, RefereeEvent, Side, SimConfig, Team, WheelCommand, World,
+    wrap_angle,
+};
+use serde::Serialize;
+
+use crate::fira;
+use crate::flow::{Flow, FlowTimings, Placements};
+use crate::referee::{Color, VssRefCommand, VssRefPlacement};
+
+/// FIRASim's VSSS robot wheel radius (m): wheel speeds arrive in rad/s and are rim speeds
+/// in m/s inside hymas.
+pub const FIRASIM_WHEEL_RADIUS: f64 = 0.02;
+
+/// Who runs the set pieces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RefereeMode {
+    /// hymas's referee: kick-offs, free balls, placements, STOP and GAME_ON on the wire.
+    Internal,
+    /// Another program (VSSReferee) places the ball and robots through replacements; hymas
+    /// only counts the goals.
+    External,
+    /// Nobody: the ball stays where it goes, as in FIRASim; goals are counted.
+    Off,
+}
+
+/// What an arena is built from.
+#[derive(Debug, Clone)]
+pub struct ArenaConfig {
+    /// The simulator's parameters.
+    pub sim: SimConfig,
+    /// The field.
+    pub league: League,
+    /// Robots a side, 1 to 7 (a larger frame would not fit in a datagram).
+    pub team_size: usize,
+    /// The world's seed.
+    pub seed: u64,
+    /// Wheel radius (m) turning rad/s into rim speed.
+    pub wheel_radius: f64,
+    /// The match's length (s); the second half starts at half of it.
+    pub duration: f64,
+    /// Who runs the set pieces.
+    pub referee: RefereeMode,
+    /// The referee's windows.
+    pub timings: FlowTimings,
+}
+
+/// The most robots a side: a 7v7 frame is 954 bytes, an 8v8 frame over the 1024 allowed.
+pub const MAX_TEAM_SIZE: usize = 7;
+
+/// Datagrams dropped, by reason.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Dropped {
+    /// Cut short inside a field.
+    pub truncated: u64,
+    /// Longer than 1024 bytes.
+    pub oversized: u64,
+    /// Not a valid encoding.
+    pub malformed: u64,
+    /// Commands or placements for a robot that is not on the field (counted per robot).
+    pub unknown_robot: u64,
+    /// Holding a NaN or an infinite number.
+    pub non_finite: u64,
+    /// Placements the field does not take (outside it), counted per ball or robot.
+    pub refused_placement: u64,
+}
+
+impl Dropped {
+    /// Counts a datagram refused by the wire layer.
+    pub fn count(&mut self, error: &crate::WireError) {
+        match error {
+            crate::WireError::Truncated { .. } => self.truncated += 1,
+            crate::WireError::Oversized { .. } => self.oversized += 1,
+            crate::WireError::Malformed { .. } => self.malformed += 1,
+            crate::WireError::NonFinite { .. } => self.non_finite += 1,
+        }
+    }
+
+    /// All drops.
+    pub fn total(&self) -> u64 {
+        self.truncated
+            + self.oversized
+            + self.malformed
+            + self.unknown_robot
+            + self.non_finite
+            + self.refused_placement
+    }
+}
+
+/// What a packet carried.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Applied {
+    /// Commands for blue's robots.
+    pub blue: bool,
+    /// Commands for yellow's robots.
+    pub yellow: bool,
+    /// A replacement.
+    pub replaced: bool,
+}
+
+/// The simulator behind FIRASim's messages.
+pub struct Arena {
+    world: World,
+    config: ArenaConfig,
+    /// The last command of every robot, rim speeds (m/s), blue then yellow by number.
+    commands: Vec<(PlayerId, WheelCommand)>,
+    /// Robots switched off by a replacement: out of the frames, their commands ignored.
+    off: Vec<PlayerId>,
+    goals: [u32; 2],
+    flow: Option<Flow>,
+    /// Referee commands to send, oldest first.
+    calls: Vec<VssRefCommand>,
+    /// What was dropped.
+    pub dropped: Dropped,
+}
+
+fn index(team: Team) -> usize {
+    match team {
+        Team::Blue => 0,
+        Team::Yellow => 1,
+    }
+}
+
+impl Arena {
+    /// A world of `team_size` a side, blue defending the left goal (as in FIRASim).
+    ///
+    /// # Errors
+    ///
+    /// A team size outside 1 to [`MAX_TEAM_SIZE`], a non-positive wheel radius or duration,
+    /// or a simulator configuration the world refuses.
+    pub fn new(config: ArenaConfig) -> Result<Self, String> {
+        if !(1..=MAX_TEAM_SIZE).contains(&config.team_size) {
+            return Err(format!(
+                "--team-size {}: 1 to {MAX_TEAM_SIZE} (a frame of more robots would not fit \
+                 in the 1024-byte datagram FIRASim's clients read)",
+                config.team_size
+            ));
+        }
+        if !(config.wheel_radius.is_finite() && config.wheel_radius > 0.0) {
+            return Err(format!(
+                "wheel radius {}: a positive number of metres",
+                config.wheel_radius
+            ));
+        }
+        if !(config.duration.is_finite() && config.duration > 0.0) {
+            return Err(format!(
+                "match length {} s: a positive number",
+                config.duration
+            ));
+        }
+        let mut world = World::new(
+            &config.sim,
+            config.league,
+            &Lineup::uniform(config.team_size),
+            config.seed,
+        )
+        .map_err(|e| e.to_string())?;
+        world.set_blue_defends(Side::Left);
+        let commands = world
+            .state()
+            .robots
+            .iter()
+            .map(|r| (r.id, WheelCommand::STOP))
+            .collect();
+        let dt = world.config().control_dt();
+        let field = world.field();
+        let flow = (config.referee == RefereeMode::Internal).then(|| {
+            Flow::new(
+                config.timings,
+                dt,
+                config.duration,
+                field.length,
+                field.width,
+            )
+        });
+        let mut arena = Self {
+            world,
+            config,
+            commands,
+            off: Vec::new(),
+            goals: [0, 0],
+            flow,
+            calls: Vec::new(),
+            dropped: Dropped::default(),
+        };
+        arena.advance_flow(&[]);
+        Ok(arena)
+    }
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Goals (blue, yellow).
+    pub fn goals(&self) -> [u32; 2] {
+        self.goals
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.world.state().step
+    }
+
+    /// Whether the match's time is up.
+    pub fn is_over(&self) -> bool {
+        self.world.time() >= self.config.duration - 1e-9
+    }
+
+    /// Referee commands issued since the last call, oldest first.
+    pub fn take_calls(&mut self) -> Vec<VssRefCommand> {
+        std::mem::take(&mut self.calls)
+    }
+
+    /// Applies a packet: commands replace those of the robots named (rad/s to m/s), a
+    /// replacement moves the ball and robots at once. Unknown robots and placements off the
+    /// field are counted and skipped; the rest of the packet still applies.
+    pub fn apply(&mut self, packet: &fira::Packet) -> Applied {
+        let mut applied = Applied::default();
+        if let Some(commands) = &packet.cmd {
+            for c in &commands.robot_commands {
+                let team = if c.yellowteam {
+                    Team::Yellow
+                } else {
+                    Team::Blue
+                };
+                let Some(slot) = self.slot(team, c.id) else {
+                    self.dropped.unknown_robot += 1;
+                    continue;
+                };
+                let r = self.config.wheel_radius;
+                self.commands[slot].1 = WheelCommand::new(c.wheel_left * r, c.wheel_right * r);
+                match team {
+                    Team::Blue => applied.blue = true,
+                    Team::Yellow => applied.yellow = true,
+                }
+            }
+        }
+        if let Some(replace) = &packet.replace {
+            self.replace(replace);
+            applied.replaced = true;
+        }
+        applied
+    }
+
+    /// Stops every robot of `team` (a team that went silent).
+    pub fn stand(&mut self, team: Team) {
+        for (id, wheels) in &mut self.commands {
+            if id.team == team {
+                *wheels = WheelCommand::STOP;
+            }
+        }
+    }
+
+    /// The index in `commands` of robot `id` of `team`.
+    fn slot(&self, team: Team, id: u32) -> Option<usize> {
+        let number = u8::try_from(id).ok()?;
+        let player = PlayerId::new(team, number);
+        self.commands.iter().position(|(p, _)| *p == player)
+    }
+
+    fn replace(&mut self, replace: &fira::Replacement) {
+        if let Some(ball) = &replace.ball
+            && self
+                .world
+                .place_ball([ball.x, ball.y], [ball.vx, ball.vy])
+                .is_err()
+        {
+            self.dropped.refused_placement += 1;
+        }
+        for robot in &replace.robots {
+            let Some(position) = &robot.position else {
+                continue;
+            };
+            let team = if robot.yellowteam {
+                Team::Yellow
+            } else {
+                Team::Blue
+            };
+            let Some(slot) = self.slot(team, position.robot_id) else {
+                self.dropped.unknown_robot += 1;
+                continue;
+            };
+            let id = self.commands[slot].0;
+            let pose = Pose::new(
+                position.x,
+                position.y,
+                wrap_angle(position.orientation.to_radians()),
+            );
+            if self.world.place_robot(id, pose).is_err() {
+                self.dropped.refused_placement += 1;
+                continue;
+            }
+            self.commands[slot].1 = WheelCommand::STOP;
+            self.off.retain(|p| *p != id);
+            if !robot.turnon {
+                self.off.push(id);
+            }
+        }
+        self.world.reset_referee();
+    }
+
+    /// Takes a team's placement for the set piece under way (ignored at other times).
+    pub fn take_placement(&mut self, placement: &VssRefPlacement) {
+        let Some(frame) = &placement.world else {
+            return;
+        };
+        let team = match Color::try_from(frame.team_color) {
+            Ok(Color::Blue) => Team::Blue,
+            Ok(Color::Yellow) => Team::Yellow,
+            _ => {
+                self.dropped.malformed += 1;
+                return;
+            }
+        };
+        let mut poses = Vec::new();
+        for robot in &frame.robots {
+            match self.slot(team, robot.robot_id) {
+                Some(slot) => poses.push((
+                    self.commands[slot].0,
+                    Pose::new(robot.x, robot.y, wrap_angle(robot.orientation.to_radians())),
+                )),
+                None => self.dropped.unknown_robot += 1,
+            }
+        }
+        if let Some(flow) = &mut self.flow {
+            flow.take_placement(team, poses);
+        }
+    }
+
+    /// One simulator step with the commands in force (none while the referee has play
+    /// stopped); returns the frame to send.
+    ///
+    /// # Errors
+    ///
+    /// Only if the simulator fails (it refuses nothing the arena passes it).
+    pub fn step(&mut self) -> Result<fira::Environment, String> {
+        let playing = self.flow.as_ref().is_none_or(Flow::playing);
+        let commands: Vec<(PlayerId, WheelCommand)> = self
+            .commands
+            .iter()
+            .map(|&(id, wheels)| {
+                let stands = !playing || self.off.contains(&id);
+                (id, if stands { WheelCommand::STOP } else { wheels })
+            })
+            .collect();
+        let output = self.world.step(&commands).map_err(|e| e.to_string())?;
+        // A goal counts once per entry of the ball into the goal, set piece or not.
+        for event in &output.events {
+            if let RefereeEvent::Goal { scored_by, .. } = event {
+                self.goals[index(*scored_by)] += 1;
+            }
+        }
+        self.advance_flow(&output.events);
+        Ok(self.environment())
+    }
+
+    /// Moves the referee's flow on by one step and carries out what it decides.
+    fn advance_flow(&mut self, events: &[RefereeEvent]) {
+        let Some(flow) = &mut self.flow else {
+            return;
+        };
+        let state = self.world.state();
+        let decision = flow.advance(state.step, &state.ball.position, events);
+        self.calls.extend(decision.calls);
+        if let Some(placements) = decision.place {
+            self.place(&placements);
+        }
+    }
+
+    /// Places the ball and every robot for a set piece.
+    fn place(&mut self, placements: &Placements) {
+        if self.world.place_ball(placements.ball, [0.0, 0.0]).is_err() {
+            self.dropped.refused_placement += 1;
+        }
+        let field = self.world.field().clone();
+        let n = self.config.team_size;
+        for slot in 0..self.commands.len() {
+            let id = self.commands[slot].0;
+            let side = self.world.defended_side(id.team);
+            let default = hymas_sim::kickoff_pose(&field, side, usize::from(id.number), n);
+            let pose = placements.pose(id).unwrap_or(default);
+            if self.world.place_robot(id, pose).is_err() {
+                self.dropped.refused_placement += 1;
+                let _ = self.world.place_robot(id, default);
+            }
+            self.commands[slot].1 = WheelCommand::STOP;
+        }
+        self.world.reset_referee();
+    }
+
+    /// The frame of the current state, as FIRASim sends it.
+    pub fn environment(&self) -> fira::Environment {
+        let state = self.world.state();
+        let mut frame = fira::Frame {
+            ball: Some(fira::Ball {
+                x: state.ball.position[0],
+                y: state.ball.position[1],
+                z: 0.0,
+                vx: state.ball.velocity[0],
+                vy: state.ball.velocity[1],
+                vz: 0.0,
+            }),
+            ..fira::Frame::default()
+        };
+        for r in state.robots.iter().filter(|r| !self.off.contains(&r.id)) {
+            let robot = fira::Robot {
+                robot_id: u32::from(r.id.number),
+                x: r.pose.x,
+                y: r.pose.y,
+                orientation: wrap_angle(r.pose.theta),
+                vx: r.velocity[0],
+                vy: r.velocity[1],
+                vorientation: r.angular_velocity,
+            };
+            match r.id.team {
+                Team::Blue => frame.robots_blue.push(robot),
+                Team::Yellow => frame.robots_yellow.push(robot),
+            }
+        }
+        let f = self.world.field();
+        fira::Environment {
+            step: (state.time * 1000.0).round() as u32,
+            frame: Some(frame),
+            field: Some(fira::Field {
+                width: f.width,
+                length: f.length,
+                goal_width: f.goal_width,
+                goal_depth: f.goal_depth,
+                center_radius: f.center_circle_radius,
+                penalty_width: f.penalty_area.width,
+                penalty_depth: f.penalty_area.depth,
+                penalty_point: f.length / 2.0 - f.penalty_area.depth,
+            }),
+            goals_blue: self.goals[0],
+            goals_yellow: self.goals[1],
+        }
+    }
+}

@@ -1,0 +1,287 @@
+//! hymas's referee as VSSReferee runs a match: a kick-off to start each half and after
+//! each goal, a free ball when the ball is stuck; before each, a window in which teams
+//! send their placements, then the robots placed (a team's own placement, else the league's
+//! defaults), STOP, and GAME_ON. All counted in simulator steps, so a lockstep run repeats.
+
+use hymas_sim::{PlayerId, Pose, RefereeEvent, Team};
+use serde::Serialize;
+
+use crate::referee::{Color, Foul, Half, Quadrant, VssRefCommand};
+
+/// How long each phase of a set piece lasts (s of simulated time).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FlowTimings {
+    /// The placement window of a free ball or a half's kick-off.
+    pub placement: f64,
+    /// The placement window after a goal.
+    pub after_goal: f64,
+    /// From STOP to GAME_ON.
+    pub stop: f64,
+}
+
+impl FlowTimings {
+    /// VSSReferee's: a 4 s window, 8 s after a goal, GAME_ON 4 s after STOP.
+    pub const VSSREFEREE: Self = Self {
+        placement: 4.0,
+        after_goal: 8.0,
+        stop: 4.0,
+    };
+
+    /// Shorter, for training in lockstep, where teams answer within a step or two.
+    pub const LOCKSTEP: Self = Self {
+        placement: 0.25,
+        after_goal: 0.5,
+        stop: 0.25,
+    };
+
+    /// Refuses a negative or non-finite time, naming it.
+    ///
+    /// # Errors
+    ///
+    /// The first bad field, by name.
+    pub fn check(&self) -> Result<(), String> {
+        for (name, value) in [
+            ("placement", self.placement),
+            ("after_goal", self.after_goal),
+            ("stop", self.stop),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(format!("referee {name} time {value}: 0 s or more"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Where the ball and robots go when a set piece starts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placements {
+    /// The ball (m), at rest.
+    pub ball: [f64; 2],
+    /// The robots whose team sent a placement; the others go to their defaults.
+    pub poses: Vec<(PlayerId, Pose)>,
+}
+
+impl Placements {
+    /// Where `id` goes, if its team said.
+    pub fn pose(&self, id: PlayerId) -> Option<Pose> {
+        self.poses
+            .iter()
+            .find(|(p, _)| *p == id)
+            .map(|(_, pose)| *pose)
+    }
+}
+
+/// What the referee does at a step.
+#[derive(Debug, Default)]
+pub struct Decision {
+    /// Commands to send, in order.
+    pub calls: Vec<VssRefCommand>,
+    /// A set piece's placement, to carry out now.
+    pub place: Option<Placements>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    GameOn,
+    Placing { until: u64, ball: [f64; 2] },
+    Stopped { until: u64 },
+    Over,
+}
+
+/// The referee's state through a match.
+#[derive(Debug)]
+pub struct Flow {
+    timings: FlowTimings,
+    dt: f64,
+    duration: f64,
+    phase: Phase,
+    half: Half,
+    started: bool,
+    received: Vec<(PlayerId, Pose)>,
+    field: [f64; 2],
+}
+
+fn color(team: Team) -> Color {
+    match team {
+        Team::Blue => Color::Blue,
+        Team::Yellow => Color::Yellow,
+    }
+}
+
+/// The quadrant the ball lies in: 1 top right, then anticlockwise.
+pub fn quadrant(position: [f64; 2]) -> Quadrant {
+    match (position[0] >= 0.0, position[1] >= 0.0) {
+        (true, true) => Quadrant::Quadrant1,
+        (false, true) => Quadrant::Quadrant2,
+        (false, false) => Quadrant::Quadrant3,
+        (true, false) => Quadrant::Quadrant4,
+    }
+}
+
+impl Flow {
+    /// A match of `duration` s on a field of `length` x `width` m, stepped every `dt` s.
+    pub fn new(timings: FlowTimings, dt: f64, duration: f64, length: f64, width: f64) -> Self {
+        Self {
+            timings,
+            dt,
+            duration,
+            phase: Phase::GameOn,
+            half: Half::FirstHalf,
+            started: false,
+            received: Vec::new(),
+            field: [length, width],
+        }
+    }
+
+    /// Whether the robots may move.
+    pub fn playing(&self) -> bool {
+        self.phase == Phase::GameOn
+    }
+
+    /// The half under way.
+    pub fn half(&self) -> Half {
+        self.half
+    }
+
+    /// A team's placement, kept when a window is open.
+    pub fn take_placement(&mut self, team: Team, poses: Vec<(PlayerId, Pose)>) {
+        if matches!(self.phase, Phase::Placing { .. }) {
+            self.received.retain(|(id, _)| id.team != team);
+            self.received.extend(poses);
+        }
+    }
+
+    fn steps(&self, seconds: f64) -> u64 {
+        (seconds / self.dt).round() as u64
+    }
+
+    fn call(&self, step: u64, foul: Foul, team: Color, quadrant: Quadrant) -> VssRefCommand {
+        let time = step as f64 * self.dt;
+        let half_start = match self.half {
+            Half::SecondHalf => self.duration / 2.0,
+            _ => 0.0,
+        };
+        VssRefCommand {
+            foul: foul as i32,
+            teamcolor: team as i32,
+            foul_quadrant: quadrant as i32,
+            timestamp: (time - half_start).max(0.0),
+            game_half: self.half as i32,
+        }
+    }
+
+    /// Opens a set piece: the call, then the placement window.
+    fn open(
+        &mut self,
+        step: u64,
+        foul: Foul,
+        team: Color,
+        ball: [f64; 2],
+        window: f64,
+    ) -> VssRefCommand {
+        let quadrant = if foul == Foul::FreeBall {
+            quadrant(ball)
+        } else {
+            Quadrant::NoQuadrant
+        };
+        self.received.clear();
+        self.phase = Phase::Placing {
+            until: step + self.steps(window),
+            ball,
+        };
+        self.call(step, foul, team, quadrant)
+    }
+
+    /// The free-ball mark of the quadrant the ball is in: a quarter of the length from the
+    /// centre line, 0.25 m in from the side wall.
+    fn free_ball_mark(&self, ball: [f64; 2]) -> [f64; 2] {
+        let [length, width] = self.field;
+        [
+            (length / 4.0).copysign(ball[0]),
+            (width / 2.0 - 0.25).copysign(ball[1]),
+        ]
+    }
+
+    /// Moves the referee on to `step` (the world's step count after it), given the events
+    /// of the step just run and where the ball lies.
+    pub fn advance(&mut self, step: u64, ball: &[f64; 2], events: &[RefereeEvent]) -> Decision {
+        let mut decision = Decision::default();
+        let time = step as f64 * self.dt;
+        if self.phase == Phase::Over {
+            return decision;
+        }
+        let none = (Color::None, Quadrant::NoQuadrant);
+        if time >= self.duration - 1e-9 {
+            self.phase = Phase::Over;
+            decision
+                .calls
+                .push(self.call(step, Foul::Halt, none.0, none.1));
+            return decision;
+        }
+        if let Some(call) = self.kickoff_of_a_half(step, time) {
+            decision.calls.push(call);
+            return decision;
+        }
+        match self.phase {
+            Phase::GameOn => decision.calls.extend(self.during_play(step, ball, events)),
+            Phase::Placing { until, ball } if step >= until => {
+                decision.place = Some(Placements {
+                    ball,
+                    poses: std::mem::take(&mut self.received),
+                });
+                self.phase = Phase::Stopped {
+                    until: step + self.steps(self.timings.stop),
+                };
+                decision
+                    .calls
+                    .push(self.call(step, Foul::Stop, none.0, none.1));
+            }
+            Phase::Stopped { until } if step >= until => {
+                self.phase = Phase::GameOn;
+                decision
+                    .calls
+                    .push(self.call(step, Foul::GameOn, none.0, none.1));
+            }
+            _ => {}
+        }
+        decision
+    }
+
+    /// The kick-off that starts the match (blue's) or the second half (yellow's).
+    fn kickoff_of_a_half(&mut self, step: u64, time: f64) -> Option<VssRefCommand> {
+        let team = if !self.started {
+            self.started = true;
+            Color::Blue
+        } else if self.half == Half::FirstHalf && time >= self.duration / 2.0 - 1e-9 {
+            self.half = Half::SecondHalf;
+            Color::Yellow
+        } else {
+            return None;
+        };
+        let window = self.timings.placement;
+        Some(self.open(step, Foul::Kickoff, team, [0.0, 0.0], window))
+    }
+
+    /// A goal (kick-off for the team that conceded) or a stuck ball (a free ball).
+    fn during_play(
+        &mut self,
+        step: u64,
+        ball: &[f64; 2],
+        events: &[RefereeEvent],
+    ) -> Option<VssRefCommand> {
+        events.iter().find_map(|event| match *event {
+            RefereeEvent::Goal { scored_by, .. } => {
+                let window = self.timings.after_goal;
+                let team = color(scored_by.opponent());
+                Some(self.open(step, Foul::Kickoff, team, [0.0, 0.0], window))
+            }
+            RefereeEvent::BallStuck { .. } => {
+                let mark = self.free_ball_mark(*ball);
+                let window = self.timings.placement;
+                Some(self.open(step, Foul::FreeBall, Color::None, mark, window))
+            }
+            _ => None,
+        })
+    }
+}
