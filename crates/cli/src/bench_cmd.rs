@@ -24,6 +24,9 @@ pub enum BenchCommand {
     /// Wall time of a 5-minute 5v5 middle-league match, hymas (blue) against simple
     /// (yellow), on one thread.
     Match(MatchBenchArgs),
+    /// `sim serve` in lockstep driven over loopback UDP by a Rust client, 3v3 and 5v5,
+    /// beside the same chase in process.
+    Serve(crate::bench_serve::ServeBenchArgs),
 }
 
 /// Flags of `hymas bench match`.
@@ -178,6 +181,7 @@ pub fn run(command: BenchCommand, config: &Config) -> anyhow::Result<ExitCode> {
         BenchCommand::Sim(args) => sim_bench(args, config),
         BenchCommand::Shoot(args) => shoot_bench(args, config),
         BenchCommand::Match(args) => match_bench(args, config),
+        BenchCommand::Serve(args) => crate::bench_serve::run(&args, config),
     }
 }
 

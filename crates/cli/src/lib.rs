@@ -6,12 +6,14 @@
 //! other crates: [`config::Config::parse`] and [`read_columns_from`].
 
 mod bench_cmd;
+mod bench_serve;
 pub mod config;
 mod interrupt;
 mod league_args;
 mod match_cmd;
 mod number_arg;
 mod output;
+mod play_cmd;
 mod rbf_cmd;
 mod roles_cmd;
 mod say;
@@ -64,6 +66,8 @@ enum Command {
     Serve(serve_cmd::ServeArgs),
     /// Play a robot-soccer match (or a seeded series): hymas or simple on each side.
     Match(match_cmd::MatchArgs),
+    /// Play one team against any FIRASim-compatible simulator (`hymas sim serve`, FIRASim).
+    Play(play_cmd::PlayArgs),
 }
 
 /// Runs the program on its command line, `args` with the program's name first (as
@@ -94,5 +98,6 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Rbf(command) => rbf_cmd::run(command),
         Command::Serve(args) => serve_cmd::run(args, &config),
         Command::Match(args) => match_cmd::run(args, &config),
+        Command::Play(args) => play_cmd::run(&args, &config),
     }
 }

@@ -83,6 +83,10 @@ pub struct ServeArgs {
     /// Lockstep: seconds of silence after which a team is no longer waited for.
     #[arg(long, default_value_t = 1.0, value_parser = number_in(0.01, 3600.0))]
     lockstep_timeout: f64,
+    /// Lockstep: the first step waits until this many teams have sent commands (2 makes a
+    /// run repeat whichever client starts first).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
+    wait_for_teams: u8,
     /// Placement window of a kick-off or free ball, simulated s [default: 4, or 0.25 in
     /// lockstep].
     #[arg(long, value_parser = number_in(0.0, 600.0))]
@@ -158,6 +162,7 @@ fn options(args: &ServeArgs, referee: RefereeMode) -> ServeOptions {
         },
         speed: args.speed,
         lockstep_timeout: Duration::from_secs_f64(args.lockstep_timeout),
+        wait_for_teams: usize::from(args.wait_for_teams),
         referee_on_wire: referee == RefereeMode::Internal,
         endpoints: Endpoints {
             vision: args.vision,

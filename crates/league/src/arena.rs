@@ -213,6 +213,11 @@ impl Arena {
         self.world.time() >= self.config.duration - 1e-9
     }
 
+    /// What hymas's referee has called (nothing without it).
+    pub fn referee_calls(&self) -> crate::flow::Calls {
+        self.flow.as_ref().map(Flow::calls).unwrap_or_default()
+    }
+
     /// Referee commands issued since the last call, oldest first.
     pub fn take_calls(&mut self) -> Vec<VssRefCommand> {
         std::mem::take(&mut self.calls)

@@ -89,6 +89,23 @@ enum Phase {
     Over,
 }
 
+/// What the referee has called so far.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Calls {
+    /// Kick-offs, those after goals included.
+    pub kickoffs: u32,
+    /// Kick-offs after a goal: the goals the referee announced.
+    pub goals_announced: u32,
+    /// Free balls.
+    pub free_balls: u32,
+    /// STOPs.
+    pub stops: u32,
+    /// GAME_ONs.
+    pub game_ons: u32,
+    /// HALTs.
+    pub halts: u32,
+}
+
 /// The referee's state through a match.
 #[derive(Debug)]
 pub struct Flow {
@@ -100,6 +117,7 @@ pub struct Flow {
     started: bool,
     received: Vec<(PlayerId, Pose)>,
     field: [f64; 2],
+    calls: Calls,
 }
 
 fn color(team: Team) -> Color {
@@ -131,7 +149,13 @@ impl Flow {
             started: false,
             received: Vec::new(),
             field: [length, width],
+            calls: Calls::default(),
         }
+    }
+
+    /// What it has called so far.
+    pub fn calls(&self) -> Calls {
+        self.calls
     }
 
     /// Whether the robots may move.
@@ -156,7 +180,16 @@ impl Flow {
         (seconds / self.dt).round() as u64
     }
 
-    fn call(&self, step: u64, foul: Foul, team: Color, quadrant: Quadrant) -> VssRefCommand {
+    fn call(&mut self, step: u64, foul: Foul, team: Color, quadrant: Quadrant) -> VssRefCommand {
+        let c = &mut self.calls;
+        match foul {
+            Foul::Kickoff => c.kickoffs += 1,
+            Foul::FreeBall => c.free_balls += 1,
+            Foul::Stop => c.stops += 1,
+            Foul::GameOn => c.game_ons += 1,
+            Foul::Halt => c.halts += 1,
+            Foul::FreeKick | Foul::PenaltyKick | Foul::GoalKick => {}
+        }
         let time = step as f64 * self.dt;
         let half_start = match self.half {
             Half::SecondHalf => self.duration / 2.0,
@@ -272,6 +305,7 @@ impl Flow {
     ) -> Option<VssRefCommand> {
         events.iter().find_map(|event| match *event {
             RefereeEvent::Goal { scored_by, .. } => {
+                self.calls.goals_announced += 1;
                 let window = self.timings.after_goal;
                 let team = color(scored_by.opponent());
                 Some(self.open(step, Foul::Kickoff, team, [0.0, 0.0], window))

@@ -15,6 +15,8 @@
 #![deny(missing_docs)]
 
 mod arena;
+pub mod bench;
+mod client;
 mod finite;
 pub mod fira;
 mod flow;
@@ -25,7 +27,8 @@ mod wire;
 pub use arena::{
     Applied, Arena, ArenaConfig, Dropped, FIRASIM_WHEEL_RADIUS, MAX_TEAM_SIZE, RefereeMode,
 };
-pub use flow::{Decision, Flow, FlowTimings, Placements, quadrant};
+pub use client::{ClientEndpoints, Ended, PlayOptions, PlayReport, play};
+pub use flow::{Calls, Decision, Flow, FlowTimings, Placements, quadrant};
 pub use serve::{Endpoints, Mode, ServeOptions, ServeReport, Status, listen, sender, serve};
 
 pub use wire::{

@@ -71,6 +71,9 @@ pub struct ServeOptions {
     pub speed: f64,
     /// Lockstep: a team silent this long is no longer waited for (its robots stand).
     pub lockstep_timeout: Duration,
+    /// Lockstep: the first step waits until this many teams have sent commands (2 makes
+    /// a run repeat whichever client starts first).
+    pub wait_for_teams: usize,
     /// Whether the referee's commands go out and placements are taken.
     pub referee_on_wire: bool,
     /// The sockets.
@@ -88,10 +91,14 @@ pub struct ServeReport {
     pub goals_yellow: u32,
     /// Datagrams and entries dropped, by reason.
     pub dropped: Dropped,
+    /// What hymas's referee called.
+    pub referee: crate::flow::Calls,
     /// Wall time (s).
     pub wall_seconds: f64,
     /// Simulated time (s).
     pub sim_seconds: f64,
+    /// Where the ball lay at the end (m).
+    pub final_ball: [f64; 2],
     /// Whether a signal ended it before the match's end.
     pub interrupted: bool,
 }
@@ -209,6 +216,7 @@ pub fn serve(
         started: now,
         last_status: now,
     };
+    server.send_calls();
     server.send_frame().map_err(|err| {
         named(
             err,
@@ -219,7 +227,6 @@ pub fn serve(
             ),
         )
     })?;
-    server.send_calls();
     match options.mode {
         Mode::Lockstep => server.lockstep(stop, status),
         Mode::Realtime | Mode::Sync => server.ticking(stop, status),
@@ -253,8 +260,10 @@ impl Server<'_> {
             goals_blue,
             goals_yellow,
             dropped: self.arena.dropped,
+            referee: self.arena.referee_calls(),
             wall_seconds: self.started.elapsed().as_secs_f64(),
             sim_seconds: self.arena.world().time(),
+            final_ball: self.arena.world().state().ball.position,
             interrupted: interrupted && !self.arena.is_over(),
         }
     }
@@ -302,8 +311,10 @@ impl Server<'_> {
     /// One step, its frame and its calls out.
     fn step(&mut self) {
         if self.arena.step().is_ok() {
-            let _ = self.send_frame();
+            // Calls before the frame: on loopback a client that reads the referee's socket
+            // when a frame arrives then knows every call up to that frame's step.
             self.send_calls();
+            let _ = self.send_frame();
         }
     }
 
@@ -384,10 +395,13 @@ impl Server<'_> {
                 .iter()
                 .filter(|t| t.last_seen.is_some())
                 .collect();
-            if !connected.is_empty() && connected.iter().all(|t| t.arrived) {
+            let enough = self.arena.steps() > 0 || connected.len() >= self.options.wait_for_teams;
+            if enough && !connected.is_empty() && connected.iter().all(|t| t.arrived) {
                 self.step();
                 self.teams.iter_mut().for_each(|t| t.arrived = false);
-            } else if connected.is_empty() && idle_frame.elapsed() > Duration::from_millis(100) {
+            } else if (!enough || connected.is_empty())
+                && idle_frame.elapsed() > Duration::from_millis(100)
+            {
                 // Nobody is playing yet: show the scene to clients that wait for a frame.
                 let _ = self.send_frame();
                 idle_frame = Instant::now();

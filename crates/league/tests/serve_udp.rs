@@ -67,6 +67,7 @@ fn start(base: u16, referee: RefereeMode, seconds: f64, timeout: Duration) -> Ru
         mode: Mode::Lockstep,
         speed: 1.0,
         lockstep_timeout: timeout,
+        wait_for_teams: 1,
         referee_on_wire: referee == RefereeMode::Internal,
         endpoints: endpoints.clone(),
     };

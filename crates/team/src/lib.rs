@@ -52,7 +52,7 @@ pub use knowledge::{
     soccer_tasks,
 };
 pub use r#match::{
-    Failure, HymasSide, Join, Match, MatchReport, MatchSetup, MatchSide, MeanInterval,
+    Failure, HymasSide, Join, Match, MatchReport, MatchSetup, MatchSide, MeanInterval, RemoteTeam,
     SeriesReport, SeriesWatch, SideContext, SideInput, SideOutput, SideReport, SideTally,
     SimpleSide, SpecError, TeamConfig, TeamKind, parse_duration, play_series, play_series_watched,
 };

@@ -1,0 +1,184 @@
+//! A match over the league's wire protocol, in three processes: `hymas sim serve` in
+//! lockstep with hymas's referee, the hymas team as blue and the simple team as yellow,
+//! each a `hymas play` client. Loopback multicast only, on ports of this test's own.
+
+mod support;
+
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use support::text;
+
+/// `hymas args`, its output piped to this test.
+fn spawn(args: &[String]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Waits for `child` at most `limit`, then its JSON report.
+fn report(mut child: Child, limit: Duration) -> serde_json::Value {
+    let started = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > limit {
+            let _ = child.kill();
+            panic!("still running after {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let output = child.wait_with_output().unwrap();
+    let stderr = text(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    serde_json::from_slice(&output.stdout).unwrap_or_else(|e| panic!("{e}: {stderr}"))
+}
+
+fn ports(base: u16) -> [String; 4] {
+    [
+        format!("224.0.0.1:{base}"),
+        format!("127.0.0.1:{}", base + 1),
+        format!("224.5.23.2:{}", base + 2),
+        format!("224.5.23.2:{}", base + 3),
+    ]
+}
+
+/// A two-minute match; the server's report and the two clients'.
+fn play_match(base: u16) -> [serde_json::Value; 3] {
+    let [vision, commands, referee, placements] = ports(base);
+    let owned = |list: &[&str]| list.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
+    let server = spawn(&owned(&[
+        "sim",
+        "serve",
+        "--mode",
+        "lockstep",
+        "--minutes",
+        "2",
+        "--seed",
+        "3",
+        "--json",
+        "--vision",
+        &vision,
+        "--commands",
+        &commands,
+        "--referee-addr",
+        &referee,
+        "--placements-addr",
+        &placements,
+    ]));
+    let client = |color: &str, team: &str| {
+        spawn(&owned(&[
+            "play",
+            "--color",
+            color,
+            "--team",
+            team,
+            "--minutes",
+            "2",
+            "--json",
+            "--vision",
+            &vision,
+            "--commands",
+            &commands,
+            "--referee-addr",
+            &referee,
+            "--placements-addr",
+            &placements,
+        ]))
+    };
+    let blue = client("blue", "hymas");
+    let yellow = client("yellow", "simple");
+    let limit = Duration::from_secs(600);
+    [
+        report(server, limit),
+        report(blue, limit),
+        report(yellow, limit),
+    ]
+}
+
+#[test]
+fn hymas_and_simple_play_a_match_through_the_server_to_the_end() {
+    let [server, blue, yellow] = play_match(33_100);
+    assert_eq!(server["steps"], 7200, "{server}");
+    assert_eq!(server["interrupted"], false);
+    let goals = server["goals_blue"].as_u64().unwrap() + server["goals_yellow"].as_u64().unwrap();
+    let calls = &server["referee"];
+    assert_eq!(calls["goals_announced"].as_u64(), Some(goals), "{server}");
+    assert_eq!(calls["kickoffs"].as_u64(), Some(2 + goals), "{server}");
+    assert_eq!(calls["halts"], 1);
+    for client in [&blue, &yellow] {
+        assert_eq!(client["goals_blue"], server["goals_blue"], "{client}");
+        assert_eq!(client["goals_yellow"], server["goals_yellow"], "{client}");
+        assert_eq!(client["last_step_ms"], 120_000, "{client}");
+        assert!(
+            client["placements_sent"].as_u64().unwrap() > goals,
+            "{client}"
+        );
+        assert_eq!(client["ended"], "silence");
+    }
+    assert_eq!(server["dropped"]["unknown_robot"], 0, "{server}");
+
+    // The same seed again: the same score and the ball in the same place, bit for bit.
+    let [again, _, _] = play_match(33_150);
+    for key in ["goals_blue", "goals_yellow", "steps", "final_ball"] {
+        assert_eq!(again[key], server[key], "{key}: {again} against {server}");
+    }
+    eprintln!(
+        "score {}-{}, ball at {}",
+        server["goals_blue"], server["goals_yellow"], server["final_ball"]
+    );
+}
+
+#[test]
+fn a_client_that_sends_nothing_leaves_the_other_team_playing() {
+    let [vision, commands, referee, placements] = ports(33_200);
+    let owned = |list: &[&str]| list.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
+    let server = spawn(&owned(&[
+        "sim",
+        "serve",
+        "--mode",
+        "lockstep",
+        "--minutes",
+        "0.5",
+        "--json",
+        "--referee",
+        "off",
+        "--lockstep-timeout",
+        "0.2",
+        "--vision",
+        &vision,
+        "--commands",
+        &commands,
+        "--referee-addr",
+        &referee,
+        "--placements-addr",
+        &placements,
+    ]));
+    // Yellow sends one command and goes silent: a client that stopped.
+    let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let packet = [0x0a, 0x04, 0x0a, 0x02, 0x10, 0x01];
+    std::thread::sleep(Duration::from_millis(300));
+    socket.send_to(&packet, &commands).unwrap();
+    let blue = spawn(&owned(&[
+        "play",
+        "--color",
+        "blue",
+        "--team",
+        "simple",
+        "--json",
+        "--vision",
+        &vision,
+        "--commands",
+        &commands,
+        "--referee-addr",
+        &referee,
+        "--placements-addr",
+        &placements,
+    ]));
+    let limit = Duration::from_secs(300);
+    let server = report(server, limit);
+    let blue = report(blue, limit);
+    assert_eq!(server["steps"], 1800, "{server}");
+    assert_eq!(blue["last_step_ms"], 30_000, "{blue}");
+}
