@@ -127,7 +127,14 @@ fn setup(args: &MatchArgs, config: &Config) -> anyhow::Result<(MatchSetup, Arc<d
     setup.latency = parse_duration(&args.latency).context("--latency")?;
     setup.noise = args.noise;
     setup.hysteresis = !args.no_hysteresis;
-    let shot: Arc<dyn ShotDecision> = match &args.shot_model {
+    Ok((setup, shot_decision(args.shot_model.as_deref())?))
+}
+
+/// The attackers' shooting decision: `--shot-model`'s model, or the geometric rule.
+pub(crate) fn shot_decision(
+    shot_model: Option<&std::path::Path>,
+) -> anyhow::Result<Arc<dyn ShotDecision>> {
+    Ok(match shot_model {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("--shot-model: cannot read {}", path.display()))?;
@@ -137,8 +144,7 @@ fn setup(args: &MatchArgs, config: &Config) -> anyhow::Result<(MatchSetup, Arc<d
             )
         }
         None => Arc::new(GeometricShot),
-    };
-    Ok((setup, shot))
+    })
 }
 
 pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {

@@ -4,14 +4,12 @@
 
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
 use std::process::ExitCode;
-use std::sync::Arc;
 use std::time::Duration;
 
-use anyhow::Context;
 use clap::{Args, ValueEnum};
 use hymas_league::{ClientEndpoints, Ended, FIRASIM_WHEEL_RADIUS, PlayOptions, play};
 use hymas_sim::{League, Side, Team};
-use hymas_team::{GeometricShot, MatchSetup, RemoteTeam, ShotDecision, TeamKind};
+use hymas_team::{MatchSetup, RemoteTeam, TeamKind};
 
 use crate::config::Config;
 use crate::league_args::LeagueName;
@@ -108,17 +106,7 @@ pub fn run(args: &PlayArgs, config: &Config) -> anyhow::Result<ExitCode> {
     setup.minutes = args.minutes;
     setup.blue = kind;
     setup.yellow = kind;
-    let shot: Arc<dyn ShotDecision> = match &args.shot_model {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("--shot-model: cannot read {}", path.display()))?;
-            Arc::new(
-                hymas_lab::ShotModel::from_json(&text)
-                    .map_err(|e| anyhow::anyhow!("--shot-model {}: {e}", path.display()))?,
-            )
-        }
-        None => Arc::new(GeometricShot),
-    };
+    let shot = crate::match_cmd::shot_decision(args.shot_model.as_deref())?;
     let mut team = RemoteTeam::new(&config.sim, &config.team, &setup, colour, defends, shot)?;
     let options = PlayOptions {
         colour,

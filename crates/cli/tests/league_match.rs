@@ -9,10 +9,15 @@ use std::time::{Duration, Instant};
 
 use support::text;
 
-/// `hymas args`, its output piped to this test.
-fn spawn(args: &[String]) -> Child {
+/// `hymas args` with the address flags of ports `base` to `base + 3`, its output piped
+/// to this test.
+fn spawn(args: &[&str], base: u16) -> Child {
     Command::new(env!("CARGO_BIN_EXE_hymas"))
         .args(args)
+        .args(["--vision", &format!("224.0.0.1:{base}")])
+        .args(["--commands", &format!("127.0.0.1:{}", base + 1)])
+        .args(["--referee-addr", &format!("224.5.23.2:{}", base + 2)])
+        .args(["--placements-addr", &format!("224.5.23.2:{}", base + 3)])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -35,20 +40,9 @@ fn report(mut child: Child, limit: Duration) -> serde_json::Value {
     serde_json::from_slice(&output.stdout).unwrap_or_else(|e| panic!("{e}: {stderr}"))
 }
 
-fn ports(base: u16) -> [String; 4] {
-    [
-        format!("224.0.0.1:{base}"),
-        format!("127.0.0.1:{}", base + 1),
-        format!("224.5.23.2:{}", base + 2),
-        format!("224.5.23.2:{}", base + 3),
-    ]
-}
-
 /// A two-minute match; the server's report and the two clients'.
 fn play_match(base: u16) -> [serde_json::Value; 3] {
-    let [vision, commands, referee, placements] = ports(base);
-    let owned = |list: &[&str]| list.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
-    let server = spawn(&owned(&[
+    let serve = [
         "sim",
         "serve",
         "--mode",
@@ -58,17 +52,12 @@ fn play_match(base: u16) -> [serde_json::Value; 3] {
         "--seed",
         "3",
         "--json",
-        "--vision",
-        &vision,
-        "--commands",
-        &commands,
-        "--referee-addr",
-        &referee,
-        "--placements-addr",
-        &placements,
-    ]));
+        "--wait-for-teams",
+        "2",
+    ];
+    let server = spawn(&serve, base);
     let client = |color: &str, team: &str| {
-        spawn(&owned(&[
+        let play = [
             "play",
             "--color",
             color,
@@ -77,15 +66,8 @@ fn play_match(base: u16) -> [serde_json::Value; 3] {
             "--minutes",
             "2",
             "--json",
-            "--vision",
-            &vision,
-            "--commands",
-            &commands,
-            "--referee-addr",
-            &referee,
-            "--placements-addr",
-            &placements,
-        ]))
+        ];
+        spawn(&play, base)
     };
     let blue = client("blue", "hymas");
     let yellow = client("yellow", "simple");
@@ -132,9 +114,8 @@ fn hymas_and_simple_play_a_match_through_the_server_to_the_end() {
 
 #[test]
 fn a_client_that_sends_nothing_leaves_the_other_team_playing() {
-    let [vision, commands, referee, placements] = ports(33_200);
-    let owned = |list: &[&str]| list.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
-    let server = spawn(&owned(&[
+    let base = 33_200;
+    let serve = [
         "sim",
         "serve",
         "--mode",
@@ -146,36 +127,17 @@ fn a_client_that_sends_nothing_leaves_the_other_team_playing() {
         "off",
         "--lockstep-timeout",
         "0.2",
-        "--vision",
-        &vision,
-        "--commands",
-        &commands,
-        "--referee-addr",
-        &referee,
-        "--placements-addr",
-        &placements,
-    ]));
-    // Yellow sends one command and goes silent: a client that stopped.
+    ];
+    let server = spawn(&serve, base);
+    // Yellow sends one command (robot 0, yellowteam) and goes silent: a client that stopped.
     let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     let packet = [0x0a, 0x04, 0x0a, 0x02, 0x10, 0x01];
     std::thread::sleep(Duration::from_millis(300));
-    socket.send_to(&packet, &commands).unwrap();
-    let blue = spawn(&owned(&[
-        "play",
-        "--color",
-        "blue",
-        "--team",
-        "simple",
-        "--json",
-        "--vision",
-        &vision,
-        "--commands",
-        &commands,
-        "--referee-addr",
-        &referee,
-        "--placements-addr",
-        &placements,
-    ]));
+    socket.send_to(&packet, ("127.0.0.1", base + 1)).unwrap();
+    let blue = spawn(
+        &["play", "--color", "blue", "--team", "simple", "--json"],
+        base,
+    );
     let limit = Duration::from_secs(300);
     let server = report(server, limit);
     let blue = report(blue, limit);

@@ -80,6 +80,17 @@ pub(crate) fn match_sim_config(
     sim
 }
 
+/// Both teams' robot types: the team's lineup, repeated to the team size.
+pub(crate) fn match_lineup(team: &TeamConfig, setup: &MatchSetup) -> Lineup {
+    let types: Vec<String> = (0..setup.team_size)
+        .map(|k| team.lineup[k % team.lineup.len()].clone())
+        .collect();
+    Lineup {
+        blue: types.clone(),
+        yellow: types,
+    }
+}
+
 impl Match {
     /// Sets up a match; `shot` is the attackers' shooting decision.
     pub fn new(
@@ -92,13 +103,7 @@ impl Match {
         team.validate()?;
         setup.validate_joins(team)?;
         let sim = match_sim_config(sim, team, setup);
-        let types: Vec<String> = (0..setup.team_size)
-            .map(|k| team.lineup[k % team.lineup.len()].clone())
-            .collect();
-        let lineup = Lineup {
-            blue: types.clone(),
-            yellow: types,
-        };
+        let lineup = match_lineup(team, setup);
         sim.robot_type(&team.join_type).map_err(|_| {
             parameter(
                 "team.join_type",

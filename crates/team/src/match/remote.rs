@@ -6,13 +6,11 @@
 use std::collections::BTreeMap;
 use std::sync::{Arc, RwLock};
 
-use hymas_sim::{
-    Lineup, PlayerId, Pose, Side, Team, VisionFrame, WheelCommand, World, kickoff_pose,
-};
+use hymas_sim::{PlayerId, Pose, Side, Team, VisionFrame, WheelCommand, World, kickoff_pose};
 
 use crate::drive::DriveLimits;
 use crate::error::Result;
-use crate::r#match::game::match_sim_config;
+use crate::r#match::game::{match_lineup, match_sim_config};
 use crate::r#match::hymas_side::HymasSide;
 use crate::r#match::setup::{MatchSetup, TeamConfig, TeamKind};
 use crate::r#match::side::{MatchSide, SideContext, SideInput};
@@ -51,13 +49,7 @@ impl RemoteTeam {
         setup.validate()?;
         team.validate()?;
         let sim = match_sim_config(sim, team, setup);
-        let types: Vec<String> = (0..setup.team_size)
-            .map(|k| team.lineup[k % team.lineup.len()].clone())
-            .collect();
-        let lineup = Lineup {
-            blue: types.clone(),
-            yellow: types,
-        };
+        let lineup = match_lineup(team, setup);
         let mut world = World::new(&sim, setup.league, &lineup, setup.seed)?;
         world.set_blue_defends(match colour {
             Team::Blue => defends,
