@@ -144,3 +144,31 @@ fn a_client_that_sends_nothing_leaves_the_other_team_playing() {
     assert_eq!(server["steps"], 1800, "{server}");
     assert_eq!(blue["last_step_ms"], 30_000, "{blue}");
 }
+
+#[test]
+fn realtime_keeps_the_wall_clock_and_sync_waits_for_commands() {
+    // 36 steps at ten times real time: 0.06 s; sync, with no command ever, steps every
+    // eleventh tick: 0.66 s.
+    let run = |mode: &str, base: u16| {
+        let serve = [
+            "sim",
+            "serve",
+            "--mode",
+            mode,
+            "--speed",
+            "10",
+            "--minutes",
+            "0.01",
+            "--json",
+        ];
+        report(spawn(&serve, base), Duration::from_secs(60))
+    };
+    let realtime = run("realtime", 33_300);
+    assert_eq!(realtime["steps"], 36, "{realtime}");
+    let wall = realtime["wall_seconds"].as_f64().unwrap();
+    assert!((0.05..0.5).contains(&wall), "{wall} s");
+    let sync = run("sync", 33_400);
+    assert_eq!(sync["steps"], 36, "{sync}");
+    let wall = sync["wall_seconds"].as_f64().unwrap();
+    assert!((0.6..3.0).contains(&wall), "{wall} s");
+}
