@@ -288,14 +288,14 @@ fn series(
 }
 
 /// Where `--record FILE` writes while the match runs: renamed to FILE at its end.
-fn partial_path(path: &Path) -> PathBuf {
+pub(crate) fn partial_path(path: &Path) -> PathBuf {
     let mut name = path.as_os_str().to_owned();
     name.push(".partial");
     PathBuf::from(name)
 }
 
 /// How often the replay reaches the disk while the match runs.
-const RECORD_FLUSH: std::time::Duration = std::time::Duration::from_secs(1);
+pub(crate) const RECORD_FLUSH: std::time::Duration = std::time::Duration::from_secs(1);
 
 /// Plays `game` to the end, writing every frame to `FILE.partial` in whole lines, flushed
 /// every second, and renames it to `path` at the end. A match stopped on the way leaves

@@ -104,9 +104,68 @@ pub struct ServeArgs {
     /// Seed of the world (camera noise and anything random in the physics).
     #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
+    /// Record every step as a replay: written to FILE.partial in whole lines, flushed
+    /// every second, renamed to FILE at the end (the viewer opens either).
+    #[arg(long, value_name = "FILE")]
+    record: Option<std::path::PathBuf>,
+    /// Write --record even over a file that is not a replay.
+    #[arg(long)]
+    force: bool,
     /// Print a JSON report at the end.
     #[arg(long)]
     json: bool,
+}
+
+/// A replay being written: `FILE.partial`, flushed every second.
+struct Recording {
+    partial: std::path::PathBuf,
+    writer: hymas_sim::ReplayWriter<std::io::BufWriter<std::fs::File>>,
+    flushed: std::time::Instant,
+}
+
+impl Recording {
+    /// Checks `path` and its `.partial` as replay outputs and starts writing.
+    fn start(path: &std::path::Path, arena: &Arena, force: bool) -> anyhow::Result<Self> {
+        let partial = crate::match_cmd::partial_path(path);
+        for p in [path, partial.as_path()] {
+            crate::output::check("--record", p, &crate::output::Kind::Replay, &[], force)?;
+        }
+        let file = std::fs::File::create(&partial)
+            .map_err(|e| anyhow::anyhow!("--record: cannot create {}: {e}", partial.display()))?;
+        let header = arena.replay_header(&format!("hymas {}", env!("CARGO_PKG_VERSION")));
+        let writer = hymas_sim::ReplayWriter::new(std::io::BufWriter::new(file), &header)
+            .map_err(|e| anyhow::anyhow!("--record {}: {e}", partial.display()))?;
+        Ok(Self {
+            partial,
+            writer,
+            flushed: std::time::Instant::now(),
+        })
+    }
+
+    fn frame(&mut self, frame: &hymas_sim::ReplayFrame) -> std::io::Result<()> {
+        self.writer.frame(frame).map_err(std::io::Error::other)?;
+        if self.flushed.elapsed() >= crate::match_cmd::RECORD_FLUSH {
+            self.writer.flush().map_err(std::io::Error::other)?;
+            self.flushed = std::time::Instant::now();
+        }
+        Ok(())
+    }
+
+    /// Writes the rest and renames `FILE.partial` to `path`.
+    fn finish(self, path: &std::path::Path) -> anyhow::Result<()> {
+        let shown = self.partial.display().to_string();
+        let file = self
+            .writer
+            .finish()
+            .map_err(|e| anyhow::anyhow!("--record {shown}: {e}"))?
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("--record {shown}: {}", e.error()))?;
+        file.sync_all()
+            .map_err(|e| anyhow::anyhow!("--record {shown}: {e}"))?;
+        std::fs::rename(&self.partial, path).map_err(|e| {
+            anyhow::anyhow!("--record: cannot rename {shown} to {}: {e}", path.display())
+        })
+    }
 }
 
 impl ServeArgs {
@@ -193,6 +252,17 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
             args.commands
         );
     }
+    let mut recording = args
+        .record
+        .as_deref()
+        .map(|path| Recording::start(path, &arena, args.force))
+        .transpose()?;
+    let mut record_frame = |frame: &hymas_sim::ReplayFrame| match &mut recording {
+        Some(r) => r.frame(frame),
+        None => Ok(()),
+    };
+    let record: Option<hymas_league::Recorder<'_>> =
+        args.record.is_some().then_some(&mut record_frame as _);
     let shows_status = std::io::stderr().is_terminal();
     let report = serve(arena, &options, crate::interrupt::flag(), &mut |status| {
         if shows_status {
@@ -206,9 +276,13 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
                 status.speed
             );
         }
-    })?;
+    }, record)
+    .map_err(|e| anyhow::anyhow!("{e}"))?;
     if shows_status {
         eprintln!();
+    }
+    if let (Some(r), Some(path)) = (recording, &args.record) {
+        r.finish(path)?;
     }
     if args.json {
         say!("{}", serde_json::to_string_pretty(&report)?);

@@ -172,3 +172,53 @@ fn realtime_keeps_the_wall_clock_and_sync_waits_for_commands() {
     let wall = sync["wall_seconds"].as_f64().unwrap();
     assert!((0.6..3.0).contains(&wall), "{wall} s");
 }
+
+#[test]
+fn record_writes_every_step_as_a_replay_and_refuses_another_kind_of_file() {
+    let dir = std::env::temp_dir().join(format!("hymas-serve-record-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("served.jsonl");
+    let serve = |record: &str, base: u16| {
+        let args = [
+            "sim",
+            "serve",
+            "--mode",
+            "realtime",
+            "--speed",
+            "10",
+            "--minutes",
+            "0.01",
+            "--json",
+            "--record",
+            record,
+        ];
+        spawn(&args, base)
+    };
+    let report = report(
+        serve(path.to_str().unwrap(), 33_500),
+        Duration::from_secs(60),
+    );
+    let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+    let replay = hymas_sim::Replay::read(file).unwrap();
+    assert_eq!(
+        replay.frames.len() as u64,
+        report["steps"].as_u64().unwrap()
+    );
+    assert_eq!(replay.header.lineup.blue.len(), 3);
+    assert!(!dir.join("served.jsonl.partial").exists());
+
+    let notes = dir.join("notes.txt");
+    std::fs::write(&notes, "keep me").unwrap();
+    let output = serve(notes.to_str().unwrap(), 33_600)
+        .wait_with_output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(
+        text(&output.stderr).contains("not a replay"),
+        "{}",
+        text(&output.stderr)
+    );
+    assert_eq!(std::fs::read_to_string(&notes).unwrap(), "keep me");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -4,8 +4,8 @@
 //! modes and the tests drive the same code.
 
 use hymas_sim::{
-    League, Lineup, PlayerId, Pose, RefereeEvent, Side, SimConfig, Team, WheelCommand, World,
-    wrap_angle,
+    Annotations, League, Lineup, PlayerId, Pose, REPLAY_FORMAT_VERSION, RefereeEvent, ReplayFrame,
+    ReplayHeader, Side, SimConfig, StepOutput, Team, WheelCommand, World, wrap_angle,
 };
 use serde::Serialize;
 
@@ -116,6 +116,8 @@ pub struct Arena {
     flow: Option<Flow>,
     /// Referee commands to send, oldest first.
     calls: Vec<VssRefCommand>,
+    /// The last step's output, for a replay.
+    last: Option<StepOutput>,
     /// What was dropped.
     pub dropped: Dropped,
 }
@@ -187,10 +189,38 @@ impl Arena {
             goals: [0, 0],
             flow,
             calls: Vec::new(),
+            last: None,
             dropped: Dropped::default(),
         };
         arena.advance_flow(&[]);
         Ok(arena)
+    }
+
+    /// The first line of a replay of this arena's run.
+    pub fn replay_header(&self, program: &str) -> ReplayHeader {
+        let n = self.config.team_size;
+        ReplayHeader {
+            format_version: REPLAY_FORMAT_VERSION,
+            program: program.to_owned(),
+            title: format!("sim serve, {n} a side, seed {}", self.config.seed),
+            league: self.config.league,
+            field: self.world.field().clone(),
+            lineup: Lineup::uniform(n),
+            blue_defends: Side::Left,
+            control_hz: 1.0 / self.world.config().control_dt(),
+            seed: self.config.seed,
+        }
+    }
+
+    /// The last step as a replay frame, the referee's calls as notes.
+    pub fn replay_frame(&self) -> Option<ReplayFrame> {
+        let output = self.last.as_ref()?;
+        Some(ReplayFrame {
+            state: output.state.clone(),
+            vision: output.vision.clone(),
+            events: output.events.clone(),
+            annotations: Annotations::default(),
+        })
     }
 
     /// The world.
@@ -363,6 +393,7 @@ impl Arena {
             }
         }
         self.advance_flow(&output.events);
+        self.last = Some(output);
         Ok(self.environment())
     }
 

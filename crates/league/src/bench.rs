@@ -140,7 +140,7 @@ pub fn over_udp(
     };
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
-    let server = std::thread::spawn(move || serve(arena, &options, &flag, &mut |_| {}));
+    let server = std::thread::spawn(move || serve(arena, &options, &flag, &mut |_| {}, None));
     let client = UdpSocket::bind((local, 0)).map_err(|e| e.to_string())?;
     let mut buffer = vec![0; 2048];
     let mut receive = || -> Result<Environment, String> {

@@ -29,7 +29,9 @@ pub use arena::{
 };
 pub use client::{ClientEndpoints, Ended, PlayOptions, PlayReport, play};
 pub use flow::{Calls, Decision, Flow, FlowTimings, Placements, quadrant};
-pub use serve::{Endpoints, Mode, ServeOptions, ServeReport, Status, listen, sender, serve};
+pub use serve::{
+    Endpoints, Mode, Recorder, ServeOptions, ServeReport, Status, listen, sender, serve,
+};
 
 pub use wire::{
     Datagram, MAX_DATAGRAM, WireError, decode, decode_command, decode_environment, decode_packet,

@@ -158,8 +158,11 @@ struct Connection {
     arrived: bool,
 }
 
-struct Server<'a> {
+struct Server<'a, 'r> {
     arena: Arena,
+    record: Option<Recorder<'r>>,
+    /// The first error of `record`; recording stops there and `serve` returns it.
+    record_error: Option<io::Error>,
     options: &'a ServeOptions,
     commands: UdpSocket,
     out: UdpSocket,
@@ -170,8 +173,11 @@ struct Server<'a> {
     last_status: Instant,
 }
 
+/// What is told of each step: its replay frame, for `--record`.
+pub type Recorder<'a> = &'a mut dyn FnMut(&hymas_sim::ReplayFrame) -> io::Result<()>;
+
 /// Runs `arena` until its match ends or `stop` is set, telling `status` about once a
-/// second.
+/// second and `record`, when given, of every step.
 ///
 /// # Errors
 ///
@@ -182,6 +188,7 @@ pub fn serve(
     options: &ServeOptions,
     stop: &AtomicBool,
     status: &mut dyn FnMut(&Status),
+    record: Option<Recorder<'_>>,
 ) -> io::Result<ServeReport> {
     let e = &options.endpoints;
     // No address reuse here: a second server on the port is an error, not half the traffic.
@@ -207,6 +214,8 @@ pub fn serve(
     let now = Instant::now();
     let mut server = Server {
         arena,
+        record,
+        record_error: None,
         options,
         commands,
         out,
@@ -231,6 +240,9 @@ pub fn serve(
         Mode::Lockstep => server.lockstep(stop, status),
         Mode::Realtime | Mode::Sync => server.ticking(stop, status),
     }
+    if let Some(error) = server.record_error.take() {
+        return Err(error);
+    }
     Ok(server.report(stop.load(Ordering::SeqCst)))
 }
 
@@ -252,7 +264,7 @@ fn forward(socket: UdpSocket) -> mpsc::Receiver<Vec<u8>> {
     receive
 }
 
-impl Server<'_> {
+impl Server<'_, '_> {
     fn report(&self, interrupted: bool) -> ServeReport {
         let [goals_blue, goals_yellow] = self.arena.goals();
         ServeReport {
@@ -315,6 +327,12 @@ impl Server<'_> {
             // when a frame arrives then knows every call up to that frame's step.
             self.send_calls();
             let _ = self.send_frame();
+            if let (Some(record), Some(frame)) = (&mut self.record, self.arena.replay_frame())
+                && let Err(error) = record(&frame)
+            {
+                self.record = None;
+                self.record_error = Some(error);
+            }
         }
     }
 
@@ -360,7 +378,7 @@ impl Server<'_> {
     fn lockstep(&mut self, stop: &AtomicBool, status: &mut dyn FnMut(&Status)) {
         let silence = self.options.lockstep_timeout;
         let mut idle_frame = Instant::now();
-        while !stop.load(Ordering::SeqCst) && !self.arena.is_over() {
+        while !stop.load(Ordering::SeqCst) && !self.arena.is_over() && self.record_error.is_none() {
             let now = Instant::now();
             let wait = self
                 .teams
@@ -416,7 +434,7 @@ impl Server<'_> {
         let mut next = Instant::now() + period;
         let mut commanded = false;
         let mut skipped = 0;
-        while !stop.load(Ordering::SeqCst) && !self.arena.is_over() {
+        while !stop.load(Ordering::SeqCst) && !self.arena.is_over() && self.record_error.is_none() {
             let now = Instant::now();
             if now < next {
                 let teams = self.receive(next - now);

@@ -73,7 +73,8 @@ fn start(base: u16, referee: RefereeMode, seconds: f64, timeout: Duration) -> Ru
     };
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
-    let thread = std::thread::spawn(move || serve(arena, &options, &flag, &mut |_| {}).unwrap());
+    let thread =
+        std::thread::spawn(move || serve(arena, &options, &flag, &mut |_| {}, None).unwrap());
     Running {
         stop,
         thread,
