@@ -230,8 +230,8 @@ pub fn serve(
         named(
             err,
             &format!(
-                "cannot send vision to {} on {} (multicast on loopback needs `ip link set lo \
-                 multicast on`)",
+                "cannot send vision to {} on {} (multicast on loopback may need `ip link set \
+                 lo multicast on`)",
                 e.vision, e.interface
             ),
         )

@@ -1,7 +1,7 @@
 //! The server over real sockets on loopback: frames on a multicast group, commands and
 //! replacements on a UDP port, the referee's calls on its own group. Each test uses ports
-//! of its own, so tests running in parallel never hear each other. Needs the MULTICAST flag
-//! on `lo` (`.ci/run` sets it).
+//! of its own, so tests running in parallel never hear each other. Some kernels want the
+//! MULTICAST flag on `lo` for this (`.ci/run` sets it where it can).
 
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4, UdpSocket};
 use std::sync::Arc;
