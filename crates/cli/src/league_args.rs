@@ -23,14 +23,19 @@ pub struct LeagueArgs {
     pub team_size: Option<u8>,
 }
 
+impl From<LeagueName> for League {
+    fn from(name: LeagueName) -> Self {
+        match name {
+            LeagueName::Middle => League::Middle,
+            LeagueName::Small => League::Small,
+        }
+    }
+}
+
 impl LeagueArgs {
     /// The league and team size these flags choose under `config`.
     pub fn resolve(&self, config: &SimConfig) -> (League, usize) {
-        let league = match self.league {
-            Some(LeagueName::Middle) => League::Middle,
-            Some(LeagueName::Small) => League::Small,
-            None => config.league,
-        };
+        let league = self.league.map_or(config.league, League::from);
         let size = self
             .team_size
             .map_or(config.league_spec(league).team_size, usize::from);

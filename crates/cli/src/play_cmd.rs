@@ -46,7 +46,7 @@ pub struct PlayArgs {
     /// The field.
     #[arg(long, value_enum, default_value_t = LeagueName::Small)]
     league: LeagueName,
-    /// Robots a side [default: 3 on the small field, 5 on the middle one].
+    /// Robots a side [default: the league's `team_size`: 3 on the small field, 5 on the middle one].
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=11))]
     team_size: Option<u8>,
     /// Vision in.
@@ -83,17 +83,10 @@ pub struct PlayArgs {
 }
 
 pub fn run(args: &PlayArgs, config: &Config) -> anyhow::Result<ExitCode> {
-    let league = match args.league {
-        LeagueName::Small => League::Small,
-        LeagueName::Middle => League::Middle,
-    };
-    let team_size = args.team_size.map_or(
-        match league {
-            League::Small => 3,
-            League::Middle => 5,
-        },
-        usize::from,
-    );
+    let league = League::from(args.league);
+    let team_size = args
+        .team_size
+        .map_or(config.sim.league_spec(league).team_size, usize::from);
     let (colour, defends) = match args.color {
         Colour::Blue => (Team::Blue, Side::Left),
         Colour::Yellow => (Team::Yellow, Side::Right),

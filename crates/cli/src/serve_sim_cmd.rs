@@ -185,14 +185,10 @@ impl ServeArgs {
 
 /// The arena the flags ask for, checked before any socket opens.
 fn arena(args: &ServeArgs, config: &Config, referee: RefereeMode) -> anyhow::Result<Arena> {
-    let league = match args.league {
-        LeagueName::Small => League::Small,
-        LeagueName::Middle => League::Middle,
-    };
-    let team_size = args.team_size.unwrap_or(match league {
-        League::Small => 3,
-        League::Middle => 5,
-    });
+    let league = League::from(args.league);
+    let team_size = args
+        .team_size
+        .unwrap_or(config.sim.league_spec(league).team_size);
     if !(1..=MAX_TEAM_SIZE).contains(&team_size) {
         anyhow::bail!(
             "--team-size {team_size}: 1 to {MAX_TEAM_SIZE} here (a frame of more robots is \

@@ -122,6 +122,11 @@ pub struct Arena {
     pub dropped: Dropped,
 }
 
+/// The team a message's `yellowteam` names.
+fn team_of(yellowteam: bool) -> Team {
+    if yellowteam { Team::Yellow } else { Team::Blue }
+}
+
 fn index(team: Team) -> usize {
     match team {
         Team::Blue => 0,
@@ -260,11 +265,7 @@ impl Arena {
         let mut applied = Applied::default();
         if let Some(commands) = &packet.cmd {
             for c in &commands.robot_commands {
-                let team = if c.yellowteam {
-                    Team::Yellow
-                } else {
-                    Team::Blue
-                };
+                let team = team_of(c.yellowteam);
                 let Some(slot) = self.slot(team, c.id) else {
                     self.dropped.unknown_robot += 1;
                     continue;
@@ -313,11 +314,7 @@ impl Arena {
             let Some(position) = &robot.position else {
                 continue;
             };
-            let team = if robot.yellowteam {
-                Team::Yellow
-            } else {
-                Team::Blue
-            };
+            let team = team_of(robot.yellowteam);
             let Some(slot) = self.slot(team, position.robot_id) else {
                 self.dropped.unknown_robot += 1;
                 continue;
