@@ -5,6 +5,7 @@ use crate::context::Context;
 use crate::id::AgentId;
 use crate::message::Envelope;
 use crate::trace::KindRecord;
+use crate::transport::Presence;
 
 /// An agent of the architecture. A runtime calls, once per control cycle, [`Agent::on_message`]
 /// for every message delivered that cycle (in (sent cycle, sender, sequence) order) and then
@@ -16,6 +17,12 @@ pub trait Agent: Send {
 
     /// One delivered message.
     fn on_message(&mut self, envelope: &Envelope, ctx: &mut Context<'_>);
+
+    /// An agent appeared or vanished (a network transport's liveliness), before the
+    /// cycle's messages. Agents in one process never see one.
+    fn on_presence(&mut self, presence: &Presence, ctx: &mut Context<'_>) {
+        let _ = (presence, ctx);
+    }
 
     /// The cycle's own work, after the messages.
     fn on_tick(&mut self, ctx: &mut Context<'_>);

@@ -1,5 +1,6 @@
 //! The bus: numbers each sender's messages, expands broadcasts to the registered agents and
-//! hands one delivery per recipient to the transport.
+//! hands one delivery per recipient to the transport, or each envelope whole to a transport
+//! that routes by itself (a network).
 
 use std::sync::Arc;
 
@@ -7,7 +8,7 @@ use serde::Serialize;
 
 use crate::id::{AgentId, Recipient};
 use crate::message::{Envelope, Message, SharedEnvelope};
-use crate::transport::{Delivery, Transport};
+use crate::transport::{Delivery, Presence, Routing, Transport};
 
 /// A delivery the transport dropped, for the trace.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -82,6 +83,18 @@ impl Bus {
             sequence,
             message,
         });
+        if self.transport.routing() == Routing::WholeEnvelope {
+            if !self.transport.submit_envelope(Arc::clone(&envelope))
+                && let Recipient::One(agent) = to
+            {
+                dropped.push(Dropped {
+                    from,
+                    sequence,
+                    to: agent,
+                });
+            }
+            return envelope;
+        }
         let mut submit = |agent: AgentId, transport: &mut Box<dyn Transport>| {
             let delivered = transport.submit(Delivery {
                 to: agent,
@@ -122,5 +135,10 @@ impl Bus {
     /// Appends to `inbox` the messages due for `to` by `cycle`, in delivery order.
     pub fn collect(&mut self, to: AgentId, cycle: u64, inbox: &mut Vec<SharedEnvelope>) {
         self.transport.collect(to, cycle, inbox);
+    }
+
+    /// Appends to `out` the presence changes the transport saw for `to`.
+    pub fn presence(&mut self, to: AgentId, out: &mut Vec<Presence>) {
+        self.transport.presence(to, out);
     }
 }

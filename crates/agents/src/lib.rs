@@ -85,6 +85,6 @@ pub use trace::{
     ActuatorRecord, AgentRecord, CycleRecord, KindRecord, MasterRecord, RECORD_VERSION,
     ReasoningRecord,
 };
-pub use transport::{Delivery, InProcess, LinkFaults, Transport};
+pub use transport::{Delivery, InProcess, LinkFaults, Presence, Routing, Transport};
 pub use wheels::WheelSpeeds;
 pub use world::World;

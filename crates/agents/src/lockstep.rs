@@ -12,7 +12,7 @@ use crate::id::{AgentId, RobotId};
 use crate::message::SharedEnvelope;
 use crate::percept::Percept;
 use crate::trace::{AgentRecord, CycleRecord, RECORD_VERSION};
-use crate::transport::Transport;
+use crate::transport::{Presence, Transport};
 use crate::wheels::WheelSpeeds;
 use crate::world::World;
 
@@ -22,6 +22,7 @@ struct Slot {
     alive: bool,
     robot: Option<usize>,
     inbox: Vec<SharedEnvelope>,
+    presence: Vec<Presence>,
     output: CycleOutput,
 }
 
@@ -32,6 +33,9 @@ impl Slot {
         }
         let percept = self.robot.filter(|&r| sensed[r]).map(|r| &percepts[r]);
         let mut ctx = Context::new(clock, percept, &mut self.output);
+        for change in &self.presence {
+            self.agent.on_presence(change, &mut ctx);
+        }
         for envelope in &self.inbox {
             self.agent.on_message(envelope, &mut ctx);
         }
@@ -120,6 +124,7 @@ impl<W: World> Lockstep<W> {
             alive: true,
             robot,
             inbox: Vec::new(),
+            presence: Vec::new(),
             output: CycleOutput::default(),
         };
         let at = self.slots.partition_point(|s| s.id < id);
@@ -191,9 +196,12 @@ impl<W: World> Lockstep<W> {
     fn deliver_and_sense(&mut self, cycle: u64) {
         for slot in &mut self.slots {
             slot.inbox.clear();
+            slot.presence.clear();
             self.bus.collect(slot.id, cycle, &mut slot.inbox);
+            self.bus.presence(slot.id, &mut slot.presence);
             if !slot.alive {
                 slot.inbox.clear();
+                slot.presence.clear();
             }
         }
         for (k, &robot) in self.robots.iter().enumerate() {

@@ -67,6 +67,19 @@ impl<W: World + 'static> RealTime<W> {
         dt: f64,
         agents: Vec<Box<dyn Agent>>,
     ) -> Result<Self> {
+        Self::start_at(world, transport, dt, agents, Instant::now())
+    }
+
+    /// Starts `agents` and `world` with cycle 0 at `epoch`, which may be in the past: the
+    /// processes of one team given the same epoch number their cycles alike. Each agent
+    /// starts at the cycle under way.
+    pub fn start_at(
+        world: W,
+        transport: Box<dyn Transport>,
+        dt: f64,
+        agents: Vec<Box<dyn Agent>>,
+        epoch: Instant,
+    ) -> Result<Self> {
         check_range(
             "dt",
             dt,
@@ -87,7 +100,7 @@ impl<W: World + 'static> RealTime<W> {
             dropped: Mutex::new(Vec::new()),
             stop: AtomicBool::new(false),
             dt,
-            epoch: Instant::now(),
+            epoch,
         });
         let cells: Vec<Arc<Cell>> = agents
             .into_iter()
@@ -203,6 +216,11 @@ impl<W: World + 'static> RealTime<W> {
         for t in self.threads.drain(..) {
             let _ = t.join();
         }
+        self.stats()
+    }
+
+    /// The timing counts so far.
+    pub fn stats(&self) -> RealTimeStats {
         RealTimeStats {
             agents: self
                 .cells
@@ -242,11 +260,16 @@ fn cycle_start<W>(shared: &Shared<W>, k: u64) -> Instant {
     shared.epoch + Duration::from_secs_f64(k as f64 * shared.dt)
 }
 
+/// The cycle under way on the wall clock.
+fn cycle_under_way<W>(shared: &Shared<W>) -> u64 {
+    (shared.epoch.elapsed().as_secs_f64() / shared.dt) as u64
+}
+
 fn world_loop<W: World>(shared: &Shared<W>) {
-    let mut steps = 0u64;
+    let mut steps = cycle_under_way(shared);
     while !shared.stop.load(Ordering::Relaxed) {
         sleep_until(shared, cycle_start(shared, steps + 1));
-        let due = (shared.epoch.elapsed().as_secs_f64() / shared.dt) as u64;
+        let due = cycle_under_way(shared);
         let mut world = lock(&shared.world);
         while steps < due {
             world.step(shared.dt);
@@ -259,13 +282,19 @@ fn agent_loop<W: World>(shared: &Shared<W>, cell: &Cell) {
     let dt = shared.dt;
     let robot = cell.id.robot();
     let mut inbox = Vec::new();
+    let mut presence = Vec::new();
     let mut output = CycleOutput::default();
     let mut percept = Percept::default();
-    let mut k = 0u64;
+    let mut k = cycle_under_way(shared);
     while !shared.stop.load(Ordering::Relaxed) {
         sleep_until(shared, cycle_start(shared, k));
         inbox.clear();
-        lock(&shared.bus).collect(cell.id, k, &mut inbox);
+        presence.clear();
+        {
+            let mut bus = lock(&shared.bus);
+            bus.presence(cell.id, &mut presence);
+            bus.collect(cell.id, k, &mut inbox);
+        }
         if cell.alive.load(Ordering::SeqCst) {
             let sensed = robot.is_some_and(|r| lock(&shared.world).sense(r, &mut percept));
             let clock = Clock {
@@ -276,6 +305,9 @@ fn agent_loop<W: World>(shared: &Shared<W>, cell: &Cell) {
             let mut agent = lock(&cell.agent);
             {
                 let mut ctx = Context::new(clock, sensed.then_some(&percept), &mut output);
+                for change in &presence {
+                    agent.on_presence(change, &mut ctx);
+                }
                 for envelope in &inbox {
                     agent.on_message(envelope, &mut ctx);
                 }
@@ -293,7 +325,7 @@ fn agent_loop<W: World>(shared: &Shared<W>, cell: &Cell) {
         } else {
             lock(&cell.record).alive = false;
         }
-        let now_cycle = (shared.epoch.elapsed().as_secs_f64() / dt) as u64;
+        let now_cycle = cycle_under_way(shared);
         if now_cycle > k + 1 {
             cell.misses.fetch_add(now_cycle - k - 1, Ordering::Relaxed);
             k = now_cycle;

@@ -23,15 +23,55 @@ pub struct Delivery {
     pub envelope: SharedEnvelope,
 }
 
+/// An agent that appeared on or vanished from the network, as a network transport sees it
+/// (a process started, or its process died and its connection closed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Presence {
+    /// The agent.
+    pub agent: AgentId,
+    /// Whether it is there now.
+    pub alive: bool,
+}
+
+/// How a transport wants messages from the bus.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Routing {
+    /// One [`Delivery`] per registered recipient: the bus expands broadcasts to the agents
+    /// it knows and drops messages for agents it does not ([`InProcess`]).
+    PerRecipient,
+    /// Each envelope once, with its recipient: the transport reaches agents in other
+    /// processes that the bus does not know, and delivers at the receiver's next cycle.
+    WholeEnvelope,
+}
+
 /// Carries deliveries from the bus to recipients. Agents never see it, so a network
 /// transport replaces this one without any change to agent code.
 pub trait Transport: Send {
-    /// Takes one delivery; returns false when the transport dropped it (loss).
+    /// How the bus should hand it messages.
+    fn routing(&self) -> Routing {
+        Routing::PerRecipient
+    }
+
+    /// Takes one delivery ([`Routing::PerRecipient`]); returns false when the transport
+    /// dropped it (loss).
     fn submit(&mut self, delivery: Delivery) -> bool;
+
+    /// Takes one envelope for all its recipients ([`Routing::WholeEnvelope`]); returns
+    /// false when it could not be sent.
+    fn submit_envelope(&mut self, envelope: SharedEnvelope) -> bool {
+        let _ = envelope;
+        false
+    }
 
     /// Appends to `inbox` every message for `to` due at or before `cycle`, in
     /// (sent cycle, sender, sequence) order, and forgets them.
     fn collect(&mut self, to: AgentId, cycle: u64, inbox: &mut Vec<SharedEnvelope>);
+
+    /// Appends to `out` the presence changes seen since the last call for `to`, oldest
+    /// first. A transport within one process has none.
+    fn presence(&mut self, to: AgentId, out: &mut Vec<Presence>) {
+        let _ = (to, out);
+    }
 }
 
 /// Faults the in-process transport injects, drawn from a ChaCha8 stream seeded by `seed`.

@@ -36,3 +36,17 @@ pub fn requested() -> bool {
 pub fn exit_code() -> ExitCode {
     ExitCode::from(EXIT_CODE)
 }
+
+/// Exits the program once `parent` is no longer its parent: the launcher that started it
+/// died without stopping it (the program was handed to another parent).
+pub fn exit_with_parent(parent: u32) {
+    std::thread::spawn(move || {
+        loop {
+            if std::os::unix::process::parent_id() != parent {
+                eprintln!("the launcher ({parent}) is gone: stopping");
+                std::process::exit(1);
+            }
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+    });
+}

@@ -5,10 +5,12 @@
 //! inputs (the `--config` TOML, the CSV files of `hymas rbf`) can be fuzzed and tested from
 //! other crates: [`config::Config::parse`] and [`read_columns_from`].
 
+mod agent_cmd;
 mod bench_cmd;
 mod bench_serve;
 pub mod config;
 mod interrupt;
+mod launch_cmd;
 mod league_args;
 mod match_cmd;
 mod number_arg;
@@ -37,6 +39,11 @@ struct Cli {
     /// A TOML file overriding any default parameter (see `hymas config show`).
     #[arg(long, global = true, value_name = "FILE")]
     config: Option<PathBuf>,
+
+    /// Exit when the process with this id is no longer the parent: `hymas launch` passes
+    /// its own, so that its processes end with it.
+    #[arg(long, global = true, value_name = "PID", hide = true)]
+    parent_pid: Option<u32>,
 
     #[command(subcommand)]
     command: Command,
@@ -68,6 +75,11 @@ enum Command {
     Match(match_cmd::MatchArgs),
     /// Play one team against any FIRASim-compatible simulator (`hymas sim serve`, FIRASim).
     Play(play_cmd::PlayArgs),
+    /// One process of a team whose agents talk over zenoh: the master, or a robot's agents.
+    #[command(subcommand)]
+    Agent(agent_cmd::AgentCommand),
+    /// A match with every agent in a process of its own, with faults on schedule.
+    Launch(launch_cmd::LaunchArgs),
 }
 
 /// Runs the program on its command line, `args` with the program's name first (as
@@ -87,6 +99,9 @@ where
 }
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    if let Some(parent) = cli.parent_pid {
+        interrupt::exit_with_parent(parent);
+    }
     let config = config::Config::load(cli.config.as_deref())?;
     output::protect_config(cli.config.as_deref());
     match cli.command {
@@ -99,5 +114,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Serve(args) => serve_cmd::run(args, &config),
         Command::Match(args) => match_cmd::run(args, &config),
         Command::Play(args) => play_cmd::run(&args, &config),
+        Command::Agent(command) => agent_cmd::run(command, &config),
+        Command::Launch(args) => launch_cmd::run(&args, cli.config.as_deref(), &config),
     }
 }

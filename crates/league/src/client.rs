@@ -100,7 +100,9 @@ enum Play {
     Stand,
 }
 
-fn vision_frame(env: &Environment, number: u64) -> VisionFrame {
+/// A frame as hymas's world model takes it: true positions, time from `step` (ms), frame
+/// number `number`.
+pub fn vision_frame(env: &Environment, number: u64) -> VisionFrame {
     let frame = env.frame.clone().unwrap_or_default();
     let mut robots = Vec::new();
     for (team, list) in [

@@ -9,8 +9,10 @@
 //! [`encode`] refuses to send what the other end would refuse. `tests/golden/` holds
 //! datagrams made by the reference implementations (rSoccer's Python modules, protoc).
 //!
-//! This is the protocol layer only; a FIRASim-compatible server and a client built on it
-//! come later. `docs/league.md` has the message tables, units and sources.
+//! On it: [`Arena`] (the hymas simulator as FIRASim's world, with hymas's referee in
+//! VSSReferee's flow), [`serve`] (`hymas sim serve`: the arena on FIRASim's sockets) and
+//! [`play`] (`hymas play`: a team as a client of any such simulator). `docs/league.md` has
+//! the message tables, units and sources.
 
 #![deny(missing_docs)]
 
@@ -27,7 +29,7 @@ mod wire;
 pub use arena::{
     Applied, Arena, ArenaConfig, Dropped, FIRASIM_WHEEL_RADIUS, MAX_TEAM_SIZE, RefereeMode,
 };
-pub use client::{ClientEndpoints, Ended, PlayOptions, PlayReport, play};
+pub use client::{ClientEndpoints, Ended, PlayOptions, PlayReport, play, vision_frame};
 pub use flow::{Calls, Decision, Flow, FlowTimings, Placements, quadrant};
 pub use serve::{
     Endpoints, Mode, Recorder, ServeOptions, ServeReport, Status, listen, sender, serve,

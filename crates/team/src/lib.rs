@@ -34,6 +34,7 @@ mod names;
 mod planner;
 mod policy;
 mod role;
+mod roster;
 mod shot;
 mod skill;
 mod skills;
@@ -52,13 +53,15 @@ pub use knowledge::{
     soccer_tasks,
 };
 pub use r#match::{
-    Failure, HymasSide, Join, Match, MatchReport, MatchSetup, MatchSide, MeanInterval, RemoteTeam,
-    SeriesReport, SeriesWatch, SideContext, SideInput, SideOutput, SideReport, SideTally,
-    SimpleSide, SpecError, TeamConfig, TeamKind, parse_duration, play_series, play_series_watched,
+    Failure, FrameFeed, HymasSide, Join, Match, MatchReport, MatchSetup, MatchSide, MeanInterval,
+    RemoteTeam, SeriesReport, SeriesWatch, SideContext, SideInput, SideOutput, SideReport,
+    SideTally, SimpleSide, SpecError, TeamConfig, TeamKind, parse_duration, play_series,
+    play_series_watched,
 };
 pub use planner::{FieldPlanner, plan_path};
 pub use policy::{SoccerPolicy, role_skill};
 pub use role::Role;
+pub use roster::{master_agent, robot_agents, team_percepts};
 pub use shot::{GeometricShot, ShotDecision, ShotFeatures, goal_mouth, shot_heading};
 pub use skill::{Skill, SkillTarget};
 pub use skills::{attack, block, go_to_pose, keep_goal, role_point, shoot_through, shot_direction};

@@ -24,6 +24,7 @@ use crate::id::{AgentId, AgentKind, Recipient, RobotId};
 use crate::message::{Envelope, MasterToReasoning, Message, ReasoningToMaster};
 use crate::rules::{Action, FactSource, Facts, RuleBook};
 use crate::trace::{KindRecord, MasterRecord};
+use crate::transport::Presence;
 use join::{JoinRequest, ability_matrices, qualification_shortfalls};
 
 #[derive(Debug, Clone)]
@@ -33,6 +34,9 @@ struct Member {
     last_heard: f64,
     lost: Option<String>,
     faulted: bool,
+    /// Its agents whose processes the network saw vanish; heartbeats are ignored until
+    /// they are back (an actuator's death leaves its reasoning agent beating).
+    gone: Vec<AgentKind>,
 }
 
 /// The master agent.
@@ -56,6 +60,9 @@ pub struct MasterAgent {
     joins: Vec<JoinRequest>,
     facts: Facts,
     views: Vec<RobotView>,
+    /// Whether a tick has run: the founders count as heard at the first one, so a master
+    /// started late (a restart, another process) gives them a full heartbeat timeout.
+    ticked: bool,
 }
 
 impl MasterAgent {
@@ -87,6 +94,7 @@ impl MasterAgent {
                     last_heard: 0.0,
                     lost: None,
                     faulted: false,
+                    gone: Vec::new(),
                 };
                 (*id, member)
             })
@@ -111,6 +119,7 @@ impl MasterAgent {
             joins: Vec::new(),
             facts: Facts::new(),
             views: Vec::new(),
+            ticked: false,
         };
         master.rebuild()?;
         Ok(master)
@@ -283,6 +292,7 @@ impl MasterAgent {
                 last_heard: ctx.time(),
                 lost: None,
                 faulted: false,
+                gone: Vec::new(),
             },
         );
         self.rebuild_or_report(ctx);
@@ -300,6 +310,8 @@ impl MasterAgent {
         m.last_heard = ctx.time();
         m.view.pose = request.pose;
         m.view.health = request.health;
+        // Asking proves its process is there (its token may be announced after).
+        m.gone.clear();
         if m.lost.take().is_some() {
             m.faulted = false;
             ctx.decide(format!("{robot} rejoins"));
@@ -434,7 +446,7 @@ impl Agent for MasterAgent {
                 let Some(m) = self.members.get_mut(&robot) else {
                     return;
                 };
-                if m.faulted {
+                if m.faulted || !m.gone.is_empty() {
                     return;
                 }
                 m.last_heard = ctx.time();
@@ -470,8 +482,35 @@ impl Agent for MasterAgent {
         }
     }
 
+    /// A member's agent vanished from the network: lost at once, without waiting for the
+    /// heartbeat timeout; back, it competes again from its next heartbeat.
+    fn on_presence(&mut self, presence: &Presence, ctx: &mut Context<'_>) {
+        let agent = presence.agent;
+        let Some(robot) = agent.robot() else {
+            return;
+        };
+        let Some(m) = self.members.get_mut(&robot) else {
+            return;
+        };
+        let kind = agent.kind();
+        if presence.alive {
+            m.gone.retain(|k| *k != kind);
+            return;
+        }
+        if !m.gone.contains(&kind) {
+            m.gone.push(kind);
+        }
+        self.mark_lost(robot, format!("{agent} process gone"), ctx);
+    }
+
     fn on_tick(&mut self, ctx: &mut Context<'_>) {
         let now = ctx.time();
+        if !self.ticked {
+            self.ticked = true;
+            for m in self.members.values_mut() {
+                m.last_heard = m.last_heard.max(now);
+            }
+        }
         let timeout = self.config.heartbeat_timeout;
         let late: Vec<(RobotId, f64)> = self
             .members

@@ -24,6 +24,7 @@ use crate::message::{
     ReasoningToActuator, ReasoningToMaster, ReasoningToReasoning,
 };
 use crate::trace::{KindRecord, ReasoningRecord};
+use crate::transport::Presence;
 use negotiation::Negotiation;
 
 /// A robot's reasoning agent.
@@ -37,6 +38,7 @@ pub struct ReasoningAgent {
     last_join: Option<f64>,
     master_heard: Option<f64>,
     master_silent_noted: bool,
+    master_gone: bool,
     fault_at: Option<(f64, String)>,
     negotiation: Negotiation,
     decision: Option<Decision>,
@@ -64,6 +66,7 @@ impl ReasoningAgent {
             last_join: None,
             master_heard: None,
             master_silent_noted: false,
+            master_gone: false,
             fault_at: None,
             negotiation: Negotiation::new(robot, config),
             decision: None,
@@ -314,6 +317,25 @@ impl Agent for ReasoningAgent {
                 self.kb.reflex.clone_from(reflex);
             }
             _ => {}
+        }
+    }
+
+    /// The master's process vanished: the robot keeps its role, plan and reflexes and says
+    /// so; a new master is joined through the heartbeats (or the join request) it hears.
+    fn on_presence(&mut self, presence: &Presence, ctx: &mut Context<'_>) {
+        if presence.agent != AgentId::Master || presence.alive != self.master_gone {
+            return;
+        }
+        self.master_gone = !presence.alive;
+        if self.master_gone {
+            ctx.decide(format!(
+                "master gone: keeping role {}",
+                self.kb.role.as_deref().unwrap_or("none")
+            ));
+        } else {
+            ctx.decide("master back");
+            // A candidate asks the new master at once rather than at its next retry.
+            self.last_join = None;
         }
     }
 

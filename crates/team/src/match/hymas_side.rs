@@ -6,27 +6,17 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use hymas_agents::{
-    ActuatorAgent, ActuatorConfig, AgentId, AgentRecord, Contact, ContactKind, InProcess,
-    LinkFaults, Lockstep, MasterAgent, MasterConfig, Percept, Point, ReasoningAgent,
-    ReasoningConfig, TeamKnowledge, WheelSpeeds,
+    AgentId, AgentRecord, InProcess, LinkFaults, Lockstep, MasterConfig, Percept, WheelSpeeds,
 };
-use hymas_geom::distance;
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
-use crate::controller::SoccerController;
 use crate::convert::{agent_id, player_id};
-use crate::drive::DriveLimits;
 use crate::error::Result;
-use crate::knowledge::{
-    SoccerBenefit, SoccerFacts, ability_matrices, ability_rows, soccer_abilities, soccer_rules,
-    soccer_tasks,
-};
 use crate::r#match::report::SideTally;
 use crate::r#match::setup::{MatchSetup, TeamConfig};
 use crate::r#match::side::{MatchSide, SideContext, SideInput, SideOutput};
-use crate::planner::FieldPlanner;
-use crate::policy::SoccerPolicy;
 use crate::role::Role;
+use crate::roster::{master_agent, robot_agents, team_percepts};
 use crate::shot::ShotDecision;
 use crate::view::SharedView;
 
@@ -126,13 +116,8 @@ impl HymasSide {
         let mut members = Vec::new();
         for k in 0..setup.team_size {
             let robot_type = world.robot_type(PlayerId::new(self.team, k as u8))?;
-            members.push((agent_id(k as u8), ability_matrices(robot_type)?));
+            members.push((k as u8, robot_type.clone()));
         }
-        let knowledge = TeamKnowledge {
-            abilities: soccer_abilities()?,
-            tasks: soccer_tasks()?,
-            members,
-        };
         let config = MasterConfig {
             switching_bonus: if setup.hysteresis {
                 team.switching_bonus
@@ -142,13 +127,7 @@ impl HymasSide {
             max_team: team.max_team_for(setup, self.team),
             ..MasterConfig::default()
         };
-        let master = MasterAgent::new(
-            knowledge,
-            soccer_rules()?,
-            config,
-            Box::new(SoccerBenefit::new(self.view.clone())),
-        )?
-        .with_fact_source(Box::new(SoccerFacts::new(self.view.clone())));
+        let master = master_agent(&members, config, &self.view)?;
         self.runtime.add(Box::new(master))?;
         Ok(())
     }
@@ -160,72 +139,20 @@ impl HymasSide {
         robot_type: &RobotType,
         candidate: bool,
     ) -> Result<()> {
-        let robot = agent_id(number);
-        let limits = DriveLimits::of(robot_type);
-        let radius = robot_type.size / 2.0 * std::f64::consts::SQRT_2;
-        let reasoning_config = ReasoningConfig {
-            radius,
-            // Soccer robots cross a metre in a second: look 0.6 s ahead, not the default 2 s,
-            // or every teammate's path conflicts with every other.
-            horizon: 0.6,
-            ..ReasoningConfig::default()
-        };
-        let mut reasoning = ReasoningAgent::new(
-            robot,
-            reasoning_config,
-            Box::new(SoccerPolicy::new(
-                self.view.clone(),
-                number,
-                self.shot.clone(),
-            )),
-            Box::new(FieldPlanner::new(self.view.clone(), number)),
-        )?;
-        if candidate {
-            reasoning = reasoning.as_candidate(ability_rows(robot_type));
-        }
-        let actuator_config = ActuatorConfig {
-            radius,
-            track: robot_type.track_width,
-            max_wheel_speed: robot_type.max_wheel_speed,
-            // Walls: the ball is often against one and must still be played.
-            reflex_walls: false,
-            reflex_robots: true,
-            reflex_time: 0.08,
-            reflex_margin: 0.005,
-            ..ActuatorConfig::default()
-        };
+        let (reasoning, actuator) =
+            robot_agents(number, robot_type, &self.view, &self.shot, candidate)?;
         self.runtime.add(Box::new(reasoning))?;
-        self.runtime.add(Box::new(ActuatorAgent::new(
-            robot,
-            actuator_config,
-            Box::new(SoccerController { limits }),
-        )?))?;
+        self.runtime.add(Box::new(actuator))?;
         Ok(())
     }
 
     /// Each teammate's pose, and the teammates within 0.3 m of it as contacts.
     fn sense(&mut self, input: &SideInput<'_>) {
-        let team = self.team;
+        let percepts = team_percepts(input.model, self.team);
         let port = self.runtime.world_mut();
         port.percepts.clear();
-        let mates: Vec<(u8, Pose)> = input
-            .model
-            .robots()
-            .filter(|(id, _)| id.team == team)
-            .map(|(id, e)| (id.number, e.pose))
-            .collect();
-        for &(k, pose) in &mates {
-            let contacts = mates
-                .iter()
-                .filter(|(j, p)| *j != k && distance(p.position(), pose.position()) < 0.3)
-                .map(|&(j, p)| Contact {
-                    point: Point::new(p.x, p.y),
-                    radius: 0.05,
-                    kind: ContactKind::Robot(agent_id(j)),
-                })
-                .collect();
-            port.percepts
-                .insert(u32::from(k), Percept { pose, contacts });
+        for (k, percept) in percepts {
+            port.percepts.insert(u32::from(k), percept);
         }
     }
 }

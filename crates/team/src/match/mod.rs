@@ -18,7 +18,7 @@ mod spec;
 
 pub use game::Match;
 pub use hymas_side::HymasSide;
-pub use remote::RemoteTeam;
+pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};
 pub use series::{MeanInterval, SeriesReport, SeriesWatch, play_series, play_series_watched};
 pub use setup::{MatchSetup, TeamConfig, TeamKind};

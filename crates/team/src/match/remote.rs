@@ -1,7 +1,7 @@
 //! A side played outside the match loop: fed camera frames one at a time (from another
-//! simulator, over the league's protocol) and answering with wheel commands. It keeps its
-//! own world model and game view, as the match loop does for the sides it runs, and a
-//! local world for the field, the robot types and the kick-off places only.
+//! simulator, over the league's protocol) and answering with wheel commands. Its
+//! [`FrameFeed`] keeps its own world model and game view, as the match loop does for the
+//! sides it runs; the agents in processes of their own keep one each.
 
 use std::collections::BTreeMap;
 use std::sync::{Arc, RwLock};
@@ -19,21 +19,22 @@ use crate::shot::ShotDecision;
 use crate::view::{GameView, Mate, SharedView};
 use crate::world_model::WorldModel;
 
-/// One team, played from frames.
-pub struct RemoteTeam {
+/// One team's picture of the game, made from camera frames: a world model filtered from
+/// them (and the wheel speeds the team commanded), and the game view its agents read. A
+/// local world holds the field, the robot types and the kick-off places only.
+pub struct FrameFeed {
     world: World,
     model: WorldModel,
     view: SharedView,
-    side: Box<dyn MatchSide>,
     colour: Team,
     limits: BTreeMap<u8, DriveLimits>,
     tracks: BTreeMap<u8, f64>,
     duration: f64,
+    dt: f64,
 }
 
-impl RemoteTeam {
-    /// `colour`'s side of `setup` (its kind from `setup.blue` or `setup.yellow`), defending
-    /// `defends`.
+impl FrameFeed {
+    /// The feed of `colour` in `setup`, defending `defends`.
     ///
     /// # Errors
     ///
@@ -44,7 +45,6 @@ impl RemoteTeam {
         setup: &MatchSetup,
         colour: Team,
         defends: Side,
-        shot: Arc<dyn ShotDecision>,
     ) -> Result<Self> {
         setup.validate()?;
         team.validate()?;
@@ -58,24 +58,6 @@ impl RemoteTeam {
         let mut filter = team.filter;
         filter.rolling_deceleration = sim.ball.rolling_deceleration;
         let view = GameView::new(world.field().clone(), sim.ball.radius, colour, defends);
-        let view: SharedView = Arc::new(RwLock::new(view));
-        let context = SideContext {
-            world: &world,
-            team,
-            setup,
-            colour,
-            dt: sim.control_dt(),
-            view: view.clone(),
-            shot,
-        };
-        let kind = match colour {
-            Team::Blue => setup.blue,
-            Team::Yellow => setup.yellow,
-        };
-        let side: Box<dyn MatchSide> = match kind {
-            TeamKind::Hymas => Box::new(HymasSide::new(&context)?),
-            TeamKind::Simple => Box::new(SimpleSide::new(&context)),
-        };
         let mut limits = BTreeMap::new();
         let mut tracks = BTreeMap::new();
         for k in 0..setup.team_size {
@@ -86,13 +68,57 @@ impl RemoteTeam {
         Ok(Self {
             world,
             model: WorldModel::new(filter),
-            view,
-            side,
+            view: Arc::new(RwLock::new(view)),
             colour,
             limits,
             tracks,
             duration: setup.minutes * 60.0,
+            dt: sim.control_dt(),
         })
+    }
+
+    /// The local world: field, robot types, kick-off places (its robots do not move).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The game view the team's agents read.
+    pub fn view(&self) -> &SharedView {
+        &self.view
+    }
+
+    /// The world model.
+    pub fn model(&self) -> &WorldModel {
+        &self.model
+    }
+
+    /// The team's colour.
+    pub fn colour(&self) -> Team {
+        self.colour
+    }
+
+    /// The control period (s).
+    pub fn control_dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The team's robots and their types, by number.
+    ///
+    /// # Errors
+    ///
+    /// Never for the numbers of the setup (the world has them all).
+    pub fn robot_types(&self) -> Result<Vec<(u8, hymas_sim::RobotType)>> {
+        self.limits
+            .keys()
+            .map(|&k| {
+                Ok((
+                    k,
+                    self.world
+                        .robot_type(PlayerId::new(self.colour, k))?
+                        .clone(),
+                ))
+            })
+            .collect()
     }
 
     /// The goal this team defends.
@@ -111,37 +137,18 @@ impl RemoteTeam {
             .collect()
     }
 
-    /// Takes the frame seen at `time` (s) with the score `(ours, theirs)`, and returns the
-    /// wheel commands (rim speeds, m/s) for this team's robots.
-    ///
-    /// # Errors
-    ///
-    /// What the side's agents report.
-    pub fn cycle(
-        &mut self,
-        time: f64,
-        frame: &VisionFrame,
-        score: (u32, u32),
-    ) -> Result<Vec<(u8, WheelCommand)>> {
+    /// Takes the frame seen at `time` (s) with the score `(ours, theirs)`.
+    pub fn update(&mut self, time: f64, frame: &VisionFrame, score: (u32, u32)) {
         self.model.update(time, Some(frame));
         self.refresh_view(time, score, frame);
-        let input = SideInput {
-            time,
-            model: &self.model,
-            want_frame: false,
-        };
-        let output = self.side.play(&input)?;
-        let mut commands = Vec::with_capacity(output.commands.len());
-        for (id, wheels) in output.commands {
-            if id.team != self.colour {
-                continue;
-            }
-            if let Some(&track) = self.tracks.get(&id.number) {
-                self.model.command(id, wheels, track);
-            }
-            commands.push((id.number, wheels));
+    }
+
+    /// Robot `number` of the team was commanded `wheels` (the model predicts with them).
+    pub fn commanded(&mut self, number: u8, wheels: WheelCommand) {
+        if let Some(&track) = self.tracks.get(&number) {
+            self.model
+                .command(PlayerId::new(self.colour, number), wheels, track);
         }
-        Ok(commands)
     }
 
     /// The side's view of the model: the robots in the frame are on and charged (a remote
@@ -174,5 +181,88 @@ impl RemoteTeam {
                 powered: frame.robots.iter().any(|r| r.id == id),
             });
         }
+    }
+}
+
+/// One team, played from frames.
+pub struct RemoteTeam {
+    feed: FrameFeed,
+    side: Box<dyn MatchSide>,
+}
+
+impl RemoteTeam {
+    /// `colour`'s side of `setup` (its kind from `setup.blue` or `setup.yellow`), defending
+    /// `defends`.
+    ///
+    /// # Errors
+    ///
+    /// A setup or team configuration the match would refuse.
+    pub fn new(
+        sim: &hymas_sim::SimConfig,
+        team: &TeamConfig,
+        setup: &MatchSetup,
+        colour: Team,
+        defends: Side,
+        shot: Arc<dyn ShotDecision>,
+    ) -> Result<Self> {
+        let feed = FrameFeed::new(sim, team, setup, colour, defends)?;
+        let context = SideContext {
+            world: &feed.world,
+            team,
+            setup,
+            colour,
+            dt: feed.dt,
+            view: feed.view.clone(),
+            shot,
+        };
+        let kind = match colour {
+            Team::Blue => setup.blue,
+            Team::Yellow => setup.yellow,
+        };
+        let side: Box<dyn MatchSide> = match kind {
+            TeamKind::Hymas => Box::new(HymasSide::new(&context)?),
+            TeamKind::Simple => Box::new(SimpleSide::new(&context)),
+        };
+        Ok(Self { feed, side })
+    }
+
+    /// The goal this team defends.
+    pub fn defends(&self) -> Side {
+        self.feed.defends()
+    }
+
+    /// Where each of this team's robots stands at a kick-off.
+    pub fn kickoff_poses(&self) -> Vec<(u8, Pose)> {
+        self.feed.kickoff_poses()
+    }
+
+    /// Takes the frame seen at `time` (s) with the score `(ours, theirs)`, and returns the
+    /// wheel commands (rim speeds, m/s) for this team's robots.
+    ///
+    /// # Errors
+    ///
+    /// What the side's agents report.
+    pub fn cycle(
+        &mut self,
+        time: f64,
+        frame: &VisionFrame,
+        score: (u32, u32),
+    ) -> Result<Vec<(u8, WheelCommand)>> {
+        self.feed.update(time, frame, score);
+        let input = SideInput {
+            time,
+            model: &self.feed.model,
+            want_frame: false,
+        };
+        let output = self.side.play(&input)?;
+        let mut commands = Vec::with_capacity(output.commands.len());
+        for (id, wheels) in output.commands {
+            if id.team != self.feed.colour {
+                continue;
+            }
+            self.feed.commanded(id.number, wheels);
+            commands.push((id.number, wheels));
+        }
+        Ok(commands)
     }
 }

@@ -1,0 +1,179 @@
+//! `hymas launch`: a match with every agent in a process of its own over zenoh, faults
+//! injected on schedule. Parsing and printing only; the launcher is in `hymas-net`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use hymas_net::launch::{FaultKind, LaunchOptions, LaunchReport, launch, parse_fault};
+
+use crate::config::Config;
+use crate::league_args::LeagueName;
+use crate::number_arg::number_in;
+use crate::play_cmd::TeamName;
+use crate::say::say;
+
+/// Flags of `hymas launch`.
+#[derive(Debug, Args)]
+pub struct LaunchArgs {
+    /// The field.
+    #[arg(long, value_enum, default_value_t = LeagueName::Small)]
+    league: LeagueName,
+    /// Robots a side [default: 3 on the small field, 5 on the middle one].
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=7))]
+    team_size: Option<u8>,
+    /// Wall seconds to play.
+    #[arg(long, default_value_t = 60.0, value_parser = number_in(1.0, 3600.0))]
+    seconds: f64,
+    /// The world's seed (a run on the wall clock does not repeat all the same).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Who plays blue.
+    #[arg(long, value_enum, default_value_t = TeamName::Hymas)]
+    blue: TeamName,
+    /// Who plays yellow.
+    #[arg(long, value_enum, default_value_t = TeamName::Simple)]
+    yellow: TeamName,
+    /// One process per agent (reasoning and actuator apart) rather than per robot.
+    #[arg(long)]
+    split: bool,
+    /// SIGKILL a robot's processes: TEAM:ROBOT@SECONDS, like blue:2@20s (repeatable).
+    #[arg(long, value_name = "TEAM:ROBOT@Ts")]
+    kill: Vec<String>,
+    /// SIGSTOP a robot's processes (a robot that hangs): TEAM:ROBOT@SECONDS (repeatable).
+    #[arg(long, value_name = "TEAM:ROBOT@Ts")]
+    stop: Vec<String>,
+    /// Start a new process for a robot, which asks to join: TEAM:ROBOT@SECONDS (repeatable).
+    #[arg(long, value_name = "TEAM:ROBOT@Ts")]
+    restart: Vec<String>,
+    /// SIGKILL a team's master: TEAM@SECONDS (repeatable).
+    #[arg(long, value_name = "TEAM@Ts")]
+    kill_master: Vec<String>,
+    /// Start a new master for a team: TEAM@SECONDS (repeatable).
+    #[arg(long, value_name = "TEAM@Ts")]
+    restart_master: Vec<String>,
+    /// Keep the processes' events and output here [default: a temporary folder, removed].
+    #[arg(long, value_name = "DIR")]
+    keep: Option<PathBuf>,
+    /// Print a JSON report at the end.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(
+    args: &LaunchArgs,
+    config_path: Option<&std::path::Path>,
+    config: &Config,
+) -> anyhow::Result<ExitCode> {
+    let league = hymas_sim::League::from(args.league);
+    let team_size = args
+        .team_size
+        .map_or(config.sim.league_spec(league).team_size, usize::from);
+    let mut faults = Vec::new();
+    for (kind, texts, flag) in [
+        (FaultKind::Kill, &args.kill, "--kill"),
+        (FaultKind::Stop, &args.stop, "--stop"),
+        (FaultKind::Restart, &args.restart, "--restart"),
+        (FaultKind::KillMaster, &args.kill_master, "--kill-master"),
+        (
+            FaultKind::RestartMaster,
+            &args.restart_master,
+            "--restart-master",
+        ),
+    ] {
+        for text in texts {
+            let fault = parse_fault(kind, text).map_err(|e| anyhow::anyhow!("{flag} {e}"))?;
+            if let Some(robot) = fault.robot
+                && usize::from(robot) >= team_size
+            {
+                anyhow::bail!(
+                    "{flag} {text}: a team of {team_size} has robots 0 to {}",
+                    team_size - 1
+                );
+            }
+            faults.push(fault);
+        }
+    }
+    let temp = tempfile::tempdir()?;
+    let workdir = args
+        .keep
+        .clone()
+        .unwrap_or_else(|| temp.path().to_path_buf());
+    let options = LaunchOptions {
+        program: std::env::current_exe()?,
+        config: config_path.map(std::path::Path::to_path_buf),
+        league: match args.league {
+            LeagueName::Small => "small".into(),
+            LeagueName::Middle => "middle".into(),
+        },
+        team_size,
+        seconds: args.seconds,
+        seed: args.seed,
+        blue: kind(args.blue),
+        yellow: kind(args.yellow),
+        split: args.split,
+        faults,
+        workdir,
+    };
+    crate::interrupt::catch("launch");
+    let report = launch(&options, crate::interrupt::flag())?;
+    if args.json {
+        say!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print_summary(&report);
+    }
+    Ok(if report.interrupted {
+        crate::interrupt::exit_code()
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn kind(name: TeamName) -> hymas_team::TeamKind {
+    match name {
+        TeamName::Hymas => hymas_team::TeamKind::Hymas,
+        TeamName::Simple => hymas_team::TeamKind::Simple,
+    }
+}
+
+fn ms(value: Option<f64>) -> String {
+    value.map_or_else(|| "never".to_owned(), |v| format!("{v:.0} ms"))
+}
+
+fn print_summary(report: &LaunchReport) {
+    say!(
+        "blue {} - {} yellow after {:.1} s",
+        report.score.blue,
+        report.score.yellow,
+        report.seconds
+    );
+    for (what, list) in [("killed", &report.kills), ("hung", &report.stops)] {
+        for f in list {
+            say!(
+                "{} {what} at {:.1} s: lost after {}, its role ({}) taken after {}",
+                f.robot,
+                f.at_s,
+                ms(f.detect_ms),
+                f.role.as_deref().unwrap_or("none"),
+                ms(f.reassigned_ms)
+            );
+        }
+    }
+    for r in &report.master_restart {
+        say!(
+            "{} master restarted at {:.1} s: every robot had a role after {}",
+            r.team,
+            r.at_s,
+            ms(r.all_roles_ms)
+        );
+    }
+    let misses: u64 = report.deadline_misses.values().sum();
+    say!(
+        "round trip master-robot p50 {} p99 {}; {} deadlines missed; {} false losses; {} processes left",
+        ms(report.round_trip_ms.p50),
+        ms(report.round_trip_ms.p99),
+        misses,
+        report.false_losses,
+        report.processes_left
+    );
+}

@@ -1,0 +1,13 @@
+//! `hymas launch`: a whole match as separate processes. The world (`hymas sim serve` in
+//! real time), for a hymas team its master and one process per robot (per agent when
+//! split), for the simple team one `hymas play`; faults injected on schedule (SIGKILL,
+//! SIGSTOP, restarts); every process it started stopped at the end, also when it is
+//! interrupted. Its report is read from the processes' events files.
+
+mod faults;
+mod report;
+mod spawn;
+
+pub use faults::{Fault, FaultKind, parse_fault};
+pub use report::{FaultReport, LaunchReport, MasterRestart, RoundTrip, Score};
+pub use spawn::{LaunchOptions, launch};

@@ -1,0 +1,403 @@
+//! Starting, faulting and stopping the processes of a launched match.
+
+use std::io::Write;
+use std::net::{TcpListener, UdpSocket};
+use std::os::unix::process::CommandExt;
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant, SystemTime};
+
+use hymas_sim::Team;
+use hymas_team::TeamKind;
+use nix::sys::signal::{Signal, kill, killpg};
+use nix::unistd::Pid;
+
+use crate::error::{NetError, Result};
+use crate::launch::faults::{Fault, FaultKind};
+use crate::launch::report::{LaunchReport, Timeline, build_report};
+use crate::process::unix_ms;
+
+/// What `hymas launch` runs.
+#[derive(Debug, Clone)]
+pub struct LaunchOptions {
+    /// The `hymas` program to start the processes with.
+    pub program: PathBuf,
+    /// `--config FILE` for every process, if any.
+    pub config: Option<PathBuf>,
+    /// `small` or `middle`.
+    pub league: String,
+    /// Robots a side.
+    pub team_size: usize,
+    /// Wall seconds to play.
+    pub seconds: f64,
+    /// The world's seed.
+    pub seed: u64,
+    /// Who plays blue and yellow.
+    pub blue: TeamKind,
+    /// Who plays yellow.
+    pub yellow: TeamKind,
+    /// One process per agent rather than per robot.
+    pub split: bool,
+    /// The faults, in any order.
+    pub faults: Vec<Fault>,
+    /// Where the events files go (kept for a look afterwards).
+    pub workdir: PathBuf,
+}
+
+/// The addresses of one launch, on ports free when it started.
+struct Ports {
+    vision: u16,
+    commands: u16,
+    referee: u16,
+    placements: u16,
+    masters: [u16; 2],
+}
+
+fn free_udp_port() -> Result<u16> {
+    Ok(UdpSocket::bind("127.0.0.1:0")?.local_addr()?.port())
+}
+
+fn free_tcp_port() -> Result<u16> {
+    Ok(TcpListener::bind("127.0.0.1:0")?.local_addr()?.port())
+}
+
+impl Ports {
+    fn pick() -> Result<Self> {
+        Ok(Self {
+            vision: free_udp_port()?,
+            commands: free_udp_port()?,
+            referee: free_udp_port()?,
+            placements: free_udp_port()?,
+            masters: [free_tcp_port()?, free_tcp_port()?],
+        })
+    }
+
+    fn master(&self, team: Team) -> String {
+        let port = self.masters[usize::from(team == Team::Yellow)];
+        format!("tcp/127.0.0.1:{port}")
+    }
+}
+
+/// A process the launcher started.
+pub(crate) struct Started {
+    /// Like `world`, `blue/master`, `blue/r2`, `blue/r2/reasoning`.
+    pub name: String,
+    pub child: Child,
+    pub stopped: bool,
+    /// Which robot it plays, if any.
+    pub robot: Option<(Team, u8)>,
+}
+
+/// The launcher's processes, all in one process group.
+pub(crate) struct Launcher<'a> {
+    options: &'a LaunchOptions,
+    ports: Ports,
+    group: Option<Pid>,
+    pub processes: Vec<Started>,
+    epoch_ms: u64,
+    restarts: u32,
+}
+
+impl<'a> Launcher<'a> {
+    /// The command of a process named `name`, its output in the work folder.
+    fn command(&self, name: &str, args: &[String]) -> Result<Command> {
+        let mut command = Command::new(&self.options.program);
+        if let Some(config) = &self.options.config {
+            command.arg("--config").arg(config);
+        }
+        let file = |ext: &str| {
+            let path = self.output_file(name, ext);
+            std::fs::File::create(&path)
+                .map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", path.display())))
+        };
+        command
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(file("out")?)
+            .stderr(file("err")?)
+            // zenoh's runtimes: one thread each, so a dozen processes share two cores.
+            .env(
+                "ZENOH_RUNTIME",
+                "(app: (worker_threads: 1), acc: (worker_threads: 1), tx: (worker_threads: 1), \
+                 rx: (worker_threads: 1), net: (worker_threads: 1))",
+            );
+        command.process_group(self.group.map_or(0, Pid::as_raw));
+        Ok(command)
+    }
+
+    /// Where process `name`'s `ext` file goes (`jsonl` events, `out`, `err`).
+    fn output_file(&self, name: &str, ext: &str) -> PathBuf {
+        self.options
+            .workdir
+            .join(format!("{}.{ext}", name.replace('/', "-")))
+    }
+
+    fn spawn(&mut self, name: String, args: Vec<String>, robot: Option<(Team, u8)>) -> Result<()> {
+        let child = self.command(&name, &args)?.spawn().map_err(|e| {
+            NetError::Io(std::io::Error::new(
+                e.kind(),
+                format!("cannot start {}: {e}", self.options.program.display()),
+            ))
+        })?;
+        if self.group.is_none() {
+            self.group = Some(Pid::from_raw(child.id() as i32));
+        }
+        // `processes.txt`: every process started, as `pid name`, for a look from outside.
+        let mut list = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(self.options.workdir.join("processes.txt"))?;
+        writeln!(list, "{} {name}", child.id())?;
+        self.processes.push(Started {
+            name,
+            child,
+            stopped: false,
+            robot,
+        });
+        Ok(())
+    }
+
+    fn camera_args(&self) -> Vec<String> {
+        let p = &self.ports;
+        vec![
+            "--vision".into(),
+            format!("224.0.0.1:{}", p.vision),
+            "--commands".into(),
+            format!("127.0.0.1:{}", p.commands),
+            "--league".into(),
+            self.options.league.clone(),
+            "--team-size".into(),
+            self.options.team_size.to_string(),
+            "--parent-pid".into(),
+            std::process::id().to_string(),
+        ]
+    }
+
+    fn referee_args(&self) -> Vec<String> {
+        vec![
+            "--referee-addr".into(),
+            format!("224.5.23.2:{}", self.ports.referee),
+            "--placements-addr".into(),
+            format!("224.5.23.2:{}", self.ports.placements),
+        ]
+    }
+
+    fn minutes(&self) -> String {
+        // The match outlasts the launch a little, so the world is stopped, not finished.
+        format!("{}", self.options.seconds / 60.0 + 0.5)
+    }
+
+    fn start_world(&mut self) -> Result<()> {
+        let mut args: Vec<String> = ["sim", "serve", "--mode", "realtime", "--json"]
+            .map(String::from)
+            .into();
+        args.extend(["--seed".into(), self.options.seed.to_string()]);
+        args.extend(["--minutes".into(), self.minutes()]);
+        args.extend(self.camera_args());
+        args.extend(self.referee_args());
+        self.spawn("world".into(), args, None)
+    }
+
+    fn start_simple(&mut self, team: Team) -> Result<()> {
+        let mut args: Vec<String> = ["play", "--team", "simple", "--json"]
+            .map(String::from)
+            .into();
+        args.extend(["--color".into(), team.to_string()]);
+        args.extend(["--minutes".into(), self.minutes()]);
+        args.extend(self.camera_args());
+        args.extend(self.referee_args());
+        self.spawn(format!("{team}/simple"), args, None)
+    }
+
+    fn agent_args(&self, team: Team, name: &str) -> Vec<String> {
+        let mut args = self.camera_args();
+        args.extend([
+            "--team".into(),
+            team.to_string(),
+            "--minutes".into(),
+            self.minutes(),
+            "--epoch-ms".into(),
+            self.epoch_ms.to_string(),
+            "--events".into(),
+            self.output_file(name, "jsonl").display().to_string(),
+            "--json".into(),
+        ]);
+        args
+    }
+
+    /// Robot `number` of `team`: one process, or two when split; `candidate` asks to join.
+    fn start_robot(&mut self, team: Team, number: u8, candidate: bool) -> Result<()> {
+        let parts: &[Option<&str>] = if self.options.split {
+            &[Some("reasoning"), Some("actuator")]
+        } else {
+            &[None]
+        };
+        for only in parts {
+            let mut name = format!("{team}/r{number}");
+            if let Some(only) = only {
+                name = format!("{name}/{only}");
+            }
+            if candidate {
+                self.restarts += 1;
+                name = format!("{name}#{}", self.restarts);
+            }
+            let mut args: Vec<String> = vec!["agent".into(), "robot".into()];
+            args.extend(["--id".into(), number.to_string()]);
+            args.extend(["--connect".into(), self.ports.master(team)]);
+            if let Some(only) = only {
+                args.extend(["--only".into(), (*only).to_owned()]);
+            }
+            if candidate {
+                args.push("--candidate".into());
+            }
+            args.extend(self.agent_args(team, &name));
+            self.spawn(name, args, Some((team, number)))?;
+        }
+        Ok(())
+    }
+
+    fn start_master(&mut self, team: Team) -> Result<()> {
+        let mut name = format!("{team}/master");
+        if self.processes.iter().any(|p| p.name.starts_with(&name)) {
+            self.restarts += 1;
+            name = format!("{name}#{}", self.restarts);
+        }
+        let mut args: Vec<String> = vec!["agent".into(), "master".into()];
+        args.extend(["--listen".into(), self.ports.master(team)]);
+        args.extend(self.agent_args(team, &name));
+        self.spawn(name, args, None)
+    }
+
+    /// Sends `signal` to every live process of robot `number` of `team` (or of its master).
+    fn signal(&mut self, team: Team, robot: Option<u8>, signal: Signal) {
+        let prefix = format!("{team}/master");
+        for p in &mut self.processes {
+            let ours = match robot {
+                Some(n) => p.robot == Some((team, n)),
+                None => p.name.starts_with(&prefix),
+            };
+            if ours && p.child.try_wait().ok().flatten().is_none() {
+                let _ = kill(Pid::from_raw(p.child.id() as i32), signal);
+                p.stopped = signal == Signal::SIGSTOP;
+            }
+        }
+    }
+
+    fn inject(&mut self, fault: &Fault) -> Result<()> {
+        match fault.kind {
+            FaultKind::Kill => self.signal(fault.team, fault.robot, Signal::SIGKILL),
+            FaultKind::Stop => self.signal(fault.team, fault.robot, Signal::SIGSTOP),
+            FaultKind::KillMaster => self.signal(fault.team, None, Signal::SIGKILL),
+            FaultKind::Restart => {
+                let number = fault.robot.unwrap_or_default();
+                self.signal(fault.team, Some(number), Signal::SIGKILL);
+                self.start_robot(fault.team, number, true)?;
+            }
+            FaultKind::RestartMaster => {
+                self.signal(fault.team, None, Signal::SIGKILL);
+                self.start_master(fault.team)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// SIGINT to every process (stopped ones continued first), then SIGKILL to what is
+    /// left after `grace`; the number of processes of the group still there after that.
+    fn stop_all(&mut self, grace: Duration) -> usize {
+        for p in &mut self.processes {
+            let pid = Pid::from_raw(p.child.id() as i32);
+            if p.stopped {
+                let _ = kill(pid, Signal::SIGCONT);
+            }
+            let _ = kill(pid, Signal::SIGINT);
+        }
+        let end = Instant::now() + grace;
+        while Instant::now() < end
+            && self
+                .processes
+                .iter_mut()
+                .any(|p| p.child.try_wait().ok().flatten().is_none())
+        {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        if let Some(group) = self.group {
+            let _ = killpg(group, Signal::SIGKILL);
+        }
+        for p in &mut self.processes {
+            let _ = p.child.wait();
+        }
+        // Anything of the group still there (a grandchild, say) answers signal 0.
+        self.group
+            .map_or(0, |g| usize::from(killpg(g, None).is_ok()))
+    }
+}
+
+impl Drop for Launcher<'_> {
+    fn drop(&mut self) {
+        if let Some(group) = self.group {
+            let _ = killpg(group, Signal::SIGKILL);
+        }
+    }
+}
+
+/// Plays the launch to its end (or to `stop`), then stops every process.
+///
+/// # Errors
+///
+/// A process that cannot be started, a world that does not report.
+pub fn launch(options: &LaunchOptions, stop: &AtomicBool) -> Result<LaunchReport> {
+    std::fs::create_dir_all(&options.workdir)?;
+    let epoch_ms = SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as u64);
+    let mut launcher = Launcher {
+        options,
+        ports: Ports::pick()?,
+        group: None,
+        processes: Vec::new(),
+        epoch_ms,
+        restarts: 0,
+    };
+    launcher.start_world()?;
+    for (team, kind) in [(Team::Blue, options.blue), (Team::Yellow, options.yellow)] {
+        match kind {
+            TeamKind::Simple => launcher.start_simple(team)?,
+            TeamKind::Hymas => {
+                // Robots first: the master's first cycle then hears them all.
+                for number in 0..options.team_size as u8 {
+                    launcher.start_robot(team, number, false)?;
+                }
+                launcher.start_master(team)?;
+            }
+        }
+    }
+    let started = Instant::now();
+    let mut timeline = Timeline::default();
+    let mut faults = options.faults.clone();
+    faults.sort_by(|a, b| a.at_s.total_cmp(&b.at_s));
+    let mut next = 0;
+    let mut interrupted = false;
+    while started.elapsed().as_secs_f64() < options.seconds {
+        if stop.load(Ordering::SeqCst) {
+            interrupted = true;
+            break;
+        }
+        while next < faults.len() && started.elapsed().as_secs_f64() >= faults[next].at_s {
+            let at_ms = unix_ms(SystemTime::now());
+            launcher.inject(&faults[next])?;
+            timeline.faults.push((faults[next], at_ms));
+            next += 1;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let processes_left = launcher.stop_all(Duration::from_secs(5));
+    let world_output = std::fs::read_to_string(launcher.output_file("world", "out"))?;
+    build_report(
+        options,
+        &timeline,
+        &world_output,
+        processes_left,
+        interrupted,
+    )
+}

@@ -1,0 +1,18 @@
+//! The agents of `hymas-agents` over a network: [`ZenohTransport`], a `Transport` on a zenoh
+//! session (the middleware of ROS 2's rmw_zenoh), with each agent's liveliness token seen
+//! by the others as presence, so that a robot whose process dies is lost at once rather
+//! than after the heartbeat timeout. [`NetConfig`] opens the session: peer mode, explicit
+//! endpoints, multicast scouting off by default. [`process`] runs a team's processes
+//! (`hymas agent master`, `hymas agent robot`), each agent on the wall clock with a camera
+//! of its own.
+
+mod error;
+pub mod keys;
+pub mod launch;
+pub mod process;
+mod session;
+mod transport;
+
+pub use error::{NetError, Result};
+pub use session::{DEFAULT_MASTER_ENDPOINT, NetConfig};
+pub use transport::{CountsHandle, TransportCounts, ZenohTransport};

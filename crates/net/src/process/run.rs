@@ -1,0 +1,353 @@
+//! One team process: its agents under the real-time runtime on a zenoh transport, its
+//! camera, its events file; until a signal or the time given.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant, SystemTime};
+
+use hymas_agents::{Agent, AgentId, AgentKind, MasterConfig, RealTime, RobotId};
+use hymas_sim::{Side, SimConfig, Team};
+use hymas_team::{
+    FrameFeed, MatchSetup, ShotDecision, TeamConfig, agent_id, master_agent, robot_agents,
+};
+use serde::Serialize;
+use zenoh::Wait;
+
+use crate::error::{NetError, Result};
+use crate::keys;
+use crate::process::camera::{Camera, CameraEndpoints};
+use crate::process::events::{Event, EventLog, unix_ms};
+use crate::session::NetConfig;
+use crate::transport::ZenohTransport;
+
+/// Which agents a process runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AgentProcess {
+    /// The team's master agent.
+    Master,
+    /// Robot `number`'s agents: both, or the one of `only`; a `candidate` asks to join.
+    Robot {
+        /// The robot.
+        number: u8,
+        /// Reasoning or actuator alone (Fig. 1: the actuator on the robot, reasoning on a
+        /// host).
+        only: Option<AgentKind>,
+        /// Whether it asks the master to join (a robot added or restarted).
+        candidate: bool,
+    },
+}
+
+/// Everything a team process needs.
+pub struct ProcessOptions {
+    /// The team's key segment (`blue`, `yellow`, or a name of its own).
+    pub team_name: String,
+    /// Its colour in the simulator.
+    pub colour: Team,
+    /// The simulator's parameters (robot types, control rate).
+    pub sim: SimConfig,
+    /// The team's parameters.
+    pub team: TeamConfig,
+    /// The match (league, team size, length).
+    pub setup: MatchSetup,
+    /// The zenoh endpoints.
+    pub net: NetConfig,
+    /// The camera and motors.
+    pub camera: CameraEndpoints,
+    /// Cycle 0 of every process of the team (now when not given).
+    pub epoch: Option<SystemTime>,
+    /// Stop after this many wall seconds, if given.
+    pub seconds: Option<f64>,
+    /// The events file, if any.
+    pub events: Option<PathBuf>,
+    /// The attackers' shooting decision.
+    pub shot: Arc<dyn ShotDecision>,
+}
+
+/// What a process says at the end.
+#[derive(Debug, Clone, Serialize)]
+pub struct ProcessReport {
+    /// The process, like `blue/r2`.
+    pub process: String,
+    /// Wall seconds it ran.
+    pub seconds: f64,
+    /// Cycles run, per agent.
+    pub cycles: BTreeMap<String, u64>,
+    /// Deadlines missed, per agent.
+    pub deadline_misses: BTreeMap<String, u64>,
+    /// Camera frames taken in.
+    pub frames: u64,
+    /// Envelopes sent and received.
+    pub transport: crate::TransportCounts,
+}
+
+/// The name of `agent` of `team` in reports: `blue/master`, `blue/r2/reasoning`.
+pub fn agent_name(team: &str, agent: AgentId) -> String {
+    match agent {
+        AgentId::Master => format!("{team}/master"),
+        AgentId::Reasoning(r) => format!("{team}/{r}/reasoning"),
+        AgentId::Actuator(r) => format!("{team}/{r}/actuator"),
+    }
+}
+
+fn process_name(team: &str, which: AgentProcess) -> String {
+    match which {
+        AgentProcess::Master => format!("{team}/master"),
+        AgentProcess::Robot { number, only, .. } => {
+            let robot = RobotId(u32::from(number));
+            match only {
+                None => format!("{team}/{robot}"),
+                Some(kind) => agent_name(team, agent_of(kind, robot)),
+            }
+        }
+    }
+}
+
+fn agent_of(kind: AgentKind, robot: RobotId) -> AgentId {
+    match kind {
+        AgentKind::Master => AgentId::Master,
+        AgentKind::Reasoning => AgentId::Reasoning(robot),
+        AgentKind::Actuator => AgentId::Actuator(robot),
+    }
+}
+
+/// The agents of `which`, over `feed`'s view.
+fn build_agents(
+    options: &ProcessOptions,
+    feed: &FrameFeed,
+    which: AgentProcess,
+) -> Result<Vec<Box<dyn Agent>>> {
+    let types = feed.robot_types()?;
+    match which {
+        AgentProcess::Master => {
+            let config = MasterConfig {
+                switching_bonus: if options.setup.hysteresis {
+                    options.team.switching_bonus
+                } else {
+                    0.0
+                },
+                max_team: options.team.max_team_for(&options.setup, options.colour),
+                ..MasterConfig::default()
+            };
+            Ok(vec![Box::new(master_agent(&types, config, feed.view())?)])
+        }
+        AgentProcess::Robot {
+            number,
+            only,
+            candidate,
+        } => {
+            let Some((_, robot_type)) = types.iter().find(|(k, _)| *k == number) else {
+                return Err(NetError::NoSuchRobot(format!(
+                    "robot {number} is not in a team of {} (numbers 0 to {})",
+                    types.len(),
+                    types.len().saturating_sub(1)
+                )));
+            };
+            let (reasoning, actuator) =
+                robot_agents(number, robot_type, feed.view(), &options.shot, candidate)?;
+            let mut agents: Vec<Box<dyn Agent>> = Vec::new();
+            if only != Some(AgentKind::Actuator) {
+                agents.push(Box::new(reasoning));
+            }
+            if only != Some(AgentKind::Reasoning) {
+                agents.push(Box::new(actuator));
+            }
+            Ok(agents)
+        }
+    }
+}
+
+/// The wall-clock instant of `epoch`.
+fn instant_of(epoch: SystemTime) -> Instant {
+    let now = Instant::now();
+    match SystemTime::now().duration_since(epoch) {
+        Ok(ago) => now.checked_sub(ago).unwrap_or(now),
+        Err(ahead) => now + ahead.duration(),
+    }
+}
+
+/// Answers round-trip queries on the robot's echo key with their own payload.
+fn declare_echo(
+    session: &zenoh::Session,
+    team: &str,
+    number: u8,
+) -> Result<zenoh::query::Queryable<()>> {
+    let key = keys::echo_key(team, agent_id(number));
+    let queryable = session
+        .declare_queryable(&key)
+        .callback(|query| {
+            let payload = query.payload().map(|p| p.to_bytes().into_owned());
+            let _ = query
+                .reply(query.key_expr().clone(), payload.unwrap_or_default())
+                .wait();
+        })
+        .wait()
+        .map_err(|e| NetError::Declare {
+            what: format!("the echo on {key}"),
+            reason: e.to_string(),
+        })?;
+    Ok(queryable)
+}
+
+/// Every 100 ms, a round trip to each robot process of the team, until `stop`.
+fn ping_robots(
+    session: zenoh::Session,
+    team: String,
+    robots: Vec<u8>,
+    samples: Arc<Mutex<Vec<f64>>>,
+    stop: Arc<AtomicBool>,
+) {
+    while !stop.load(Ordering::Relaxed) {
+        for &number in &robots {
+            let key = keys::echo_key(&team, agent_id(number));
+            let sent = Instant::now();
+            let Ok(replies) = session
+                .get(&key)
+                .payload(vec![number])
+                .timeout(Duration::from_millis(200))
+                .wait()
+            else {
+                continue;
+            };
+            if let Ok(reply) = replies.recv()
+                && reply.result().is_ok()
+            {
+                let ms = sent.elapsed().as_secs_f64() * 1000.0;
+                samples
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner)
+                    .push(ms);
+            }
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// Runs one team process until `stop` is set or `options.seconds` pass.
+///
+/// # Errors
+///
+/// A configuration the team refuses, a socket or session that cannot be opened, an
+/// events file that cannot be written.
+pub fn run_process(
+    options: &ProcessOptions,
+    which: AgentProcess,
+    stop: &AtomicBool,
+) -> Result<ProcessReport> {
+    let team = options.team_name.as_str();
+    let name = process_name(team, which);
+    let defends = match options.colour {
+        Team::Blue => Side::Left,
+        Team::Yellow => Side::Right,
+    };
+    let feed = FrameFeed::new(
+        &options.sim,
+        &options.team,
+        &options.setup,
+        options.colour,
+        defends,
+    )?;
+    let dt = feed.control_dt();
+    let agents = build_agents(options, &feed, which)?;
+    let ids: Vec<AgentId> = agents.iter().map(|a| a.id()).collect();
+    let mut log = EventLog::open(options.events.as_deref())?;
+    let session = options.net.open()?;
+    let transport = ZenohTransport::new(&session, team, &ids)?;
+    let counts = transport.counts_handle();
+    let _echo = match which {
+        AgentProcess::Robot { number, .. } => Some(declare_echo(&session, team, number)?),
+        AgentProcess::Master => None,
+    };
+    let camera = Camera::open(feed, options.camera.clone())?;
+    let epoch = options.epoch.unwrap_or_else(SystemTime::now);
+    let runtime = RealTime::start_at(camera, Box::new(transport), dt, agents, instant_of(epoch))?;
+    let started = Instant::now();
+    log.write(&Event::Started {
+        t_ms: unix_ms(SystemTime::now()),
+        process: name.clone(),
+        pid: std::process::id(),
+    })?;
+    let samples = Arc::new(Mutex::new(Vec::new()));
+    let pinging = Arc::new(AtomicBool::new(false));
+    let pinger = (which == AgentProcess::Master).then(|| {
+        let robots = (0..options.setup.team_size as u8).collect();
+        let (session, team, samples, stop) = (
+            session.clone(),
+            team.to_owned(),
+            Arc::clone(&samples),
+            Arc::clone(&pinging),
+        );
+        std::thread::spawn(move || ping_robots(session, team, robots, samples, stop))
+    });
+    let mut written = vec![0usize; ids.len()];
+    let mut last_stats = Instant::now();
+    let epoch_ms = unix_ms(epoch);
+    loop {
+        let done = stop.load(Ordering::SeqCst)
+            || options
+                .seconds
+                .is_some_and(|s| started.elapsed().as_secs_f64() >= s);
+        for (k, &id) in ids.iter().enumerate() {
+            let decisions = runtime.decisions(id);
+            for (cycle, text) in decisions.iter().skip(written[k]) {
+                log.write(&Event::Decision {
+                    t_ms: epoch_ms + *cycle as f64 * dt * 1000.0,
+                    agent: agent_name(team, id),
+                    cycle: *cycle,
+                    text: text.clone(),
+                })?;
+            }
+            written[k] = decisions.len();
+        }
+        if done || last_stats.elapsed() >= Duration::from_secs(1) {
+            last_stats = Instant::now();
+            let round_trips = std::mem::take(
+                &mut *samples
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner),
+            );
+            let (cycles, misses) = split_stats(team, &runtime.stats());
+            let frames = runtime.with_world(Camera::frames);
+            log.write(&Event::Stats {
+                t_ms: unix_ms(SystemTime::now()),
+                process: name.clone(),
+                deadline_misses: misses,
+                cycles,
+                round_trips_ms: round_trips,
+                frames,
+            })?;
+        }
+        if done {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    pinging.store(true, Ordering::SeqCst);
+    if let Some(pinger) = pinger {
+        let _ = pinger.join();
+    }
+    let frames = runtime.with_world(Camera::frames);
+    let stats = runtime.stop();
+    let (cycles, deadline_misses) = split_stats(team, &stats);
+    Ok(ProcessReport {
+        process: name,
+        seconds: started.elapsed().as_secs_f64(),
+        cycles,
+        deadline_misses,
+        frames,
+        transport: counts.snapshot(),
+    })
+}
+
+type PerAgent = BTreeMap<String, u64>;
+
+fn split_stats(team: &str, stats: &hymas_agents::RealTimeStats) -> (PerAgent, PerAgent) {
+    let mut cycles = BTreeMap::new();
+    let mut misses = BTreeMap::new();
+    for &(id, ran, missed) in &stats.agents {
+        cycles.insert(agent_name(team, id), ran);
+        misses.insert(agent_name(team, id), missed);
+    }
+    (cycles, misses)
+}

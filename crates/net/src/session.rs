@@ -1,0 +1,109 @@
+//! Opening a zenoh session for a hymas process: peer mode, explicit endpoints, multicast
+//! scouting off unless asked for (slow or broken in containers), and quick reconnection so
+//! that a restarted master is found again within a fraction of a second.
+
+use serde::{Deserialize, Serialize};
+use zenoh::Wait;
+
+use crate::error::{NetError, Result};
+
+/// Where a process listens and whom it connects to.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NetConfig {
+    /// Endpoints to listen on, such as `tcp/127.0.0.1:7447` (port 0: any free port).
+    pub listen: Vec<String>,
+    /// Endpoints to connect to, retried until they answer.
+    pub connect: Vec<String>,
+    /// zenoh's multicast scouting (off: peers are found through `connect` and gossip).
+    pub multicast_scouting: bool,
+    /// The longest wait between two attempts to reach a `connect` endpoint, ms.
+    pub reconnect_max_ms: u64,
+}
+
+impl Default for NetConfig {
+    fn default() -> Self {
+        Self {
+            listen: vec!["tcp/127.0.0.1:0".to_owned()],
+            connect: Vec::new(),
+            multicast_scouting: false,
+            reconnect_max_ms: 200,
+        }
+    }
+}
+
+/// The default endpoint a master listens on.
+pub const DEFAULT_MASTER_ENDPOINT: &str = "tcp/127.0.0.1:7447";
+
+impl NetConfig {
+    /// Checks every endpoint's form: `tcp/HOST:PORT`, the only transport built in.
+    pub fn check(&self) -> Result<()> {
+        for endpoint in self.listen.iter().chain(&self.connect) {
+            let Some(address) = endpoint.strip_prefix("tcp/") else {
+                return Err(NetError::Endpoint {
+                    endpoint: endpoint.clone(),
+                    reason: "only tcp/HOST:PORT endpoints are built in".into(),
+                });
+            };
+            let port_ok = address
+                .rsplit_once(':')
+                .is_some_and(|(host, port)| !host.is_empty() && port.parse::<u16>().is_ok());
+            if !port_ok {
+                return Err(NetError::Endpoint {
+                    endpoint: endpoint.clone(),
+                    reason: "expected tcp/HOST:PORT".into(),
+                });
+            }
+        }
+        if !(10..=60_000).contains(&self.reconnect_max_ms) {
+            return Err(NetError::Config(format!(
+                "reconnect_max_ms is {}: expected 10 to 60000",
+                self.reconnect_max_ms
+            )));
+        }
+        Ok(())
+    }
+
+    /// The zenoh configuration.
+    fn zenoh_config(&self) -> Result<zenoh::Config> {
+        let mut config = zenoh::Config::default();
+        let json = |v: &Vec<String>| serde_json::to_string(v).unwrap_or_default();
+        let retry_max = self.reconnect_max_ms;
+        let retry_init = retry_max.min(100);
+        let settings = [
+            ("mode", "\"peer\"".to_owned()),
+            ("listen/endpoints", json(&self.listen)),
+            ("connect/endpoints", json(&self.connect)),
+            // `open` returns at once; unreachable endpoints are retried in the background.
+            ("connect/timeout_ms", "0".to_owned()),
+            ("connect/exit_on_failure", "false".to_owned()),
+            ("connect/retry/period_init_ms", retry_init.to_string()),
+            ("connect/retry/period_max_ms", retry_max.to_string()),
+            ("connect/retry/period_increase_factor", "2".to_owned()),
+            (
+                "scouting/multicast/enabled",
+                self.multicast_scouting.to_string(),
+            ),
+            ("scouting/gossip/enabled", "true".to_owned()),
+        ];
+        for (key, value) in settings {
+            config
+                .insert_json5(key, &value)
+                .map_err(|e| NetError::Config(format!("{key} = {value}: {e}")))?;
+        }
+        Ok(config)
+    }
+
+    /// Opens a session.
+    ///
+    /// # Errors
+    ///
+    /// An endpoint of the wrong form, or one zenoh cannot listen on (the port taken).
+    pub fn open(&self) -> Result<zenoh::Session> {
+        self.check()?;
+        let config = self.zenoh_config()?;
+        zenoh::open(config)
+            .wait()
+            .map_err(|e| NetError::Open(e.to_string()))
+    }
+}
