@@ -32,6 +32,16 @@ pub enum NetError {
     /// The session could not be opened.
     #[error("cannot open the zenoh session: {0}")]
     Open(String),
+    /// A process of a launch ended by itself with an error.
+    #[error("{name} exited ({status}): {stderr}")]
+    ProcessFailed {
+        /// The process, like `blue/r2`.
+        name: String,
+        /// Its exit status.
+        status: String,
+        /// The last line of its standard error.
+        stderr: String,
+    },
     /// A declaration (subscriber, token, queryable) failed.
     #[error("zenoh refused to declare {what}: {reason}")]
     Declare {

@@ -74,12 +74,17 @@ impl NetConfig {
             ("mode", "\"peer\"".to_owned()),
             ("listen/endpoints", json(&self.listen)),
             ("connect/endpoints", json(&self.connect)),
-            // `open` returns at once; unreachable endpoints are retried in the background.
-            ("connect/timeout_ms", "0".to_owned()),
+            // No overall timeout, no exit on failure: `open` returns at once and endpoints
+            // not answering are retried in the background (a zero timeout would try once).
+            ("connect/timeout_ms", "-1".to_owned()),
             ("connect/exit_on_failure", "false".to_owned()),
-            ("connect/retry/period_init_ms", retry_init.to_string()),
-            ("connect/retry/period_max_ms", retry_max.to_string()),
-            ("connect/retry/period_increase_factor", "2".to_owned()),
+            (
+                "connect/retry",
+                format!(
+                    "{{period_init_ms: {retry_init}, period_max_ms: {retry_max}, \
+                     period_increase_factor: 2}}"
+                ),
+            ),
             (
                 "scouting/multicast/enabled",
                 self.multicast_scouting.to_string(),
@@ -105,5 +110,39 @@ impl NetConfig {
         zenoh::open(config)
             .wait()
             .map_err(|e| NetError::Open(e.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zenoh_takes_every_setting() {
+        let config = NetConfig {
+            connect: vec!["tcp/127.0.0.1:7447".into()],
+            reconnect_max_ms: 500,
+            ..NetConfig::default()
+        };
+        let zenoh = config.zenoh_config().expect("zenoh refused a setting");
+        let retry = zenoh.get_json("connect/retry").expect("no connect/retry");
+        assert!(retry.contains("500"), "{retry}");
+    }
+
+    #[test]
+    fn endpoints_of_the_wrong_form_are_refused() {
+        for endpoint in [
+            "udp/127.0.0.1:7447",
+            "tcp/127.0.0.1",
+            "tcp/:7447",
+            "tcp/h:99999",
+        ] {
+            let config = NetConfig {
+                connect: vec![endpoint.into()],
+                ..NetConfig::default()
+            };
+            let error = config.check().expect_err(endpoint).to_string();
+            assert!(error.contains(endpoint), "{error}");
+        }
     }
 }

@@ -302,6 +302,33 @@ impl<'a> Launcher<'a> {
         Ok(())
     }
 
+    /// The first process that ended by itself with a failure (not one the launcher
+    /// faulted), with the last line of its standard error.
+    fn failed(&mut self) -> Option<NetError> {
+        for k in 0..self.processes.len() {
+            let p = &mut self.processes[k];
+            let Ok(Some(status)) = p.child.try_wait() else {
+                continue;
+            };
+            if status.success() || status.code().is_none() {
+                continue;
+            }
+            let name = p.name.clone();
+            let stderr =
+                std::fs::read_to_string(self.output_file(&name, "err")).unwrap_or_default();
+            return Some(NetError::ProcessFailed {
+                name,
+                status: status.to_string(),
+                stderr: stderr
+                    .lines()
+                    .last()
+                    .unwrap_or("nothing on stderr")
+                    .to_owned(),
+            });
+        }
+        None
+    }
+
     /// SIGINT to every process (stopped ones continued first), then SIGKILL to what is
     /// left after `grace`; the number of processes of the group still there after that.
     fn stop_all(&mut self, grace: Duration) -> usize {
@@ -388,6 +415,10 @@ pub fn launch(options: &LaunchOptions, stop: &AtomicBool) -> Result<LaunchReport
             launcher.inject(&faults[next])?;
             timeline.faults.push((faults[next], at_ms));
             next += 1;
+        }
+        if let Some(error) = launcher.failed() {
+            launcher.stop_all(Duration::from_secs(2));
+            return Err(error);
         }
         std::thread::sleep(Duration::from_millis(2));
     }
