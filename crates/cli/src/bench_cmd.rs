@@ -27,6 +27,9 @@ pub enum BenchCommand {
     /// `sim serve` in lockstep driven over loopback UDP by a Rust client, 3v3 and 5v5,
     /// beside the same chase in process.
     Serve(crate::bench_serve::ServeBenchArgs),
+    /// A robot process of a launched 5v5 match killed (or hung) round after round: how
+    /// soon its master marks it lost and hands its role on, p50 and p99.
+    Kill(crate::bench_kill::KillBenchArgs),
 }
 
 /// Flags of `hymas bench match`.
@@ -176,12 +179,17 @@ struct SimBenchReport {
     ratio_to_rapier_3v3: f64,
 }
 
-pub fn run(command: BenchCommand, config: &Config) -> anyhow::Result<ExitCode> {
+pub fn run(
+    command: BenchCommand,
+    config_path: Option<&std::path::Path>,
+    config: &Config,
+) -> anyhow::Result<ExitCode> {
     match command {
         BenchCommand::Sim(args) => sim_bench(args, config),
         BenchCommand::Shoot(args) => shoot_bench(args, config),
         BenchCommand::Match(args) => match_bench(args, config),
         BenchCommand::Serve(args) => crate::bench_serve::run(&args, config),
+        BenchCommand::Kill(args) => crate::bench_kill::run(&args, config_path),
     }
 }
 

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use hymas_net::launch::{FaultKind, LaunchOptions, LaunchReport, launch, parse_fault};
+use hymas_net::launch::{FaultKind, Hosts, LaunchOptions, LaunchReport, launch, parse_fault};
 
 use crate::config::Config;
 use crate::league_args::LeagueName;
@@ -114,6 +114,8 @@ pub fn run(
         split: args.split,
         faults,
         workdir,
+        hosts: Hosts::default(),
+        ports: None,
     };
     crate::interrupt::catch("launch");
     let report = launch(&options, crate::interrupt::flag())?;
@@ -165,6 +167,27 @@ fn print_summary(report: &LaunchReport) {
             r.team,
             r.at_s,
             ms(r.all_roles_ms)
+        );
+    }
+    for loss in report
+        .losses
+        .iter()
+        .filter(|l| !l.reason.contains("process gone"))
+    {
+        say!(
+            "{} lost at {:.1} s ({}); back after {}",
+            loss.robot,
+            loss.at_s,
+            loss.reason,
+            ms(loss.back_after_ms)
+        );
+    }
+    for p in &report.usage {
+        say!(
+            "{:<20} peak {:>6.1} MiB, {:>5.1}% of a core",
+            p.process,
+            p.peak_rss_mib,
+            p.cpu_percent
         );
     }
     let misses: u64 = report.deadline_misses.values().sum();

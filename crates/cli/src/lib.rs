@@ -7,6 +7,7 @@
 
 mod agent_cmd;
 mod bench_cmd;
+mod bench_kill;
 mod bench_serve;
 pub mod config;
 mod interrupt;
@@ -106,7 +107,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     output::protect_config(cli.config.as_deref());
     match cli.command {
         Command::Sim(command) => sim_cmd::run(command, &config),
-        Command::Bench(command) => bench_cmd::run(command, &config),
+        Command::Bench(command) => bench_cmd::run(command, cli.config.as_deref(), &config),
         Command::Config(command) => config::run(command, &config),
         Command::Roles(command) => roles_cmd::run(command),
         Command::Shoot(command) => shoot_cmd::run(command, &config),

@@ -9,5 +9,7 @@ mod report;
 mod spawn;
 
 pub use faults::{Fault, FaultKind, parse_fault};
-pub use report::{FaultReport, LaunchReport, MasterRestart, RoundTrip, Score};
-pub use spawn::{LaunchOptions, launch};
+pub use report::{
+    FaultReport, LaunchReport, Loss, MasterRestart, Percentiles, ProcessUsage, Score,
+};
+pub use spawn::{Hosts, LaunchOptions, LaunchPorts, launch};

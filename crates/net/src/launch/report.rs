@@ -14,6 +14,8 @@ use crate::process::{Event, EventLog};
 /// The faults as injected: each with the wall clock (Unix ms) at which it was.
 #[derive(Debug, Default)]
 pub(crate) struct Timeline {
+    /// When the launch started playing (Unix ms).
+    pub started_ms: f64,
     pub faults: Vec<(Fault, f64)>,
 }
 
@@ -42,6 +44,30 @@ pub struct FaultReport {
     pub role: Option<String>,
 }
 
+/// A robot the master marked lost (for a fault or not), and when it was back.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Loss {
+    /// `blue:2`.
+    pub robot: String,
+    /// When the master marked it lost, wall seconds from the start.
+    pub at_s: f64,
+    /// The master's reason.
+    pub reason: String,
+    /// From the loss to the master taking it back (ms); none if it never was.
+    pub back_after_ms: Option<f64>,
+}
+
+/// What one process used, read from /proc just before the launch stopped it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProcessUsage {
+    /// Like `world`, `blue/master`, `blue/r2`.
+    pub process: String,
+    /// Peak resident memory (VmHWM), MiB.
+    pub peak_rss_mib: f64,
+    /// CPU time over wall time since it started, percent of one core.
+    pub cpu_percent: f64,
+}
+
 /// A master killed and a new one started.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MasterRestart {
@@ -53,9 +79,9 @@ pub struct MasterRestart {
     pub all_roles_ms: Option<f64>,
 }
 
-/// Round trips master to robot process and back (ms).
+/// The median and 99th percentile of some times (ms), nearest rank.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct RoundTrip {
+pub struct Percentiles {
     /// Median.
     pub p50: Option<f64>,
     /// 99th percentile.
@@ -77,14 +103,20 @@ pub struct LaunchReport {
     pub master_restart: Vec<MasterRestart>,
     /// Deadlines missed per agent, like `blue/r2/reasoning`.
     pub deadline_misses: BTreeMap<String, u64>,
-    /// Master to robot and back.
-    pub round_trip_ms: RoundTrip,
+    /// Master to robot process and back.
+    pub round_trip_ms: Percentiles,
+    /// Every robot marked lost, in order.
+    pub losses: Vec<Loss>,
     /// Robots marked lost that were alive.
     pub false_losses: usize,
     /// Processes of the launch still there after it stopped them (0).
     pub processes_left: usize,
+    /// Memory and CPU of every process running at the end.
+    pub usage: Vec<ProcessUsage>,
     /// Wall seconds played.
     pub seconds: f64,
+    /// When play started (Unix ms): the origin of every `at_s`.
+    pub started_unix_ms: f64,
     /// Stopped by a signal before the end.
     pub interrupted: bool,
     /// Runs on the wall clock are not bit-reproducible: the same seed gives another match.
@@ -185,6 +217,26 @@ fn fault_report(said: &[Said], fault: &Fault, at_ms: f64) -> FaultReport {
     }
 }
 
+/// Every `rN lost: …` of `team`'s master, with its `rN back` or `rN rejoins` after.
+fn losses(said: &[Said], team: Team, started_ms: f64) -> Vec<Loss> {
+    let mut out = Vec::new();
+    for (k, s) in said.iter().enumerate() {
+        let Some((robot, reason)) = s.text.split_once(" lost: ") else {
+            continue;
+        };
+        let back = said[k + 1..].iter().find(|b| {
+            b.text == format!("{robot} rejoins") || b.text.starts_with(&format!("{robot} back"))
+        });
+        out.push(Loss {
+            robot: format!("{team}:{}", robot.trim_start_matches('r')),
+            at_s: (s.t_ms - started_ms) / 1000.0,
+            reason: reason.to_owned(),
+            back_after_ms: back.map(|b| b.t_ms - s.t_ms),
+        });
+    }
+    out
+}
+
 /// Robots marked lost while nothing had been done to them.
 fn false_losses(said: &[Said], timeline: &Timeline, team: Team) -> usize {
     said.iter()
@@ -222,6 +274,18 @@ fn percentile(sorted: &[f64], q: f64) -> Option<f64> {
     Some(sorted[k])
 }
 
+impl Percentiles {
+    /// Those of `values` (NaN sorts last).
+    pub fn of(mut values: Vec<f64>) -> Self {
+        values.sort_by(f64::total_cmp);
+        Self {
+            p50: percentile(&values, 0.5),
+            p99: percentile(&values, 0.99),
+            samples: values.len(),
+        }
+    }
+}
+
 /// The per-agent deadline misses (the last count of each process, summed over restarts)
 /// and every round trip the masters measured.
 fn counts(events: &[(String, Vec<Event>)]) -> (BTreeMap<String, u64>, Vec<f64>) {
@@ -247,13 +311,24 @@ fn counts(events: &[(String, Vec<Event>)]) -> (BTreeMap<String, u64>, Vec<f64>) 
     (misses, trips)
 }
 
+/// How the processes ended.
+pub(crate) struct Ending {
+    pub processes_left: usize,
+    pub usage: Vec<ProcessUsage>,
+    pub interrupted: bool,
+}
+
 pub(crate) fn build_report(
     options: &LaunchOptions,
     timeline: &Timeline,
     world_output: &str,
-    processes_left: usize,
-    interrupted: bool,
+    ending: Ending,
 ) -> Result<LaunchReport> {
+    let Ending {
+        processes_left,
+        usage,
+        interrupted,
+    } = ending;
     let world: serde_json::Value = serde_json::from_str(world_output).map_err(|e| {
         std::io::Error::other(format!(
             "the world's report is not JSON ({e}): {world_output:?}"
@@ -269,20 +344,22 @@ pub(crate) fn build_report(
         stops: Vec::new(),
         master_restart: Vec::new(),
         deadline_misses: BTreeMap::new(),
-        round_trip_ms: RoundTrip {
-            p50: None,
-            p99: None,
-            samples: 0,
-        },
+        round_trip_ms: Percentiles::of(Vec::new()),
+        losses: Vec::new(),
         false_losses: 0,
         processes_left,
+        usage,
         seconds: world["wall_seconds"].as_f64().unwrap_or_default(),
+        started_unix_ms: timeline.started_ms,
         interrupted,
         reproducible: false,
     };
     for team in [Team::Blue, Team::Yellow] {
         let said = master_decisions(&events, team);
         report.false_losses += false_losses(&said, timeline, team);
+        report
+            .losses
+            .extend(losses(&said, team, timeline.started_ms));
         let mut down = 0;
         for (fault, at_ms) in timeline.faults.iter().filter(|(f, _)| f.team == team) {
             match fault.kind {
@@ -305,13 +382,8 @@ pub(crate) fn build_report(
             }
         }
     }
-    let (misses, mut trips) = counts(&events);
+    let (misses, trips) = counts(&events);
     report.deadline_misses = misses;
-    trips.sort_by(f64::total_cmp);
-    report.round_trip_ms = RoundTrip {
-        p50: percentile(&trips, 0.5),
-        p99: percentile(&trips, 0.99),
-        samples: trips.len(),
-    };
+    report.round_trip_ms = Percentiles::of(trips);
     Ok(report)
 }

@@ -1,7 +1,7 @@
 //! Starting, faulting and stopping the processes of a launched match.
 
 use std::io::Write;
-use std::net::{TcpListener, UdpSocket};
+use std::net::{Ipv4Addr, TcpListener, UdpSocket};
 use std::os::unix::process::CommandExt;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
@@ -15,7 +15,7 @@ use nix::unistd::Pid;
 
 use crate::error::{NetError, Result};
 use crate::launch::faults::{Fault, FaultKind};
-use crate::launch::report::{LaunchReport, Timeline, build_report};
+use crate::launch::report::{Ending, LaunchReport, ProcessUsage, Timeline, build_report};
 use crate::process::unix_ms;
 
 /// What `hymas launch` runs.
@@ -43,15 +43,42 @@ pub struct LaunchOptions {
     pub faults: Vec<Fault>,
     /// Where the events files go (kept for a look afterwards).
     pub workdir: PathBuf,
+    /// Where the processes run (all on this host unless told).
+    pub hosts: Hosts,
+    /// The ports to use (free ones when not given).
+    pub ports: Option<LaunchPorts>,
 }
 
-/// The addresses of one launch, on ports free when it started.
-struct Ports {
-    vision: u16,
-    commands: u16,
-    referee: u16,
-    placements: u16,
-    masters: [u16; 2],
+/// Where the processes of a launch run: by default all on this host. A test of a real
+/// network puts the robots on a host of their own (a network namespace) by a command
+/// prefix, and gives the address at which they reach the world's host.
+#[derive(Debug, Clone, Default)]
+pub struct Hosts {
+    /// A command prefix for the world, the masters and the simple teams, like
+    /// `["ip", "netns", "exec", "field"]` (empty: run as is).
+    pub world: Vec<String>,
+    /// A command prefix for the robots' processes.
+    pub robots: Vec<String>,
+    /// The world's host as the robots reach it, on the same port numbers as on its
+    /// loopback: their master's endpoint and the command port (none: loopback). Vision
+    /// reaches them on their own loopback, at the same group and port.
+    pub world_for_robots: Option<Ipv4Addr>,
+}
+
+/// The ports of one launch: UDP vision, commands, referee and placements; TCP the
+/// masters' (blue, yellow).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LaunchPorts {
+    /// Vision multicast (group 224.0.0.1).
+    pub vision: u16,
+    /// The world's command port.
+    pub commands: u16,
+    /// Referee multicast (group 224.5.23.2).
+    pub referee: u16,
+    /// The referee's placements.
+    pub placements: u16,
+    /// The masters' zenoh ports, blue then yellow.
+    pub masters: [u16; 2],
 }
 
 fn free_udp_port() -> Result<u16> {
@@ -62,8 +89,13 @@ fn free_tcp_port() -> Result<u16> {
     Ok(TcpListener::bind("127.0.0.1:0")?.local_addr()?.port())
 }
 
-impl Ports {
-    fn pick() -> Result<Self> {
+impl LaunchPorts {
+    /// Ports free on this host now.
+    ///
+    /// # Errors
+    ///
+    /// No socket could be bound.
+    pub fn pick() -> Result<Self> {
         Ok(Self {
             vision: free_udp_port()?,
             commands: free_udp_port()?,
@@ -73,9 +105,10 @@ impl Ports {
         })
     }
 
-    fn master(&self, team: Team) -> String {
+    /// Team `team`'s master's endpoint at `host`.
+    pub fn master(&self, team: Team, host: Ipv4Addr) -> String {
         let port = self.masters[usize::from(team == Team::Yellow)];
-        format!("tcp/127.0.0.1:{port}")
+        format!("tcp/{host}:{port}")
     }
 }
 
@@ -85,6 +118,8 @@ pub(crate) struct Started {
     pub name: String,
     pub child: Child,
     pub stopped: bool,
+    /// When it was started.
+    pub started: Instant,
     /// Which robot it plays, if any.
     pub robot: Option<(Team, u8)>,
 }
@@ -92,7 +127,7 @@ pub(crate) struct Started {
 /// The launcher's processes, all in one process group.
 pub(crate) struct Launcher<'a> {
     options: &'a LaunchOptions,
-    ports: Ports,
+    ports: LaunchPorts,
     group: Option<Pid>,
     pub processes: Vec<Started>,
     epoch_ms: u64,
@@ -101,8 +136,21 @@ pub(crate) struct Launcher<'a> {
 
 impl<'a> Launcher<'a> {
     /// The command of a process named `name`, its output in the work folder.
-    fn command(&self, name: &str, args: &[String]) -> Result<Command> {
-        let mut command = Command::new(&self.options.program);
+    fn command(&self, name: &str, args: &[String], on_robots_host: bool) -> Result<Command> {
+        let hosts = &self.options.hosts;
+        let prefix = if on_robots_host {
+            &hosts.robots
+        } else {
+            &hosts.world
+        };
+        let mut command = match prefix.split_first() {
+            Some((first, rest)) => {
+                let mut command = Command::new(first);
+                command.args(rest).arg(&self.options.program);
+                command
+            }
+            None => Command::new(&self.options.program),
+        };
         if let Some(config) = &self.options.config {
             command.arg("--config").arg(config);
         }
@@ -134,12 +182,15 @@ impl<'a> Launcher<'a> {
     }
 
     fn spawn(&mut self, name: String, args: Vec<String>, robot: Option<(Team, u8)>) -> Result<()> {
-        let child = self.command(&name, &args)?.spawn().map_err(|e| {
-            NetError::Io(std::io::Error::new(
-                e.kind(),
-                format!("cannot start {}: {e}", self.options.program.display()),
-            ))
-        })?;
+        let child = self
+            .command(&name, &args, robot.is_some())?
+            .spawn()
+            .map_err(|e| {
+                NetError::Io(std::io::Error::new(
+                    e.kind(),
+                    format!("cannot start {}: {e}", self.options.program.display()),
+                ))
+            })?;
         if self.group.is_none() {
             self.group = Some(Pid::from_raw(child.id() as i32));
         }
@@ -153,18 +204,27 @@ impl<'a> Launcher<'a> {
             name,
             child,
             stopped: false,
+            started: Instant::now(),
             robot,
         });
         Ok(())
     }
 
-    fn camera_args(&self) -> Vec<String> {
+    /// The world's host as a process reaches it.
+    fn world_host(&self, on_robots_host: bool) -> Ipv4Addr {
+        match self.options.hosts.world_for_robots {
+            Some(address) if on_robots_host => address,
+            _ => Ipv4Addr::LOCALHOST,
+        }
+    }
+
+    fn camera_args(&self, on_robots_host: bool) -> Vec<String> {
         let p = &self.ports;
         vec![
             "--vision".into(),
             format!("224.0.0.1:{}", p.vision),
             "--commands".into(),
-            format!("127.0.0.1:{}", p.commands),
+            format!("{}:{}", self.world_host(on_robots_host), p.commands),
             "--league".into(),
             self.options.league.clone(),
             "--team-size".into(),
@@ -194,7 +254,7 @@ impl<'a> Launcher<'a> {
             .into();
         args.extend(["--seed".into(), self.options.seed.to_string()]);
         args.extend(["--minutes".into(), self.minutes()]);
-        args.extend(self.camera_args());
+        args.extend(self.camera_args(false));
         args.extend(self.referee_args());
         self.spawn("world".into(), args, None)
     }
@@ -205,13 +265,13 @@ impl<'a> Launcher<'a> {
             .into();
         args.extend(["--color".into(), team.to_string()]);
         args.extend(["--minutes".into(), self.minutes()]);
-        args.extend(self.camera_args());
+        args.extend(self.camera_args(false));
         args.extend(self.referee_args());
         self.spawn(format!("{team}/simple"), args, None)
     }
 
-    fn agent_args(&self, team: Team, name: &str) -> Vec<String> {
-        let mut args = self.camera_args();
+    fn agent_args(&self, team: Team, name: &str, on_robots_host: bool) -> Vec<String> {
+        let mut args = self.camera_args(on_robots_host);
         args.extend([
             "--team".into(),
             team.to_string(),
@@ -244,14 +304,17 @@ impl<'a> Launcher<'a> {
             }
             let mut args: Vec<String> = vec!["agent".into(), "robot".into()];
             args.extend(["--id".into(), number.to_string()]);
-            args.extend(["--connect".into(), self.ports.master(team)]);
+            args.extend([
+                "--connect".into(),
+                self.ports.master(team, self.world_host(true)),
+            ]);
             if let Some(only) = only {
                 args.extend(["--only".into(), (*only).to_owned()]);
             }
             if candidate {
                 args.push("--candidate".into());
             }
-            args.extend(self.agent_args(team, &name));
+            args.extend(self.agent_args(team, &name, true));
             self.spawn(name, args, Some((team, number)))?;
         }
         Ok(())
@@ -264,8 +327,11 @@ impl<'a> Launcher<'a> {
             name = format!("{name}#{}", self.restarts);
         }
         let mut args: Vec<String> = vec!["agent".into(), "master".into()];
-        args.extend(["--listen".into(), self.ports.master(team)]);
-        args.extend(self.agent_args(team, &name));
+        args.extend([
+            "--listen".into(),
+            self.ports.master(team, Ipv4Addr::LOCALHOST),
+        ]);
+        args.extend(self.agent_args(team, &name, false));
         self.spawn(name, args, None)
     }
 
@@ -329,6 +395,32 @@ impl<'a> Launcher<'a> {
         None
     }
 
+    /// Memory and CPU of every process still running, from /proc.
+    fn usage(&mut self) -> Vec<ProcessUsage> {
+        let ticks = nix::unistd::sysconf(nix::unistd::SysconfVar::CLK_TCK)
+            .ok()
+            .flatten()
+            .map_or(100.0, |t| t as f64);
+        let mut out = Vec::new();
+        for p in &mut self.processes {
+            if p.child.try_wait().ok().flatten().is_some() {
+                continue;
+            }
+            let pid = p.child.id();
+            let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+            let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
+            let Some(usage) = proc_usage(&status, &stat, ticks, p.started.elapsed()) else {
+                continue;
+            };
+            out.push(ProcessUsage {
+                process: p.name.clone(),
+                peak_rss_mib: usage.0,
+                cpu_percent: usage.1,
+            });
+        }
+        out
+    }
+
     /// SIGINT to every process (stopped ones continued first), then SIGKILL to what is
     /// left after `grace`; the number of processes of the group still there after that.
     fn stop_all(&mut self, grace: Duration) -> usize {
@@ -380,7 +472,10 @@ pub fn launch(options: &LaunchOptions, stop: &AtomicBool) -> Result<LaunchReport
         .map_or(0, |d| d.as_millis() as u64);
     let mut launcher = Launcher {
         options,
-        ports: Ports::pick()?,
+        ports: match options.ports {
+            Some(ports) => ports,
+            None => LaunchPorts::pick()?,
+        },
         group: None,
         processes: Vec::new(),
         epoch_ms,
@@ -400,7 +495,10 @@ pub fn launch(options: &LaunchOptions, stop: &AtomicBool) -> Result<LaunchReport
         }
     }
     let started = Instant::now();
-    let mut timeline = Timeline::default();
+    let mut timeline = Timeline {
+        started_ms: unix_ms(SystemTime::now()),
+        faults: Vec::new(),
+    };
     let mut faults = options.faults.clone();
     faults.sort_by(|a, b| a.at_s.total_cmp(&b.at_s));
     let mut next = 0;
@@ -422,13 +520,49 @@ pub fn launch(options: &LaunchOptions, stop: &AtomicBool) -> Result<LaunchReport
         }
         std::thread::sleep(Duration::from_millis(2));
     }
+    let usage = launcher.usage();
     let processes_left = launcher.stop_all(Duration::from_secs(5));
     let world_output = std::fs::read_to_string(launcher.output_file("world", "out"))?;
-    build_report(
-        options,
-        &timeline,
-        &world_output,
+    let ending = Ending {
         processes_left,
+        usage,
         interrupted,
-    )
+    };
+    build_report(options, &timeline, &world_output, ending)
+}
+
+/// Peak resident MiB (VmHWM of /proc/PID/status) and CPU percent of one core (utime and
+/// stime of /proc/PID/stat, in `ticks` a second, over `alive`).
+fn proc_usage(status: &str, stat: &str, ticks: f64, alive: Duration) -> Option<(f64, f64)> {
+    let kib: f64 = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    // The fields after the command's closing parenthesis; utime and stime are 14th and 15th.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    let cpu = (utime + stime) / ticks / alive.as_secs_f64().max(1e-3) * 100.0;
+    Some((kib / 1024.0, cpu))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn usage_is_read_from_proc_of_this_process() {
+        let pid = std::process::id();
+        let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+        let (mib, cpu) = proc_usage(&status, &stat, 100.0, Duration::from_secs(3600)).unwrap();
+        assert!(mib > 1.0 && mib < 10_000.0, "{mib}");
+        assert!((0.0..100.0).contains(&cpu), "{cpu}");
+        assert_eq!(proc_usage("", &stat, 100.0, Duration::from_secs(1)), None);
+    }
 }

@@ -1,0 +1,186 @@
+//! The team across a real network: the world and the master on one host, the robots on
+//! another (network namespaces joined by a veth pair), with 20 ms of delay each way (a
+//! relay), 10% packet loss (iptables' `statistic` match) and a link cut for 2 s. These
+//! need root; under `CI=true` they fail rather than skip without namespaces.
+
+mod hosts;
+mod relay;
+
+use std::path::Path;
+use std::sync::Mutex;
+use std::time::{Duration, SystemTime};
+
+use hosts::{FIELD_ADDR, TwoHosts, two_hosts_or_skip};
+use hymas_net::launch::{
+    Fault, FaultKind, Hosts, LaunchOptions, LaunchPorts, LaunchReport, launch,
+};
+use hymas_sim::Team;
+use hymas_team::TeamKind;
+use relay::Relay;
+
+/// One launch at a time: each is a dozen processes on two cores.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+const DELAY: Duration = Duration::from_millis(20);
+
+fn unix_ms() -> f64 {
+    SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64() * 1000.0)
+}
+
+fn fault(kind: FaultKind, robot: u8, at_s: f64) -> Fault {
+    Fault {
+        kind,
+        team: Team::Blue,
+        robot: Some(robot),
+        at_s,
+    }
+}
+
+/// A 3-a-side launch, hymas blue across the link, the simple team on the field's host.
+fn options(
+    hosts: &TwoHosts,
+    dir: &Path,
+    seconds: f64,
+    faults: Vec<Fault>,
+    ports: LaunchPorts,
+) -> LaunchOptions {
+    LaunchOptions {
+        program: env!("CARGO_BIN_EXE_hymas").into(),
+        config: None,
+        league: "small".into(),
+        team_size: 3,
+        seconds,
+        seed: 1,
+        blue: TeamKind::Hymas,
+        yellow: TeamKind::Simple,
+        split: false,
+        faults,
+        workdir: dir.to_path_buf(),
+        hosts: Hosts {
+            world: TwoHosts::exec_in(&hosts.field),
+            robots: TwoHosts::exec_in(&hosts.robots),
+            world_for_robots: Some(FIELD_ADDR),
+        },
+        ports: Some(ports),
+    }
+}
+
+/// Every process that was not faulted ran to the end and wrote its report.
+fn assert_alive_to_the_end(dir: &Path, names: &[&str]) {
+    for name in names {
+        let out = std::fs::read_to_string(dir.join(format!("{name}.out"))).unwrap_or_default();
+        let err = std::fs::read_to_string(dir.join(format!("{name}.err"))).unwrap_or_default();
+        let report: serde_json::Value = serde_json::from_str(&out)
+            .unwrap_or_else(|e| panic!("{name} left no report ({e}): {out}{err}"));
+        assert!(report.is_object(), "{name}: {out}");
+    }
+}
+
+fn print(what: &str, report: &LaunchReport) {
+    let json = serde_json::to_string_pretty(report).unwrap_or_default();
+    eprintln!("{what}: {json}");
+}
+
+#[test]
+fn with_delay_and_loss_every_process_lives_and_faults_are_still_seen() {
+    let _one = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let Some(hosts) = two_hosts_or_skip("loss") else {
+        return;
+    };
+    hosts.lose(0.10).unwrap();
+    let ports = LaunchPorts::pick().unwrap();
+    let _relay = Relay::start(&hosts, &ports, DELAY).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let faults = vec![
+        fault(FaultKind::Kill, 1, 10.0),
+        fault(FaultKind::Stop, 2, 18.0),
+    ];
+    let seconds = 30.0;
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let report = launch(&options(&hosts, dir.path(), seconds, faults, ports), &stop).unwrap();
+    print("20 ms delay, 10% loss", &report);
+    let trips = report.round_trip_ms;
+    // Each way through the relay: at least twice its delay.
+    assert!(trips.samples > 50, "{trips:?}");
+    assert!(trips.p50.unwrap() >= 2.0 * 20.0, "{trips:?}");
+    let kill = &report.kills[0];
+    let detect = kill.detect_ms.unwrap_or_else(|| panic!("{kill:?}"));
+    assert!(detect < 500.0, "{kill:?}");
+    let hung = report.stops[0]
+        .detect_ms
+        .unwrap_or_else(|| panic!("{:?}", report.stops));
+    assert!((450.0..=1000.0).contains(&hung), "{:?}", report.stops);
+    assert_eq!(report.processes_left, 0);
+    assert_alive_to_the_end(
+        dir.path(),
+        &["world", "blue-master", "blue-r0", "yellow-simple"],
+    );
+    // A robot lost for a late heartbeat, alive all along, is taken back.
+    for loss in report
+        .losses
+        .iter()
+        .filter(|l| l.reason.starts_with("no heartbeat"))
+    {
+        if loss.robot != "blue:2" {
+            assert!(loss.back_after_ms.is_some(), "{loss:?}");
+        }
+    }
+    let per_minute = report.false_losses as f64 * 60.0 / report.seconds;
+    eprintln!("false losses per minute: {per_minute:.1}");
+}
+
+#[test]
+fn after_a_link_cut_of_2_s_the_robots_rejoin_within_5_s() {
+    let _one = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let Some(hosts) = two_hosts_or_skip("cut") else {
+        return;
+    };
+    let ports = LaunchPorts::pick().unwrap();
+    let _relay = Relay::start(&hosts, &ports, DELAY).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let options = options(&hosts, dir.path(), 16.0, Vec::new(), ports);
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let (report, cut_ms, restored_ms) = std::thread::scope(|s| {
+        let playing = s.spawn(|| launch(&options, &stop));
+        std::thread::sleep(Duration::from_secs(6));
+        hosts.cut(true).unwrap();
+        let cut_ms = unix_ms();
+        std::thread::sleep(Duration::from_secs(2));
+        hosts.cut(false).unwrap();
+        let restored_ms = unix_ms();
+        (playing.join().unwrap().unwrap(), cut_ms, restored_ms)
+    });
+    print("link cut for 2 s", &report);
+    for robot in 0..3 {
+        let name = format!("blue:{robot}");
+        let loss = report
+            .losses
+            .iter()
+            .find(|l| l.robot == name)
+            .unwrap_or_else(|| panic!("{name} was never lost: {:?}", report.losses));
+        let lost_ms = report.started_unix_ms + loss.at_s * 1000.0;
+        assert!(lost_ms >= cut_ms, "{loss:?} before the cut");
+        let back_ms = lost_ms + loss.back_after_ms.unwrap_or_else(|| panic!("{loss:?}"));
+        assert!(
+            back_ms >= restored_ms - 20.0,
+            "{loss:?} back before the link was"
+        );
+        let rejoin = back_ms - restored_ms;
+        eprintln!(
+            "{name}: lost {:.0} ms into the cut, back {rejoin:.0} ms after the link",
+            lost_ms - cut_ms
+        );
+        assert!(rejoin < 5000.0, "{loss:?}");
+    }
+    assert_eq!(report.processes_left, 0);
+    assert_alive_to_the_end(
+        dir.path(),
+        &["world", "blue-master", "blue-r0", "blue-r1", "blue-r2"],
+    );
+}
