@@ -224,6 +224,59 @@ fn ping_robots(
     }
 }
 
+/// The process's own world model and game view, fed by the camera.
+fn feed_of(options: &ProcessOptions) -> Result<FrameFeed> {
+    let defends = match options.colour {
+        Team::Blue => Side::Left,
+        Team::Yellow => Side::Right,
+    };
+    Ok(FrameFeed::new(
+        &options.sim,
+        &options.team,
+        &options.setup,
+        options.colour,
+        defends,
+    )?)
+}
+
+/// The master's round trips to the robots, measured on a thread of their own.
+struct Pinger {
+    samples: Arc<Mutex<Vec<f64>>>,
+    stop: Arc<AtomicBool>,
+    thread: std::thread::JoinHandle<()>,
+}
+
+impl Pinger {
+    fn start(session: &zenoh::Session, team: &str, team_size: usize) -> Self {
+        let samples = Arc::new(Mutex::new(Vec::new()));
+        let stop = Arc::new(AtomicBool::new(false));
+        let robots = (0..team_size.min(usize::from(u8::MAX)) as u8).collect();
+        let (session, team) = (session.clone(), team.to_owned());
+        let (into, until) = (Arc::clone(&samples), Arc::clone(&stop));
+        let thread = std::thread::spawn(move || ping_robots(session, team, robots, into, until));
+        Self {
+            samples,
+            stop,
+            thread,
+        }
+    }
+
+    /// The round trips (ms) since the last call.
+    fn take(&self) -> Vec<f64> {
+        std::mem::take(
+            &mut *self
+                .samples
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner),
+        )
+    }
+
+    fn stop(self) {
+        self.stop.store(true, Ordering::SeqCst);
+        let _ = self.thread.join();
+    }
+}
+
 /// Runs one team process until `stop` is set or `options.seconds` pass.
 ///
 /// # Errors
@@ -237,17 +290,7 @@ pub fn run_process(
 ) -> Result<ProcessReport> {
     let team = options.team_name.as_str();
     let name = process_name(team, which);
-    let defends = match options.colour {
-        Team::Blue => Side::Left,
-        Team::Yellow => Side::Right,
-    };
-    let feed = FrameFeed::new(
-        &options.sim,
-        &options.team,
-        &options.setup,
-        options.colour,
-        defends,
-    )?;
+    let feed = feed_of(options)?;
     let dt = feed.control_dt();
     let agents = build_agents(options, &feed, which)?;
     let ids: Vec<AgentId> = agents.iter().map(|a| a.id()).collect();
@@ -268,64 +311,36 @@ pub fn run_process(
         process: name.clone(),
         pid: std::process::id(),
     })?;
-    let samples = Arc::new(Mutex::new(Vec::new()));
-    let pinging = Arc::new(AtomicBool::new(false));
-    let pinger = (which == AgentProcess::Master).then(|| {
-        let robots = (0..options.setup.team_size as u8).collect();
-        let (session, team, samples, stop) = (
-            session.clone(),
-            team.to_owned(),
-            Arc::clone(&samples),
-            Arc::clone(&pinging),
-        );
-        std::thread::spawn(move || ping_robots(session, team, robots, samples, stop))
-    });
-    let mut written = vec![0usize; ids.len()];
+    let pinger = (which == AgentProcess::Master)
+        .then(|| Pinger::start(&session, team, options.setup.team_size));
+    let mut journal = Journal {
+        log,
+        team,
+        process: &name,
+        ids: &ids,
+        written: vec![0; ids.len()],
+        epoch_ms: unix_ms(epoch),
+        dt,
+    };
     let mut last_stats = Instant::now();
-    let epoch_ms = unix_ms(epoch);
     loop {
         let done = stop.load(Ordering::SeqCst)
             || options
                 .seconds
                 .is_some_and(|s| started.elapsed().as_secs_f64() >= s);
-        for (k, &id) in ids.iter().enumerate() {
-            let decisions = runtime.decisions(id);
-            for (cycle, text) in decisions.iter().skip(written[k]) {
-                log.write(&Event::Decision {
-                    t_ms: epoch_ms + *cycle as f64 * dt * 1000.0,
-                    agent: agent_name(team, id),
-                    cycle: *cycle,
-                    text: text.clone(),
-                })?;
-            }
-            written[k] = decisions.len();
-        }
+        journal.decisions(&runtime)?;
         if done || last_stats.elapsed() >= Duration::from_secs(1) {
             last_stats = Instant::now();
-            let round_trips = std::mem::take(
-                &mut *samples
-                    .lock()
-                    .unwrap_or_else(std::sync::PoisonError::into_inner),
-            );
-            let (cycles, misses) = split_stats(team, &runtime.stats());
-            let frames = runtime.with_world(Camera::frames);
-            log.write(&Event::Stats {
-                t_ms: unix_ms(SystemTime::now()),
-                process: name.clone(),
-                deadline_misses: misses,
-                cycles,
-                round_trips_ms: round_trips,
-                frames,
-            })?;
+            let round_trips = pinger.as_ref().map(Pinger::take).unwrap_or_default();
+            journal.stats(&runtime, round_trips)?;
         }
         if done {
             break;
         }
         std::thread::sleep(Duration::from_millis(20));
     }
-    pinging.store(true, Ordering::SeqCst);
     if let Some(pinger) = pinger {
-        let _ = pinger.join();
+        pinger.stop();
     }
     let frames = runtime.with_world(Camera::frames);
     let stats = runtime.stop();
@@ -338,6 +353,51 @@ pub fn run_process(
         frames,
         transport: counts.snapshot(),
     })
+}
+
+/// What a process writes to its events file as it runs.
+struct Journal<'a> {
+    log: EventLog,
+    team: &'a str,
+    process: &'a str,
+    ids: &'a [AgentId],
+    /// Decisions of each agent written so far.
+    written: Vec<usize>,
+    epoch_ms: f64,
+    dt: f64,
+}
+
+impl Journal<'_> {
+    /// The decisions taken since the last call, each at its cycle's time.
+    fn decisions(&mut self, runtime: &RealTime<Camera>) -> Result<()> {
+        for (k, &id) in self.ids.iter().enumerate() {
+            let decisions = runtime.decisions(id);
+            for (cycle, text) in decisions.iter().skip(self.written[k]) {
+                self.log.write(&Event::Decision {
+                    t_ms: self.epoch_ms + *cycle as f64 * self.dt * 1000.0,
+                    agent: agent_name(self.team, id),
+                    cycle: *cycle,
+                    text: text.clone(),
+                })?;
+            }
+            self.written[k] = decisions.len();
+        }
+        Ok(())
+    }
+
+    /// The counts so far and the round trips measured since the last.
+    fn stats(&mut self, runtime: &RealTime<Camera>, round_trips_ms: Vec<f64>) -> Result<()> {
+        let (cycles, deadline_misses) = split_stats(self.team, &runtime.stats());
+        self.log.write(&Event::Stats {
+            t_ms: unix_ms(SystemTime::now()),
+            process: self.process.to_owned(),
+            deadline_misses,
+            cycles,
+            round_trips_ms,
+            frames: runtime.with_world(Camera::frames),
+        })?;
+        Ok(())
+    }
 }
 
 type PerAgent = BTreeMap<String, u64>;
