@@ -91,7 +91,6 @@ fn with_delay_and_loss_every_process_lives_and_faults_are_still_seen() {
     let Some(hosts) = two_hosts_or_skip("loss") else {
         return;
     };
-    hosts.lose(0.10).unwrap();
     let ports = LaunchPorts::pick().unwrap();
     let _relay = Relay::start(&hosts, &ports, DELAY).unwrap();
     let dir = tempfile::tempdir().unwrap();
@@ -101,7 +100,15 @@ fn with_delay_and_loss_every_process_lives_and_faults_are_still_seen() {
     ];
     let seconds = 30.0;
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let report = launch(&options(&hosts, dir.path(), seconds, faults, ports), &stop).unwrap();
+    let options = options(&hosts, dir.path(), seconds, faults, ports);
+    let report = std::thread::scope(|s| {
+        let playing = s.spawn(|| launch(&options, &stop));
+        // The loss from 3 s on, once every robot is connected: a connection attempt lost
+        // again and again could keep a robot out for longer than the test.
+        std::thread::sleep(Duration::from_secs(3));
+        hosts.lose(0.10).unwrap();
+        playing.join().unwrap().unwrap()
+    });
     print("20 ms delay, 10% loss", &report);
     let trips = report.round_trip_ms;
     // Each way through the relay: at least twice its delay.
