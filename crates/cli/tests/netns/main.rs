@@ -120,7 +120,9 @@ fn with_delay_and_loss_every_process_lives_and_faults_are_still_seen() {
     let hung = report.stops[0]
         .detect_ms
         .unwrap_or_else(|| panic!("{:?}", report.stops));
-    assert!((450.0..=1000.0).contains(&hung), "{:?}", report.stops);
+    // Not before the timeout; later by the retransmission of heartbeats sent before the
+    // hang, which the master hears late.
+    assert!((450.0..=1500.0).contains(&hung), "{:?}", report.stops);
     assert_eq!(report.processes_left, 0);
     assert_alive_to_the_end(
         dir.path(),

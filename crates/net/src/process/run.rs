@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant, SystemTime};
 
-use hymas_agents::{Agent, AgentId, AgentKind, MasterConfig, RealTime, RobotId};
+use hymas_agents::{Agent, AgentId, AgentKind, RealTime, RobotId};
 use hymas_sim::{Side, SimConfig, Team};
 use hymas_team::{
     FrameFeed, MatchSetup, ShotDecision, TeamConfig, agent_id, master_agent, robot_agents,
@@ -121,15 +121,7 @@ fn build_agents(
     let types = feed.robot_types()?;
     match which {
         AgentProcess::Master => {
-            let config = MasterConfig {
-                switching_bonus: if options.setup.hysteresis {
-                    options.team.switching_bonus
-                } else {
-                    0.0
-                },
-                max_team: options.team.max_team_for(&options.setup, options.colour),
-                ..MasterConfig::default()
-            };
+            let config = options.team.master_config(&options.setup, options.colour);
             Ok(vec![Box::new(master_agent(&types, config, feed.view())?)])
         }
         AgentProcess::Robot {

@@ -5,9 +5,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use hymas_agents::{
-    AgentId, AgentRecord, InProcess, LinkFaults, Lockstep, MasterConfig, Percept, WheelSpeeds,
-};
+use hymas_agents::{AgentId, AgentRecord, InProcess, LinkFaults, Lockstep, Percept, WheelSpeeds};
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::convert::{agent_id, player_id};
@@ -118,15 +116,7 @@ impl HymasSide {
             let robot_type = world.robot_type(PlayerId::new(self.team, k as u8))?;
             members.push((k as u8, robot_type.clone()));
         }
-        let config = MasterConfig {
-            switching_bonus: if setup.hysteresis {
-                team.switching_bonus
-            } else {
-                0.0
-            },
-            max_team: team.max_team_for(setup, self.team),
-            ..MasterConfig::default()
-        };
+        let config = team.master_config(setup, self.team);
         let master = master_agent(&members, config, &self.view)?;
         self.runtime.add(Box::new(master))?;
         Ok(())

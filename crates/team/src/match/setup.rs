@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::str::FromStr;
 
+use hymas_agents::MasterConfig;
 use hymas_sim::{League, MAX_TEAM_SIZE, RobotType};
 use serde::{Deserialize, Serialize};
 
@@ -53,6 +54,9 @@ pub struct TeamConfig {
     pub join_type: String,
     /// The assigner's switching bonus (hysteresis), in benefit units.
     pub switching_bonus: f64,
+    /// Seconds without a heartbeat before the master marks a robot lost (a hung robot; a
+    /// robot whose process dies is lost at once over a network). Raise it on a lossy link.
+    pub heartbeat_timeout: f64,
     /// The most robots a hymas team admits, 1 to 11. Left out, a team admits its starting
     /// size plus its scheduled joins (at most 11).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -93,6 +97,7 @@ impl Default for TeamConfig {
                 .to_vec(),
             join_type: "standard".to_owned(),
             switching_bonus: 1.0,
+            heartbeat_timeout: MasterConfig::default().heartbeat_timeout,
             max_team: None,
             batteries: true,
             filter: FilterConfig::default(),
@@ -115,6 +120,20 @@ impl TeamConfig {
         })
     }
 
+    /// The master's parameters for `team`'s side in `setup`.
+    pub fn master_config(&self, setup: &MatchSetup, team: hymas_sim::Team) -> MasterConfig {
+        MasterConfig {
+            switching_bonus: if setup.hysteresis {
+                self.switching_bonus
+            } else {
+                0.0
+            },
+            heartbeat_timeout: self.heartbeat_timeout,
+            max_team: self.max_team_for(setup, team),
+            ..MasterConfig::default()
+        }
+    }
+
     /// Checks the ranges.
     pub fn validate(&self) -> Result<()> {
         if self.lineup.is_empty() {
@@ -126,6 +145,13 @@ impl TeamConfig {
             return Err(parameter(
                 "team.switching_bonus",
                 format!("must be a number from 0 to {MAX_SWITCHING_BONUS:e}"),
+            ));
+        }
+        if !(self.heartbeat_timeout.is_finite() && (0.05..=60.0).contains(&self.heartbeat_timeout))
+        {
+            return Err(parameter(
+                "team.heartbeat_timeout",
+                "must be 0.05 to 60 seconds",
             ));
         }
         if self
