@@ -299,7 +299,14 @@ fn settings_at_the_edges_are_taken_or_refused_naming_what_is_wrong() {
     );
     let timeout = dir.join("timeout.toml");
     std::fs::write(&timeout, "[team]\nheartbeat_timeout = 0\n").unwrap();
-    let error = refused(&["--config", arg(&timeout), "agent", "master", "--team", "blue"]);
+    let error = refused(&[
+        "--config",
+        arg(&timeout),
+        "agent",
+        "master",
+        "--team",
+        "blue",
+    ]);
     assert!(
         error.contains("timeout.toml") && error.contains("team.heartbeat_timeout"),
         "{error}"

@@ -8,7 +8,6 @@ use serde::Serialize;
 
 use crate::error::Result;
 use crate::launch::faults::{Fault, FaultKind};
-use crate::launch::spawn::LaunchOptions;
 use crate::process::{Event, EventLog};
 
 /// The faults as injected: each with the wall clock (Unix ms) at which it was.
@@ -313,18 +312,23 @@ fn counts(events: &[(String, Vec<Event>)]) -> (BTreeMap<String, u64>, Vec<f64>) 
 
 /// How the processes ended.
 pub(crate) struct Ending {
+    /// Where the processes' events files are.
+    pub workdir: std::path::PathBuf,
+    /// Robots a side at the start.
+    pub team_size: usize,
     pub processes_left: usize,
     pub usage: Vec<ProcessUsage>,
     pub interrupted: bool,
 }
 
 pub(crate) fn build_report(
-    options: &LaunchOptions,
     timeline: &Timeline,
     world_output: &str,
     ending: Ending,
 ) -> Result<LaunchReport> {
     let Ending {
+        workdir,
+        team_size,
         processes_left,
         usage,
         interrupted,
@@ -334,7 +338,7 @@ pub(crate) fn build_report(
             "the world's report is not JSON ({e}): {world_output:?}"
         ))
     })?;
-    let events = read_events(&options.workdir)?;
+    let events = read_events(&workdir)?;
     let mut report = LaunchReport {
         score: Score {
             blue: world["goals_blue"].as_u64().unwrap_or_default(),
@@ -374,7 +378,7 @@ pub(crate) fn build_report(
                 FaultKind::Restart => down -= 1,
                 FaultKind::KillMaster => {}
                 FaultKind::RestartMaster => {
-                    let alive = options.team_size.saturating_sub(down.max(0) as usize);
+                    let alive = team_size.saturating_sub(down.max(0) as usize);
                     report
                         .master_restart
                         .push(master_restart(&said, fault, *at_ms, alive));

@@ -524,11 +524,13 @@ pub fn launch(options: &LaunchOptions, stop: &AtomicBool) -> Result<LaunchReport
     let processes_left = launcher.stop_all(Duration::from_secs(5));
     let world_output = std::fs::read_to_string(launcher.output_file("world", "out"))?;
     let ending = Ending {
+        workdir: options.workdir.clone(),
+        team_size: options.team_size,
         processes_left,
         usage,
         interrupted,
     };
-    build_report(options, &timeline, &world_output, ending)
+    build_report(&timeline, &world_output, ending)
 }
 
 /// Peak resident MiB (VmHWM of /proc/PID/status) and CPU percent of one core (utime and
