@@ -29,6 +29,7 @@ pub enum BenchCommand {
     Serve(crate::bench_serve::ServeBenchArgs),
     /// A robot process of a launched 5v5 match killed (or hung) round after round: how
     /// soon its master marks it lost and hands its role on, p50 and p99.
+    #[cfg(feature = "net")]
     Kill(crate::bench_kill::KillBenchArgs),
 }
 
@@ -179,6 +180,8 @@ struct SimBenchReport {
     ratio_to_rapier_3v3: f64,
 }
 
+// The configuration's path is for the processes `bench kill` starts.
+#[cfg_attr(not(feature = "net"), allow(unused_variables))]
 pub fn run(
     command: BenchCommand,
     config_path: Option<&std::path::Path>,
@@ -189,6 +192,7 @@ pub fn run(
         BenchCommand::Shoot(args) => shoot_bench(args, config),
         BenchCommand::Match(args) => match_bench(args, config),
         BenchCommand::Serve(args) => crate::bench_serve::run(&args, config),
+        #[cfg(feature = "net")]
         BenchCommand::Kill(args) => crate::bench_kill::run(&args, config_path),
     }
 }

@@ -5,12 +5,15 @@
 //! inputs (the `--config` TOML, the CSV files of `hymas rbf`) can be fuzzed and tested from
 //! other crates: [`config::Config::parse`] and [`read_columns_from`].
 
+#[cfg(feature = "net")]
 mod agent_cmd;
 mod bench_cmd;
+#[cfg(feature = "net")]
 mod bench_kill;
 mod bench_serve;
 pub mod config;
 mod interrupt;
+#[cfg(feature = "net")]
 mod launch_cmd;
 mod league_args;
 mod match_cmd;
@@ -78,8 +81,10 @@ enum Command {
     Play(play_cmd::PlayArgs),
     /// One process of a team whose agents talk over zenoh: the master, or a robot's agents.
     #[command(subcommand)]
+    #[cfg(feature = "net")]
     Agent(agent_cmd::AgentCommand),
     /// A match with every agent in a process of its own, with faults on schedule.
+    #[cfg(feature = "net")]
     Launch(launch_cmd::LaunchArgs),
 }
 
@@ -115,7 +120,9 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Serve(args) => serve_cmd::run(args, &config),
         Command::Match(args) => match_cmd::run(args, &config),
         Command::Play(args) => play_cmd::run(&args, &config),
+        #[cfg(feature = "net")]
         Command::Agent(command) => agent_cmd::run(command, &config),
+        #[cfg(feature = "net")]
         Command::Launch(args) => launch_cmd::run(&args, cli.config.as_deref(), &config),
     }
 }

@@ -2,6 +2,8 @@
 //! deaths (SIGKILL), a hung robot (SIGSTOP) and a master killed and restarted; every
 //! process gone at the end, also when the launcher itself is killed.
 
+#![cfg(feature = "net")]
+
 mod support;
 
 use std::path::Path;

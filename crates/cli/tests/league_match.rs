@@ -222,3 +222,98 @@ fn record_writes_every_step_as_a_replay_and_refuses_another_kind_of_file() {
     assert_eq!(std::fs::read_to_string(&notes).unwrap(), "keep me");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// What an external referee sends: blue robot 0 at (-0.5, 0.3) facing 90 degrees, the
+/// ball rolling into yellow's goal (positive x) at 1.5 m/s.
+fn external_placement() -> hymas_league::fira::Packet {
+    use hymas_league::fira::{BallReplacement, Packet, Replacement, Robot, RobotReplacement};
+    Packet {
+        cmd: None,
+        replace: Some(Replacement {
+            // Off the centre line, past a goalkeeper standing there.
+            ball: Some(BallReplacement {
+                x: 0.5,
+                y: 0.12,
+                vx: 1.5,
+                vy: 0.0,
+            }),
+            robots: vec![RobotReplacement {
+                position: Some(Robot {
+                    robot_id: 0,
+                    x: -0.5,
+                    y: 0.3,
+                    orientation: 90.0,
+                    ..Robot::default()
+                }),
+                yellowteam: false,
+                turnon: true,
+            }],
+        }),
+    }
+}
+
+#[test]
+fn with_an_external_referee_the_server_takes_its_placements_and_only_counts_goals() {
+    use hymas_league::{decode_environment, encode, listen};
+    use std::net::{Ipv4Addr, SocketAddrV4};
+
+    let base = 33_300;
+    let group = |port| SocketAddrV4::new(Ipv4Addr::new(224, 0, 0, 1), port);
+    let vision = listen(group(base), Ipv4Addr::LOCALHOST).unwrap();
+    vision
+        .set_read_timeout(Some(Duration::from_millis(200)))
+        .unwrap();
+    let referee_group = SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), base + 2);
+    let referee = listen(referee_group, Ipv4Addr::LOCALHOST).unwrap();
+    referee.set_nonblocking(true).unwrap();
+    let serve = [
+        "sim",
+        "serve",
+        "--mode",
+        "realtime",
+        "--minutes",
+        "0.1",
+        "--json",
+        "--referee",
+        "external",
+    ];
+    let server = spawn(&serve, base);
+    std::thread::sleep(Duration::from_millis(500));
+    let placement = external_placement();
+    let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    socket
+        .send_to(&encode(&placement).unwrap(), ("127.0.0.1", base + 1))
+        .unwrap();
+    let mut placed = None;
+    let mut buffer = vec![0; 65_536];
+    let started = Instant::now();
+    while placed.is_none() && started.elapsed() < Duration::from_secs(3) {
+        let Ok(n) = vision.recv(&mut buffer) else {
+            continue;
+        };
+        let Ok(env) = decode_environment(&buffer[..n]) else {
+            continue;
+        };
+        let frame = env.frame.unwrap_or_default();
+        placed = frame
+            .robots_blue
+            .iter()
+            .find(|r| r.robot_id == 0 && (r.x + 0.5).abs() < 0.02 && (r.y - 0.3).abs() < 0.02)
+            .cloned();
+    }
+    let placed = placed.expect("robot 0 never seen where the placement put it");
+    assert!(
+        (placed.orientation - 90f64.to_radians()).abs() < 0.05,
+        "{placed:?}"
+    );
+    let server = report(server, Duration::from_secs(60));
+    assert_eq!(server["goals_blue"], 1, "{server}");
+    let calls = &server["referee"];
+    assert_eq!(calls["kickoffs"], 0, "{server}");
+    assert_eq!(calls["goals_announced"], 0, "{server}");
+    // Not one referee command from the server: the set pieces are the other program's.
+    assert!(
+        referee.recv(&mut buffer).is_err(),
+        "the server spoke as a referee"
+    );
+}

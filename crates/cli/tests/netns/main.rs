@@ -3,6 +3,8 @@
 //! relay), 10% packet loss (iptables' `statistic` match) and a link cut for 2 s. These
 //! need root; under `CI=true` they fail rather than skip without namespaces.
 
+#![cfg(feature = "net")]
+
 mod hosts;
 mod relay;
 
