@@ -8,12 +8,14 @@ mod common;
 use std::sync::{Arc, Mutex};
 
 use common::*;
-use hymas_agents::{AgentId, Delivery, InProcess, Presence, RobotId, SharedEnvelope, Transport};
+use hymas_agents::{
+    AgentId, Delivery, InProcess, Lockstep, Presence, RobotId, SharedEnvelope, Transport,
+};
 
 /// An in-process link on which the test announces presence changes to every agent.
 struct Announcing {
     link: InProcess,
-    pending: Arc<Mutex<Vec<(AgentId, Presence)>>>,
+    pending: Pending,
 }
 
 impl Transport for Announcing {
@@ -32,6 +34,9 @@ impl Transport for Announcing {
     }
 }
 
+/// Presence changes waiting for their agents' next cycle.
+type Pending = Arc<Mutex<Vec<(AgentId, Presence)>>>;
+
 /// Announces `change` to each of `agents` at their next cycle.
 fn announce(pending: &Mutex<Vec<(AgentId, Presence)>>, agents: &[AgentId], change: Presence) {
     let mut pending = pending.lock().unwrap();
@@ -40,8 +45,9 @@ fn announce(pending: &Mutex<Vec<(AgentId, Presence)>>, agents: &[AgentId], chang
 
 const THREE: [&str; 3] = ["keeper", "striker", "support"];
 
-#[test]
-fn a_vanished_robot_is_lost_and_replaced_in_the_next_master_cycle() {
+/// A team of three on an announcing transport after its first second, and the queue of
+/// presence changes to announce.
+fn three_announcing() -> (Lockstep<hymas_agents::toy::ToyWorld>, Pending) {
     let (world, agents) = team(&THREE);
     let pending = Arc::new(Mutex::new(Vec::new()));
     let transport = Announcing {
@@ -50,6 +56,12 @@ fn a_vanished_robot_is_lost_and_replaced_in_the_next_master_cycle() {
     };
     let mut rt = lockstep(world, agents, Box::new(transport), 1);
     rt.run(60, |_| {});
+    (rt, pending)
+}
+
+#[test]
+fn a_vanished_robot_is_lost_and_replaced_in_the_next_master_cycle() {
+    let (mut rt, pending) = three_announcing();
     let keeper = holder(rt.step(), "keeper").expect("someone keeps goal");
     // Its process "dies": the agents stop, and the network says so.
     rt.kill_robot(keeper);
@@ -88,14 +100,7 @@ fn a_vanished_robot_is_lost_and_replaced_in_the_next_master_cycle() {
 
 #[test]
 fn robots_note_a_vanished_master_and_keep_their_roles() {
-    let (world, agents) = team(&THREE);
-    let pending = Arc::new(Mutex::new(Vec::new()));
-    let transport = Announcing {
-        link: InProcess::new(),
-        pending: Arc::clone(&pending),
-    };
-    let mut rt = lockstep(world, agents, Box::new(transport), 1);
-    rt.run(60, |_| {});
+    let (mut rt, pending) = three_announcing();
     let keeper = holder(rt.step(), "keeper").unwrap();
     rt.kill(AgentId::Master);
     let robots: Vec<AgentId> = (1..=5).map(|k| AgentId::Reasoning(RobotId(k))).collect();
