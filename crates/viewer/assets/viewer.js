@@ -21,6 +21,8 @@ const V = (window.hymasViewer = {
   framesReceived: 0,
   framesDrawn: 0,
   lastReceived: null,  // last live message of type frame
+  matchesStarted: 0,   // live headers received
+  firstReceived: null, // {seq, step} of the first frame of the current live match
   lastDrawn: null,     // {seq, step, time, ball, robots:[{team, number, x, y, theta, role}]}
   latencies: [],       // ms from simulation to drawn, live frames
   rafGaps: [],         // ms between animation frames
@@ -248,11 +250,13 @@ function connect() {
       if (msg.type === 'header') {
         leaveReplay();
         V.mode = 'live'; V.header = msg; V.framesReceived = 0; V.latencies = [];
+        V.matchesStarted += 1; V.firstReceived = null; pending = null;
         clearLists(); clearError();
         $('mode').textContent = 'live'; $('title').textContent = msg.header.title;
       } else if (msg.type === 'frame') {
         if (V.mode !== 'live') return;
         V.framesReceived += 1; V.lastReceived = msg; pending = msg;
+        if (!V.firstReceived) V.firstReceived = { seq: msg.seq, step: msg.frame.state.step };
         for (const e of msg.frame.events || []) addEvent(e);
         for (const n of msg.frame.annotations.notes || []) addNote(msg.frame.state.time, n);
       } else if (msg.type === 'status') {

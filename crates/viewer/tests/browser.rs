@@ -149,8 +149,27 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
             5.0,
         )
         .await;
+    let started = browser
+        .eval("hymasViewer.matchesStarted")
+        .await
+        .as_u64()
+        .unwrap();
     browser.click("#reset").await;
-    browser.wait_for("hymasViewer.lastDrawn && hymasViewer.lastDrawn.step < 200 && hymasViewer.lastDrawn.seq >= 1", 5.0).await;
+    // The first frame of the new match is its first 10 steps (9 when the tick's budget
+    // rounds down), and the page draws the new match.
+    let first = browser
+        .wait_for(
+            &format!(
+                "hymasViewer.matchesStarted === {} && hymasViewer.firstReceived \
+                 && hymasViewer.lastDrawn.seq <= hymasViewer.framesReceived \
+                 && hymasViewer.firstReceived",
+                started + 1
+            ),
+            5.0,
+        )
+        .await;
+    assert_eq!(first["seq"], 1, "{first}");
+    assert!(first["step"].as_u64().unwrap() <= 10, "{first}");
     let path = browser.screenshot("live").await;
     assert!(std::fs::metadata(&path).unwrap().len() > 1000);
 
