@@ -10,7 +10,8 @@ use std::time::{Duration, Instant};
 use support::text;
 
 /// `hymas args` with the address flags of ports `base` to `base + 3`, its output piped
-/// to this test.
+/// to this test. Every test has its own `base`, below the kernel's ephemeral range
+/// (32768 up) so that no other program's outgoing socket can hold one.
 fn spawn(args: &[&str], base: u16) -> Child {
     Command::new(env!("CARGO_BIN_EXE_hymas"))
         .args(args)
@@ -81,7 +82,7 @@ fn play_match(base: u16) -> [serde_json::Value; 3] {
 
 #[test]
 fn hymas_and_simple_play_a_match_through_the_server_to_the_end() {
-    let [server, blue, yellow] = play_match(33_100);
+    let [server, blue, yellow] = play_match(24_100);
     assert_eq!(server["steps"], 7200, "{server}");
     assert_eq!(server["interrupted"], false);
     let goals = server["goals_blue"].as_u64().unwrap() + server["goals_yellow"].as_u64().unwrap();
@@ -102,7 +103,7 @@ fn hymas_and_simple_play_a_match_through_the_server_to_the_end() {
     assert_eq!(server["dropped"]["unknown_robot"], 0, "{server}");
 
     // The same seed again: the same score and the ball in the same place, bit for bit.
-    let [again, _, _] = play_match(33_150);
+    let [again, _, _] = play_match(24_150);
     for key in ["goals_blue", "goals_yellow", "steps", "final_ball"] {
         assert_eq!(again[key], server[key], "{key}: {again} against {server}");
     }
@@ -114,7 +115,7 @@ fn hymas_and_simple_play_a_match_through_the_server_to_the_end() {
 
 #[test]
 fn a_client_that_sends_nothing_leaves_the_other_team_playing() {
-    let base = 33_200;
+    let base = 24_200;
     let serve = [
         "sim",
         "serve",
@@ -163,11 +164,11 @@ fn realtime_keeps_the_wall_clock_and_sync_waits_for_commands() {
         ];
         report(spawn(&serve, base), Duration::from_secs(60))
     };
-    let realtime = run("realtime", 33_300);
+    let realtime = run("realtime", 24_300);
     assert_eq!(realtime["steps"], 36, "{realtime}");
     let wall = realtime["wall_seconds"].as_f64().unwrap();
     assert!((0.05..0.5).contains(&wall), "{wall} s");
-    let sync = run("sync", 33_400);
+    let sync = run("sync", 24_400);
     assert_eq!(sync["steps"], 36, "{sync}");
     let wall = sync["wall_seconds"].as_f64().unwrap();
     assert!((0.6..3.0).contains(&wall), "{wall} s");
@@ -196,7 +197,7 @@ fn record_writes_every_step_as_a_replay_and_refuses_another_kind_of_file() {
         spawn(&args, base)
     };
     let report = report(
-        serve(path.to_str().unwrap(), 33_500),
+        serve(path.to_str().unwrap(), 24_500),
         Duration::from_secs(60),
     );
     let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
@@ -210,7 +211,7 @@ fn record_writes_every_step_as_a_replay_and_refuses_another_kind_of_file() {
 
     let notes = dir.join("notes.txt");
     std::fs::write(&notes, "keep me").unwrap();
-    let output = serve(notes.to_str().unwrap(), 33_600)
+    let output = serve(notes.to_str().unwrap(), 24_600)
         .wait_with_output()
         .unwrap();
     assert_eq!(output.status.code(), Some(2));
@@ -257,7 +258,7 @@ fn with_an_external_referee_the_server_takes_its_placements_and_only_counts_goal
     use hymas_league::{decode_environment, encode, listen};
     use std::net::{Ipv4Addr, SocketAddrV4};
 
-    let base = 33_300;
+    let base = 24_700;
     let group = |port| SocketAddrV4::new(Ipv4Addr::new(224, 0, 0, 1), port);
     let vision = listen(group(base), Ipv4Addr::LOCALHOST).unwrap();
     vision
