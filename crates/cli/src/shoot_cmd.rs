@@ -115,7 +115,7 @@ pub struct ReproduceArgs {
     /// Run seed.
     #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
-    /// Also run the oracle (32 candidate angles on each of the first 300 scenarios).
+    /// Also run the oracle (32 candidate angles on every evaluation scenario).
     #[arg(long)]
     oracle: bool,
     /// Collection trials (the paper's 1000).
@@ -467,15 +467,20 @@ impl Progress for Bars {
 }
 
 /// The JSON `reproduce --json` prints: `collection`, `policies` (each with the collection's
-/// keys plus `successes_300` and `rate_300`), `mcnemar_p`, and the training details.
+/// keys plus `successes_300` and `rate_300`), `mcnemar_p`, the training details and, with
+/// `--oracle`, `oracle_3000`: the oracle's rate over every evaluation scenario.
 fn json_report(report: &ReproduceReport) -> serde_json::Value {
-    serde_json::json!({
+    let mut json = serde_json::json!({
         "seed": report.seed,
         "collection": report.collection,
         "policies": report.policies,
         "mcnemar_p": report.mcnemar_p,
         "training": report.training,
-    })
+    });
+    if let Some(oracle) = report.policies.get(&PolicyKind::Oracle) {
+        json["oracle_3000"] = serde_json::to_value(oracle.rate).expect("a rate is JSON");
+    }
+    json
 }
 
 fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
@@ -517,16 +522,12 @@ fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
     for name in &report.order {
         let p = &report.policies[name];
         let head = format!("{}/{first} ({:.1}%)", p.successes_300, p.rate_300 * 100.0);
-        let all = if *name == PolicyKind::Oracle {
-            "-".to_owned()
-        } else {
-            format!(
-                "{:.1}% ({:.1}-{:.1}%)",
-                p.rate.rate * 100.0,
-                p.rate.ci95_low * 100.0,
-                p.rate.ci95_high * 100.0
-            )
-        };
+        let all = format!(
+            "{:.1}% ({:.1}-{:.1}%)",
+            p.rate.rate * 100.0,
+            p.rate.ci95_low * 100.0,
+            p.rate.ci95_high * 100.0
+        );
         let mcnemar = report
             .mcnemar_p
             .get(name)

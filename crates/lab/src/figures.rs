@@ -15,7 +15,7 @@ use crate::models::ShotModel;
 use crate::policy_kind::PolicyKind;
 use crate::reproduce::Reproduction;
 use crate::streams::Split;
-use crate::trial::{ShootArena, TraceFrame, TrialRecord};
+use crate::trial::{ShootArena, ShotView, TraceFrame, TrialRecord};
 
 /// The files [`write_figures`] writes in its folder.
 pub const FIGURE_FILES: [&str; 3] = [
@@ -56,15 +56,12 @@ pub fn write_figures(
     // The scenario, among the first fifty, where the predicted chance varies most across
     // the mouth: the one where the choice of angle matters.
     let spread = |t: &TrialRecord| {
-        let (low, high) = (t.mouth[0], t.mouth[1]);
+        let Some(view) = t.view() else {
+            return f64::NEG_INFINITY;
+        };
+        let (low, high) = view.mouth;
         let p: Vec<f64> = (0..=20)
-            .map(|k| {
-                model.success_probability(
-                    t.step1,
-                    low + (high - low) * f64::from(k) / 20.0,
-                    (low, high),
-                )
-            })
+            .map(|k| model.success_probability(&view, low + (high - low) * f64::from(k) / 20.0))
             .collect();
         p.iter().copied().fold(f64::NEG_INFINITY, f64::max)
             - p.iter().copied().fold(f64::INFINITY, f64::min)
@@ -74,7 +71,10 @@ pub fn write_figures(
         .take(50)
         .max_by(|a, b| spread(a).total_cmp(&spread(b)))
         .ok_or_else(|| LabError::Protocol("no evaluation trials to draw".into()))?;
-    probability_figure(model, chosen, &curve)?;
+    let view = chosen
+        .view()
+        .ok_or_else(|| LabError::Protocol("the evaluation trials lack their Step 1 view".into()))?;
+    probability_figure(model, chosen, &view, &curve)?;
     Ok(vec![fig5, bars, curve])
 }
 
@@ -313,7 +313,12 @@ fn policies_figure(reproduction: &Reproduction, path: &Path) -> Result<()> {
 }
 
 /// rbf-success's predicted probability of scoring across the mouth for `trial`'s scenario.
-fn probability_figure(model: &ShotModel, trial: &TrialRecord, path: &Path) -> Result<()> {
+fn probability_figure(
+    model: &ShotModel,
+    trial: &TrialRecord,
+    view: &ShotView,
+    path: &Path,
+) -> Result<()> {
     let draw = |root: Area<'_>| -> std::result::Result<(), Box<dyn std::error::Error>> {
         root.fill(&WHITE)?;
         let (low, high) = (trial.mouth[0], trial.mouth[1]);
@@ -338,7 +343,7 @@ fn probability_figure(model: &ShotModel, trial: &TrialRecord, path: &Path) -> Re
         let points: Vec<(f64, f64)> = (0..=200)
             .map(|k| {
                 let angle = low + (high - low) * f64::from(k) / 200.0;
-                let p = model.success_probability(trial.step1, angle, (low, high));
+                let p = model.success_probability(view, angle);
                 (to_deg(angle), p)
             })
             .collect();
@@ -346,7 +351,7 @@ fn probability_figure(model: &ShotModel, trial: &TrialRecord, path: &Path) -> Re
         chart.draw_series(std::iter::once(Circle::new(
             (
                 to_deg(trial.theta_s),
-                model.success_probability(trial.step1, trial.theta_s, (low, high)),
+                model.success_probability(view, trial.theta_s),
             ),
             6,
             RED.filled(),

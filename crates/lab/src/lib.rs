@@ -32,6 +32,7 @@ mod policy_kind;
 mod reproduce;
 mod run;
 mod scenario;
+mod shot_physics;
 mod stats;
 mod store;
 mod streams;
@@ -57,9 +58,12 @@ pub use reproduce::{
 };
 pub use run::{run_trials, success_count};
 pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
+pub use shot_physics::ShotPhysics;
 pub use stats::{Rate, mcnemar_exact, mcnemar_paired, median};
 pub use store::{Experiment, ExperimentMeta, Store};
 pub use streams::{Purpose, Split, stream};
 pub use train::{TrainRequest, Trained, train};
-pub use trial::{DefenderPhase, Reason, ShootArena, ShotView, TraceFrame, TrialRecord};
+pub use trial::{
+    DefenderPhase, Reason, SeenAtStep1, ShootArena, ShotView, TraceFrame, TrialRecord,
+};
 pub use watch::Watch;

@@ -5,7 +5,8 @@
 //! mirrored in the ball-to-goal line (defenders swapped so defender 1 stays the clockwise
 //! one, every angle negated): the protocol is symmetric in that line but for the far walls,
 //! and the mirror doubles the data at no cost. The success model's inputs are the same for
-//! a trial and its mirror, so it needs no such help.
+//! a trial and its mirror, so it needs no such help: they are what the protocol's
+//! kinematics ([`ShotPhysics`]) say about each defender and the candidate shot.
 
 use hymas_rbf::{
     Dataset, Fit, GridBase, GridSearchParams, HybridParams, LogisticParams, NetworkFile,
@@ -18,10 +19,12 @@ use crate::error::{LabError, Result};
 use crate::policy::ShotPolicy;
 use crate::policy_kind::PolicyKind;
 use crate::scenario::ShotFeatures;
+use crate::shot_physics::ShotPhysics;
 use crate::trial::{ShotView, TrialRecord};
 
-/// The model file's format; a file of another version is refused.
-pub const MODEL_FORMAT_VERSION: u32 = 1;
+/// The model file's format. Version 2 gave rbf-success its kinematic inputs and the
+/// physics they are computed with; a version 1 rbf-paper file is still read.
+pub const MODEL_FORMAT_VERSION: u32 = 2;
 
 /// Which learned policy a model is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -70,6 +73,8 @@ impl ModelKind {
 pub struct ShotModel {
     kind: ModelKind,
     network: RbfNetwork,
+    /// rbf-success's inputs are computed with it; `None` for rbf-paper.
+    physics: Option<ShotPhysics>,
     /// Mean cross-validated objective of the chosen settings (RMSE or log-loss).
     cv_score: f64,
 }
@@ -79,6 +84,8 @@ struct ModelFile {
     format_version: u32,
     policy: ModelKind,
     cv_score: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    physics: Option<ShotPhysics>,
     network: NetworkFile,
 }
 
@@ -97,12 +104,17 @@ impl ShotModel {
     /// Candidate angles `rbf-success` scores across the mouth.
     pub const CANDIDATES: usize = 41;
 
-    /// Trains a model of `kind` on `trials`: [`ShotModel::train_paper`] or
-    /// [`ShotModel::train_success`].
-    pub fn train(kind: ModelKind, trials: &[TrialRecord], seed: u64) -> Result<(Self, Training)> {
+    /// Trains a model of `kind` on `trials`, played with `physics`:
+    /// [`ShotModel::train_paper`] or [`ShotModel::train_success`].
+    pub fn train(
+        kind: ModelKind,
+        trials: &[TrialRecord],
+        physics: &ShotPhysics,
+        seed: u64,
+    ) -> Result<(Self, Training)> {
         match kind {
             ModelKind::RbfPaper => Self::train_paper(trials, seed),
-            ModelKind::RbfSuccess => Self::train_success(trials, seed),
+            ModelKind::RbfSuccess => Self::train_success(trials, physics, seed),
         }
     }
 
@@ -132,14 +144,24 @@ impl ShotModel {
         Self::search(ModelKind::RbfPaper, &grid, &data, successes.len())
     }
 
-    /// Trains the success model on every trial of `trials`.
-    pub fn train_success(trials: &[TrialRecord], seed: u64) -> Result<(Self, Training)> {
+    /// Trains the success model on every trial of `trials`, played with `physics`.
+    pub fn train_success(
+        trials: &[TrialRecord],
+        physics: &ShotPhysics,
+        seed: u64,
+    ) -> Result<(Self, Training)> {
         let mut rows = Vec::new();
         let mut targets = Vec::new();
         for trial in trials {
-            // The inputs are the same for the mirrored trial, so it adds nothing here.
-            let mouth = (trial.mouth[0], trial.mouth[1]);
-            rows.push(success_inputs(trial.step1, trial.theta_s, mouth).to_vec());
+            let view = trial.view().ok_or_else(|| {
+                LabError::Model(format!(
+                    "rbf-success: {} trial {} has no Step 1 positions (stored by an older \
+                     hymas): collect again with `hymas shoot collect`",
+                    trial.split.name(),
+                    trial.index
+                ))
+            })?;
+            rows.push(success_inputs(physics, &view, trial.theta_s).to_vec());
             targets.push(vec![f64::from(u8::from(trial.success))]);
         }
         let data = dataset(&rows, &targets)?;
@@ -151,7 +173,10 @@ impl ShotModel {
             seed,
             base: GridBase::Logistic(LogisticParams::new(HybridParams::new(25).seed(seed))),
         };
-        Self::search(ModelKind::RbfSuccess, &grid, &data, trials.len())
+        let (mut model, training) =
+            Self::search(ModelKind::RbfSuccess, &grid, &data, trials.len())?;
+        model.physics = Some(physics.clone());
+        Ok((model, training))
     }
 
     fn search(
@@ -184,6 +209,7 @@ impl ShotModel {
             Self {
                 kind,
                 network,
+                physics: None,
                 cv_score,
             },
             training,
@@ -201,6 +227,7 @@ impl ShotModel {
             format_version: MODEL_FORMAT_VERSION,
             policy: self.kind,
             cv_score: self.cv_score,
+            physics: self.physics.clone(),
             network: self.network.to_file(),
         };
         serde_json::to_string_pretty(&file).map_err(|e| LabError::Model(e.to_string()))
@@ -210,11 +237,20 @@ impl ShotModel {
     pub fn from_json(json: &str) -> Result<Self> {
         let file: ModelFile = serde_json::from_str(json)
             .map_err(|e| LabError::Model(format!("not a hymas shooting model: {e}")))?;
-        if file.format_version != MODEL_FORMAT_VERSION {
+        let readable = file.format_version == MODEL_FORMAT_VERSION
+            || (file.format_version == 1 && file.policy == ModelKind::RbfPaper);
+        if !readable {
             return Err(LabError::Model(format!(
-                "format version {} is not the {MODEL_FORMAT_VERSION} this hymas reads",
-                file.format_version
+                "format version {} of a {} model is not the {MODEL_FORMAT_VERSION} this hymas \
+                 reads: train it again with `hymas shoot train`",
+                file.format_version,
+                file.policy.name()
             )));
+        }
+        if file.policy == ModelKind::RbfSuccess && file.physics.is_none() {
+            return Err(LabError::Model(
+                "an rbf-success model needs its `physics`, and this file has none".into(),
+            ));
         }
         let network =
             RbfNetwork::from_file(file.network).map_err(|e| LabError::Model(e.to_string()))?;
@@ -235,41 +271,38 @@ impl ShotModel {
         Ok(Self {
             kind: file.policy,
             network,
+            physics: file.physics,
             cv_score: file.cv_score,
         })
     }
 
-    /// rbf-success's probability of scoring at `theta_s` for `features`, the goal mouth
-    /// spanning the shot angles `mouth`.
-    pub fn success_probability(
-        &self,
-        features: ShotFeatures,
-        theta_s: f64,
-        mouth: (f64, f64),
-    ) -> f64 {
+    /// rbf-success's probability of scoring at `theta_s` in `view`; 0 for rbf-paper.
+    pub fn success_probability(&self, view: &ShotView, theta_s: f64) -> f64 {
+        let Some(physics) = &self.physics else {
+            return 0.0;
+        };
         self.network
-            .predict_one(&success_inputs(features, theta_s, mouth))
+            .predict_one(&success_inputs(physics, view, theta_s))
             .map(|p| p[0])
             .unwrap_or(0.0)
     }
 
-    /// The shot angle for `features` with the goal mouth spanning `mouth`. rbf-paper: the
-    /// network's angle, kept inside the goal mouth (a regression can aim past a post; the
-    /// attacker never shoots at the wall on purpose). rbf-success: the candidate with the
-    /// highest predicted probability.
-    pub fn angle_for(&self, features: ShotFeatures, mouth: (f64, f64)) -> f64 {
+    /// The shot angle for `view`. rbf-paper: the network's angle, kept inside the goal
+    /// mouth (a regression can aim past a post; the attacker never shoots at the wall on
+    /// purpose). rbf-success: the candidate with the highest predicted probability.
+    pub fn angle_for(&self, view: &ShotView) -> f64 {
+        let (low, high) = view.mouth;
         match self.kind {
             ModelKind::RbfPaper => self
                 .network
-                .predict_one(&features.to_array())
-                .map(|y| y[0].clamp(mouth.0, mouth.1))
+                .predict_one(&view.features.to_array())
+                .map(|y| y[0].clamp(low, high))
                 .unwrap_or(0.0),
             ModelKind::RbfSuccess => {
-                let (low, high) = mouth;
                 let n = Self::CANDIDATES;
                 (0..n)
                     .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
-                    .map(|angle| (angle, self.success_probability(features, angle, mouth)))
+                    .map(|angle| (angle, self.success_probability(view, angle)))
                     .fold((0.0, f64::NEG_INFINITY), |best, c| {
                         if c.1 > best.1 { c } else { best }
                     })
@@ -289,7 +322,7 @@ impl ShotPolicy for ShotModel {
     }
 
     fn choose(&self, view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {
-        self.angle_for(view.features, view.mouth)
+        self.angle_for(view)
     }
 }
 
@@ -299,8 +332,8 @@ impl hymas_team::ShotDecision for ShotModel {
         self.kind.name()
     }
 
-    fn shot_angle(&self, features: ShotFeatures, mouth: (f64, f64)) -> f64 {
-        self.angle_for(features, mouth)
+    fn shot_angle(&self, situation: &ShotView) -> f64 {
+        self.angle_for(situation)
     }
 }
 
@@ -314,22 +347,32 @@ fn mirror(f: ShotFeatures) -> ShotFeatures {
     }
 }
 
-/// rbf-success's inputs, in the frame of the shot: for the defender nearer the shot line
-/// and then the other, its distance from the line and how far along the line it stands;
-/// then the shot's angular margin to the nearer post. These are the state and the
-/// candidate angle, arranged so that "can a defender cut the line in time" is a simple
-/// function of them.
-fn success_inputs(f: ShotFeatures, theta_s: f64, mouth: (f64, f64)) -> [f64; 5] {
-    let frame = |d: f64, theta: f64| {
-        let (sin, cos) = (theta - theta_s).sin_cos();
-        ((d * sin).abs(), d * cos)
+/// Latenesses (s) beyond these tell nothing more: covered, or far too late.
+const LATENESS_RANGE: (f64, f64) = (-1.0, 2.0);
+
+/// rbf-success's inputs for the shot at `theta_s`: for each defender, the earlier (by its
+/// mean over the three Step 3 turns) first, how late it is at best over the turns
+/// ([`ShotPhysics::turned_lateness`]) and its distance from the shot line; then the shot's
+/// angular margin to the nearer post. The kinematics carry what the defenders' headings
+/// mean for the shot, which 1000 trials are too few to learn from positions alone.
+fn success_inputs(physics: &ShotPhysics, view: &ShotView, theta_s: f64) -> [f64; 5] {
+    let f = view.features;
+    let defender = |pose, d: f64, theta: f64| {
+        let lates = physics
+            .turned_lateness(view.ball, theta_s, pose)
+            .map(|late| late.clamp(LATENESS_RANGE.0, LATENESS_RANGE.1));
+        let earliest = lates.iter().copied().fold(f64::INFINITY, f64::min);
+        let mean = lates.iter().sum::<f64>() / lates.len() as f64;
+        let off_line = (d * (theta - theta_s).sin()).abs();
+        (mean, earliest, off_line)
     };
-    let (mut near, mut far) = (frame(f.d1, f.theta_d1), frame(f.d2, f.theta_d2));
-    if far.0 < near.0 {
-        std::mem::swap(&mut near, &mut far);
+    let mut first = defender(view.defenders[0], f.d1, f.theta_d1);
+    let mut second = defender(view.defenders[1], f.d2, f.theta_d2);
+    if second.0 < first.0 {
+        std::mem::swap(&mut first, &mut second);
     }
-    let post_margin = (theta_s - mouth.0).min(mouth.1 - theta_s);
-    [near.0, near.1, far.0, far.1, post_margin]
+    let post_margin = (theta_s - view.mouth.0).min(view.mouth.1 - theta_s);
+    [first.1, first.2, second.1, second.2, post_margin]
 }
 
 fn dataset(rows: &[Vec<f64>], targets: &[Vec<f64>]) -> Result<Dataset> {

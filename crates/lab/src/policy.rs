@@ -1,14 +1,12 @@
 //! Shooting policies: how the attacker picks theta_s at Step 1 from what it sees.
 
-use hymas_geom::distance;
-use hymas_sim::{Pose, Side};
-use hymas_team::{BallPath, DriveLimits, time_to_reach};
+use hymas_sim::Pose;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::Result;
 use crate::policy_kind::PolicyKind;
-use crate::scenario::shot_heading;
+use crate::shot_physics::ShotPhysics;
 use crate::trial::{ShootArena, ShotView};
 
 /// A rule for the shot angle.
@@ -67,15 +65,7 @@ impl ShotPolicy for CenterPolicy {
 /// defender would be latest.
 #[derive(Debug, Clone)]
 pub struct GapPolicy {
-    shot_speed: f64,
-    deceleration: f64,
-    reach: f64,
-    trigger: f64,
-    turn_delay: f64,
-    goal: [f64; 2],
-    goal_line: f64,
-    limits: DriveLimits,
-    field: hymas_sim::FieldGeometry,
+    physics: ShotPhysics,
 }
 
 impl GapPolicy {
@@ -84,63 +74,15 @@ impl GapPolicy {
 
     /// The rule for the trials of `arena`.
     pub fn new(arena: &ShootArena) -> Self {
-        let sim = arena.sim_config();
-        let shoot = arena.shoot_config();
-        let defender = arena.defender_type();
-        let limits = DriveLimits::of(&defender);
-        let field = arena.field().clone();
         Self {
-            shot_speed: arena.shot_speed(),
-            deceleration: sim.ball.rolling_deceleration,
-            reach: defender.size / 2.0 + sim.ball.radius,
-            trigger: shoot.trigger_distance,
-            turn_delay: shoot.max_turn / 2.0 / limits.max_turn_rate(),
-            goal: field.goal_center(Side::Right),
-            goal_line: field.length / 2.0,
-            limits,
-            field,
+            physics: ShotPhysics::new(arena),
         }
     }
 
     /// How late (s) the defender at `pose` is for the shot at `theta_s` from `ball`: negative
-    /// when it covers it.
+    /// when it covers it ([`ShotPhysics::mean_turn_lateness`]).
     pub fn lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> f64 {
-        let heading = shot_heading(&self.field, ball, theta_s);
-        let path = BallPath::new(
-            ball,
-            [
-                self.shot_speed * heading.cos(),
-                self.shot_speed * heading.sin(),
-            ],
-            self.deceleration,
-        );
-        let Some(arrival) = path.time_to_x(self.goal_line) else {
-            return f64::NEG_INFINITY;
-        };
-        let distance_to_goal = |p: [f64; 2]| distance(p, self.goal);
-        let step = 1.0 / 120.0;
-        let mut trigger_time = 0.0;
-        while trigger_time < arrival
-            && distance_to_goal(path.position_at(trigger_time)) > self.trigger
-        {
-            trigger_time += step;
-        }
-        let start = trigger_time + self.turn_delay;
-        let mut lateness = f64::INFINITY;
-        let mut t = 0.0;
-        while t <= arrival {
-            let point = path.position_at(t);
-            let gap = distance(point, pose.position());
-            if gap <= self.reach {
-                return -1.0;
-            }
-            if t >= start {
-                let late = start + time_to_reach(pose, point, self.reach, &self.limits) - t;
-                lateness = lateness.min(late);
-            }
-            t += step;
-        }
-        lateness
+        self.physics.mean_turn_lateness(ball, theta_s, pose)
     }
 }
 

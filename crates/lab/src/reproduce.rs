@@ -12,6 +12,7 @@ use crate::models::{ShotModel, Training};
 use crate::policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 use crate::policy_kind::PolicyKind;
 use crate::run::success_count;
+use crate::shot_physics::ShotPhysics;
 use crate::stats::{Rate, mcnemar_paired};
 use crate::store::Store;
 use crate::streams::Split;
@@ -134,6 +135,7 @@ pub fn reproduce(
     progress: &dyn Progress,
 ) -> Result<Reproduction> {
     let arena = config.arena()?;
+    let physics = ShotPhysics::new(&arena);
     let collection = step(progress, "collecting", options.collect_trials, || {
         collect(
             store,
@@ -147,7 +149,7 @@ pub fn reproduce(
         step(progress, "training rbf-paper and rbf-success", 2, || {
             let paper = ShotModel::train_paper(&collection.trials, options.seed)?;
             progress.tick();
-            let success = ShotModel::train_success(&collection.trials, options.seed)?;
+            let success = ShotModel::train_success(&collection.trials, &physics, options.seed)?;
             progress.tick();
             Ok::<_, LabError>((paper, success))
         })?;
@@ -203,7 +205,7 @@ fn step<T>(progress: &dyn Progress, name: &str, total: u64, work: impl FnOnce() 
     done
 }
 
-/// The oracle on the first evaluation scenarios, stored as an experiment of its own.
+/// The oracle on every evaluation scenario, stored as an experiment of its own.
 fn run_oracle(
     store: &mut Store,
     config: &ExperimentConfig,
@@ -212,7 +214,7 @@ fn run_oracle(
     progress: &dyn Progress,
     results: &mut Results,
 ) -> Result<()> {
-    let count = options.first.min(options.eval_trials);
+    let count = options.eval_trials;
     let trials = step(progress, "oracle", count, || {
         oracle(
             arena,
@@ -229,7 +231,7 @@ fn run_oracle(
         Split::Evaluation,
     );
     let id = store.insert_experiment(&meta, &trials)?;
-    results.push(PolicyKind::Oracle, Outcome { id, trials }, count);
+    results.push(PolicyKind::Oracle, Outcome { id, trials }, options.first);
     Ok(())
 }
 

@@ -14,10 +14,16 @@ use serde::{Deserialize, Serialize};
 use crate::error::{LabError, Result};
 use crate::scenario::ShotFeatures;
 use crate::streams::Split;
-use crate::trial::{Reason, TrialRecord};
+use crate::trial::{Reason, SeenAtStep1, TrialRecord};
+use hymas_sim::Pose;
 
-/// The schema this build writes; a newer file is refused rather than misread.
-const SCHEMA_VERSION: i64 = 1;
+/// The schema this build writes; a newer file is refused rather than misread. Schema 2
+/// added what the camera saw at Step 1 (`seen_*`); a schema 1 file gains those columns,
+/// empty for its trials, when it is opened for writing.
+const SCHEMA_VERSION: i64 = 2;
+/// The Step 1 columns of schema 2: ball, defender 1, defender 2.
+const SEEN_COLUMNS: &str = "seen_ball_x, seen_ball_y, seen_d1_x, seen_d1_y, seen_d1_theta, \
+                            seen_d2_x, seen_d2_y, seen_d2_theta";
 /// How long a write waits for another process's lock before giving up.
 const BUSY_TIMEOUT: Duration = Duration::from_millis(1500);
 
@@ -57,6 +63,8 @@ pub struct Experiment {
 pub struct Store {
     connection: Connection,
     path: PathBuf,
+    /// The file's schema once prepared: a schema 1 file opened read-only stays at 1.
+    schema: i64,
 }
 
 impl Store {
@@ -82,11 +90,12 @@ impl Store {
         let fail = |error: rusqlite::Error| store_error(path, &error);
         let connection = Connection::open_with_flags(path, flags).map_err(fail)?;
         connection.busy_timeout(BUSY_TIMEOUT).map_err(fail)?;
-        let store = Self {
+        let mut store = Self {
             connection,
             path: path.to_owned(),
+            schema: 0,
         };
-        store.prepare_schema(read_only)?;
+        store.schema = store.prepare_schema(read_only)?;
         Ok(store)
     }
 
@@ -103,7 +112,8 @@ impl Store {
         Self::connect(path, flags, true)
     }
 
-    fn prepare_schema(&self, read_only: bool) -> Result<()> {
+    /// Makes or upgrades the tables; returns the schema the file is at.
+    fn prepare_schema(&self, read_only: bool) -> Result<i64> {
         let fail = |error: rusqlite::Error| store_error(&self.path, &error);
         let version: i64 = self
             .connection
@@ -118,42 +128,57 @@ impl Store {
             });
         }
         if version == SCHEMA_VERSION || read_only {
-            return Ok(());
+            return Ok(version);
         }
-        self.connection
-            .execute_batch(
-                "BEGIN;
-                 CREATE TABLE IF NOT EXISTS experiments (
-                     id INTEGER PRIMARY KEY,
-                     kind TEXT NOT NULL,
-                     policy TEXT NOT NULL,
-                     seed INTEGER NOT NULL,
-                     split TEXT NOT NULL,
-                     config TEXT NOT NULL,
-                     program_version TEXT NOT NULL,
-                     model TEXT
-                 );
-                 CREATE TABLE IF NOT EXISTS trials (
-                     experiment_id INTEGER NOT NULL REFERENCES experiments(id),
-                     trial_index INTEGER NOT NULL,
-                     seed INTEGER NOT NULL,
-                     split TEXT NOT NULL,
-                     theta_s REAL NOT NULL,
-                     d1 REAL NOT NULL, theta_d1 REAL NOT NULL,
-                     d2 REAL NOT NULL, theta_d2 REAL NOT NULL,
-                     mouth_low REAL NOT NULL, mouth_high REAL NOT NULL,
-                     step3_d1 REAL, step3_theta_d1 REAL,
-                     step3_d2 REAL, step3_theta_d2 REAL,
-                     turn_a1 REAL NOT NULL, turn_a2 REAL NOT NULL,
-                     success INTEGER NOT NULL,
-                     reason TEXT NOT NULL,
-                     duration REAL NOT NULL,
-                     PRIMARY KEY (experiment_id, trial_index)
-                 );
-                 PRAGMA user_version = 1;
-                 COMMIT;",
-            )
-            .map_err(fail)
+        let upgrade = if version == 1 {
+            "BEGIN;
+             ALTER TABLE trials ADD COLUMN seen_ball_x REAL;
+             ALTER TABLE trials ADD COLUMN seen_ball_y REAL;
+             ALTER TABLE trials ADD COLUMN seen_d1_x REAL;
+             ALTER TABLE trials ADD COLUMN seen_d1_y REAL;
+             ALTER TABLE trials ADD COLUMN seen_d1_theta REAL;
+             ALTER TABLE trials ADD COLUMN seen_d2_x REAL;
+             ALTER TABLE trials ADD COLUMN seen_d2_y REAL;
+             ALTER TABLE trials ADD COLUMN seen_d2_theta REAL;
+             PRAGMA user_version = 2;
+             COMMIT;"
+        } else {
+            "BEGIN;
+             CREATE TABLE IF NOT EXISTS experiments (
+                 id INTEGER PRIMARY KEY,
+                 kind TEXT NOT NULL,
+                 policy TEXT NOT NULL,
+                 seed INTEGER NOT NULL,
+                 split TEXT NOT NULL,
+                 config TEXT NOT NULL,
+                 program_version TEXT NOT NULL,
+                 model TEXT
+             );
+             CREATE TABLE IF NOT EXISTS trials (
+                 experiment_id INTEGER NOT NULL REFERENCES experiments(id),
+                 trial_index INTEGER NOT NULL,
+                 seed INTEGER NOT NULL,
+                 split TEXT NOT NULL,
+                 theta_s REAL NOT NULL,
+                 d1 REAL NOT NULL, theta_d1 REAL NOT NULL,
+                 d2 REAL NOT NULL, theta_d2 REAL NOT NULL,
+                 mouth_low REAL NOT NULL, mouth_high REAL NOT NULL,
+                 step3_d1 REAL, step3_theta_d1 REAL,
+                 step3_d2 REAL, step3_theta_d2 REAL,
+                 turn_a1 REAL NOT NULL, turn_a2 REAL NOT NULL,
+                 success INTEGER NOT NULL,
+                 reason TEXT NOT NULL,
+                 duration REAL NOT NULL,
+                 seen_ball_x REAL, seen_ball_y REAL,
+                 seen_d1_x REAL, seen_d1_y REAL, seen_d1_theta REAL,
+                 seen_d2_x REAL, seen_d2_y REAL, seen_d2_theta REAL,
+                 PRIMARY KEY (experiment_id, trial_index)
+             );
+             PRAGMA user_version = 2;
+             COMMIT;"
+        };
+        self.connection.execute_batch(upgrade).map_err(fail)?;
+        Ok(SCHEMA_VERSION)
     }
 
     /// Stores an experiment with all its trials in one transaction and returns its id.
@@ -194,11 +219,13 @@ impl Store {
                 .prepare(
                     "INSERT INTO trials VALUES
                      (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18,
-                      ?19, ?20)",
+                      ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28)",
                 )
                 .map_err(fail)?;
             for trial in trials {
                 let s3 = trial.step3;
+                let seen = trial.seen;
+                let d = |k: usize| seen.map(|v| v.defenders[k]);
                 insert
                     .execute(params![
                         id,
@@ -220,7 +247,15 @@ impl Store {
                         trial.turns[1],
                         trial.success,
                         trial.reason.name(),
-                        trial.duration
+                        trial.duration,
+                        seen.map(|v| v.ball[0]),
+                        seen.map(|v| v.ball[1]),
+                        d(0).map(|p| p.x),
+                        d(0).map(|p| p.y),
+                        d(0).map(|p| p.theta),
+                        d(1).map(|p| p.x),
+                        d(1).map(|p| p.y),
+                        d(1).map(|p| p.theta)
                     ])
                     .map_err(fail)?;
             }
@@ -286,10 +321,16 @@ impl Store {
         condition: &str,
         params: impl rusqlite::Params,
     ) -> Result<Vec<TrialRecord>> {
+        // A schema 1 file opened read-only has no Step 1 columns.
+        let seen = if self.schema >= 2 {
+            SEEN_COLUMNS
+        } else {
+            "NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL"
+        };
         let sql = format!(
             "SELECT trial_index, split, theta_s, d1, theta_d1, d2, theta_d2,
                     step3_d1, step3_theta_d1, step3_d2, step3_theta_d2,
-                    turn_a1, turn_a2, success, reason, duration, mouth_low, mouth_high
+                    turn_a1, turn_a2, success, reason, duration, mouth_low, mouth_high, {seen}
              FROM trials WHERE experiment_id = ?1 {condition} ORDER BY trial_index"
         );
         self.select(&sql, params, trial_from_row)
@@ -329,6 +370,22 @@ fn experiment_from_row(row: &Row<'_>) -> rusqlite::Result<Experiment> {
     })
 }
 
+/// The Step 1 view from the eight columns from `first` on, if they hold one.
+fn seen_from_row(row: &Row<'_>, first: usize) -> rusqlite::Result<Option<SeenAtStep1>> {
+    let mut values = [0.0; 8];
+    for (k, value) in values.iter_mut().enumerate() {
+        match row.get::<_, Option<f64>>(first + k)? {
+            Some(v) => *value = v,
+            None => return Ok(None),
+        }
+    }
+    let [bx, by, x1, y1, t1, x2, y2, t2] = values;
+    Ok(Some(SeenAtStep1 {
+        ball: [bx, by],
+        defenders: [Pose::new(x1, y1, t1), Pose::new(x2, y2, t2)],
+    }))
+}
+
 /// A trial from a row of [`Store::select_trials`]'s query.
 fn trial_from_row(row: &Row<'_>) -> rusqlite::Result<TrialRecord> {
     let split: String = row.get(1)?;
@@ -360,6 +417,7 @@ fn trial_from_row(row: &Row<'_>) -> rusqlite::Result<TrialRecord> {
             theta_d2: row.get(6)?,
         },
         mouth: [row.get(16)?, row.get(17)?],
+        seen: seen_from_row(row, 18)?,
         step3,
         turns: [row.get(11)?, row.get(12)?],
         success: row.get(13)?,

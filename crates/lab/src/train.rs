@@ -1,7 +1,9 @@
 //! Training a shooting model on a stored collection, as `hymas shoot train` does.
 
 use crate::error::{LabError, Result};
+use crate::experiment::ExperimentConfig;
 use crate::models::{ModelKind, ShotModel, Training};
+use crate::shot_physics::ShotPhysics;
 use crate::store::Store;
 
 /// What to train on what.
@@ -38,7 +40,9 @@ pub fn train(store: &Store, request: &TrainRequest) -> Result<Trained> {
         })?,
     };
     let trials = store.trials(source.id)?;
-    let (model, training) = ShotModel::train(request.model, &trials, request.seed)?;
+    let arena = ExperimentConfig::from_json(&source.meta.config)?.arena()?;
+    let physics = ShotPhysics::new(&arena);
+    let (model, training) = ShotModel::train(request.model, &trials, &physics, request.seed)?;
     Ok(Trained {
         model,
         training,

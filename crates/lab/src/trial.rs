@@ -22,7 +22,7 @@ use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
-use crate::scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
+use crate::scenario::{Scenario, ShootConfig, ShotFeatures, shot_heading};
 use crate::streams::{Purpose, Split, stream};
 
 const ATTACKER: PlayerId = PlayerId {
@@ -48,16 +48,15 @@ const WALL_CONTACT: f64 = 0.003;
 const STOP_GRACE: f64 = 0.2;
 
 /// What the policy sees at Step 1, all from the camera frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ShotView {
-    /// The ball as seen (m).
+pub use hymas_team::ShotSituation as ShotView;
+
+/// Where the camera saw the ball and the defenders at Step 1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SeenAtStep1 {
+    /// The ball (m).
     pub ball: [f64; 2],
-    /// The defenders as seen; defender 1 first.
+    /// The defenders, defender 1 first.
     pub defenders: [Pose; 2],
-    /// <d1, theta_d1, d2, theta_d2> from the seen positions.
-    pub features: ShotFeatures,
-    /// The shot angles toward each post, inset by the ball's radius (clockwise first).
-    pub mouth: (f64, f64),
 }
 
 /// Why a trial ended.
@@ -146,6 +145,9 @@ pub struct TrialRecord {
     pub step1: ShotFeatures,
     /// The goal mouth the policy saw at Step 1: the shot angles of the two inset posts.
     pub mouth: [f64; 2],
+    /// The positions and headings the policy saw at Step 1; `None` in trials stored before
+    /// hymas kept them (database schema 1).
+    pub seen: Option<SeenAtStep1>,
     /// The features recorded at Step 3 (true positions); `None` if the ball never came
     /// within the trigger distance.
     pub step3: Option<ShotFeatures>,
@@ -161,6 +163,18 @@ pub struct TrialRecord {
     pub trace: Option<Vec<TraceFrame>>,
     /// The referee's events, when a trace was asked for.
     pub events: Option<Vec<RefereeEvent>>,
+}
+
+impl TrialRecord {
+    /// What the policy saw at Step 1, if the record keeps the positions.
+    pub fn view(&self) -> Option<ShotView> {
+        self.seen.map(|seen| ShotView {
+            ball: seen.ball,
+            defenders: seen.defenders,
+            features: self.step1,
+            mouth: (self.mouth[0], self.mouth[1]),
+        })
+    }
 }
 
 /// The world a shooting trial is played in, prepared once for many trials.
@@ -306,6 +320,10 @@ impl ShootArena {
             theta_s,
             step1: view.features,
             mouth: [view.mouth.0, view.mouth.1],
+            seen: Some(SeenAtStep1 {
+                ball: view.ball,
+                defenders: view.defenders,
+            }),
             step3: run.step3,
             turns: scenario.turns,
             success: reason == Reason::Goal,
@@ -326,16 +344,7 @@ impl ShootArena {
                 .unwrap_or_default()
         };
         let defenders = [seen(DEFENDERS[0]), seen(DEFENDERS[1])];
-        ShotView {
-            ball: frame.ball,
-            defenders,
-            features: ShotFeatures::measure(
-                self.field(),
-                frame.ball,
-                [defenders[0].position(), defenders[1].position()],
-            ),
-            mouth: goal_mouth(self.field(), frame.ball, radius),
-        }
+        ShotView::seen(self.field(), frame.ball, defenders, radius)
     }
 }
 

@@ -217,6 +217,13 @@ fn reproduce_gives_the_same_table_with_one_and_two_threads() {
         reports.push((serde_json::to_string(&reproduction.report).unwrap(), rows));
     }
     assert_eq!(reports[0].0, reports[1].0);
+    let report: serde_json::Value = serde_json::from_str(&reports[0].0).unwrap();
+    let oracle = &report["policies"]["oracle"];
+    assert_eq!(
+        oracle["trials"], 60,
+        "the oracle runs on every scenario: {oracle}"
+    );
+    assert!(oracle["successes_300"].as_u64() <= oracle["successes"].as_u64());
     assert!(
         reports[0].1 == reports[1].1,
         "stored trials differ between thread counts"
@@ -226,4 +233,33 @@ fn reproduce_gives_the_same_table_with_one_and_two_threads() {
         7,
         "collection, five policies and the oracle"
     );
+    let scored: Vec<usize> = reports[0].1.iter().map(Vec::len).collect();
+    assert_eq!(
+        scored,
+        [150, 60, 60, 60, 60, 60, 60],
+        "trials stored per experiment"
+    );
+}
+
+#[test]
+fn an_rbf_success_model_keeps_its_physics_and_an_older_file_is_refused() {
+    let arena = arena();
+    let trials = run_trials(&arena, 1, Split::Collection, 60, &RandomPolicy, &|| {}).unwrap();
+    let physics = hymas_lab::ShotPhysics::new(&arena);
+    let (model, _) = hymas_lab::ShotModel::train_success(&trials, &physics, 1).unwrap();
+    let json = model.to_json().unwrap();
+    let again = hymas_lab::ShotModel::from_json(&json).unwrap();
+    assert_eq!(again, model);
+    let view = trials[0].view().unwrap();
+    let angle = again.angle_for(&view);
+    assert!((view.mouth.0..=view.mouth.1).contains(&angle), "{angle}");
+
+    let mut file: serde_json::Value = serde_json::from_str(&json).unwrap();
+    file["format_version"] = 1.into();
+    let old = hymas_lab::ShotModel::from_json(&file.to_string()).unwrap_err();
+    assert!(old.to_string().contains("train it again"), "{old}");
+    file["format_version"] = hymas_lab::MODEL_FORMAT_VERSION.into();
+    file.as_object_mut().unwrap().remove("physics");
+    let bare = hymas_lab::ShotModel::from_json(&file.to_string()).unwrap_err();
+    assert!(bare.to_string().contains("physics"), "{bare}");
 }

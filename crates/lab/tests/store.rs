@@ -123,3 +123,73 @@ fn a_stored_value_this_version_does_not_know_is_named_not_guessed() {
     // The other experiments and the file itself are untouched.
     assert_eq!(store.experiments().unwrap().len(), 1);
 }
+
+/// Turns a fresh database back into schema 1: the Step 1 columns gone, as an older hymas
+/// wrote it.
+fn downgrade_to_schema_1(path: &std::path::Path) {
+    let connection = rusqlite::Connection::open(path).unwrap();
+    connection
+        .execute_batch(
+            "BEGIN;
+             ALTER TABLE trials DROP COLUMN seen_ball_x; ALTER TABLE trials DROP COLUMN seen_ball_y;
+             ALTER TABLE trials DROP COLUMN seen_d1_x; ALTER TABLE trials DROP COLUMN seen_d1_y;
+             ALTER TABLE trials DROP COLUMN seen_d1_theta; ALTER TABLE trials DROP COLUMN seen_d2_x;
+             ALTER TABLE trials DROP COLUMN seen_d2_y; ALTER TABLE trials DROP COLUMN seen_d2_theta;
+             PRAGMA user_version = 1;
+             COMMIT;",
+        )
+        .unwrap();
+}
+
+#[test]
+fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
+    let path = temp_db("schema1.db");
+    let old = {
+        let mut store = Store::open(&path).unwrap();
+        collect(&mut store, &config(), 1, 25, &|| {}).unwrap()
+    };
+    assert!(old.trials.iter().all(|t| t.seen.is_some()));
+    downgrade_to_schema_1(&path);
+    let without_view: Vec<_> = old
+        .trials
+        .iter()
+        .map(|t| hymas_lab::TrialRecord {
+            seen: None,
+            ..t.clone()
+        })
+        .collect();
+
+    // Read-only, the file stays at schema 1 and its trials read without the view.
+    let mut permissions = std::fs::metadata(&path).unwrap().permissions();
+    permissions.set_readonly(true);
+    std::fs::set_permissions(&path, permissions.clone()).unwrap();
+    assert_eq!(
+        Store::open(&path).unwrap().trials(old.id).unwrap(),
+        without_view
+    );
+    #[allow(clippy::permissions_set_readonly_false)]
+    permissions.set_readonly(false);
+    std::fs::set_permissions(&path, permissions).unwrap();
+
+    // Writable, it is upgraded: the old trials are as they were, new ones keep the view.
+    let mut store = Store::open(&path).unwrap();
+    assert_eq!(store.trials(old.id).unwrap(), without_view);
+    let new = collect(&mut store, &config(), 2, 25, &|| {}).unwrap();
+    assert_eq!(store.trials(new.id).unwrap(), new.trials);
+    assert!(new.trials.iter().all(|t| t.seen.is_some()));
+
+    // rbf-success cannot learn from trials without the view, and says what to do.
+    let request = hymas_lab::TrainRequest {
+        model: hymas_lab::ModelKind::RbfSuccess,
+        experiment: Some(old.id),
+        seed: 1,
+    };
+    let Err(error) = hymas_lab::train(&store, &request) else {
+        panic!("trials without a view trained a success model");
+    };
+    let text = message(error);
+    assert!(
+        text.contains("no Step 1 positions") && text.contains("hymas shoot collect"),
+        "{text}"
+    );
+}

@@ -1,9 +1,10 @@
 //! Wheel control for a differential-drive robot: targets in, saturated wheel speeds out.
 
 use hymas_sim::{Pose, RobotType, WheelCommand, wrap_angle};
+use serde::{Deserialize, Serialize};
 
 /// What a robot's wheels can do, and the gains that steer it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DriveLimits {
     /// Top wheel rim speed (m/s).
     pub max_wheel_speed: f64,

@@ -62,7 +62,9 @@ pub use planner::{FieldPlanner, plan_path};
 pub use policy::{SoccerPolicy, role_skill};
 pub use role::Role;
 pub use roster::{master_agent, robot_agents, team_percepts};
-pub use shot::{GeometricShot, ShotDecision, ShotFeatures, goal_mouth, shot_heading};
+pub use shot::{
+    GeometricShot, ShotDecision, ShotFeatures, ShotSituation, goal_mouth, shot_heading,
+};
 pub use skill::{Skill, SkillTarget};
 pub use skills::{attack, block, go_to_pose, keep_goal, role_point, shoot_through, shot_direction};
 pub use view::{GameView, Mate, SharedView};

@@ -1,10 +1,10 @@
 //! The shooting decision's geometry (Sec. 4.3): the ball-to-defender features the paper's
-//! network reads, the goal mouth seen from the ball, and the trait a learned model
-//! implements so the attacker can ask it for a shot angle. Angles are measured toward the
+//! network reads, the goal mouth seen from the ball, the situation a decision sees, and the
+//! trait a learned model implements so the attacker can ask it for a shot angle. Angles are measured toward the
 //! right-hand goal; a team attacking the left goal turns the field by half a turn first.
 
 use hymas_geom::distance;
-use hymas_sim::{FieldGeometry, Side, wrap_angle};
+use hymas_sim::{FieldGeometry, Pose, Side, wrap_angle};
 use serde::{Deserialize, Serialize};
 
 use crate::drive::{angle_between, heading_to};
@@ -14,8 +14,42 @@ use crate::drive::{angle_between, heading_to};
 pub trait ShotDecision: Send + Sync {
     /// The policy's name, for reports.
     fn name(&self) -> &str;
-    /// The angle to shoot at, inside `mouth` (clockwise end, counter-clockwise end).
-    fn shot_angle(&self, features: ShotFeatures, mouth: (f64, f64)) -> f64;
+    /// The angle to shoot at, inside `situation.mouth`.
+    fn shot_angle(&self, situation: &ShotSituation) -> f64;
+}
+
+/// What a shooting decision sees, in the frame where the attacked goal is on the right.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShotSituation {
+    /// The ball as seen (m).
+    pub ball: [f64; 2],
+    /// The two defenders as seen; defender 1, the more clockwise from the ball, first.
+    pub defenders: [Pose; 2],
+    /// <d1, theta_d1, d2, theta_d2> from the seen positions.
+    pub features: ShotFeatures,
+    /// The shot angles toward each post, inset by the ball's radius (clockwise end first).
+    pub mouth: (f64, f64),
+}
+
+impl ShotSituation {
+    /// The situation of a ball at `ball` with `defenders` (defender 1 first) on `field`.
+    pub fn seen(
+        field: &FieldGeometry,
+        ball: [f64; 2],
+        defenders: [Pose; 2],
+        ball_radius: f64,
+    ) -> Self {
+        Self {
+            ball,
+            defenders,
+            features: ShotFeatures::measure(
+                field,
+                ball,
+                [defenders[0].position(), defenders[1].position()],
+            ),
+            mouth: goal_mouth(field, ball, ball_radius),
+        }
+    }
 }
 
 /// The geometric rule used when no model is given: aim at the middle of the widest gap
@@ -28,7 +62,8 @@ impl ShotDecision for GeometricShot {
         "geometric"
     }
 
-    fn shot_angle(&self, features: ShotFeatures, mouth: (f64, f64)) -> f64 {
+    fn shot_angle(&self, situation: &ShotSituation) -> f64 {
+        let (features, mouth) = (situation.features, situation.mouth);
         let mut edges = vec![mouth.0, mouth.1];
         for theta in [features.theta_d1, features.theta_d2] {
             if theta > mouth.0 && theta < mouth.1 {

@@ -67,6 +67,39 @@ fn chase_frame(settings: &MatchSettings, step: u64) -> hymas_sim::ReplayFrame {
     }
 }
 
+/// At 10x each drawn frame stands for 10 steps, and reset starts again.
+async fn faster_then_reset_starts_a_new_match(browser: &support::Browser) {
+    browser.click("#resume").await;
+    browser.client.execute("const s = document.getElementById('speed'); s.value = '10'; s.dispatchEvent(new Event('change'));", vec![]).await.unwrap();
+    browser
+        .wait_for(
+            "hymasViewer.lastReceived && hymasViewer.lastReceived.steps === 10",
+            5.0,
+        )
+        .await;
+    let started = browser
+        .eval("hymasViewer.matchesStarted")
+        .await
+        .as_u64()
+        .unwrap();
+    browser.click("#reset").await;
+    // The first frame of the new match is its first 10 steps (9 when the tick's budget
+    // rounds down), and the page draws the new match.
+    let first = browser
+        .wait_for(
+            &format!(
+                "hymasViewer.matchesStarted === {} && hymasViewer.firstReceived \
+                 && hymasViewer.lastDrawn.seq <= hymasViewer.framesReceived \
+                 && hymasViewer.firstReceived",
+                started + 1
+            ),
+            5.0,
+        )
+        .await;
+    assert_eq!(first["seq"], 1, "{first}");
+    assert!(first["step"].as_u64().unwrap() <= 10, "{first}");
+}
+
 /// Paused, one step advances exactly one frame, and its notes reach the list.
 async fn paused_step_advances_one_frame(browser: &support::Browser) {
     browser.pause().await;
@@ -140,36 +173,7 @@ async fn a_live_match_draws_the_frames_the_server_sends() {
 
     paused_step_advances_one_frame(&browser).await;
 
-    // Faster: at 10x each drawn frame stands for 10 steps, and reset starts again.
-    browser.click("#resume").await;
-    browser.client.execute("const s = document.getElementById('speed'); s.value = '10'; s.dispatchEvent(new Event('change'));", vec![]).await.unwrap();
-    browser
-        .wait_for(
-            "hymasViewer.lastReceived && hymasViewer.lastReceived.steps === 10",
-            5.0,
-        )
-        .await;
-    let started = browser
-        .eval("hymasViewer.matchesStarted")
-        .await
-        .as_u64()
-        .unwrap();
-    browser.click("#reset").await;
-    // The first frame of the new match is its first 10 steps (9 when the tick's budget
-    // rounds down), and the page draws the new match.
-    let first = browser
-        .wait_for(
-            &format!(
-                "hymasViewer.matchesStarted === {} && hymasViewer.firstReceived \
-                 && hymasViewer.lastDrawn.seq <= hymasViewer.framesReceived \
-                 && hymasViewer.firstReceived",
-                started + 1
-            ),
-            5.0,
-        )
-        .await;
-    assert_eq!(first["seq"], 1, "{first}");
-    assert!(first["step"].as_u64().unwrap() <= 10, "{first}");
+    faster_then_reset_starts_a_new_match(&browser).await;
     let path = browser.screenshot("live").await;
     assert!(std::fs::metadata(&path).unwrap().len() > 1000);
 

@@ -7,7 +7,7 @@ use hymas_sim::{Pose, Side, wrap_angle};
 
 use crate::drive::{DriveLimits, angle_between, heading_to};
 use crate::intercept::time_to_reach;
-use crate::shot::{ShotDecision, ShotFeatures, goal_mouth, shot_heading};
+use crate::shot::{ShotDecision, ShotSituation, shot_heading};
 use crate::skill::{Skill, SkillTarget};
 use crate::view::GameView;
 
@@ -182,30 +182,42 @@ pub fn attack(
 pub fn shot_direction(view: &GameView, ball: [f64; 2], shot: &dyn ShotDecision) -> f64 {
     let s = view.attack_sign();
     let turn = |p: [f64; 2]| [p[0] * s, p[1] * s];
+    let turn_pose = |p: Pose| {
+        let [x, y] = turn(p.position());
+        let theta = if s > 0.0 {
+            p.theta
+        } else {
+            wrap_angle(p.theta + std::f64::consts::PI)
+        };
+        Pose::new(x, y, theta)
+    };
     let b = turn(ball);
-    let mut nearest: Vec<[f64; 2]> = view.opponents.iter().map(|p| turn(p.position())).collect();
+    let mut nearest: Vec<Pose> = view.opponents.iter().map(|p| turn_pose(*p)).collect();
     nearest.sort_by(|p, q| {
-        let dp = distance(*p, b);
-        let dq = distance(*q, b);
+        let dp = distance(p.position(), b);
+        let dq = distance(q.position(), b);
         dp.total_cmp(&dq)
     });
-    let far = [view.field.length, 0.0];
+    let far = Pose::new(view.field.length, 0.0, 0.0);
     let mut defenders = [
         nearest.first().copied().unwrap_or(far),
         nearest.get(1).copied().unwrap_or(far),
     ];
     // Defender 1 is the more clockwise as seen from the ball, as in the experiment.
     let axis = heading_to(b, view.field.goal_center(Side::Right));
-    if angle_between(axis, heading_to(b, defenders[0]))
-        > angle_between(axis, heading_to(b, defenders[1]))
+    if angle_between(axis, heading_to(b, defenders[0].position()))
+        > angle_between(axis, heading_to(b, defenders[1].position()))
     {
         defenders.swap(0, 1);
     }
-    let features = ShotFeatures::measure(&view.field, b, defenders);
-    let mouth = goal_mouth(&view.field, b, view.ball_radius);
+    let mut situation = ShotSituation::seen(&view.field, b, defenders, view.ball_radius);
     // Beside or behind the goal line the mouth can come out reversed: order it.
-    let mouth = (mouth.0.min(mouth.1), mouth.0.max(mouth.1));
-    let theta_s = shot.shot_angle(features, mouth);
+    let mouth = (
+        situation.mouth.0.min(situation.mouth.1),
+        situation.mouth.0.max(situation.mouth.1),
+    );
+    situation.mouth = mouth;
+    let theta_s = shot.shot_angle(&situation);
     let theta_s = if theta_s.is_finite() {
         theta_s.clamp(mouth.0, mouth.1)
     } else {
