@@ -7,9 +7,9 @@ use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Subcommand};
 use hymas_lab::{
     CalibrationTarget, EvalRequest, ExperimentConfig, FIGURE_FILES, LabError, ModelKind, Outcome,
-    PolicyKind, Progress, ReproduceOptions, ReproduceReport, ShotModel, Store, TrainRequest,
-    Trained, TrialRecord, Watch, calibrate, check_replay, collect, evaluate, replay_trial,
-    reproduce, train, write_figures,
+    PaperVariant, PolicyKind, Progress, ReproduceOptions, ReproduceReport, ShotModel, Split, Store,
+    TrainRequest, Trained, TrialRecord, VariantsOptions, Watch, calibrate, check_replay, collect,
+    evaluate, paper_variants, replay_trial, reproduce, train, write_figures,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -31,6 +31,9 @@ pub enum ShootCommand {
     /// Everything: collect, train, evaluate every policy, print the paper's table, draw
     /// the figures.
     Reproduce(ReproduceArgs),
+    /// The paper's regression with one open choice changed at a time (`--variant`), each
+    /// scored on the same evaluation scenarios: why rbf-paper lands short of 74.7%.
+    Variants(VariantsArgs),
     /// Re-run the calibration search for the defenders' top speed and print each step.
     Calibrate(CalibrateArgs),
     /// Re-simulate one stored trial and show its trajectory and events.
@@ -87,6 +90,17 @@ fn model_parser() -> impl TypedValueParser<Value = ModelKind> {
         .map(|kind| ModelKind::for_policy(kind).expect("a learned policy has a model"))
 }
 
+/// A `--paper-variant` or `--variant` value, each listed with what it changes in `--help`.
+fn variant_parser() -> impl TypedValueParser<Value = PaperVariant> {
+    let values = PaperVariant::ALL
+        .iter()
+        .map(|variant| PossibleValue::new(variant.name()).help(variant.description()));
+    PossibleValuesParser::new(values).map(|name| {
+        name.parse::<PaperVariant>()
+            .expect("a possible value names a variant")
+    })
+}
+
 /// Flags of `hymas shoot train`.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
@@ -105,8 +119,45 @@ pub struct TrainArgs {
     /// Seed of k-means and the cross-validation folds.
     #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
     seed: u64,
+    /// How rbf-paper learns (see `hymas shoot variants`).
+    #[arg(long, default_value = "paper", value_parser = variant_parser())]
+    paper_variant: PaperVariant,
     #[command(flatten)]
     db: DbArgs,
+}
+
+/// Flags of `hymas shoot variants`.
+#[derive(Debug, Args)]
+pub struct VariantsArgs {
+    /// Run seed.
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
+    seed: u64,
+    /// A variant to score, repeatable [default: every one]; `paper` is always scored.
+    #[arg(long = "variant", value_parser = variant_parser())]
+    variants: Vec<PaperVariant>,
+    /// Collection trials (the paper's 1000).
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(20..=10_000_000))]
+    collect_trials: u64,
+    /// Trials each variant is scored on.
+    #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    eval_trials: u64,
+    /// Score on fresh scenarios (evaluation) or on the collection's own, the first
+    /// --collect-trials of which the networks learned from (collection).
+    #[arg(long, default_value = "evaluation", value_parser = scenarios_parser())]
+    scenarios: Split,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    db: DbArgs,
+}
+
+/// A `--scenarios` value: the evaluation or the collection split.
+fn scenarios_parser() -> impl TypedValueParser<Value = Split> {
+    PossibleValuesParser::new(["evaluation", "collection"]).map(|name| match name.as_str() {
+        "collection" => Split::Collection,
+        _ => Split::Evaluation,
+    })
 }
 
 /// Flags of `hymas shoot reproduce`.
@@ -193,18 +244,24 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
         ShootCommand::Collect(_)
             | ShootCommand::Eval(_)
             | ShootCommand::Reproduce(_)
+            | ShootCommand::Variants(_)
             | ShootCommand::Calibrate(_)
     );
     if long {
         interrupt::catch("trial");
     }
-    let json = matches!(&command, ShootCommand::Reproduce(args) if args.json);
+    let json = match &command {
+        ShootCommand::Reproduce(args) => args.json,
+        ShootCommand::Variants(args) => args.json,
+        _ => false,
+    };
     let stores = !matches!(&command, ShootCommand::Calibrate(_));
     let done = match command {
         ShootCommand::Collect(args) => collect_trials(&args, &experiment),
         ShootCommand::Eval(args) => evaluate_policy(&args, &experiment),
         ShootCommand::Train(args) => train_model(&args),
         ShootCommand::Reproduce(args) => reproduce_paper(&args, &experiment),
+        ShootCommand::Variants(args) => score_variants(&args, &experiment),
         ShootCommand::Calibrate(args) => calibrate_defenders(&args, &experiment),
         ShootCommand::Show(args) => show_trial(&args),
     };
@@ -295,6 +352,7 @@ fn train_model(args: &TrainArgs) -> anyhow::Result<()> {
         model: args.policy,
         experiment: args.experiment,
         seed: args.seed,
+        paper_variant: args.paper_variant,
     };
     let Trained {
         model,
@@ -302,8 +360,14 @@ fn train_model(args: &TrainArgs) -> anyhow::Result<()> {
         experiment,
     } = train(&store, &request)?;
     output::write("--out", &args.out, model.to_json()?.as_bytes())?;
+    let variant = match model.kind() {
+        ModelKind::RbfPaper if model.variant() != PaperVariant::Paper => {
+            format!(" ({})", model.variant())
+        }
+        _ => String::new(),
+    };
     say!(
-        "{} trained on {} trials of experiment {experiment}: {} centres, cross-validated {} {:.4}; written to {}",
+        "{}{variant} trained on {} trials of experiment {experiment}: {} centres, cross-validated {} {:.4}; written to {}",
         model.kind().name(),
         training.trials,
         training.centres,
@@ -341,6 +405,30 @@ fn reproduce_paper(args: &ReproduceArgs, experiment: &ExperimentConfig) -> anyho
         args.db.db.display(),
         started.elapsed().as_secs_f64()
     );
+    Ok(())
+}
+
+fn score_variants(args: &VariantsArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
+    let mut store = Store::open(&args.db.db)?;
+    let options = VariantsOptions {
+        seed: args.seed,
+        collect_trials: args.collect_trials,
+        eval_trials: args.eval_trials,
+        scenarios: args.scenarios,
+        variants: if args.variants.is_empty() {
+            PaperVariant::ALL.to_vec()
+        } else {
+            args.variants.clone()
+        },
+        ..VariantsOptions::default()
+    };
+    let report = paper_variants(&mut store, experiment, &options, &Bars::default())?;
+    if args.json {
+        say!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    crate::variants_table::print(&report, options.first.min(options.eval_trials));
+    say!("database: {}", args.db.db.display());
     Ok(())
 }
 

@@ -191,3 +191,82 @@ fn a_corrupt_database_is_one_clear_error() {
     );
     assert_eq!(message.trim().lines().count(), 1, "{message}");
 }
+
+#[test]
+fn variants_print_one_row_each_and_a_bad_variant_is_named() {
+    let dir = temp_dir("variants");
+    let db = dir.join("v.db");
+    let db = db.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "shoot",
+            "variants",
+            "--collect-trials",
+            "150",
+            "--eval-trials",
+            "40",
+            "--db",
+            db,
+        ];
+        args.extend_from_slice(extra);
+        hymas(&args)
+    };
+    let table = run(&["--variant", "headings", "--variant", "step3"]);
+    assert!(table.status.success(), "{}", text(&table.stderr));
+    let stdout = text(&table.stdout);
+    let rows: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| variant"))
+        .map(|l| l.split('|').nth(1).unwrap().trim())
+        .collect();
+    assert_eq!(rows, ["random", "paper", "headings", "step3"], "{stdout}");
+
+    let json = run(&[
+        "--json",
+        "--variant",
+        "no-mirror",
+        "--scenarios",
+        "collection",
+    ]);
+    assert!(json.status.success(), "{}", text(&json.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(report["scenarios"], "collection");
+    assert_eq!(report["random"]["trials"], 40);
+    assert!(report["random"]["successes"].as_u64() <= report["collection"]["successes"].as_u64());
+    let variants = report["variants"].as_array().unwrap();
+    assert_eq!(variants.len(), 2);
+    assert_eq!(variants[1]["variant"], "no-mirror");
+    for key in ["against_paper", "over_random"] {
+        for end in ["difference", "ci95_low", "ci95_high"] {
+            assert!(variants[1][key][end].is_number(), "{key}.{end}: {report}");
+        }
+    }
+
+    let bad = run(&["--variant", "mirrored"]);
+    assert_eq!(bad.status.code(), Some(2));
+    let message = text(&bad.stderr);
+    assert!(
+        message.contains("mirrored") && message.contains("no-mirror"),
+        "{message}"
+    );
+
+    // A variant is rbf-paper's: rbf-success refuses one, in one line.
+    let out = dir.join("m.json");
+    let train = hymas(&[
+        "shoot",
+        "train",
+        "--policy",
+        "rbf-success",
+        "--paper-variant",
+        "headings",
+        "--out",
+        out.to_str().unwrap(),
+        "--db",
+        db,
+    ]);
+    assert_eq!(train.status.code(), Some(2));
+    let message = text(&train.stderr);
+    assert!(message.contains("rbf-paper's"), "{message}");
+    assert_eq!(message.trim().lines().count(), 1, "{message}");
+    assert!(!out.exists());
+}

@@ -5,8 +5,9 @@
 //! trial's placements from seeded streams ([`stream`]) so splits never share a scenario and
 //! policies are compared on identical ones. Every policy has a [`PolicyKind`], the one name
 //! the store, the reports and the command line share. What `hymas shoot` runs is here, one
-//! function a mode: [`collect`], [`train`], [`evaluate`], [`reproduce`], [`calibrate`] and
-//! [`replay_trial`]; each plays its trials through an [`ExperimentPlan`] and stores them.
+//! function a mode: [`collect`], [`train`], [`evaluate`], [`reproduce`], [`paper_variants`],
+//! [`calibrate`] and [`replay_trial`]; each plays its trials through an [`ExperimentPlan`]
+//! and stores them.
 //!
 //! ```
 //! use hymas_lab::{ShootArena, ShootConfig, Split};
@@ -27,6 +28,7 @@ mod experiment;
 mod figures;
 mod files;
 mod models;
+mod paper_variant;
 mod policy;
 mod policy_kind;
 mod reproduce;
@@ -38,6 +40,7 @@ mod store;
 mod streams;
 mod train;
 mod trial;
+mod variants;
 mod watch;
 
 pub use bench::{time_collection, time_reproduction};
@@ -51,6 +54,7 @@ pub use experiment::{
 pub use figures::{FIGURE_FILES, goal_difference_figure, write_figures};
 pub use files::write_whole;
 pub use models::{MODEL_FORMAT_VERSION, ModelKind, ShotModel, Training};
+pub use paper_variant::{PaperVariant, UnknownVariant};
 pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 pub use policy_kind::{PolicyKind, UnknownPolicy};
 pub use reproduce::{
@@ -59,11 +63,12 @@ pub use reproduce::{
 pub use run::{run_trials, success_count};
 pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
 pub use shot_physics::ShotPhysics;
-pub use stats::{Rate, mcnemar_exact, mcnemar_paired, median};
+pub use stats::{PairedDifference, Rate, mcnemar_exact, mcnemar_paired, median, paired_difference};
 pub use store::{Experiment, ExperimentMeta, Store};
 pub use streams::{Purpose, Split, stream};
 pub use train::{TrainRequest, Trained, train};
 pub use trial::{
     DefenderPhase, Reason, SeenAtStep1, ShootArena, ShotView, TraceFrame, TrialRecord,
 };
+pub use variants::{VariantReport, VariantsOptions, VariantsReport, paper_variants};
 pub use watch::Watch;

@@ -16,6 +16,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
+use crate::paper_variant::PaperVariant;
 use crate::policy::ShotPolicy;
 use crate::policy_kind::PolicyKind;
 use crate::scenario::ShotFeatures;
@@ -75,6 +76,8 @@ pub struct ShotModel {
     network: RbfNetwork,
     /// rbf-success's inputs are computed with it; `None` for rbf-paper.
     physics: Option<ShotPhysics>,
+    /// How rbf-paper was trained and is queried ([`PaperVariant::Paper`] for rbf-success).
+    variant: PaperVariant,
     /// Mean cross-validated objective of the chosen settings (RMSE or log-loss).
     cv_score: f64,
 }
@@ -86,6 +89,8 @@ struct ModelFile {
     cv_score: f64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     physics: Option<ShotPhysics>,
+    #[serde(default, skip_serializing_if = "is_paper")]
+    paper_variant: PaperVariant,
     network: NetworkFile,
 }
 
@@ -104,32 +109,32 @@ impl ShotModel {
     /// Candidate angles `rbf-success` scores across the mouth.
     pub const CANDIDATES: usize = 41;
 
-    /// Trains a model of `kind` on `trials`, played with `physics`:
-    /// [`ShotModel::train_paper`] or [`ShotModel::train_success`].
-    pub fn train(
-        kind: ModelKind,
-        trials: &[TrialRecord],
-        physics: &ShotPhysics,
-        seed: u64,
-    ) -> Result<(Self, Training)> {
-        match kind {
-            ModelKind::RbfPaper => Self::train_paper(trials, seed),
-            ModelKind::RbfSuccess => Self::train_success(trials, physics, seed),
-        }
-    }
-
     /// Trains the paper's regression on the successful trials of `trials`.
     pub fn train_paper(trials: &[TrialRecord], seed: u64) -> Result<(Self, Training)> {
+        Self::train_paper_variant(trials, PaperVariant::Paper, seed)
+    }
+
+    /// Trains the paper's regression as `variant` says on the successful trials of
+    /// `trials`.
+    pub fn train_paper_variant(
+        trials: &[TrialRecord],
+        variant: PaperVariant,
+        seed: u64,
+    ) -> Result<(Self, Training)> {
         let successes: Vec<&TrialRecord> = trials.iter().filter(|t| t.success).collect();
         let mut rows = Vec::new();
         let mut targets = Vec::new();
         for trial in &successes {
-            for (features, theta_s) in [
-                (trial.step1, trial.theta_s),
-                (mirror(trial.step1), -trial.theta_s),
-            ] {
-                rows.push(features.to_array().to_vec());
-                targets.push(vec![theta_s]);
+            let (view, step3) = paper_sample(trial, variant)?;
+            let images: &[bool] = if variant.mirrors() {
+                &[false, true]
+            } else {
+                &[false]
+            };
+            for &mirrored in images {
+                let (inputs, sign) = variant.network_inputs(&view, step3, mirrored);
+                rows.push(inputs);
+                targets.push(vec![sign * trial.theta_s]);
             }
         }
         let data = dataset(&rows, &targets)?;
@@ -141,7 +146,10 @@ impl ShotModel {
             seed,
             base: GridBase::Hybrid(HybridParams::new(10).seed(seed)),
         };
-        Self::search(ModelKind::RbfPaper, &grid, &data, successes.len())
+        let (mut model, training) =
+            Self::search(ModelKind::RbfPaper, &grid, &data, successes.len())?;
+        model.variant = variant;
+        Ok((model, training))
     }
 
     /// Trains the success model on every trial of `trials`, played with `physics`.
@@ -210,6 +218,7 @@ impl ShotModel {
                 kind,
                 network,
                 physics: None,
+                variant: PaperVariant::Paper,
                 cv_score,
             },
             training,
@@ -221,6 +230,11 @@ impl ShotModel {
         self.kind
     }
 
+    /// How rbf-paper was trained and is queried.
+    pub fn variant(&self) -> PaperVariant {
+        self.variant
+    }
+
     /// The model as JSON.
     pub fn to_json(&self) -> Result<String> {
         let file = ModelFile {
@@ -228,6 +242,7 @@ impl ShotModel {
             policy: self.kind,
             cv_score: self.cv_score,
             physics: self.physics.clone(),
+            paper_variant: self.variant,
             network: self.network.to_file(),
         };
         serde_json::to_string_pretty(&file).map_err(|e| LabError::Model(e.to_string()))
@@ -254,8 +269,13 @@ impl ShotModel {
         }
         let network =
             RbfNetwork::from_file(file.network).map_err(|e| LabError::Model(e.to_string()))?;
+        if file.policy == ModelKind::RbfSuccess && file.paper_variant != PaperVariant::Paper {
+            return Err(LabError::Model(
+                "`paper_variant` is for rbf-paper models, and this one is rbf-success".into(),
+            ));
+        }
         let expected = match file.policy {
-            ModelKind::RbfPaper => (4, 1),
+            ModelKind::RbfPaper => (file.paper_variant.inputs(), 1),
             ModelKind::RbfSuccess => (5, 1),
         };
         if (network.n_inputs(), network.n_outputs()) != expected {
@@ -272,6 +292,7 @@ impl ShotModel {
             kind: file.policy,
             network,
             physics: file.physics,
+            variant: file.paper_variant,
             cv_score: file.cv_score,
         })
     }
@@ -289,15 +310,20 @@ impl ShotModel {
 
     /// The shot angle for `view`. rbf-paper: the network's angle, kept inside the goal
     /// mouth (a regression can aim past a post; the attacker never shoots at the wall on
-    /// purpose). rbf-success: the candidate with the highest predicted probability.
+    /// purpose) unless its variant says otherwise. rbf-success: the candidate with the
+    /// highest predicted probability.
     pub fn angle_for(&self, view: &ShotView) -> f64 {
         let (low, high) = view.mouth;
         match self.kind {
-            ModelKind::RbfPaper => self
-                .network
-                .predict_one(&view.features.to_array())
-                .map(|y| y[0].clamp(low, high))
-                .unwrap_or(0.0),
+            ModelKind::RbfPaper => {
+                let (inputs, _) = self.variant.network_inputs(view, None, false);
+                let angle = self.network.predict_one(&inputs).map_or(0.0, |y| y[0]);
+                if self.variant.clamps() {
+                    angle.clamp(low, high)
+                } else {
+                    angle
+                }
+            }
             ModelKind::RbfSuccess => {
                 let n = Self::CANDIDATES;
                 (0..n)
@@ -337,14 +363,42 @@ impl hymas_team::ShotDecision for ShotModel {
     }
 }
 
-/// The same situation reflected in the ball-to-goal line.
-fn mirror(f: ShotFeatures) -> ShotFeatures {
-    ShotFeatures {
-        d1: f.d2,
-        theta_d1: -f.theta_d2,
-        d2: f.d1,
-        theta_d2: -f.theta_d1,
-    }
+fn is_paper(variant: &PaperVariant) -> bool {
+    *variant == PaperVariant::Paper
+}
+
+/// What `variant` learns from in `trial`: the Step 1 situation (its headings from the
+/// camera's positions, which only the headings variant needs) and, for the Step 3 variant,
+/// the Step 3 record.
+fn paper_sample(
+    trial: &TrialRecord,
+    variant: PaperVariant,
+) -> Result<(ShotView, Option<ShotFeatures>)> {
+    let missing = |what: &str| {
+        LabError::Model(format!(
+            "rbf-paper {variant}: {} trial {} has no {what}: collect again with `hymas shoot \
+             collect`",
+            trial.split.name(),
+            trial.index
+        ))
+    };
+    let view = match trial.view() {
+        Some(view) => view,
+        None if variant == PaperVariant::Headings => {
+            return Err(missing("Step 1 positions (stored by an older hymas)"));
+        }
+        None => ShotView {
+            ball: [0.0; 2],
+            defenders: [hymas_sim::Pose::default(); 2],
+            features: trial.step1,
+            mouth: (trial.mouth[0], trial.mouth[1]),
+        },
+    };
+    let step3 = match variant {
+        PaperVariant::Step3 => Some(trial.step3.ok_or_else(|| missing("Step 3 record"))?),
+        _ => None,
+    };
+    Ok((view, step3))
 }
 
 /// Latenesses (s) beyond these tell nothing more: covered, or far too late.

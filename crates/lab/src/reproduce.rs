@@ -34,7 +34,7 @@ pub trait Progress: Sync {
 }
 
 /// The trials of a step, watched through its [`Progress`].
-struct Trials<'a>(&'a dyn Progress);
+pub(crate) struct Trials<'a>(pub(crate) &'a dyn Progress);
 
 impl Watch for Trials<'_> {
     fn tick(&self) {
@@ -198,7 +198,12 @@ pub fn reproduce(
 }
 
 /// Runs `work` as a step of `total` units reported to `progress`.
-fn step<T>(progress: &dyn Progress, name: &str, total: u64, work: impl FnOnce() -> T) -> T {
+pub(crate) fn step<T>(
+    progress: &dyn Progress,
+    name: &str,
+    total: u64,
+    work: impl FnOnce() -> T,
+) -> T {
     progress.start(name, total);
     let done = work();
     progress.finish();
@@ -267,7 +272,7 @@ impl Results {
     }
 }
 
-fn policy_report(trials: &[TrialRecord], first: u64, experiment: i64) -> PolicyReport {
+pub(crate) fn policy_report(trials: &[TrialRecord], first: u64, experiment: i64) -> PolicyReport {
     let head = &trials[..(first as usize).min(trials.len())];
     let successes_300 = success_count(head);
     PolicyReport {

@@ -1,5 +1,5 @@
-//! The statistics the experiment reports: Wilson intervals for success rates and the
-//! exact McNemar test for two policies on paired trials.
+//! The statistics the experiment reports: Wilson intervals for success rates, and for two
+//! policies on paired trials the exact McNemar test and the difference with its interval.
 
 use serde::{Deserialize, Serialize};
 
@@ -81,6 +81,46 @@ pub fn mcnemar_paired(pairs: impl IntoIterator<Item = (bool, bool)>) -> f64 {
     mcnemar_exact(only_first, only_second)
 }
 
+/// The mean paired difference between two policies' success on the same trials, with its
+/// 95% interval (normal approximation on the per-trial differences, each -1, 0 or 1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PairedDifference {
+    /// First policy's rate minus the second's.
+    pub difference: f64,
+    /// Lower end of the 95% interval.
+    pub ci95_low: f64,
+    /// Upper end of the 95% interval.
+    pub ci95_high: f64,
+}
+
+/// The [`PairedDifference`] of `(first succeeded, second succeeded)` pairs, one a trial.
+pub fn paired_difference(pairs: impl IntoIterator<Item = (bool, bool)>) -> PairedDifference {
+    let (mut n, mut sum, mut squares) = (0u64, 0i64, 0u64);
+    for (first, second) in pairs {
+        let d = i64::from(first) - i64::from(second);
+        n += 1;
+        sum += d;
+        squares += d.unsigned_abs();
+    }
+    if n < 2 {
+        return PairedDifference {
+            difference: if n == 1 { sum as f64 } else { 0.0 },
+            ci95_low: -1.0,
+            ci95_high: 1.0,
+        };
+    }
+    const Z: f64 = 1.959_963_984_540_054;
+    let count = n as f64;
+    let mean = sum as f64 / count;
+    let variance = (squares as f64 - count * mean * mean) / (count - 1.0);
+    let half = Z * (variance / count).sqrt();
+    PairedDifference {
+        difference: mean,
+        ci95_low: (mean - half).max(-1.0),
+        ci95_high: (mean + half).min(1.0),
+    }
+}
+
 /// The median of `values` (the mean of the middle two for an even count); NaN for none.
 pub fn median(values: &[f64]) -> f64 {
     let mut sorted = values.to_vec();
@@ -106,6 +146,26 @@ mod tests {
         let none = Rate::new(0, 10);
         assert_eq!(none.ci95_low, 0.0);
         assert!(none.ci95_high > 0.25 && none.ci95_high < 0.35);
+    }
+
+    #[test]
+    fn paired_difference_matches_a_hand_computation() {
+        // 10 pairs: 4 only first, 1 only second, 5 ties. Mean 0.3; the sample variance of
+        // the differences is (5 - 10 * 0.09) / 9 = 0.4556; half-width 1.96 * sqrt(0.04556).
+        let pairs = [(true, false); 4]
+            .into_iter()
+            .chain([(false, true)])
+            .chain([(true, true); 5]);
+        let d = paired_difference(pairs);
+        assert!((d.difference - 0.3).abs() < 1e-12, "{d:?}");
+        let half = 1.959_963_984_540_054 * (4.1 / 9.0 / 10.0f64).sqrt();
+        assert!((d.ci95_high - (0.3 + half)).abs() < 1e-12, "{d:?}");
+        assert!((d.ci95_low - (0.3 - half)).abs() < 1e-12, "{d:?}");
+        let same = paired_difference([(true, true), (false, false), (true, true)]);
+        assert_eq!(
+            (same.difference, same.ci95_low, same.ci95_high),
+            (0.0, 0.0, 0.0)
+        );
     }
 
     #[test]

@@ -3,6 +3,7 @@
 use crate::error::{LabError, Result};
 use crate::experiment::ExperimentConfig;
 use crate::models::{ModelKind, ShotModel, Training};
+use crate::paper_variant::PaperVariant;
 use crate::shot_physics::ShotPhysics;
 use crate::store::Store;
 
@@ -15,6 +16,8 @@ pub struct TrainRequest {
     pub experiment: Option<i64>,
     /// Seed of k-means and the cross-validation folds.
     pub seed: u64,
+    /// How rbf-paper learns ([`PaperVariant::Paper`], the only one rbf-success takes).
+    pub paper_variant: PaperVariant,
 }
 
 /// A model trained on a stored experiment.
@@ -30,6 +33,12 @@ pub struct Trained {
 
 /// Trains `request.model` on the trials of the experiment it names.
 pub fn train(store: &Store, request: &TrainRequest) -> Result<Trained> {
+    let variant = request.paper_variant;
+    if request.model == ModelKind::RbfSuccess && variant != PaperVariant::Paper {
+        return Err(LabError::Model(format!(
+            "the variant `{variant}` is one of rbf-paper's; rbf-success has none"
+        )));
+    }
     let source = match request.experiment {
         Some(id) => store.experiment(id)?,
         None => store.latest("collect")?.ok_or_else(|| {
@@ -42,7 +51,10 @@ pub fn train(store: &Store, request: &TrainRequest) -> Result<Trained> {
     let trials = store.trials(source.id)?;
     let arena = ExperimentConfig::from_json(&source.meta.config)?.arena()?;
     let physics = ShotPhysics::new(&arena);
-    let (model, training) = ShotModel::train(request.model, &trials, &physics, request.seed)?;
+    let (model, training) = match request.model {
+        ModelKind::RbfPaper => ShotModel::train_paper_variant(&trials, variant, request.seed)?,
+        ModelKind::RbfSuccess => ShotModel::train_success(&trials, &physics, request.seed)?,
+    };
     Ok(Trained {
         model,
         training,

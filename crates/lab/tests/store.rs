@@ -183,6 +183,7 @@ fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
         model: hymas_lab::ModelKind::RbfSuccess,
         experiment: Some(old.id),
         seed: 1,
+        paper_variant: hymas_lab::PaperVariant::Paper,
     };
     let Err(error) = hymas_lab::train(&store, &request) else {
         panic!("trials without a view trained a success model");
@@ -192,4 +193,14 @@ fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
         text.contains("no Step 1 positions") && text.contains("hymas shoot collect"),
         "{text}"
     );
+    // Nor can the rbf-paper variant that reads the seen headings.
+    let headings = hymas_lab::TrainRequest {
+        model: hymas_lab::ModelKind::RbfPaper,
+        paper_variant: hymas_lab::PaperVariant::Headings,
+        ..request
+    };
+    let Err(error) = hymas_lab::train(&store, &headings) else {
+        panic!("trials without a view trained the headings variant");
+    };
+    assert!(message(error).contains("no Step 1 positions"));
 }

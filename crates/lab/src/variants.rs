@@ -1,0 +1,164 @@
+//! The paper's regression under every [`PaperVariant`] on one collection, scored on the
+//! same evaluation scenarios beside random angles (`hymas shoot variants`): the gap between
+//! `rbf-paper` and the paper's 74.7%, measured one open choice at a time.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, collect, run_experiment};
+use crate::models::{ShotModel, Training};
+use crate::paper_variant::PaperVariant;
+use crate::policy::{RandomPolicy, ShotPolicy};
+use crate::reproduce::{PolicyReport, Progress, Trials, policy_report, step};
+use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
+use crate::store::Store;
+use crate::streams::Split;
+use crate::trial::TrialRecord;
+
+/// What `variants` runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VariantsOptions {
+    /// The run seed.
+    pub seed: u64,
+    /// Collection trials (the paper's 1000).
+    pub collect_trials: u64,
+    /// Trials each variant is scored on.
+    pub eval_trials: u64,
+    /// Which scenarios they are: [`Split::Evaluation`], fresh ones, or
+    /// [`Split::Collection`], whose first `collect_trials` are the very scenarios (turns
+    /// and camera noise included) the networks learned from, and where random angles
+    /// replay the collection.
+    pub scenarios: Split,
+    /// Rates are also given over the first this many evaluation trials (the paper's 300).
+    pub first: u64,
+    /// The variants to score; [`PaperVariant::Paper`], the reference, is always scored.
+    pub variants: Vec<PaperVariant>,
+}
+
+impl Default for VariantsOptions {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            collect_trials: 1000,
+            eval_trials: 3000,
+            scenarios: Split::Evaluation,
+            first: 300,
+            variants: PaperVariant::ALL.to_vec(),
+        }
+    }
+}
+
+/// One variant's result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VariantReport {
+    /// The variant.
+    pub variant: PaperVariant,
+    /// How its network was chosen.
+    pub training: Training,
+    /// Its evaluation.
+    #[serde(flatten)]
+    pub policy: PolicyReport,
+    /// Its rate minus [`PaperVariant::Paper`]'s, trial by trial.
+    pub against_paper: PairedDifference,
+    /// McNemar's exact p of it against [`PaperVariant::Paper`].
+    pub mcnemar_p: f64,
+    /// Its rate minus random angles', trial by trial.
+    pub over_random: PairedDifference,
+}
+
+/// Everything `variants` measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VariantsReport {
+    /// The run seed.
+    pub seed: u64,
+    /// The scenarios every variant was scored on.
+    pub scenarios: Split,
+    /// The random-angle collection every variant learns from.
+    pub collection: Rate,
+    /// Its experiment id.
+    pub collection_experiment: i64,
+    /// Random angles on the same scenarios.
+    pub random: PolicyReport,
+    /// Each variant, [`PaperVariant::Paper`] first.
+    pub variants: Vec<VariantReport>,
+}
+
+/// Collects once, trains the paper's regression as each variant says and scores it on the
+/// scenarios `options` names, storing every experiment in `store`.
+pub fn paper_variants(
+    store: &mut Store,
+    config: &ExperimentConfig,
+    options: &VariantsOptions,
+    progress: &dyn Progress,
+) -> Result<VariantsReport> {
+    let arena = config.arena()?;
+    let collection = step(progress, "collecting", options.collect_trials, || {
+        collect(
+            store,
+            config,
+            options.seed,
+            options.collect_trials,
+            &Trials(progress),
+        )
+    })?;
+    let mut evaluate = |policy: &dyn ShotPolicy, name: &str| -> Result<Outcome> {
+        let plan = ExperimentPlan {
+            config,
+            arena: &arena,
+            kind: "eval",
+            split: options.scenarios,
+            seed: options.seed,
+            trials: options.eval_trials,
+            policy,
+        };
+        step(progress, name, options.eval_trials, || {
+            run_experiment(store, &plan, &Trials(progress))
+        })
+    };
+    let random = evaluate(&RandomPolicy, "evaluating random")?;
+    let mut variants = vec![PaperVariant::Paper];
+    variants.extend(
+        options
+            .variants
+            .iter()
+            .filter(|v| **v != PaperVariant::Paper),
+    );
+    let mut scored: Vec<(PaperVariant, Training, Outcome)> = Vec::new();
+    for variant in variants {
+        let (model, training) = step(progress, &format!("training {variant}"), 1, || {
+            ShotModel::train_paper_variant(&collection.trials, variant, options.seed)
+        })?;
+        let outcome = evaluate(&model, &format!("evaluating {variant}"))?;
+        scored.push((variant, training, outcome));
+    }
+    let reference = scored[0].2.trials.clone();
+    let variants = scored
+        .into_iter()
+        .map(|(variant, training, outcome)| VariantReport {
+            variant,
+            training,
+            policy: policy_report(&outcome.trials, options.first, outcome.id),
+            against_paper: paired_difference(pairs(&outcome.trials, &reference)),
+            mcnemar_p: mcnemar_paired(pairs(&outcome.trials, &reference)),
+            over_random: paired_difference(pairs(&outcome.trials, &random.trials)),
+        })
+        .collect();
+    Ok(VariantsReport {
+        seed: options.seed,
+        scenarios: options.scenarios,
+        collection: collection.rate(),
+        collection_experiment: collection.id,
+        random: policy_report(&random.trials, options.first, random.id),
+        variants,
+    })
+}
+
+fn pairs<'a>(
+    first: &'a [TrialRecord],
+    second: &'a [TrialRecord],
+) -> impl Iterator<Item = (bool, bool)> + 'a {
+    first
+        .iter()
+        .zip(second)
+        .map(|(a, b)| (a.success, b.success))
+}
