@@ -26,8 +26,8 @@ mod say;
 mod serve_cmd;
 mod serve_sim_cmd;
 mod shoot_cmd;
+mod shoot_tables;
 mod sim_cmd;
-mod variants_table;
 
 pub use rbf_cmd::{MAX_CELL_MAGNITUDE, read_columns, read_columns_from};
 

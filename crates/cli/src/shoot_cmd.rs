@@ -6,10 +6,11 @@ use std::process::ExitCode;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Subcommand};
 use hymas_lab::{
-    CalibrationTarget, EvalRequest, ExperimentConfig, FIGURE_FILES, LabError, ModelKind, Outcome,
-    PaperVariant, PolicyKind, Progress, ReproduceOptions, ReproduceReport, ShotModel, Split, Store,
-    TrainRequest, Trained, TrialRecord, VariantsOptions, Watch, calibrate, check_replay, collect,
-    evaluate, paper_variants, replay_trial, reproduce, train, write_figures,
+    CalibrationTarget, EvalRequest, ExperimentConfig, Exploration, FIGURE_FILES, LabError,
+    LearnOptions, ModelKind, Outcome, PaperVariant, PolicyKind, Progress, ReproduceOptions,
+    ReproduceReport, ShotModel, Split, Store, TrainRequest, Trained, TrialRecord, VariantsOptions,
+    Watch, calibrate, check_replay, collect, evaluate, learn, paper_variants, replay_trial,
+    reproduce, train, write_figures,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -34,6 +35,9 @@ pub enum ShootCommand {
     /// The paper's regression with one open choice changed at a time (`--variant`), each
     /// scored on the same evaluation scenarios: why rbf-paper lands short of 74.7%.
     Variants(VariantsArgs),
+    /// Learn while shooting: from no data, the geometric rule and exploration, retraining
+    /// rbf-success on the learner's own shots; then scored beside offline rbf-success.
+    Learn(LearnArgs),
     /// Re-run the calibration search for the defenders' top speed and print each step.
     Calibrate(CalibrateArgs),
     /// Re-simulate one stored trial and show its trajectory and events.
@@ -152,6 +156,40 @@ pub struct VariantsArgs {
     db: DbArgs,
 }
 
+/// Flags of `hymas shoot learn`.
+#[derive(Debug, Args)]
+pub struct LearnArgs {
+    /// Collection scenarios the learner plays, in order.
+    #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(20..=1_000_000))]
+    trials: u64,
+    /// Run seed.
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
+    seed: u64,
+    /// Shots between retrainings, and the window of the learning curve.
+    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(20..=1_000_000))]
+    retrain_every: u64,
+    /// Probability of a random angle at the first shot ...
+    #[arg(long, default_value_t = 1.0, value_parser = number_in(0.0, 1.0))]
+    explore_start: f64,
+    /// ... halving every this many shots ...
+    #[arg(long, default_value_t = 500.0, value_parser = number_in(1.0, 1e9))]
+    explore_half_life: f64,
+    /// ... down to this floor.
+    #[arg(long, default_value_t = 0.1, value_parser = number_in(0.0, 1.0))]
+    explore_floor: f64,
+    /// Evaluation scenarios the learner and offline rbf-success are scored on.
+    #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    eval_trials: u64,
+    /// Random-angle trials offline rbf-success learns from (the paper's 1000).
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(20..=10_000_000))]
+    offline_trials: u64,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    db: DbArgs,
+}
+
 /// A `--scenarios` value: the evaluation or the collection split.
 fn scenarios_parser() -> impl TypedValueParser<Value = Split> {
     PossibleValuesParser::new(["evaluation", "collection"]).map(|name| match name.as_str() {
@@ -245,6 +283,7 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
             | ShootCommand::Eval(_)
             | ShootCommand::Reproduce(_)
             | ShootCommand::Variants(_)
+            | ShootCommand::Learn(_)
             | ShootCommand::Calibrate(_)
     );
     if long {
@@ -253,6 +292,7 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
     let json = match &command {
         ShootCommand::Reproduce(args) => args.json,
         ShootCommand::Variants(args) => args.json,
+        ShootCommand::Learn(args) => args.json,
         _ => false,
     };
     let stores = !matches!(&command, ShootCommand::Calibrate(_));
@@ -262,6 +302,7 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
         ShootCommand::Train(args) => train_model(&args),
         ShootCommand::Reproduce(args) => reproduce_paper(&args, &experiment),
         ShootCommand::Variants(args) => score_variants(&args, &experiment),
+        ShootCommand::Learn(args) => learn_while_shooting(&args, &experiment),
         ShootCommand::Calibrate(args) => calibrate_defenders(&args, &experiment),
         ShootCommand::Show(args) => show_trial(&args),
     };
@@ -427,7 +468,31 @@ fn score_variants(args: &VariantsArgs, experiment: &ExperimentConfig) -> anyhow:
         say!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
     }
-    crate::variants_table::print(&report, options.first.min(options.eval_trials));
+    crate::shoot_tables::print_variants(&report, options.first.min(options.eval_trials));
+    say!("database: {}", args.db.db.display());
+    Ok(())
+}
+
+fn learn_while_shooting(args: &LearnArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
+    let mut store = Store::open(&args.db.db)?;
+    let options = LearnOptions {
+        seed: args.seed,
+        trials: args.trials,
+        retrain_every: args.retrain_every,
+        exploration: Exploration {
+            start: args.explore_start,
+            half_life: args.explore_half_life,
+            floor: args.explore_floor,
+        },
+        eval_trials: args.eval_trials,
+        offline_trials: args.offline_trials,
+    };
+    let report = learn(&mut store, experiment, &options, &Bars::default())?;
+    if args.json {
+        say!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    crate::shoot_tables::print_learning(&report);
     say!("database: {}", args.db.db.display());
     Ok(())
 }

@@ -270,3 +270,63 @@ fn variants_print_one_row_each_and_a_bad_variant_is_named() {
     assert_eq!(message.trim().lines().count(), 1, "{message}");
     assert!(!out.exists());
 }
+
+#[test]
+fn learn_json_has_the_documented_keys_and_a_bad_schedule_is_refused() {
+    let dir = temp_dir("learn");
+    let db = dir.join("l.db");
+    let db = db.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "shoot",
+            "learn",
+            "--trials",
+            "90",
+            "--retrain-every",
+            "45",
+            "--eval-trials",
+            "30",
+            "--offline-trials",
+            "80",
+            "--db",
+            db,
+        ];
+        args.extend_from_slice(extra);
+        hymas(&args)
+    };
+    let output = run(&["--json"]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let curve = report["curve"].as_array().unwrap();
+    assert_eq!(curve.len(), 2, "{report}");
+    for point in curve {
+        for key in ["trials", "rate", "explored", "model_version"] {
+            assert!(point[key].is_number(), "curve.{key}: {report}");
+        }
+    }
+    for key in ["final_rate", "offline_rate", "learning"] {
+        assert_eq!(
+            report[key]["trials"],
+            if key == "learning" { 90 } else { 30 }
+        );
+    }
+    let p = report["mcnemar_p"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&p));
+    assert!(report["difference"]["difference"].is_number());
+
+    let table = run(&[]);
+    assert!(table.status.success(), "{}", text(&table.stderr));
+    let stdout = text(&table.stdout);
+    assert!(
+        stdout.contains("| 0-45") && stdout.contains("offline rbf-success:"),
+        "{stdout}"
+    );
+
+    let bad = run(&["--explore-floor", "1.5"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        text(&bad.stderr).contains("--explore-floor"),
+        "{}",
+        text(&bad.stderr)
+    );
+}

@@ -6,7 +6,7 @@
 //! policies are compared on identical ones. Every policy has a [`PolicyKind`], the one name
 //! the store, the reports and the command line share. What `hymas shoot` runs is here, one
 //! function a mode: [`collect`], [`train`], [`evaluate`], [`reproduce`], [`paper_variants`],
-//! [`calibrate`] and [`replay_trial`]; each plays its trials through an [`ExperimentPlan`]
+//! [`learn`], [`calibrate`] and [`replay_trial`]; each plays its trials through an [`ExperimentPlan`]
 //! and stores them.
 //!
 //! ```
@@ -27,6 +27,7 @@ mod eval;
 mod experiment;
 mod figures;
 mod files;
+mod learn;
 mod models;
 mod paper_variant;
 mod policy;
@@ -53,6 +54,7 @@ pub use experiment::{
 };
 pub use figures::{FIGURE_FILES, goal_difference_figure, write_figures};
 pub use files::write_whole;
+pub use learn::{CurvePoint, Exploration, LearnOptions, LearnReport, learn};
 pub use models::{MODEL_FORMAT_VERSION, ModelKind, ShotModel, Training};
 pub use paper_variant::{PaperVariant, UnknownVariant};
 pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};

@@ -30,7 +30,7 @@ const BUSY_TIMEOUT: Duration = Duration::from_millis(1500);
 /// What an experiment was.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ExperimentMeta {
-    /// `collect`, `eval`, `oracle` or `calibrate`.
+    /// `collect`, `eval`, `oracle`, `learn` or `calibrate`.
     pub kind: String,
     /// The policy that chose the shot angles.
     pub policy: String,

@@ -1,12 +1,13 @@
-//! The table `hymas shoot variants` prints: each variant of the paper's regression beside
-//! random angles, with its paired difference to hymas's choices and to random.
+//! The tables of `hymas shoot variants` (each variant of the paper's regression beside
+//! random angles, with its paired differences to hymas's choices and to random) and of
+//! `hymas shoot learn` (the learning curve, then the learner against offline rbf-success).
 
-use hymas_lab::{PairedDifference, PolicyReport, VariantsReport};
+use hymas_lab::{LearnReport, PairedDifference, PolicyReport, Rate, VariantsReport};
 
 use crate::say::say;
 
 /// Prints `report`, rates over the first `first` trials beside those over all of them.
-pub fn print(report: &VariantsReport, first: u64) {
+pub fn print_variants(report: &VariantsReport, first: u64) {
     let c = report.collection;
     say!(
         "collection (random angles, seed {}): {}/{} = {:.1}%; every variant learns from its {} successes",
@@ -75,6 +76,61 @@ pub fn print(report: &VariantsReport, first: u64) {
          against paper. The paper's regression scored 224/300 (74.7%), random angles 597/1000 \
          (59.7%): +15.0."
     );
+}
+
+/// Prints the learning curve of `report`, then the learner beside offline rbf-success.
+pub fn print_learning(report: &LearnReport) {
+    say!(
+        "| {:<12} | {:<7} | {:<8} | {:<8} |",
+        "shots",
+        "model",
+        "scored",
+        "explored"
+    );
+    say!("|{:-<14}|{:-<9}|{:-<10}|{:-<10}|", "", "", "", "");
+    let mut from = 0;
+    for point in &report.curve {
+        say!(
+            "| {:<12} | {:<7} | {:<8} | {:<8} |",
+            format!("{from}-{}", point.trials),
+            if point.model_version == 0 {
+                "gap".to_owned()
+            } else {
+                point.model_version.to_string()
+            },
+            format!("{:.1}%", point.rate * 100.0),
+            format!("{:.1}%", point.explored * 100.0)
+        );
+        from = point.trials;
+    }
+    say!(
+        "learning: {} shots, {}; {:.1}% explored; {} models (the last: {} centres, log-loss {:.4})",
+        report.learning.trials,
+        rate(report.learning),
+        report.exploration_rate * 100.0,
+        report.model_versions,
+        report.training.centres,
+        report.training.cv_score
+    );
+    say!("learner, greedy:       {}", rate(report.final_rate));
+    say!("offline rbf-success:   {}", rate(report.offline_rate));
+    say!(
+        "learner - offline: {} points, McNemar p {} on the same {} scenarios",
+        points(report.difference),
+        p_value(report.mcnemar_p),
+        report.final_rate.trials
+    );
+}
+
+fn rate(r: Rate) -> String {
+    format!(
+        "{}/{} = {:.1}% (95% CI {:.1}-{:.1}%)",
+        r.successes,
+        r.trials,
+        r.rate * 100.0,
+        r.ci95_low * 100.0,
+        r.ci95_high * 100.0
+    )
 }
 
 fn rates(policy: &PolicyReport, first: u64) -> (String, String) {
