@@ -90,8 +90,7 @@ fn policy_parser(kinds: &'static [PolicyKind]) -> impl TypedValueParser<Value = 
 
 /// `--policy` of `train`: a learned policy, as its model.
 fn model_parser() -> impl TypedValueParser<Value = ModelKind> {
-    policy_parser(&LEARNED_POLICIES)
-        .map(|kind| ModelKind::for_policy(kind).expect("a learned policy has a model"))
+    policy_parser(&LEARNED_POLICIES).map(|kind| kind.model().expect("a learned policy has a model"))
 }
 
 /// A `--paper-variant` or `--variant` value, each listed with what it changes in `--help`.

@@ -2,7 +2,8 @@
 
 use crate::error::{LabError, Result};
 use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, run_experiment};
-use crate::models::{ModelKind, ShotModel};
+use hymas_team::ShotModel;
+
 use crate::policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 use crate::policy_kind::PolicyKind;
 use crate::store::Store;
@@ -57,9 +58,9 @@ pub fn policy_for(
         PolicyKind::Gap => Box::new(GapPolicy::new(arena)),
         PolicyKind::RbfPaper | PolicyKind::RbfSuccess => {
             let model = model.ok_or(LabError::MissingModel { policy: kind })?;
-            if ModelKind::for_policy(kind) != Some(model.kind()) {
+            if kind.model() != Some(model.kind()) {
                 return Err(LabError::WrongModel {
-                    found: model.kind().policy(),
+                    found: model.kind().into(),
                     wanted: kind,
                 });
             }

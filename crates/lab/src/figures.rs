@@ -11,11 +11,11 @@ use plotters::prelude::*;
 
 use crate::error::{LabError, Result};
 use crate::files::write_whole;
-use crate::models::ShotModel;
 use crate::policy_kind::PolicyKind;
 use crate::reproduce::Reproduction;
 use crate::streams::Split;
 use crate::trial::{ShootArena, ShotView, TraceFrame, TrialRecord};
+use hymas_team::ShotModel;
 
 /// The files [`write_figures`] writes in its folder.
 pub const FIGURE_FILES: [&str; 3] = [

@@ -8,17 +8,17 @@
 //! from its own policy stream against the schedule of [`Exploration`], so the run is the
 //! same for its seed whatever the thread count.
 
+use hymas_team::{ShotModel, ShotPhysics, Training};
 use rand::RngExt;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
 use crate::experiment::{ExperimentConfig, ExperimentPlan, collect, run_experiment};
-use crate::models::{ShotModel, Training};
+use crate::models::fit_success;
 use crate::policy::{GapPolicy, RandomPolicy, ShotPolicy};
 use crate::policy_kind::PolicyKind;
 use crate::reproduce::{Progress, Trials, step};
-use crate::shot_physics::ShotPhysics;
 use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::{ExperimentMeta, Store};
 use crate::streams::{Purpose, Split, stream};
@@ -157,7 +157,7 @@ pub fn learn(
         ));
     }
     let arena = config.arena()?;
-    let physics = ShotPhysics::new(&arena);
+    let physics = arena.physics();
     let Learned {
         shots,
         curve,
@@ -197,7 +197,7 @@ pub fn learn(
             )
         },
     )?;
-    let (offline, _) = ShotModel::train_success(&collection.trials, &physics, options.seed)?;
+    let (offline, _) = fit_success(&collection.trials, &physics, options.seed)?;
     let offline_eval = evaluate(store, &offline, "evaluating offline rbf-success")?;
     let pairs = || {
         greedy
@@ -272,7 +272,7 @@ fn learn_shots(
         version += 1;
         let name = format!("training model {version} on {end} shots");
         model = Some(step(progress, &name, 1, || {
-            ShotModel::train_success(&shots, physics, options.seed)
+            fit_success(&shots, physics, options.seed)
         })?);
     }
     let (model, training) = model.ok_or_else(|| {

@@ -29,13 +29,11 @@ mod figures;
 mod files;
 mod learn;
 mod models;
-mod paper_variant;
 mod policy;
 mod policy_kind;
 mod reproduce;
 mod run;
 mod scenario;
-mod shot_physics;
 mod stats;
 mod store;
 mod streams;
@@ -54,9 +52,11 @@ pub use experiment::{
 };
 pub use figures::{FIGURE_FILES, goal_difference_figure, write_figures};
 pub use files::write_whole;
+pub use hymas_team::{
+    MODEL_FORMAT_VERSION, ModelKind, PaperVariant, ShotModel, ShotPhysics, Training, UnknownVariant,
+};
 pub use learn::{CurvePoint, Exploration, LearnOptions, LearnReport, learn};
-pub use models::{MODEL_FORMAT_VERSION, ModelKind, ShotModel, Training};
-pub use paper_variant::{PaperVariant, UnknownVariant};
+pub use models::{fit_paper, fit_success};
 pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 pub use policy_kind::{PolicyKind, UnknownPolicy};
 pub use reproduce::{
@@ -64,7 +64,6 @@ pub use reproduce::{
 };
 pub use run::{run_trials, success_count};
 pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
-pub use shot_physics::ShotPhysics;
 pub use stats::{PairedDifference, Rate, mcnemar_exact, mcnemar_paired, median, paired_difference};
 pub use store::{Experiment, ExperimentMeta, Store};
 pub use streams::{Purpose, Split, stream};

@@ -1,12 +1,12 @@
 //! Shooting policies: how the attacker picks theta_s at Step 1 from what it sees.
 
 use hymas_sim::Pose;
+use hymas_team::ShotPhysics;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::Result;
 use crate::policy_kind::PolicyKind;
-use crate::shot_physics::ShotPhysics;
 use crate::trial::{ShootArena, ShotView};
 
 /// A rule for the shot angle.
@@ -75,7 +75,7 @@ impl GapPolicy {
     /// The rule for the trials of `arena`.
     pub fn new(arena: &ShootArena) -> Self {
         Self {
-            physics: ShotPhysics::new(arena),
+            physics: arena.physics(),
         }
     }
 

@@ -3,16 +3,16 @@
 
 use std::collections::BTreeMap;
 
+use hymas_team::{PaperVariant, ShotModel, Training};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
 use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, collect, run_experiment};
-use crate::models::{ShotModel, Training};
+use crate::models::{fit_paper, fit_success};
 use crate::policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 use crate::policy_kind::PolicyKind;
 use crate::run::success_count;
-use crate::shot_physics::ShotPhysics;
 use crate::stats::{Rate, mcnemar_paired};
 use crate::store::Store;
 use crate::streams::Split;
@@ -135,7 +135,7 @@ pub fn reproduce(
     progress: &dyn Progress,
 ) -> Result<Reproduction> {
     let arena = config.arena()?;
-    let physics = ShotPhysics::new(&arena);
+    let physics = arena.physics();
     let collection = step(progress, "collecting", options.collect_trials, || {
         collect(
             store,
@@ -147,9 +147,9 @@ pub fn reproduce(
     })?;
     let ((rbf_paper, paper_training), (rbf_success, success_training)) =
         step(progress, "training rbf-paper and rbf-success", 2, || {
-            let paper = ShotModel::train_paper(&collection.trials, options.seed)?;
+            let paper = fit_paper(&collection.trials, PaperVariant::Paper, options.seed)?;
             progress.tick();
-            let success = ShotModel::train_success(&collection.trials, &physics, options.seed)?;
+            let success = fit_success(&collection.trials, &physics, options.seed)?;
             progress.tick();
             Ok::<_, LabError>((paper, success))
         })?;

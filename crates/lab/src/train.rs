@@ -2,9 +2,9 @@
 
 use crate::error::{LabError, Result};
 use crate::experiment::ExperimentConfig;
-use crate::models::{ModelKind, ShotModel, Training};
-use crate::paper_variant::PaperVariant;
-use crate::shot_physics::ShotPhysics;
+use hymas_team::{ModelKind, PaperVariant, ShotModel, Training};
+
+use crate::models::{fit_paper, fit_success};
 use crate::store::Store;
 
 /// What to train on what.
@@ -50,10 +50,10 @@ pub fn train(store: &Store, request: &TrainRequest) -> Result<Trained> {
     };
     let trials = store.trials(source.id)?;
     let arena = ExperimentConfig::from_json(&source.meta.config)?.arena()?;
-    let physics = ShotPhysics::new(&arena);
+    let physics = arena.physics();
     let (model, training) = match request.model {
-        ModelKind::RbfPaper => ShotModel::train_paper_variant(&trials, variant, request.seed)?,
-        ModelKind::RbfSuccess => ShotModel::train_success(&trials, &physics, request.seed)?,
+        ModelKind::RbfPaper => fit_paper(&trials, variant, request.seed)?,
+        ModelKind::RbfSuccess => fit_success(&trials, &physics, request.seed)?,
     };
     Ok(Trained {
         model,

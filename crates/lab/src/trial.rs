@@ -234,6 +234,22 @@ impl ShootArena {
         &self.sim.middle.field
     }
 
+    /// What the protocol's physics is in this arena, for the gap rule and rbf-success.
+    pub fn physics(&self) -> hymas_team::ShotPhysics {
+        let sim = self.sim_config();
+        let shoot = self.shoot_config();
+        let defender = self.defender_type();
+        hymas_team::ShotPhysics {
+            shot_speed: self.shot_speed(),
+            deceleration: sim.ball.rolling_deceleration,
+            reach: defender.size / 2.0 + sim.ball.radius,
+            trigger: shoot.trigger_distance,
+            max_turn: shoot.max_turn,
+            defender: hymas_team::DriveLimits::of(&defender),
+            field: self.field().clone(),
+        }
+    }
+
     /// The scenario of trial `index` of `split` under `seed`.
     pub fn scenario(&self, seed: u64, split: Split, index: u64) -> Result<Scenario> {
         let size = self.sim.robot_type(RobotType::STANDARD)?.size;

@@ -2,12 +2,12 @@
 //! same evaluation scenarios beside random angles (`hymas shoot variants`): the gap between
 //! `rbf-paper` and the paper's 74.7%, measured one open choice at a time.
 
+use hymas_team::{PaperVariant, Training};
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
 use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, collect, run_experiment};
-use crate::models::{ShotModel, Training};
-use crate::paper_variant::PaperVariant;
+use crate::models::fit_paper;
 use crate::policy::{RandomPolicy, ShotPolicy};
 use crate::reproduce::{PolicyReport, Progress, Trials, policy_report, step};
 use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
@@ -126,7 +126,7 @@ pub fn paper_variants(
     let mut scored: Vec<(PaperVariant, Training, Outcome)> = Vec::new();
     for variant in variants {
         let (model, training) = step(progress, &format!("training {variant}"), 1, || {
-            ShotModel::train_paper_variant(&collection.trials, variant, options.seed)
+            fit_paper(&collection.trials, variant, options.seed)
         })?;
         let outcome = evaluate(&model, &format!("evaluating {variant}"))?;
         scored.push((variant, training, outcome));

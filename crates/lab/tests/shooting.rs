@@ -245,8 +245,8 @@ fn reproduce_gives_the_same_table_with_one_and_two_threads() {
 fn an_rbf_success_model_keeps_its_physics_and_an_older_file_is_refused() {
     let arena = arena();
     let trials = run_trials(&arena, 1, Split::Collection, 60, &RandomPolicy, &|| {}).unwrap();
-    let physics = hymas_lab::ShotPhysics::new(&arena);
-    let (model, _) = hymas_lab::ShotModel::train_success(&trials, &physics, 1).unwrap();
+    let physics = arena.physics();
+    let (model, _) = hymas_lab::fit_success(&trials, &physics, 1).unwrap();
     let json = model.to_json().unwrap();
     let again = hymas_lab::ShotModel::from_json(&json).unwrap();
     assert_eq!(again, model);

@@ -3,7 +3,7 @@
 
 use hymas_lab::{
     ExperimentConfig, PaperVariant, RandomPolicy, ShootArena, ShotModel, Split, Store,
-    VariantsOptions, paper_variants, run_trials,
+    VariantsOptions, fit_paper, paper_variants, run_trials,
 };
 use hymas_sim::SimConfig;
 
@@ -21,7 +21,7 @@ fn every_variant_keeps_its_variant_in_its_file() {
     let view = trials[0].view().unwrap();
     let mut angles = Vec::new();
     for variant in PaperVariant::ALL {
-        let (model, training) = ShotModel::train_paper_variant(&trials, variant, 3).unwrap();
+        let (model, training) = fit_paper(&trials, variant, 3).unwrap();
         assert_eq!(model.variant(), variant);
         let json = model.to_json().unwrap();
         assert_eq!(
@@ -40,7 +40,7 @@ fn every_variant_keeps_its_variant_in_its_file() {
         angles.push(angle);
     }
     // A network of the wrong width for its variant is refused.
-    let (paper, _) = ShotModel::train_paper(&trials, 3).unwrap();
+    let (paper, _) = fit_paper(&trials, PaperVariant::Paper, 3).unwrap();
     let mut file: serde_json::Value = serde_json::from_str(&paper.to_json().unwrap()).unwrap();
     file["paper_variant"] = "headings".into();
     let error = ShotModel::from_json(&file.to_string()).unwrap_err();

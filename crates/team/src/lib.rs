@@ -6,7 +6,10 @@
 //! agent plays its role's [`Skill`] through the levels of Fig. 2 ([`SoccerPolicy`] decides,
 //! [`FieldPlanner`] plans) and its actuator drives the wheels ([`SoccerController`] over
 //! [`DriveLimits`]). A [`Match`] plays two [`MatchSide`]s against each other: the
-//! architecture ([`HymasSide`]) or the nearest-robot baseline ([`SimpleSide`]).
+//! architecture ([`HymasSide`]) or the nearest-robot baseline ([`SimpleSide`]). Its
+//! attacker shoots by a [`ShotDecision`]: the [`GeometricShot`] rule or a learned
+//! [`ShotModel`] (the paper's RBF regression or a success model over [`ShotPhysics`]),
+//! trained on [`ShotSample`]s.
 //!
 //! ```
 //! use std::sync::Arc;
@@ -31,11 +34,14 @@ mod intercept;
 mod knowledge;
 mod r#match;
 mod names;
+mod paper_variant;
 mod planner;
 mod policy;
 mod role;
 mod roster;
 mod shot;
+mod shot_model;
+mod shot_physics;
 mod skill;
 mod skills;
 mod view;
@@ -58,6 +64,7 @@ pub use r#match::{
     SideTally, SimpleSide, SpecError, TeamConfig, TeamKind, parse_duration, play_series,
     play_series_watched,
 };
+pub use paper_variant::{PaperVariant, UnknownVariant};
 pub use planner::{FieldPlanner, plan_path};
 pub use policy::{SoccerPolicy, role_skill};
 pub use role::Role;
@@ -65,6 +72,10 @@ pub use roster::{master_agent, robot_agents, team_percepts};
 pub use shot::{
     GeometricShot, ShotDecision, ShotFeatures, ShotSituation, goal_mouth, shot_heading,
 };
+pub use shot_model::{
+    MODEL_FORMAT_VERSION, ModelKind, ShotModel, ShotModelError, ShotSample, Training,
+};
+pub use shot_physics::ShotPhysics;
 pub use skill::{Skill, SkillTarget};
 pub use skills::{attack, block, go_to_pose, keep_goal, role_point, shoot_through, shot_direction};
 pub use view::{GameView, Mate, SharedView};

@@ -1,14 +1,16 @@
-//! What the protocol's physics says about a shot before it is taken: how late each
-//! defender would be to the ball's path. The gap rule decides on it, and rbf-success reads
-//! it as inputs. It is kinematics from the Step 1 view, not a simulation.
+//! What the shooting protocol's physics says about a shot before it is taken: how late
+//! each defender would be to the ball's path. The lab's gap rule decides on it, and
+//! rbf-success reads it as inputs. It is kinematics from what the shooter sees, not a
+//! simulation.
 
 use hymas_geom::distance;
 use hymas_sim::{FieldGeometry, Pose, Side};
-use hymas_team::{BallPath, DriveLimits, time_to_reach};
 use serde::{Deserialize, Serialize};
 
-use crate::scenario::shot_heading;
-use crate::trial::ShootArena;
+use crate::ball_track::BallPath;
+use crate::drive::DriveLimits;
+use crate::intercept::time_to_reach;
+use crate::shot::shot_heading;
 
 /// The shot and the defenders as the protocol makes them, stored with a model that reads
 /// them so that the model decides the same way wherever it is loaded.
@@ -31,22 +33,6 @@ pub struct ShotPhysics {
 }
 
 impl ShotPhysics {
-    /// The physics of the trials of `arena`.
-    pub fn new(arena: &ShootArena) -> Self {
-        let sim = arena.sim_config();
-        let shoot = arena.shoot_config();
-        let defender = arena.defender_type();
-        Self {
-            shot_speed: arena.shot_speed(),
-            deceleration: sim.ball.rolling_deceleration,
-            reach: defender.size / 2.0 + sim.ball.radius,
-            trigger: shoot.trigger_distance,
-            max_turn: shoot.max_turn,
-            defender: DriveLimits::of(&defender),
-            field: arena.field().clone(),
-        }
-    }
-
     /// How late (s) the defender at `pose` is for the shot at `theta_s` from `ball`, leaving
     /// when the ball crosses the trigger distance after a turn taking `turn_delay` (s):
     /// negative when it covers the shot, -1 when the ball passes within its reach where it

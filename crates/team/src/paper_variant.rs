@@ -1,5 +1,5 @@
 //! Variants of the paper's regression, one open choice changed at a time, to measure why
-//! `rbf-paper` lands short of the paper's 74.7% (`hymas shoot variants`).
+//! `rbf-paper` lands short of the paper's 74.7% (`hymas shoot variants` in the lab).
 //!
 //! The paper gives the inputs, <d1, theta_d1, d2, theta_d2>, and that the network learns
 //! from the successful trials; it leaves open when the inputs are measured (it records
@@ -11,11 +11,10 @@ use std::fmt;
 use std::str::FromStr;
 
 use hymas_geom::wrap_angle;
-use hymas_team::heading_to;
 use serde::{Deserialize, Serialize};
 
-use crate::scenario::ShotFeatures;
-use crate::trial::ShotView;
+use crate::drive::heading_to;
+use crate::shot::{ShotFeatures, ShotSituation as ShotView};
 
 /// One way of training and querying the paper's regression.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
