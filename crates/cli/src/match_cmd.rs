@@ -7,6 +7,8 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use clap::Args;
+use hymas_lab::Store;
+use hymas_sim::Team;
 use hymas_team::{
     Failure, GeometricShot, Join, Match, MatchField, MatchReport, MatchSetup, MeanInterval,
     SeriesReport, SeriesWatch, ShotDecision, TeamError, TeamKind, parse_duration,
@@ -56,6 +58,10 @@ pub struct MatchArgs {
     /// The attackers' shooting model (from `hymas shoot train`); the geometric rule without.
     #[arg(long, value_name = "MODEL")]
     shot_model: Option<PathBuf>,
+    /// Store every committed shot of both sides (what the decision saw, the angle, the
+    /// outcome) in the `shots` table of this database, each match in one transaction.
+    #[arg(long, value_name = "FILE")]
+    db: Option<PathBuf>,
     /// Write the match as a replay (JSON Lines) to FILE.
     #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
@@ -149,8 +155,10 @@ pub(crate) fn shot_decision(
 
 pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let (setup, shot) = setup(&args, config)?;
+    // Opened first, so that a database that cannot take the shots fails before the play.
+    let mut store = args.db.as_deref().map(Store::open).transpose()?;
     if let Some(n) = args.series {
-        return series(&args, config, &setup, &shot, n);
+        return series(&args, config, &setup, &shot, n, store.as_mut());
     }
     if args.figure.is_some() {
         anyhow::bail!("--figure draws a series; add --series N");
@@ -171,12 +179,35 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
         Some(path) => record(game, path)?,
         None => game.play()?,
     };
+    if let Some(store) = store.as_mut() {
+        store_shots(store, &setup, std::slice::from_ref(&report))?;
+    }
     if args.json {
         say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         print_match(&report);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Stores both sides' shots of each of `reports`, played from `setup`, a match a
+/// transaction; returns how many.
+fn store_shots(
+    store: &mut Store,
+    setup: &MatchSetup,
+    reports: &[MatchReport],
+) -> anyhow::Result<usize> {
+    let mut stored = 0;
+    for report in reports {
+        for (side, kind, played) in [
+            (Team::Blue, setup.blue, &report.blue),
+            (Team::Yellow, setup.yellow, &report.yellow),
+        ] {
+            stored +=
+                store.insert_shots(report.seed, side, &kind.to_string(), &played.shot_records)?;
+        }
+    }
+    Ok(stored)
 }
 
 /// Plays the series with a progress bar, stopping on Ctrl-C after the matches under way.
@@ -212,6 +243,7 @@ fn series(
     setup: &MatchSetup,
     shot: &Arc<dyn ShotDecision>,
     n: u32,
+    store: Option<&mut Store>,
 ) -> anyhow::Result<ExitCode> {
     if args.record.is_some() {
         anyhow::bail!("--record writes one match; leave it out with --series");
@@ -246,6 +278,9 @@ fn series(
         }
         eprintln!("interrupted before the first match was over: nothing to report");
         return Ok(crate::interrupt::exit_code());
+    }
+    if let Some(store) = store {
+        store_shots(store, setup, &reports)?;
     }
     let series = SeriesReport::of(setup, &reports);
     let seeds = format!(

@@ -9,8 +9,8 @@ use hymas_lab::{
     CalibrationTarget, EvalRequest, ExperimentConfig, Exploration, FIGURE_FILES, LabError,
     LearnOptions, ModelKind, Outcome, PaperVariant, PolicyKind, Progress, ReproduceOptions,
     ReproduceReport, ShotModel, Split, Store, TrainRequest, Trained, TrialRecord, VariantsOptions,
-    Watch, calibrate, check_replay, collect, evaluate, learn, paper_variants, replay_trial,
-    reproduce, train, write_figures,
+    Watch, calibrate, check_replay, collect, evaluate, learn, learning_figure, paper_variants,
+    replay_trial, reproduce, train, write_figures,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -182,6 +182,12 @@ pub struct LearnArgs {
     /// Random-angle trials offline rbf-success learns from (the paper's 1000).
     #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(20..=10_000_000))]
     offline_trials: u64,
+    /// Draw the learning curve as SVG into FILE.
+    #[arg(long, value_name = "FILE.svg")]
+    figure: Option<PathBuf>,
+    /// Write --figure even over a file that is not SVG.
+    #[arg(long)]
+    force: bool,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -473,6 +479,16 @@ fn score_variants(args: &VariantsArgs, experiment: &ExperimentConfig) -> anyhow:
 }
 
 fn learn_while_shooting(args: &LearnArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
+    if let Some(path) = &args.figure {
+        if path.extension().is_none_or(|e| e != "svg") {
+            anyhow::bail!(
+                "--figure {}: the figure is SVG; name a .svg file",
+                path.display()
+            );
+        }
+        let db = [("the database (--db)", args.db.db.as_path())];
+        output::check("--figure", path, &Kind::Svg, &db, args.force)?;
+    }
     let mut store = Store::open(&args.db.db)?;
     let options = LearnOptions {
         seed: args.seed,
@@ -487,11 +503,17 @@ fn learn_while_shooting(args: &LearnArgs, experiment: &ExperimentConfig) -> anyh
         offline_trials: args.offline_trials,
     };
     let report = learn(&mut store, experiment, &options, &Bars::default())?;
+    if let Some(path) = &args.figure {
+        learning_figure(path, &report)?;
+    }
     if args.json {
         say!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
     }
     crate::shoot_tables::print_learning(&report);
+    if let Some(path) = &args.figure {
+        say!("figure: {}", path.display());
+    }
     say!("database: {}", args.db.db.display());
     Ok(())
 }

@@ -162,3 +162,39 @@ fn a_series_draws_its_goal_differences_as_an_svg() {
     let png = ["match", "--series", "2", "--figure", "out.png"];
     assert!(error_for(&png).contains(".svg"));
 }
+
+#[test]
+fn a_series_stores_every_committed_shot_and_tallies_blue_s_by_match() {
+    let dir = std::env::temp_dir().join(format!("hymas-match-shots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let db = dir.join("shots.db");
+    let _ = std::fs::remove_file(&db);
+    let report = small_series("0.5", "2", &["--db", db.to_str().unwrap()]);
+    let tallies = report["blue_shots_by_match"].as_array().unwrap();
+    assert_eq!(tallies.len(), 2, "{report}");
+    let store = hymas_lab::Store::open(&db).unwrap();
+    let shots = store.shots().unwrap();
+    for (k, tally) in tallies.iter().enumerate() {
+        let seed = 1 + k as u64;
+        let blue: Vec<_> = shots
+            .iter()
+            .filter(|s| s.match_seed == seed && s.side == hymas_sim::Team::Blue)
+            .collect();
+        assert_eq!(tally["shots"].as_u64(), Some(blue.len() as u64), "{tally}");
+        let goals = blue
+            .iter()
+            .filter(|s| s.record.outcome == hymas_team::ShotOutcome::Goal)
+            .count();
+        assert_eq!(tally["goals_from_shots"].as_u64(), Some(goals as u64));
+        assert!(blue.iter().all(|s| s.team == "hymas"));
+    }
+    assert!(
+        !shots.is_empty(),
+        "two half-minute matches without a committed shot"
+    );
+    assert!(
+        error_for(&["match", "--minutes", "0.05", "--db", dir.to_str().unwrap()])
+            .contains("database"),
+        "a folder is not a database"
+    );
+}

@@ -314,8 +314,17 @@ fn learn_json_has_the_documented_keys_and_a_bad_schedule_is_refused() {
     assert!((0.0..=1.0).contains(&p));
     assert!(report["difference"]["difference"].is_number());
 
-    let table = run(&[]);
+    let figure = dir.join("curve.svg");
+    let table = run(&["--figure", figure.to_str().unwrap()]);
     assert!(table.status.success(), "{}", text(&table.stderr));
+    let svg = std::fs::read_to_string(&figure).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("offline rbf-success"),
+        "{svg}"
+    );
+    let not_svg = run(&["--figure", dir.join("curve.png").to_str().unwrap()]);
+    assert_eq!(not_svg.status.code(), Some(2));
+    assert!(text(&not_svg.stderr).contains("name a .svg file"));
     let stdout = text(&table.stdout);
     assert!(
         stdout.contains("| 0-45") && stdout.contains("offline rbf-success:"),

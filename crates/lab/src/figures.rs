@@ -1,6 +1,7 @@
 //! The experiments' figures, as SVG: Fig. 5 of the paper redrawn from our trials, the
 //! policies' success rates with their intervals, rbf-success's predicted probability
-//! across the goal mouth for one scenario, and a match series' goal differences.
+//! across the goal mouth for one scenario, a match series' goal differences and the
+//! learning curve of `shoot learn`.
 
 use std::path::{Path, PathBuf};
 
@@ -11,6 +12,7 @@ use plotters::prelude::*;
 
 use crate::error::{LabError, Result};
 use crate::files::write_whole;
+use crate::learn::LearnReport;
 use crate::policy_kind::PolicyKind;
 use crate::reproduce::Reproduction;
 use crate::streams::Split;
@@ -432,5 +434,84 @@ pub fn goal_difference_figure(
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| figure_error(path, &e))?;
     }
+    save_svg(path, (800, 440), draw)
+}
+
+/// `shoot learn`'s learning curve: the share of each window's shots that scored and that
+/// explored, beside the greedy learner's and offline rbf-success's rates on the evaluation
+/// scenarios, each with its 95% interval.
+pub fn learning_figure(path: &Path, report: &LearnReport) -> Result<()> {
+    let Some(last) = report.curve.last() else {
+        return Err(LabError::Protocol("no learning shots to draw".into()));
+    };
+    let end = last.trials as f64;
+    let draw = |root: Area<'_>| -> std::result::Result<(), Box<dyn std::error::Error>> {
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("Learning while shooting, seed {}", report.seed),
+                ("sans-serif", 20),
+            )
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..end * 1.2, 0.0..1.0)?;
+        chart
+            .configure_mesh()
+            .x_desc("learning shots")
+            .y_desc("share of shots")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .draw()?;
+        let mut from = 0.0;
+        let (mut scored, mut explored) = (Vec::new(), Vec::new());
+        for point in &report.curve {
+            let to = point.trials as f64;
+            let middle = (from + to) / 2.0;
+            scored.push((middle, point.rate));
+            explored.push((middle, point.explored));
+            from = to;
+        }
+        let blue = RGBColor(70, 130, 180);
+        let grey = RGBColor(150, 150, 150);
+        chart
+            .draw_series(LineSeries::new(scored.clone(), blue.stroke_width(2)))?
+            .label("scored, per window")
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], blue.stroke_width(2)));
+        chart.draw_series(scored.iter().map(|&p| Circle::new(p, 4, blue.filled())))?;
+        chart
+            .draw_series(LineSeries::new(explored, grey.stroke_width(2)))?
+            .label("explored, per window")
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], grey.stroke_width(2)));
+        let offsets = [
+            (1.07, "learner, greedy", blue),
+            (1.14, "offline rbf-success", RED),
+        ];
+        for ((offset, name, colour), rate) in offsets
+            .into_iter()
+            .zip([report.final_rate, report.offline_rate])
+        {
+            let x = end * offset;
+            chart.draw_series(LineSeries::new(
+                [(x, rate.ci95_low), (x, rate.ci95_high)],
+                colour.stroke_width(2),
+            ))?;
+            chart
+                .draw_series(std::iter::once(Circle::new(
+                    (x, rate.rate),
+                    5,
+                    colour.filled(),
+                )))?
+                .label(format!("{name}: {:.1}% (evaluation)", rate.rate * 100.0))
+                .legend(move |(x, y)| Circle::new((x + 10, y), 5, colour.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
     save_svg(path, (800, 440), draw)
 }

@@ -50,7 +50,7 @@ pub use experiment::{
     ExperimentConfig, ExperimentPlan, Outcome, PROGRAM_VERSION, check_replay, collect,
     replay_trial, run_experiment,
 };
-pub use figures::{FIGURE_FILES, goal_difference_figure, write_figures};
+pub use figures::{FIGURE_FILES, goal_difference_figure, learning_figure, write_figures};
 pub use files::write_whole;
 pub use hymas_team::{
     MODEL_FORMAT_VERSION, ModelKind, PaperVariant, ShotModel, ShotPhysics, Training, UnknownVariant,
@@ -65,7 +65,7 @@ pub use reproduce::{
 pub use run::{run_trials, success_count};
 pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
 pub use stats::{PairedDifference, Rate, mcnemar_exact, mcnemar_paired, median, paired_difference};
-pub use store::{Experiment, ExperimentMeta, Store};
+pub use store::{Experiment, ExperimentMeta, Store, StoredShot};
 pub use streams::{Purpose, Split, stream};
 pub use train::{TrainRequest, Trained, train};
 pub use trial::{

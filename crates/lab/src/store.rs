@@ -3,13 +3,18 @@
 //! to success and failure"), in an embedded SQLite file.
 //!
 //! An experiment and all its trials are written in one transaction, so a failure part way
-//! (a full disk, a lock) leaves the earlier experiments exactly as they were.
+//! (a full disk, a lock) leaves the earlier experiments exactly as they were. The team's
+//! shots in matches have a table of their own (`shots`), a match's written the same way.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use rusqlite::{Connection, ErrorCode, OpenFlags, Row, params};
 use serde::{Deserialize, Serialize};
+
+mod shots;
+
+pub use shots::StoredShot;
 
 use crate::error::{LabError, Result};
 use crate::scenario::ShotFeatures;
@@ -19,8 +24,9 @@ use hymas_sim::Pose;
 
 /// The schema this build writes; a newer file is refused rather than misread. Schema 2
 /// added what the camera saw at Step 1 (`seen_*`); a schema 1 file gains those columns,
-/// empty for its trials, when it is opened for writing.
-const SCHEMA_VERSION: i64 = 2;
+/// empty for its trials, when it is opened for writing. Schema 3 added the `shots` table
+/// (the team's shots in matches), which an older file gains the same way.
+const SCHEMA_VERSION: i64 = 3;
 /// The Step 1 columns of schema 2: ball, defender 1, defender 2.
 const SEEN_COLUMNS: &str = "seen_ball_x, seen_ball_y, seen_d1_x, seen_d1_y, seen_d1_theta, \
                             seen_d2_x, seen_d2_y, seen_d2_theta";
@@ -130,21 +136,20 @@ impl Store {
         if version == SCHEMA_VERSION || read_only {
             return Ok(version);
         }
-        let upgrade = if version == 1 {
-            "BEGIN;
-             ALTER TABLE trials ADD COLUMN seen_ball_x REAL;
+        let upgrade = match version {
+            2 => "",
+            1 => {
+                "ALTER TABLE trials ADD COLUMN seen_ball_x REAL;
              ALTER TABLE trials ADD COLUMN seen_ball_y REAL;
              ALTER TABLE trials ADD COLUMN seen_d1_x REAL;
              ALTER TABLE trials ADD COLUMN seen_d1_y REAL;
              ALTER TABLE trials ADD COLUMN seen_d1_theta REAL;
              ALTER TABLE trials ADD COLUMN seen_d2_x REAL;
              ALTER TABLE trials ADD COLUMN seen_d2_y REAL;
-             ALTER TABLE trials ADD COLUMN seen_d2_theta REAL;
-             PRAGMA user_version = 2;
-             COMMIT;"
-        } else {
-            "BEGIN;
-             CREATE TABLE IF NOT EXISTS experiments (
+             ALTER TABLE trials ADD COLUMN seen_d2_theta REAL;"
+            }
+            _ => {
+                "CREATE TABLE IF NOT EXISTS experiments (
                  id INTEGER PRIMARY KEY,
                  kind TEXT NOT NULL,
                  policy TEXT NOT NULL,
@@ -173,11 +178,14 @@ impl Store {
                  seen_d1_x REAL, seen_d1_y REAL, seen_d1_theta REAL,
                  seen_d2_x REAL, seen_d2_y REAL, seen_d2_theta REAL,
                  PRIMARY KEY (experiment_id, trial_index)
-             );
-             PRAGMA user_version = 2;
-             COMMIT;"
+             );"
+            }
         };
-        self.connection.execute_batch(upgrade).map_err(fail)?;
+        let batch = format!(
+            "BEGIN; {upgrade} {} PRAGMA user_version = {SCHEMA_VERSION}; COMMIT;",
+            shots::CREATE_SHOTS
+        );
+        self.connection.execute_batch(&batch).map_err(fail)?;
         Ok(SCHEMA_VERSION)
     }
 

@@ -135,6 +135,7 @@ fn downgrade_to_schema_1(path: &std::path::Path) {
              ALTER TABLE trials DROP COLUMN seen_d1_x; ALTER TABLE trials DROP COLUMN seen_d1_y;
              ALTER TABLE trials DROP COLUMN seen_d1_theta; ALTER TABLE trials DROP COLUMN seen_d2_x;
              ALTER TABLE trials DROP COLUMN seen_d2_y; ALTER TABLE trials DROP COLUMN seen_d2_theta;
+             DROP TABLE shots;
              PRAGMA user_version = 1;
              COMMIT;",
         )
@@ -203,4 +204,90 @@ fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
         panic!("trials without a view trained the headings variant");
     };
     assert!(message(error).contains("no Step 1 positions"));
+}
+
+fn shot(shooter: u8, time: f64, outcome: hymas_team::ShotOutcome) -> hymas_team::ShotRecord {
+    hymas_team::ShotRecord {
+        shooter,
+        time,
+        ball: [0.4, -0.1],
+        defenders: [
+            hymas_sim::Pose::new(0.9, -0.2, 0.5),
+            hymas_sim::Pose::new(1.0, 0.15, -2.0),
+        ],
+        features: hymas_team::ShotFeatures {
+            d1: 0.51,
+            theta_d1: -0.1,
+            d2: 0.63,
+            theta_d2: 0.4,
+        },
+        mouth: (-0.25, 0.25),
+        theta_s: 0.125,
+        model: "rbf-success".into(),
+        model_version: 3,
+        outcome,
+        ended: time + 0.75,
+    }
+}
+
+#[test]
+fn match_shots_are_stored_whole_and_a_schema_2_file_gains_the_table() {
+    use hymas_team::ShotOutcome;
+    let path = temp_db("shots.db");
+    let experiment = {
+        let mut store = Store::open(&path).unwrap();
+        let experiment = collect(&mut store, &config(), 1, 10, &|| {}).unwrap();
+        // Back to schema 2, as the hymas before the shots table wrote it.
+        rusqlite::Connection::open(&path)
+            .unwrap()
+            .execute_batch("DROP TABLE shots; PRAGMA user_version = 2;")
+            .unwrap();
+        experiment
+    };
+    let mut store = Store::open(&path).unwrap();
+    assert_eq!(store.trials(experiment.id).unwrap(), experiment.trials);
+    assert!(store.shots().unwrap().is_empty());
+    let blue = [
+        shot(2, 10.5, ShotOutcome::Goal),
+        shot(1, 40.25, ShotOutcome::Missed),
+    ];
+    let yellow = [shot(0, 12.0, ShotOutcome::Touched)];
+    assert_eq!(
+        store
+            .insert_shots(7, hymas_sim::Team::Blue, "hymas", &blue)
+            .unwrap(),
+        2
+    );
+    assert_eq!(
+        store
+            .insert_shots(7, hymas_sim::Team::Yellow, "simple", &yellow)
+            .unwrap(),
+        1
+    );
+    let stored = store.shots().unwrap();
+    let records: Vec<_> = stored.iter().map(|s| s.record.clone()).collect();
+    assert_eq!(
+        records,
+        [blue[0].clone(), blue[1].clone(), yellow[0].clone()]
+    );
+    assert_eq!(
+        (stored[2].match_seed, stored[2].side),
+        (7, hymas_sim::Team::Yellow)
+    );
+    assert_eq!(stored[2].team, "simple");
+
+    // A shot the table cannot take (a NaN angle) stores none of its match's shots.
+    let mut bad = shot(3, 50.0, ShotOutcome::TimedOut);
+    bad.theta_s = f64::NAN;
+    let batch = [shot(4, 49.0, ShotOutcome::PlayedOn), bad];
+    assert!(
+        store
+            .insert_shots(8, hymas_sim::Team::Blue, "hymas", &batch)
+            .is_err()
+    );
+    assert_eq!(
+        store.shots().unwrap().len(),
+        3,
+        "the match's transaction was undone"
+    );
 }

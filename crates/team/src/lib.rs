@@ -59,10 +59,10 @@ pub use knowledge::{
     soccer_tasks,
 };
 pub use r#match::{
-    Failure, FrameFeed, HymasSide, Join, Match, MatchReport, MatchSetup, MatchSide, MeanInterval,
-    RemoteTeam, SeriesReport, SeriesWatch, SideContext, SideInput, SideOutput, SideReport,
-    SideTally, SimpleSide, SpecError, TeamConfig, TeamKind, parse_duration, play_series,
-    play_series_watched,
+    DecidedShot, Failure, FrameFeed, HymasSide, Join, Match, MatchReport, MatchSetup, MatchSide,
+    MeanInterval, RemoteTeam, SeriesReport, SeriesWatch, ShotLog, ShotOutcome, ShotRecord,
+    ShotTally, SideContext, SideInput, SideOutput, SideReport, SideTally, SimpleSide, SpecError,
+    TeamConfig, TeamKind, parse_duration, play_series, play_series_watched,
 };
 pub use paper_variant::{PaperVariant, UnknownVariant};
 pub use planner::{FieldPlanner, plan_path};
@@ -71,6 +71,7 @@ pub use role::Role;
 pub use roster::{master_agent, robot_agents, team_percepts};
 pub use shot::{
     GeometricShot, ShotDecision, ShotFeatures, ShotSituation, goal_mouth, shot_heading,
+    within_mouth,
 };
 pub use shot_model::{
     MODEL_FORMAT_VERSION, ModelKind, ShotModel, ShotModelError, ShotSample, Training,

@@ -16,6 +16,21 @@ pub trait ShotDecision: Send + Sync {
     fn name(&self) -> &str;
     /// The angle to shoot at, inside `situation.mouth`.
     fn shot_angle(&self, situation: &ShotSituation) -> f64;
+    /// Which version of the decision this is: 0 for a fixed rule or a model trained once;
+    /// a model retrained during play counts up.
+    fn version(&self) -> u32 {
+        0
+    }
+}
+
+/// `theta_s` kept inside `mouth` (low, high); 0, the goal's centre, when it is not a
+/// number.
+pub fn within_mouth(theta_s: f64, mouth: (f64, f64)) -> f64 {
+    if theta_s.is_finite() {
+        theta_s.clamp(mouth.0, mouth.1)
+    } else {
+        0.0
+    }
 }
 
 /// What a shooting decision sees, in the frame where the attacked goal is on the right.

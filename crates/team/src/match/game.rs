@@ -12,6 +12,7 @@ use hymas_sim::{
 
 use crate::drive::DriveLimits;
 use crate::error::{Result, parameter};
+use crate::r#match::experience::{DecidedShot, ShotBook, ShotLog, ShotOutcome};
 use crate::r#match::hymas_side::HymasSide;
 use crate::r#match::report::{MatchReport, SideReport};
 use crate::r#match::schedule::Schedule;
@@ -34,6 +35,12 @@ struct SideSlot {
     shots: u32,
     shot_armed: bool,
     failed: Vec<u8>,
+    /// Its robots' shooting decisions, as the sides take them ...
+    shot_log: ShotLog,
+    /// ... each robot's latest, with when it was taken ...
+    decided: BTreeMap<u8, (f64, DecidedShot)>,
+    /// ... and the shots they committed to.
+    book: ShotBook,
 }
 
 /// A match in progress.
@@ -53,6 +60,8 @@ pub struct Match {
     notes: Vec<String>,
     join_type: String,
     schedule: Schedule,
+    ball_radius: f64,
+    shot_timeout: f64,
 }
 
 fn side_index(team: Team) -> usize {
@@ -129,6 +138,7 @@ impl Match {
                 dt,
                 view: Arc::new(RwLock::new(view)),
                 shot: shot.clone(),
+                shot_log: ShotLog::default(),
             };
             Self::side(&context, kind)
         };
@@ -152,6 +162,8 @@ impl Match {
             notes: Vec::new(),
             join_type: team.join_type.clone(),
             schedule: Schedule::new(setup.failures.clone(), setup.joins.clone()),
+            ball_radius: sim.ball.radius,
+            shot_timeout: team.shot_timeout,
         })
     }
 
@@ -176,6 +188,9 @@ impl Match {
             shots: 0,
             shot_armed: false,
             failed: Vec::new(),
+            shot_log: context.shot_log.clone(),
+            decided: BTreeMap::new(),
+            book: ShotBook::default(),
         })
     }
 
@@ -250,6 +265,7 @@ impl Match {
                 },
                 reassignment_latencies: tally.reassignment_latencies,
                 joined: tally.joined,
+                shot_records: slot.book.records_at(self.cycle as f64 * self.dt),
             }
         };
         MatchReport {
@@ -364,6 +380,10 @@ impl Match {
         }
         self.world.place_ball([0.0, 0.0], [0.0, 0.0])?;
         self.world.reset_referee();
+        let time = self.cycle as f64 * self.dt;
+        for side in &mut self.sides {
+            side.book.end(ShotOutcome::PlayedOn, time);
+        }
         // The world model is kept: each placed robot and the ball jump, and a jump restarts
         // that track alone.
         self.last_touch = None;
@@ -423,6 +443,9 @@ impl Match {
         let mut annotations = Annotations::default();
         for side in &mut self.sides {
             let mut output = side.play.play(&input)?;
+            for (robot, decision) in side.shot_log.take() {
+                side.decided.insert(robot, (time, decision));
+            }
             commands.append(&mut output.commands);
             annotations.roles.append(&mut output.roles);
             annotations.paths.append(&mut output.paths);
@@ -441,6 +464,7 @@ impl Match {
             self.possession[side_index(team)] += 1;
         }
         self.count_shots(&output.state);
+        self.follow_shots(&output.state, now);
         if goal {
             self.kickoff()?;
         }
@@ -466,10 +490,17 @@ impl Match {
                 } => {
                     self.goals.push((time, scored_by));
                     self.sides[side_index(scored_by)].goals += 1;
+                    self.sides[side_index(scored_by)]
+                        .book
+                        .end(ShotOutcome::Goal, time);
+                    self.sides[side_index(scored_by.opponent())]
+                        .book
+                        .end(ShotOutcome::PlayedOn, time);
                     self.notes.push(format!("goal for {scored_by}"));
                     goal = true;
                 }
-                RefereeEvent::BallTouched { robot, .. } => {
+                RefereeEvent::BallTouched { robot, time } => {
+                    self.shot_touched(robot, time);
                     self.last_touch = Some(robot.team);
                     self.sides[side_index(robot.team)].shot_armed = true;
                     self.sides[side_index(robot.team.opponent())].shot_armed = false;
@@ -491,6 +522,42 @@ impl Match {
             }
         }
         Ok(goal)
+    }
+
+    /// `robot` touched the ball at `time`: an opponent's touch stops its opponents' shot;
+    /// a teammate's ends the side's shot under way, and commits a new one when the robot
+    /// decided on a shot in the last two cycles.
+    fn shot_touched(&mut self, robot: PlayerId, time: f64) {
+        self.sides[side_index(robot.team.opponent())]
+            .book
+            .end(ShotOutcome::Touched, time);
+        let side = &mut self.sides[side_index(robot.team)];
+        match side.decided.get(&robot.number) {
+            Some((decided, decision)) if time - decided <= 2.0 * self.dt + 1e-9 => {
+                let decision = decision.clone();
+                side.book.commit(robot.number, *decided, decision, time);
+            }
+            _ => side.book.end(ShotOutcome::PlayedOn, time),
+        }
+    }
+
+    /// Ends the shots under way whose ball lies against the end wall outside the posts of
+    /// the goal they attack (missed), or that have run out of time.
+    fn follow_shots(&mut self, state: &WorldState, time: f64) {
+        let field = self.world.field();
+        let p = state.ball.position;
+        for side in &mut self.sides {
+            if !side.book.is_open() {
+                continue;
+            }
+            let target = self.world.defended_side(side.team.opponent());
+            let line = field.goal_line_x(target);
+            let at_wall = (line - p[0]).abs() <= self.ball_radius + 0.01;
+            if at_wall && p[1].abs() > field.goal_width / 2.0 {
+                side.book.end(ShotOutcome::Missed, time);
+            }
+            side.book.time_out(time, self.shot_timeout);
+        }
     }
 
     /// Counts a shot for the side that touched the ball last when the ball leaves at speed

@@ -10,6 +10,7 @@ use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCo
 
 use crate::convert::{agent_id, player_id};
 use crate::error::Result;
+use crate::r#match::experience::ShotLog;
 use crate::r#match::report::SideTally;
 use crate::r#match::setup::{MatchSetup, TeamConfig};
 use crate::r#match::side::{MatchSide, SideContext, SideInput, SideOutput};
@@ -46,6 +47,7 @@ pub struct HymasSide {
     team: Team,
     view: SharedView,
     shot: Arc<dyn ShotDecision>,
+    shot_log: ShotLog,
     runtime: Lockstep<Port>,
     roles: RoleWatch,
     failed: Vec<u8>,
@@ -92,6 +94,7 @@ impl HymasSide {
             team: colour,
             view: context.view.clone(),
             shot: context.shot.clone(),
+            shot_log: context.shot_log.clone(),
             runtime,
             roles: RoleWatch {
                 team: colour,
@@ -129,8 +132,8 @@ impl HymasSide {
         robot_type: &RobotType,
         candidate: bool,
     ) -> Result<()> {
-        let (reasoning, actuator) =
-            robot_agents(number, robot_type, &self.view, &self.shot, candidate)?;
+        let shot = self.shot_log.for_robot(self.shot.clone(), number);
+        let (reasoning, actuator) = robot_agents(number, robot_type, &self.view, &shot, candidate)?;
         self.runtime.add(Box::new(reasoning))?;
         self.runtime.add(Box::new(actuator))?;
         Ok(())

@@ -10,6 +10,7 @@ use hymas_sim::{PlayerId, Pose, Side, Team, VisionFrame, WheelCommand, World, ki
 
 use crate::drive::DriveLimits;
 use crate::error::Result;
+use crate::r#match::experience::ShotLog;
 use crate::r#match::game::{match_lineup, match_sim_config};
 use crate::r#match::hymas_side::HymasSide;
 use crate::r#match::setup::{MatchSetup, TeamConfig, TeamKind};
@@ -214,6 +215,7 @@ impl RemoteTeam {
             dt: feed.dt,
             view: feed.view.clone(),
             shot,
+            shot_log: ShotLog::default(),
         };
         let kind = match colour {
             Team::Blue => setup.blue,

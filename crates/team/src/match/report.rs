@@ -4,6 +4,7 @@
 use hymas_sim::Team;
 use serde::{Deserialize, Serialize};
 
+use crate::r#match::experience::ShotRecord;
 use crate::role::Role;
 
 /// What happened to one side.
@@ -27,6 +28,9 @@ pub struct SideReport {
     pub reassignment_latencies: Vec<f64>,
     /// For each robot that joined: its number, and its first role (none if refused).
     pub joined: Vec<(u8, Option<Role>)>,
+    /// Every shot its attackers committed to, with what the decision saw and how it ended.
+    #[serde(default)]
+    pub shot_records: Vec<ShotRecord>,
 }
 
 /// What a side counts itself (the match counts goals, possession and shots).

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
+use crate::r#match::experience::{ShotOutcome, ShotRecord};
 use crate::r#match::game::Match;
 use crate::r#match::report::MatchReport;
 use crate::r#match::setup::{MatchSetup, TeamConfig};
@@ -112,6 +113,39 @@ pub struct SeriesReport {
     pub draws: usize,
     /// Matches blue lost.
     pub losses: usize,
+    /// For each match in order, blue's committed shots and how many scored.
+    pub blue_shots_by_match: Vec<ShotTally>,
+}
+
+/// A side's committed shots in one match ([`SideReport::shot_records`](crate::SideReport)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ShotTally {
+    /// Shots committed.
+    pub shots: usize,
+    /// Those that ended in a goal.
+    pub goals_from_shots: usize,
+    /// goals_from_shots / shots; 0 without shots.
+    pub conversion: f64,
+}
+
+impl ShotTally {
+    /// The tally of `records`.
+    pub fn of(records: &[ShotRecord]) -> Self {
+        let shots = records.len();
+        let goals_from_shots = records
+            .iter()
+            .filter(|r| r.outcome == ShotOutcome::Goal)
+            .count();
+        Self {
+            shots,
+            goals_from_shots,
+            conversion: if shots == 0 {
+                0.0
+            } else {
+                goals_from_shots as f64 / shots as f64
+            },
+        }
+    }
 }
 
 /// Plays `n` matches of `setup` with seeds `setup.seed` to `setup.seed + n - 1`, in
@@ -209,6 +243,10 @@ impl SeriesReport {
             wins: reports.iter().filter(|r| r.goal_difference() > 0).count(),
             draws: reports.iter().filter(|r| r.goal_difference() == 0).count(),
             losses: reports.iter().filter(|r| r.goal_difference() < 0).count(),
+            blue_shots_by_match: reports
+                .iter()
+                .map(|r| ShotTally::of(&r.blue.shot_records))
+                .collect(),
         }
     }
 }

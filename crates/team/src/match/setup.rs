@@ -64,6 +64,9 @@ pub struct TeamConfig {
     /// Whether batteries drain during matches (the robots then slow down and their cost
     /// rises).
     pub batteries: bool,
+    /// Seconds after a committed shot with no goal, touch or miss before its record says
+    /// it timed out.
+    pub shot_timeout: f64,
     /// The world model's filter.
     pub filter: FilterConfig,
     /// Extra robot types matches use, added to the simulator's when missing.
@@ -100,6 +103,7 @@ impl Default for TeamConfig {
             heartbeat_timeout: MasterConfig::default().heartbeat_timeout,
             max_team: None,
             batteries: true,
+            shot_timeout: 3.0,
             filter: FilterConfig::default(),
             robot_types,
         }
@@ -153,6 +157,9 @@ impl TeamConfig {
                 "team.heartbeat_timeout",
                 "must be 0.05 to 60 seconds",
             ));
+        }
+        if !(self.shot_timeout.is_finite() && (0.1..=60.0).contains(&self.shot_timeout)) {
+            return Err(parameter("team.shot_timeout", "must be 0.1 to 60 seconds"));
         }
         if self
             .max_team

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::error::Result;
+use crate::r#match::experience::ShotLog;
 use crate::r#match::report::SideTally;
 use crate::r#match::setup::{MatchSetup, TeamConfig};
 use crate::role::Role;
@@ -81,4 +82,7 @@ pub struct SideContext<'a> {
     pub view: SharedView,
     /// The attackers' shooting decision.
     pub shot: Arc<dyn ShotDecision>,
+    /// Where each robot's shooting decisions are kept (hand each robot
+    /// [`ShotLog::for_robot`]), for the match's shot records.
+    pub shot_log: ShotLog,
 }

@@ -11,6 +11,7 @@ use hymas_sim::{PlayerId, Pose, RobotType, kickoff_pose, wrap_angle};
 use crate::controller::drive_to;
 use crate::drive::heading_to;
 use crate::error::Result;
+use crate::r#match::experience::ShotLog;
 use crate::r#match::report::SideTally;
 use crate::r#match::side::{MatchSide, SideContext, SideInput, SideOutput};
 use crate::planner::plan_path;
@@ -23,6 +24,7 @@ pub struct SimpleSide {
     colour: hymas_sim::Team,
     view: SharedView,
     shot: Arc<dyn ShotDecision>,
+    shot_log: ShotLog,
     /// Where each robot waits when it is not chasing.
     homes: BTreeMap<u8, Pose>,
     tally: SideTally,
@@ -38,6 +40,7 @@ impl SimpleSide {
             colour: context.colour,
             view: context.view.clone(),
             shot: context.shot.clone(),
+            shot_log: context.shot_log.clone(),
             homes: (0..n)
                 .map(|k| (k as u8, kickoff_pose(field, defends, k, n)))
                 .collect(),
@@ -89,7 +92,8 @@ impl MatchSide for SimpleSide {
         for m in view.mates.iter().filter(|m| m.powered) {
             let pose = m.estimate.pose;
             let target = if Some(m.number) == chaser {
-                attack(&view, pose, &m.limits, self.shot.as_ref()).pose
+                let shot = self.shot_log.for_robot(self.shot.clone(), m.number);
+                attack(&view, pose, &m.limits, shot.as_ref()).pose
             } else {
                 let home = self.homes.get(&m.number).copied().unwrap_or(pose);
                 Pose::new(home.x, home.y, heading_to(home.position(), ball))

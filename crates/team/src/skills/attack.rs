@@ -7,7 +7,7 @@ use hymas_sim::{Pose, Side, wrap_angle};
 
 use crate::drive::{DriveLimits, angle_between, heading_to};
 use crate::intercept::time_to_reach;
-use crate::shot::{ShotDecision, ShotSituation, shot_heading};
+use crate::shot::{ShotDecision, ShotSituation, shot_heading, within_mouth};
 use crate::skill::{Skill, SkillTarget};
 use crate::view::GameView;
 
@@ -217,12 +217,7 @@ pub fn shot_direction(view: &GameView, ball: [f64; 2], shot: &dyn ShotDecision) 
         situation.mouth.0.max(situation.mouth.1),
     );
     situation.mouth = mouth;
-    let theta_s = shot.shot_angle(&situation);
-    let theta_s = if theta_s.is_finite() {
-        theta_s.clamp(mouth.0, mouth.1)
-    } else {
-        0.0
-    };
+    let theta_s = within_mouth(shot.shot_angle(&situation), mouth);
     let heading = shot_heading(&view.field, b, theta_s);
     if s > 0.0 {
         heading
