@@ -506,7 +506,7 @@ pub fn learning_figure(path: &Path, report: &LearnReport) -> Result<()> {
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
+            .position(SeriesLabelPosition::MiddleRight)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .draw()?;
