@@ -14,11 +14,11 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
-use crate::experiment::{ExperimentConfig, ExperimentPlan, collect, run_experiment};
+use crate::experiment::ExperimentConfig;
 use crate::models::fit_success;
 use crate::policy::{GapPolicy, RandomPolicy, ShotPolicy};
 use crate::policy_kind::PolicyKind;
-use crate::reproduce::{Progress, Trials, step};
+use crate::reproduce::{Progress, Scoring, collect_step, step};
 use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::{ExperimentMeta, Store};
 use crate::streams::{Purpose, Split, stream};
@@ -168,37 +168,23 @@ pub fn learn(
     } = learn_shots(&arena, &physics, options, progress)?;
     let meta = learning_meta(config, options.seed, &model)?;
     let learn_id = store.insert_experiment(&meta, &shots)?;
-    let evaluate = |store: &mut Store, policy: &dyn ShotPolicy, name: &str| {
-        let plan = ExperimentPlan {
-            config,
-            arena: &arena,
-            kind: "eval",
-            split: Split::Evaluation,
-            seed: options.seed,
-            trials: options.eval_trials,
-            policy,
-        };
-        step(progress, name, options.eval_trials, || {
-            run_experiment(store, &plan, &Trials(progress))
-        })
+    let scoring = Scoring {
+        config,
+        arena: &arena,
+        split: Split::Evaluation,
+        seed: options.seed,
+        trials: options.eval_trials,
     };
-    let greedy = evaluate(store, &model, "evaluating the learner")?;
-    let collection = step(
-        progress,
-        "offline collection",
+    let greedy = scoring.run(store, &model, "evaluating the learner", progress)?;
+    let collection = collect_step(
+        store,
+        config,
+        options.seed,
         options.offline_trials,
-        || {
-            collect(
-                store,
-                config,
-                options.seed,
-                options.offline_trials,
-                &Trials(progress),
-            )
-        },
+        progress,
     )?;
     let (offline, _) = fit_success(&collection.trials, &physics, options.seed)?;
-    let offline_eval = evaluate(store, &offline, "evaluating offline rbf-success")?;
+    let offline_eval = scoring.run(store, &offline, "evaluating offline rbf-success", progress)?;
     let pairs = || {
         greedy
             .trials

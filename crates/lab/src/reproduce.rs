@@ -136,15 +136,13 @@ pub fn reproduce(
 ) -> Result<Reproduction> {
     let arena = config.arena()?;
     let physics = arena.physics();
-    let collection = step(progress, "collecting", options.collect_trials, || {
-        collect(
-            store,
-            config,
-            options.seed,
-            options.collect_trials,
-            &Trials(progress),
-        )
-    })?;
+    let collection = collect_step(
+        store,
+        config,
+        options.seed,
+        options.collect_trials,
+        progress,
+    )?;
     let ((rbf_paper, paper_training), (rbf_success, success_training)) =
         step(progress, "training rbf-paper and rbf-success", 2, || {
             let paper = fit_paper(&collection.trials, PaperVariant::Paper, options.seed)?;
@@ -157,20 +155,16 @@ pub fn reproduce(
     let gap = GapPolicy::new(&arena);
     let policies: [&dyn ShotPolicy; 5] =
         [&RandomPolicy, &rbf_paper, &CenterPolicy, &gap, &rbf_success];
+    let scoring = Scoring {
+        config,
+        arena: &arena,
+        split: Split::Evaluation,
+        seed: options.seed,
+        trials: options.eval_trials,
+    };
     for policy in policies {
-        let plan = ExperimentPlan {
-            config,
-            arena: &arena,
-            kind: "eval",
-            split: Split::Evaluation,
-            seed: options.seed,
-            trials: options.eval_trials,
-            policy,
-        };
         let name = format!("evaluating {}", policy.policy_kind());
-        let outcome = step(progress, &name, options.eval_trials, || {
-            run_experiment(store, &plan, &Trials(progress))
-        })?;
+        let outcome = scoring.run(store, policy, &name, progress)?;
         results.push(policy.policy_kind(), outcome, options.first);
     }
     if options.oracle {
@@ -195,6 +189,52 @@ pub fn reproduce(
         rbf_success,
         trials: results.trials,
     })
+}
+
+/// `trials` random-angle collection trials under `seed`, stored, as a step of `progress`.
+pub(crate) fn collect_step(
+    store: &mut Store,
+    config: &ExperimentConfig,
+    seed: u64,
+    trials: u64,
+    progress: &dyn Progress,
+) -> Result<Outcome> {
+    step(progress, "collecting", trials, || {
+        collect(store, config, seed, trials, &Trials(progress))
+    })
+}
+
+/// Where policies are scored: `trials` scenarios of `split` under `seed`.
+pub(crate) struct Scoring<'a> {
+    pub config: &'a ExperimentConfig,
+    pub arena: &'a ShootArena,
+    pub split: Split,
+    pub seed: u64,
+    pub trials: u64,
+}
+
+impl Scoring<'_> {
+    /// Scores `policy` and stores it as an `eval` experiment, a step named `name`.
+    pub fn run(
+        &self,
+        store: &mut Store,
+        policy: &dyn ShotPolicy,
+        name: &str,
+        progress: &dyn Progress,
+    ) -> Result<Outcome> {
+        let plan = ExperimentPlan {
+            config: self.config,
+            arena: self.arena,
+            kind: "eval",
+            split: self.split,
+            seed: self.seed,
+            trials: self.trials,
+            policy,
+        };
+        step(progress, name, self.trials, || {
+            run_experiment(store, &plan, &Trials(progress))
+        })
+    }
 }
 
 /// Runs `work` as a step of `total` units reported to `progress`.

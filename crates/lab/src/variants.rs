@@ -6,10 +6,10 @@ use hymas_team::{PaperVariant, Training};
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, collect, run_experiment};
+use crate::experiment::{ExperimentConfig, Outcome};
 use crate::models::fit_paper;
-use crate::policy::{RandomPolicy, ShotPolicy};
-use crate::reproduce::{PolicyReport, Progress, Trials, policy_report, step};
+use crate::policy::RandomPolicy;
+use crate::reproduce::{PolicyReport, Progress, Scoring, collect_step, policy_report, step};
 use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::Store;
 use crate::streams::Split;
@@ -92,30 +92,21 @@ pub fn paper_variants(
     progress: &dyn Progress,
 ) -> Result<VariantsReport> {
     let arena = config.arena()?;
-    let collection = step(progress, "collecting", options.collect_trials, || {
-        collect(
-            store,
-            config,
-            options.seed,
-            options.collect_trials,
-            &Trials(progress),
-        )
-    })?;
-    let mut evaluate = |policy: &dyn ShotPolicy, name: &str| -> Result<Outcome> {
-        let plan = ExperimentPlan {
-            config,
-            arena: &arena,
-            kind: "eval",
-            split: options.scenarios,
-            seed: options.seed,
-            trials: options.eval_trials,
-            policy,
-        };
-        step(progress, name, options.eval_trials, || {
-            run_experiment(store, &plan, &Trials(progress))
-        })
+    let collection = collect_step(
+        store,
+        config,
+        options.seed,
+        options.collect_trials,
+        progress,
+    )?;
+    let scoring = Scoring {
+        config,
+        arena: &arena,
+        split: options.scenarios,
+        seed: options.seed,
+        trials: options.eval_trials,
     };
-    let random = evaluate(&RandomPolicy, "evaluating random")?;
+    let random = scoring.run(store, &RandomPolicy, "evaluating random", progress)?;
     let mut variants = vec![PaperVariant::Paper];
     variants.extend(
         options
@@ -128,7 +119,7 @@ pub fn paper_variants(
         let (model, training) = step(progress, &format!("training {variant}"), 1, || {
             fit_paper(&collection.trials, variant, options.seed)
         })?;
-        let outcome = evaluate(&model, &format!("evaluating {variant}"))?;
+        let outcome = scoring.run(store, &model, &format!("evaluating {variant}"), progress)?;
         scored.push((variant, training, outcome));
     }
     let reference = scored[0].2.trials.clone();
