@@ -257,8 +257,15 @@ fn learn_shots(
         shots.extend(batch.into_iter().map(|(trial, _)| trial));
         version += 1;
         let name = format!("training model {version} on {end} shots");
-        model = Some(step(progress, &name, 1, || {
+        let trained = step(progress, &name, 1, || {
             fit_success(&shots, physics, options.seed)
+        });
+        model = Some(trained.map_err(|error| match error {
+            LabError::Model(message) => LabError::Model(format!(
+                "{message} (model {version}, on the first {end} shots: retrain after more \
+                 shots, `--retrain-every`)"
+            )),
+            other => other,
         })?);
     }
     let (model, training) = model.ok_or_else(|| {
