@@ -338,4 +338,20 @@ fn learn_json_has_the_documented_keys_and_a_bad_schedule_is_refused() {
         "{}",
         text(&bad.stderr)
     );
+
+    // Too few shots to fit the first model: one line that says which flag to raise.
+    let early = hymas(&[
+        "shoot",
+        "learn",
+        "--trials",
+        "20",
+        "--retrain-every",
+        "20",
+        "--db",
+        db,
+    ]);
+    assert_eq!(early.status.code(), Some(2));
+    let message = text(&early.stderr);
+    assert!(message.contains("--retrain-every"), "{message}");
+    assert_eq!(message.trim().lines().count(), 1, "{message}");
 }
