@@ -4,11 +4,11 @@
 //! shot ended.
 //!
 //! An attacker in shooting range asks its [`ShotDecision`] for an angle every cycle; each
-//! robot's decision is handed out by its side's [`ShotLog`], which keeps its latest answer. The
-//! shot is committed in the cycle the robot then touches the ball, and it ends at the first
-//! of: a goal, an opponent's touch, the ball against the end wall outside the posts, a
-//! teammate's touch or a restart, or [`TeamConfig::shot_timeout`](crate::TeamConfig)
-//! seconds.
+//! robot's decision is handed out by its side's [`ShotLog`], which keeps its latest
+//! answer. The shot is committed in the cycle the robot then touches the ball, and it ends
+//! at the first of: a goal, an opponent's touch, the ball against the end wall outside the
+//! posts, a teammate's touch or a restart, or
+//! [`TeamConfig::shot_timeout`](crate::TeamConfig) seconds.
 
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, PoisonError};
