@@ -108,7 +108,7 @@ pub struct DecidedShot {
     /// The angle it chose, inside the mouth (rad).
     pub theta_s: f64,
     /// The decision's name.
-    pub model: String,
+    pub model: Arc<str>,
     /// Its version.
     pub model_version: u32,
 }
@@ -122,6 +122,7 @@ impl ShotLog {
     /// Robot `robot`'s decision: `shot`, each of its answers kept in this log.
     pub fn for_robot(&self, shot: Arc<dyn ShotDecision>, robot: u8) -> Arc<dyn ShotDecision> {
         Arc::new(LoggedShot {
+            name: shot.name().into(),
             inner: shot,
             robot,
             log: self.clone(),
@@ -136,6 +137,8 @@ impl ShotLog {
 
 struct LoggedShot {
     inner: Arc<dyn ShotDecision>,
+    /// The inner decision's name, copied once rather than at every answer.
+    name: Arc<str>,
     robot: u8,
     log: ShotLog,
 }
@@ -154,7 +157,7 @@ impl ShotDecision for LoggedShot {
         let decision = DecidedShot {
             situation: *situation,
             theta_s: within_mouth(theta_s, situation.mouth),
-            model: self.inner.name().to_owned(),
+            model: Arc::clone(&self.name),
             model_version: self.inner.version(),
         };
         (self.log.0.lock().unwrap_or_else(PoisonError::into_inner)).insert(self.robot, decision);
@@ -183,7 +186,7 @@ impl ShotBook {
             features: s.features,
             mouth: s.mouth,
             theta_s: decision.theta_s,
-            model: decision.model,
+            model: decision.model.to_string(),
             model_version: decision.model_version,
             outcome: ShotOutcome::TimedOut,
             ended: time,
