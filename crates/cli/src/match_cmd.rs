@@ -191,23 +191,21 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
 }
 
 /// Stores both sides' shots of each of `reports`, played from `setup`, a match a
-/// transaction; returns how many.
+/// transaction.
 fn store_shots(
     store: &mut Store,
     setup: &MatchSetup,
     reports: &[MatchReport],
-) -> anyhow::Result<usize> {
-    let mut stored = 0;
+) -> anyhow::Result<()> {
     for report in reports {
         for (side, kind, played) in [
             (Team::Blue, setup.blue, &report.blue),
             (Team::Yellow, setup.yellow, &report.yellow),
         ] {
-            stored +=
-                store.insert_shots(report.seed, side, &kind.to_string(), &played.shot_records)?;
+            store.insert_shots(report.seed, side, &kind.to_string(), &played.shot_records)?;
         }
     }
-    Ok(stored)
+    Ok(())
 }
 
 /// Plays the series with a progress bar, stopping on Ctrl-C after the matches under way.
@@ -256,16 +254,8 @@ fn series(
             crate::number_arg::MAX_SEED
         );
     }
-    if let Some(path) = &args.figure
-        && path.extension().is_none_or(|e| e != "svg")
-    {
-        anyhow::bail!(
-            "--figure {}: the figure is SVG; name a .svg file",
-            path.display()
-        );
-    }
     if let Some(path) = &args.figure {
-        output::check("--figure", path, &Kind::Svg, &inputs(args), args.force)?;
+        output::check_svg("--figure", path, &inputs(args), args.force)?;
     }
     let reports = play_with_a_bar(config, setup, shot, n)?;
     let interrupted = reports.len() < n as usize;

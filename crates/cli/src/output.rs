@@ -122,6 +122,22 @@ pub fn protect_config(path: Option<&Path>) {
     *CONFIG_FILE.lock().unwrap_or_else(|e| e.into_inner()) = path.map(Path::to_path_buf);
 }
 
+/// [`check`] for a figure: `path` also has to be named `.svg`.
+pub fn check_svg(
+    flag: &str,
+    path: &Path,
+    others: &[(&str, &Path)],
+    force: bool,
+) -> anyhow::Result<()> {
+    if path.extension().is_none_or(|e| e != "svg") {
+        bail!(
+            "{flag} {}: the figure is SVG; name a .svg file",
+            path.display()
+        );
+    }
+    check(flag, path, &Kind::Svg, others, force)
+}
+
 /// Checks, before any work, that `flag`'s `path` may receive a file of `kind`: not one of
 /// `others` (the database, the command's inputs, each with its flag) nor the `--config`
 /// file, not an existing file of another kind, and in a folder that takes a new file.

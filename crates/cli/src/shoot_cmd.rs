@@ -480,14 +480,8 @@ fn score_variants(args: &VariantsArgs, experiment: &ExperimentConfig) -> anyhow:
 
 fn learn_while_shooting(args: &LearnArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
     if let Some(path) = &args.figure {
-        if path.extension().is_none_or(|e| e != "svg") {
-            anyhow::bail!(
-                "--figure {}: the figure is SVG; name a .svg file",
-                path.display()
-            );
-        }
         let db = [("the database (--db)", args.db.db.as_path())];
-        output::check("--figure", path, &Kind::Svg, &db, args.force)?;
+        output::check_svg("--figure", path, &db, args.force)?;
     }
     let mut store = Store::open(&args.db.db)?;
     let options = LearnOptions {

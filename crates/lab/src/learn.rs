@@ -19,6 +19,7 @@ use crate::models::fit_success;
 use crate::policy::{GapPolicy, RandomPolicy, ShotPolicy};
 use crate::policy_kind::PolicyKind;
 use crate::reproduce::{Progress, Scoring, collect_step, step};
+use crate::run::{outcome_pairs, success_count};
 use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::{ExperimentMeta, Store};
 use crate::streams::{Purpose, Split, stream};
@@ -185,20 +186,11 @@ pub fn learn(
     )?;
     let (offline, _) = fit_success(&collection.trials, &physics, options.seed)?;
     let offline_eval = scoring.run(store, &offline, "evaluating offline rbf-success", progress)?;
-    let pairs = || {
-        greedy
-            .trials
-            .iter()
-            .zip(&offline_eval.trials)
-            .map(|(a, b)| (a.success, b.success))
-    };
+    let pairs = || outcome_pairs(&greedy.trials, &offline_eval.trials);
     Ok(LearnReport {
         seed: options.seed,
         curve,
-        learning: Rate::new(
-            shots.iter().filter(|t| t.success).count() as u64,
-            shots.len() as u64,
-        ),
+        learning: Rate::new(success_count(&shots), shots.len() as u64),
         exploration_rate: explored as f64 / shots.len() as f64,
         model_versions: versions,
         training,

@@ -12,7 +12,7 @@ use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, collect, run_
 use crate::models::{fit_paper, fit_success};
 use crate::policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 use crate::policy_kind::PolicyKind;
-use crate::run::success_count;
+use crate::run::{outcome_pairs, success_count};
 use crate::stats::{Rate, mcnemar_paired};
 use crate::store::Store;
 use crate::streams::Split;
@@ -34,7 +34,7 @@ pub trait Progress: Sync {
 }
 
 /// The trials of a step, watched through its [`Progress`].
-pub(crate) struct Trials<'a>(pub(crate) &'a dyn Progress);
+struct Trials<'a>(&'a dyn Progress);
 
 impl Watch for Trials<'_> {
     fn tick(&self) {
@@ -301,13 +301,7 @@ impl Results {
         let best_trials = &self.trials[&best];
         (self.trials.iter())
             .filter(|(policy, _)| **policy != best && **policy != PolicyKind::Oracle)
-            .map(|(policy, other)| {
-                let pairs = best_trials
-                    .iter()
-                    .zip(other)
-                    .map(|(a, b)| (a.success, b.success));
-                (*policy, mcnemar_paired(pairs))
-            })
+            .map(|(policy, other)| (*policy, mcnemar_paired(outcome_pairs(best_trials, other))))
             .collect()
     }
 }

@@ -39,6 +39,18 @@ pub fn run_trials(
         .collect()
 }
 
+/// Two policies' outcomes on the same trials, one `(first succeeded, second succeeded)`
+/// pair a trial, for the paired statistics.
+pub(crate) fn outcome_pairs<'a>(
+    first: &'a [TrialRecord],
+    second: &'a [TrialRecord],
+) -> impl Iterator<Item = (bool, bool)> + 'a {
+    first
+        .iter()
+        .zip(second)
+        .map(|(a, b)| (a.success, b.success))
+}
+
 /// The share of successes in `records`.
 pub fn success_count(records: &[TrialRecord]) -> u64 {
     records.iter().filter(|r| r.success).count() as u64

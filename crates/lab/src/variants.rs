@@ -10,10 +10,10 @@ use crate::experiment::{ExperimentConfig, Outcome};
 use crate::models::fit_paper;
 use crate::policy::RandomPolicy;
 use crate::reproduce::{PolicyReport, Progress, Scoring, collect_step, policy_report, step};
+use crate::run::outcome_pairs;
 use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::Store;
 use crate::streams::Split;
-use crate::trial::TrialRecord;
 
 /// What `variants` runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -122,16 +122,16 @@ pub fn paper_variants(
         let outcome = scoring.run(store, &model, &format!("evaluating {variant}"), progress)?;
         scored.push((variant, training, outcome));
     }
-    let reference = scored[0].2.trials.clone();
+    let reference = &scored[0].2.trials;
     let variants = scored
-        .into_iter()
+        .iter()
         .map(|(variant, training, outcome)| VariantReport {
-            variant,
-            training,
+            variant: *variant,
+            training: training.clone(),
             policy: policy_report(&outcome.trials, options.first, outcome.id),
-            against_paper: paired_difference(pairs(&outcome.trials, &reference)),
-            mcnemar_p: mcnemar_paired(pairs(&outcome.trials, &reference)),
-            over_random: paired_difference(pairs(&outcome.trials, &random.trials)),
+            against_paper: paired_difference(outcome_pairs(&outcome.trials, reference)),
+            mcnemar_p: mcnemar_paired(outcome_pairs(&outcome.trials, reference)),
+            over_random: paired_difference(outcome_pairs(&outcome.trials, &random.trials)),
         })
         .collect();
     Ok(VariantsReport {
@@ -142,14 +142,4 @@ pub fn paper_variants(
         random: policy_report(&random.trials, options.first, random.id),
         variants,
     })
-}
-
-fn pairs<'a>(
-    first: &'a [TrialRecord],
-    second: &'a [TrialRecord],
-) -> impl Iterator<Item = (bool, bool)> + 'a {
-    first
-        .iter()
-        .zip(second)
-        .map(|(a, b)| (a.success, b.success))
 }

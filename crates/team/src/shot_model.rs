@@ -3,10 +3,11 @@
 //! scored) and saved as JSON. The lab trains them on its experiments; a match's attacker
 //! asks them through [`ShotDecision`].
 //!
-//! Both learn from what the shooter sees when it decides (the lab's Step 1). The regression also learns from each trial
-//! mirrored in the ball-to-goal line (defenders swapped so defender 1 stays the clockwise
-//! one, every angle negated): the protocol is symmetric in that line but for the far walls,
-//! and the mirror doubles the data at no cost. The success model's inputs are the same for
+//! Both learn from what the shooter sees when it decides (the lab's Step 1). The
+//! regression also learns from each shot mirrored in the ball-to-goal line (defenders
+//! swapped so defender 1 stays the clockwise one, every angle negated): the protocol is
+//! symmetric in that line but for the far walls, and the mirror doubles the data at no
+//! cost. The success model's inputs are the same for
 //! a trial and its mirror, so it needs no such help: they are what the protocol's
 //! kinematics ([`ShotPhysics`]) say about each defender and the candidate shot.
 
@@ -117,11 +118,6 @@ pub struct Training {
 impl ShotModel {
     /// Candidate angles `rbf-success` scores across the mouth.
     pub const CANDIDATES: usize = 41;
-
-    /// Trains the paper's regression on the successful shots of `shots`.
-    pub fn train_paper(shots: &[ShotSample], seed: u64) -> Result<(Self, Training)> {
-        Self::train_paper_variant(shots, PaperVariant::Paper, seed)
-    }
 
     /// Trains the paper's regression as `variant` says on the successful shots of
     /// `shots`.

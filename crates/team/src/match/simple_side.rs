@@ -25,6 +25,8 @@ pub struct SimpleSide {
     view: SharedView,
     shot: Arc<dyn ShotDecision>,
     shot_log: ShotLog,
+    /// Each robot's decision, logged in `shot_log`, made at its first shot.
+    robot_shots: BTreeMap<u8, Arc<dyn ShotDecision>>,
     /// Where each robot waits when it is not chasing.
     homes: BTreeMap<u8, Pose>,
     tally: SideTally,
@@ -41,6 +43,7 @@ impl SimpleSide {
             view: context.view.clone(),
             shot: context.shot.clone(),
             shot_log: context.shot_log.clone(),
+            robot_shots: BTreeMap::new(),
             homes: (0..n)
                 .map(|k| (k as u8, kickoff_pose(field, defends, k, n)))
                 .collect(),
@@ -92,7 +95,10 @@ impl MatchSide for SimpleSide {
         for m in view.mates.iter().filter(|m| m.powered) {
             let pose = m.estimate.pose;
             let target = if Some(m.number) == chaser {
-                let shot = self.shot_log.for_robot(self.shot.clone(), m.number);
+                let shot = self
+                    .robot_shots
+                    .entry(m.number)
+                    .or_insert_with(|| self.shot_log.for_robot(self.shot.clone(), m.number));
                 attack(&view, pose, &m.limits, shot.as_ref()).pose
             } else {
                 let home = self.homes.get(&m.number).copied().unwrap_or(pose);
