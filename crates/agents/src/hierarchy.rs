@@ -6,7 +6,7 @@ use hymas_geom::{Point, Pose};
 use serde::{Deserialize, Serialize};
 
 use crate::knowledge::DynamicKnowledge;
-use crate::message::{Claim, MotionCommand};
+use crate::message::{Claim, Experience, ModelUpdate, MotionCommand};
 use crate::percept::Percept;
 use crate::wheels::WheelSpeeds;
 
@@ -21,6 +21,14 @@ pub trait SensorLevel: Send {
 pub trait DecisionLevel: Send {
     /// The decision for this deliberation.
     fn decide(&mut self, knowledge: &DynamicKnowledge) -> Decision;
+
+    /// Takes in a model the master learned (a policy that does not learn ignores it).
+    fn learn(&mut self, _model: &ModelUpdate) {}
+
+    /// What it experienced since the last call, for the master's learning.
+    fn take_experience(&mut self) -> Vec<Experience> {
+        Vec::new()
+    }
 }
 
 /// Planning level, the path planner: a path from the robot's pose to the decision's target

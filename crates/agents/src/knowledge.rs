@@ -32,6 +32,8 @@ pub struct DynamicKnowledge {
     pub objectives: Vec<Pose>,
     /// The reflex the actuator reports, if any.
     pub reflex: Option<String>,
+    /// The version of the last model the master shared, if any.
+    pub model_version: Option<u32>,
 }
 
 impl DynamicKnowledge {
@@ -49,6 +51,7 @@ impl DynamicKnowledge {
             strategy: None,
             objectives: Vec::new(),
             reflex: None,
+            model_version: None,
         }
     }
 }

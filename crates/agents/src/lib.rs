@@ -72,10 +72,11 @@ pub use hymas_geom::{Point, Pose, wrap_angle};
 pub use id::{AgentId, AgentKind, Recipient, RobotId};
 pub use knowledge::DynamicKnowledge;
 pub use lockstep::Lockstep;
-pub use master::{BenefitModel, MasterAgent, MasterConfig, RobotView, TeamKnowledge};
+pub use master::{BenefitModel, Learning, MasterAgent, MasterConfig, RobotView, TeamKnowledge};
 pub use message::{
-    ActuatorToReasoning, Claim, Envelope, Intention, MasterToReasoning, Message, MotionCommand,
-    ReasoningToActuator, ReasoningToMaster, ReasoningToReasoning, SharedEnvelope, Wire,
+    ActuatorToReasoning, Claim, Envelope, Experience, Intention, MasterToReasoning, Message,
+    ModelUpdate, MotionCommand, ReasoningToActuator, ReasoningToMaster, ReasoningToReasoning,
+    SharedEnvelope, Wire,
 };
 pub use percept::{Contact, ContactKind, Percept};
 pub use realtime::{RealTime, RealTimeStats};

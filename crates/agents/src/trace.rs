@@ -92,6 +92,9 @@ pub struct MasterRecord {
     /// Robots currently considered lost.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub lost: Vec<RobotId>,
+    /// The version of the last model it shared.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_version: Option<u32>,
 }
 
 /// A reasoning agent's state in one cycle.

@@ -17,6 +17,7 @@ mod interrupt;
 mod launch_cmd;
 mod league_args;
 mod match_cmd;
+mod match_learn;
 mod number_arg;
 mod output;
 mod play_cmd;

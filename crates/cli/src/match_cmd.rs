@@ -57,26 +57,40 @@ pub struct MatchArgs {
     no_hysteresis: bool,
     /// The attackers' shooting model (from `hymas shoot train`); the geometric rule without.
     #[arg(long, value_name = "MODEL")]
-    shot_model: Option<PathBuf>,
+    pub(crate) shot_model: Option<PathBuf>,
     /// Store every committed shot of both sides (what the decision saw, the angle, the
-    /// outcome) in the `shots` table of this database, each match in one transaction.
+    /// outcome) in the `shots` table of this database, each match in one transaction;
+    /// with --learn, also each match of the series, which then resumes from the store.
     #[arg(long, value_name = "FILE")]
-    db: Option<PathBuf>,
+    pub(crate) db: Option<PathBuf>,
     /// Write the match as a replay (JSON Lines) to FILE.
     #[arg(long, value_name = "FILE")]
-    record: Option<PathBuf>,
+    pub(crate) record: Option<PathBuf>,
     /// With --series: draw the goal differences as an SVG histogram into FILE.
     #[arg(long, value_name = "FILE")]
-    figure: Option<PathBuf>,
+    pub(crate) figure: Option<PathBuf>,
+    /// With --series: blue learns to shoot while it plays ([team.learning] in the config),
+    /// the matches in order, each from the shots of those before; it starts from
+    /// --shot-model's model or the geometric rule.
+    #[arg(long, requires = "series")]
+    pub(crate) learn: bool,
+    /// With --learn: draw each match's conversion with a moving mean, for the learner and
+    /// the frozen arms played on the same seeds, into FILE.svg.
+    #[arg(long, value_name = "FILE", requires = "learn")]
+    pub(crate) learning_figure: Option<PathBuf>,
+    /// With --learn: also play this model, frozen, on the same seeds, and compare the
+    /// learner with it and with the frozen geometric rule.
+    #[arg(long, value_name = "MODEL", requires = "learn")]
+    pub(crate) compare_model: Option<PathBuf>,
     /// Play N matches with seeds seed..seed+N-1 and report means with 95% intervals.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10000))]
     series: Option<u32>,
     /// Print JSON.
     #[arg(long)]
-    json: bool,
+    pub(crate) json: bool,
     /// Write --record or --figure even over an input or a file of another kind.
     #[arg(long)]
-    force: bool,
+    pub(crate) force: bool,
 }
 
 /// The flag that sets `field`.
@@ -94,7 +108,7 @@ fn flag(field: MatchField) -> &'static str {
 }
 
 /// A team error, with a setup field named by its flag.
-fn with_flag(error: TeamError) -> anyhow::Error {
+pub(crate) fn with_flag(error: TeamError) -> anyhow::Error {
     match error {
         TeamError::Match { field, message } => anyhow::anyhow!("{}: {message}", flag(field)),
         other => other.into(),
@@ -113,10 +127,15 @@ where
 }
 
 /// The files the match reads, which its outputs must not replace.
-fn inputs(args: &MatchArgs) -> Vec<(&'static str, &Path)> {
-    args.shot_model
+pub(crate) fn inputs(args: &MatchArgs) -> Vec<(&'static str, &Path)> {
+    let models = args.shot_model.iter().map(|path| ("--shot-model", path));
+    let compared = args
+        .compare_model
         .iter()
-        .map(|path| ("--shot-model", path.as_path()))
+        .map(|path| ("--compare-model", path));
+    models
+        .chain(compared)
+        .map(|(flag, path)| (flag, path.as_path()))
         .collect()
 }
 
@@ -158,6 +177,9 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     // Opened first, so that a database that cannot take the shots fails before the play.
     let mut store = args.db.as_deref().map(Store::open).transpose()?;
     if let Some(n) = args.series {
+        if args.learn {
+            return crate::match_learn::run(&args, config, &setup, &shot, n, store.as_mut());
+        }
         return series(&args, config, &setup, &shot, n, store.as_mut());
     }
     if args.figure.is_some() {
@@ -359,7 +381,7 @@ fn record(mut game: Match, path: &Path) -> anyhow::Result<MatchReport> {
     Ok(game.report())
 }
 
-fn print_series(series: &SeriesReport, seeds: &str) {
+pub(crate) fn print_series(series: &SeriesReport, seeds: &str) {
     let line = |name: &str, m: MeanInterval| {
         say!("{name:<28} {:>7.3}  [{:.3}, {:.3}]", m.mean, m.low, m.high);
     };

@@ -24,52 +24,7 @@ use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::{ExperimentMeta, Store};
 use crate::streams::{Purpose, Split, stream};
 use crate::trial::{ShootArena, TrialRecord};
-
-/// How often the learner shoots at a uniformly random angle instead of its best one: with
-/// probability `max(floor, start * 0.5^(n / half_life))` at its n-th shot.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Exploration {
-    /// The probability at the first shot.
-    pub start: f64,
-    /// Shots over which it halves.
-    pub half_life: f64,
-    /// The least it falls to.
-    pub floor: f64,
-}
-
-impl Default for Exploration {
-    fn default() -> Self {
-        Self {
-            start: 1.0,
-            half_life: 500.0,
-            floor: 0.1,
-        }
-    }
-}
-
-impl Exploration {
-    /// The probability of exploring at shot `n` (from 0).
-    pub fn rate(&self, n: u64) -> f64 {
-        (self.start * 0.5f64.powf(n as f64 / self.half_life)).max(self.floor)
-    }
-
-    fn check(&self) -> Result<()> {
-        let probability = |p: f64| (0.0..=1.0).contains(&p);
-        if !(probability(self.start) && probability(self.floor)) {
-            return Err(LabError::Protocol(format!(
-                "exploration: start {} and floor {} must be probabilities (0 to 1)",
-                self.start, self.floor
-            )));
-        }
-        if !(self.half_life.is_finite() && self.half_life > 0.0) {
-            return Err(LabError::Protocol(format!(
-                "exploration: the half-life must be a positive number of shots, not {}",
-                self.half_life
-            )));
-        }
-        Ok(())
-    }
-}
+pub use hymas_team::Exploration;
 
 /// What `learn` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -151,7 +106,7 @@ pub fn learn(
     options: &LearnOptions,
     progress: &dyn Progress,
 ) -> Result<LearnReport> {
-    options.exploration.check()?;
+    options.exploration.check().map_err(LabError::Protocol)?;
     if options.retrain_every == 0 {
         return Err(LabError::Protocol(
             "learn: retrain every 0 shots: give at least 1".into(),

@@ -50,7 +50,9 @@ pub use experiment::{
     ExperimentConfig, ExperimentPlan, Outcome, PROGRAM_VERSION, check_replay, collect,
     replay_trial, run_experiment,
 };
-pub use figures::{FIGURE_FILES, goal_difference_figure, learning_figure, write_figures};
+pub use figures::{
+    FIGURE_FILES, conversion_figure, goal_difference_figure, learning_figure, write_figures,
+};
 pub use files::write_whole;
 pub use hymas_team::{
     MODEL_FORMAT_VERSION, ModelKind, PaperVariant, ShotModel, ShotPhysics, Training, UnknownVariant,

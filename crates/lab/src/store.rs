@@ -12,6 +12,7 @@ use std::time::Duration;
 use rusqlite::{Connection, ErrorCode, OpenFlags, Row, params};
 use serde::{Deserialize, Serialize};
 
+mod series;
 mod shots;
 
 pub use shots::StoredShot;
@@ -25,8 +26,10 @@ use hymas_sim::Pose;
 /// The schema this build writes; a newer file is refused rather than misread. Schema 2
 /// added what the camera saw at Step 1 (`seen_*`); a schema 1 file gains those columns,
 /// empty for its trials, when it is opened for writing. Schema 3 added the `shots` table
-/// (the team's shots in matches), which an older file gains the same way.
-const SCHEMA_VERSION: i64 = 3;
+/// (the team's shots in matches), which an older file gains the same way. Schema 4 added
+/// whether a shot explored (`shots.explored`, 0 for older shots) and the
+/// `series_matches` table (the matches of learning series, for resuming them).
+const SCHEMA_VERSION: i64 = 4;
 /// The Step 1 columns of schema 2: ball, defender 1, defender 2.
 const SEEN_COLUMNS: &str = "seen_ball_x, seen_ball_y, seen_d1_x, seen_d1_y, seen_d1_theta, \
                             seen_d2_x, seen_d2_y, seen_d2_theta";
@@ -137,6 +140,7 @@ impl Store {
             return Ok(version);
         }
         let upgrade = match version {
+            3 => "ALTER TABLE shots ADD COLUMN explored INTEGER NOT NULL DEFAULT 0;",
             2 => "",
             1 => {
                 "ALTER TABLE trials ADD COLUMN seen_ball_x REAL;
@@ -182,8 +186,9 @@ impl Store {
             }
         };
         let batch = format!(
-            "BEGIN; {upgrade} {} PRAGMA user_version = {SCHEMA_VERSION}; COMMIT;",
-            shots::CREATE_SHOTS
+            "BEGIN; {upgrade} {} {} PRAGMA user_version = {SCHEMA_VERSION}; COMMIT;",
+            shots::CREATE_SHOTS,
+            series::CREATE_SERIES_MATCHES
         );
         self.connection.execute_batch(&batch).map_err(fail)?;
         Ok(SCHEMA_VERSION)

@@ -225,6 +225,7 @@ fn shot(shooter: u8, time: f64, outcome: hymas_team::ShotOutcome) -> hymas_team:
         theta_s: 0.125,
         model: "rbf-success".into(),
         model_version: 3,
+        explored: false,
         outcome,
         ended: time + 0.75,
     }
@@ -290,4 +291,67 @@ fn match_shots_are_stored_whole_and_a_schema_2_file_gains_the_table() {
         3,
         "the match's transaction was undone"
     );
+}
+
+#[test]
+fn a_schema_3_file_gains_explored_and_the_series_table_and_a_series_match_is_one_transaction() {
+    use hymas_team::{MatchReport, ShotOutcome, SideReport};
+    let path = temp_db("series.db");
+    {
+        let mut store = Store::open(&path).unwrap();
+        store
+            .insert_shots(
+                3,
+                hymas_sim::Team::Blue,
+                "hymas",
+                &[shot(1, 5.0, ShotOutcome::Goal)],
+            )
+            .unwrap();
+    }
+    // Back to schema 3, as the hymas before exploration wrote it.
+    rusqlite::Connection::open(&path)
+        .unwrap()
+        .execute_batch(
+            "DROP TABLE series_matches; ALTER TABLE shots DROP COLUMN explored;
+             PRAGMA user_version = 3;",
+        )
+        .unwrap();
+    let read_only = Store::open_existing(&path).unwrap();
+    assert_eq!(
+        read_only.shots().unwrap()[0].record,
+        shot(1, 5.0, ShotOutcome::Goal)
+    );
+    assert!(read_only.series_matches("s").unwrap().is_empty());
+    drop(read_only);
+    let mut store = Store::open(&path).unwrap();
+    assert_eq!(store.shots().unwrap().len(), 1, "the old shot is kept");
+    let mut explored = shot(2, 9.0, ShotOutcome::Missed);
+    explored.explored = true;
+    let report = |seed: u64, records: Vec<hymas_team::ShotRecord>| MatchReport {
+        seed,
+        blue: SideReport {
+            team: "hymas".into(),
+            goals: 1,
+            shot_records: records,
+            ..SideReport::default()
+        },
+        ..MatchReport::default()
+    };
+    let first = report(10, vec![explored.clone()]);
+    store.insert_series_match("s", 0, &first).unwrap();
+    assert_eq!(
+        store.series_matches("s").unwrap(),
+        std::slice::from_ref(&first)
+    );
+    assert!(store.series_matches("other").unwrap().is_empty());
+    assert!(store.shots().unwrap()[1].record.explored);
+    // Match 0 again is refused, and a match whose shot cannot be stored (a NaN angle)
+    // leaves neither its row nor any of its shots.
+    assert!(store.insert_series_match("s", 0, &first).is_err());
+    let mut bad = shot(3, 2.0, ShotOutcome::Touched);
+    bad.theta_s = f64::NAN;
+    let second = report(11, vec![shot(4, 1.0, ShotOutcome::Goal), bad]);
+    assert!(store.insert_series_match("s", 1, &second).is_err());
+    assert_eq!(store.series_matches("s").unwrap().len(), 1);
+    assert_eq!(store.shots().unwrap().len(), 2);
 }

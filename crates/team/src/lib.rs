@@ -30,8 +30,10 @@ mod controller;
 mod convert;
 mod drive;
 mod error;
+mod exploration;
 mod intercept;
 mod knowledge;
+mod learning;
 mod r#match;
 mod names;
 mod paper_variant;
@@ -52,29 +54,35 @@ pub use controller::{SoccerController, drive_to};
 pub use convert::{agent_id, player_id};
 pub use drive::{DriveLimits, angle_between, heading_to};
 pub use error::{MatchField, Result, TeamError};
+pub use exploration::Exploration;
 pub use intercept::{Interception, intercept_point, time_to_reach};
 pub use knowledge::{
     ABILITIES, ROLES, RoleSpec, SOCCER_RULES, SoccerBenefit, SoccerFacts, ability_matrices,
     ability_rows, robot_abilities, role_cost, role_spec, soccer_abilities, soccer_rules,
     soccer_tasks,
 };
+pub use learning::{
+    LearningConfig, LearningTally, ShotLearner, experience_of, shared_decision, training_samples,
+};
 pub use r#match::{
-    DecidedShot, Failure, FrameFeed, HymasSide, Join, Match, MatchReport, MatchSetup, MatchSide,
-    MeanInterval, RemoteTeam, SeriesReport, SeriesWatch, ShotLog, ShotOutcome, ShotRecord,
-    ShotTally, SideContext, SideInput, SideOutput, SideReport, SideTally, SimpleSide, SpecError,
-    TeamConfig, TeamKind, parse_duration, play_series, play_series_watched,
+    DecidedShot, Explore, Failure, FrameFeed, HymasSide, Join, LearningStart, LearningSummary,
+    LearningWatch, Match, MatchReport, MatchSetup, MatchSide, MeanInterval, RemoteTeam, RobotShots,
+    SeriesReport, SeriesWatch, ShotLog, ShotOutcome, ShotRecord, ShotTally, SideContext, SideInput,
+    SideOutput, SideReport, SideTally, SimpleSide, SpecError, TeamConfig, TeamKind, parse_duration,
+    play_learning_series, play_series, play_series_watched,
 };
 pub use paper_variant::{PaperVariant, UnknownVariant};
 pub use planner::{FieldPlanner, plan_path};
 pub use policy::{SoccerPolicy, role_skill};
 pub use role::Role;
-pub use roster::{master_agent, robot_agents, team_percepts};
+pub use roster::{master_agent, robot_agents, robot_agents_with, team_percepts};
 pub use shot::{
     GeometricShot, ShotDecision, ShotFeatures, ShotSituation, goal_mouth, shot_heading,
     within_mouth,
 };
 pub use shot_model::{
-    MODEL_FORMAT_VERSION, ModelKind, ShotModel, ShotModelError, ShotSample, Training,
+    MODEL_FORMAT_VERSION, ModelKind, ShotModel, ShotModelError, ShotSample, SuccessSettings,
+    Training,
 };
 pub use shot_physics::ShotPhysics;
 pub use skill::{Skill, SkillTarget};

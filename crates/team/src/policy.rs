@@ -3,11 +3,13 @@
 
 use std::sync::Arc;
 
-use hymas_agents::{Claim, Decision, DecisionLevel, DynamicKnowledge};
+use hymas_agents::{Claim, Decision, DecisionLevel, DynamicKnowledge, Experience, ModelUpdate};
 use hymas_geom::distance;
 use hymas_sim::Pose;
 
 use crate::drive::{DriveLimits, heading_to};
+use crate::learning::{experience_of, shared_decision};
+use crate::r#match::RobotShots;
 use crate::role::Role;
 use crate::shot::ShotDecision;
 use crate::skill::{Skill, SkillTarget};
@@ -79,6 +81,9 @@ pub struct SoccerPolicy {
     view: SharedView,
     number: u8,
     shot: Arc<dyn ShotDecision>,
+    /// When the team learns: the robot's line to its shots, to report them and to take
+    /// the models the master shares.
+    learning: Option<RobotShots>,
     /// Where the ball was, and since when, while this robot stayed at it.
     contest: Option<([f64; 2], f64)>,
     /// Backing off from a deadlock until this time (s).
@@ -92,8 +97,18 @@ impl SoccerPolicy {
             view,
             number,
             shot,
+            learning: None,
             contest: None,
             back_off_until: f64::NEG_INFINITY,
+        }
+    }
+
+    /// The policy of robot `number` in a team that learns: it shoots with `shots`'s
+    /// decision, reports the shots that ended, and shoots with each model shared.
+    pub fn learning(view: SharedView, number: u8, shots: RobotShots) -> Self {
+        Self {
+            learning: Some(shots.clone()),
+            ..Self::new(view, number, shots.decision())
         }
     }
 
@@ -159,6 +174,20 @@ impl DecisionLevel for SoccerPolicy {
             None => 0,
         };
         decision(target, priority)
+    }
+
+    fn learn(&mut self, model: &ModelUpdate) {
+        // A model that cannot be read leaves the robot shooting as before.
+        if let (Some(shots), Ok(decision)) = (&self.learning, shared_decision(model)) {
+            shots.replace(decision);
+        }
+    }
+
+    fn take_experience(&mut self) -> Vec<Experience> {
+        let Some(shots) = &self.learning else {
+            return Vec::new();
+        };
+        shots.take_ended().iter().map(experience_of).collect()
     }
 }
 

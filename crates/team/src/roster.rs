@@ -67,6 +67,22 @@ pub fn robot_agents(
     shot: &Arc<dyn ShotDecision>,
     candidate: bool,
 ) -> Result<(ReasoningAgent, ActuatorAgent)> {
+    let policy = SoccerPolicy::new(view.clone(), number, shot.clone());
+    robot_agents_with(number, robot_type, view, policy, candidate)
+}
+
+/// [`robot_agents`] with the decision level `policy`.
+///
+/// # Errors
+///
+/// A robot type the agents refuse (a size or speed out of range).
+pub fn robot_agents_with(
+    number: u8,
+    robot_type: &RobotType,
+    view: &SharedView,
+    policy: SoccerPolicy,
+    candidate: bool,
+) -> Result<(ReasoningAgent, ActuatorAgent)> {
     let robot = agent_id(number);
     let limits = DriveLimits::of(robot_type);
     let radius = robot_type.size / 2.0 * std::f64::consts::SQRT_2;
@@ -80,7 +96,7 @@ pub fn robot_agents(
     let mut reasoning = ReasoningAgent::new(
         robot,
         reasoning_config,
-        Box::new(SoccerPolicy::new(view.clone(), number, shot.clone())),
+        Box::new(policy),
         Box::new(FieldPlanner::new(view.clone(), number)),
     )?;
     if candidate {

@@ -104,6 +104,16 @@ struct ModelFile {
     network: NetworkFile,
 }
 
+/// The settings a search chose for the success model, to refit it with
+/// ([`ShotModel::refit_success`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuccessSettings {
+    /// The network's trainer, with the chosen centres, width and ridge.
+    pub trainer: GridBase,
+    /// The cross-validated log-loss the search measured for them.
+    pub cv_score: f64,
+}
+
 /// How the model was chosen, for the report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Training {
@@ -160,7 +170,7 @@ impl ShotModel {
             seed,
             base: GridBase::Hybrid(HybridParams::new(10).seed(seed)),
         };
-        let (mut model, training) =
+        let (mut model, training, _) =
             Self::search(ModelKind::RbfPaper, &grid, &data, successes.len())?;
         model.variant = variant;
         Ok((model, training))
@@ -172,13 +182,17 @@ impl ShotModel {
         physics: &ShotPhysics,
         seed: u64,
     ) -> Result<(Self, Training)> {
-        let mut rows = Vec::new();
-        let mut targets = Vec::new();
-        for shot in shots {
-            rows.push(success_inputs(physics, &shot.situation, shot.theta_s).to_vec());
-            targets.push(vec![f64::from(u8::from(shot.success))]);
-        }
-        let data = dataset(&rows, &targets)?;
+        Self::search_success(shots, physics, seed).map(|(model, training, _)| (model, training))
+    }
+
+    /// [`ShotModel::train_success`], with the settings the search chose, for
+    /// [`ShotModel::refit_success`].
+    pub fn search_success(
+        shots: &[ShotSample],
+        physics: &ShotPhysics,
+        seed: u64,
+    ) -> Result<(Self, Training, SuccessSettings)> {
+        let data = success_data(shots, physics)?;
         let grid = GridSearchParams {
             centres: vec![25, 50, 100],
             width_scales: vec![1.0, 2.0, 4.0],
@@ -187,9 +201,36 @@ impl ShotModel {
             seed,
             base: GridBase::Logistic(LogisticParams::new(HybridParams::new(25).seed(seed))),
         };
-        let (mut model, training) = Self::search(ModelKind::RbfSuccess, &grid, &data, shots.len())?;
+        let (mut model, training, trainer) =
+            Self::search(ModelKind::RbfSuccess, &grid, &data, shots.len())?;
         model.physics = Some(physics.clone());
-        Ok((model, training))
+        let settings = SuccessSettings {
+            trainer,
+            cv_score: training.cv_score,
+        };
+        Ok((model, training, settings))
+    }
+
+    /// The success model fitted on `shots` with `settings` from an earlier
+    /// [`ShotModel::search_success`], without searching again: how a team retraining
+    /// during play keeps each retrain short.
+    pub fn refit_success(
+        shots: &[ShotSample],
+        physics: &ShotPhysics,
+        settings: &SuccessSettings,
+    ) -> Result<Self> {
+        let data = success_data(shots, physics)?;
+        let network = settings
+            .trainer
+            .fit(&data)
+            .map_err(|e| ShotModelError(format!("rbf-success: {e}")))?;
+        Ok(Self {
+            kind: ModelKind::RbfSuccess,
+            network,
+            physics: Some(physics.clone()),
+            variant: PaperVariant::Paper,
+            cv_score: settings.cv_score,
+        })
     }
 
     fn search(
@@ -197,7 +238,7 @@ impl ShotModel {
         grid: &GridSearchParams,
         data: &Dataset,
         trials: usize,
-    ) -> Result<(Self, Training)> {
+    ) -> Result<(Self, Training, GridBase)> {
         let model_error =
             |error: hymas_rbf::RbfError| ShotModelError(format!("{}: {error}", kind.name()));
         if trials < 20 {
@@ -227,6 +268,7 @@ impl ShotModel {
                 cv_score,
             },
             training,
+            report.best_trainer,
         ))
     }
 
@@ -384,6 +426,17 @@ fn success_inputs(physics: &ShotPhysics, view: &ShotView, theta_s: f64) -> [f64;
     }
     let post_margin = (theta_s - view.mouth.0).min(view.mouth.1 - theta_s);
     [first.1, first.2, second.1, second.2, post_margin]
+}
+
+/// The success model's rows: its inputs for each shot, and 1 for a goal.
+fn success_data(shots: &[ShotSample], physics: &ShotPhysics) -> Result<Dataset> {
+    let mut rows = Vec::new();
+    let mut targets = Vec::new();
+    for shot in shots {
+        rows.push(success_inputs(physics, &shot.situation, shot.theta_s).to_vec());
+        targets.push(vec![f64::from(u8::from(shot.success))]);
+    }
+    dataset(&rows, &targets)
 }
 
 fn dataset(rows: &[Vec<f64>], targets: &[Vec<f64>]) -> Result<Dataset> {

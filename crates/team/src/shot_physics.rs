@@ -75,6 +75,27 @@ impl ShotPhysics {
         lateness
     }
 
+    /// A match's shots against opponents of `opponent` on `field` with `ball`, struck at
+    /// `shot_speed` (m/s): the opponents react at once and do not turn first, as nothing
+    /// in a match triggers them.
+    pub fn for_match(
+        field: &FieldGeometry,
+        ball: &hymas_sim::BallConfig,
+        opponent: &hymas_sim::RobotType,
+        shot_speed: f64,
+    ) -> Self {
+        Self {
+            shot_speed,
+            deceleration: ball.rolling_deceleration,
+            reach: opponent.size / 2.0 + ball.radius,
+            // Farther than any point of the field from the goal: they leave at the shot.
+            trigger: 2.0 * (field.length + field.width),
+            max_turn: 0.0,
+            defender: DriveLimits::of(opponent),
+            field: field.clone(),
+        }
+    }
+
     /// The gap rule's estimate: the defender turns by the mean |A| before it leaves.
     pub fn mean_turn_lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> f64 {
         let delay = self.max_turn / 2.0 / self.defender.max_turn_rate();
@@ -85,6 +106,10 @@ impl ShotPhysics {
     /// delaying it as the gap rule's mean turn does: the turn changes which way the robot
     /// faces, and a differential-drive robot is much slower sideways.
     pub fn turned_lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> [f64; 3] {
+        if self.max_turn == 0.0 {
+            // No turn (a match's opponents): the three are one.
+            return [self.mean_turn_lateness(ball, theta_s, pose); 3];
+        }
         [-1.0, 0.0, 1.0].map(|k| {
             let turned = Pose::new(pose.x, pose.y, pose.theta + k * self.max_turn);
             self.mean_turn_lateness(ball, theta_s, turned)

@@ -1,15 +1,17 @@
 //! The master agent: the team's global knowledge base (static knowledge, strategies,
 //! rational rules), role assignment through `hymas-roles`, heartbeat monitoring and the
-//! join protocol.
+//! join protocol, and learning from the team's experience.
 
 mod benefit;
 mod config;
 mod join;
 mod knowledge;
+mod learning;
 
 pub use benefit::{BenefitModel, RobotView};
 pub use config::MasterConfig;
 pub use knowledge::TeamKnowledge;
+pub use learning::Learning;
 
 use std::collections::BTreeMap;
 
@@ -21,7 +23,7 @@ use crate::check::in_range;
 use crate::context::Context;
 use crate::error::Result;
 use crate::id::{AgentId, AgentKind, Recipient, RobotId};
-use crate::message::{Envelope, MasterToReasoning, Message, ReasoningToMaster};
+use crate::message::{Envelope, MasterToReasoning, Message, ModelUpdate, ReasoningToMaster};
 use crate::rules::{Action, FactSource, Facts, RuleBook};
 use crate::trace::{KindRecord, MasterRecord};
 use crate::transport::Presence;
@@ -46,6 +48,9 @@ pub struct MasterAgent {
     config: MasterConfig,
     benefit: Box<dyn BenefitModel>,
     fact_source: Option<Box<dyn FactSource>>,
+    learning: Option<Box<dyn Learning>>,
+    /// The last model shared, sent again to each robot admitted after it.
+    model: Option<ModelUpdate>,
     members: BTreeMap<RobotId, Member>,
     strategy: usize,
     last_change: Option<f64>,
@@ -107,6 +112,8 @@ impl MasterAgent {
             config,
             benefit,
             fact_source: None,
+            learning: None,
+            model: None,
             members,
             strategy,
             last_change: None,
@@ -129,6 +136,17 @@ impl MasterAgent {
     pub fn with_fact_source(mut self, source: Box<dyn FactSource>) -> Self {
         self.fact_source = Some(source);
         self
+    }
+
+    /// The same master learning with `learning` from its reasoning agents' reports.
+    pub fn with_learning(mut self, learning: Box<dyn Learning>) -> Self {
+        self.learning = Some(learning);
+        self
+    }
+
+    /// The version of the last model shared, if any.
+    pub fn model_version(&self) -> Option<u32> {
+        self.model.as_ref().map(|m| m.version)
     }
 
     /// The current roles, (robot, task) by robot.
@@ -299,6 +317,9 @@ impl MasterAgent {
         self.reassign(ctx);
         let role = self.role_of(robot).or(Some(role));
         Self::reply(ctx, robot, MasterToReasoning::Admitted { role });
+        if let Some(model) = &self.model {
+            Self::reply(ctx, robot, MasterToReasoning::Model(model.clone()));
+        }
     }
 
     /// A member asking again (after a fault, say) is back.
@@ -424,6 +445,22 @@ impl MasterAgent {
             }
         }
     }
+
+    /// Shares the model the learning has ready, if any, with every reasoning agent.
+    fn share_model(&mut self, ctx: &mut Context<'_>) {
+        let Some(learning) = &mut self.learning else {
+            return;
+        };
+        let Some(model) = learning.poll(ctx.cycle(), ctx.time()) else {
+            return;
+        };
+        ctx.decide(format!("model {} shared", model.version));
+        ctx.send(
+            Recipient::Broadcast(AgentKind::Reasoning),
+            Message::MasterToReasoning(MasterToReasoning::Model(model.clone())),
+        );
+        self.model = Some(model);
+    }
 }
 
 fn empty_matrix() -> Matrix {
@@ -479,6 +516,11 @@ impl Agent for MasterAgent {
                 health: *health,
                 pose: *pose,
             }),
+            ReasoningToMaster::Experience(experience) => {
+                if let Some(learning) = &mut self.learning {
+                    learning.observe(robot, experience);
+                }
+            }
         }
     }
 
@@ -542,6 +584,7 @@ impl Agent for MasterAgent {
         if self.dirty || (every > 0 && ctx.cycle() % every == 0) {
             self.reassign(ctx);
         }
+        self.share_model(ctx);
         let announce = u64::from(self.config.announce_every);
         if self.announce || (announce > 0 && ctx.cycle() % announce == 0) {
             self.announce = false;
@@ -565,6 +608,7 @@ impl Agent for MasterAgent {
                 .filter(|(_, m)| m.lost.is_some())
                 .map(|(id, _)| *id)
                 .collect(),
+            model_version: self.model_version(),
         })
     }
 }

@@ -1,9 +1,10 @@
-//! Master <-> reasoning: roles, heartbeats, faults and the join protocol.
+//! Master <-> reasoning: roles, heartbeats, faults, the join protocol and learning.
 
 use hymas_geom::Pose;
 use serde::{Deserialize, Serialize};
 
 use crate::id::RobotId;
+use crate::message::learning::{Experience, ModelUpdate};
 
 /// From the master to reasoning agents.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,6 +28,8 @@ pub enum MasterToReasoning {
         /// Why.
         reason: String,
     },
+    /// The model the master learned from the team's experience, for the decision level.
+    Model(ModelUpdate),
 }
 
 /// From a reasoning agent to the master.
@@ -59,6 +62,8 @@ pub enum ReasoningToMaster {
         /// Where it is.
         pose: Pose,
     },
+    /// Something the robot experienced, for the team's learning.
+    Experience(Experience),
 }
 
 #[cfg(test)]

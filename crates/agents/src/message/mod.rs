@@ -2,6 +2,7 @@
 //! every message travels in. Every message type and the envelope (for a network transport)
 //! have one [`Wire`] `encode`/`decode` pair, so a wire format can change in one place.
 
+pub mod learning;
 pub mod master_reasoning;
 pub mod reasoning_actuator;
 pub mod reasoning_reasoning;
@@ -13,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::id::{AgentId, Recipient};
 
+pub use learning::{Experience, ModelUpdate};
 pub use master_reasoning::{MasterToReasoning, ReasoningToMaster};
 pub use reasoning_actuator::{ActuatorToReasoning, MotionCommand, ReasoningToActuator};
 pub use reasoning_reasoning::{Claim, Intention, ReasoningToReasoning};
@@ -67,6 +69,8 @@ wire::named! {
     ReasoningToReasoning => "reasoning-to-reasoning message",
     ReasoningToActuator => "reasoning-to-actuator message",
     ActuatorToReasoning => "actuator-to-reasoning message",
+    Experience => "experience report",
+    ModelUpdate => "model update",
     Envelope => "envelope",
 }
 

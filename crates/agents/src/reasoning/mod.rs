@@ -166,6 +166,12 @@ impl ReasoningAgent {
                     self.membership = Membership::Refused(reason.clone());
                 }
             }
+            MasterToReasoning::Model(model) => {
+                if self.kb.model_version.is_none_or(|v| v < model.version) {
+                    self.policy.learn(model);
+                    self.kb.model_version = Some(model.version);
+                }
+            }
         }
     }
 
@@ -352,6 +358,9 @@ impl Agent for ReasoningAgent {
         self.note_master_silence(ctx);
         if ctx.cycle() % u64::from(self.config.period) == 0 {
             self.deliberate(ctx);
+        }
+        for experience in self.policy.take_experience() {
+            Self::to_master(ctx, ReasoningToMaster::Experience(experience));
         }
     }
 

@@ -10,7 +10,7 @@ use super::{Store, store_error};
 use crate::error::{LabError, Result};
 use crate::experiment::PROGRAM_VERSION;
 
-/// The table, as schema 3 made it.
+/// The table, as schema 4 makes it (schema 3 had no `explored`).
 pub(super) const CREATE_SHOTS: &str = "CREATE TABLE IF NOT EXISTS shots (
     id INTEGER PRIMARY KEY,
     match_seed INTEGER NOT NULL,
@@ -28,7 +28,8 @@ pub(super) const CREATE_SHOTS: &str = "CREATE TABLE IF NOT EXISTS shots (
     model_version INTEGER NOT NULL,
     outcome TEXT NOT NULL,
     ended REAL NOT NULL,
-    program_version TEXT NOT NULL
+    program_version TEXT NOT NULL,
+    explored INTEGER NOT NULL DEFAULT 0
 );";
 
 /// A stored shot: the match it was played in, and the record.
@@ -55,60 +56,9 @@ impl Store {
         records: &[ShotRecord],
     ) -> Result<usize> {
         let path = self.path.clone();
-        let seed = i64::try_from(match_seed).map_err(|_| LabError::Store {
-            path: path.display().to_string(),
-            message: format!(
-                "match seed {match_seed} is above {}, the largest stored",
-                i64::MAX
-            ),
-        })?;
         let fail = |error: rusqlite::Error| store_error(&path, &error);
         let transaction = self.connection.transaction().map_err(fail)?;
-        {
-            let mut insert = transaction
-                .prepare(
-                    "INSERT INTO shots (match_seed, side, team, shooter, time, ball_x, ball_y,
-                         d1_x, d1_y, d1_theta, d2_x, d2_y, d2_theta, d1, theta_d1, d2, theta_d2,
-                         mouth_low, mouth_high, theta_s, model, model_version, outcome, ended,
-                         program_version)
-                     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15,
-                         ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25)",
-                )
-                .map_err(fail)?;
-            for r in records {
-                let [a, b] = r.defenders;
-                let f = r.features;
-                insert
-                    .execute(params![
-                        seed,
-                        side.to_string(),
-                        team,
-                        r.shooter,
-                        r.time,
-                        r.ball[0],
-                        r.ball[1],
-                        a.x,
-                        a.y,
-                        a.theta,
-                        b.x,
-                        b.y,
-                        b.theta,
-                        f.d1,
-                        f.theta_d1,
-                        f.d2,
-                        f.theta_d2,
-                        r.mouth.0,
-                        r.mouth.1,
-                        r.theta_s,
-                        r.model,
-                        r.model_version,
-                        r.outcome.name(),
-                        r.ended,
-                        PROGRAM_VERSION
-                    ])
-                    .map_err(fail)?;
-            }
-        }
+        insert_shot_rows(&transaction, &path, match_seed, side, team, records)?;
         transaction.commit().map_err(fail)?;
         Ok(records.len())
     }
@@ -119,14 +69,16 @@ impl Store {
             return Ok(Vec::new());
         }
         let fail = |error: rusqlite::Error| store_error(&self.path, &error);
+        // A schema 3 file opened read-only has no `explored`: none of its shots explored.
+        let explored = if self.schema >= 4 { "explored" } else { "0" };
         let mut select = self
             .connection
-            .prepare(
+            .prepare(&format!(
                 "SELECT match_seed, side, team, shooter, time, ball_x, ball_y, d1_x, d1_y,
                         d1_theta, d2_x, d2_y, d2_theta, d1, theta_d1, d2, theta_d2, mouth_low,
-                        mouth_high, theta_s, model, model_version, outcome, ended
-                 FROM shots ORDER BY id",
-            )
+                        mouth_high, theta_s, model, model_version, outcome, ended, {explored}
+                 FROM shots ORDER BY id"
+            ))
             .map_err(fail)?;
         let rows = select.query_map([], shot_row).map_err(fail)?;
         let mut shots = Vec::new();
@@ -177,8 +129,79 @@ fn shot_row(row: &Row<'_>) -> rusqlite::Result<Result<StoredShot>> {
             theta_s: row.get(19)?,
             model: row.get(20)?,
             model_version: row.get(21)?,
+            explored: row.get(24)?,
             outcome,
             ended: row.get(23)?,
         },
     }))
+}
+
+/// The column value of `match_seed`, or why it cannot be stored.
+pub(super) fn seed_column(path: &std::path::Path, match_seed: u64) -> Result<i64> {
+    i64::try_from(match_seed).map_err(|_| LabError::Store {
+        path: path.display().to_string(),
+        message: format!(
+            "match seed {match_seed} is above {}, the largest stored",
+            i64::MAX
+        ),
+    })
+}
+
+/// Writes `records` of `side`, played by `team`, in the match of `match_seed`, inside
+/// `transaction`.
+pub(super) fn insert_shot_rows(
+    transaction: &rusqlite::Transaction<'_>,
+    path: &std::path::Path,
+    match_seed: u64,
+    side: Team,
+    team: &str,
+    records: &[ShotRecord],
+) -> Result<()> {
+    let seed = seed_column(path, match_seed)?;
+    let fail = |error: rusqlite::Error| store_error(path, &error);
+    let mut insert = transaction
+        .prepare(
+            "INSERT INTO shots (match_seed, side, team, shooter, time, ball_x, ball_y,
+                 d1_x, d1_y, d1_theta, d2_x, d2_y, d2_theta, d1, theta_d1, d2, theta_d2,
+                 mouth_low, mouth_high, theta_s, model, model_version, outcome, ended,
+                 program_version, explored)
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15,
+                 ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26)",
+        )
+        .map_err(fail)?;
+    for r in records {
+        let [a, b] = r.defenders;
+        let f = r.features;
+        insert
+            .execute(params![
+                seed,
+                side.to_string(),
+                team,
+                r.shooter,
+                r.time,
+                r.ball[0],
+                r.ball[1],
+                a.x,
+                a.y,
+                a.theta,
+                b.x,
+                b.y,
+                b.theta,
+                f.d1,
+                f.theta_d1,
+                f.d2,
+                f.theta_d2,
+                r.mouth.0,
+                r.mouth.1,
+                r.theta_s,
+                r.model,
+                r.model_version,
+                r.outcome.name(),
+                r.ended,
+                PROGRAM_VERSION,
+                r.explored
+            ])
+            .map_err(fail)?;
+    }
+    Ok(())
 }

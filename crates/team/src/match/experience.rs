@@ -11,11 +11,14 @@
 //! [`TeamConfig::shot_timeout`](crate::TeamConfig) seconds.
 
 use std::collections::BTreeMap;
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::{Arc, Mutex, PoisonError, RwLock};
 
 use hymas_sim::Pose;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::exploration::Exploration;
 use crate::shot::{ShotDecision, ShotFeatures, ShotSituation, within_mouth};
 
 /// How a shot ended.
@@ -82,6 +85,9 @@ pub struct ShotRecord {
     pub model: String,
     /// The decision's version.
     pub model_version: u32,
+    /// Whether the angle was an exploring draw rather than the decision's own.
+    #[serde(default)]
+    pub explored: bool,
     /// How it ended.
     pub outcome: ShotOutcome,
     /// When it ended (s).
@@ -111,72 +117,215 @@ pub struct DecidedShot {
     pub model: Arc<str>,
     /// Its version.
     pub model_version: u32,
+    /// Whether the angle was an exploring draw rather than the decision's own.
+    pub explored: bool,
 }
 
-/// The latest decision of each robot of a side, kept by the decisions
-/// [`ShotLog::for_robot`] hands out.
+/// How a side's robots explore while their team learns: the schedule, over the team's
+/// shots so far, and the seed of the draws.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Explore {
+    /// The schedule.
+    pub schedule: Exploration,
+    /// The seed the draws come from.
+    pub seed: u64,
+}
+
+/// What a side's robots share of their shots.
+#[derive(Debug, Default)]
+struct LogState {
+    /// Each robot's latest decision since the match last took them.
+    decided: BTreeMap<u8, DecidedShot>,
+    /// Each robot's shots that ended, until it reports them.
+    ended: BTreeMap<u8, Vec<ShotRecord>>,
+    /// Shots each robot has committed to in this match.
+    committed: BTreeMap<u8, u64>,
+    /// Each robot's draw for its next shot: the shot it is for and, when it explores, the
+    /// angle's place across the mouth (0 to 1).
+    draws: BTreeMap<u8, (u64, Option<f64>)>,
+    explore: Option<Explore>,
+    /// The team's shots before and in this match, which the schedule runs on.
+    team_shots: u64,
+}
+
+/// A side's shooting decisions and experience: the latest decision of each robot (kept by
+/// the decisions [`ShotLog::robot`] hands out), the shots that ended until their shooters
+/// report them, and the exploration draws, one per shot.
 #[derive(Debug, Clone, Default)]
-pub struct ShotLog(Arc<Mutex<BTreeMap<u8, DecidedShot>>>);
+pub struct ShotLog(Arc<Mutex<LogState>>);
 
 impl ShotLog {
+    /// A log whose robots explore as `explore` says, their team having shot `team_shots`
+    /// times before.
+    pub fn exploring(explore: Explore, team_shots: u64) -> Self {
+        Self(Arc::new(Mutex::new(LogState {
+            explore: Some(explore),
+            team_shots,
+            ..LogState::default()
+        })))
+    }
+
+    fn state(&self) -> std::sync::MutexGuard<'_, LogState> {
+        self.0.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
     /// Robot `robot`'s decision: `shot`, each of its answers kept in this log.
     pub fn for_robot(&self, shot: Arc<dyn ShotDecision>, robot: u8) -> Arc<dyn ShotDecision> {
-        Arc::new(LoggedShot {
+        self.robot(shot, robot).decision()
+    }
+
+    /// Robot `robot`'s line to the log, deciding with `shot` until the team learns better.
+    pub fn robot(&self, shot: Arc<dyn ShotDecision>, robot: u8) -> RobotShots {
+        RobotShots(Arc::new(LoggedShot {
             name: shot.name().into(),
-            inner: shot,
+            current: RwLock::new((shot.name().into(), shot)),
             robot,
             log: self.clone(),
-        })
+        }))
     }
 
     /// The decisions taken since the last call: each robot's latest.
     pub fn take(&self) -> BTreeMap<u8, DecidedShot> {
-        std::mem::take(&mut *self.0.lock().unwrap_or_else(PoisonError::into_inner))
+        std::mem::take(&mut self.state().decided)
+    }
+
+    /// Robot `robot` committed to a shot: its next decision is for the next shot.
+    pub(crate) fn committed(&self, robot: u8) {
+        let mut state = self.state();
+        *state.committed.entry(robot).or_default() += 1;
+        state.team_shots += 1;
+    }
+
+    /// A shot ended, for its shooter to report.
+    pub(crate) fn ended(&self, record: ShotRecord) {
+        self.state()
+            .ended
+            .entry(record.shooter)
+            .or_default()
+            .push(record);
+    }
+
+    /// Robot `robot`'s exploring draw for the shot it is deciding: drawn at the shot's
+    /// first decision, from the seed, the robot and the shot's number, so that a decision
+    /// asked every cycle explores once per shot and a match repeats for its seed.
+    fn draw(&self, robot: u8) -> Option<f64> {
+        let mut state = self.state();
+        let explore = state.explore?;
+        let shot = state.committed.get(&robot).copied().unwrap_or_default();
+        if let Some(&(for_shot, draw)) = state.draws.get(&robot)
+            && for_shot == shot
+        {
+            return draw;
+        }
+        let mut key = [0u8; 32];
+        for (chunk, word) in
+            key.chunks_exact_mut(8)
+                .zip([explore.seed, u64::from(robot), shot, state.team_shots])
+        {
+            chunk.copy_from_slice(&word.to_le_bytes());
+        }
+        let mut rng = ChaCha8Rng::from_seed(key);
+        let draw = (rng.random::<f64>() < explore.schedule.rate(state.team_shots))
+            .then(|| rng.random::<f64>());
+        state.draws.insert(robot, (shot, draw));
+        draw
+    }
+}
+
+/// A robot's line to its side's [`ShotLog`]: the decision it asks, which a model the
+/// master shares replaces, and the records of its shots that ended, for it to report.
+#[derive(Clone)]
+pub struct RobotShots(Arc<LoggedShot>);
+
+impl RobotShots {
+    /// The decision to ask.
+    pub fn decision(&self) -> Arc<dyn ShotDecision> {
+        self.0.clone()
+    }
+
+    /// From now on the robot decides with `shot`.
+    pub fn replace(&self, shot: Arc<dyn ShotDecision>) {
+        *self
+            .0
+            .current
+            .write()
+            .unwrap_or_else(PoisonError::into_inner) = (shot.name().into(), shot);
+    }
+
+    /// The robot's shots that ended since the last call.
+    pub fn take_ended(&self) -> Vec<ShotRecord> {
+        let log = &self.0.log;
+        log.state().ended.remove(&self.0.robot).unwrap_or_default()
     }
 }
 
 struct LoggedShot {
-    inner: Arc<dyn ShotDecision>,
-    /// The inner decision's name, copied once rather than at every answer.
+    /// The first decision's name, the side's.
     name: Arc<str>,
+    /// The decision in force, and its name, copied once rather than at every answer.
+    current: RwLock<(Arc<str>, Arc<dyn ShotDecision>)>,
     robot: u8,
     log: ShotLog,
 }
 
 impl ShotDecision for LoggedShot {
     fn name(&self) -> &str {
-        self.inner.name()
+        &self.name
     }
 
     fn version(&self) -> u32 {
-        self.inner.version()
+        let current = self.current.read().unwrap_or_else(PoisonError::into_inner);
+        current.1.version()
     }
 
     fn shot_angle(&self, situation: &ShotSituation) -> f64 {
-        let theta_s = self.inner.shot_angle(situation);
+        let (name, inner) = self
+            .current
+            .read()
+            .unwrap_or_else(PoisonError::into_inner)
+            .clone();
+        let draw = self.log.draw(self.robot);
+        let (low, high) = situation.mouth;
+        let theta_s = match draw {
+            Some(place) => low + (high - low) * place,
+            None => inner.shot_angle(situation),
+        };
         let decision = DecidedShot {
             situation: *situation,
             theta_s: within_mouth(theta_s, situation.mouth),
-            model: Arc::clone(&self.name),
-            model_version: self.inner.version(),
+            model: name,
+            model_version: inner.version(),
+            explored: draw.is_some(),
         };
-        (self.log.0.lock().unwrap_or_else(PoisonError::into_inner)).insert(self.robot, decision);
+        self.log.state().decided.insert(self.robot, decision);
         theta_s
     }
 }
 
-/// A side's shots: the one under way, and those ended.
+/// A side's shots: the one under way, and those ended, each also handed to the side's
+/// [`ShotLog`] for its shooter to report.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ShotBook {
     open: Option<ShotRecord>,
     ended: Vec<ShotRecord>,
+    log: ShotLog,
 }
 
 impl ShotBook {
+    /// The shots of the side whose decisions `log` keeps.
+    pub fn new(log: ShotLog) -> Self {
+        Self {
+            open: None,
+            ended: Vec::new(),
+            log,
+        }
+    }
+
     /// Robot `shooter` touched the ball at `time` after deciding `decision` at
     /// `decided`: the shot under way ends as played on, and this one starts.
     pub fn commit(&mut self, shooter: u8, decided: f64, decision: DecidedShot, time: f64) {
         self.end(ShotOutcome::PlayedOn, time);
+        self.log.committed(shooter);
         let s = decision.situation;
         self.open = Some(ShotRecord {
             shooter,
@@ -188,6 +337,7 @@ impl ShotBook {
             theta_s: decision.theta_s,
             model: decision.model.to_string(),
             model_version: decision.model_version,
+            explored: decision.explored,
             outcome: ShotOutcome::TimedOut,
             ended: time,
         });
@@ -198,6 +348,7 @@ impl ShotBook {
         if let Some(mut record) = self.open.take() {
             record.outcome = outcome;
             record.ended = time;
+            self.log.ended(record.clone());
             self.ended.push(record);
         }
     }
@@ -217,8 +368,14 @@ impl ShotBook {
     /// Every shot at `time`: those ended, then the one under way as timed out (the match
     /// ended before it did).
     pub fn records_at(&self, time: f64) -> Vec<ShotRecord> {
-        let mut book = self.clone();
-        book.end(ShotOutcome::TimedOut, time);
-        book.ended
+        let mut records = self.ended.clone();
+        if let Some(open) = &self.open {
+            records.push(ShotRecord {
+                outcome: ShotOutcome::TimedOut,
+                ended: time,
+                ..open.clone()
+            });
+        }
+        records
     }
 }

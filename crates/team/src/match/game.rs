@@ -12,12 +12,12 @@ use hymas_sim::{
 
 use crate::drive::DriveLimits;
 use crate::error::{Result, parameter};
-use crate::r#match::experience::{DecidedShot, ShotBook, ShotLog, ShotOutcome};
+use crate::r#match::experience::{DecidedShot, Explore, ShotBook, ShotLog, ShotOutcome};
 use crate::r#match::hymas_side::HymasSide;
 use crate::r#match::report::{MatchReport, SideReport};
 use crate::r#match::schedule::Schedule;
 use crate::r#match::setup::{MatchSetup, TeamConfig, TeamKind};
-use crate::r#match::side::{MatchSide, SideContext, SideInput};
+use crate::r#match::side::{LearningStart, MatchSide, SideContext, SideInput};
 use crate::r#match::simple_side::SimpleSide;
 use crate::role::Role;
 use crate::shot::ShotDecision;
@@ -108,6 +108,34 @@ impl Match {
         setup: &MatchSetup,
         shot: Arc<dyn ShotDecision>,
     ) -> Result<Self> {
+        Self::build(sim, team, setup, shot, None)
+    }
+
+    /// Sets up a match in which blue, a hymas side, learns to shoot while it plays,
+    /// starting from `start` and from `shot` until it has a model of its own.
+    pub fn learning(
+        sim: &SimConfig,
+        team: &TeamConfig,
+        setup: &MatchSetup,
+        shot: Arc<dyn ShotDecision>,
+        start: &LearningStart,
+    ) -> Result<Self> {
+        if setup.blue != TeamKind::Hymas {
+            return Err(parameter(
+                "blue",
+                format!("a {} side does not learn; blue must be hymas", setup.blue),
+            ));
+        }
+        Self::build(sim, team, setup, shot, Some(start))
+    }
+
+    fn build(
+        sim: &SimConfig,
+        team: &TeamConfig,
+        setup: &MatchSetup,
+        shot: Arc<dyn ShotDecision>,
+        learning: Option<&LearningStart>,
+    ) -> Result<Self> {
         setup.validate()?;
         team.validate()?;
         setup.validate_joins(team)?;
@@ -124,6 +152,14 @@ impl Match {
         filter.rolling_deceleration = sim.ball.rolling_deceleration;
         let dt = sim.control_dt();
         let make_side = |colour: Team, kind: TeamKind| {
+            let learning = learning.filter(|_| colour == Team::Blue);
+            let shot_log = learning.map_or_else(ShotLog::default, |start| {
+                let explore = Explore {
+                    schedule: team.learning.exploration,
+                    seed: start.seed,
+                };
+                ShotLog::exploring(explore, start.experience.len() as u64)
+            });
             let view = GameView::new(
                 world.field().clone(),
                 sim.ball.radius,
@@ -138,7 +174,8 @@ impl Match {
                 dt,
                 view: Arc::new(RwLock::new(view)),
                 shot: shot.clone(),
-                shot_log: ShotLog::default(),
+                shot_log,
+                learning,
             };
             Self::side(&context, kind)
         };
@@ -190,7 +227,7 @@ impl Match {
             failed: Vec::new(),
             shot_log: context.shot_log.clone(),
             decided: BTreeMap::new(),
-            book: ShotBook::default(),
+            book: ShotBook::new(context.shot_log.clone()),
         })
     }
 
@@ -266,6 +303,7 @@ impl Match {
                 reassignment_latencies: tally.reassignment_latencies,
                 joined: tally.joined,
                 shot_records: slot.book.records_at(self.cycle as f64 * self.dt),
+                learning: slot.play.learning(),
             }
         };
         MatchReport {

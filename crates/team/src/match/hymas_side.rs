@@ -3,20 +3,24 @@
 //! a port the side fills with percepts and empties of wheel commands each cycle.
 
 use std::collections::BTreeMap;
-use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
 
 use hymas_agents::{AgentId, AgentRecord, InProcess, LinkFaults, Lockstep, Percept, WheelSpeeds};
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::convert::{agent_id, player_id};
 use crate::error::Result;
+use crate::learning::{LearningTally, ShotLearner};
 use crate::r#match::experience::ShotLog;
 use crate::r#match::report::SideTally;
-use crate::r#match::setup::{MatchSetup, TeamConfig};
-use crate::r#match::side::{MatchSide, SideContext, SideInput, SideOutput};
+use crate::r#match::setup::TeamConfig;
+use crate::r#match::side::{LearningStart, MatchSide, SideContext, SideInput, SideOutput};
+use crate::policy::SoccerPolicy;
 use crate::role::Role;
-use crate::roster::{master_agent, robot_agents, team_percepts};
+use crate::roster::{master_agent, robot_agents_with, team_percepts};
 use crate::shot::ShotDecision;
+use crate::shot_physics::ShotPhysics;
 use crate::view::SharedView;
 
 /// The port between the side's runtime and the match: percepts in, wheels out.
@@ -51,6 +55,8 @@ pub struct HymasSide {
     runtime: Lockstep<Port>,
     roles: RoleWatch,
     failed: Vec<u8>,
+    /// When the side learns: the master learner's half-time flag and its tally.
+    learning: Option<(Arc<AtomicBool>, Arc<Mutex<LearningTally>>)>,
 }
 
 /// What the side reads from its agents' records: roles, the assignment, and the counts.
@@ -70,7 +76,6 @@ impl HymasSide {
     pub fn new(context: &SideContext<'_>) -> Result<Self> {
         let SideContext {
             world,
-            team,
             setup,
             colour,
             dt,
@@ -104,8 +109,9 @@ impl HymasSide {
                 tally: SideTally::default(),
             },
             failed: Vec::new(),
+            learning: None,
         };
-        side.add_master(world, team, setup)?;
+        side.add_master(context)?;
         for k in 0..setup.team_size {
             let robot_type = world.robot_type(PlayerId::new(colour, k as u8))?.clone();
             side.add_robot_agents(k as u8, &robot_type, false)?;
@@ -113,16 +119,46 @@ impl HymasSide {
         Ok(side)
     }
 
-    fn add_master(&mut self, world: &World, team: &TeamConfig, setup: &MatchSetup) -> Result<()> {
+    fn add_master(&mut self, context: &SideContext<'_>) -> Result<()> {
+        let SideContext {
+            world, team, setup, ..
+        } = *context;
         let mut members = Vec::new();
         for k in 0..setup.team_size {
             let robot_type = world.robot_type(PlayerId::new(self.team, k as u8))?;
             members.push((k as u8, robot_type.clone()));
         }
         let config = team.master_config(setup, self.team);
-        let master = master_agent(&members, config, &self.view)?;
+        let mut master = master_agent(&members, config, &self.view)?;
+        if let Some(start) = context.learning {
+            let learner = Self::learner(world, team, self.team, start)?;
+            self.learning = Some((learner.half_time_flag(), learner.tally()));
+            master = master.with_learning(Box::new(learner));
+        }
         self.runtime.add(Box::new(master))?;
         Ok(())
+    }
+
+    /// The master's learner, for shots against the opponents' robots on this field.
+    fn learner(
+        world: &World,
+        team: &TeamConfig,
+        colour: Team,
+        start: &LearningStart,
+    ) -> Result<ShotLearner> {
+        let opponent = world.robot_type(PlayerId::new(colour.opponent(), 0))?;
+        let physics = ShotPhysics::for_match(
+            world.field(),
+            &world.config().ball,
+            opponent,
+            team.learning.shot_speed,
+        );
+        Ok(ShotLearner::new(
+            team.learning,
+            physics,
+            start.seed,
+            start.experience.clone(),
+        ))
     }
 
     /// A robot's reasoning and actuator agents; a `candidate` asks the master to join.
@@ -132,8 +168,14 @@ impl HymasSide {
         robot_type: &RobotType,
         candidate: bool,
     ) -> Result<()> {
-        let shot = self.shot_log.for_robot(self.shot.clone(), number);
-        let (reasoning, actuator) = robot_agents(number, robot_type, &self.view, &shot, candidate)?;
+        let shots = self.shot_log.robot(self.shot.clone(), number);
+        let policy = if self.learning.is_some() {
+            SoccerPolicy::learning(self.view.clone(), number, shots)
+        } else {
+            SoccerPolicy::new(self.view.clone(), number, shots.decision())
+        };
+        let (reasoning, actuator) =
+            robot_agents_with(number, robot_type, &self.view, policy, candidate)?;
         self.runtime.add(Box::new(reasoning))?;
         self.runtime.add(Box::new(actuator))?;
         Ok(())
@@ -267,6 +309,17 @@ impl MatchSide for HymasSide {
         self.add_robot_agents(number, robot_type, true)?;
         self.roles.tally.joined.push((number, None));
         Ok(())
+    }
+
+    fn ends_changed(&mut self) {
+        if let Some((half_time, _)) = &self.learning {
+            half_time.store(true, Ordering::Relaxed);
+        }
+    }
+
+    fn learning(&self) -> Option<LearningTally> {
+        let (_, tally) = self.learning.as_ref()?;
+        Some(tally.lock().unwrap_or_else(PoisonError::into_inner).clone())
     }
 
     fn roles(&self) -> Vec<(u8, Role)> {

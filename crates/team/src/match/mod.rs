@@ -18,15 +18,16 @@ mod side;
 mod simple_side;
 mod spec;
 
-pub use experience::{DecidedShot, ShotLog, ShotOutcome, ShotRecord};
+pub use experience::{DecidedShot, Explore, RobotShots, ShotLog, ShotOutcome, ShotRecord};
 pub use game::Match;
 pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};
 pub use series::{
-    MeanInterval, SeriesReport, SeriesWatch, ShotTally, play_series, play_series_watched,
+    LearningSummary, LearningWatch, MeanInterval, SeriesReport, SeriesWatch, ShotTally,
+    play_learning_series, play_series, play_series_watched,
 };
 pub use setup::{MatchSetup, TeamConfig, TeamKind};
-pub use side::{MatchSide, SideContext, SideInput, SideOutput};
+pub use side::{LearningStart, MatchSide, SideContext, SideInput, SideOutput};
 pub use simple_side::SimpleSide;
 pub use spec::{Failure, Join, SpecError, parse_duration};

@@ -216,6 +216,7 @@ impl RemoteTeam {
             view: feed.view.clone(),
             shot,
             shot_log: ShotLog::default(),
+            learning: None,
         };
         let kind = match colour {
             Team::Blue => setup.blue,

@@ -4,6 +4,7 @@
 use hymas_sim::Team;
 use serde::{Deserialize, Serialize};
 
+use crate::learning::LearningTally;
 use crate::r#match::experience::ShotRecord;
 use crate::role::Role;
 
@@ -31,6 +32,9 @@ pub struct SideReport {
     /// Every shot its attackers committed to, with what the decision saw and how it ended.
     #[serde(default)]
     pub shot_records: Vec<ShotRecord>,
+    /// What its learning counted, when it learned during play.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learning: Option<LearningTally>,
 }
 
 /// What a side counts itself (the match counts goals, possession and shots).

@@ -1,5 +1,6 @@
 //! A seeded series of matches: each played on its own thread, then summed up as means with
-//! 95% confidence intervals (Student's t).
+//! 95% confidence intervals (Student's t); or, when blue learns, played in order, each
+//! match starting from the shots of those before.
 
 use std::sync::Arc;
 
@@ -7,11 +8,13 @@ use hymas_sim::{SimConfig, Team};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
+use crate::error::{Result, TeamError};
+use crate::learning::LearningTally;
 use crate::r#match::experience::{ShotOutcome, ShotRecord};
 use crate::r#match::game::Match;
 use crate::r#match::report::MatchReport;
 use crate::r#match::setup::{MatchSetup, TeamConfig};
+use crate::r#match::side::LearningStart;
 use crate::shot::ShotDecision;
 
 /// A sample's mean and its 95% confidence interval.
@@ -206,6 +209,100 @@ pub fn play_series_watched(
         })
         .collect::<Result<_>>()?;
     Ok(played.into_iter().map_while(|report| report).collect())
+}
+
+/// What blue's learning did over a learning series.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LearningSummary {
+    /// Models trained and shared, over every match.
+    pub model_versions: u64,
+    /// Shot records at the end: the experience the next match would start from.
+    pub experience: usize,
+    /// Share of those shots that explored.
+    pub exploration_rate: f64,
+    /// Control cycles that waited for a retrain not ready when due.
+    pub waits: u64,
+    /// Retrains that failed (their shots kept for the next).
+    pub failed_retrains: u64,
+    /// Shot reports the master could not read.
+    pub unreadable_reports: usize,
+    /// Why the last failed retrain failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub last_failure: Option<String>,
+}
+
+impl LearningSummary {
+    /// The summary of a learning series' `reports`.
+    pub fn of(reports: &[MatchReport]) -> Self {
+        let tallies: Vec<&LearningTally> = reports
+            .iter()
+            .filter_map(|r| r.blue.learning.as_ref())
+            .collect();
+        let shots: Vec<&ShotRecord> = reports.iter().flat_map(|r| &r.blue.shot_records).collect();
+        let explored = shots.iter().filter(|r| r.explored).count();
+        Self {
+            model_versions: tallies.iter().map(|t| u64::from(t.model_versions)).sum(),
+            experience: shots.len(),
+            exploration_rate: if shots.is_empty() {
+                0.0
+            } else {
+                explored as f64 / shots.len() as f64
+            },
+            waits: tallies.iter().map(|t| t.waits).sum(),
+            failed_retrains: tallies.iter().map(|t| u64::from(t.failed_retrains)).sum(),
+            unreadable_reports: tallies.iter().map(|t| t.unreadable_reports).sum(),
+            last_failure: tallies.iter().rev().find_map(|t| t.last_failure.clone()),
+        }
+    }
+}
+
+/// What watches a learning series: told of each match as it ends (to store it) before
+/// the next starts, asked before each whether to stop.
+pub struct LearningWatch<'a, E> {
+    /// Called with each match's index (from 0) and report; an error stops the series.
+    pub played: &'a mut dyn FnMut(u64, &MatchReport) -> std::result::Result<(), E>,
+    /// Whether to start no more matches.
+    pub stop: &'a dyn Fn() -> bool,
+}
+
+/// Plays matches `before.len()` to `n - 1` of a series in which blue learns, in order,
+/// each from the blue shots of every match before it (`before` holds those already
+/// played, from a store). Returns every match, `before`'s first.
+///
+/// # Errors
+///
+/// A setup the match refuses, or what `watch.played` returns.
+pub fn play_learning_series<E: From<TeamError>>(
+    sim: &SimConfig,
+    team: &TeamConfig,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    n: u64,
+    before: Vec<MatchReport>,
+    watch: &mut LearningWatch<'_, E>,
+) -> std::result::Result<Vec<MatchReport>, E> {
+    let mut reports = before;
+    let mut experience: Vec<ShotRecord> = reports
+        .iter()
+        .flat_map(|r| r.blue.shot_records.iter().cloned())
+        .collect();
+    for k in reports.len() as u64..n {
+        if (watch.stop)() {
+            break;
+        }
+        let mut s = setup.clone();
+        s.seed = setup.seed + k;
+        let start = LearningStart {
+            experience,
+            seed: s.seed,
+        };
+        let report = Match::learning(sim, team, &s, shot.clone(), &start)?.play()?;
+        experience = start.experience;
+        experience.extend(report.blue.shot_records.iter().cloned());
+        (watch.played)(k, &report)?;
+        reports.push(report);
+    }
+    Ok(reports)
 }
 
 impl SeriesReport {

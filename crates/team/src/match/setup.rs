@@ -10,6 +10,7 @@ use hymas_sim::{League, MAX_TEAM_SIZE, RobotType};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{MatchField, Result, TeamError, parameter};
+use crate::learning::LearningConfig;
 use crate::r#match::spec::{Failure, Join, SpecError};
 use crate::world_model::FilterConfig;
 
@@ -69,6 +70,8 @@ pub struct TeamConfig {
     pub shot_timeout: f64,
     /// The world model's filter.
     pub filter: FilterConfig,
+    /// How the team learns during play (`hymas match --learn`).
+    pub learning: LearningConfig,
     /// Extra robot types matches use, added to the simulator's when missing.
     pub robot_types: BTreeMap<String, RobotType>,
 }
@@ -105,6 +108,7 @@ impl Default for TeamConfig {
             batteries: true,
             shot_timeout: 3.0,
             filter: FilterConfig::default(),
+            learning: LearningConfig::default(),
             robot_types,
         }
     }
@@ -161,6 +165,9 @@ impl TeamConfig {
         if !(self.shot_timeout.is_finite() && (0.1..=60.0).contains(&self.shot_timeout)) {
             return Err(parameter("team.shot_timeout", "must be 0.1 to 60 seconds"));
         }
+        self.learning
+            .check()
+            .map_err(|(key, reason)| parameter(key, reason))?;
         if self
             .max_team
             .is_some_and(|max| !(1..=MAX_TEAM_SIZE).contains(&max))

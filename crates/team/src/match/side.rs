@@ -7,7 +7,8 @@ use std::sync::Arc;
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::error::Result;
-use crate::r#match::experience::ShotLog;
+use crate::learning::LearningTally;
+use crate::r#match::experience::{ShotLog, ShotRecord};
 use crate::r#match::report::SideTally;
 use crate::r#match::setup::{MatchSetup, TeamConfig};
 use crate::role::Role;
@@ -64,6 +65,11 @@ pub trait MatchSide: Send {
 
     /// What the side has counted so far.
     fn tally(&self) -> SideTally;
+
+    /// What its learning has counted so far; none for a side that does not learn.
+    fn learning(&self) -> Option<LearningTally> {
+        None
+    }
 }
 
 /// What a side is built from.
@@ -85,4 +91,15 @@ pub struct SideContext<'a> {
     /// Where each robot's shooting decisions are kept (hand each robot
     /// [`ShotLog::for_robot`]), for the match's shot records.
     pub shot_log: ShotLog,
+    /// When the side learns during play: the experience it starts from.
+    pub learning: Option<&'a LearningStart>,
+}
+
+/// What a learning side starts a match from.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LearningStart {
+    /// The team's shots in earlier matches, in order.
+    pub experience: Vec<ShotRecord>,
+    /// The seed of its retrains and of its exploring draws.
+    pub seed: u64,
 }

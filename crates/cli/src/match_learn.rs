@@ -1,0 +1,326 @@
+//! `hymas match --series N --learn`: a series in which blue learns to shoot while it plays,
+//! its matches in order, each starting from the shots of those before; with `--db` each
+//! match is stored as it ends and a stopped series resumes from the store. With
+//! `--learning-figure` or `--compare-model` the same seeds are also played by frozen arms
+//! (the geometric rule; the given offline model), for the paired comparison.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use hymas_lab::Store;
+use hymas_team::{
+    GeometricShot, LearningSummary, LearningWatch, MatchReport, MatchSetup, MeanInterval,
+    SeriesReport, ShotDecision, ShotTally, play_learning_series, play_series,
+};
+use serde::Serialize;
+
+use crate::config::Config;
+use crate::match_cmd::{MatchArgs, inputs, print_series, shot_decision, with_flag};
+use crate::output;
+use crate::say::say;
+
+/// Matches at each end of the series that the comparison pools: 50, or half the series
+/// when it is shorter than 100.
+fn window(n: usize) -> usize {
+    if n >= 100 { 50 } else { (n / 2).max(1) }
+}
+
+/// One frozen arm beside the learner, at both ends of the series.
+#[derive(Debug, Clone, Serialize)]
+struct ArmComparison {
+    /// The arm's shooting decision.
+    arm: String,
+    /// Its conversion over the first matches, and the learner's.
+    first: EndComparison,
+    /// The same over the last matches.
+    last: EndComparison,
+}
+
+/// Conversion (goals from shots / shots, pooled) over one end of the series.
+#[derive(Debug, Clone, Serialize)]
+struct EndComparison {
+    matches: usize,
+    learner: f64,
+    arm: f64,
+    /// The learner's per-match conversion minus the arm's, paired by seed.
+    paired_difference: MeanInterval,
+}
+
+fn pooled(tallies: &[ShotTally]) -> f64 {
+    let shots: usize = tallies.iter().map(|t| t.shots).sum();
+    let goals: usize = tallies.iter().map(|t| t.goals_from_shots).sum();
+    if shots == 0 {
+        0.0
+    } else {
+        goals as f64 / shots as f64
+    }
+}
+
+fn end_comparison(learner: &[ShotTally], arm: &[ShotTally]) -> EndComparison {
+    let differences: Vec<f64> = learner
+        .iter()
+        .zip(arm)
+        .map(|(l, a)| l.conversion - a.conversion)
+        .collect();
+    EndComparison {
+        matches: learner.len(),
+        learner: pooled(learner),
+        arm: pooled(arm),
+        paired_difference: MeanInterval::of(&differences),
+    }
+}
+
+fn compare(name: &str, learner: &[ShotTally], arm: &[ShotTally]) -> ArmComparison {
+    let w = window(learner.len());
+    let n = learner.len();
+    ArmComparison {
+        arm: name.to_owned(),
+        first: end_comparison(&learner[..w], &arm[..w]),
+        last: end_comparison(&learner[n - w..], &arm[n - w..]),
+    }
+}
+
+/// The series' identity in the store: everything that shapes its matches, so that a
+/// resumed series continues only the one it was.
+fn series_key(
+    config: &Config,
+    setup: &MatchSetup,
+    start: &dyn ShotDecision,
+    args: &MatchArgs,
+) -> String {
+    serde_json::json!({
+        "learn": true,
+        "setup": setup,
+        "team": config.team,
+        "sim": config.sim,
+        "start": start.name(),
+        "shot_model": args.shot_model.as_ref().map(|p| p.display().to_string()),
+    })
+    .to_string()
+}
+
+/// What `--learn` prints as JSON: the series, then its learning and comparison.
+#[derive(Serialize)]
+struct LearningSeries<'a> {
+    #[serde(flatten)]
+    series: &'a SeriesReport,
+    learning: LearningSummary,
+    /// Matches taken from the store rather than played.
+    resumed: usize,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    comparison: Vec<ArmComparison>,
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    interrupted: bool,
+}
+
+/// `--series N --learn`.
+pub fn run(
+    args: &MatchArgs,
+    config: &Config,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    n: u32,
+    store: Option<&mut Store>,
+) -> anyhow::Result<std::process::ExitCode> {
+    check_flags(args, setup)?;
+    let compare_with = args
+        .compare_model
+        .as_deref()
+        .map(|path| shot_decision(Some(path)).map_err(|e| anyhow::anyhow!("--compare-model: {e}")))
+        .transpose()?;
+    let (reports, resumed) = play(config, setup, shot, n, store, args)?;
+    let interrupted = reports.len() < n as usize;
+    if reports.is_empty() {
+        eprintln!("interrupted before the first match was over: nothing to report");
+        return Ok(crate::interrupt::exit_code());
+    }
+    let series = SeriesReport::of(setup, &reports);
+    let comparison = if interrupted || (args.learning_figure.is_none() && compare_with.is_none()) {
+        Vec::new()
+    } else {
+        let figure = args.learning_figure.as_deref();
+        frozen_arms(config, setup, compare_with, &series, figure)?
+    };
+    let seeds = format!(
+        "seeds {}..{}",
+        setup.seed,
+        setup.seed + reports.len() as u64 - 1
+    );
+    let learning = LearningSummary::of(&reports);
+    if args.json {
+        let report = LearningSeries {
+            series: &series,
+            learning,
+            resumed,
+            comparison,
+            interrupted,
+        };
+        say!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print_series(&series, &seeds);
+        print_learning(&learning, &comparison);
+    }
+    if interrupted {
+        let resume = if args.db.is_some() {
+            ", stored: run the same command to resume"
+        } else {
+            ""
+        };
+        eprintln!(
+            "interrupted: {} of {n} matches played ({seeds}){resume}",
+            reports.len()
+        );
+        return Ok(crate::interrupt::exit_code());
+    }
+    Ok(std::process::ExitCode::SUCCESS)
+}
+
+/// The flags --learn refuses, and the figure's path checked before the play.
+fn check_flags(args: &MatchArgs, setup: &MatchSetup) -> anyhow::Result<()> {
+    if args.record.is_some() {
+        anyhow::bail!("--record writes one match; leave it out with --series");
+    }
+    if args.figure.is_some() {
+        anyhow::bail!(
+            "--figure draws goal differences of a frozen series; with --learn use --learning-figure"
+        );
+    }
+    if setup.blue != hymas_team::TeamKind::Hymas {
+        anyhow::bail!(
+            "--learn: blue learns, and a {} side does not; use --blue hymas",
+            setup.blue
+        );
+    }
+    if let Some(path) = &args.learning_figure {
+        output::check_svg("--learning-figure", path, &inputs(args), args.force)?;
+    }
+    Ok(())
+}
+
+/// Plays the series with a progress bar, from the matches the store already has, storing
+/// each as it ends; returns the matches and how many came from the store.
+fn play(
+    config: &Config,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    n: u32,
+    mut store: Option<&mut Store>,
+    args: &MatchArgs,
+) -> anyhow::Result<(Vec<MatchReport>, usize)> {
+    let key = series_key(config, setup, shot.as_ref(), args);
+    let mut before = match store.as_deref() {
+        Some(store) => store.series_matches(&key)?,
+        None => Vec::new(),
+    };
+    before.truncate(n as usize);
+    let resumed = before.len();
+    if resumed > 0 {
+        eprintln!("resuming: {resumed} of {n} matches already in the store");
+    }
+    crate::interrupt::catch("match");
+    let bar = bar(u64::from(n), "learning");
+    bar.set_position(resumed as u64);
+    let mut played = |k: u64, report: &MatchReport| -> anyhow::Result<()> {
+        if let Some(store) = store.as_deref_mut() {
+            store.insert_series_match(&key, k, report)?;
+        }
+        bar.inc(1);
+        Ok(())
+    };
+    let mut watch = LearningWatch {
+        played: &mut played,
+        stop: &crate::interrupt::requested,
+    };
+    let reports = play_learning_series(
+        &config.sim,
+        &config.team,
+        setup,
+        shot,
+        u64::from(n),
+        before,
+        &mut watch,
+    )
+    .map_err(|e| {
+        e.downcast::<hymas_team::TeamError>()
+            .map_or_else(|e| e, with_flag)
+    })?;
+    bar.finish_and_clear();
+    Ok((reports, resumed))
+}
+
+fn bar(n: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(n);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{what} [{{bar:40}}] {{pos}}/{{len}} matches, {{eta}} left"
+        ))
+        .expect("the template is valid")
+        .progress_chars("=> "),
+    );
+    bar
+}
+
+/// Plays the frozen arms on the series' seeds, compares the learner with each, and draws
+/// the figure when asked.
+fn frozen_arms(
+    config: &Config,
+    setup: &MatchSetup,
+    model: Option<Arc<dyn ShotDecision>>,
+    learner: &SeriesReport,
+    figure: Option<&Path>,
+) -> anyhow::Result<Vec<ArmComparison>> {
+    let n = learner.matches;
+    let mut arms: Vec<Arc<dyn ShotDecision>> = vec![Arc::new(GeometricShot)];
+    arms.extend(model);
+    let mut comparison = Vec::new();
+    let mut lines = vec![("learner".to_owned(), learner.blue_shots_by_match.clone())];
+    for arm in arms {
+        let name = format!("frozen {}", arm.name());
+        eprintln!("playing the {name} arm on the same seeds");
+        let reports =
+            play_series(&config.sim, &config.team, setup, &arm, n as u64).map_err(with_flag)?;
+        let tallies = SeriesReport::of(setup, &reports).blue_shots_by_match;
+        comparison.push(compare(&name, &learner.blue_shots_by_match, &tallies));
+        lines.push((name, tallies));
+    }
+    if let Some(path) = figure {
+        let title = format!(
+            "Conversion per match, {} (blue) vs {} (yellow), seeds {}..{}",
+            learner.blue,
+            learner.yellow,
+            setup.seed,
+            setup.seed + n as u64 - 1
+        );
+        let conversions: Vec<(String, Vec<f64>)> = lines
+            .into_iter()
+            .map(|(name, t)| (name, t.iter().map(|t| t.conversion).collect()))
+            .collect();
+        hymas_lab::conversion_figure(path, &title, &conversions, window(n).min(20))?;
+    }
+    Ok(comparison)
+}
+
+fn print_learning(learning: &LearningSummary, comparison: &[ArmComparison]) {
+    say!(
+        "learning: {} models, {} shots of experience, {:.1}% explored, {} cycles waited for a retrain",
+        learning.model_versions,
+        learning.experience,
+        100.0 * learning.exploration_rate,
+        learning.waits
+    );
+    for c in comparison {
+        for (end, e) in [("first", &c.first), ("last", &c.last)] {
+            let d = e.paired_difference;
+            say!(
+                "{end} {:>3} matches: learner {:>5.1}%, {} {:>5.1}%, paired difference {:+.1} [{:+.1}, {:+.1}] points",
+                e.matches,
+                100.0 * e.learner,
+                c.arm,
+                100.0 * e.arm,
+                100.0 * d.mean,
+                100.0 * d.low,
+                100.0 * d.high
+            );
+        }
+    }
+}

@@ -1,0 +1,74 @@
+//! How a learner explores: at its n-th shot it shoots at a uniformly random angle instead
+//! of its best one with probability `max(floor, start * 0.5^(n / half_life))`, so that it
+//! learns from nothing at first and mostly exploits later.
+
+use serde::{Deserialize, Serialize};
+
+/// The exploration schedule.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Exploration {
+    /// The probability at the first shot.
+    pub start: f64,
+    /// Shots over which it halves.
+    pub half_life: f64,
+    /// The least it falls to.
+    pub floor: f64,
+}
+
+impl Default for Exploration {
+    fn default() -> Self {
+        Self {
+            start: 1.0,
+            half_life: 500.0,
+            floor: 0.1,
+        }
+    }
+}
+
+impl Exploration {
+    /// The probability of exploring at shot `n` (from 0).
+    pub fn rate(&self, n: u64) -> f64 {
+        (self.start * 0.5f64.powf(n as f64 / self.half_life)).max(self.floor)
+    }
+
+    /// Why the schedule is not one, in a sentence.
+    ///
+    /// # Errors
+    ///
+    /// A start or floor outside 0 to 1, or a half-life that is not a positive number.
+    pub fn check(&self) -> Result<(), String> {
+        let probability = |p: f64| (0.0..=1.0).contains(&p);
+        if !(probability(self.start) && probability(self.floor)) {
+            return Err(format!(
+                "exploration: start {} and floor {} must be probabilities (0 to 1)",
+                self.start, self.floor
+            ));
+        }
+        if !(self.half_life.is_finite() && self.half_life > 0.0) {
+            return Err(format!(
+                "exploration: the half-life must be a positive number of shots, not {}",
+                self.half_life
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rate_halves_over_a_half_life_and_stops_at_the_floor() {
+        let schedule = Exploration::default();
+        assert_eq!(schedule.rate(0), 1.0);
+        assert!((schedule.rate(500) - 0.5).abs() < 1e-12);
+        assert_eq!(schedule.rate(100_000), 0.1);
+        let bad = Exploration {
+            half_life: 0.0,
+            ..schedule
+        };
+        assert!(bad.check().unwrap_err().contains("half-life"));
+    }
+}
