@@ -223,6 +223,11 @@ impl AgentRecord {
     pub fn lost(&self) -> &[RobotId] {
         self.master().map_or(&[], |master| &master.lost)
     }
+
+    /// Master: the version of the last model it shared (none for other agents).
+    pub fn model_version(&self) -> Option<u32> {
+        self.master().and_then(|master| master.model_version)
+    }
 }
 
 #[cfg(test)]

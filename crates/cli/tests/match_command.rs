@@ -3,7 +3,7 @@
 
 mod support;
 
-use support::{hymas, one_clear_error, train_success_model};
+use support::{hymas, one_clear_error, text, train_success_model};
 
 fn error_for(args: &[&str]) -> String {
     one_clear_error(&hymas(args))
@@ -197,4 +197,87 @@ fn a_series_stores_every_committed_shot_and_tallies_blue_s_by_match() {
             .contains("database"),
         "a folder is not a database"
     );
+}
+
+/// The learning series' JSON without what depends on the run rather than the seeds: the
+/// cycles that waited for a retrain, and how many matches came from the store.
+fn learning_results(stdout: &[u8]) -> serde_json::Value {
+    let mut json: serde_json::Value = serde_json::from_slice(stdout).expect("JSON");
+    json.as_object_mut().unwrap().remove("resumed");
+    json["learning"].as_object_mut().unwrap().remove("waits");
+    json
+}
+
+#[test]
+fn a_learning_series_killed_and_resumed_ends_as_one_played_straight_through() {
+    let dir = std::env::temp_dir().join(format!("hymas-learn-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("learn.toml");
+    std::fs::write(
+        &config,
+        "[team.learning]\nfirst_model_after = 40\nretrain_every = 10\n",
+    )
+    .unwrap();
+    let db = dir.join("learn.db");
+    let _ = std::fs::remove_file(&db);
+    let args = |db: Option<&std::path::Path>| {
+        let mut args = vec![
+            "--config".to_owned(),
+            config.display().to_string(),
+            "match".into(),
+            "--minutes".into(),
+            "5".into(),
+            "--series".into(),
+            "5".into(),
+            "--learn".into(),
+            "--json".into(),
+        ];
+        if let Some(db) = db {
+            args.extend(["--db".into(), db.display().to_string()]);
+        }
+        args
+    };
+    let straight = hymas(&args(None).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(straight.status.success(), "{}", text(&straight.stderr));
+    let straight = learning_results(&straight.stdout);
+    assert!(
+        straight["learning"]["model_versions"].as_u64() > Some(0),
+        "{}",
+        straight["learning"]
+    );
+    // Killed (SIGKILL, no chance to tidy up) once two matches are stored.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args(args(Some(&db)))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let stored_matches = || {
+        hymas_lab::Store::open_existing(&db)
+            .ok()
+            .map_or(0, |store| store.series_match_count().unwrap_or(0))
+    };
+    let stored_shots = || hymas_lab::Store::open_existing(&db).unwrap().shots().unwrap().len();
+    let started = std::time::Instant::now();
+    let stored = loop {
+        let count = stored_matches();
+        if count >= 2 || started.elapsed() > std::time::Duration::from_secs(120) {
+            break count;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!((2..5).contains(&stored), "{stored} matches stored before the kill");
+    let shots_before = stored_shots();
+    let resumed = hymas(&args(Some(&db)).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(resumed.status.success(), "{}", text(&resumed.stderr));
+    assert!(text(&resumed.stderr).contains("resuming"), "{}", text(&resumed.stderr));
+    assert_eq!(learning_results(&resumed.stdout), straight);
+    assert_eq!(stored_matches(), 5);
+    assert!(stored_shots() > shots_before, "the resumed matches' shots were stored");
+    // Run again, the series is all in the store: nothing is played, the same report.
+    let again = hymas(&args(Some(&db)).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(text(&again.stderr).contains("5 of 5"), "{}", text(&again.stderr));
+    assert_eq!(learning_results(&again.stdout), straight);
 }

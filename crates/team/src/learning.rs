@@ -121,6 +121,10 @@ impl ShotDecision for LearnedShot {
         self.model.angle_for(situation)
     }
 
+    fn held_shot_angle(&self, situation: &ShotSituation, held: f64) -> f64 {
+        self.model.held_angle_for(situation, held)
+    }
+
     fn version(&self) -> u32 {
         self.version
     }
@@ -366,7 +370,102 @@ impl Learning for ShotLearner {
 
 #[cfg(test)]
 mod tests {
+    use hymas_sim::{FieldGeometry, Pose, RobotType, SimConfig};
+
     use super::*;
+
+    /// Shot `k` of a made-up team: it scores when it aims left of the goal's centre.
+    fn record(k: usize) -> ShotRecord {
+        let field = FieldGeometry::middle_league();
+        let y = 0.3 * ((k * 7 % 11) as f64 / 10.0 - 0.5);
+        let defenders = [Pose::new(0.7, y - 0.1, 0.0), Pose::new(0.75, y + 0.12, 1.0)];
+        let s = ShotSituation::seen(&field, [0.3, y], defenders, 0.02);
+        let theta_s = s.mouth.0 + (s.mouth.1 - s.mouth.0) * ((k * 13 % 17) as f64 / 16.0);
+        let outcome = if theta_s > 0.02 {
+            ShotOutcome::Goal
+        } else {
+            ShotOutcome::Touched
+        };
+        ShotRecord {
+            shooter: (k % 3) as u8,
+            time: k as f64,
+            ball: s.ball,
+            defenders: s.defenders,
+            features: s.features,
+            mouth: s.mouth,
+            theta_s,
+            model: "geometric".into(),
+            model_version: 0,
+            explored: true,
+            outcome,
+            ended: k as f64 + 1.0,
+        }
+    }
+
+    fn learner(config: LearningConfig, shots: usize) -> ShotLearner {
+        let sim = SimConfig::default();
+        let physics = ShotPhysics::for_match(
+            &FieldGeometry::middle_league(),
+            &sim.ball,
+            &RobotType::default(),
+            1.2,
+        );
+        ShotLearner::new(config, physics, 3, (0..shots).map(record).collect())
+    }
+
+    fn report(learner: &mut ShotLearner, k: usize) {
+        let experience = experience_of(&record(k));
+        learner.observe(RobotId(0), &experience);
+    }
+
+    #[test]
+    fn a_retrain_takes_effect_d_cycles_after_it_starts_and_half_time_starts_one() {
+        let config = LearningConfig {
+            first_model_after: 40,
+            retrain_every: 10,
+            delay_cycles: 5,
+            ..LearningConfig::default()
+        };
+        let mut learner = learner(config, 39);
+        assert_eq!(learner.poll(0, 0.0), None, "39 shots are too few");
+        report(&mut learner, 39);
+        // The 40th shot starts the first retrain at cycle 1; it is shared at cycle 6.
+        for cycle in 1..6 {
+            assert_eq!(learner.poll(cycle, 0.0), None, "cycle {cycle}");
+        }
+        let first = learner.poll(6, 0.0).expect("model 1 at cycle 6");
+        assert_eq!(first.version, 1);
+        let model = shared_decision(&first).unwrap();
+        assert_eq!((model.name(), model.version()), ("rbf-success", 1));
+        // Fewer than K new shots: nothing, until half time asks.
+        report(&mut learner, 40);
+        assert_eq!(learner.poll(7, 0.0), None);
+        assert_eq!(learner.poll(20, 0.0), None);
+        learner.half_time_flag().store(true, Ordering::Relaxed);
+        assert_eq!(learner.poll(21, 0.0), None);
+        assert_eq!(learner.poll(25, 0.0), None);
+        assert_eq!(learner.poll(26, 0.0).map(|m| m.version), Some(2));
+        let tally = learner.tally().lock().unwrap().clone();
+        assert_eq!((tally.model_versions, tally.reports), (2, 2));
+        assert_eq!(tally.failed_retrains, 0, "{:?}", tally.last_failure);
+    }
+
+    #[test]
+    fn a_learner_with_enough_experience_shares_its_first_model_at_once_and_keeps_unreadable_reports_out()
+     {
+        let mut learner = learner(LearningConfig::default(), 120);
+        let model = learner.poll(0, 0.0).expect("a model at the first cycle");
+        assert_eq!(model.version, 1);
+        learner.observe(
+            RobotId(1),
+            &Experience {
+                model_version: 1,
+                content: "{not a shot".into(),
+            },
+        );
+        assert_eq!(learner.experience.len(), 120);
+        assert_eq!(learner.tally().lock().unwrap().unreadable_reports, 1);
+    }
 
     #[test]
     fn searches_come_at_the_first_size_and_each_half_again() {

@@ -21,6 +21,13 @@ pub trait ShotDecision: Send + Sync {
     fn version(&self) -> u32 {
         0
     }
+    /// The angle to shoot at when the robot is already lining up the shot at `held`: a
+    /// decision that scores angles keeps `held` unless another is clearly better, so that
+    /// the attacker does not swing between two near-equal angles from cycle to cycle.
+    fn held_shot_angle(&self, situation: &ShotSituation, held: f64) -> f64 {
+        let _ = held;
+        self.shot_angle(situation)
+    }
 }
 
 /// `theta_s` kept inside `mouth` (low, high); 0, the goal's centre, when it is not a

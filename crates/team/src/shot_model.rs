@@ -129,6 +129,10 @@ impl ShotModel {
     /// Candidate angles `rbf-success` scores across the mouth.
     pub const CANDIDATES: usize = 41;
 
+    /// How much likelier to score (probability) another angle must be for a match's
+    /// attacker to leave the angle it is lining up.
+    pub const HOLD_MARGIN: f64 = 0.02;
+
     /// Trains the paper's regression as `variant` says on the successful shots of
     /// `shots`.
     pub fn train_paper_variant(
@@ -355,6 +359,19 @@ impl ShotModel {
             .unwrap_or(0.0)
     }
 
+    /// rbf-success's angle for `view` when the attacker is lining up `held`: the best
+    /// candidate only when its probability beats `held`'s by [`ShotModel::HOLD_MARGIN`].
+    /// rbf-paper: its angle, as it does not score angles.
+    pub fn held_angle_for(&self, view: &ShotView, held: f64) -> f64 {
+        let best = self.angle_for(view);
+        if self.kind == ModelKind::RbfPaper {
+            return best;
+        }
+        let held = held.clamp(view.mouth.0, view.mouth.1);
+        let gain = self.success_probability(view, best) - self.success_probability(view, held);
+        if gain > Self::HOLD_MARGIN { best } else { held }
+    }
+
     /// The shot angle for `view`. rbf-paper: the network's angle, kept inside the goal
     /// mouth (a regression can aim past a post; the attacker never shoots at the wall on
     /// purpose) unless its variant says otherwise. rbf-success: the candidate with the
@@ -393,6 +410,10 @@ impl ShotDecision for ShotModel {
 
     fn shot_angle(&self, situation: &ShotView) -> f64 {
         self.angle_for(situation)
+    }
+
+    fn held_shot_angle(&self, situation: &ShotView, held: f64) -> f64 {
+        self.held_angle_for(situation, held)
     }
 }
 

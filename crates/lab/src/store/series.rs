@@ -65,6 +65,18 @@ impl Store {
         transaction.commit().map_err(fail)
     }
 
+    /// How many matches of learning series the file holds, over every series.
+    pub fn series_match_count(&self) -> Result<usize> {
+        if self.schema < 4 {
+            return Ok(0);
+        }
+        let count: i64 = self
+            .connection
+            .query_row("SELECT COUNT(*) FROM series_matches", [], |row| row.get(0))
+            .map_err(|e| store_error(&self.path, &e))?;
+        Ok(count as usize)
+    }
+
     /// The stored matches of the series `series`, from match 0 on without a gap.
     pub fn series_matches(&self, series: &str) -> Result<Vec<MatchReport>> {
         if self.schema < 4 {

@@ -143,6 +143,9 @@ struct LogState {
     /// Each robot's draw for its next shot: the shot it is for and, when it explores, the
     /// angle's place across the mouth (0 to 1).
     draws: BTreeMap<u8, (u64, Option<f64>)>,
+    /// Each robot's angle for the shot it is lining up (the shot, the place across the
+    /// mouth), which its next decision holds unless another angle is clearly better.
+    held: BTreeMap<u8, (u64, f64)>,
     explore: Option<Explore>,
     /// The team's shots before and in this match, which the schedule runs on.
     team_shots: u64,
@@ -203,6 +206,29 @@ impl ShotLog {
             .entry(record.shooter)
             .or_default()
             .push(record);
+    }
+
+    /// Where across the mouth robot `robot` last aimed the shot it is lining up.
+    fn held(&self, robot: u8) -> Option<f64> {
+        let state = self.state();
+        let shot = state.committed.get(&robot).copied().unwrap_or_default();
+        state
+            .held
+            .get(&robot)
+            .filter(|(for_shot, _)| *for_shot == shot)
+            .map(|&(_, place)| place)
+    }
+
+    /// Robot `robot` aims its shot under way at `theta_s` in `mouth`.
+    fn hold(&self, robot: u8, mouth: (f64, f64), theta_s: f64) {
+        let width = mouth.1 - mouth.0;
+        if !(theta_s.is_finite() && width > 0.0) {
+            return;
+        }
+        let place = ((theta_s - mouth.0) / width).clamp(0.0, 1.0);
+        let mut state = self.state();
+        let shot = state.committed.get(&robot).copied().unwrap_or_default();
+        state.held.insert(robot, (shot, place));
     }
 
     /// Robot `robot`'s exploring draw for the shot it is deciding: drawn at the shot's
@@ -286,10 +312,12 @@ impl ShotDecision for LoggedShot {
             .clone();
         let draw = self.log.draw(self.robot);
         let (low, high) = situation.mouth;
-        let theta_s = match draw {
-            Some(place) => low + (high - low) * place,
-            None => inner.shot_angle(situation),
+        let theta_s = match (draw, self.log.held(self.robot)) {
+            (Some(place), _) => low + (high - low) * place,
+            (None, Some(place)) => inner.held_shot_angle(situation, low + (high - low) * place),
+            (None, None) => inner.shot_angle(situation),
         };
+        self.log.hold(self.robot, situation.mouth, theta_s);
         let decision = DecidedShot {
             situation: *situation,
             theta_s: within_mouth(theta_s, situation.mouth),
@@ -377,5 +405,92 @@ impl ShotBook {
             });
         }
         records
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use hymas_sim::FieldGeometry;
+
+    use super::*;
+    use crate::shot::GeometricShot;
+
+    fn situation(ball_y: f64) -> ShotSituation {
+        let field = FieldGeometry::middle_league();
+        let defenders = [Pose::new(0.6, -0.1, 0.0), Pose::new(0.6, 0.1, 0.0)];
+        ShotSituation::seen(&field, [0.2, ball_y], defenders, 0.02)
+    }
+
+    fn always(seed: u64) -> Explore {
+        Explore {
+            schedule: Exploration {
+                start: 1.0,
+                half_life: 1e9,
+                floor: 1.0,
+            },
+            seed,
+        }
+    }
+
+    #[test]
+    fn an_exploring_robot_draws_once_per_shot_and_the_draws_repeat_for_the_seed() {
+        let angles = |seed: u64| {
+            let log = ShotLog::exploring(always(seed), 0);
+            let shot = log.for_robot(Arc::new(GeometricShot), 2);
+            let mut per_shot = Vec::new();
+            for _ in 0..3 {
+                // The same situation asked on three cycles: the same place in the mouth.
+                let s = situation(0.0);
+                let first = shot.shot_angle(&s);
+                assert_eq!(shot.shot_angle(&s), first);
+                let moved = situation(0.05);
+                let place = |s: &ShotSituation, a: f64| (a - s.mouth.0) / (s.mouth.1 - s.mouth.0);
+                let again = shot.shot_angle(&moved);
+                assert!((place(&moved, again) - place(&s, first)).abs() < 1e-12);
+                assert!(log.take()[&2].explored);
+                log.committed(2);
+                per_shot.push(first);
+            }
+            per_shot
+        };
+        let shots = angles(7);
+        assert_eq!(shots, angles(7));
+        assert_ne!(shots, angles(8));
+        assert!(shots[0] != shots[1] && shots[1] != shots[2], "{shots:?}");
+    }
+
+    #[test]
+    fn a_log_that_does_not_explore_asks_its_decision_and_a_replaced_one_takes_over() {
+        let never = Explore {
+            schedule: Exploration {
+                start: 0.0,
+                half_life: 1.0,
+                floor: 0.0,
+            },
+            seed: 1,
+        };
+        for log in [ShotLog::default(), ShotLog::exploring(never, 0)] {
+            let shots = log.robot(Arc::new(GeometricShot), 0);
+            let s = situation(0.0);
+            let angle = shots.decision().shot_angle(&s);
+            assert_eq!(angle, GeometricShot.shot_angle(&s));
+            assert!(!log.take()[&0].explored);
+            struct Post;
+            impl ShotDecision for Post {
+                fn name(&self) -> &str {
+                    "post"
+                }
+                fn shot_angle(&self, s: &ShotSituation) -> f64 {
+                    s.mouth.1
+                }
+                fn version(&self) -> u32 {
+                    4
+                }
+            }
+            shots.replace(Arc::new(Post));
+            assert_eq!(shots.decision().shot_angle(&s), s.mouth.1);
+            let decided = &log.take()[&0];
+            assert_eq!((&*decided.model, decided.model_version), ("post", 4));
+        }
     }
 }

@@ -1,0 +1,80 @@
+//! A team that learns to shoot while it plays: its series repeats for its seeds whatever
+//! the thread count, a series resumed from its first matches ends as one played straight
+//! through, and the models the master shares make the attackers' decisions.
+
+use std::sync::Arc;
+
+use hymas_sim::{League, SimConfig};
+use hymas_team::{
+    GeometricShot, LearningConfig, LearningSummary, LearningWatch, MatchReport, MatchSetup,
+    ShotDecision, TeamConfig, TeamError, TeamKind, play_learning_series,
+};
+
+fn team() -> TeamConfig {
+    TeamConfig {
+        learning: LearningConfig {
+            first_model_after: 40,
+            retrain_every: 8,
+            delay_cycles: 30,
+            ..LearningConfig::default()
+        },
+        ..TeamConfig::default()
+    }
+}
+
+fn setup(threads: usize) -> MatchSetup {
+    let mut setup = MatchSetup::new(League::Middle, 5, 1);
+    setup.minutes = 5.0;
+    setup.blue = TeamKind::Hymas;
+    setup.yellow = TeamKind::Simple;
+    setup.threads = threads;
+    setup
+}
+
+fn series(threads: usize, n: u64, before: Vec<MatchReport>) -> Vec<MatchReport> {
+    let shot: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
+    let mut played = |_: u64, _: &MatchReport| Ok::<(), TeamError>(());
+    let mut watch = LearningWatch {
+        played: &mut played,
+        stop: &|| false,
+    };
+    let sim = SimConfig::default();
+    play_learning_series(&sim, &team(), &setup(threads), &shot, n, before, &mut watch).unwrap()
+}
+
+/// The reports without the waits, which depend on the machine's speed.
+fn without_waits(mut reports: Vec<MatchReport>) -> Vec<MatchReport> {
+    for report in &mut reports {
+        if let Some(learning) = &mut report.blue.learning {
+            learning.waits = 0;
+        }
+    }
+    reports
+}
+
+#[test]
+fn a_learning_series_repeats_across_thread_counts_and_resumes_to_the_same_end() {
+    let straight = without_waits(series(1, 5, Vec::new()));
+    let summary = LearningSummary::of(&straight);
+    assert!(summary.model_versions >= 2, "{summary:?}");
+    assert_eq!(summary.failed_retrains, 0, "{summary:?}");
+    assert!(summary.exploration_rate > 0.2 && summary.exploration_rate < 0.8, "{summary:?}");
+    // The models made decisions: later shots name rbf-success and its versions, which
+    // count up within each match.
+    let records: Vec<_> = straight.iter().flat_map(|r| &r.blue.shot_records).collect();
+    assert!(
+        records.iter().any(|r| r.model == "rbf-success" && r.model_version >= 1 && !r.explored),
+        "no shot by a learned model"
+    );
+    for report in &straight {
+        let versions: Vec<u32> = report.blue.shot_records.iter().map(|r| r.model_version).collect();
+        assert!(versions.windows(2).all(|w| w[0] <= w[1]), "{versions:?}");
+        // Every shot that ended before the match did reached the master.
+        let ended = report.blue.shot_records.len().saturating_sub(1);
+        let reports = report.blue.learning.as_ref().unwrap().reports;
+        assert!(reports == ended || reports == ended + 1, "{reports} of {ended}");
+    }
+    assert_eq!(without_waits(series(2, 5, Vec::new())), straight);
+    let resumed = series(1, 5, straight[..3].to_vec());
+    assert_eq!(without_waits(resumed), straight);
+}
