@@ -106,10 +106,15 @@ fn experience_reaches_the_master_and_every_model_reaches_every_robot_once_in_ord
         version: 0,
     };
     let mut world = hymas_agents::toy::ToyWorld::new(HALF_WIDTH, HALF_HEIGHT, TRACK, 0.4);
-    let mut agents: Vec<Box<dyn hymas_agents::Agent>> =
-        vec![Box::new(master(&TASKS, 2).with_learning(Box::new(learning)))];
+    let mut agents: Vec<Box<dyn hymas_agents::Agent>> = vec![Box::new(
+        master(&TASKS, 2).with_learning(Box::new(learning)),
+    )];
     for robot in 1..=2 {
-        world.add_robot(RobotId(robot), Pose::new(-0.5 * f64::from(robot), 0.0, 0.0), RADIUS);
+        world.add_robot(
+            RobotId(robot),
+            Pose::new(-0.5 * f64::from(robot), 0.0, 0.0),
+            RADIUS,
+        );
         agents.push(Box::new(reporting(robot, &seen)));
         agents.push(Box::new(actuator(RobotId(robot), Default::default())));
     }
@@ -119,12 +124,14 @@ fn experience_reaches_the_master_and_every_model_reaches_every_robot_once_in_ord
         versions.push(record.agent(AgentId::Master).unwrap().model_version());
     });
     // A newcomer, admitted after the models, is sent the last one.
-    rt.world_mut().add_robot(RobotId(3), Pose::new(0.5, 0.5, 0.0), RADIUS);
+    rt.world_mut()
+        .add_robot(RobotId(3), Pose::new(0.5, 0.5, 0.0), RADIUS);
     rt.add(Box::new(
         reporting(3, &seen).as_candidate(abilities(0.9, 0.9)),
     ))
     .unwrap();
-    rt.add(Box::new(actuator(RobotId(3), Default::default()))).unwrap();
+    rt.add(Box::new(actuator(RobotId(3), Default::default())))
+        .unwrap();
     rt.run(10, |_| {});
     let seen = seen.lock().unwrap();
     // Every cycle's report of both robots arrived, in cycle order, each robot's own clock.
@@ -148,7 +155,11 @@ fn experience_reaches_the_master_and_every_model_reaches_every_robot_once_in_ord
             .filter(|(r, _)| *r == robot)
             .map(|&(_, v)| v)
             .collect();
-        assert_eq!(got[..last as usize], (1..=last).collect::<Vec<_>>(), "robot {robot}");
+        assert_eq!(
+            got[..last as usize],
+            (1..=last).collect::<Vec<_>>(),
+            "robot {robot}"
+        );
     }
     let newcomer: Vec<u32> = seen
         .models

@@ -208,59 +208,42 @@ fn learning_results(stdout: &[u8]) -> serde_json::Value {
     json
 }
 
-#[test]
-fn a_learning_series_killed_and_resumed_ends_as_one_played_straight_through() {
-    let dir = std::env::temp_dir().join(format!("hymas-learn-resume-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let config = dir.join("learn.toml");
-    std::fs::write(
-        &config,
-        "[team.learning]\nfirst_model_after = 40\nretrain_every = 10\n",
-    )
-    .unwrap();
-    let db = dir.join("learn.db");
-    let _ = std::fs::remove_file(&db);
-    let args = |db: Option<&std::path::Path>| {
-        let mut args = vec![
-            "--config".to_owned(),
-            config.display().to_string(),
-            "match".into(),
-            "--minutes".into(),
-            "5".into(),
-            "--series".into(),
-            "5".into(),
-            "--learn".into(),
-            "--json".into(),
-        ];
-        if let Some(db) = db {
-            args.extend(["--db".into(), db.display().to_string()]);
-        }
-        args
-    };
-    let straight = hymas(&args(None).iter().map(String::as_str).collect::<Vec<_>>());
-    assert!(straight.status.success(), "{}", text(&straight.stderr));
-    let straight = learning_results(&straight.stdout);
-    assert!(
-        straight["learning"]["model_versions"].as_u64() > Some(0),
-        "{}",
-        straight["learning"]
-    );
-    // Killed (SIGKILL, no chance to tidy up) once two matches are stored.
+/// A five-match learning series of five-minute matches with `config`, stored in `db`.
+fn learning_series(config: &std::path::Path, db: Option<&std::path::Path>) -> Vec<String> {
+    let mut args: Vec<String> = ["--config", &config.display().to_string(), "match"]
+        .into_iter()
+        .chain(["--minutes", "5", "--series", "5", "--learn", "--json"])
+        .map(str::to_owned)
+        .collect();
+    if let Some(db) = db {
+        args.extend(["--db".into(), db.display().to_string()]);
+    }
+    args
+}
+
+fn run_owned(args: &[String]) -> std::process::Output {
+    hymas(&args.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
+/// Learning-series matches in `db`.
+fn stored_matches(db: &std::path::Path) -> usize {
+    hymas_lab::Store::open_existing(db)
+        .ok()
+        .map_or(0, |store| store.series_match_count().unwrap_or(0))
+}
+
+/// Runs `args` and kills it (SIGKILL, no chance to tidy up) once `db` holds two matches;
+/// returns how many it held then.
+fn kill_after_two_matches(args: &[String], db: &std::path::Path) -> usize {
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_hymas"))
-        .args(args(Some(&db)))
+        .args(args)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    let stored_matches = || {
-        hymas_lab::Store::open_existing(&db)
-            .ok()
-            .map_or(0, |store| store.series_match_count().unwrap_or(0))
-    };
-    let stored_shots = || hymas_lab::Store::open_existing(&db).unwrap().shots().unwrap().len();
     let started = std::time::Instant::now();
     let stored = loop {
-        let count = stored_matches();
+        let count = stored_matches(db);
         if count >= 2 || started.elapsed() > std::time::Duration::from_secs(120) {
             break count;
         }
@@ -268,16 +251,55 @@ fn a_learning_series_killed_and_resumed_ends_as_one_played_straight_through() {
     };
     child.kill().unwrap();
     child.wait().unwrap();
-    assert!((2..5).contains(&stored), "{stored} matches stored before the kill");
-    let shots_before = stored_shots();
-    let resumed = hymas(&args(Some(&db)).iter().map(String::as_str).collect::<Vec<_>>());
-    assert!(resumed.status.success(), "{}", text(&resumed.stderr));
-    assert!(text(&resumed.stderr).contains("resuming"), "{}", text(&resumed.stderr));
+    stored
+}
+
+#[test]
+fn a_learning_series_killed_and_resumed_ends_as_one_played_straight_through() {
+    let dir = std::env::temp_dir().join(format!("hymas-learn-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("learn.toml");
+    let learning = "[team.learning]\nfirst_model_after = 40\nretrain_every = 10\n";
+    std::fs::write(&config, learning).unwrap();
+    let db = dir.join("learn.db");
+    let _ = std::fs::remove_file(&db);
+    let straight = run_owned(&learning_series(&config, None));
+    assert!(straight.status.success(), "{}", text(&straight.stderr));
+    let straight = learning_results(&straight.stdout);
+    let models = straight["learning"]["model_versions"].as_u64();
+    assert!(models > Some(0), "{}", straight["learning"]);
+    let args = learning_series(&config, Some(&db));
+    let stored = kill_after_two_matches(&args, &db);
+    assert!(
+        (2..5).contains(&stored),
+        "{stored} matches stored before the kill"
+    );
+    let shots = |db| {
+        hymas_lab::Store::open_existing(db)
+            .unwrap()
+            .shots()
+            .unwrap()
+            .len()
+    };
+    let shots_before = shots(&db);
+    let resumed = run_owned(&args);
+    let stderr = text(&resumed.stderr);
+    assert!(
+        resumed.status.success() && stderr.contains("resuming"),
+        "{stderr}"
+    );
     assert_eq!(learning_results(&resumed.stdout), straight);
-    assert_eq!(stored_matches(), 5);
-    assert!(stored_shots() > shots_before, "the resumed matches' shots were stored");
+    assert_eq!(stored_matches(&db), 5);
+    assert!(
+        shots(&db) > shots_before,
+        "the resumed matches' shots were stored"
+    );
     // Run again, the series is all in the store: nothing is played, the same report.
-    let again = hymas(&args(Some(&db)).iter().map(String::as_str).collect::<Vec<_>>());
-    assert!(text(&again.stderr).contains("5 of 5"), "{}", text(&again.stderr));
+    let again = run_owned(&args);
+    assert!(
+        text(&again.stderr).contains("5 of 5"),
+        "{}",
+        text(&again.stderr)
+    );
     assert_eq!(learning_results(&again.stdout), straight);
 }

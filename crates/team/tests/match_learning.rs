@@ -58,21 +58,34 @@ fn a_learning_series_repeats_across_thread_counts_and_resumes_to_the_same_end() 
     let summary = LearningSummary::of(&straight);
     assert!(summary.model_versions >= 2, "{summary:?}");
     assert_eq!(summary.failed_retrains, 0, "{summary:?}");
-    assert!(summary.exploration_rate > 0.2 && summary.exploration_rate < 0.8, "{summary:?}");
+    assert!(
+        summary.exploration_rate > 0.2 && summary.exploration_rate < 0.8,
+        "{summary:?}"
+    );
     // The models made decisions: later shots name rbf-success and its versions, which
     // count up within each match.
     let records: Vec<_> = straight.iter().flat_map(|r| &r.blue.shot_records).collect();
     assert!(
-        records.iter().any(|r| r.model == "rbf-success" && r.model_version >= 1 && !r.explored),
+        records
+            .iter()
+            .any(|r| r.model == "rbf-success" && r.model_version >= 1 && !r.explored),
         "no shot by a learned model"
     );
     for report in &straight {
-        let versions: Vec<u32> = report.blue.shot_records.iter().map(|r| r.model_version).collect();
+        let versions: Vec<u32> = report
+            .blue
+            .shot_records
+            .iter()
+            .map(|r| r.model_version)
+            .collect();
         assert!(versions.windows(2).all(|w| w[0] <= w[1]), "{versions:?}");
         // Every shot that ended before the match did reached the master.
         let ended = report.blue.shot_records.len().saturating_sub(1);
         let reports = report.blue.learning.as_ref().unwrap().reports;
-        assert!(reports == ended || reports == ended + 1, "{reports} of {ended}");
+        assert!(
+            reports == ended || reports == ended + 1,
+            "{reports} of {ended}"
+        );
     }
     assert_eq!(without_waits(series(2, 5, Vec::new())), straight);
     let resumed = series(1, 5, straight[..3].to_vec());
