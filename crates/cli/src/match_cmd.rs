@@ -72,15 +72,15 @@ pub struct MatchArgs {
     /// With --series: blue learns to shoot while it plays ([team.learning] in the config),
     /// the matches in order, each from the shots of those before; it starts from
     /// --shot-model's model or the geometric rule.
-    #[arg(long, requires = "series")]
+    #[arg(long)]
     pub(crate) learn: bool,
     /// With --learn: draw each match's conversion with a moving mean, for the learner and
     /// the frozen arms played on the same seeds, into FILE.svg.
-    #[arg(long, value_name = "FILE", requires = "learn")]
+    #[arg(long, value_name = "FILE")]
     pub(crate) learning_figure: Option<PathBuf>,
     /// With --learn: also play this model, frozen, on the same seeds, and compare the
     /// learner with it and with the frozen geometric rule.
-    #[arg(long, value_name = "MODEL", requires = "learn")]
+    #[arg(long, value_name = "MODEL")]
     pub(crate) compare_model: Option<PathBuf>,
     /// Play N matches with seeds seed..seed+N-1 and report means with 95% intervals.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10000))]
@@ -176,6 +176,14 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let (setup, shot) = setup(&args, config)?;
     // Opened first, so that a database that cannot take the shots fails before the play.
     let mut store = args.db.as_deref().map(Store::open).transpose()?;
+    if args.learn && args.series.is_none() {
+        anyhow::bail!("--learn learns over a series of matches; add --series N");
+    }
+    if !args.learn && (args.learning_figure.is_some() || args.compare_model.is_some()) {
+        anyhow::bail!(
+            "--learning-figure and --compare-model go with a learning series; add --series N --learn"
+        );
+    }
     if let Some(n) = args.series {
         if args.learn {
             return crate::match_learn::run(&args, config, &setup, &shot, n, store.as_mut());

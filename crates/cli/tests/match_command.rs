@@ -105,6 +105,19 @@ fn malformed_flags_name_the_flag() {
     assert!(error_for(&["match", "--noise=-1"]).contains("--noise"));
     assert!(error_for(&["match", "--latency", "fast"]).contains("--latency"));
     assert!(error_for(&["match", "--loss", "1.5"]).contains("--loss"));
+    assert!(error_for(&["match", "--learn"]).contains("--series"));
+    assert!(error_for(&["match", "--learning-figure", "l.svg"]).contains("--learn"));
+    let simple = ["match", "--series", "2", "--learn", "--blue", "simple"];
+    assert!(error_for(&simple).contains("--blue hymas"));
+    let png = [
+        "match",
+        "--series",
+        "2",
+        "--learn",
+        "--learning-figure",
+        "l.png",
+    ];
+    assert!(error_for(&png).contains(".svg"));
 }
 
 #[test]
