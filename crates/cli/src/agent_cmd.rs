@@ -217,6 +217,6 @@ fn options(
             .map(|ms| UNIX_EPOCH + Duration::from_millis(ms)),
         seconds: common.seconds,
         events: common.events.clone(),
-        shot: crate::match_cmd::shot_decision(shot_model)?,
+        shot: crate::match_args::shot_decision(shot_model)?,
     })
 }

@@ -39,6 +39,10 @@ pub struct MatchBenchArgs {
     /// Matches to time (seeds 1..=rounds); the median is reported.
     #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=1000))]
     rounds: u32,
+    /// Also time, beside each match, the same seed played by a team that learns while it
+    /// plays, from the blue shots of ten matches (seeds 101..110) played first.
+    #[arg(long)]
+    learning: bool,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -52,12 +56,76 @@ struct MatchBenchReport {
     min_wall_seconds: f64,
     max_wall_seconds: f64,
     realtime_factor: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    learning: Option<LearningBench>,
+}
+
+/// The learning team's matches, timed beside the frozen ones.
+#[derive(Serialize)]
+struct LearningBench {
+    /// Shots of experience each learning match started from.
+    experience: usize,
+    median_wall_seconds: f64,
+    min_wall_seconds: f64,
+    max_wall_seconds: f64,
+    /// Models trained over the rounds, and the cycles that waited for one.
+    model_versions: u32,
+    waits: u64,
+}
+
+/// The blue shots of the ten matches a learning bench starts from.
+fn bench_experience(config: &Config) -> anyhow::Result<Vec<hymas_team::ShotRecord>> {
+    let setup = hymas_team::MatchSetup::new(League::Middle, 5, 101);
+    let shot: std::sync::Arc<dyn hymas_team::ShotDecision> =
+        std::sync::Arc::new(hymas_team::GeometricShot);
+    let reports = hymas_team::play_series(&config.sim, &config.team, &setup, &shot, 10)?;
+    Ok(reports
+        .into_iter()
+        .flat_map(|r| r.blue.shot_records)
+        .collect())
+}
+
+/// One learning match of `seed` from `experience`: its wall time, models and waits.
+fn learning_round(
+    config: &Config,
+    seed: u64,
+    experience: &[hymas_team::ShotRecord],
+) -> anyhow::Result<(f64, u32, u64)> {
+    let setup = hymas_team::MatchSetup::new(League::Middle, 5, seed);
+    let start = hymas_team::LearningStart {
+        experience: experience.to_vec(),
+        seed,
+    };
+    let started = Instant::now();
+    let game = hymas_team::Match::learning(
+        &config.sim,
+        &config.team,
+        &setup,
+        std::sync::Arc::new(hymas_team::GeometricShot),
+        &start,
+    )?;
+    let report = game.play()?;
+    let wall = started.elapsed().as_secs_f64();
+    let tally = report.blue.learning.unwrap_or_default();
+    Ok((wall, tally.model_versions, tally.waits))
 }
 
 fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let mut times = Vec::new();
     let mut simulated = 0.0;
+    let experience = if args.learning {
+        bench_experience(config)?
+    } else {
+        Vec::new()
+    };
+    let (mut learning_times, mut models, mut waits) = (Vec::new(), 0, 0);
     for seed in 1..=u64::from(args.rounds) {
+        if args.learning {
+            let (wall, versions, waited) = learning_round(config, seed, &experience)?;
+            learning_times.push(wall);
+            models += versions;
+            waits += waited;
+        }
         let setup = hymas_team::MatchSetup::new(League::Middle, 5, seed);
         let game = hymas_team::Match::new(
             &config.sim,
@@ -78,6 +146,17 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
         min_wall_seconds: times.iter().copied().fold(f64::INFINITY, f64::min),
         max_wall_seconds: times.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         realtime_factor: simulated / median,
+        learning: args.learning.then(|| LearningBench {
+            experience: experience.len(),
+            median_wall_seconds: self::median(&learning_times),
+            min_wall_seconds: learning_times.iter().copied().fold(f64::INFINITY, f64::min),
+            max_wall_seconds: learning_times
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max),
+            model_versions: models,
+            waits,
+        }),
     };
     if args.json {
         say!("{}", serde_json::to_string_pretty(&report)?);
@@ -91,6 +170,18 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
             report.max_wall_seconds,
             report.realtime_factor
         );
+        if let Some(l) = &report.learning {
+            say!(
+                "the same seeds, blue learning from {} shots: median {:.3} s (min {:.3}, max \
+                 {:.3}), {} models trained, {} cycles waited for one",
+                l.experience,
+                l.median_wall_seconds,
+                l.min_wall_seconds,
+                l.max_wall_seconds,
+                l.model_versions,
+                l.waits
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

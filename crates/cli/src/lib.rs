@@ -16,8 +16,10 @@ mod interrupt;
 #[cfg(feature = "net")]
 mod launch_cmd;
 mod league_args;
+mod match_args;
 mod match_cmd;
 mod match_learn;
+mod match_tables;
 mod number_arg;
 mod output;
 mod play_cmd;
@@ -78,7 +80,7 @@ enum Command {
     /// Serve the web viewer: live matches, replays and experiment trials.
     Serve(serve_cmd::ServeArgs),
     /// Play a robot-soccer match (or a seeded series): hymas or simple on each side.
-    Match(match_cmd::MatchArgs),
+    Match(match_args::MatchArgs),
     /// Play one team against any FIRASim-compatible simulator (`hymas sim serve`, FIRASim).
     Play(play_cmd::PlayArgs),
     /// One process of a team whose agents talk over zenoh: the master, or a robot's agents.

@@ -15,7 +15,8 @@ use hymas_team::{
 use serde::Serialize;
 
 use crate::config::Config;
-use crate::match_cmd::{MatchArgs, inputs, print_series, shot_decision, with_flag};
+use crate::match_args::{MatchArgs, inputs, shot_decision, with_flag};
+use crate::match_tables::print_series;
 use crate::output;
 use crate::say::say;
 

@@ -99,7 +99,7 @@ pub fn run(args: &PlayArgs, config: &Config) -> anyhow::Result<ExitCode> {
     setup.minutes = args.minutes;
     setup.blue = kind;
     setup.yellow = kind;
-    let shot = crate::match_cmd::shot_decision(args.shot_model.as_deref())?;
+    let shot = crate::match_args::shot_decision(args.shot_model.as_deref())?;
     let mut team = RemoteTeam::new(&config.sim, &config.team, &setup, colour, defends, shot)?;
     let options = PlayOptions {
         colour,

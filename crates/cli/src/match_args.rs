@@ -1,0 +1,169 @@
+//! The flags of `hymas match`, and the setup and shooting decision they make.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::Context;
+use clap::Args;
+use hymas_team::{
+    Failure, GeometricShot, Join, MatchField, MatchSetup, ShotDecision, TeamError, TeamKind,
+    parse_duration,
+};
+
+use crate::config::Config;
+use crate::league_args::LeagueArgs;
+
+/// Flags of `hymas match`.
+#[derive(Debug, Args)]
+pub struct MatchArgs {
+    #[command(flatten)]
+    league: LeagueArgs,
+    /// Length of the match in minutes (two halves).
+    #[arg(long, default_value_t = 5.0)]
+    minutes: f64,
+    /// Seed of the match (the first of a series).
+    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
+    seed: u64,
+    /// Blue's team: hymas or simple.
+    #[arg(long, default_value = "hymas")]
+    blue: String,
+    /// Yellow's team: hymas or simple.
+    #[arg(long, default_value = "simple")]
+    yellow: String,
+    /// A breakdown, TEAM:ROBOT@TIME (robots count from 0), e.g. blue:2@30s; repeatable.
+    #[arg(long)]
+    fail: Vec<String>,
+    /// A robot joining, TEAM@TIME, e.g. blue@60s; repeatable.
+    #[arg(long)]
+    join: Vec<String>,
+    /// Probability that an agent message is lost.
+    #[arg(long, default_value_t = 0.0)]
+    loss: f64,
+    /// Extra delay of agent messages, e.g. 20ms.
+    #[arg(long, default_value = "0ms")]
+    latency: String,
+    /// Vision noise scale (1: the simulator's default noise).
+    #[arg(long, default_value_t = 1.0)]
+    noise: f64,
+    /// Role assignment without hysteresis (switching bonus 0).
+    #[arg(long)]
+    no_hysteresis: bool,
+    /// The attackers' shooting model (from `hymas shoot train`); the geometric rule without.
+    #[arg(long, value_name = "MODEL")]
+    pub(crate) shot_model: Option<PathBuf>,
+    /// Store every committed shot of both sides (what the decision saw, the angle, the
+    /// outcome) in the `shots` table of this database, each match in one transaction;
+    /// with --learn, also each match of the series, which then resumes from the store.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) db: Option<PathBuf>,
+    /// Write the match as a replay (JSON Lines) to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) record: Option<PathBuf>,
+    /// With --series: draw the goal differences as an SVG histogram into FILE.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) figure: Option<PathBuf>,
+    /// With --series: blue learns to shoot while it plays ([team.learning] in the config),
+    /// the matches in order, each from the shots of those before; it starts from
+    /// --shot-model's model or the geometric rule.
+    #[arg(long)]
+    pub(crate) learn: bool,
+    /// With --learn: draw each match's conversion with a moving mean, for the learner and
+    /// the frozen arms played on the same seeds, into FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) learning_figure: Option<PathBuf>,
+    /// With --learn: also play this model, frozen, on the same seeds, and compare the
+    /// learner with it and with the frozen geometric rule.
+    #[arg(long, value_name = "MODEL")]
+    pub(crate) compare_model: Option<PathBuf>,
+    /// Play N matches with seeds seed..seed+N-1 and report means with 95% intervals.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10000))]
+    pub(crate) series: Option<u32>,
+    /// Print JSON.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Write --record or --figure even over an input or a file of another kind.
+    #[arg(long)]
+    pub(crate) force: bool,
+}
+
+/// The flag that sets `field`.
+fn flag(field: MatchField) -> &'static str {
+    match field {
+        MatchField::TeamSize => "--team-size",
+        MatchField::Minutes => "--minutes",
+        MatchField::Loss => "--loss",
+        MatchField::Latency => "--latency",
+        MatchField::Noise => "--noise",
+        MatchField::Failures => "--fail",
+        MatchField::Joins => "--join",
+        MatchField::Seed => "--seed",
+    }
+}
+
+/// A team error, with a setup field named by its flag.
+pub(crate) fn with_flag(error: TeamError) -> anyhow::Error {
+    match error {
+        TeamError::Match { field, message } => anyhow::anyhow!("{}: {message}", flag(field)),
+        other => other.into(),
+    }
+}
+
+/// Each of `specs`, parsed, or an error naming `flag`.
+fn parse_all<T: std::str::FromStr>(specs: &[String], flag: &str) -> anyhow::Result<Vec<T>>
+where
+    T::Err: std::error::Error + Send + Sync + 'static,
+{
+    specs
+        .iter()
+        .map(|s| s.parse::<T>().with_context(|| flag.to_owned()))
+        .collect()
+}
+
+/// The files the match reads, which its outputs must not replace.
+pub(crate) fn inputs(args: &MatchArgs) -> Vec<(&'static str, &Path)> {
+    let models = args.shot_model.iter().map(|path| ("--shot-model", path));
+    let compared = args
+        .compare_model
+        .iter()
+        .map(|path| ("--compare-model", path));
+    models
+        .chain(compared)
+        .map(|(flag, path)| (flag, path.as_path()))
+        .collect()
+}
+
+/// The setup and shooting decision from the flags.
+pub(crate) fn setup(
+    args: &MatchArgs,
+    config: &Config,
+) -> anyhow::Result<(MatchSetup, Arc<dyn ShotDecision>)> {
+    let (league, team_size) = args.league.resolve(&config.sim);
+    let mut setup = MatchSetup::new(league, team_size, args.seed);
+    setup.minutes = args.minutes;
+    setup.blue = args.blue.parse::<TeamKind>().context("--blue")?;
+    setup.yellow = args.yellow.parse::<TeamKind>().context("--yellow")?;
+    setup.failures = parse_all::<Failure>(&args.fail, "--fail")?;
+    setup.joins = parse_all::<Join>(&args.join, "--join")?;
+    setup.loss = args.loss;
+    setup.latency = parse_duration(&args.latency).context("--latency")?;
+    setup.noise = args.noise;
+    setup.hysteresis = !args.no_hysteresis;
+    Ok((setup, shot_decision(args.shot_model.as_deref())?))
+}
+
+/// The attackers' shooting decision: `--shot-model`'s model, or the geometric rule.
+pub(crate) fn shot_decision(
+    shot_model: Option<&std::path::Path>,
+) -> anyhow::Result<Arc<dyn ShotDecision>> {
+    Ok(match shot_model {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("--shot-model: cannot read {}", path.display()))?;
+            Arc::new(
+                hymas_lab::ShotModel::from_json(&text)
+                    .map_err(|e| anyhow::anyhow!("--shot-model {}: {e}", path.display()))?,
+            )
+        }
+        None => Arc::new(GeometricShot),
+    })
+}
