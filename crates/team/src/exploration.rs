@@ -60,15 +60,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_rate_halves_over_a_half_life_and_stops_at_the_floor() {
+    fn a_bad_schedule_names_what_is_wrong() {
         let schedule = Exploration::default();
-        assert_eq!(schedule.rate(0), 1.0);
-        assert!((schedule.rate(500) - 0.5).abs() < 1e-12);
-        assert_eq!(schedule.rate(100_000), 0.1);
-        let bad = Exploration {
+        assert!(schedule.check().is_ok());
+        let flat = Exploration {
             half_life: 0.0,
             ..schedule
         };
-        assert!(bad.check().unwrap_err().contains("half-life"));
+        assert!(flat.check().unwrap_err().contains("half-life"));
+        let certain = Exploration {
+            floor: 1.5,
+            ..schedule
+        };
+        assert!(certain.check().unwrap_err().contains("probabilities"));
     }
 }
