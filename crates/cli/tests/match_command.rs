@@ -316,3 +316,39 @@ fn a_learning_series_killed_and_resumed_ends_as_one_played_straight_through() {
     );
     assert_eq!(learning_results(&again.stdout), straight);
 }
+
+#[test]
+fn a_learning_series_compares_with_the_frozen_geometric_rule_and_draws_it() {
+    let dir = std::env::temp_dir().join(format!("hymas-learn-figure-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let figure = dir.join("learning.svg");
+    let report = small_series(
+        "0.5",
+        "4",
+        &["--learn", "--learning-figure", figure.to_str().unwrap()],
+    );
+    let comparison = report["comparison"].as_array().unwrap();
+    assert_eq!(comparison.len(), 1, "{report}");
+    assert_eq!(comparison[0]["arm"], "frozen geometric");
+    for end in ["first", "last"] {
+        let e = &comparison[0][end];
+        assert_eq!(e["matches"], 2, "{e}");
+        let d = &e["paired_difference"];
+        assert!(d["low"].as_f64() <= d["mean"].as_f64(), "{d}");
+    }
+    // The learner's first two matches, pooled: their goals over their shots.
+    let tallies = report["blue_shots_by_match"].as_array().unwrap();
+    let count = |k: usize, field: &str| tallies[k][field].as_u64().unwrap() as f64;
+    let shots = count(0, "shots") + count(1, "shots");
+    let goals = count(0, "goals_from_shots") + count(1, "goals_from_shots");
+    let pooled = if shots == 0.0 { 0.0 } else { goals / shots };
+    let first = comparison[0]["first"]["learner"].as_f64().unwrap();
+    assert!((first - pooled).abs() < 1e-12, "{first} against {pooled}");
+    let all: u64 = tallies.iter().map(|t| t["shots"].as_u64().unwrap()).sum();
+    assert_eq!(report["learning"]["experience"].as_u64(), Some(all));
+    let svg = std::fs::read_to_string(&figure).unwrap();
+    assert!(svg.starts_with("<svg"), "not an SVG");
+    for label in ["learner, mean of", "frozen geometric, mean of"] {
+        assert!(svg.contains(label), "no {label}");
+    }
+}
