@@ -228,12 +228,12 @@ impl ShotLearner {
             tally: Arc::new(Mutex::new(LearningTally::default())),
         };
         if learner.usable >= config.first_model_after {
-            match learner.job().join() {
-                Ok(Ok((model, search))) => {
+            match learner.job()() {
+                Ok((model, search)) => {
                     learner.keep_search(search);
                     learner.ready = Some(model);
                 }
-                result => learner.failed(result),
+                result => learner.failed(Ok(result)),
             }
         }
         learner
@@ -272,15 +272,15 @@ impl ShotLearner {
         }
     }
 
-    /// A retrain on the experience so far, on its own thread.
-    fn job(&mut self) -> JoinHandle<Trained> {
+    /// A retrain on the experience so far, to run on a thread of its own or at once.
+    fn job(&mut self) -> impl FnOnce() -> Trained + Send + 'static {
         let samples = training_samples(&self.experience);
         self.trained_on = Some(samples.len());
         let size = search_size(self.config.first_model_after, samples.len());
         let settings = self.searches.get(&size).cloned();
         let physics = self.physics.clone();
         let seed = self.seed;
-        std::thread::spawn(move || {
+        move || {
             let (settings, search) = match settings {
                 Some(settings) => (settings, None),
                 None => {
@@ -294,7 +294,7 @@ impl ShotLearner {
             };
             let model = ShotModel::refit_success(&samples, &physics, &settings)?;
             Ok((model, search))
-        })
+        }
     }
 
     /// Whether a retrain is due once there are enough shots to learn from: the first, then
@@ -358,7 +358,7 @@ impl Learning for ShotLearner {
         }
         if self.pending.is_none() && self.retrain_due() {
             self.half_time.store(false, Ordering::Relaxed);
-            let job = self.job();
+            let job = std::thread::spawn(self.job());
             self.pending = Some(Pending {
                 due: cycle + self.config.delay_cycles,
                 job,

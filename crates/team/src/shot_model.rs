@@ -363,12 +363,12 @@ impl ShotModel {
     /// candidate only when its probability beats `held`'s by [`ShotModel::HOLD_MARGIN`].
     /// rbf-paper: its angle, as it does not score angles.
     pub fn held_angle_for(&self, view: &ShotView, held: f64) -> f64 {
-        let best = self.angle_for(view);
         if self.kind == ModelKind::RbfPaper {
-            return best;
+            return self.angle_for(view);
         }
+        let (best, p_best) = self.best_candidate(view);
         let held = held.clamp(view.mouth.0, view.mouth.1);
-        let gain = self.success_probability(view, best) - self.success_probability(view, held);
+        let gain = p_best - self.success_probability(view, held);
         if gain > Self::HOLD_MARGIN { best } else { held }
     }
 
@@ -388,17 +388,21 @@ impl ShotModel {
                     angle
                 }
             }
-            ModelKind::RbfSuccess => {
-                let n = Self::CANDIDATES;
-                (0..n)
-                    .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
-                    .map(|angle| (angle, self.success_probability(view, angle)))
-                    .fold((0.0, f64::NEG_INFINITY), |best, c| {
-                        if c.1 > best.1 { c } else { best }
-                    })
-                    .0
-            }
+            ModelKind::RbfSuccess => self.best_candidate(view).0,
         }
+    }
+
+    /// rbf-success's most promising candidate angle across `view`'s mouth, and its
+    /// probability of scoring.
+    fn best_candidate(&self, view: &ShotView) -> (f64, f64) {
+        let (low, high) = view.mouth;
+        let n = Self::CANDIDATES;
+        (0..n)
+            .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
+            .map(|angle| (angle, self.success_probability(view, angle)))
+            .fold((0.0, f64::NEG_INFINITY), |best, c| {
+                if c.1 > best.1 { c } else { best }
+            })
     }
 }
 

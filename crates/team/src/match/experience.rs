@@ -151,6 +151,58 @@ struct LogState {
     team_shots: u64,
 }
 
+impl LogState {
+    /// The number of the shot robot `robot` is deciding: the shots it committed so far.
+    fn shot(&self, robot: u8) -> u64 {
+        self.committed.get(&robot).copied().unwrap_or_default()
+    }
+
+    /// Where across the mouth robot `robot` last aimed the shot it is lining up.
+    fn held(&self, robot: u8) -> Option<f64> {
+        let shot = self.shot(robot);
+        self.held
+            .get(&robot)
+            .filter(|(for_shot, _)| *for_shot == shot)
+            .map(|&(_, place)| place)
+    }
+
+    /// Robot `robot` aims its shot under way at `theta_s` in `mouth`.
+    fn hold(&mut self, robot: u8, mouth: (f64, f64), theta_s: f64) {
+        let width = mouth.1 - mouth.0;
+        if !(theta_s.is_finite() && width > 0.0) {
+            return;
+        }
+        let place = ((theta_s - mouth.0) / width).clamp(0.0, 1.0);
+        let shot = self.shot(robot);
+        self.held.insert(robot, (shot, place));
+    }
+
+    /// Robot `robot`'s exploring draw for the shot it is deciding: drawn at the shot's
+    /// first decision, from the seed, the robot and the shot's number, so that a decision
+    /// asked every cycle explores once per shot and a match repeats for its seed.
+    fn draw(&mut self, robot: u8) -> Option<f64> {
+        let explore = self.explore?;
+        let shot = self.shot(robot);
+        if let Some(&(for_shot, draw)) = self.draws.get(&robot)
+            && for_shot == shot
+        {
+            return draw;
+        }
+        let mut key = [0u8; 32];
+        for (chunk, word) in
+            key.chunks_exact_mut(8)
+                .zip([explore.seed, u64::from(robot), shot, self.team_shots])
+        {
+            chunk.copy_from_slice(&word.to_le_bytes());
+        }
+        let mut rng = ChaCha8Rng::from_seed(key);
+        let draw = (rng.random::<f64>() < explore.schedule.rate(self.team_shots))
+            .then(|| rng.random::<f64>());
+        self.draws.insert(robot, (shot, draw));
+        draw
+    }
+}
+
 /// A side's shooting decisions and experience: the latest decision of each robot (kept by
 /// the decisions [`ShotLog::robot`] hands out), the shots that ended until their shooters
 /// report them, and the exploration draws, one per shot.
@@ -207,55 +259,6 @@ impl ShotLog {
             .or_default()
             .push(record);
     }
-
-    /// Where across the mouth robot `robot` last aimed the shot it is lining up.
-    fn held(&self, robot: u8) -> Option<f64> {
-        let state = self.state();
-        let shot = state.committed.get(&robot).copied().unwrap_or_default();
-        state
-            .held
-            .get(&robot)
-            .filter(|(for_shot, _)| *for_shot == shot)
-            .map(|&(_, place)| place)
-    }
-
-    /// Robot `robot` aims its shot under way at `theta_s` in `mouth`.
-    fn hold(&self, robot: u8, mouth: (f64, f64), theta_s: f64) {
-        let width = mouth.1 - mouth.0;
-        if !(theta_s.is_finite() && width > 0.0) {
-            return;
-        }
-        let place = ((theta_s - mouth.0) / width).clamp(0.0, 1.0);
-        let mut state = self.state();
-        let shot = state.committed.get(&robot).copied().unwrap_or_default();
-        state.held.insert(robot, (shot, place));
-    }
-
-    /// Robot `robot`'s exploring draw for the shot it is deciding: drawn at the shot's
-    /// first decision, from the seed, the robot and the shot's number, so that a decision
-    /// asked every cycle explores once per shot and a match repeats for its seed.
-    fn draw(&self, robot: u8) -> Option<f64> {
-        let mut state = self.state();
-        let explore = state.explore?;
-        let shot = state.committed.get(&robot).copied().unwrap_or_default();
-        if let Some(&(for_shot, draw)) = state.draws.get(&robot)
-            && for_shot == shot
-        {
-            return draw;
-        }
-        let mut key = [0u8; 32];
-        for (chunk, word) in
-            key.chunks_exact_mut(8)
-                .zip([explore.seed, u64::from(robot), shot, state.team_shots])
-        {
-            chunk.copy_from_slice(&word.to_le_bytes());
-        }
-        let mut rng = ChaCha8Rng::from_seed(key);
-        let draw = (rng.random::<f64>() < explore.schedule.rate(state.team_shots))
-            .then(|| rng.random::<f64>());
-        state.draws.insert(robot, (shot, draw));
-        draw
-    }
 }
 
 /// A robot's line to its side's [`ShotLog`]: the decision it asks, which a model the
@@ -310,14 +313,16 @@ impl ShotDecision for LoggedShot {
             .read()
             .unwrap_or_else(PoisonError::into_inner)
             .clone();
-        let draw = self.log.draw(self.robot);
+        let (draw, held) = {
+            let mut state = self.log.state();
+            (state.draw(self.robot), state.held(self.robot))
+        };
         let (low, high) = situation.mouth;
-        let theta_s = match (draw, self.log.held(self.robot)) {
+        let theta_s = match (draw, held) {
             (Some(place), _) => low + (high - low) * place,
             (None, Some(place)) => inner.held_shot_angle(situation, low + (high - low) * place),
             (None, None) => inner.shot_angle(situation),
         };
-        self.log.hold(self.robot, situation.mouth, theta_s);
         let decision = DecidedShot {
             situation: *situation,
             theta_s: within_mouth(theta_s, situation.mouth),
@@ -325,7 +330,9 @@ impl ShotDecision for LoggedShot {
             model_version: inner.version(),
             explored: draw.is_some(),
         };
-        self.log.state().decided.insert(self.robot, decision);
+        let mut state = self.log.state();
+        state.hold(self.robot, situation.mouth, theta_s);
+        state.decided.insert(self.robot, decision);
         theta_s
     }
 }
