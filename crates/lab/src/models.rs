@@ -68,7 +68,7 @@ fn samples<'a>(
                 situation,
                 step3: trial.step3,
                 theta_s: trial.theta_s,
-                success: trial.success,
+                end: trial.reason.end(),
             })
         })
         .collect()

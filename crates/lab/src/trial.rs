@@ -78,6 +78,18 @@ pub enum Reason {
 }
 
 impl Reason {
+    /// How the shot ended, for the success model: defender 1 is the situation's first.
+    pub fn end(self) -> hymas_team::ShotEnd {
+        use hymas_team::ShotEnd;
+        match self {
+            Reason::Goal => ShotEnd::Goal,
+            Reason::InterceptedBy1 => ShotEnd::Intercepted(Some(0)),
+            Reason::InterceptedBy2 => ShotEnd::Intercepted(Some(1)),
+            Reason::Missed => ShotEnd::Missed,
+            Reason::Stopped | Reason::TimeUp => ShotEnd::Failed,
+        }
+    }
+
     /// The reason's stored name.
     pub fn name(self) -> &'static str {
         match self {
@@ -247,6 +259,7 @@ impl ShootArena {
             max_turn: shoot.max_turn,
             defender: hymas_team::DriveLimits::of(&defender),
             field: self.field().clone(),
+            faces_ball: true,
         }
     }
 

@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use crate::exploration::Exploration;
 use crate::r#match::{ShotOutcome, ShotRecord};
 use crate::shot::{ShotDecision, ShotSituation};
-use crate::shot_model::{ShotModel, ShotModelError, ShotSample, SuccessSettings};
+use crate::shot_model::{ShotEnd, ShotModel, ShotModelError, ShotSample, SuccessSettings};
 use crate::shot_physics::ShotPhysics;
 
 /// How the team learns during play (the `[team.learning]` section of the config).
@@ -161,7 +161,13 @@ pub fn training_samples(records: &[ShotRecord]) -> Vec<ShotSample> {
             situation: r.situation(),
             step3: None,
             theta_s: r.theta_s,
-            success: r.outcome == ShotOutcome::Goal,
+            end: match r.outcome {
+                ShotOutcome::Goal => ShotEnd::Goal,
+                // The record does not say which opponent touched the ball.
+                ShotOutcome::Touched => ShotEnd::Intercepted(None),
+                ShotOutcome::Missed => ShotEnd::Missed,
+                ShotOutcome::TimedOut | ShotOutcome::PlayedOn => ShotEnd::Failed,
+            },
         })
         .collect()
 }

@@ -81,8 +81,8 @@ pub use shot::{
     within_mouth,
 };
 pub use shot_model::{
-    MODEL_FORMAT_VERSION, ModelKind, ShotModel, ShotModelError, ShotSample, SuccessSettings,
-    Training,
+    MODEL_FORMAT_VERSION, ModelKind, ShotEnd, ShotModel, ShotModelError, ShotSample,
+    SuccessSettings, Training,
 };
 pub use shot_physics::ShotPhysics;
 pub use skill::{Skill, SkillTarget};

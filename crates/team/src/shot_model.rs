@@ -1,6 +1,6 @@
 //! The learned shooting decisions: the paper's RBF regression and a success-probability
-//! model, trained on shots ([`ShotSample`]: what the shooter saw, its angle, whether it
-//! scored) and saved as JSON. The lab trains them on its experiments; a match's attacker
+//! model, trained on shots ([`ShotSample`]: what the shooter saw, its angle, how it ended)
+//! and saved as JSON. The lab trains them on its experiments; a match's attacker
 //! asks them through [`ShotDecision`].
 //!
 //! Both learn from what the shooter sees when it decides (the lab's Step 1). The
@@ -10,11 +10,20 @@
 //! cost. The success model's inputs are the same for
 //! a trial and its mirror, so it needs no such help: they are what the protocol's
 //! kinematics ([`ShotPhysics`]) say about each defender and the candidate shot.
+//!
+//! When every shot says which defender touched the ball (the lab's trials do), the success
+//! model is factored: a shot scores when neither defender intercepts it and it does not
+//! miss, so P(goal) = (1 - p(d1)) (1 - p(d2)) (1 - q), with one network p of a defender's
+//! own two inputs, shared by both defenders, and one q of the margin to the post. Each
+//! shot then teaches p twice, on two inputs rather than five. A match's records say only
+//! that an opponent touched the ball, so a team learning during play fits the joint
+//! network of all five inputs instead.
 
 use hymas_rbf::{
     Dataset, Fit, GridBase, GridSearchParams, HybridParams, LogisticParams, NetworkFile,
     ParamGuard, RbfNetwork,
 };
+use hymas_sim::Pose;
 use serde::{Deserialize, Serialize};
 
 use crate::paper_variant::PaperVariant;
@@ -28,6 +37,20 @@ pub struct ShotModelError(pub String);
 
 type Result<T> = std::result::Result<T, ShotModelError>;
 
+/// How a shot ended, as far as the success model needs to know.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShotEnd {
+    /// It scored.
+    Goal,
+    /// A defender touched the ball: the index (0 or 1) of the situation's defender that did,
+    /// when the record says which.
+    Intercepted(Option<usize>),
+    /// It went wide of the posts, or a post turned it back.
+    Missed,
+    /// It stopped short, or time ran out.
+    Failed,
+}
+
 /// One shot to learn from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShotSample {
@@ -38,13 +61,22 @@ pub struct ShotSample {
     pub step3: Option<ShotFeatures>,
     /// The angle shot (rad, from the ball-to-goal-centre direction).
     pub theta_s: f64,
+    /// How it ended.
+    pub end: ShotEnd,
+}
+
+impl ShotSample {
     /// Whether it scored.
-    pub success: bool,
+    pub fn success(&self) -> bool {
+        self.end == ShotEnd::Goal
+    }
 }
 
 /// The model file's format. Version 2 gave rbf-success its kinematic inputs and the
-/// physics they are computed with; a version 1 rbf-paper file is still read.
-pub const MODEL_FORMAT_VERSION: u32 = 2;
+/// physics they are computed with; version 3 the factored success model (`miss_network`)
+/// and the defenders facing the ball (`physics.faces_ball`). Version 2 files, and version
+/// 1 rbf-paper files, are still read, and decide as they did.
+pub const MODEL_FORMAT_VERSION: u32 = 3;
 
 /// Which learned policy a model is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -83,13 +115,27 @@ impl ModelKind {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShotModel {
     kind: ModelKind,
-    network: RbfNetwork,
+    networks: Networks,
     /// rbf-success's inputs are computed with it; `None` for rbf-paper.
     physics: Option<ShotPhysics>,
     /// How rbf-paper was trained and is queried ([`PaperVariant::Paper`] for rbf-success).
     variant: PaperVariant,
     /// Mean cross-validated objective of the chosen settings (RMSE or log-loss).
     cv_score: f64,
+}
+
+/// A model's networks.
+#[derive(Debug, Clone, PartialEq)]
+enum Networks {
+    /// rbf-paper's regression, or rbf-success's joint network of both defenders and the
+    /// post margin.
+    One(RbfNetwork),
+    /// rbf-success factored: the chance that a defender intercepts, from its own inputs,
+    /// and the chance that a shot the defenders let through misses, from its margin.
+    Factored {
+        defender: RbfNetwork,
+        miss: Box<RbfNetwork>,
+    },
 }
 
 #[derive(Serialize, Deserialize)]
@@ -101,7 +147,11 @@ struct ModelFile {
     physics: Option<ShotPhysics>,
     #[serde(default, skip_serializing_if = "is_paper")]
     paper_variant: PaperVariant,
+    /// The one network, or a factored model's defender network.
     network: NetworkFile,
+    /// A factored model's miss network.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    miss_network: Option<NetworkFile>,
 }
 
 /// The settings a search chose for the success model, to refit it with
@@ -140,7 +190,7 @@ impl ShotModel {
         variant: PaperVariant,
         seed: u64,
     ) -> Result<(Self, Training)> {
-        let successes: Vec<&ShotSample> = shots.iter().filter(|t| t.success).collect();
+        let successes: Vec<&ShotSample> = shots.iter().filter(|t| t.success()).collect();
         let mut rows = Vec::new();
         let mut targets = Vec::new();
         for (k, trial) in successes.iter().enumerate() {
@@ -180,17 +230,79 @@ impl ShotModel {
         Ok((model, training))
     }
 
-    /// Trains the success model on every shot of `shots`, played with `physics`.
+    /// Trains the success model on every shot of `shots`, played with `physics`: factored
+    /// when every intercepted shot says which defender touched the ball, the joint network
+    /// ([`ShotModel::search_success`]) otherwise.
     pub fn train_success(
         shots: &[ShotSample],
         physics: &ShotPhysics,
         seed: u64,
     ) -> Result<(Self, Training)> {
-        Self::search_success(shots, physics, seed).map(|(model, training, _)| (model, training))
+        if shots.iter().any(|s| s.end == ShotEnd::Intercepted(None)) {
+            return Self::search_success(shots, physics, seed)
+                .map(|(model, training, _)| (model, training));
+        }
+        Self::train_factored(shots, physics, seed)
     }
 
-    /// [`ShotModel::train_success`], with the settings the search chose, for
-    /// [`ShotModel::refit_success`].
+    /// The factored success model: each network's settings chosen by its own grid search;
+    /// the reported score is the product's log-loss on held-out shots, five folds.
+    fn train_factored(
+        shots: &[ShotSample],
+        physics: &ShotPhysics,
+        seed: u64,
+    ) -> Result<(Self, Training)> {
+        let name = ModelKind::RbfSuccess.name();
+        check_trials(ModelKind::RbfSuccess, shots.len())?;
+        let parts: Vec<SuccessParts> = shots
+            .iter()
+            .map(|shot| SuccessParts::of(physics, &shot.situation, shot.theta_s))
+            .collect();
+        let all: Vec<usize> = (0..shots.len()).collect();
+        let (defender_data, miss_data) = factor_data(shots, &parts, &all)?;
+        let grid = factor_grid(seed);
+        let defender_trainer = best_trainer(&grid, &defender_data, "its defender network")?;
+        let miss_trainer = best_trainer(&grid, &miss_data, "its miss network")?;
+        let fit = |trainer: &GridBase, data: &Dataset| {
+            trainer
+                .fit(data)
+                .map_err(|e| ShotModelError(format!("{name}: {e}")))
+        };
+        let mut held_out = Vec::new();
+        let mut targets = Vec::new();
+        for fold in 0..FACTOR_FOLDS {
+            let (train, test): (Vec<usize>, Vec<usize>) =
+                all.iter().partition(|&&k| k % FACTOR_FOLDS != fold);
+            let (defender_rows, miss_rows) = factor_data(shots, &parts, &train)?;
+            let defender = fit(&defender_trainer, &defender_rows)?;
+            let miss = fit(&miss_trainer, &miss_rows)?;
+            for k in test {
+                held_out.push(factored_probability(&defender, &miss, &parts[k]));
+                targets.push(f64::from(u8::from(shots[k].success())));
+            }
+        }
+        let cv_score = hymas_rbf::log_loss(&held_out, &targets);
+        let defender = fit(&defender_trainer, &defender_data)?;
+        let training = Training {
+            trials: shots.len(),
+            centres: defender.n_centres(),
+            cv_score,
+        };
+        let model = Self {
+            kind: ModelKind::RbfSuccess,
+            networks: Networks::Factored {
+                defender,
+                miss: Box::new(fit(&miss_trainer, &miss_data)?),
+            },
+            physics: Some(physics.clone()),
+            variant: PaperVariant::Paper,
+            cv_score,
+        };
+        Ok((model, training))
+    }
+
+    /// The joint success model, one network of all five inputs, and the settings its search
+    /// chose, for [`ShotModel::refit_success`].
     pub fn search_success(
         shots: &[ShotSample],
         physics: &ShotPhysics,
@@ -230,7 +342,7 @@ impl ShotModel {
             .map_err(|e| ShotModelError(format!("rbf-success: {e}")))?;
         Ok(Self {
             kind: ModelKind::RbfSuccess,
-            network,
+            networks: Networks::One(network),
             physics: Some(physics.clone()),
             variant: PaperVariant::Paper,
             cv_score: settings.cv_score,
@@ -245,12 +357,7 @@ impl ShotModel {
     ) -> Result<(Self, Training, GridBase)> {
         let model_error =
             |error: hymas_rbf::RbfError| ShotModelError(format!("{}: {error}", kind.name()));
-        if trials < 20 {
-            return Err(ShotModelError(format!(
-                "{} needs at least 20 training trials, the collection has {trials}",
-                kind.name()
-            )));
-        }
+        check_trials(kind, trials)?;
         let report = grid
             .check()
             .map_err(model_error)?
@@ -266,7 +373,7 @@ impl ShotModel {
         Ok((
             Self {
                 kind,
-                network,
+                networks: Networks::One(network),
                 physics: None,
                 variant: PaperVariant::Paper,
                 cv_score,
@@ -286,15 +393,25 @@ impl ShotModel {
         self.variant
     }
 
+    /// Whether rbf-success is the factored model.
+    pub fn is_factored(&self) -> bool {
+        matches!(self.networks, Networks::Factored { .. })
+    }
+
     /// The model as JSON.
     pub fn to_json(&self) -> Result<String> {
+        let (network, miss_network) = match &self.networks {
+            Networks::One(network) => (network.to_file(), None),
+            Networks::Factored { defender, miss } => (defender.to_file(), Some(miss.to_file())),
+        };
         let file = ModelFile {
             format_version: MODEL_FORMAT_VERSION,
             policy: self.kind,
             cv_score: self.cv_score,
             physics: self.physics.clone(),
             paper_variant: self.variant,
-            network: self.network.to_file(),
+            network,
+            miss_network,
         };
         serde_json::to_string_pretty(&file).map_err(|e| ShotModelError(e.to_string()))
     }
@@ -303,12 +420,12 @@ impl ShotModel {
     pub fn from_json(json: &str) -> Result<Self> {
         let file: ModelFile = serde_json::from_str(json)
             .map_err(|e| ShotModelError(format!("not a hymas shooting model: {e}")))?;
-        let readable = file.format_version == MODEL_FORMAT_VERSION
+        let readable = matches!(file.format_version, 2 | MODEL_FORMAT_VERSION)
             || (file.format_version == 1 && file.policy == ModelKind::RbfPaper);
         if !readable {
             return Err(ShotModelError(format!(
-                "format version {} of a {} model is not the {MODEL_FORMAT_VERSION} this hymas \
-                 reads: train it again with `hymas shoot train`",
+                "format version {} of a {} model is not one this hymas reads (2 or \
+                 {MODEL_FORMAT_VERSION}): train it again with `hymas shoot train`",
                 file.format_version,
                 file.policy.name()
             )));
@@ -318,30 +435,39 @@ impl ShotModel {
                 "an rbf-success model needs its `physics`, and this file has none".into(),
             ));
         }
-        let network =
-            RbfNetwork::from_file(file.network).map_err(|e| ShotModelError(e.to_string()))?;
         if file.policy == ModelKind::RbfSuccess && file.paper_variant != PaperVariant::Paper {
             return Err(ShotModelError(
                 "`paper_variant` is for rbf-paper models, and this one is rbf-success".into(),
             ));
         }
-        let expected = match file.policy {
-            ModelKind::RbfPaper => (file.paper_variant.inputs(), 1),
-            ModelKind::RbfSuccess => (5, 1),
+        let network = read_network(file.network, "network")?;
+        let networks = match (file.policy, file.miss_network) {
+            (ModelKind::RbfPaper, Some(_)) => {
+                return Err(ShotModelError(
+                    "`miss_network` is for rbf-success models, and this one is rbf-paper".into(),
+                ));
+            }
+            (ModelKind::RbfPaper, None) => {
+                check_shape(&network, "network", file.paper_variant.inputs())?;
+                Networks::One(network)
+            }
+            (ModelKind::RbfSuccess, None) => {
+                check_shape(&network, "network", JOINT_INPUTS)?;
+                Networks::One(network)
+            }
+            (ModelKind::RbfSuccess, Some(miss)) => {
+                let miss = read_network(miss, "miss_network")?;
+                check_shape(&network, "network", DefenderInputs::COUNT)?;
+                check_shape(&miss, "miss_network", 1)?;
+                Networks::Factored {
+                    defender: network,
+                    miss: Box::new(miss),
+                }
+            }
         };
-        if (network.n_inputs(), network.n_outputs()) != expected {
-            return Err(ShotModelError(format!(
-                "a {} model needs {} inputs and {} output, this network has {} and {}",
-                file.policy.name(),
-                expected.0,
-                expected.1,
-                network.n_inputs(),
-                network.n_outputs()
-            )));
-        }
         Ok(Self {
             kind: file.policy,
-            network,
+            networks,
             physics: file.physics,
             variant: file.paper_variant,
             cv_score: file.cv_score,
@@ -353,10 +479,11 @@ impl ShotModel {
         let Some(physics) = &self.physics else {
             return 0.0;
         };
-        self.network
-            .predict_one(&success_inputs(physics, view, theta_s))
-            .map(|p| p[0])
-            .unwrap_or(0.0)
+        let parts = SuccessParts::of(physics, view, theta_s);
+        match &self.networks {
+            Networks::One(network) => probability(network, &parts.joint_inputs()).unwrap_or(0.0),
+            Networks::Factored { defender, miss } => factored_probability(defender, miss, &parts),
+        }
     }
 
     /// rbf-success's angle for `view` when the attacker is lining up `held`: the best
@@ -381,7 +508,10 @@ impl ShotModel {
         match self.kind {
             ModelKind::RbfPaper => {
                 let (inputs, _) = self.variant.network_inputs(view, None, false);
-                let angle = self.network.predict_one(&inputs).map_or(0.0, |y| y[0]);
+                let angle = match &self.networks {
+                    Networks::One(network) => network.predict_one(&inputs).map_or(0.0, |y| y[0]),
+                    Networks::Factored { .. } => 0.0,
+                };
                 if self.variant.clamps() {
                     angle.clamp(low, high)
                 } else {
@@ -428,38 +558,195 @@ fn is_paper(variant: &PaperVariant) -> bool {
 /// Latenesses (s) beyond these tell nothing more: covered, or far too late.
 const LATENESS_RANGE: (f64, f64) = (-1.0, 2.0);
 
-/// rbf-success's inputs for the shot at `theta_s`: for each defender, the earlier (by its
-/// mean over the three Step 3 turns) first, how late it is at best over the turns
-/// ([`ShotPhysics::turned_lateness`]) and its distance from the shot line; then the shot's
-/// angular margin to the nearer post. The kinematics carry what the defenders' headings
-/// mean for the shot, which 1000 trials are too few to learn from positions alone.
-fn success_inputs(physics: &ShotPhysics, view: &ShotView, theta_s: f64) -> [f64; 5] {
-    let f = view.features;
-    let defender = |pose, d: f64, theta: f64| {
+/// The joint network's inputs: both defenders' and the post margin.
+const JOINT_INPUTS: usize = 2 * DefenderInputs::COUNT + 1;
+
+/// Folds of the factored model's held-out score.
+const FACTOR_FOLDS: usize = 5;
+
+/// What the kinematics say about one defender for a candidate shot.
+#[derive(Debug, Clone, Copy)]
+struct DefenderInputs {
+    /// Its lateness over the three Step 3 turns, on average: which defender is the earlier.
+    mean_lateness: f64,
+    /// How late it is at best over the turns ([`ShotPhysics::turned_lateness`]).
+    earliest: f64,
+    /// Its distance from the shot line (m).
+    off_line: f64,
+}
+
+impl DefenderInputs {
+    /// A defender network's inputs.
+    const COUNT: usize = 2;
+
+    fn of(
+        physics: &ShotPhysics,
+        view: &ShotView,
+        theta_s: f64,
+        pose: Pose,
+        d: f64,
+        theta: f64,
+    ) -> Self {
         let lates = physics
             .turned_lateness(view.ball, theta_s, pose)
             .map(|late| late.clamp(LATENESS_RANGE.0, LATENESS_RANGE.1));
-        let earliest = lates.iter().copied().fold(f64::INFINITY, f64::min);
-        let mean = lates.iter().sum::<f64>() / lates.len() as f64;
-        let off_line = (d * (theta - theta_s).sin()).abs();
-        (mean, earliest, off_line)
-    };
-    let mut first = defender(view.defenders[0], f.d1, f.theta_d1);
-    let mut second = defender(view.defenders[1], f.d2, f.theta_d2);
-    if second.0 < first.0 {
-        std::mem::swap(&mut first, &mut second);
+        Self {
+            mean_lateness: lates.iter().sum::<f64>() / lates.len() as f64,
+            earliest: lates.iter().copied().fold(f64::INFINITY, f64::min),
+            off_line: (d * (theta - theta_s).sin()).abs(),
+        }
     }
-    let post_margin = (theta_s - view.mouth.0).min(view.mouth.1 - theta_s);
-    [first.1, first.2, second.1, second.2, post_margin]
+
+    fn inputs(&self) -> [f64; Self::COUNT] {
+        [self.earliest, self.off_line]
+    }
 }
 
-/// The success model's rows: its inputs for each shot, and 1 for a goal.
+/// rbf-success's view of the shot at `theta_s`: each defender as the kinematics see it, in
+/// the situation's order, and the shot's angular margin to the nearer post. The kinematics
+/// carry what the defenders' headings mean for the shot, which 1000 trials are too few to
+/// learn from positions alone.
+#[derive(Debug, Clone, Copy)]
+struct SuccessParts {
+    defenders: [DefenderInputs; 2],
+    post_margin: f64,
+}
+
+impl SuccessParts {
+    fn of(physics: &ShotPhysics, view: &ShotView, theta_s: f64) -> Self {
+        let f = view.features;
+        Self {
+            defenders: [
+                DefenderInputs::of(physics, view, theta_s, view.defenders[0], f.d1, f.theta_d1),
+                DefenderInputs::of(physics, view, theta_s, view.defenders[1], f.d2, f.theta_d2),
+            ],
+            post_margin: (theta_s - view.mouth.0).min(view.mouth.1 - theta_s),
+        }
+    }
+
+    /// The joint network's inputs: the earlier defender's, the other's, the post margin.
+    fn joint_inputs(&self) -> [f64; JOINT_INPUTS] {
+        let [mut first, mut second] = self.defenders;
+        if second.mean_lateness < first.mean_lateness {
+            std::mem::swap(&mut first, &mut second);
+        }
+        let ([a, b], [c, d]) = (first.inputs(), second.inputs());
+        [a, b, c, d, self.post_margin]
+    }
+}
+
+/// The first output of `network` at `inputs`, kept within [0, 1].
+fn probability(network: &RbfNetwork, inputs: &[f64]) -> Option<f64> {
+    network
+        .predict_one(inputs)
+        .ok()
+        .map(|p| p[0].clamp(0.0, 1.0))
+}
+
+/// The factored model's probability of scoring: neither defender intercepts, and the shot
+/// does not miss.
+fn factored_probability(defender: &RbfNetwork, miss: &RbfNetwork, parts: &SuccessParts) -> f64 {
+    let through =
+        |inputs: &DefenderInputs| probability(defender, &inputs.inputs()).map(|p| 1.0 - p);
+    let on_target = probability(miss, &[parts.post_margin]).map(|q| 1.0 - q);
+    match (
+        through(&parts.defenders[0]),
+        through(&parts.defenders[1]),
+        on_target,
+    ) {
+        (Some(a), Some(b), Some(c)) => a * b * c,
+        _ => 0.0,
+    }
+}
+
+/// The factored model's rows from the shots `which`. Defender network: each defender of
+/// each shot the other defender did not intercept, 1 when it did. Miss network: each shot
+/// both defenders let through that scored or missed, 1 when it missed.
+fn factor_data(
+    shots: &[ShotSample],
+    parts: &[SuccessParts],
+    which: &[usize],
+) -> Result<(Dataset, Dataset)> {
+    let (mut defender_rows, mut defender_targets) = (Vec::new(), Vec::new());
+    let (mut miss_rows, mut miss_targets) = (Vec::new(), Vec::new());
+    for &k in which {
+        let end = shots[k].end;
+        for (index, inputs) in parts[k].defenders.iter().enumerate() {
+            let other = ShotEnd::Intercepted(Some(1 - index));
+            if end != other {
+                defender_rows.push(inputs.inputs().to_vec());
+                let intercepted = end == ShotEnd::Intercepted(Some(index));
+                defender_targets.push(vec![f64::from(u8::from(intercepted))]);
+            }
+        }
+        if matches!(end, ShotEnd::Goal | ShotEnd::Missed) {
+            miss_rows.push(vec![parts[k].post_margin]);
+            miss_targets.push(vec![f64::from(u8::from(end == ShotEnd::Missed))]);
+        }
+    }
+    Ok((
+        dataset(&defender_rows, &defender_targets)?,
+        dataset(&miss_rows, &miss_targets)?,
+    ))
+}
+
+/// The grid each factor's settings are chosen on.
+fn factor_grid(seed: u64) -> GridSearchParams {
+    GridSearchParams {
+        centres: vec![10, 25, 50, 100],
+        width_scales: vec![1.0, 2.0, 4.0],
+        ridges: vec![1e-3, 1e-2, 1e-1],
+        folds: FACTOR_FOLDS,
+        seed,
+        base: GridBase::Logistic(LogisticParams::new(HybridParams::new(25).seed(seed))),
+    }
+}
+
+/// The settings `grid` finds best on `data`, for rbf-success's network `which`.
+fn best_trainer(grid: &GridSearchParams, data: &Dataset, which: &str) -> Result<GridBase> {
+    let error = |e: hymas_rbf::RbfError| ShotModelError(format!("rbf-success, {which}: {e}"));
+    let report = grid
+        .check()
+        .map_err(error)?
+        .run(data, &mut |_, _| {})
+        .map_err(error)?;
+    Ok(report.best_trainer)
+}
+
+fn check_trials(kind: ModelKind, trials: usize) -> Result<()> {
+    if trials < 20 {
+        return Err(ShotModelError(format!(
+            "{} needs at least 20 training trials, the collection has {trials}",
+            kind.name()
+        )));
+    }
+    Ok(())
+}
+
+fn read_network(file: NetworkFile, field: &str) -> Result<RbfNetwork> {
+    RbfNetwork::from_file(file).map_err(|e| ShotModelError(format!("`{field}`: {e}")))
+}
+
+/// Checks that the network in `field` has `inputs` inputs and one output.
+fn check_shape(network: &RbfNetwork, field: &str, inputs: usize) -> Result<()> {
+    if (network.n_inputs(), network.n_outputs()) == (inputs, 1) {
+        return Ok(());
+    }
+    Err(ShotModelError(format!(
+        "`{field}` needs {inputs} inputs and 1 output, this network has {} and {}",
+        network.n_inputs(),
+        network.n_outputs()
+    )))
+}
+
+/// The joint model's rows: its inputs for each shot, and 1 for a goal.
 fn success_data(shots: &[ShotSample], physics: &ShotPhysics) -> Result<Dataset> {
     let mut rows = Vec::new();
     let mut targets = Vec::new();
     for shot in shots {
-        rows.push(success_inputs(physics, &shot.situation, shot.theta_s).to_vec());
-        targets.push(vec![f64::from(u8::from(shot.success))]);
+        let parts = SuccessParts::of(physics, &shot.situation, shot.theta_s);
+        rows.push(parts.joint_inputs().to_vec());
+        targets.push(vec![f64::from(u8::from(shot.success()))]);
     }
     dataset(&rows, &targets)
 }

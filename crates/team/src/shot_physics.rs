@@ -8,7 +8,7 @@ use hymas_sim::{FieldGeometry, Pose, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::ball_track::BallPath;
-use crate::drive::DriveLimits;
+use crate::drive::{DriveLimits, heading_to};
 use crate::intercept::time_to_reach;
 use crate::shot::shot_heading;
 
@@ -30,6 +30,13 @@ pub struct ShotPhysics {
     pub defender: DriveLimits,
     /// The field.
     pub field: FieldGeometry,
+    /// Whether the defenders turn to face the ball while it rolls toward them (the
+    /// protocol's Step 2), so that they leave facing the ball turned by their A, whatever
+    /// heading the shooter saw, and each turn takes its own time. False (a match's
+    /// opponents; models of format 2): they leave from the heading seen, every turn taking
+    /// the mean turn's time.
+    #[serde(default)]
+    pub faces_ball: bool,
 }
 
 impl ShotPhysics {
@@ -38,6 +45,15 @@ impl ShotPhysics {
     /// negative when it covers the shot, -1 when the ball passes within its reach where it
     /// stands, infinite when the ball never reaches the goal line.
     pub fn lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose, turn_delay: f64) -> f64 {
+        match self.shot(ball, theta_s) {
+            Some(shot) => shot.lateness(self, pose, turn_delay),
+            None => f64::NEG_INFINITY,
+        }
+    }
+
+    /// The ball's path for the shot at `theta_s` from `ball`; `None` when it never reaches
+    /// the goal line.
+    fn shot(&self, ball: [f64; 2], theta_s: f64) -> Option<Shot> {
         let heading = shot_heading(&self.field, ball, theta_s);
         let path = BallPath::new(
             ball,
@@ -48,31 +64,27 @@ impl ShotPhysics {
             self.deceleration,
         );
         let goal = self.field.goal_center(Side::Right);
-        let Some(arrival) = path.time_to_x(self.field.length / 2.0) else {
-            return f64::NEG_INFINITY;
-        };
-        let step = 1.0 / 120.0;
+        let arrival = path.time_to_x(self.field.length / 2.0)?;
         let mut trigger_time = 0.0;
         while trigger_time < arrival
             && distance(path.position_at(trigger_time), goal) > self.trigger
         {
-            trigger_time += step;
+            trigger_time += STEP;
         }
-        let start = trigger_time + turn_delay;
-        let mut lateness = f64::INFINITY;
-        let mut t = 0.0;
-        while t <= arrival {
-            let point = path.position_at(t);
-            if distance(point, pose.position()) <= self.reach {
-                return -1.0;
-            }
-            if t >= start {
-                let late = start + time_to_reach(pose, point, self.reach, &self.defender) - t;
-                lateness = lateness.min(late);
-            }
-            t += step;
+        Some(Shot {
+            path,
+            arrival,
+            trigger_time,
+        })
+    }
+
+    /// The heading the defender at `pose` leaves from, before its turn, for `shot`.
+    fn leaving_heading(&self, shot: &Shot, pose: Pose) -> f64 {
+        if self.faces_ball {
+            heading_to(pose.position(), shot.path.position_at(shot.trigger_time))
+        } else {
+            pose.theta
         }
-        lateness
     }
 
     /// A match's shots against opponents of `opponent` on `field` with `ball`, struck at
@@ -93,26 +105,78 @@ impl ShotPhysics {
             max_turn: 0.0,
             defender: DriveLimits::of(opponent),
             field: field.clone(),
+            faces_ball: false,
         }
     }
 
     /// The gap rule's estimate: the defender turns by the mean |A| before it leaves.
     pub fn mean_turn_lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> f64 {
-        let delay = self.max_turn / 2.0 / self.defender.max_turn_rate();
-        self.lateness(ball, theta_s, pose, delay)
+        let Some(shot) = self.shot(ball, theta_s) else {
+            return f64::NEG_INFINITY;
+        };
+        let heading = self.leaving_heading(&shot, pose);
+        let leaving = Pose::new(pose.x, pose.y, heading);
+        shot.lateness(self, leaving, self.mean_turn_delay())
     }
 
-    /// The lateness for the defender turned by -A_max, 0 and +A_max at Step 3, each turn
-    /// delaying it as the gap rule's mean turn does: the turn changes which way the robot
-    /// faces, and a differential-drive robot is much slower sideways.
+    /// The lateness for the defender turned by -A_max, 0 and +A_max at Step 3: the turn
+    /// changes which way the robot faces, and a differential-drive robot is much slower
+    /// sideways.
     pub fn turned_lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> [f64; 3] {
+        let Some(shot) = self.shot(ball, theta_s) else {
+            return [f64::NEG_INFINITY; 3];
+        };
+        let heading = self.leaving_heading(&shot, pose);
         if self.max_turn == 0.0 {
             // No turn (a match's opponents): the three are one.
-            return [self.mean_turn_lateness(ball, theta_s, pose); 3];
+            let late = shot.lateness(self, Pose::new(pose.x, pose.y, heading), 0.0);
+            return [late; 3];
         }
-        [-1.0, 0.0, 1.0].map(|k| {
-            let turned = Pose::new(pose.x, pose.y, pose.theta + k * self.max_turn);
-            self.mean_turn_lateness(ball, theta_s, turned)
+        [-1.0, 0.0, 1.0].map(|k: f64| {
+            let turn = k * self.max_turn;
+            let delay = if self.faces_ball {
+                turn.abs() / self.defender.max_turn_rate()
+            } else {
+                self.mean_turn_delay()
+            };
+            shot.lateness(self, Pose::new(pose.x, pose.y, heading + turn), delay)
         })
+    }
+
+    /// How long the mean Step 3 turn, by half the largest, takes (s).
+    fn mean_turn_delay(&self) -> f64 {
+        self.max_turn / 2.0 / self.defender.max_turn_rate()
+    }
+}
+
+/// The time step (s) paths are sampled at: the camera's rate.
+const STEP: f64 = 1.0 / 120.0;
+
+/// A shot's ball path up to the goal line, and when the ball comes within the trigger
+/// distance.
+struct Shot {
+    path: BallPath,
+    arrival: f64,
+    trigger_time: f64,
+}
+
+impl Shot {
+    /// How late (s) the defender at `pose` is when it leaves `turn_delay` after the trigger.
+    fn lateness(&self, physics: &ShotPhysics, pose: Pose, turn_delay: f64) -> f64 {
+        let start = self.trigger_time + turn_delay;
+        let mut lateness = f64::INFINITY;
+        let mut t = 0.0;
+        while t <= self.arrival {
+            let point = self.path.position_at(t);
+            if distance(point, pose.position()) <= physics.reach {
+                return -1.0;
+            }
+            if t >= start {
+                let reach = time_to_reach(pose, point, physics.reach, &physics.defender);
+                lateness = lateness.min(start + reach - t);
+            }
+            t += STEP;
+        }
+        lateness
     }
 }
