@@ -247,6 +247,11 @@ fn an_rbf_success_model_keeps_its_physics_and_an_older_file_is_refused() {
     let trials = run_trials(&arena, 1, Split::Collection, 60, &RandomPolicy, &|| {}).unwrap();
     let physics = arena.physics();
     let (model, _) = hymas_lab::fit_success(&trials, &physics, 1).unwrap();
+    assert!(physics.faces_ball);
+    assert!(
+        model.is_factored(),
+        "a trial says which defender touched the ball"
+    );
     let json = model.to_json().unwrap();
     let again = hymas_lab::ShotModel::from_json(&json).unwrap();
     assert_eq!(again, model);

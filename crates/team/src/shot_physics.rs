@@ -180,3 +180,49 @@ impl Shot {
         lateness
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use hymas_sim::{FieldGeometry, RobotType, SimConfig};
+
+    use super::*;
+
+    fn physics(faces_ball: bool) -> ShotPhysics {
+        let sim = SimConfig::default();
+        let mut physics = ShotPhysics::for_match(
+            &FieldGeometry::middle_league(),
+            &sim.ball,
+            &RobotType::default(),
+            1.2,
+        );
+        (physics.trigger, physics.max_turn, physics.faces_ball) = (1.0, 0.6, faces_ball);
+        physics
+    }
+
+    #[test]
+    fn a_defender_that_faces_the_ball_leaves_the_same_whatever_heading_was_seen() {
+        let ball = [0.1, 0.05];
+        let facing = physics(true);
+        let seen = physics(false);
+        let at = |theta| Pose::new(0.6, 0.2, theta);
+        for theta_s in [-0.1, 0.0, 0.12] {
+            let a = facing.turned_lateness(ball, theta_s, at(0.0));
+            let b = facing.turned_lateness(ball, theta_s, at(2.5));
+            assert_eq!(a, b, "theta_s {theta_s}");
+            assert_eq!(
+                facing.mean_turn_lateness(ball, theta_s, at(0.0)),
+                facing.mean_turn_lateness(ball, theta_s, at(2.5))
+            );
+        }
+        // As seen, the heading matters.
+        let theta_s = 0.12;
+        assert_ne!(
+            seen.turned_lateness(ball, theta_s, at(0.0)),
+            seen.turned_lateness(ball, theta_s, at(2.5))
+        );
+        // Without a turn to make, the defender facing the ball leaves at once: no later
+        // than after the mean turn.
+        let [_, straight, _] = facing.turned_lateness(ball, theta_s, at(0.0));
+        assert!(straight <= facing.mean_turn_lateness(ball, theta_s, at(0.0)));
+    }
+}
