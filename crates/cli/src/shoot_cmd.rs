@@ -410,10 +410,16 @@ fn train_model(args: &TrainArgs) -> anyhow::Result<()> {
         ModelKind::RbfPaper if model.variant() != PaperVariant::Paper => {
             format!(" ({})", model.variant())
         }
+        ModelKind::RbfSuccess if model.is_factored() => " (factored)".to_owned(),
         _ => String::new(),
     };
+    let network = if model.is_factored() {
+        " in its defender network"
+    } else {
+        ""
+    };
     say!(
-        "{}{variant} trained on {} trials of experiment {experiment}: {} centres, cross-validated {} {:.4}; written to {}",
+        "{}{variant} trained on {} trials of experiment {experiment}: {} centres{network}, cross-validated {} {:.4}; written to {}",
         model.kind().name(),
         training.trials,
         training.centres,

@@ -24,6 +24,7 @@ use hymas_rbf::{
     ParamGuard, RbfNetwork,
 };
 use hymas_sim::Pose;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::paper_variant::PaperVariant;
@@ -265,28 +266,41 @@ impl ShotModel {
         let all: Vec<usize> = (0..shots.len()).collect();
         let (defender_data, miss_data) = factor_data(shots, &parts, &all)?;
         let grid = factor_grid(seed);
-        let defender_trainer = best_trainer(&grid, &defender_data, "its defender network")?;
-        let miss_trainer = best_trainer(&grid, &miss_data, "its miss network")?;
+        // The two searches, and the folds below, are independent: each core takes one.
+        let (defender_trainer, miss_trainer) = rayon::join(
+            || best_trainer(&grid, &defender_data, "its defender network"),
+            || best_trainer(&grid, &miss_data, "its miss network"),
+        );
+        let (defender_trainer, miss_trainer) = (defender_trainer?, miss_trainer?);
         let fit = |trainer: &GridBase, data: &Dataset| {
             trainer
                 .fit(data)
                 .map_err(|e| ShotModelError(format!("{name}: {e}")))
         };
-        let mut held_out = Vec::new();
-        let mut targets = Vec::new();
-        for fold in 0..FACTOR_FOLDS {
-            let (train, test): (Vec<usize>, Vec<usize>) =
-                all.iter().partition(|&&k| k % FACTOR_FOLDS != fold);
-            let (defender_rows, miss_rows) = factor_data(shots, &parts, &train)?;
-            let defender = fit(&defender_trainer, &defender_rows)?;
-            let miss = fit(&miss_trainer, &miss_rows)?;
-            for k in test {
-                held_out.push(factored_probability(&defender, &miss, &parts[k]));
-                targets.push(f64::from(u8::from(shots[k].success())));
-            }
-        }
+        let folds = (0..FACTOR_FOLDS)
+            .into_par_iter()
+            .map(|fold| {
+                let (train, test): (Vec<usize>, Vec<usize>) =
+                    all.iter().partition(|&&k| k % FACTOR_FOLDS != fold);
+                let (defender_rows, miss_rows) = factor_data(shots, &parts, &train)?;
+                let defender = fit(&defender_trainer, &defender_rows)?;
+                let miss = fit(&miss_trainer, &miss_rows)?;
+                Ok(test
+                    .into_iter()
+                    .map(|k| {
+                        let p = factored_probability(&defender, &miss, &parts[k]);
+                        (p, f64::from(u8::from(shots[k].success())))
+                    })
+                    .collect::<Vec<_>>())
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let (held_out, targets): (Vec<f64>, Vec<f64>) = folds.into_iter().flatten().unzip();
         let cv_score = hymas_rbf::log_loss(&held_out, &targets);
-        let defender = fit(&defender_trainer, &defender_data)?;
+        let (defender, miss) = rayon::join(
+            || fit(&defender_trainer, &defender_data),
+            || fit(&miss_trainer, &miss_data),
+        );
+        let defender = defender?;
         let training = Training {
             trials: shots.len(),
             centres: defender.n_centres(),
@@ -296,7 +310,7 @@ impl ShotModel {
             kind: ModelKind::RbfSuccess,
             networks: Networks::Factored {
                 defender,
-                miss: Box::new(fit(&miss_trainer, &miss_data)?),
+                miss: Box::new(miss?),
             },
             physics: Some(physics.clone()),
             variant: PaperVariant::Paper,
