@@ -801,20 +801,12 @@ fn dataset(rows: &[Vec<f64>], targets: &[Vec<f64>]) -> Result<Dataset> {
 
 #[cfg(test)]
 mod tests {
-    use hymas_sim::{FieldGeometry, RobotType, SimConfig};
+    use hymas_sim::FieldGeometry;
 
     use super::*;
 
     fn physics() -> ShotPhysics {
-        let sim = SimConfig::default();
-        let mut physics = ShotPhysics::for_match(
-            &FieldGeometry::middle_league(),
-            &sim.ball,
-            &RobotType::default(),
-            1.2,
-        );
-        (physics.trigger, physics.max_turn, physics.faces_ball) = (1.0, 0.5, true);
-        physics
+        crate::shot_physics::tests::physics(true)
     }
 
     /// Shot `k` of a made-up protocol: the first defender within 8 cm of the shot line

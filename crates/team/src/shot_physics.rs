@@ -40,17 +40,6 @@ pub struct ShotPhysics {
 }
 
 impl ShotPhysics {
-    /// How late (s) the defender at `pose` is for the shot at `theta_s` from `ball`, leaving
-    /// when the ball crosses the trigger distance after a turn taking `turn_delay` (s):
-    /// negative when it covers the shot, -1 when the ball passes within its reach where it
-    /// stands, infinite when the ball never reaches the goal line.
-    pub fn lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose, turn_delay: f64) -> f64 {
-        match self.shot(ball, theta_s) {
-            Some(shot) => shot.lateness(self, pose, turn_delay),
-            None => f64::NEG_INFINITY,
-        }
-    }
-
     /// The ball's path for the shot at `theta_s` from `ball`; `None` when it never reaches
     /// the goal line.
     fn shot(&self, ball: [f64; 2], theta_s: f64) -> Option<Shot> {
@@ -109,7 +98,9 @@ impl ShotPhysics {
         }
     }
 
-    /// The gap rule's estimate: the defender turns by the mean |A| before it leaves.
+    /// How late (s) the defender at `pose` is for the shot at `theta_s` from `ball`, by the
+    /// gap rule's estimate: it turns by the mean |A| before it leaves. Negative when it
+    /// covers the shot; minus infinity when the ball never reaches the goal line.
     pub fn mean_turn_lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> f64 {
         let Some(shot) = self.shot(ball, theta_s) else {
             return f64::NEG_INFINITY;
@@ -161,7 +152,10 @@ struct Shot {
 }
 
 impl Shot {
-    /// How late (s) the defender at `pose` is when it leaves `turn_delay` after the trigger.
+    /// How late (s) the defender at `pose` is for the shot, leaving when the ball crosses the
+    /// trigger distance after a turn taking `turn_delay` (s): negative when it covers the
+    /// shot, -1 when the ball passes within its reach where it stands. A shot that never
+    /// reaches the goal line has no `Shot`, and its lateness is minus infinity.
     fn lateness(&self, physics: &ShotPhysics, pose: Pose, turn_delay: f64) -> f64 {
         let start = self.trigger_time + turn_delay;
         let mut lateness = f64::INFINITY;
@@ -182,12 +176,13 @@ impl Shot {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use hymas_sim::{FieldGeometry, RobotType, SimConfig};
 
     use super::*;
 
-    fn physics(faces_ball: bool) -> ShotPhysics {
+    /// The middle league's kinematics with a protocol's trigger (1 m) and turns (0.6 rad).
+    pub(crate) fn physics(faces_ball: bool) -> ShotPhysics {
         let sim = SimConfig::default();
         let mut physics = ShotPhysics::for_match(
             &FieldGeometry::middle_league(),
