@@ -23,7 +23,6 @@ use hymas_rbf::{
     Dataset, Fit, GridBase, GridSearchParams, HybridParams, LogisticParams, NetworkFile,
     ParamGuard, RbfNetwork,
 };
-use hymas_sim::Pose;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -597,17 +596,10 @@ impl DefenderInputs {
     /// A defender network's inputs.
     const COUNT: usize = 2;
 
-    fn of(
-        physics: &ShotPhysics,
-        view: &ShotView,
-        theta_s: f64,
-        pose: Pose,
-        d: f64,
-        theta: f64,
-    ) -> Self {
-        let lates = physics
-            .turned_lateness(view.ball, theta_s, pose)
-            .map(|late| late.clamp(LATENESS_RANGE.0, LATENESS_RANGE.1));
+    /// The inputs from the defender's [`ShotPhysics::turned_lateness`], `lates`, and the
+    /// ball-to-defender distance `d` and angle `theta` of the features.
+    fn of(lates: [f64; 3], d: f64, theta: f64, theta_s: f64) -> Self {
+        let lates = lates.map(|late| late.clamp(LATENESS_RANGE.0, LATENESS_RANGE.1));
         Self {
             mean_lateness: lates.iter().sum::<f64>() / lates.len() as f64,
             earliest: lates.iter().copied().fold(f64::INFINITY, f64::min),
@@ -633,10 +625,11 @@ struct SuccessParts {
 impl SuccessParts {
     fn of(physics: &ShotPhysics, view: &ShotView, theta_s: f64) -> Self {
         let f = view.features;
+        let [first, second] = physics.turned_lateness(view.ball, theta_s, view.defenders);
         Self {
             defenders: [
-                DefenderInputs::of(physics, view, theta_s, view.defenders[0], f.d1, f.theta_d1),
-                DefenderInputs::of(physics, view, theta_s, view.defenders[1], f.d2, f.theta_d2),
+                DefenderInputs::of(first, f.d1, f.theta_d1, theta_s),
+                DefenderInputs::of(second, f.d2, f.theta_d2, theta_s),
             ],
             post_margin: (theta_s - view.mouth.0).min(view.mouth.1 - theta_s),
         }
@@ -801,7 +794,7 @@ fn dataset(rows: &[Vec<f64>], targets: &[Vec<f64>]) -> Result<Dataset> {
 
 #[cfg(test)]
 mod tests {
-    use hymas_sim::FieldGeometry;
+    use hymas_sim::{FieldGeometry, Pose};
 
     use super::*;
 

@@ -110,14 +110,24 @@ impl ShotPhysics {
         shot.lateness(self, leaving, self.mean_turn_delay())
     }
 
-    /// The lateness for the defender turned by -A_max, 0 and +A_max at Step 3: the turn
-    /// changes which way the robot faces, and a differential-drive robot is much slower
-    /// sideways.
-    pub fn turned_lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> [f64; 3] {
+    /// The lateness of each of `defenders` turned by -A_max, 0 and +A_max at Step 3: the
+    /// turn changes which way the robot faces, and a differential-drive robot is much
+    /// slower sideways. The ball's path is worked out once for both.
+    pub fn turned_lateness(
+        &self,
+        ball: [f64; 2],
+        theta_s: f64,
+        defenders: [Pose; 2],
+    ) -> [[f64; 3]; 2] {
         let Some(shot) = self.shot(ball, theta_s) else {
-            return [f64::NEG_INFINITY; 3];
+            return [[f64::NEG_INFINITY; 3]; 2];
         };
-        let heading = self.leaving_heading(&shot, pose);
+        defenders.map(|pose| self.turned(&shot, pose))
+    }
+
+    /// [`ShotPhysics::turned_lateness`] of the defender at `pose` for `shot`.
+    fn turned(&self, shot: &Shot, pose: Pose) -> [f64; 3] {
+        let heading = self.leaving_heading(shot, pose);
         if self.max_turn == 0.0 {
             // No turn (a match's opponents): the three are one.
             let late = shot.lateness(self, Pose::new(pose.x, pose.y, heading), 0.0);
@@ -201,8 +211,7 @@ pub(crate) mod tests {
         let seen = physics(false);
         let at = |theta| Pose::new(0.6, 0.2, theta);
         for theta_s in [-0.1, 0.0, 0.12] {
-            let a = facing.turned_lateness(ball, theta_s, at(0.0));
-            let b = facing.turned_lateness(ball, theta_s, at(2.5));
+            let [a, b] = facing.turned_lateness(ball, theta_s, [at(0.0), at(2.5)]);
             assert_eq!(a, b, "theta_s {theta_s}");
             assert_eq!(
                 facing.mean_turn_lateness(ball, theta_s, at(0.0)),
@@ -211,13 +220,11 @@ pub(crate) mod tests {
         }
         // As seen, the heading matters.
         let theta_s = 0.12;
-        assert_ne!(
-            seen.turned_lateness(ball, theta_s, at(0.0)),
-            seen.turned_lateness(ball, theta_s, at(2.5))
-        );
+        let [a, b] = seen.turned_lateness(ball, theta_s, [at(0.0), at(2.5)]);
+        assert_ne!(a, b);
         // Without a turn to make, the defender facing the ball leaves at once: no later
         // than after the mean turn.
-        let [_, straight, _] = facing.turned_lateness(ball, theta_s, at(0.0));
+        let [[_, straight, _], _] = facing.turned_lateness(ball, theta_s, [at(0.0), at(2.5)]);
         assert!(straight <= facing.mean_turn_lateness(ball, theta_s, at(0.0)));
     }
 }
