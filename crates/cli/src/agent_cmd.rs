@@ -13,7 +13,7 @@ use hymas_league::FIRASIM_WHEEL_RADIUS;
 use hymas_net::process::{AgentProcess, CameraEndpoints, ProcessOptions, run_process};
 use hymas_net::{DEFAULT_MASTER_ENDPOINT, NetConfig};
 use hymas_sim::{League, Team};
-use hymas_team::MatchSetup;
+use hymas_team::r#match::MatchSetup;
 
 use crate::config::Config;
 use crate::league_args::LeagueName;

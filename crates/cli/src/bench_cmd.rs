@@ -74,11 +74,11 @@ struct LearningBench {
 }
 
 /// The blue shots of the ten matches a learning bench starts from.
-fn bench_experience(config: &Config) -> anyhow::Result<Vec<hymas_team::ShotRecord>> {
-    let setup = hymas_team::MatchSetup::new(League::Middle, 5, 101);
-    let shot: std::sync::Arc<dyn hymas_team::ShotDecision> =
-        std::sync::Arc::new(hymas_team::GeometricShot);
-    let reports = hymas_team::play_series(&config.sim, &config.team, &setup, &shot, 10)?;
+fn bench_experience(config: &Config) -> anyhow::Result<Vec<hymas_team::learning::ShotRecord>> {
+    let setup = hymas_team::r#match::MatchSetup::new(League::Middle, 5, 101);
+    let shot: std::sync::Arc<dyn hymas_team::shooting::ShotDecision> =
+        std::sync::Arc::new(hymas_team::shooting::GeometricShot);
+    let reports = hymas_team::r#match::play_series(&config.sim, &config.team, &setup, &shot, 10)?;
     Ok(reports
         .into_iter()
         .flat_map(|r| r.blue.shot_records)
@@ -89,19 +89,19 @@ fn bench_experience(config: &Config) -> anyhow::Result<Vec<hymas_team::ShotRecor
 fn learning_round(
     config: &Config,
     seed: u64,
-    experience: &[hymas_team::ShotRecord],
+    experience: &[hymas_team::learning::ShotRecord],
 ) -> anyhow::Result<(f64, u32, u64)> {
-    let setup = hymas_team::MatchSetup::new(League::Middle, 5, seed);
-    let start = hymas_team::LearningStart {
+    let setup = hymas_team::r#match::MatchSetup::new(League::Middle, 5, seed);
+    let start = hymas_team::r#match::LearningStart {
         experience: experience.to_vec(),
         seed,
     };
     let started = Instant::now();
-    let game = hymas_team::Match::learning(
+    let game = hymas_team::r#match::Match::learning(
         &config.sim,
         &config.team,
         &setup,
-        std::sync::Arc::new(hymas_team::GeometricShot),
+        std::sync::Arc::new(hymas_team::shooting::GeometricShot),
         &start,
     )?;
     let report = game.play()?;
@@ -126,12 +126,12 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
             models += versions;
             waits += waited;
         }
-        let setup = hymas_team::MatchSetup::new(League::Middle, 5, seed);
-        let game = hymas_team::Match::new(
+        let setup = hymas_team::r#match::MatchSetup::new(League::Middle, 5, seed);
+        let game = hymas_team::r#match::Match::new(
             &config.sim,
             &config.team,
             &setup,
-            std::sync::Arc::new(hymas_team::GeometricShot),
+            std::sync::Arc::new(hymas_team::shooting::GeometricShot),
         )?;
         let started = Instant::now();
         let report = game.play()?;

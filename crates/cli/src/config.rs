@@ -16,7 +16,7 @@ pub struct Config {
     /// The shooting experiment's protocol.
     pub shoot: hymas_lab::ShootConfig,
     /// The soccer team and its matches.
-    pub team: hymas_team::TeamConfig,
+    pub team: hymas_team::r#match::TeamConfig,
 }
 
 impl Config {

@@ -37,19 +37,19 @@ pub struct LaunchArgs {
     /// One process per agent (reasoning and actuator apart) rather than per robot.
     #[arg(long)]
     split: bool,
-    /// SIGKILL a robot's processes: TEAM:ROBOT@SECONDS, like blue:2@20s (repeatable).
+    /// SIGKILL a robot's processes: TEAM:ROBOT@TIME, like blue:2@20s (repeatable).
     #[arg(long, value_name = "TEAM:ROBOT@Ts")]
     kill: Vec<String>,
-    /// SIGSTOP a robot's processes (a robot that hangs): TEAM:ROBOT@SECONDS (repeatable).
+    /// SIGSTOP a robot's processes (a robot that hangs): TEAM:ROBOT@TIME (repeatable).
     #[arg(long, value_name = "TEAM:ROBOT@Ts")]
     stop: Vec<String>,
-    /// Start a new process for a robot, which asks to join: TEAM:ROBOT@SECONDS (repeatable).
+    /// Start a new process for a robot, which asks to join: TEAM:ROBOT@TIME (repeatable).
     #[arg(long, value_name = "TEAM:ROBOT@Ts")]
     restart: Vec<String>,
-    /// SIGKILL a team's master: TEAM@SECONDS (repeatable).
+    /// SIGKILL a team's master: TEAM@TIME (repeatable).
     #[arg(long, value_name = "TEAM@Ts")]
     kill_master: Vec<String>,
-    /// Start a new master for a team: TEAM@SECONDS (repeatable).
+    /// Start a new master for a team: TEAM@TIME (repeatable).
     #[arg(long, value_name = "TEAM@Ts")]
     restart_master: Vec<String>,
     /// Keep the processes' events and output here [default: a temporary folder, removed].
@@ -131,10 +131,10 @@ pub fn run(
     })
 }
 
-fn kind(name: TeamName) -> hymas_team::TeamKind {
+fn kind(name: TeamName) -> hymas_team::r#match::TeamKind {
     match name {
-        TeamName::Hymas => hymas_team::TeamKind::Hymas,
-        TeamName::Simple => hymas_team::TeamKind::Simple,
+        TeamName::Hymas => hymas_team::r#match::TeamKind::Hymas,
+        TeamName::Simple => hymas_team::r#match::TeamKind::Simple,
     }
 }
 

@@ -5,10 +5,9 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use clap::Args;
-use hymas_team::{
-    Failure, GeometricShot, Join, MatchField, MatchSetup, ShotDecision, TeamError, TeamKind,
-    parse_duration,
-};
+use hymas_team::r#match::{Failure, Join, MatchSetup, TeamKind, parse_duration};
+use hymas_team::shooting::{GeometricShot, ShotDecision};
+use hymas_team::{MatchField, TeamError};
 
 use crate::config::Config;
 use crate::league_args::LeagueArgs;

@@ -8,9 +8,10 @@ use std::sync::Arc;
 use anyhow::Context;
 use hymas_lab::Store;
 use hymas_sim::Team;
-use hymas_team::{
-    Match, MatchReport, MatchSetup, SeriesReport, SeriesWatch, ShotDecision, play_series_watched,
+use hymas_team::r#match::{
+    Match, MatchReport, MatchSetup, SeriesReport, SeriesWatch, play_series_watched,
 };
+use hymas_team::shooting::ShotDecision;
 
 use crate::config::Config;
 use crate::match_args::{MatchArgs, inputs, setup, with_flag};

@@ -8,10 +8,11 @@ use std::path::Path;
 use std::sync::Arc;
 
 use hymas_lab::Store;
-use hymas_team::{
-    GeometricShot, LearningSummary, LearningWatch, MatchReport, MatchSetup, MeanInterval,
-    SeriesReport, ShotDecision, ShotTally, play_learning_series, play_series,
+use hymas_team::r#match::{
+    LearningSummary, LearningWatch, MatchReport, MatchSetup, MeanInterval, SeriesReport, ShotTally,
+    play_learning_series, play_series,
 };
+use hymas_team::shooting::{GeometricShot, ShotDecision};
 use serde::Serialize;
 
 use crate::config::Config;
@@ -186,7 +187,7 @@ fn check_flags(args: &MatchArgs, setup: &MatchSetup) -> anyhow::Result<()> {
             "--figure draws goal differences of a frozen series; with --learn use --learning-figure"
         );
     }
-    if setup.blue != hymas_team::TeamKind::Hymas {
+    if setup.blue != hymas_team::r#match::TeamKind::Hymas {
         anyhow::bail!(
             "--learn: blue learns, and a {} side does not; use --blue hymas",
             setup.blue

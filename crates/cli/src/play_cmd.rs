@@ -9,7 +9,7 @@ use std::time::Duration;
 use clap::{Args, ValueEnum};
 use hymas_league::{ClientEndpoints, Ended, FIRASIM_WHEEL_RADIUS, PlayOptions, play};
 use hymas_sim::{League, Side, Team};
-use hymas_team::{MatchSetup, RemoteTeam, TeamKind};
+use hymas_team::r#match::{MatchSetup, RemoteTeam, TeamKind};
 
 use crate::config::Config;
 use crate::league_args::LeagueName;

@@ -196,7 +196,7 @@ fn a_series_stores_every_committed_shot_and_tallies_blue_s_by_match() {
         assert_eq!(tally["shots"].as_u64(), Some(blue.len() as u64), "{tally}");
         let goals = blue
             .iter()
-            .filter(|s| s.record.outcome == hymas_team::ShotOutcome::Goal)
+            .filter(|s| s.record.outcome == hymas_team::learning::ShotOutcome::Goal)
             .count();
         assert_eq!(tally["goals_from_shots"].as_u64(), Some(goals as u64));
         assert!(blue.iter().all(|s| s.team == "hymas"));

@@ -2,7 +2,8 @@
 //! a replacement resets the scene, both teams drive, frames come back, and the ball pushed
 //! into the goal is counted. rSoccer needs CPython 3.10: the test runs where
 //! `HYMAS_RSOCCER_PYTHON` names a Python with `benches/rsoccer/requirements.txt` installed
-//! (`.ci/run` makes one where a 3.10 is found) and says it skipped otherwise.
+//! (`.ci/run` makes one from a 3.10 it finds, or fails). Elsewhere it says it skipped;
+//! under `CI=true` a missing Python fails it.
 
 mod support;
 
@@ -14,7 +15,11 @@ use support::text;
 #[test]
 fn rsoccers_fira_class_resets_drives_and_scores_against_the_server() {
     let Ok(python) = std::env::var("HYMAS_RSOCCER_PYTHON") else {
-        eprintln!("skipped: HYMAS_RSOCCER_PYTHON is not set (see benches/rsoccer/run)");
+        let why = "HYMAS_RSOCCER_PYTHON is not set (see benches/rsoccer/run)";
+        if std::env::var("CI").is_ok_and(|v| v == "true") {
+            panic!("CI=true and {why}");
+        }
+        eprintln!("skipped: {why}");
         return;
     };
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benches/rsoccer/fira_check.py");

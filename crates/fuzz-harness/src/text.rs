@@ -4,7 +4,7 @@
 use hymas_agents::{Facts, RuleBook};
 use hymas_cli::config::Config;
 use hymas_sim::{League, Lineup, World};
-use hymas_team::{Failure, Join, TeamKind, parse_duration};
+use hymas_team::r#match::{Failure, Join, TeamKind, parse_duration};
 use hymas_viewer::{ChaseFactory, Command, Session, parse_command};
 
 /// `hymas --config FILE`: [`Config::parse`], with every crate's validation. An accepted
@@ -33,7 +33,10 @@ pub fn config_toml(data: &[u8]) {
 
 /// The soccer team's task names, which a rules file's strategies fill.
 fn soccer_tasks() -> Vec<&'static str> {
-    hymas_team::ROLES.iter().map(|r| r.role.name()).collect()
+    hymas_team::master::ROLES
+        .iter()
+        .map(|r| r.role.name())
+        .collect()
 }
 
 /// A rules file (`hymas_agents::RuleBook::from_toml`) against the soccer team's tasks. An

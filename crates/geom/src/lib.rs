@@ -1,7 +1,8 @@
 //! The plane geometry every hymas crate shares, in metres and radians counter-clockwise from
 //! +x, with no required dependency: a [`Point`] (or vector), a [`Pose`] (position and
 //! heading), the [`distance`] between two positions and the [`norm`] of a vector given as
-//! `[x, y]` arrays, and [`wrap_angle`]. The simulator, the agents runtime and the team all
+//! `[x, y]` arrays, [`wrap_angle`], the [`heading_to`] a point and the [`angle_between`] two
+//! directions. The simulator, the agents runtime and the team all
 //! use these, so a pose passes from one to the other unchanged. The `serde` feature derives
 //! `Serialize` and `Deserialize` for the types.
 //!
@@ -22,7 +23,7 @@ mod distance;
 mod point;
 mod pose;
 
-pub use angle::wrap_angle;
+pub use angle::{angle_between, heading_to, wrap_angle};
 pub use distance::{distance, norm};
 pub use point::Point;
 pub use pose::Pose;

@@ -2,7 +2,7 @@
 
 use crate::error::{LabError, Result};
 use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, run_experiment};
-use hymas_team::ShotModel;
+use hymas_team::shooting::ShotModel;
 
 use crate::policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
 use crate::policy_kind::PolicyKind;

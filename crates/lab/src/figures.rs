@@ -17,7 +17,7 @@ use crate::policy_kind::PolicyKind;
 use crate::reproduce::Reproduction;
 use crate::streams::Split;
 use crate::trial::{ShootArena, ShotView, TraceFrame, TrialRecord};
-use hymas_team::ShotModel;
+use hymas_team::shooting::ShotModel;
 
 /// The files [`write_figures`] writes in its folder.
 pub const FIGURE_FILES: [&str; 3] = [

@@ -8,7 +8,7 @@
 //! from its own policy stream against the schedule of [`Exploration`], so the run is the
 //! same for its seed whatever the thread count.
 
-use hymas_team::{ShotModel, ShotPhysics, Training};
+use hymas_team::shooting::{ShotModel, ShotPhysics, Training};
 use rand::RngExt;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -24,7 +24,7 @@ use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::{ExperimentMeta, Store};
 use crate::streams::{Purpose, Split, stream};
 use crate::trial::{ShootArena, TrialRecord};
-pub use hymas_team::Exploration;
+pub use hymas_team::learning::Exploration;
 
 /// What `learn` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -54,7 +54,7 @@ pub use figures::{
     FIGURE_FILES, conversion_figure, goal_difference_figure, learning_figure, write_figures,
 };
 pub use files::write_whole;
-pub use hymas_team::{
+pub use hymas_team::shooting::{
     MODEL_FORMAT_VERSION, ModelKind, PaperVariant, ShotModel, ShotPhysics, Training, UnknownVariant,
 };
 pub use learn::{CurvePoint, Exploration, LearnOptions, LearnReport, learn};

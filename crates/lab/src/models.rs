@@ -1,15 +1,17 @@
-//! The lab's side of the learned shooting models ([`hymas_team::ShotModel`], which lives
+//! The lab's side of the learned shooting models ([`hymas_team::shooting::ShotModel`], which lives
 //! with the team that shoots by it): the trials as the models' samples, fitting on them,
 //! and the policies the models drive.
 
-use hymas_team::{ModelKind, PaperVariant, ShotModel, ShotModelError, ShotSample, Training};
+use hymas_team::shooting::{
+    ModelKind, PaperVariant, ShotModel, ShotModelError, ShotSample, Training,
+};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{LabError, Result};
 use crate::policy::ShotPolicy;
 use crate::policy_kind::PolicyKind;
 use crate::trial::{ShotView, TrialRecord};
-use hymas_team::ShotPhysics;
+use hymas_team::shooting::ShotPhysics;
 
 /// Fits the paper's regression, as `variant` says, on the successful trials of `trials`.
 pub fn fit_paper(

@@ -1,7 +1,7 @@
 //! Shooting policies: how the attacker picks theta_s at Step 1 from what it sees.
 
 use hymas_sim::Pose;
-use hymas_team::ShotPhysics;
+use hymas_team::shooting::ShotPhysics;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 

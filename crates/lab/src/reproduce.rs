@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use hymas_team::{PaperVariant, ShotModel, Training};
+use hymas_team::shooting::{PaperVariant, ShotModel, Training};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 

@@ -8,9 +8,9 @@
 use std::f64::consts::PI;
 
 use hymas_geom::distance;
+use hymas_geom::heading_to;
 use hymas_sim::{FieldGeometry, Pose, RobotType, Side};
-use hymas_team::heading_to;
-pub use hymas_team::{ShotFeatures, goal_mouth, shot_heading};
+pub use hymas_team::shooting::{ShotFeatures, goal_mouth, shot_heading};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};

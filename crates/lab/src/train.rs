@@ -2,7 +2,7 @@
 
 use crate::error::{LabError, Result};
 use crate::experiment::ExperimentConfig;
-use hymas_team::{ModelKind, PaperVariant, ShotModel, Training};
+use hymas_team::shooting::{ModelKind, PaperVariant, ShotModel, Training};
 
 use crate::models::{fit_paper, fit_success};
 use crate::store::Store;

@@ -12,12 +12,14 @@
 //! out. Robots steer by the camera (noisy, sometimes missing frames); the referee judges
 //! by the true state.
 
+use hymas_geom::heading_to;
 use hymas_geom::{distance, norm};
 use hymas_sim::{
     League, Lineup, PlayerId, Pose, RefereeEvent, RobotType, Side, SimConfig, Team, VisionFrame,
     WheelCommand, World, WorldState,
 };
-use hymas_team::{BallTracker, DriveLimits, heading_to, intercept_point};
+use hymas_team::action::DriveLimits;
+use hymas_team::perception::{BallTracker, intercept_point};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
@@ -48,7 +50,7 @@ const WALL_CONTACT: f64 = 0.003;
 const STOP_GRACE: f64 = 0.2;
 
 /// What the policy sees at Step 1, all from the camera frame.
-pub use hymas_team::ShotSituation as ShotView;
+pub use hymas_team::shooting::ShotSituation as ShotView;
 
 /// Where the camera saw the ball and the defenders at Step 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -79,8 +81,8 @@ pub enum Reason {
 
 impl Reason {
     /// How the shot ended, for the success model: defender 1 is the situation's first.
-    pub fn end(self) -> hymas_team::ShotEnd {
-        use hymas_team::ShotEnd;
+    pub fn end(self) -> hymas_team::shooting::ShotEnd {
+        use hymas_team::shooting::ShotEnd;
         match self {
             Reason::Goal => ShotEnd::Goal,
             Reason::InterceptedBy1 => ShotEnd::Intercepted(Some(0)),
@@ -247,17 +249,17 @@ impl ShootArena {
     }
 
     /// What the protocol's physics is in this arena, for the gap rule and rbf-success.
-    pub fn physics(&self) -> hymas_team::ShotPhysics {
+    pub fn physics(&self) -> hymas_team::shooting::ShotPhysics {
         let sim = self.sim_config();
         let shoot = self.shoot_config();
         let defender = self.defender_type();
-        hymas_team::ShotPhysics {
+        hymas_team::shooting::ShotPhysics {
             shot_speed: self.shot_speed(),
             deceleration: sim.ball.rolling_deceleration,
             reach: defender.size / 2.0 + sim.ball.radius,
             trigger: shoot.trigger_distance,
             max_turn: shoot.max_turn,
-            defender: hymas_team::DriveLimits::of(&defender),
+            defender: hymas_team::action::DriveLimits::of(&defender),
             field: self.field().clone(),
             faces_ball: true,
         }

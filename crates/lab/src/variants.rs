@@ -2,7 +2,7 @@
 //! same evaluation scenarios beside random angles (`hymas shoot variants`): the gap between
 //! `rbf-paper` and the paper's 74.7%, measured one open choice at a time.
 
-use hymas_team::{PaperVariant, Training};
+use hymas_team::shooting::{PaperVariant, Training};
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;

@@ -206,8 +206,12 @@ fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
     assert!(message(error).contains("no Step 1 positions"));
 }
 
-fn shot(shooter: u8, time: f64, outcome: hymas_team::ShotOutcome) -> hymas_team::ShotRecord {
-    hymas_team::ShotRecord {
+fn shot(
+    shooter: u8,
+    time: f64,
+    outcome: hymas_team::learning::ShotOutcome,
+) -> hymas_team::learning::ShotRecord {
+    hymas_team::learning::ShotRecord {
         shooter,
         time,
         ball: [0.4, -0.1],
@@ -215,7 +219,7 @@ fn shot(shooter: u8, time: f64, outcome: hymas_team::ShotOutcome) -> hymas_team:
             hymas_sim::Pose::new(0.9, -0.2, 0.5),
             hymas_sim::Pose::new(1.0, 0.15, -2.0),
         ],
-        features: hymas_team::ShotFeatures {
+        features: hymas_team::shooting::ShotFeatures {
             d1: 0.51,
             theta_d1: -0.1,
             d2: 0.63,
@@ -233,7 +237,7 @@ fn shot(shooter: u8, time: f64, outcome: hymas_team::ShotOutcome) -> hymas_team:
 
 #[test]
 fn match_shots_are_stored_whole_and_a_schema_2_file_gains_the_table() {
-    use hymas_team::ShotOutcome;
+    use hymas_team::learning::ShotOutcome;
     let path = temp_db("shots.db");
     let experiment = {
         let mut store = Store::open(&path).unwrap();
@@ -295,7 +299,8 @@ fn match_shots_are_stored_whole_and_a_schema_2_file_gains_the_table() {
 
 #[test]
 fn a_schema_3_file_gains_explored_and_the_series_table_and_a_series_match_is_one_transaction() {
-    use hymas_team::{MatchReport, ShotOutcome, SideReport};
+    use hymas_team::learning::ShotOutcome;
+    use hymas_team::r#match::{MatchReport, SideReport};
     let path = temp_db("series.db");
     {
         let mut store = Store::open(&path).unwrap();
@@ -327,7 +332,7 @@ fn a_schema_3_file_gains_explored_and_the_series_table_and_a_series_match_is_one
     assert_eq!(store.shots().unwrap().len(), 1, "the old shot is kept");
     let mut explored = shot(2, 9.0, ShotOutcome::Missed);
     explored.explored = true;
-    let report = |seed: u64, records: Vec<hymas_team::ShotRecord>| MatchReport {
+    let report = |seed: u64, records: Vec<hymas_team::learning::ShotRecord>| MatchReport {
         seed,
         blue: SideReport {
             team: "hymas".into(),

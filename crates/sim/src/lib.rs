@@ -50,7 +50,7 @@ pub use field::{FieldGeometry, League, MarkedArea, Side, WallShape};
 pub use hymas_geom::{Pose, wrap_angle};
 pub use lineup::{Lineup, MAX_TEAM_SIZE, kickoff_pose};
 pub use physics::ball_contact;
-pub use player::{PlayerId, Team};
+pub use player::{PlayerId, PlayerParseError, Team};
 pub use random_run::RandomRun;
 pub use referee::RefereeEvent;
 pub use replay::{

@@ -54,25 +54,25 @@ pub enum TeamError {
     Replay(#[from] hymas_sim::ReplayError),
 }
 
-/// A field of [`MatchSetup`](crate::MatchSetup) that is out of range; the CLI and the viewer name it their
+/// A field of [`MatchSetup`](crate::r#match::MatchSetup) that is out of range; the CLI and the viewer name it their
 /// way (a flag, a form field).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MatchField {
-    /// [`crate::MatchSetup::team_size`].
+    /// [`crate::r#match::MatchSetup::team_size`].
     TeamSize,
-    /// [`crate::MatchSetup::minutes`].
+    /// [`crate::r#match::MatchSetup::minutes`].
     Minutes,
-    /// [`crate::MatchSetup::loss`].
+    /// [`crate::r#match::MatchSetup::loss`].
     Loss,
-    /// [`crate::MatchSetup::latency`].
+    /// [`crate::r#match::MatchSetup::latency`].
     Latency,
-    /// [`crate::MatchSetup::noise`].
+    /// [`crate::r#match::MatchSetup::noise`].
     Noise,
-    /// [`crate::MatchSetup::failures`].
+    /// [`crate::r#match::MatchSetup::failures`].
     Failures,
-    /// [`crate::MatchSetup::joins`].
+    /// [`crate::r#match::MatchSetup::joins`].
     Joins,
-    /// [`crate::MatchSetup::seed`].
+    /// [`crate::r#match::MatchSetup::seed`].
     Seed,
 }
 

@@ -1,20 +1,23 @@
 //! The hymas robot-soccer team: the paper's architecture playing FIRA MiroSot on the
-//! simulator. A [`WorldModel`] fuses noisy, sometimes missing camera frames with the
-//! commanded wheel speeds (Sec. 4.1); the master agent's soccer knowledge ([`ROLES`] with
-//! stage requirement matrices, [`SOCCER_RULES`] choosing attack, defend or balanced,
-//! [`SoccerBenefit`] for f(rewd) and f(cost)) assigns [`Role`]s; each robot's reasoning
-//! agent plays its role's [`Skill`] through the levels of Fig. 2 ([`SoccerPolicy`] decides,
-//! [`FieldPlanner`] plans) and its actuator drives the wheels ([`SoccerController`] over
-//! [`DriveLimits`]). A [`Match`] plays two [`MatchSide`]s against each other: the
-//! architecture ([`HymasSide`]) or the nearest-robot baseline ([`SimpleSide`]). Its
-//! attacker shoots by a [`ShotDecision`]: the [`GeometricShot`] rule or a learned
-//! [`ShotModel`] (the paper's RBF regression or a success model over [`ShotPhysics`]),
-//! trained on [`ShotSample`]s.
+//! simulator, one folder per level of the paper's figures.
+//!
+//! | paper | module |
+//! |---|---|
+//! | Fig. 2 sensor level; Fig. 3 sensor and reasoning layers (Sec. 4.1) | [`perception`]: the [`WorldModel`](perception::WorldModel) filter, the ball's path, interception, the shared [`GameView`](perception::GameView) |
+//! | Fig. 1 master agent; Sec. 3, eqs. (1)-(5) | [`master`]: the ability set, the soccer [`Role`](master::Role)s and their matrices, strategies and rules, f(rewd) and f(cost), the roster of agents |
+//! | Fig. 1 reasoning agent; Fig. 2 decision level | [`decision`]: each robot's [`SoccerPolicy`](decision::SoccerPolicy) and the [`skills`](decision::skills) of each role |
+//! | Fig. 1 reasoning agent; Fig. 2 planning level | [`planning`]: the [`FieldPlanner`](planning::FieldPlanner)'s paths around robots and keep-out regions |
+//! | Fig. 1 actuator agent; Fig. 2 action level | [`action`]: the [`SoccerController`](action::SoccerController) and the robot's [`DriveLimits`](action::DriveLimits) |
+//! | Fig. 3 decision layer; Sec. 4.2-4.3 | [`shooting`]: the [`ShotDecision`](shooting::ShotDecision), the protocol's kinematics, the paper's variants and the learned [`ShotModel`](shooting::ShotModel) |
+//! | Sec. 2 (3): learning from experience | [`learning`]: each side's shot records, exploration, the master's [`ShotLearner`](learning::ShotLearner) |
+//! | the test bed | [`r#match`]: two [`MatchSide`](r#match::MatchSide)s on the simulator, the architecture ([`HymasSide`](r#match::HymasSide)) or the nearest-robot baseline, and series of matches |
+//!
+//! The [`prelude`] holds what playing a match and training a shot model need.
 //!
 //! ```
 //! use std::sync::Arc;
 //! use hymas_sim::{League, SimConfig};
-//! use hymas_team::{GeometricShot, Match, MatchSetup, TeamConfig};
+//! use hymas_team::prelude::*;
 //!
 //! let mut setup = MatchSetup::new(League::Small, 3, 1);
 //! setup.minutes = 0.05; // three seconds
@@ -25,67 +28,18 @@
 //! ```
 #![deny(missing_docs)]
 
-mod ball_track;
-mod controller;
+pub mod action;
 mod convert;
-mod drive;
+pub mod decision;
 mod error;
-mod exploration;
-mod intercept;
-mod knowledge;
-mod learning;
-mod r#match;
+pub mod learning;
+pub mod master;
+pub mod r#match;
 mod names;
-mod paper_variant;
-mod planner;
-mod policy;
-mod role;
-mod roster;
-mod shot;
-mod shot_model;
-mod shot_physics;
-mod skill;
-mod skills;
-mod view;
-mod world_model;
+pub mod perception;
+pub mod planning;
+pub mod prelude;
+pub mod shooting;
 
-pub use ball_track::{BallPath, BallTracker};
-pub use controller::{SoccerController, drive_to};
 pub use convert::{agent_id, player_id};
-pub use drive::{DriveLimits, angle_between, heading_to};
 pub use error::{MatchField, Result, TeamError};
-pub use exploration::Exploration;
-pub use intercept::{Interception, intercept_point, time_to_reach};
-pub use knowledge::{
-    ABILITIES, ROLES, RoleSpec, SOCCER_RULES, SoccerBenefit, SoccerFacts, ability_matrices,
-    ability_rows, robot_abilities, role_cost, role_spec, soccer_abilities, soccer_rules,
-    soccer_tasks,
-};
-pub use learning::{
-    LearningConfig, LearningTally, ShotLearner, experience_of, shared_decision, training_samples,
-};
-pub use r#match::{
-    DecidedShot, Explore, Failure, FrameFeed, HymasSide, Join, LearningStart, LearningSummary,
-    LearningWatch, Match, MatchReport, MatchSetup, MatchSide, MeanInterval, RemoteTeam, RobotShots,
-    SeriesReport, SeriesWatch, ShotLog, ShotOutcome, ShotRecord, ShotTally, SideContext, SideInput,
-    SideOutput, SideReport, SideTally, SimpleSide, SpecError, TeamConfig, TeamKind, parse_duration,
-    play_learning_series, play_series, play_series_watched,
-};
-pub use paper_variant::{PaperVariant, UnknownVariant};
-pub use planner::{FieldPlanner, plan_path};
-pub use policy::{SoccerPolicy, role_skill};
-pub use role::Role;
-pub use roster::{master_agent, robot_agents, robot_agents_with, team_percepts};
-pub use shot::{
-    GeometricShot, ShotDecision, ShotFeatures, ShotSituation, goal_mouth, shot_heading,
-    within_mouth,
-};
-pub use shot_model::{
-    MODEL_FORMAT_VERSION, ModelKind, ShotEnd, ShotModel, ShotModelError, ShotSample,
-    SuccessSettings, Training,
-};
-pub use shot_physics::ShotPhysics;
-pub use skill::{Skill, SkillTarget};
-pub use skills::{attack, block, go_to_pose, keep_goal, role_point, shoot_through, shot_direction};
-pub use view::{GameView, Mate, SharedView};
-pub use world_model::{FilterConfig, RobotEstimate, WorldModel};

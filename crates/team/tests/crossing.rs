@@ -11,9 +11,9 @@ use hymas_agents::{
     Point, Pose, ReasoningAgent, ReasoningConfig, RobotId, WheelSpeeds,
 };
 use hymas_sim::{League, Lineup, RobotType, SimConfig, Team, WheelCommand};
-use hymas_team::{
-    DriveLimits, FieldPlanner, GameView, Mate, RobotEstimate, SharedView, SoccerController,
-};
+use hymas_team::action::{DriveLimits, SoccerController};
+use hymas_team::perception::{GameView, Mate, RobotEstimate, SharedView};
+use hymas_team::planning::FieldPlanner;
 
 /// The simulator as the agents' world; the shared view gets the teammates' poses.
 struct SimPort {

@@ -4,9 +4,10 @@
 use std::sync::Arc;
 
 use hymas_sim::{League, SimConfig, Team};
-use hymas_team::{
-    Failure, GeometricShot, Join, Match, MatchField, MatchSetup, Role, TeamConfig, TeamError,
-};
+use hymas_team::master::Role;
+use hymas_team::r#match::{Failure, Join, Match, MatchSetup, TeamConfig};
+use hymas_team::shooting::GeometricShot;
+use hymas_team::{MatchField, TeamError};
 
 const DT: f64 = 1.0 / 60.0;
 const HEARTBEAT_TIMEOUT: f64 = 0.5;

@@ -5,10 +5,13 @@
 use std::sync::Arc;
 
 use hymas_sim::{League, SimConfig};
-use hymas_team::{
-    GeometricShot, LearningConfig, LearningSummary, LearningWatch, MatchReport, MatchSetup,
-    ShotDecision, TeamConfig, TeamError, TeamKind, play_learning_series,
+use hymas_team::TeamError;
+use hymas_team::learning::LearningConfig;
+use hymas_team::r#match::{
+    LearningSummary, LearningWatch, MatchReport, MatchSetup, TeamConfig, TeamKind,
+    play_learning_series,
 };
+use hymas_team::shooting::{GeometricShot, ShotDecision};
 
 fn team() -> TeamConfig {
     TeamConfig {

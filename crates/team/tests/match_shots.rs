@@ -5,9 +5,9 @@
 use std::sync::Arc;
 
 use hymas_sim::{League, SimConfig};
-use hymas_team::{
-    GeometricShot, Match, MatchReport, MatchSetup, SeriesReport, ShotOutcome, TeamConfig, TeamKind,
-};
+use hymas_team::learning::ShotOutcome;
+use hymas_team::r#match::{Match, MatchReport, MatchSetup, SeriesReport, TeamConfig, TeamKind};
+use hymas_team::shooting::GeometricShot;
 
 fn play(seed: u64) -> MatchReport {
     let mut setup = MatchSetup::new(League::Middle, 5, seed);

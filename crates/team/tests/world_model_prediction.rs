@@ -2,7 +2,7 @@
 //! default camera noise and frame loss.
 
 use hymas_sim::{League, Lineup, SimConfig, World};
-use hymas_team::{FilterConfig, WorldModel};
+use hymas_team::perception::{FilterConfig, WorldModel};
 
 #[test]
 fn rolling_ball_is_predicted_100_ms_ahead_within_2_cm() {

@@ -8,9 +8,10 @@
 //! which a test can re-simulate step for step.
 
 use hymas_sim::{
-    Annotations, Fault, League, Lineup, MAX_TEAM_SIZE, PlannedPath, PlayerId,
+    Annotations, Fault, League, Lineup, MAX_TEAM_SIZE, PlannedPath, PlayerId, PlayerParseError,
     REPLAY_FORMAT_VERSION, ReplayFrame, ReplayHeader, RoleLabel, SimConfig, Team, Wheel, World,
 };
+use hymas_team::r#match::parse_duration;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, ViewerError};
@@ -62,7 +63,7 @@ pub struct MatchFactory {
     /// The simulator's parameters.
     pub sim: SimConfig,
     /// The soccer team's parameters.
-    pub team: hymas_team::TeamConfig,
+    pub team: hymas_team::r#match::TeamConfig,
 }
 
 impl LiveFactory for MatchFactory {
@@ -77,12 +78,15 @@ impl LiveFactory for MatchFactory {
                 settings.teams
             ))
         })?;
-        let mut setup =
-            hymas_team::MatchSetup::new(settings.league, settings.team_size, settings.seed);
+        let mut setup = hymas_team::r#match::MatchSetup::new(
+            settings.league,
+            settings.team_size,
+            settings.seed,
+        );
         setup.minutes = LIVE_MATCH_MINUTES;
         let team = |text: &str| {
             text.parse()
-                .map_err(|e: hymas_team::SpecError| bad(format!("teams: {e}")))
+                .map_err(|e: hymas_team::r#match::SpecError| bad(format!("teams: {e}")))
         };
         setup.blue = team(blue)?;
         setup.yellow = team(yellow)?;
@@ -93,14 +97,14 @@ impl LiveFactory for MatchFactory {
             .filter(|part| !part.is_empty())
             .map(|part| {
                 part.parse()
-                    .map_err(|e: hymas_team::SpecError| bad(format!("failures: {e}")))
+                    .map_err(|e: hymas_team::r#match::SpecError| bad(format!("failures: {e}")))
             })
             .collect::<Result<_>>()?;
-        let game = hymas_team::Match::new(
+        let game = hymas_team::r#match::Match::new(
             &self.sim,
             &self.team,
             &setup,
-            std::sync::Arc::new(hymas_team::GeometricShot),
+            std::sync::Arc::new(hymas_team::shooting::GeometricShot),
         )
         // A setup error names the setup's field, as the page's settings do.
         .map_err(|e| bad(e.to_string()))?;
@@ -111,7 +115,7 @@ impl LiveFactory for MatchFactory {
 
 /// A match between the soccer teams of `crates/team`.
 pub struct TeamMatch {
-    game: hymas_team::Match,
+    game: hymas_team::r#match::Match,
     header: ReplayHeader,
 }
 
@@ -168,24 +172,14 @@ fn parse_one(item: &str) -> Result<FailurePlan> {
     };
     let mut words = item.split_whitespace();
     let robot = words.next().ok_or_else(|| bad("empty"))?;
-    let (team, number) = robot
-        .split_once(':')
-        .ok_or_else(|| bad("robot must be team:number"))?;
-    let team = match team {
-        "blue" => Team::Blue,
-        "yellow" => Team::Yellow,
-        _ => return Err(bad("team must be blue or yellow")),
-    };
-    let number: u8 = number
+    let PlayerId { team, number } = robot
         .parse()
-        .map_err(|_| bad("robot number must be 0 to 10"))?;
+        .map_err(|e: PlayerParseError| bad(&e.to_string()))?;
     let kind = words.next().ok_or_else(|| bad("no fault named"))?;
     let mut rest: Vec<&str> = words.collect();
     let mut at: f64 = 0.0;
     if let Some(pos) = rest.iter().position(|w| w.starts_with('@')) {
-        at = rest[pos][1..]
-            .parse()
-            .map_err(|_| bad("time after @ must be a number"))?;
+        at = parse_duration(&rest[pos][1..]).map_err(|e| bad(&e.to_string()))?;
         rest.remove(pos);
     }
     if !(at.is_finite() && at >= 0.0) {
@@ -377,7 +371,7 @@ mod tests {
     fn the_soccer_teams_play_live_with_roles_and_scheduled_failures() {
         let factory = MatchFactory {
             sim: SimConfig::default(),
-            team: hymas_team::TeamConfig::default(),
+            team: hymas_team::r#match::TeamConfig::default(),
         };
         let mut game = factory
             .start(&MatchSettings {

@@ -53,7 +53,7 @@ impl Viewer {
             db,
             factory: Arc::new(MatchFactory {
                 sim: config,
-                team: hymas_team::TeamConfig::default(),
+                team: hymas_team::r#match::TeamConfig::default(),
             }),
             replays: Arc::new(Replays::new(ReplayLimits::default())?),
             token: access::new_token()?.into(),

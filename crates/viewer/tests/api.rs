@@ -104,13 +104,13 @@ async fn without_a_database_the_experiments_say_how_to_give_one() {
 
 /// Records a short match of the soccer teams; returns the file's bytes and its frames.
 fn record_match(path: &std::path::Path) -> Vec<ReplayFrame> {
-    let mut setup = hymas_team::MatchSetup::new(hymas_sim::League::Small, 3, 2);
+    let mut setup = hymas_team::r#match::MatchSetup::new(hymas_sim::League::Small, 3, 2);
     setup.minutes = 0.2;
-    let mut game = hymas_team::Match::new(
+    let mut game = hymas_team::r#match::Match::new(
         &SimConfig::default(),
-        &hymas_team::TeamConfig::default(),
+        &hymas_team::r#match::TeamConfig::default(),
         &setup,
-        std::sync::Arc::new(hymas_team::GeometricShot),
+        std::sync::Arc::new(hymas_team::shooting::GeometricShot),
     )
     .unwrap();
     let file = std::fs::File::create(path).unwrap();

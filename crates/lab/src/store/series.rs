@@ -4,7 +4,7 @@
 //! and its shots are written in one transaction.
 
 use hymas_sim::Team;
-use hymas_team::MatchReport;
+use hymas_team::r#match::MatchReport;
 use rusqlite::params;
 
 use super::shots::{insert_shot_rows, seed_column};

@@ -2,7 +2,8 @@
 //! shot ([`ShotRecord`]), each match's written in one transaction with the match's seed.
 
 use hymas_sim::{Pose, Team};
-use hymas_team::{ShotFeatures, ShotOutcome, ShotRecord};
+use hymas_team::learning::{ShotOutcome, ShotRecord};
+use hymas_team::shooting::ShotFeatures;
 use rusqlite::{Row, params};
 use serde::{Deserialize, Serialize};
 
@@ -100,14 +101,10 @@ fn shot_row(row: &Row<'_>) -> rusqlite::Result<Result<StoredShot>> {
             "a stored shot has the unknown outcome `{outcome}`"
         ))));
     };
-    let side = match side.as_str() {
-        "blue" => Team::Blue,
-        "yellow" => Team::Yellow,
-        other => {
-            return Ok(Err(LabError::Protocol(format!(
-                "a stored shot has the unknown side `{other}`"
-            ))));
-        }
+    let Ok(side) = side.parse::<Team>() else {
+        return Ok(Err(LabError::Protocol(format!(
+            "a stored shot has the unknown side `{side}`"
+        ))));
     };
     let seed: i64 = row.get(0)?;
     Ok(Ok(StoredShot {

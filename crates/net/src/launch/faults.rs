@@ -1,6 +1,7 @@
 //! Faults on the schedule: `blue:2@20s` (robot 2 of blue at 20 s), `blue@40s` (blue's master).
 
-use hymas_sim::Team;
+use hymas_sim::{PlayerId, Team};
+use hymas_team::r#match::parse_duration;
 use serde::Serialize;
 
 /// What is done to a process.
@@ -40,30 +41,22 @@ pub struct Fault {
 pub fn parse_fault(kind: FaultKind, text: &str) -> Result<Fault, String> {
     let master = matches!(kind, FaultKind::KillMaster | FaultKind::RestartMaster);
     let form = if master {
-        "TEAM@SECONDS, like blue@40s"
+        "TEAM@TIME, like blue@40s"
     } else {
-        "TEAM:ROBOT@SECONDS, like blue:2@20s"
+        "TEAM:ROBOT@TIME, like blue:2@20s or blue:2@1m"
     };
     let bad = || format!("{text:?}: expected {form}");
     let (who, at) = text.split_once('@').ok_or_else(bad)?;
-    let at_s: f64 = at
-        .strip_suffix('s')
-        .unwrap_or(at)
-        .parse()
-        .map_err(|_| bad())?;
-    if !(at_s.is_finite() && at_s >= 0.0) {
-        return Err(bad());
-    }
+    let at_s = parse_duration(at).map_err(|e| format!("{text:?}: {e}"))?;
     let (team, robot) = match (who.split_once(':'), master) {
-        (None, true) => (who, None),
-        (Some((team, robot)), false) => (team, Some(robot.parse::<u8>().map_err(|_| bad())?)),
+        (None, true) => (who.parse::<Team>(), None),
+        (Some(_), false) => {
+            let player: PlayerId = who.parse().map_err(|e| format!("{text:?}: {e}"))?;
+            (Ok(player.team), Some(player.number))
+        }
         _ => return Err(bad()),
     };
-    let team = match team {
-        "blue" => Team::Blue,
-        "yellow" => Team::Yellow,
-        _ => return Err(format!("{text:?}: the team is blue or yellow")),
-    };
+    let team = team.map_err(|e| format!("{text:?}: {e}"))?;
     Ok(Fault {
         kind,
         team,
@@ -83,7 +76,7 @@ mod tests {
         let m = parse_fault(FaultKind::KillMaster, "yellow@4.5").unwrap();
         assert_eq!((m.team, m.robot, m.at_s), (Team::Yellow, None, 4.5));
         let e = parse_fault(FaultKind::Kill, "blue@20s").unwrap_err();
-        assert!(e.contains("TEAM:ROBOT@SECONDS"), "{e}");
+        assert!(e.contains("TEAM:ROBOT@TIME"), "{e}");
         assert!(parse_fault(FaultKind::Stop, "red:1@2s").is_err());
         assert!(parse_fault(FaultKind::Stop, "blue:1@-2s").is_err());
         assert!(parse_fault(FaultKind::KillMaster, "blue:1@2s").is_err());

@@ -9,9 +9,10 @@ use std::time::{Duration, Instant, SystemTime};
 
 use hymas_agents::{Agent, AgentId, AgentKind, RealTime, RobotId};
 use hymas_sim::{Side, SimConfig, Team};
-use hymas_team::{
-    FrameFeed, MatchSetup, ShotDecision, TeamConfig, agent_id, master_agent, robot_agents,
-};
+use hymas_team::agent_id;
+use hymas_team::master::{master_agent, robot_agents};
+use hymas_team::r#match::{FrameFeed, MatchSetup, TeamConfig};
+use hymas_team::shooting::ShotDecision;
 use serde::Serialize;
 use zenoh::Wait;
 

@@ -10,19 +10,18 @@ use hymas_sim::{
     ReplayHeader, Side, SimConfig, StepOutput, Team, World, WorldState, kickoff_pose,
 };
 
-use crate::drive::DriveLimits;
+use crate::action::DriveLimits;
 use crate::error::{Result, parameter};
-use crate::r#match::experience::{DecidedShot, Explore, ShotBook, ShotLog, ShotOutcome};
+use crate::learning::{DecidedShot, Explore, ShotBook, ShotLog, ShotOutcome};
+use crate::master::Role;
 use crate::r#match::hymas_side::HymasSide;
 use crate::r#match::report::{MatchReport, SideReport};
 use crate::r#match::schedule::Schedule;
 use crate::r#match::setup::{MatchSetup, TeamConfig, TeamKind};
 use crate::r#match::side::{LearningStart, MatchSide, SideContext, SideInput};
 use crate::r#match::simple_side::SimpleSide;
-use crate::role::Role;
-use crate::shot::ShotDecision;
-use crate::view::{GameView, Mate, SharedView};
-use crate::world_model::WorldModel;
+use crate::perception::{GameView, Mate, SharedView, WorldModel};
+use crate::shooting::ShotDecision;
 
 /// One side as the match keeps it: who plays it, what it sees, and what it scored.
 struct SideSlot {

@@ -10,18 +10,15 @@ use hymas_agents::{AgentId, AgentRecord, InProcess, LinkFaults, Lockstep, Percep
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::convert::{agent_id, player_id};
+use crate::decision::SoccerPolicy;
 use crate::error::Result;
-use crate::learning::{LearningTally, ShotLearner};
-use crate::r#match::experience::ShotLog;
+use crate::learning::{LearningTally, ShotLearner, ShotLog};
+use crate::master::{Role, master_agent, robot_agents_with, team_percepts};
 use crate::r#match::report::SideTally;
 use crate::r#match::setup::TeamConfig;
 use crate::r#match::side::{LearningStart, MatchSide, SideContext, SideInput, SideOutput};
-use crate::policy::SoccerPolicy;
-use crate::role::Role;
-use crate::roster::{master_agent, robot_agents_with, team_percepts};
-use crate::shot::ShotDecision;
-use crate::shot_physics::ShotPhysics;
-use crate::view::SharedView;
+use crate::perception::SharedView;
+use crate::shooting::{ShotDecision, ShotPhysics};
 
 /// The port between the side's runtime and the match: percepts in, wheels out.
 #[derive(Default)]

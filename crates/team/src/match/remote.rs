@@ -8,17 +8,16 @@ use std::sync::{Arc, RwLock};
 
 use hymas_sim::{PlayerId, Pose, Side, Team, VisionFrame, WheelCommand, World, kickoff_pose};
 
-use crate::drive::DriveLimits;
+use crate::action::DriveLimits;
 use crate::error::Result;
-use crate::r#match::experience::ShotLog;
+use crate::learning::ShotLog;
 use crate::r#match::game::{match_lineup, match_sim_config};
 use crate::r#match::hymas_side::HymasSide;
 use crate::r#match::setup::{MatchSetup, TeamConfig, TeamKind};
 use crate::r#match::side::{MatchSide, SideContext, SideInput};
 use crate::r#match::simple_side::SimpleSide;
-use crate::shot::ShotDecision;
-use crate::view::{GameView, Mate, SharedView};
-use crate::world_model::WorldModel;
+use crate::perception::{GameView, Mate, SharedView, WorldModel};
+use crate::shooting::ShotDecision;
 
 /// One team's picture of the game, made from camera frames: a world model filtered from
 /// them (and the wheel speeds the team commanded), and the game view its agents read. A

@@ -4,9 +4,8 @@
 use hymas_sim::Team;
 use serde::{Deserialize, Serialize};
 
-use crate::learning::LearningTally;
-use crate::r#match::experience::ShotRecord;
-use crate::role::Role;
+use crate::learning::{LearningTally, ShotRecord};
+use crate::master::Role;
 
 /// What happened to one side.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]

@@ -9,13 +9,12 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, TeamError};
-use crate::learning::LearningTally;
-use crate::r#match::experience::{ShotOutcome, ShotRecord};
+use crate::learning::{LearningTally, ShotOutcome, ShotRecord};
 use crate::r#match::game::Match;
 use crate::r#match::report::MatchReport;
 use crate::r#match::setup::{MatchSetup, TeamConfig};
 use crate::r#match::side::LearningStart;
-use crate::shot::ShotDecision;
+use crate::shooting::ShotDecision;
 
 /// A sample's mean and its 95% confidence interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -120,7 +119,7 @@ pub struct SeriesReport {
     pub blue_shots_by_match: Vec<ShotTally>,
 }
 
-/// A side's committed shots in one match ([`SideReport::shot_records`](crate::SideReport)).
+/// A side's committed shots in one match ([`SideReport::shot_records`](crate::r#match::SideReport)).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ShotTally {
     /// Shots committed.

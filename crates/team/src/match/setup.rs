@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{MatchField, Result, TeamError, parameter};
 use crate::learning::LearningConfig;
 use crate::r#match::spec::{Failure, Join, SpecError};
-use crate::world_model::FilterConfig;
+use crate::perception::FilterConfig;
 
 /// Which team plays a side.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

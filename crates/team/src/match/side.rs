@@ -7,14 +7,12 @@ use std::sync::Arc;
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::error::Result;
-use crate::learning::LearningTally;
-use crate::r#match::experience::{ShotLog, ShotRecord};
+use crate::learning::{LearningTally, ShotLog, ShotRecord};
+use crate::master::Role;
 use crate::r#match::report::SideTally;
 use crate::r#match::setup::{MatchSetup, TeamConfig};
-use crate::role::Role;
-use crate::shot::ShotDecision;
-use crate::view::SharedView;
-use crate::world_model::WorldModel;
+use crate::perception::{SharedView, WorldModel};
+use crate::shooting::ShotDecision;
 
 /// What a side gets each control cycle, besides its own game view.
 pub struct SideInput<'a> {

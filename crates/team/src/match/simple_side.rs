@@ -5,19 +5,18 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use hymas_geom::distance;
+use hymas_geom::{distance, heading_to};
 use hymas_sim::{PlayerId, Pose, RobotType, kickoff_pose, wrap_angle};
 
-use crate::controller::drive_to;
-use crate::drive::heading_to;
+use crate::action::drive_to;
+use crate::decision::skills::attack;
 use crate::error::Result;
-use crate::r#match::experience::ShotLog;
+use crate::learning::ShotLog;
 use crate::r#match::report::SideTally;
 use crate::r#match::side::{MatchSide, SideContext, SideInput, SideOutput};
-use crate::planner::plan_path;
-use crate::shot::ShotDecision;
-use crate::skills::attack;
-use crate::view::{GameView, Mate, SharedView};
+use crate::perception::{GameView, Mate, SharedView};
+use crate::planning::plan_path;
+use crate::shooting::ShotDecision;
 
 /// Nearest robot chases the ball, the others hold fixed positions.
 pub struct SimpleSide {

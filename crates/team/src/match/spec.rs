@@ -4,7 +4,7 @@
 
 use std::str::FromStr;
 
-use hymas_sim::Team;
+use hymas_sim::{PlayerId, PlayerParseError, Team};
 use serde::{Deserialize, Serialize};
 
 /// Why a spec does not parse.
@@ -31,11 +31,8 @@ pub enum SpecError {
 }
 
 fn parse_colour(s: &str) -> Result<Team, SpecError> {
-    match s {
-        "blue" => Ok(Team::Blue),
-        "yellow" => Ok(Team::Yellow),
-        other => Err(SpecError::UnknownColour(other.to_owned())),
-    }
+    s.parse()
+        .map_err(|_| SpecError::UnknownColour(s.to_owned()))
 }
 
 /// Seconds from `30s`, `1.5m`, `250ms` or a bare number of seconds; finite and >= 0.
@@ -73,12 +70,16 @@ pub struct Failure {
 impl FromStr for Failure {
     type Err = SpecError;
     fn from_str(s: &str) -> Result<Self, SpecError> {
-        let bad = || SpecError::NotFailure(s.to_owned());
-        let (who, at) = s.split_once('@').ok_or_else(bad)?;
-        let (team, number) = who.split_once(':').ok_or_else(bad)?;
+        let (who, at) = s
+            .split_once('@')
+            .ok_or_else(|| SpecError::NotFailure(s.to_owned()))?;
+        let player: PlayerId = who.parse().map_err(|e| match e {
+            PlayerParseError::UnknownColour(colour) => SpecError::UnknownColour(colour),
+            PlayerParseError::NotPlayer(_) => SpecError::NotFailure(s.to_owned()),
+        })?;
         Ok(Failure {
-            team: parse_colour(team)?,
-            number: number.parse().map_err(|_| bad())?,
+            team: player.team,
+            number: player.number,
             at: parse_duration(at)?,
         })
     }

@@ -1,0 +1,16 @@
+//! Learning from experience during play (Sec. 2 (3)): each side's record of the shots its
+//! attackers commit to ([`ShotLog`], [`ShotRecord`]), how a learner explores
+//! ([`Exploration`]), and the master's [`ShotLearner`], which retrains the success model on
+//! the team's shots and shares it with every reasoning agent.
+
+mod experience;
+mod exploration;
+mod learner;
+
+pub use experience::{DecidedShot, Explore, RobotShots, ShotLog, ShotOutcome, ShotRecord};
+pub use exploration::Exploration;
+pub use learner::{
+    LearningConfig, LearningTally, ShotLearner, experience_of, shared_decision, training_samples,
+};
+
+pub(crate) use experience::ShotBook;

@@ -1,0 +1,105 @@
+//! rbf-success's inputs: what the protocol's kinematics say about each defender for a
+//! candidate shot, and the probability of scoring the networks give for them.
+
+use hymas_rbf::RbfNetwork;
+
+use crate::shooting::{ShotPhysics, ShotSituation};
+
+/// Latenesses (s) beyond these tell nothing more: covered, or far too late.
+pub(super) const LATENESS_RANGE: (f64, f64) = (-1.0, 2.0);
+
+/// The joint network's inputs: both defenders' and the post margin.
+pub(super) const JOINT_INPUTS: usize = 2 * DefenderInputs::COUNT + 1;
+
+/// What the kinematics say about one defender for a candidate shot.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct DefenderInputs {
+    /// Its lateness over the three Step 3 turns, on average: which defender is the earlier.
+    pub(super) mean_lateness: f64,
+    /// How late it is at best over the turns ([`ShotPhysics::turned_lateness`]).
+    pub(super) earliest: f64,
+    /// Its distance from the shot line (m).
+    pub(super) off_line: f64,
+}
+
+impl DefenderInputs {
+    /// A defender network's inputs.
+    pub(super) const COUNT: usize = 2;
+
+    /// The inputs from the defender's [`ShotPhysics::turned_lateness`], `lates`, and the
+    /// ball-to-defender distance `d` and angle `theta` of the features.
+    pub(super) fn of(lates: [f64; 3], d: f64, theta: f64, theta_s: f64) -> Self {
+        let lates = lates.map(|late| late.clamp(LATENESS_RANGE.0, LATENESS_RANGE.1));
+        Self {
+            mean_lateness: lates.iter().sum::<f64>() / lates.len() as f64,
+            earliest: lates.iter().copied().fold(f64::INFINITY, f64::min),
+            off_line: (d * (theta - theta_s).sin()).abs(),
+        }
+    }
+
+    pub(super) fn inputs(&self) -> [f64; Self::COUNT] {
+        [self.earliest, self.off_line]
+    }
+}
+
+/// rbf-success's view of the shot at `theta_s`: each defender as the kinematics see it, in
+/// the situation's order, and the shot's angular margin to the nearer post. The kinematics
+/// carry what the defenders' headings mean for the shot, which 1000 trials are too few to
+/// learn from positions alone.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct SuccessParts {
+    pub(super) defenders: [DefenderInputs; 2],
+    pub(super) post_margin: f64,
+}
+
+impl SuccessParts {
+    pub(super) fn of(physics: &ShotPhysics, view: &ShotSituation, theta_s: f64) -> Self {
+        let f = view.features;
+        let [first, second] = physics.turned_lateness(view.ball, theta_s, view.defenders);
+        Self {
+            defenders: [
+                DefenderInputs::of(first, f.d1, f.theta_d1, theta_s),
+                DefenderInputs::of(second, f.d2, f.theta_d2, theta_s),
+            ],
+            post_margin: (theta_s - view.mouth.0).min(view.mouth.1 - theta_s),
+        }
+    }
+
+    /// The joint network's inputs: the earlier defender's, the other's, the post margin.
+    pub(super) fn joint_inputs(&self) -> [f64; JOINT_INPUTS] {
+        let [mut first, mut second] = self.defenders;
+        if second.mean_lateness < first.mean_lateness {
+            std::mem::swap(&mut first, &mut second);
+        }
+        let ([a, b], [c, d]) = (first.inputs(), second.inputs());
+        [a, b, c, d, self.post_margin]
+    }
+}
+
+/// The first output of `network` at `inputs`, kept within [0, 1].
+pub(super) fn probability(network: &RbfNetwork, inputs: &[f64]) -> Option<f64> {
+    network
+        .predict_one(inputs)
+        .ok()
+        .map(|p| p[0].clamp(0.0, 1.0))
+}
+
+/// The factored model's probability of scoring: neither defender intercepts, and the shot
+/// does not miss.
+pub(super) fn factored_probability(
+    defender: &RbfNetwork,
+    miss: &RbfNetwork,
+    parts: &SuccessParts,
+) -> f64 {
+    let through =
+        |inputs: &DefenderInputs| probability(defender, &inputs.inputs()).map(|p| 1.0 - p);
+    let on_target = probability(miss, &[parts.post_margin]).map(|q| 1.0 - q);
+    match (
+        through(&parts.defenders[0]),
+        through(&parts.defenders[1]),
+        on_target,
+    ) {
+        (Some(a), Some(b), Some(c)) => a * b * c,
+        _ => 0.0,
+    }
+}

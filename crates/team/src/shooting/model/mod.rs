@@ -1,0 +1,208 @@
+//! The learned shooting decisions: the paper's RBF regression and a success-probability
+//! model, trained on shots ([`ShotSample`]: what the shooter saw, its angle, how it ended)
+//! and saved as JSON. The lab trains them on its experiments; a match's attacker
+//! asks them through [`ShotDecision`].
+//!
+//! Both learn from what the shooter sees when it decides (the lab's Step 1). The
+//! regression also learns from each shot mirrored in the ball-to-goal line (defenders
+//! swapped so defender 1 stays the clockwise one, every angle negated): the protocol is
+//! symmetric in that line but for the far walls, and the mirror doubles the data at no
+//! cost. The success model's inputs are the same for
+//! a trial and its mirror, so it needs no such help: they are what the protocol's
+//! kinematics ([`ShotPhysics`]) say about each defender and the candidate shot.
+//!
+//! When every shot says which defender touched the ball (the lab's trials do), the success
+//! model is factored: a shot scores when neither defender intercepts it and it does not
+//! miss, so P(goal) = (1 - p(d1)) (1 - p(d2)) (1 - q), with one network p of a defender's
+//! own two inputs, shared by both defenders, and one q of the margin to the post. Each
+//! shot then teaches p twice, on two inputs rather than five. A match's records say only
+//! that an opponent touched the ball, so a team learning during play fits the joint
+//! network of all five inputs instead.
+
+use hymas_rbf::RbfNetwork;
+use serde::{Deserialize, Serialize};
+
+use crate::shooting::{PaperVariant, ShotDecision, ShotPhysics, ShotSituation};
+
+mod file;
+mod inputs;
+mod sample;
+#[cfg(test)]
+mod tests;
+mod training;
+
+pub use file::MODEL_FORMAT_VERSION;
+pub use sample::{ShotEnd, ShotSample};
+pub use training::{SuccessSettings, Training};
+
+use inputs::{SuccessParts, factored_probability, probability};
+
+/// A model that cannot be trained, read or written, in words.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct ShotModelError(pub String);
+
+type Result<T> = std::result::Result<T, ShotModelError>;
+
+/// Which learned policy a model is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelKind {
+    /// The paper's method: theta_s regressed on <d1, theta_d1, d2, theta_d2>, trained on
+    /// the successful collection trials only.
+    RbfPaper,
+    /// P(success | state, theta_s), trained on every collection trial; the attacker shoots
+    /// at the most promising of [`ShotModel::CANDIDATES`] angles across the mouth.
+    RbfSuccess,
+}
+
+impl ModelKind {
+    /// Both kinds.
+    pub const ALL: [ModelKind; 2] = [ModelKind::RbfPaper, ModelKind::RbfSuccess];
+
+    /// The name of the policy the model drives.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::RbfPaper => "rbf-paper",
+            ModelKind::RbfSuccess => "rbf-success",
+        }
+    }
+
+    /// What the cross-validated score of the model measures.
+    pub fn objective_name(self) -> &'static str {
+        match self {
+            ModelKind::RbfPaper => "RMSE (rad)",
+            ModelKind::RbfSuccess => "log-loss",
+        }
+    }
+}
+
+/// A trained shooting model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShotModel {
+    kind: ModelKind,
+    networks: Networks,
+    /// rbf-success's inputs are computed with it; `None` for rbf-paper.
+    physics: Option<ShotPhysics>,
+    /// How rbf-paper was trained and is queried ([`PaperVariant::Paper`] for rbf-success).
+    variant: PaperVariant,
+    /// Mean cross-validated objective of the chosen settings (RMSE or log-loss).
+    cv_score: f64,
+}
+
+/// A model's networks.
+#[derive(Debug, Clone, PartialEq)]
+enum Networks {
+    /// rbf-paper's regression, or rbf-success's joint network of both defenders and the
+    /// post margin.
+    One(RbfNetwork),
+    /// rbf-success factored: the chance that a defender intercepts, from its own inputs,
+    /// and the chance that a shot the defenders let through misses, from its margin.
+    Factored {
+        defender: RbfNetwork,
+        miss: Box<RbfNetwork>,
+    },
+}
+
+impl ShotModel {
+    /// Candidate angles `rbf-success` scores across the mouth.
+    pub const CANDIDATES: usize = 41;
+
+    /// Rows each network of the factored model needs, in each fold's training shots.
+    pub const MIN_FACTOR_ROWS: usize = 20;
+
+    /// How much likelier to score (probability) another angle must be for a match's
+    /// attacker to leave the angle it is lining up.
+    pub const HOLD_MARGIN: f64 = 0.02;
+
+    /// Which policy this model drives.
+    pub fn kind(&self) -> ModelKind {
+        self.kind
+    }
+
+    /// How rbf-paper was trained and is queried.
+    pub fn variant(&self) -> PaperVariant {
+        self.variant
+    }
+
+    /// Whether rbf-success is the factored model.
+    pub fn is_factored(&self) -> bool {
+        matches!(self.networks, Networks::Factored { .. })
+    }
+
+    /// rbf-success's probability of scoring at `theta_s` in `view`; 0 for rbf-paper.
+    pub fn success_probability(&self, view: &ShotSituation, theta_s: f64) -> f64 {
+        let Some(physics) = &self.physics else {
+            return 0.0;
+        };
+        let parts = SuccessParts::of(physics, view, theta_s);
+        match &self.networks {
+            Networks::One(network) => probability(network, &parts.joint_inputs()).unwrap_or(0.0),
+            Networks::Factored { defender, miss } => factored_probability(defender, miss, &parts),
+        }
+    }
+
+    /// rbf-success's angle for `view` when the attacker is lining up `held`: the best
+    /// candidate only when its probability beats `held`'s by [`ShotModel::HOLD_MARGIN`].
+    /// rbf-paper: its angle, as it does not score angles.
+    pub fn held_angle_for(&self, view: &ShotSituation, held: f64) -> f64 {
+        if self.kind == ModelKind::RbfPaper {
+            return self.angle_for(view);
+        }
+        let (best, p_best) = self.best_candidate(view);
+        let held = held.clamp(view.mouth.0, view.mouth.1);
+        let gain = p_best - self.success_probability(view, held);
+        if gain > Self::HOLD_MARGIN { best } else { held }
+    }
+
+    /// The shot angle for `view`. rbf-paper: the network's angle, kept inside the goal
+    /// mouth (a regression can aim past a post; the attacker never shoots at the wall on
+    /// purpose) unless its variant says otherwise. rbf-success: the candidate with the
+    /// highest predicted probability.
+    pub fn angle_for(&self, view: &ShotSituation) -> f64 {
+        let (low, high) = view.mouth;
+        match self.kind {
+            ModelKind::RbfPaper => {
+                let (inputs, _) = self.variant.network_inputs(view, None, false);
+                let angle = match &self.networks {
+                    Networks::One(network) => network.predict_one(&inputs).map_or(0.0, |y| y[0]),
+                    Networks::Factored { .. } => 0.0,
+                };
+                if self.variant.clamps() {
+                    angle.clamp(low, high)
+                } else {
+                    angle
+                }
+            }
+            ModelKind::RbfSuccess => self.best_candidate(view).0,
+        }
+    }
+
+    /// rbf-success's most promising candidate angle across `view`'s mouth, and its
+    /// probability of scoring.
+    fn best_candidate(&self, view: &ShotSituation) -> (f64, f64) {
+        let (low, high) = view.mouth;
+        let n = Self::CANDIDATES;
+        (0..n)
+            .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
+            .map(|angle| (angle, self.success_probability(view, angle)))
+            .fold((0.0, f64::NEG_INFINITY), |best, c| {
+                if c.1 > best.1 { c } else { best }
+            })
+    }
+}
+
+/// The match attacker asks the model (`hymas match --shot-model`).
+impl ShotDecision for ShotModel {
+    fn name(&self) -> &str {
+        self.kind.name()
+    }
+
+    fn shot_angle(&self, situation: &ShotSituation) -> f64 {
+        self.angle_for(situation)
+    }
+
+    fn held_shot_angle(&self, situation: &ShotSituation, held: f64) -> f64 {
+        self.held_angle_for(situation, held)
+    }
+}

@@ -1,0 +1,229 @@
+//! What the shooting protocol's physics says about a shot before it is taken: how late
+//! each defender would be to the ball's path. The lab's gap rule decides on it, and
+//! rbf-success reads it as inputs. It is kinematics from what the shooter sees, not a
+//! simulation.
+
+use hymas_geom::{distance, heading_to};
+use hymas_sim::{FieldGeometry, Pose, Side};
+use serde::{Deserialize, Serialize};
+
+use crate::action::DriveLimits;
+use crate::perception::{BallPath, time_to_reach};
+use crate::shooting::shot_heading;
+
+/// The shot and the defenders as the protocol makes them, stored with a model that reads
+/// them so that the model decides the same way wherever it is loaded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShotPhysics {
+    /// The ball's speed just after the shot (m/s), as the arena measured it.
+    pub shot_speed: f64,
+    /// The ball's rolling deceleration (m/s^2).
+    pub deceleration: f64,
+    /// Centre-to-centre distance (m) at which a defender touches the ball.
+    pub reach: f64,
+    /// Distance from the goal centre (m) at which the defenders leave (Step 3).
+    pub trigger: f64,
+    /// The largest Step 3 turn A (rad).
+    pub max_turn: f64,
+    /// The defenders' wheels.
+    pub defender: DriveLimits,
+    /// The field.
+    pub field: FieldGeometry,
+    /// Whether the defenders turn to face the ball while it rolls toward them (the
+    /// protocol's Step 2), so that they leave facing the ball turned by their A, whatever
+    /// heading the shooter saw, and each turn takes its own time. False (a match's
+    /// opponents; models of format 2): they leave from the heading seen, every turn taking
+    /// the mean turn's time.
+    #[serde(default)]
+    pub faces_ball: bool,
+}
+
+impl ShotPhysics {
+    /// The ball's path for the shot at `theta_s` from `ball`; `None` when it never reaches
+    /// the goal line.
+    fn shot(&self, ball: [f64; 2], theta_s: f64) -> Option<Shot> {
+        let heading = shot_heading(&self.field, ball, theta_s);
+        let path = BallPath::new(
+            ball,
+            [
+                self.shot_speed * heading.cos(),
+                self.shot_speed * heading.sin(),
+            ],
+            self.deceleration,
+        );
+        let goal = self.field.goal_center(Side::Right);
+        let arrival = path.time_to_x(self.field.length / 2.0)?;
+        let mut trigger_time = 0.0;
+        while trigger_time < arrival
+            && distance(path.position_at(trigger_time), goal) > self.trigger
+        {
+            trigger_time += STEP;
+        }
+        Some(Shot {
+            path,
+            arrival,
+            trigger_time,
+        })
+    }
+
+    /// The heading the defender at `pose` leaves from, before its turn, for `shot`.
+    fn leaving_heading(&self, shot: &Shot, pose: Pose) -> f64 {
+        if self.faces_ball {
+            heading_to(pose.position(), shot.path.position_at(shot.trigger_time))
+        } else {
+            pose.theta
+        }
+    }
+
+    /// A match's shots against opponents of `opponent` on `field` with `ball`, struck at
+    /// `shot_speed` (m/s): the opponents react at once and do not turn first, as nothing
+    /// in a match triggers them.
+    pub fn for_match(
+        field: &FieldGeometry,
+        ball: &hymas_sim::BallConfig,
+        opponent: &hymas_sim::RobotType,
+        shot_speed: f64,
+    ) -> Self {
+        Self {
+            shot_speed,
+            deceleration: ball.rolling_deceleration,
+            reach: opponent.size / 2.0 + ball.radius,
+            // Farther than any point of the field from the goal: they leave at the shot.
+            trigger: 2.0 * (field.length + field.width),
+            max_turn: 0.0,
+            defender: DriveLimits::of(opponent),
+            field: field.clone(),
+            faces_ball: false,
+        }
+    }
+
+    /// How late (s) the defender at `pose` is for the shot at `theta_s` from `ball`, by the
+    /// gap rule's estimate: it turns by the mean |A| before it leaves. Negative when it
+    /// covers the shot; minus infinity when the ball never reaches the goal line.
+    pub fn mean_turn_lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> f64 {
+        let Some(shot) = self.shot(ball, theta_s) else {
+            return f64::NEG_INFINITY;
+        };
+        let heading = self.leaving_heading(&shot, pose);
+        let leaving = Pose::new(pose.x, pose.y, heading);
+        shot.lateness(self, leaving, self.mean_turn_delay())
+    }
+
+    /// The lateness of each of `defenders` turned by -A_max, 0 and +A_max at Step 3: the
+    /// turn changes which way the robot faces, and a differential-drive robot is much
+    /// slower sideways. The ball's path is worked out once for both.
+    pub fn turned_lateness(
+        &self,
+        ball: [f64; 2],
+        theta_s: f64,
+        defenders: [Pose; 2],
+    ) -> [[f64; 3]; 2] {
+        let Some(shot) = self.shot(ball, theta_s) else {
+            return [[f64::NEG_INFINITY; 3]; 2];
+        };
+        defenders.map(|pose| self.turned(&shot, pose))
+    }
+
+    /// [`ShotPhysics::turned_lateness`] of the defender at `pose` for `shot`.
+    fn turned(&self, shot: &Shot, pose: Pose) -> [f64; 3] {
+        let heading = self.leaving_heading(shot, pose);
+        if self.max_turn == 0.0 {
+            // No turn (a match's opponents): the three are one.
+            let late = shot.lateness(self, Pose::new(pose.x, pose.y, heading), 0.0);
+            return [late; 3];
+        }
+        [-1.0, 0.0, 1.0].map(|k: f64| {
+            let turn = k * self.max_turn;
+            let delay = if self.faces_ball {
+                turn.abs() / self.defender.max_turn_rate()
+            } else {
+                self.mean_turn_delay()
+            };
+            shot.lateness(self, Pose::new(pose.x, pose.y, heading + turn), delay)
+        })
+    }
+
+    /// How long the mean Step 3 turn, by half the largest, takes (s).
+    fn mean_turn_delay(&self) -> f64 {
+        self.max_turn / 2.0 / self.defender.max_turn_rate()
+    }
+}
+
+/// The time step (s) paths are sampled at: the camera's rate.
+const STEP: f64 = 1.0 / 120.0;
+
+/// A shot's ball path up to the goal line, and when the ball comes within the trigger
+/// distance.
+struct Shot {
+    path: BallPath,
+    arrival: f64,
+    trigger_time: f64,
+}
+
+impl Shot {
+    /// How late (s) the defender at `pose` is for the shot, leaving when the ball crosses the
+    /// trigger distance after a turn taking `turn_delay` (s): negative when it covers the
+    /// shot, -1 when the ball passes within its reach where it stands. A shot that never
+    /// reaches the goal line has no `Shot`, and its lateness is minus infinity.
+    fn lateness(&self, physics: &ShotPhysics, pose: Pose, turn_delay: f64) -> f64 {
+        let start = self.trigger_time + turn_delay;
+        let mut lateness = f64::INFINITY;
+        let mut t = 0.0;
+        while t <= self.arrival {
+            let point = self.path.position_at(t);
+            if distance(point, pose.position()) <= physics.reach {
+                return -1.0;
+            }
+            if t >= start {
+                let reach = time_to_reach(pose, point, physics.reach, &physics.defender);
+                lateness = lateness.min(start + reach - t);
+            }
+            t += STEP;
+        }
+        lateness
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use hymas_sim::{FieldGeometry, RobotType, SimConfig};
+
+    use super::*;
+
+    /// The middle league's kinematics with a protocol's trigger (1 m) and turns (0.6 rad).
+    pub(crate) fn physics(faces_ball: bool) -> ShotPhysics {
+        let sim = SimConfig::default();
+        let mut physics = ShotPhysics::for_match(
+            &FieldGeometry::middle_league(),
+            &sim.ball,
+            &RobotType::default(),
+            1.2,
+        );
+        (physics.trigger, physics.max_turn, physics.faces_ball) = (1.0, 0.6, faces_ball);
+        physics
+    }
+
+    #[test]
+    fn a_defender_that_faces_the_ball_leaves_the_same_whatever_heading_was_seen() {
+        let ball = [0.1, 0.05];
+        let facing = physics(true);
+        let seen = physics(false);
+        let at = |theta| Pose::new(0.6, 0.2, theta);
+        for theta_s in [-0.1, 0.0, 0.12] {
+            let [a, b] = facing.turned_lateness(ball, theta_s, [at(0.0), at(2.5)]);
+            assert_eq!(a, b, "theta_s {theta_s}");
+            assert_eq!(
+                facing.mean_turn_lateness(ball, theta_s, at(0.0)),
+                facing.mean_turn_lateness(ball, theta_s, at(2.5))
+            );
+        }
+        // As seen, the heading matters.
+        let theta_s = 0.12;
+        let [a, b] = seen.turned_lateness(ball, theta_s, [at(0.0), at(2.5)]);
+        assert_ne!(a, b);
+        // Without a turn to make, the defender facing the ball leaves at once: no later
+        // than after the mean turn.
+        let [[_, straight, _], _] = facing.turned_lateness(ball, theta_s, [at(0.0), at(2.5)]);
+        assert!(straight <= facing.mean_turn_lateness(ball, theta_s, at(0.0)));
+    }
+}
