@@ -5,7 +5,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Args, Subcommand};
-use hymas_lab::{median, time_collection, time_reproduction};
+use hymas_lab::experiments::{time_collection, time_reproduction};
+use hymas_lab::report::median;
 use hymas_sim::League;
 use hymas_sim::bench::{bare_rapier_realtime_factor, chase_realtime_factor};
 use serde::Serialize;

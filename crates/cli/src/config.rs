@@ -14,7 +14,7 @@ pub struct Config {
     /// The simulated world.
     pub sim: hymas_sim::SimConfig,
     /// The shooting experiment's protocol.
-    pub shoot: hymas_lab::ShootConfig,
+    pub shoot: hymas_lab::protocol::ShootConfig,
     /// The soccer team and its matches.
     pub team: hymas_team::r#match::TeamConfig,
 }
@@ -52,8 +52,8 @@ impl Config {
     }
 
     /// The settings of a shooting experiment.
-    pub fn experiment(&self) -> hymas_lab::ExperimentConfig {
-        hymas_lab::ExperimentConfig {
+    pub fn experiment(&self) -> hymas_lab::experiments::ExperimentConfig {
+        hymas_lab::experiments::ExperimentConfig {
             sim: self.sim.clone(),
             shoot: self.shoot.clone(),
         }

@@ -159,7 +159,7 @@ pub(crate) fn shot_decision(
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("--shot-model: cannot read {}", path.display()))?;
             Arc::new(
-                hymas_lab::ShotModel::from_json(&text)
+                hymas_team::shooting::ShotModel::from_json(&text)
                     .map_err(|e| anyhow::anyhow!("--shot-model {}: {e}", path.display()))?,
             )
         }

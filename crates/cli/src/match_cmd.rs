@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use anyhow::Context;
-use hymas_lab::Store;
+use hymas_lab::store::Store;
 use hymas_sim::Team;
 use hymas_team::r#match::{
     Match, MatchReport, MatchSetup, SeriesReport, SeriesWatch, play_series_watched,
@@ -157,7 +157,7 @@ fn series(
     );
     if let Some(path) = &args.figure {
         let gd = series.goal_difference;
-        hymas_lab::goal_difference_figure(
+        hymas_lab::report::goal_difference_figure(
             path,
             &format!(
                 "{} (blue) vs {} (yellow), {} matches, {seeds}",

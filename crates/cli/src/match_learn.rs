@@ -7,7 +7,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use hymas_lab::Store;
+use hymas_lab::store::Store;
 use hymas_team::r#match::{
     LearningSummary, LearningWatch, MatchReport, MatchSetup, MeanInterval, SeriesReport, ShotTally,
     play_learning_series, play_series,
@@ -297,7 +297,7 @@ fn frozen_arms(
             .into_iter()
             .map(|(name, t)| (name, t.iter().map(|t| t.conversion).collect()))
             .collect();
-        hymas_lab::conversion_figure(path, &title, &conversions, window(n).min(20))?;
+        hymas_lab::report::conversion_figure(path, &title, &conversions, window(n).min(20))?;
     }
     Ok(comparison)
 }

@@ -5,13 +5,18 @@ use std::process::ExitCode;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Subcommand};
-use hymas_lab::{
-    CalibrationTarget, EvalRequest, ExperimentConfig, Exploration, FIGURE_FILES, LabError,
-    LearnOptions, ModelKind, Outcome, PaperVariant, PolicyKind, Progress, ReproduceOptions,
-    ReproduceReport, ShotModel, Split, Store, TrainRequest, Trained, TrialRecord, VariantsOptions,
-    Watch, calibrate, check_replay, collect, evaluate, learn, learning_figure, paper_variants,
-    replay_trial, reproduce, train, write_figures,
+use hymas_lab::experiments::{
+    CalibrationTarget, EvalRequest, ExperimentConfig, LearnOptions, Outcome, Progress,
+    ReproduceOptions, ReproduceReport, TrainRequest, Trained, VariantsOptions, calibrate,
+    check_replay, collect, evaluate, learn, paper_variants, replay_trial, reproduce, train,
 };
+use hymas_lab::policies::PolicyKind;
+use hymas_lab::protocol::{Split, TrialRecord};
+use hymas_lab::report::{FIGURE_FILES, learning_figure, write_figures};
+use hymas_lab::store::Store;
+use hymas_lab::{LabError, Watch};
+use hymas_team::learning::Exploration;
+use hymas_team::shooting::{ModelKind, PaperVariant, ShotModel};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::config::Config;

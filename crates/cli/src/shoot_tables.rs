@@ -2,7 +2,8 @@
 //! random angles, with its paired differences to hymas's choices and to random) and of
 //! `hymas shoot learn` (the learning curve, then the learner against offline rbf-success).
 
-use hymas_lab::{LearnReport, PairedDifference, PolicyReport, Rate, VariantsReport};
+use hymas_lab::experiments::{LearnReport, PolicyReport, VariantsReport};
+use hymas_lab::report::{PairedDifference, Rate};
 
 use crate::say::say;
 
@@ -21,7 +22,7 @@ pub fn print_variants(report: &VariantsReport, first: u64) {
     say!(
         "scored on {evaluated} {} scenarios{}",
         report.scenarios.name(),
-        if report.scenarios == hymas_lab::Split::Collection {
+        if report.scenarios == hymas_lab::protocol::Split::Collection {
             format!(
                 " (the first {} are those the networks learned from)",
                 c.trials.min(evaluated)

@@ -185,7 +185,7 @@ fn a_series_stores_every_committed_shot_and_tallies_blue_s_by_match() {
     let report = small_series("0.5", "2", &["--db", db.to_str().unwrap()]);
     let tallies = report["blue_shots_by_match"].as_array().unwrap();
     assert_eq!(tallies.len(), 2, "{report}");
-    let store = hymas_lab::Store::open(&db).unwrap();
+    let store = hymas_lab::store::Store::open(&db).unwrap();
     let shots = store.shots().unwrap();
     for (k, tally) in tallies.iter().enumerate() {
         let seed = 1 + k as u64;
@@ -240,7 +240,7 @@ fn run_owned(args: &[String]) -> std::process::Output {
 
 /// Learning-series matches in `db`.
 fn stored_matches(db: &std::path::Path) -> usize {
-    hymas_lab::Store::open_existing(db)
+    hymas_lab::store::Store::open_existing(db)
         .ok()
         .map_or(0, |store| store.series_match_count().unwrap_or(0))
 }
@@ -288,7 +288,7 @@ fn a_learning_series_killed_and_resumed_ends_as_one_played_straight_through() {
         "{stored} matches stored before the kill"
     );
     let shots = |db| {
-        hymas_lab::Store::open_existing(db)
+        hymas_lab::store::Store::open_existing(db)
             .unwrap()
             .shots()
             .unwrap()

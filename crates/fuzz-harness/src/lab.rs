@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
-use hymas_lab::{ExperimentConfig, ShotModel, Store};
+use hymas_lab::experiments::ExperimentConfig;
+use hymas_lab::store::Store;
+use hymas_team::shooting::ShotModel;
 
 /// The database file a fuzzed store is written to: one per process, rewritten each run.
 fn scratch() -> PathBuf {

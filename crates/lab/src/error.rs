@@ -1,6 +1,6 @@
 //! Errors of the experiments and their store.
 
-use crate::policy_kind::PolicyKind;
+use crate::policies::PolicyKind;
 
 /// Everything that can go wrong running or storing an experiment.
 #[derive(Debug, thiserror::Error)]

@@ -1,16 +1,16 @@
 //! Experiments on the hymas team: the shooting experiment of Section 4.3 of the paper, its
 //! policies, calibration and statistics, and the SQLite store that keeps every trial.
 //!
-//! [`ShootArena`] plays one trial (Steps 1 to 5) on the simulator; [`Scenario`] draws a
-//! trial's placements from seeded streams ([`stream`]) so splits never share a scenario and
-//! policies are compared on identical ones. Every policy has a [`PolicyKind`], the one name
-//! the store, the reports and the command line share. What `hymas shoot` runs is here, one
-//! function a mode: [`collect`], [`train`], [`evaluate`], [`reproduce`], [`paper_variants`],
-//! [`learn`], [`calibrate`] and [`replay_trial`]; each plays its trials through an [`ExperimentPlan`]
-//! and stores them.
+//! | module | what it holds |
+//! |---|---|
+//! | [`protocol`] | Steps 1 to 5 on the simulator: [`ShootArena`](protocol::ShootArena) plays one trial, [`Scenario`](protocol::Scenario) draws its placements from seeded streams so splits never share a scenario and policies meet identical ones |
+//! | [`policies`] | how the attacker picks the shot angle: the rules, the learned models, and the one name each has ([`PolicyKind`](policies::PolicyKind)) |
+//! | [`experiments`] | what `hymas shoot` runs, one function a mode: collect, train, evaluate, reproduce, the paper's variants, learn, calibrate, replay |
+//! | [`store`] | the SQLite database: experiments and their trials, the team's shots in matches, learning series |
+//! | [`report`] | statistics (Wilson intervals, McNemar) and the figures |
 //!
 //! ```
-//! use hymas_lab::{ShootArena, ShootConfig, Split};
+//! use hymas_lab::protocol::{ShootArena, ShootConfig, Split};
 //! use hymas_sim::SimConfig;
 //!
 //! let arena = ShootArena::new(&SimConfig::default(), &ShootConfig::default())?;
@@ -20,58 +20,15 @@
 //! ```
 #![deny(missing_docs)]
 
-mod bench;
-mod calibrate;
 mod error;
-mod eval;
-mod experiment;
-mod figures;
+pub mod experiments;
 mod files;
-mod learn;
-mod models;
-mod policy;
-mod policy_kind;
-mod reproduce;
-mod run;
-mod scenario;
-mod stats;
-mod store;
-mod streams;
-mod train;
-mod trial;
-mod variants;
+pub mod policies;
+pub mod protocol;
+pub mod report;
+pub mod store;
 mod watch;
 
-pub use bench::{time_collection, time_reproduction};
-pub use calibrate::{Calibration, CalibrationStep, CalibrationTarget, calibrate};
 pub use error::{LabError, Result};
-pub use eval::{EvalRequest, evaluate, policy_for};
-pub use experiment::{
-    ExperimentConfig, ExperimentPlan, Outcome, PROGRAM_VERSION, check_replay, collect,
-    replay_trial, run_experiment,
-};
-pub use figures::{
-    FIGURE_FILES, conversion_figure, goal_difference_figure, learning_figure, write_figures,
-};
 pub use files::write_whole;
-pub use hymas_team::shooting::{
-    MODEL_FORMAT_VERSION, ModelKind, PaperVariant, ShotModel, ShotPhysics, Training, UnknownVariant,
-};
-pub use learn::{CurvePoint, Exploration, LearnOptions, LearnReport, learn};
-pub use models::{fit_paper, fit_success};
-pub use policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
-pub use policy_kind::{PolicyKind, UnknownPolicy};
-pub use reproduce::{
-    PolicyReport, Progress, ReproduceOptions, ReproduceReport, Reproduction, oracle, reproduce,
-};
-pub use run::{run_trials, success_count};
-pub use scenario::{Scenario, ShootConfig, ShotFeatures, goal_mouth, shot_heading};
-pub use stats::{PairedDifference, Rate, mcnemar_exact, mcnemar_paired, median, paired_difference};
-pub use store::{Experiment, ExperimentMeta, Store, StoredShot};
-pub use streams::{Purpose, Split, stream};
-pub use train::{TrainRequest, Trained, train};
-pub use trial::{
-    DefenderPhase, Reason, SeenAtStep1, ShootArena, ShotView, TraceFrame, TrialRecord,
-};
-pub use variants::{VariantReport, VariantsOptions, VariantsReport, paper_variants};
 pub use watch::Watch;

@@ -4,7 +4,9 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use hymas_lab::{CalibrationTarget, LabError, ShootConfig, Watch, calibrate};
+use hymas_lab::experiments::{CalibrationTarget, calibrate};
+use hymas_lab::protocol::ShootConfig;
+use hymas_lab::{LabError, Watch};
 use hymas_sim::SimConfig;
 
 /// Stops the work once `limit` trials are done.

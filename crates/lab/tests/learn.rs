@@ -2,8 +2,11 @@
 //! the curve has a window per retraining, exploration follows its schedule, and bad
 //! settings are one clear error.
 
-use hymas_lab::{ExperimentConfig, Exploration, LearnOptions, ShootConfig, Store, learn};
+use hymas_lab::experiments::{ExperimentConfig, LearnOptions, learn};
+use hymas_lab::protocol::ShootConfig;
+use hymas_lab::store::Store;
 use hymas_sim::SimConfig;
+use hymas_team::learning::Exploration;
 
 fn config() -> ExperimentConfig {
     ExperimentConfig {

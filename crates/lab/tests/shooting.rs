@@ -1,10 +1,10 @@
 //! The shooting protocol end to end: determinism across thread counts, each step visible in
 //! a trace, misses never scored, and paired scenarios across policies.
 
-use hymas_lab::{
-    CenterPolicy, DefenderPhase, ExperimentConfig, RandomPolicy, Reason, ShootArena, ShootConfig,
-    Split, Store, collect, run_trials,
-};
+use hymas_lab::experiments::{ExperimentConfig, collect};
+use hymas_lab::policies::{CenterPolicy, RandomPolicy};
+use hymas_lab::protocol::{DefenderPhase, Reason, ShootArena, ShootConfig, Split, run_trials};
+use hymas_lab::store::Store;
 use hymas_sim::{Side, SimConfig};
 
 fn arena() -> ShootArena {
@@ -193,7 +193,7 @@ fn reproduce_gives_the_same_table_with_one_and_two_threads() {
         sim: SimConfig::default(),
         shoot: ShootConfig::default(),
     };
-    let options = hymas_lab::ReproduceOptions {
+    let options = hymas_lab::experiments::ReproduceOptions {
         seed: 5,
         collect_trials: 150,
         eval_trials: 60,
@@ -206,7 +206,7 @@ fn reproduce_gives_the_same_table_with_one_and_two_threads() {
         let path = temp_db(&format!("reproduce-{threads}.db"));
         let mut store = Store::open(&path).unwrap();
         let reproduction = pool(threads)
-            .install(|| hymas_lab::reproduce(&mut store, &config, &options, &()))
+            .install(|| hymas_lab::experiments::reproduce(&mut store, &config, &options, &()))
             .unwrap();
         let rows: Vec<_> = store
             .experiments()
@@ -246,14 +246,14 @@ fn an_rbf_success_model_keeps_its_physics_and_an_older_file_is_refused() {
     let arena = arena();
     let trials = run_trials(&arena, 1, Split::Collection, 60, &RandomPolicy, &|| {}).unwrap();
     let physics = arena.physics();
-    let (model, _) = hymas_lab::fit_success(&trials, &physics, 1).unwrap();
+    let (model, _) = hymas_lab::policies::fit_success(&trials, &physics, 1).unwrap();
     assert!(physics.faces_ball);
     assert!(
         model.is_factored(),
         "a trial says which defender touched the ball"
     );
     let json = model.to_json().unwrap();
-    let again = hymas_lab::ShotModel::from_json(&json).unwrap();
+    let again = hymas_team::shooting::ShotModel::from_json(&json).unwrap();
     assert_eq!(again, model);
     let view = trials[0].view().unwrap();
     let angle = again.angle_for(&view);
@@ -261,10 +261,10 @@ fn an_rbf_success_model_keeps_its_physics_and_an_older_file_is_refused() {
 
     let mut file: serde_json::Value = serde_json::from_str(&json).unwrap();
     file["format_version"] = 1.into();
-    let old = hymas_lab::ShotModel::from_json(&file.to_string()).unwrap_err();
+    let old = hymas_team::shooting::ShotModel::from_json(&file.to_string()).unwrap_err();
     assert!(old.to_string().contains("train it again"), "{old}");
-    file["format_version"] = hymas_lab::MODEL_FORMAT_VERSION.into();
+    file["format_version"] = hymas_team::shooting::MODEL_FORMAT_VERSION.into();
     file.as_object_mut().unwrap().remove("physics");
-    let bare = hymas_lab::ShotModel::from_json(&file.to_string()).unwrap_err();
+    let bare = hymas_team::shooting::ShotModel::from_json(&file.to_string()).unwrap_err();
     assert!(bare.to_string().contains("physics"), "{bare}");
 }

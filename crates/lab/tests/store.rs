@@ -1,7 +1,10 @@
 //! The experiment database under bad conditions: corrupt, locked and read-only files each
 //! give one clear error, and the experiments stored before survive.
 
-use hymas_lab::{ExperimentConfig, LabError, ShootConfig, Store, collect};
+use hymas_lab::LabError;
+use hymas_lab::experiments::{ExperimentConfig, collect};
+use hymas_lab::protocol::ShootConfig;
+use hymas_lab::store::Store;
 use hymas_sim::SimConfig;
 
 fn temp_db(name: &str) -> std::path::PathBuf {
@@ -81,18 +84,18 @@ fn an_unknown_experiment_or_trial_is_a_clear_error() {
     let mut store = Store::open(&path).unwrap();
     let outcome = collect(&mut store, &config(), 1, 5, &|| {}).unwrap();
     let text = message(
-        hymas_lab::replay_trial(&store, outcome.id + 7, 0)
+        hymas_lab::experiments::replay_trial(&store, outcome.id + 7, 0)
             .err()
             .unwrap(),
     );
     assert!(text.contains("no experiment"), "{text}");
     let text = message(
-        hymas_lab::replay_trial(&store, outcome.id, 99)
+        hymas_lab::experiments::replay_trial(&store, outcome.id, 99)
             .err()
             .unwrap(),
     );
     assert!(text.contains("has no trial 99"), "{text}");
-    let (stored, rerun) = hymas_lab::replay_trial(&store, outcome.id, 3).unwrap();
+    let (stored, rerun) = hymas_lab::experiments::replay_trial(&store, outcome.id, 3).unwrap();
     assert_eq!(
         (stored.success, stored.reason, stored.theta_s),
         (rerun.success, rerun.reason, rerun.theta_s)
@@ -154,7 +157,7 @@ fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
     let without_view: Vec<_> = old
         .trials
         .iter()
-        .map(|t| hymas_lab::TrialRecord {
+        .map(|t| hymas_lab::protocol::TrialRecord {
             seen: None,
             ..t.clone()
         })
@@ -180,13 +183,13 @@ fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
     assert!(new.trials.iter().all(|t| t.seen.is_some()));
 
     // rbf-success cannot learn from trials without the view, and says what to do.
-    let request = hymas_lab::TrainRequest {
-        model: hymas_lab::ModelKind::RbfSuccess,
+    let request = hymas_lab::experiments::TrainRequest {
+        model: hymas_team::shooting::ModelKind::RbfSuccess,
         experiment: Some(old.id),
         seed: 1,
-        paper_variant: hymas_lab::PaperVariant::Paper,
+        paper_variant: hymas_team::shooting::PaperVariant::Paper,
     };
-    let Err(error) = hymas_lab::train(&store, &request) else {
+    let Err(error) = hymas_lab::experiments::train(&store, &request) else {
         panic!("trials without a view trained a success model");
     };
     let text = message(error);
@@ -195,12 +198,12 @@ fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
         "{text}"
     );
     // Nor can the rbf-paper variant that reads the seen headings.
-    let headings = hymas_lab::TrainRequest {
-        model: hymas_lab::ModelKind::RbfPaper,
-        paper_variant: hymas_lab::PaperVariant::Headings,
+    let headings = hymas_lab::experiments::TrainRequest {
+        model: hymas_team::shooting::ModelKind::RbfPaper,
+        paper_variant: hymas_team::shooting::PaperVariant::Headings,
         ..request
     };
-    let Err(error) = hymas_lab::train(&store, &headings) else {
+    let Err(error) = hymas_lab::experiments::train(&store, &headings) else {
         panic!("trials without a view trained the headings variant");
     };
     assert!(message(error).contains("no Step 1 positions"));

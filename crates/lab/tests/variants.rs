@@ -1,22 +1,27 @@
 //! The variants of the paper's regression: each trains, keeps its variant in its file, is
 //! scored on the same scenarios as hymas's choices, and the report pairs them.
 
-use hymas_lab::{
-    ExperimentConfig, PaperVariant, RandomPolicy, ShootArena, ShotModel, Split, Store,
-    VariantsOptions, fit_paper, paper_variants, run_trials,
-};
+use hymas_lab::experiments::{ExperimentConfig, VariantsOptions, paper_variants};
+use hymas_lab::policies::{RandomPolicy, fit_paper};
+use hymas_lab::protocol::{ShootArena, Split, run_trials};
+use hymas_lab::store::Store;
 use hymas_sim::SimConfig;
+use hymas_team::shooting::{PaperVariant, ShotModel};
 
 fn config() -> ExperimentConfig {
     ExperimentConfig {
         sim: SimConfig::default(),
-        shoot: hymas_lab::ShootConfig::default(),
+        shoot: hymas_lab::protocol::ShootConfig::default(),
     }
 }
 
 #[test]
 fn every_variant_keeps_its_variant_in_its_file() {
-    let arena = ShootArena::new(&SimConfig::default(), &hymas_lab::ShootConfig::default()).unwrap();
+    let arena = ShootArena::new(
+        &SimConfig::default(),
+        &hymas_lab::protocol::ShootConfig::default(),
+    )
+    .unwrap();
     let trials = run_trials(&arena, 3, Split::Collection, 120, &RandomPolicy, &|| {}).unwrap();
     let view = trials[0].view().unwrap();
     let mut angles = Vec::new();

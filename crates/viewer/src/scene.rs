@@ -1,7 +1,8 @@
 //! What the page draws: a header with the field's walls, and frames. Replays and shooting
 //! trials become a [`Scene`]; live matches send the same header and one frame at a time.
 
-use hymas_lab::{DefenderPhase, Reason, Store, TraceFrame, TrialRecord};
+use hymas_lab::protocol::{DefenderPhase, Reason, TraceFrame, TrialRecord};
+use hymas_lab::store::Store;
 use hymas_sim::{
     Annotations, FieldGeometry, League, Lineup, PlayerId, REPLAY_FORMAT_VERSION, RefereeEvent,
     Replay, ReplayFrame, ReplayHeader, RobotState, RoleLabel, Side, Team, WallShape, WorldState,
@@ -78,15 +79,15 @@ pub struct TrialSummary {
 
 /// Re-simulates trial `index` of `experiment` from `store` and builds its scene.
 pub fn trial_scene(store: &Store, experiment: i64, index: u64) -> Result<Scene> {
-    let (stored, rerun) = hymas_lab::replay_trial(store, experiment, index)?;
+    let (stored, rerun) = hymas_lab::experiments::replay_trial(store, experiment, index)?;
     let meta = store.experiment(experiment)?.meta;
-    let config = hymas_lab::ExperimentConfig::from_json(&meta.config)?;
+    let config = hymas_lab::experiments::ExperimentConfig::from_json(&meta.config)?;
     let arena = config.arena()?;
     let field = arena.field().clone();
     let trace = rerun.trace.clone().unwrap_or_default();
     let events = rerun.events.clone().unwrap_or_default();
     let start = trace.first().map_or([0.0, 0.0], |f| f.ball);
-    let heading = hymas_lab::shot_heading(&field, start, rerun.theta_s);
+    let heading = hymas_team::shooting::shot_heading(&field, start, rerun.theta_s);
     let lineup = Lineup {
         blue: vec!["attacker".to_owned()],
         yellow: vec!["defender".to_owned(); 2],

@@ -13,7 +13,8 @@ use axum::extract::{Path, Query, State};
 use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::{Html, IntoResponse, Response};
 use axum::routing::get;
-use hymas_lab::{Rate, Store};
+use hymas_lab::report::Rate;
+use hymas_lab::store::Store;
 use hymas_sim::{IndexError, SimConfig};
 use serde::{Deserialize, Serialize};
 use tokio::net::TcpListener;
@@ -233,7 +234,7 @@ struct ExperimentRow {
     kind: String,
     policy: String,
     seed: u64,
-    split: hymas_lab::Split,
+    split: hymas_lab::protocol::Split,
     program_version: String,
     model: Option<String>,
     rate: Rate,
@@ -265,7 +266,7 @@ struct TrialRow {
     index: u64,
     theta_s: f64,
     success: bool,
-    reason: hymas_lab::Reason,
+    reason: hymas_lab::protocol::Reason,
     duration: f64,
 }
 

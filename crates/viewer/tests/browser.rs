@@ -4,7 +4,9 @@
 
 mod support;
 
-use hymas_lab::{ExperimentConfig, ShootConfig, Store};
+use hymas_lab::experiments::ExperimentConfig;
+use hymas_lab::protocol::ShootConfig;
+use hymas_lab::store::Store;
 use hymas_sim::{League, ReplayWriter, SimConfig};
 use hymas_viewer::{ChaseMatch, LiveMatch, MatchSettings, ReplayLimits, Viewer};
 use serde_json::Value;
@@ -333,7 +335,7 @@ async fn stored_trials_re_run_on_the_page_and_experiments_list_their_rates() {
     };
     let outcome = {
         let mut store = Store::open(&db).unwrap();
-        hymas_lab::collect(&mut store, &config, 1, 4, &|| {}).unwrap()
+        hymas_lab::experiments::collect(&mut store, &config, 1, 4, &|| {}).unwrap()
     };
     let successes = outcome.trials.iter().filter(|t| t.success).count();
 

@@ -455,7 +455,7 @@ async fn fifty_slow_requests_leave_the_api_answering_within_a_second() {
     let fifo = root.join("pipe.jsonl");
     mkfifo(&fifo);
     let db = folders.scratch.0.join("hymas.db");
-    hymas_lab::Store::open(&db).unwrap();
+    hymas_lab::store::Store::open(&db).unwrap();
     let viewer = Viewer::new(SimConfig::default(), Some(db))
         .unwrap()
         .with_replays(ReplayLimits {

@@ -7,20 +7,10 @@ use hymas_sim::Team;
 use hymas_team::r#match::MatchReport;
 use rusqlite::params;
 
+use super::database::{Store, store_error};
+use super::schema::PROGRAM_VERSION;
 use super::shots::{insert_shot_rows, seed_column};
-use super::{Store, store_error};
 use crate::error::{LabError, Result};
-use crate::experiment::PROGRAM_VERSION;
-
-/// The table, as schema 4 made it.
-pub(super) const CREATE_SERIES_MATCHES: &str = "CREATE TABLE IF NOT EXISTS series_matches (
-    series TEXT NOT NULL,
-    match_index INTEGER NOT NULL,
-    match_seed INTEGER NOT NULL,
-    report TEXT NOT NULL,
-    program_version TEXT NOT NULL,
-    PRIMARY KEY (series, match_index)
-);";
 
 impl Store {
     /// Stores match `index` (from 0) of the series `series` (its settings, as text) with

@@ -7,31 +7,9 @@ use hymas_team::shooting::ShotFeatures;
 use rusqlite::{Row, params};
 use serde::{Deserialize, Serialize};
 
-use super::{Store, store_error};
+use super::database::{Store, store_error};
+use super::schema::PROGRAM_VERSION;
 use crate::error::{LabError, Result};
-use crate::experiment::PROGRAM_VERSION;
-
-/// The table, as schema 4 makes it (schema 3 had no `explored`).
-pub(super) const CREATE_SHOTS: &str = "CREATE TABLE IF NOT EXISTS shots (
-    id INTEGER PRIMARY KEY,
-    match_seed INTEGER NOT NULL,
-    side TEXT NOT NULL,
-    team TEXT NOT NULL,
-    shooter INTEGER NOT NULL,
-    time REAL NOT NULL,
-    ball_x REAL NOT NULL, ball_y REAL NOT NULL,
-    d1_x REAL NOT NULL, d1_y REAL NOT NULL, d1_theta REAL NOT NULL,
-    d2_x REAL NOT NULL, d2_y REAL NOT NULL, d2_theta REAL NOT NULL,
-    d1 REAL NOT NULL, theta_d1 REAL NOT NULL, d2 REAL NOT NULL, theta_d2 REAL NOT NULL,
-    mouth_low REAL NOT NULL, mouth_high REAL NOT NULL,
-    theta_s REAL NOT NULL,
-    model TEXT NOT NULL,
-    model_version INTEGER NOT NULL,
-    outcome TEXT NOT NULL,
-    ended REAL NOT NULL,
-    program_version TEXT NOT NULL,
-    explored INTEGER NOT NULL DEFAULT 0
-);";
 
 /// A stored shot: the match it was played in, and the record.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -13,7 +13,7 @@ use std::str::FromStr;
 use hymas_geom::{heading_to, wrap_angle};
 use serde::{Deserialize, Serialize};
 
-use crate::shooting::{ShotFeatures, ShotSituation as ShotView};
+use crate::shooting::{ShotFeatures, ShotSituation};
 
 /// One way of training and querying the paper's regression.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -94,7 +94,7 @@ impl PaperVariant {
     /// angle takes.
     pub fn network_inputs(
         self,
-        view: &ShotView,
+        view: &ShotSituation,
         step3: Option<ShotFeatures>,
         mirrored: bool,
     ) -> (Vec<f64>, f64) {
@@ -156,8 +156,8 @@ mod tests {
     use super::*;
     use hymas_sim::Pose;
 
-    fn view() -> ShotView {
-        ShotView {
+    fn view() -> ShotSituation {
+        ShotSituation {
             ball: [0.0, 0.0],
             defenders: [Pose::new(0.5, -0.1, 0.0), Pose::new(0.3, 0.2, 1.0)],
             features: ShotFeatures {

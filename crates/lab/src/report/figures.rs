@@ -11,13 +11,12 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::error::{LabError, Result};
+use crate::experiments::{LearnReport, Reproduction};
 use crate::files::write_whole;
-use crate::learn::LearnReport;
-use crate::policy_kind::PolicyKind;
-use crate::reproduce::Reproduction;
-use crate::streams::Split;
-use crate::trial::{ShootArena, ShotView, TraceFrame, TrialRecord};
+use crate::policies::PolicyKind;
+use crate::protocol::{ShootArena, Split, TraceFrame, TrialRecord};
 use hymas_team::shooting::ShotModel;
+use hymas_team::shooting::ShotSituation;
 
 /// The files [`write_figures`] writes in its folder.
 pub const FIGURE_FILES: [&str; 3] = [
@@ -318,7 +317,7 @@ fn policies_figure(reproduction: &Reproduction, path: &Path) -> Result<()> {
 fn probability_figure(
     model: &ShotModel,
     trial: &TrialRecord,
-    view: &ShotView,
+    view: &ShotSituation,
     path: &Path,
 ) -> Result<()> {
     let draw = |root: Area<'_>| -> std::result::Result<(), Box<dyn std::error::Error>> {

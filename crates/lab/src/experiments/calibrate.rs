@@ -4,11 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
-use crate::policy::RandomPolicy;
-use crate::run::{run_trials, success_count};
-use crate::scenario::ShootConfig;
-use crate::streams::Split;
-use crate::trial::ShootArena;
+use crate::policies::RandomPolicy;
+use crate::protocol::{ShootArena, ShootConfig, Split, run_trials, success_count};
 use crate::watch::Watch;
 
 /// One step of the search.

@@ -1,14 +1,12 @@
 //! Scoring one policy on fresh evaluation scenarios, as `hymas shoot eval` does.
 
 use crate::error::{LabError, Result};
-use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, run_experiment};
+use crate::experiments::{ExperimentConfig, ExperimentPlan, Outcome, run_experiment};
 use hymas_team::shooting::ShotModel;
 
-use crate::policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
-use crate::policy_kind::PolicyKind;
+use crate::policies::{CenterPolicy, GapPolicy, PolicyKind, RandomPolicy, ShotPolicy};
+use crate::protocol::{ShootArena, Split};
 use crate::store::Store;
-use crate::streams::Split;
-use crate::trial::ShootArena;
 use crate::watch::Watch;
 
 /// What an evaluation plays.

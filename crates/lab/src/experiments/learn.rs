@@ -14,17 +14,14 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
-use crate::experiment::ExperimentConfig;
-use crate::models::fit_success;
-use crate::policy::{GapPolicy, RandomPolicy, ShotPolicy};
-use crate::policy_kind::PolicyKind;
-use crate::reproduce::{Progress, Scoring, collect_step, step};
-use crate::run::{outcome_pairs, success_count};
-use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
+use crate::experiments::{ExperimentConfig, Progress, Scoring, collect_step, step};
+use crate::policies::{GapPolicy, PolicyKind, RandomPolicy, ShotPolicy, fit_success};
+use crate::protocol::{
+    Purpose, ShootArena, Split, TrialRecord, outcome_pairs, stream, success_count,
+};
+use crate::report::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::{ExperimentMeta, Store};
-use crate::streams::{Purpose, Split, stream};
-use crate::trial::{ShootArena, TrialRecord};
-pub use hymas_team::learning::Exploration;
+use hymas_team::learning::Exploration;
 
 /// What `learn` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -24,8 +24,7 @@ use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
-use crate::scenario::{Scenario, ShootConfig, ShotFeatures, shot_heading};
-use crate::streams::{Purpose, Split, stream};
+use crate::protocol::{Purpose, Scenario, ShootConfig, Split, stream};
 
 const ATTACKER: PlayerId = PlayerId {
     team: Team::Blue,
@@ -50,7 +49,7 @@ const WALL_CONTACT: f64 = 0.003;
 const STOP_GRACE: f64 = 0.2;
 
 /// What the policy sees at Step 1, all from the camera frame.
-pub use hymas_team::shooting::ShotSituation as ShotView;
+use hymas_team::shooting::{ShotFeatures, ShotSituation, shot_heading};
 
 /// Where the camera saw the ball and the defenders at Step 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -181,8 +180,8 @@ pub struct TrialRecord {
 
 impl TrialRecord {
     /// What the policy saw at Step 1, if the record keeps the positions.
-    pub fn view(&self) -> Option<ShotView> {
-        self.seen.map(|seen| ShotView {
+    pub fn view(&self) -> Option<ShotSituation> {
+        self.seen.map(|seen| ShotSituation {
             ball: seen.ball,
             defenders: seen.defenders,
             features: self.step1,
@@ -286,7 +285,7 @@ impl ShootArena {
         seed: u64,
         split: Split,
         index: u64,
-        decide: impl FnOnce(&ShotView) -> f64,
+        decide: impl FnOnce(&ShotSituation) -> f64,
         trace: bool,
     ) -> Result<TrialRecord> {
         let scenario = self.scenario(seed, split, index)?;
@@ -365,7 +364,7 @@ impl ShootArena {
         })
     }
 
-    fn view(&self, frame: &VisionFrame, radius: f64) -> ShotView {
+    fn view(&self, frame: &VisionFrame, radius: f64) -> ShotSituation {
         let seen = |id: PlayerId| {
             frame
                 .robots
@@ -375,7 +374,7 @@ impl ShootArena {
                 .unwrap_or_default()
         };
         let defenders = [seen(DEFENDERS[0]), seen(DEFENDERS[1])];
-        ShotView::seen(self.field(), frame.ball, defenders, radius)
+        ShotSituation::seen(self.field(), frame.ball, defenders, radius)
     }
 }
 

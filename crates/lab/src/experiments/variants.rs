@@ -6,14 +6,13 @@ use hymas_team::shooting::{PaperVariant, Training};
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use crate::experiment::{ExperimentConfig, Outcome};
-use crate::models::fit_paper;
-use crate::policy::RandomPolicy;
-use crate::reproduce::{PolicyReport, Progress, Scoring, collect_step, policy_report, step};
-use crate::run::outcome_pairs;
-use crate::stats::{PairedDifference, Rate, mcnemar_paired, paired_difference};
+use crate::experiments::{
+    ExperimentConfig, Outcome, PolicyReport, Progress, Scoring, collect_step, policy_report, step,
+};
+use crate::policies::{RandomPolicy, fit_paper};
+use crate::protocol::{Split, outcome_pairs};
+use crate::report::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::Store;
-use crate::streams::Split;
 
 /// What `variants` runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -8,10 +8,10 @@ use hymas_team::shooting::{
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{LabError, Result};
-use crate::policy::ShotPolicy;
-use crate::policy_kind::PolicyKind;
-use crate::trial::{ShotView, TrialRecord};
+use crate::policies::{PolicyKind, ShotPolicy};
+use crate::protocol::TrialRecord;
 use hymas_team::shooting::ShotPhysics;
+use hymas_team::shooting::ShotSituation;
 
 /// Fits the paper's regression, as `variant` says, on the successful trials of `trials`.
 pub fn fit_paper(
@@ -59,7 +59,7 @@ fn samples<'a>(
                         trial.index
                     )));
                 }
-                None => ShotView {
+                None => ShotSituation {
                     ball: [0.0; 2],
                     defenders: [hymas_sim::Pose::default(); 2],
                     features: trial.step1,
@@ -110,7 +110,7 @@ impl ShotPolicy for ShotModel {
         Ok(Some(self.to_json()?))
     }
 
-    fn choose(&self, view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {
+    fn choose(&self, view: &ShotSituation, _rng: &mut ChaCha8Rng) -> f64 {
         self.angle_for(view)
     }
 }

@@ -8,15 +8,13 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
-use crate::experiment::{ExperimentConfig, ExperimentPlan, Outcome, collect, run_experiment};
-use crate::models::{fit_paper, fit_success};
-use crate::policy::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
-use crate::policy_kind::PolicyKind;
-use crate::run::{outcome_pairs, success_count};
-use crate::stats::{Rate, mcnemar_paired};
+use crate::experiments::{ExperimentConfig, ExperimentPlan, Outcome, collect, run_experiment};
+use crate::policies::{
+    CenterPolicy, GapPolicy, PolicyKind, RandomPolicy, ShotPolicy, fit_paper, fit_success,
+};
+use crate::protocol::{ShootArena, Split, TrialRecord, outcome_pairs, success_count};
+use crate::report::{Rate, mcnemar_paired};
 use crate::store::Store;
-use crate::streams::Split;
-use crate::trial::{ShootArena, TrialRecord};
 use crate::watch::Watch;
 
 /// Reports the progress of long steps.

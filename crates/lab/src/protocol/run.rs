@@ -3,9 +3,8 @@
 use rayon::prelude::*;
 
 use crate::error::{LabError, Result};
-use crate::policy::ShotPolicy;
-use crate::streams::{Purpose, Split, stream};
-use crate::trial::{ShootArena, TrialRecord};
+use crate::policies::ShotPolicy;
+use crate::protocol::{Purpose, ShootArena, Split, TrialRecord, stream};
 use crate::watch::Watch;
 
 /// Plays trials `0..count` of `split` under `seed` with `policy`, in parallel on the

@@ -10,13 +10,12 @@ use std::f64::consts::PI;
 use hymas_geom::distance;
 use hymas_geom::heading_to;
 use hymas_sim::{FieldGeometry, Pose, RobotType, Side};
-pub use hymas_team::shooting::{ShotFeatures, goal_mouth, shot_heading};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
-use crate::streams::{Purpose, Split, stream};
+use crate::protocol::{Purpose, Split, stream};
 
 /// Every parameter of the protocol, with the choices the paper leaves open.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -262,6 +261,8 @@ fn draw_defenders(
 
 #[cfg(test)]
 mod tests {
+    use hymas_team::shooting::{ShotFeatures, goal_mouth};
+
     use super::*;
 
     #[test]

@@ -1,10 +1,10 @@
 //! Training a shooting model on a stored collection, as `hymas shoot train` does.
 
 use crate::error::{LabError, Result};
-use crate::experiment::ExperimentConfig;
+use crate::experiments::ExperimentConfig;
 use hymas_team::shooting::{ModelKind, PaperVariant, ShotModel, Training};
 
-use crate::models::{fit_paper, fit_success};
+use crate::policies::{fit_paper, fit_success};
 use crate::store::Store;
 
 /// What to train on what.

@@ -5,18 +5,11 @@ use hymas_sim::SimConfig;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
-use crate::policy::{RandomPolicy, ShotPolicy};
-use crate::policy_kind::PolicyKind;
-use crate::run::{run_trials, success_count};
-use crate::scenario::ShootConfig;
-use crate::stats::Rate;
-use crate::store::{ExperimentMeta, Store};
-use crate::streams::Split;
-use crate::trial::{ShootArena, TrialRecord};
+use crate::policies::{PolicyKind, RandomPolicy, ShotPolicy};
+use crate::protocol::{ShootArena, ShootConfig, Split, TrialRecord, run_trials, success_count};
+use crate::report::Rate;
+use crate::store::{ExperimentMeta, PROGRAM_VERSION, Store};
 use crate::watch::Watch;
-
-/// The program that runs the experiments, as stored with each one.
-pub const PROGRAM_VERSION: &str = concat!("hymas ", env!("CARGO_PKG_VERSION"));
 
 /// Everything that determines a shooting trial, stored with every experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

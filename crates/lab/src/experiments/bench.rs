@@ -4,14 +4,11 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::error::Result;
-use crate::experiment::ExperimentConfig;
-use crate::figures::write_figures;
-use crate::policy::RandomPolicy;
-use crate::reproduce::{ReproduceOptions, reproduce};
-use crate::run::run_trials;
+use crate::experiments::{ExperimentConfig, ReproduceOptions, reproduce};
+use crate::policies::RandomPolicy;
+use crate::protocol::{ShootArena, Split, run_trials};
+use crate::report::write_figures;
 use crate::store::Store;
-use crate::streams::Split;
-use crate::trial::ShootArena;
 
 /// Seconds `trials` collection trials of run seed 1 take with random angles on the
 /// current rayon pool; nothing is stored.

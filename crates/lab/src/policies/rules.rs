@@ -2,12 +2,13 @@
 
 use hymas_sim::Pose;
 use hymas_team::shooting::ShotPhysics;
+use hymas_team::shooting::ShotSituation;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::Result;
-use crate::policy_kind::PolicyKind;
-use crate::trial::{ShootArena, ShotView};
+use crate::policies::PolicyKind;
+use crate::protocol::ShootArena;
 
 /// A rule for the shot angle.
 pub trait ShotPolicy: Sync {
@@ -22,7 +23,7 @@ pub trait ShotPolicy: Sync {
 
     /// The shot angle theta_s (rad, from the ball-to-goal-centre direction) for `view`;
     /// `rng` is the trial's own policy stream.
-    fn choose(&self, view: &ShotView, rng: &mut ChaCha8Rng) -> f64;
+    fn choose(&self, view: &ShotSituation, rng: &mut ChaCha8Rng) -> f64;
 }
 
 /// The paper's baseline and the data-collection rule: uniform over the goal mouth.
@@ -34,7 +35,7 @@ impl ShotPolicy for RandomPolicy {
         PolicyKind::Random
     }
 
-    fn choose(&self, view: &ShotView, rng: &mut ChaCha8Rng) -> f64 {
+    fn choose(&self, view: &ShotSituation, rng: &mut ChaCha8Rng) -> f64 {
         rng.random_range(view.mouth.0..=view.mouth.1)
     }
 }
@@ -48,7 +49,7 @@ impl ShotPolicy for CenterPolicy {
         PolicyKind::Center
     }
 
-    fn choose(&self, _view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {
+    fn choose(&self, _view: &ShotSituation, _rng: &mut ChaCha8Rng) -> f64 {
         0.0
     }
 }
@@ -91,7 +92,7 @@ impl ShotPolicy for GapPolicy {
         PolicyKind::Gap
     }
 
-    fn choose(&self, view: &ShotView, _rng: &mut ChaCha8Rng) -> f64 {
+    fn choose(&self, view: &ShotSituation, _rng: &mut ChaCha8Rng) -> f64 {
         let (low, high) = view.mouth;
         let n = Self::CANDIDATES;
         let angles: Vec<f64> = (0..n)

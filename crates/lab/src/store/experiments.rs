@@ -1,40 +1,15 @@
-//! The experiment database: every trial, success and failure, under an experiment row that
-//! holds the full configuration and the program version (the paper's "database, according
-//! to success and failure"), in an embedded SQLite file.
-//!
-//! An experiment and all its trials are written in one transaction, so a failure part way
-//! (a full disk, a lock) leaves the earlier experiments exactly as they were. The team's
-//! shots in matches have a table of their own (`shots`), a match's written the same way.
+//! The experiments and their trials: written one experiment in one transaction, read back
+//! by id, kind or trial.
 
-use std::path::{Path, PathBuf};
-use std::time::Duration;
-
-use rusqlite::{Connection, ErrorCode, OpenFlags, Row, params};
+use hymas_sim::Pose;
+use hymas_team::shooting::ShotFeatures;
+use rusqlite::{Row, params};
 use serde::{Deserialize, Serialize};
 
-mod series;
-mod shots;
-
-pub use shots::StoredShot;
-
+use super::database::{Store, store_error};
+use super::schema::SEEN_COLUMNS;
 use crate::error::{LabError, Result};
-use crate::scenario::ShotFeatures;
-use crate::streams::Split;
-use crate::trial::{Reason, SeenAtStep1, TrialRecord};
-use hymas_sim::Pose;
-
-/// The schema this build writes; a newer file is refused rather than misread. Schema 2
-/// added what the camera saw at Step 1 (`seen_*`); a schema 1 file gains those columns,
-/// empty for its trials, when it is opened for writing. Schema 3 added the `shots` table
-/// (the team's shots in matches), which an older file gains the same way. Schema 4 added
-/// whether a shot explored (`shots.explored`, 0 for older shots) and the
-/// `series_matches` table (the matches of learning series, for resuming them).
-const SCHEMA_VERSION: i64 = 4;
-/// The Step 1 columns of schema 2: ball, defender 1, defender 2.
-const SEEN_COLUMNS: &str = "seen_ball_x, seen_ball_y, seen_d1_x, seen_d1_y, seen_d1_theta, \
-                            seen_d2_x, seen_d2_y, seen_d2_theta";
-/// How long a write waits for another process's lock before giving up.
-const BUSY_TIMEOUT: Duration = Duration::from_millis(1500);
+use crate::protocol::{Reason, SeenAtStep1, Split, TrialRecord};
 
 /// What an experiment was.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -68,132 +43,7 @@ pub struct Experiment {
     pub successes: u64,
 }
 
-/// An open experiment database.
-pub struct Store {
-    connection: Connection,
-    path: PathBuf,
-    /// The file's schema once prepared: a schema 1 file opened read-only stays at 1.
-    schema: i64,
-}
-
 impl Store {
-    /// Opens the database at `path`, creating it and its tables when absent. A file whose
-    /// permissions forbid writing is opened read-only, so reading works and writing fails
-    /// with a clear error.
-    pub fn open(path: &Path) -> Result<Self> {
-        let read_only = std::fs::metadata(path)
-            .map(|m| m.permissions().readonly())
-            .unwrap_or(false);
-        let flags = if read_only {
-            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX
-        } else {
-            OpenFlags::SQLITE_OPEN_READ_WRITE
-                | OpenFlags::SQLITE_OPEN_CREATE
-                | OpenFlags::SQLITE_OPEN_NO_MUTEX
-        };
-        Self::connect(path, flags, read_only)
-    }
-
-    /// A connection with `flags`, its schema made or checked.
-    fn connect(path: &Path, flags: OpenFlags, read_only: bool) -> Result<Self> {
-        let fail = |error: rusqlite::Error| store_error(path, &error);
-        let connection = Connection::open_with_flags(path, flags).map_err(fail)?;
-        connection.busy_timeout(BUSY_TIMEOUT).map_err(fail)?;
-        let mut store = Self {
-            connection,
-            path: path.to_owned(),
-            schema: 0,
-        };
-        store.schema = store.prepare_schema(read_only)?;
-        Ok(store)
-    }
-
-    /// Opens the database at `path` for reading, failing when there is none: a command
-    /// that only reads never leaves an empty database behind.
-    pub fn open_existing(path: &Path) -> Result<Self> {
-        if !path.is_file() {
-            return Err(LabError::Store {
-                path: path.display().to_string(),
-                message: "no such database (`hymas shoot collect` makes one)".into(),
-            });
-        }
-        let flags = OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX;
-        Self::connect(path, flags, true)
-    }
-
-    /// Makes or upgrades the tables; returns the schema the file is at.
-    fn prepare_schema(&self, read_only: bool) -> Result<i64> {
-        let fail = |error: rusqlite::Error| store_error(&self.path, &error);
-        let version: i64 = self
-            .connection
-            .query_row("PRAGMA user_version", [], |row| row.get(0))
-            .map_err(fail)?;
-        if version > SCHEMA_VERSION {
-            return Err(LabError::Store {
-                path: self.path.display().to_string(),
-                message: format!(
-                    "was written by a newer hymas (schema {version}; this one reads {SCHEMA_VERSION})"
-                ),
-            });
-        }
-        if version == SCHEMA_VERSION || read_only {
-            return Ok(version);
-        }
-        let upgrade = match version {
-            3 => "ALTER TABLE shots ADD COLUMN explored INTEGER NOT NULL DEFAULT 0;",
-            2 => "",
-            1 => {
-                "ALTER TABLE trials ADD COLUMN seen_ball_x REAL;
-             ALTER TABLE trials ADD COLUMN seen_ball_y REAL;
-             ALTER TABLE trials ADD COLUMN seen_d1_x REAL;
-             ALTER TABLE trials ADD COLUMN seen_d1_y REAL;
-             ALTER TABLE trials ADD COLUMN seen_d1_theta REAL;
-             ALTER TABLE trials ADD COLUMN seen_d2_x REAL;
-             ALTER TABLE trials ADD COLUMN seen_d2_y REAL;
-             ALTER TABLE trials ADD COLUMN seen_d2_theta REAL;"
-            }
-            _ => {
-                "CREATE TABLE IF NOT EXISTS experiments (
-                 id INTEGER PRIMARY KEY,
-                 kind TEXT NOT NULL,
-                 policy TEXT NOT NULL,
-                 seed INTEGER NOT NULL,
-                 split TEXT NOT NULL,
-                 config TEXT NOT NULL,
-                 program_version TEXT NOT NULL,
-                 model TEXT
-             );
-             CREATE TABLE IF NOT EXISTS trials (
-                 experiment_id INTEGER NOT NULL REFERENCES experiments(id),
-                 trial_index INTEGER NOT NULL,
-                 seed INTEGER NOT NULL,
-                 split TEXT NOT NULL,
-                 theta_s REAL NOT NULL,
-                 d1 REAL NOT NULL, theta_d1 REAL NOT NULL,
-                 d2 REAL NOT NULL, theta_d2 REAL NOT NULL,
-                 mouth_low REAL NOT NULL, mouth_high REAL NOT NULL,
-                 step3_d1 REAL, step3_theta_d1 REAL,
-                 step3_d2 REAL, step3_theta_d2 REAL,
-                 turn_a1 REAL NOT NULL, turn_a2 REAL NOT NULL,
-                 success INTEGER NOT NULL,
-                 reason TEXT NOT NULL,
-                 duration REAL NOT NULL,
-                 seen_ball_x REAL, seen_ball_y REAL,
-                 seen_d1_x REAL, seen_d1_y REAL, seen_d1_theta REAL,
-                 seen_d2_x REAL, seen_d2_y REAL, seen_d2_theta REAL,
-                 PRIMARY KEY (experiment_id, trial_index)
-             );"
-            }
-        };
-        let batch = format!(
-            "BEGIN; {upgrade} {} {} PRAGMA user_version = {SCHEMA_VERSION}; COMMIT;",
-            shots::CREATE_SHOTS,
-            series::CREATE_SERIES_MATCHES
-        );
-        self.connection.execute_batch(&batch).map_err(fail)?;
-        Ok(SCHEMA_VERSION)
-    }
-
     /// Stores an experiment with all its trials in one transaction and returns its id.
     pub fn insert_experiment(
         &mut self,
@@ -275,11 +125,6 @@ impl Store {
         }
         transaction.commit().map_err(fail)?;
         Ok(id)
-    }
-
-    /// The database file.
-    pub fn path(&self) -> &Path {
-        &self.path
     }
 
     /// Every experiment, oldest first.
@@ -457,29 +302,4 @@ fn unknown_value(column: usize, name: &str, value: &str) -> rusqlite::Error {
         rusqlite::types::Type::Text,
         format!("{name} holds \"{value}\", which this version of hymas does not know").into(),
     )
-}
-
-/// One sentence for what went wrong with the database at `path`.
-fn store_error(path: &Path, error: &rusqlite::Error) -> LabError {
-    let message = match error.sqlite_error_code() {
-        Some(ErrorCode::NotADatabase) => {
-            "is not a hymas database (the file is corrupt or of another kind); no data was changed"
-                .to_owned()
-        }
-        Some(ErrorCode::DatabaseBusy | ErrorCode::DatabaseLocked) => {
-            "is locked by another process; nothing was written, try again when it is done"
-                .to_owned()
-        }
-        Some(ErrorCode::ReadOnly) => {
-            "is read-only; nothing was written (make it writable or use --db with another file)"
-                .to_owned()
-        }
-        Some(ErrorCode::CannotOpen) => "cannot be opened (does its folder exist?)".to_owned(),
-        Some(ErrorCode::DiskFull) => "is on a full disk; nothing was written".to_owned(),
-        _ => error.to_string(),
-    };
-    LabError::Store {
-        path: path.display().to_string(),
-        message,
-    }
 }
