@@ -70,7 +70,7 @@ pub enum ConfigCommand {
 /// Runs `hymas config ...`.
 pub fn run(command: ConfigCommand, config: &Config) -> anyhow::Result<std::process::ExitCode> {
     match command {
-        ConfigCommand::Show => crate::say::say!("{}", toml::to_string(config)?.trim_end()),
+        ConfigCommand::Show => crate::support::say::say!("{}", toml::to_string(config)?.trim_end()),
     }
     Ok(std::process::ExitCode::SUCCESS)
 }

@@ -5,34 +5,11 @@
 //! inputs (the `--config` TOML, the CSV files of `hymas rbf`) can be fuzzed and tested from
 //! other crates: [`config::Config::parse`] and [`read_columns_from`].
 
-#[cfg(feature = "net")]
-mod agent_cmd;
-mod bench_cmd;
-#[cfg(feature = "net")]
-mod bench_kill;
-mod bench_serve;
+mod commands;
 pub mod config;
-mod interrupt;
-#[cfg(feature = "net")]
-mod launch_cmd;
-mod league_args;
-mod match_args;
-mod match_cmd;
-mod match_learn;
-mod match_tables;
-mod number_arg;
-mod output;
-mod play_cmd;
-mod rbf_cmd;
-mod roles_cmd;
-mod say;
-mod serve_cmd;
-mod serve_sim_cmd;
-mod shoot_cmd;
-mod shoot_tables;
-mod sim_cmd;
+mod support;
 
-pub use rbf_cmd::{MAX_CELL_MAGNITUDE, read_columns, read_columns_from};
+pub use commands::rbf::{MAX_CELL_MAGNITUDE, read_columns, read_columns_from};
 
 use std::ffi::OsString;
 use std::path::PathBuf;
@@ -61,35 +38,35 @@ struct Cli {
 enum Command {
     /// Run the simulator.
     #[command(subcommand)]
-    Sim(sim_cmd::SimCommand),
+    Sim(commands::sim::SimCommand),
     /// Measure speed.
     #[command(subcommand)]
-    Bench(bench_cmd::BenchCommand),
+    Bench(commands::bench::BenchCommand),
     /// Show the configuration.
     #[command(subcommand)]
     Config(config::ConfigCommand),
     /// The shooting experiment of Section 4.3 of the paper.
     #[command(subcommand)]
-    Shoot(shoot_cmd::ShootCommand),
+    Shoot(commands::shoot::ShootCommand),
     /// Assign roles to robots from abilities, cost and reward.
     #[command(subcommand)]
-    Roles(roles_cmd::RolesCommand),
+    Roles(commands::roles::RolesCommand),
     /// Train and use Gaussian RBF networks.
     #[command(subcommand)]
-    Rbf(rbf_cmd::RbfCommand),
+    Rbf(commands::rbf::RbfCommand),
     /// Serve the web viewer: live matches, replays and experiment trials.
-    Serve(serve_cmd::ServeArgs),
+    Serve(commands::serve::ServeArgs),
     /// Play a robot-soccer match (or a seeded series): hymas or simple on each side.
-    Match(match_args::MatchArgs),
+    Match(commands::r#match::args::MatchArgs),
     /// Play one team against any FIRASim-compatible simulator (`hymas sim serve`, FIRASim).
-    Play(play_cmd::PlayArgs),
+    Play(commands::play::PlayArgs),
     /// One process of a team whose agents talk over zenoh: the master, or a robot's agents.
     #[command(subcommand)]
     #[cfg(feature = "net")]
-    Agent(agent_cmd::AgentCommand),
+    Agent(commands::agent::AgentCommand),
     /// A match with every agent in a process of its own, with faults on schedule.
     #[cfg(feature = "net")]
-    Launch(launch_cmd::LaunchArgs),
+    Launch(commands::launch::LaunchArgs),
 }
 
 /// Runs the program on its command line, `args` with the program's name first (as
@@ -110,23 +87,23 @@ where
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     if let Some(parent) = cli.parent_pid {
-        interrupt::exit_with_parent(parent);
+        support::interrupt::exit_with_parent(parent);
     }
     let config = config::Config::load(cli.config.as_deref())?;
-    output::protect_config(cli.config.as_deref());
+    support::output::protect_config(cli.config.as_deref());
     match cli.command {
-        Command::Sim(command) => sim_cmd::run(command, &config),
-        Command::Bench(command) => bench_cmd::run(command, cli.config.as_deref(), &config),
+        Command::Sim(command) => commands::sim::run(command, &config),
+        Command::Bench(command) => commands::bench::run(command, cli.config.as_deref(), &config),
         Command::Config(command) => config::run(command, &config),
-        Command::Roles(command) => roles_cmd::run(command),
-        Command::Shoot(command) => shoot_cmd::run(command, &config),
-        Command::Rbf(command) => rbf_cmd::run(command),
-        Command::Serve(args) => serve_cmd::run(args, &config),
-        Command::Match(args) => match_cmd::run(args, &config),
-        Command::Play(args) => play_cmd::run(&args, &config),
+        Command::Roles(command) => commands::roles::run(command),
+        Command::Shoot(command) => commands::shoot::run(command, &config),
+        Command::Rbf(command) => commands::rbf::run(command),
+        Command::Serve(args) => commands::serve::run(args, &config),
+        Command::Match(args) => commands::r#match::run(args, &config),
+        Command::Play(args) => commands::play::run(&args, &config),
         #[cfg(feature = "net")]
-        Command::Agent(command) => agent_cmd::run(command, &config),
+        Command::Agent(command) => commands::agent::run(command, &config),
         #[cfg(feature = "net")]
-        Command::Launch(args) => launch_cmd::run(&args, cli.config.as_deref(), &config),
+        Command::Launch(args) => commands::launch::run(&args, cli.config.as_deref(), &config),
     }
 }

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::{REPLAY_FORMAT_VERSION, ReplayFrame, ReplayHeader};
+use super::format::{REPLAY_FORMAT_VERSION, ReplayFrame, ReplayHeader};
 use crate::referee::RefereeEvent;
 
 /// The longest line [`IndexLimits::default`] accepts: a frame is a few kilobytes.

@@ -14,9 +14,9 @@ use hymas_league::{
 use hymas_sim::League;
 
 use crate::config::Config;
-use crate::league_args::LeagueName;
-use crate::number_arg::number_in;
-use crate::say::say;
+use crate::support::league_args::LeagueName;
+use crate::support::number_arg::number_in;
+use crate::support::say::say;
 
 /// How the server keeps time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -102,7 +102,7 @@ pub struct ServeArgs {
     #[arg(long, default_value_t = FIRASIM_WHEEL_RADIUS, value_parser = number_in(0.001, 1.0))]
     wheel_radius: f64,
     /// Seed of the world (camera noise and anything random in the physics).
-    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
+    #[arg(long, default_value_t = 1, value_parser = crate::support::number_arg::seed)]
     seed: u64,
     /// Record every step as a replay: written to FILE.partial in whole lines, flushed
     /// every second, renamed to FILE at the end (the viewer opens either).
@@ -126,9 +126,15 @@ struct Recording {
 impl Recording {
     /// Checks `path` and its `.partial` as replay outputs and starts writing.
     fn start(path: &std::path::Path, arena: &Arena, force: bool) -> anyhow::Result<Self> {
-        let partial = crate::match_cmd::partial_path(path);
+        let partial = crate::commands::r#match::partial_path(path);
         for p in [path, partial.as_path()] {
-            crate::output::check("--record", p, &crate::output::Kind::Replay, &[], force)?;
+            crate::support::output::check(
+                "--record",
+                p,
+                &crate::support::output::Kind::Replay,
+                &[],
+                force,
+            )?;
         }
         let file = std::fs::File::create(&partial)
             .map_err(|e| anyhow::anyhow!("--record: cannot create {}: {e}", partial.display()))?;
@@ -144,7 +150,7 @@ impl Recording {
 
     fn frame(&mut self, frame: &hymas_sim::ReplayFrame) -> std::io::Result<()> {
         self.writer.frame(frame).map_err(std::io::Error::other)?;
-        if self.flushed.elapsed() >= crate::match_cmd::RECORD_FLUSH {
+        if self.flushed.elapsed() >= crate::commands::r#match::RECORD_FLUSH {
             self.writer.flush().map_err(std::io::Error::other)?;
             self.flushed = std::time::Instant::now();
         }
@@ -239,7 +245,7 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let arena = arena(args, config, referee)?;
     let options = options(args, referee);
     let team_size = arena.world().state().robots.len() / 2;
-    crate::interrupt::catch("step");
+    crate::support::interrupt::catch("step");
     if !args.json {
         eprintln!(
             "serving {team_size} a side, {} mode: vision {}, commands {}",
@@ -260,7 +266,7 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let record: Option<hymas_league::Recorder<'_>> =
         args.record.is_some().then_some(&mut record_frame as _);
     let shows_status = std::io::stderr().is_terminal();
-    let report = serve(arena, &options, crate::interrupt::flag(), &mut |status| {
+    let report = serve(arena, &options, crate::support::interrupt::flag(), &mut |status| {
         if shows_status {
             eprint!(
                 "\r{:.1} s simulated, {} steps, blue {} - {} yellow, {} dropped, {:.1}x real time  ",
@@ -294,7 +300,7 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
         );
     }
     Ok(if report.interrupted {
-        crate::interrupt::exit_code()
+        crate::support::interrupt::exit_code()
     } else {
         ExitCode::SUCCESS
     })

@@ -1,6 +1,10 @@
 //! `hymas bench sim`, `bench shoot` and `bench match`: the simulator against bare rapier2d,
 //! the shooting experiment and a match, timed on this machine; the work is in the crates.
 
+#[cfg(feature = "net")]
+pub(crate) mod kill;
+pub(crate) mod serve;
+
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -12,7 +16,7 @@ use hymas_sim::bench::{bare_rapier_realtime_factor, chase_realtime_factor};
 use serde::Serialize;
 
 use crate::config::Config;
-use crate::say::say;
+use crate::support::say::say;
 
 /// `hymas bench ...`
 #[derive(Debug, Subcommand)]
@@ -27,11 +31,11 @@ pub enum BenchCommand {
     Match(MatchBenchArgs),
     /// `sim serve` in lockstep driven over loopback UDP by a Rust client, 3v3 and 5v5,
     /// beside the same chase in process.
-    Serve(crate::bench_serve::ServeBenchArgs),
+    Serve(crate::commands::bench::serve::ServeBenchArgs),
     /// A robot process of a launched 5v5 match killed (or hung) round after round: how
     /// soon its master marks it lost and hands its role on, p50 and p99.
     #[cfg(feature = "net")]
-    Kill(crate::bench_kill::KillBenchArgs),
+    Kill(crate::commands::bench::kill::KillBenchArgs),
 }
 
 /// Flags of `hymas bench match`.
@@ -283,9 +287,9 @@ pub fn run(
         BenchCommand::Sim(args) => sim_bench(args, config),
         BenchCommand::Shoot(args) => shoot_bench(args, config),
         BenchCommand::Match(args) => match_bench(args, config),
-        BenchCommand::Serve(args) => crate::bench_serve::run(&args, config),
+        BenchCommand::Serve(args) => crate::commands::bench::serve::run(&args, config),
         #[cfg(feature = "net")]
-        BenchCommand::Kill(args) => crate::bench_kill::run(&args, config_path),
+        BenchCommand::Kill(args) => crate::commands::bench::kill::run(&args, config_path),
     }
 }
 

@@ -7,11 +7,11 @@ use std::process::ExitCode;
 use clap::Args;
 use hymas_net::launch::{FaultKind, Hosts, LaunchOptions, LaunchReport, launch, parse_fault};
 
+use crate::commands::play::TeamName;
 use crate::config::Config;
-use crate::league_args::LeagueName;
-use crate::number_arg::number_in;
-use crate::play_cmd::TeamName;
-use crate::say::say;
+use crate::support::league_args::LeagueName;
+use crate::support::number_arg::number_in;
+use crate::support::say::say;
 
 /// Flags of `hymas launch`.
 #[derive(Debug, Args)]
@@ -117,15 +117,15 @@ pub fn run(
         hosts: Hosts::default(),
         ports: None,
     };
-    crate::interrupt::catch("launch");
-    let report = launch(&options, crate::interrupt::flag())?;
+    crate::support::interrupt::catch("launch");
+    let report = launch(&options, crate::support::interrupt::flag())?;
     if args.json {
         say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         print_summary(&report);
     }
     Ok(if report.interrupted {
-        crate::interrupt::exit_code()
+        crate::support::interrupt::exit_code()
     } else {
         ExitCode::SUCCESS
     })

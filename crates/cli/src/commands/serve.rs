@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::Args;
 
 use crate::config::Config;
-use crate::number_arg::{byte_size, number_in};
+use crate::support::number_arg::{byte_size, number_in};
 
 /// `hymas serve` flags.
 #[derive(Debug, Args)]

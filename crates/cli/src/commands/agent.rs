@@ -15,11 +15,11 @@ use hymas_net::{DEFAULT_MASTER_ENDPOINT, NetConfig};
 use hymas_sim::{League, Team};
 use hymas_team::r#match::MatchSetup;
 
+use crate::commands::play::Colour;
 use crate::config::Config;
-use crate::league_args::LeagueName;
-use crate::number_arg::number_in;
-use crate::play_cmd::Colour;
-use crate::say::say;
+use crate::support::league_args::LeagueName;
+use crate::support::number_arg::number_in;
+use crate::support::say::say;
 
 /// The processes of a team.
 #[derive(Debug, Subcommand)]
@@ -134,8 +134,8 @@ pub fn run(command: AgentCommand, config: &Config) -> anyhow::Result<ExitCode> {
         ),
     };
     let options = options(common, which, shot_model, config)?;
-    crate::interrupt::catch("cycle");
-    let report = run_process(&options, which, crate::interrupt::flag())?;
+    crate::support::interrupt::catch("cycle");
+    let report = run_process(&options, which, crate::support::interrupt::flag())?;
     if common.json {
         say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
@@ -150,8 +150,8 @@ pub fn run(command: AgentCommand, config: &Config) -> anyhow::Result<ExitCode> {
             report.transport.received
         );
     }
-    Ok(if crate::interrupt::requested() {
-        crate::interrupt::exit_code()
+    Ok(if crate::support::interrupt::requested() {
+        crate::support::interrupt::exit_code()
     } else {
         ExitCode::SUCCESS
     })
@@ -217,6 +217,6 @@ fn options(
             .map(|ms| UNIX_EPOCH + Duration::from_millis(ms)),
         seconds: common.seconds,
         events: common.events.clone(),
-        shot: crate::match_args::shot_decision(shot_model)?,
+        shot: crate::commands::r#match::args::shot_decision(shot_model)?,
     })
 }

@@ -10,7 +10,7 @@ use hymas_net::launch::{Fault, FaultKind, Hosts, LaunchOptions, Percentiles, lau
 use hymas_sim::Team;
 use serde::Serialize;
 
-use crate::say::say;
+use crate::support::say::say;
 
 /// Seconds between two faults (the robot restarted halfway).
 const ROUND_SECONDS: f64 = 2.0;
@@ -105,8 +105,8 @@ pub fn run(args: &KillBenchArgs, config_path: Option<&Path>) -> anyhow::Result<E
             args.rounds, ROUND_SECONDS, team_size, seconds
         );
     }
-    crate::interrupt::catch("bench kill");
-    let launched = launch(&options, crate::interrupt::flag())?;
+    crate::support::interrupt::catch("bench kill");
+    let launched = launch(&options, crate::support::interrupt::flag())?;
     let faulted = if args.hang {
         &launched.stops
     } else {
@@ -146,7 +146,7 @@ pub fn run(args: &KillBenchArgs, config_path: Option<&Path>) -> anyhow::Result<E
         );
     }
     Ok(if launched.interrupted {
-        crate::interrupt::exit_code()
+        crate::support::interrupt::exit_code()
     } else {
         ExitCode::SUCCESS
     })

@@ -10,7 +10,7 @@ use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_team::{MatchField, TeamError};
 
 use crate::config::Config;
-use crate::league_args::LeagueArgs;
+use crate::support::league_args::LeagueArgs;
 
 /// Flags of `hymas match`.
 #[derive(Debug, Args)]
@@ -21,7 +21,7 @@ pub struct MatchArgs {
     #[arg(long, default_value_t = 5.0)]
     minutes: f64,
     /// Seed of the match (the first of a series).
-    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
+    #[arg(long, default_value_t = 1, value_parser = crate::support::number_arg::seed)]
     seed: u64,
     /// Blue's team: hymas or simple.
     #[arg(long, default_value = "hymas")]

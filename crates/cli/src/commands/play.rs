@@ -12,9 +12,9 @@ use hymas_sim::{League, Side, Team};
 use hymas_team::r#match::{MatchSetup, RemoteTeam, TeamKind};
 
 use crate::config::Config;
-use crate::league_args::LeagueName;
-use crate::number_arg::number_in;
-use crate::say::say;
+use crate::support::league_args::LeagueName;
+use crate::support::number_arg::number_in;
+use crate::support::say::say;
 
 /// A team colour.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -99,7 +99,7 @@ pub fn run(args: &PlayArgs, config: &Config) -> anyhow::Result<ExitCode> {
     setup.minutes = args.minutes;
     setup.blue = kind;
     setup.yellow = kind;
-    let shot = crate::match_args::shot_decision(args.shot_model.as_deref())?;
+    let shot = crate::commands::r#match::args::shot_decision(args.shot_model.as_deref())?;
     let mut team = RemoteTeam::new(&config.sim, &config.team, &setup, colour, defends, shot)?;
     let options = PlayOptions {
         colour,
@@ -114,8 +114,8 @@ pub fn run(args: &PlayArgs, config: &Config) -> anyhow::Result<ExitCode> {
         wheel_radius: args.wheel_radius,
         silence: Duration::from_secs(2),
     };
-    crate::interrupt::catch("frame");
-    let report = play(&mut team, &options, crate::interrupt::flag())?;
+    crate::support::interrupt::catch("frame");
+    let report = play(&mut team, &options, crate::support::interrupt::flag())?;
     if args.json {
         say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
@@ -130,7 +130,7 @@ pub fn run(args: &PlayArgs, config: &Config) -> anyhow::Result<ExitCode> {
         );
     }
     Ok(if report.ended == Ended::Interrupted {
-        crate::interrupt::exit_code()
+        crate::support::interrupt::exit_code()
     } else {
         ExitCode::SUCCESS
     })

@@ -1,5 +1,9 @@
 //! `hymas match`: a match between two teams, or a seeded series of them.
 
+pub(crate) mod args;
+pub(crate) mod learn;
+pub(crate) mod tables;
+
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -13,11 +17,11 @@ use hymas_team::r#match::{
 };
 use hymas_team::shooting::ShotDecision;
 
+use crate::commands::r#match::args::{MatchArgs, inputs, setup, with_flag};
+use crate::commands::r#match::tables::{print_match, print_series};
 use crate::config::Config;
-use crate::match_args::{MatchArgs, inputs, setup, with_flag};
-use crate::match_tables::{print_match, print_series};
-use crate::output::{self, Kind};
-use crate::say::say;
+use crate::support::output::{self, Kind};
+use crate::support::say::say;
 
 pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let (setup, shot) = setup(&args, config)?;
@@ -33,7 +37,14 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     }
     if let Some(n) = args.series {
         if args.learn {
-            return crate::match_learn::run(&args, config, &setup, &shot, n, store.as_mut());
+            return crate::commands::r#match::learn::run(
+                &args,
+                config,
+                &setup,
+                &shot,
+                n,
+                store.as_mut(),
+            );
         }
         return series(&args, config, &setup, &shot, n, store.as_mut());
     }
@@ -92,7 +103,7 @@ fn play_with_a_bar(
     shot: &Arc<dyn ShotDecision>,
     n: u32,
 ) -> anyhow::Result<Vec<MatchReport>> {
-    crate::interrupt::catch("match");
+    crate::support::interrupt::catch("match");
     let bar = indicatif::ProgressBar::new(u64::from(n));
     bar.set_style(
         indicatif::ProgressStyle::with_template(
@@ -103,7 +114,7 @@ fn play_with_a_bar(
     );
     let watch = SeriesWatch {
         played: Some(&|| bar.inc(1)),
-        stop: Some(&crate::interrupt::requested),
+        stop: Some(&crate::support::interrupt::requested),
     };
     let reports = play_series_watched(&config.sim, &config.team, setup, shot, u64::from(n), &watch)
         .map_err(with_flag)?;
@@ -124,11 +135,11 @@ fn series(
         anyhow::bail!("--record writes one match; leave it out with --series");
     }
     let last_seed = setup.seed.saturating_add(u64::from(n) - 1);
-    if last_seed > crate::number_arg::MAX_SEED {
+    if last_seed > crate::support::number_arg::MAX_SEED {
         anyhow::bail!(
             "--series {n} from --seed {} would reach seed {last_seed}, above {}, the largest seed",
             setup.seed,
-            crate::number_arg::MAX_SEED
+            crate::support::number_arg::MAX_SEED
         );
     }
     if let Some(path) = &args.figure {
@@ -144,7 +155,7 @@ fn series(
             );
         }
         eprintln!("interrupted before the first match was over: nothing to report");
-        return Ok(crate::interrupt::exit_code());
+        return Ok(crate::support::interrupt::exit_code());
     }
     if let Some(store) = store {
         store_shots(store, setup, &reports)?;
@@ -184,7 +195,7 @@ fn series(
             "interrupted: {} of {n} matches played ({seeds}), reported above",
             reports.len()
         );
-        return Ok(crate::interrupt::exit_code());
+        return Ok(crate::support::interrupt::exit_code());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -7,10 +7,10 @@ use std::io::Write;
 /// error says so and exits 2.
 macro_rules! say {
     () => {
-        $crate::say::line(format_args!(""))
+        $crate::support::say::line(format_args!(""))
     };
     ($($arg:tt)*) => {
-        $crate::say::line(format_args!($($arg)*))
+        $crate::support::say::line(format_args!($($arg)*))
     };
 }
 pub(crate) use say;

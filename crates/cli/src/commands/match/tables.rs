@@ -2,7 +2,7 @@
 
 use hymas_team::r#match::{MatchReport, MeanInterval, SeriesReport};
 
-use crate::say::say;
+use crate::support::say::say;
 
 pub(crate) fn print_series(series: &SeriesReport, seeds: &str) {
     let line = |name: &str, m: MeanInterval| {

@@ -11,7 +11,7 @@ use hymas_sim::bench::chase_realtime_factor;
 use serde::Serialize;
 
 use crate::config::Config;
-use crate::say::say;
+use crate::support::say::say;
 
 /// Flags of `hymas bench serve`.
 #[derive(Debug, Args)]

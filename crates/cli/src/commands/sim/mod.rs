@@ -1,5 +1,7 @@
 //! `hymas sim run`: a seeded random-wheel game, then the final state and referee events.
 
+pub(crate) mod serve;
+
 use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
@@ -7,9 +9,9 @@ use hymas_geom::norm;
 use hymas_sim::{RandomRun, RefereeEvent};
 
 use crate::config::Config;
-use crate::league_args::LeagueArgs;
-use crate::number_arg::number_in;
-use crate::say::say;
+use crate::support::league_args::LeagueArgs;
+use crate::support::number_arg::number_in;
+use crate::support::say::say;
 
 /// `hymas sim ...`
 #[derive(Debug, Subcommand)]
@@ -17,14 +19,14 @@ pub enum SimCommand {
     /// Play every robot with random wheel speeds, then print the final state and events.
     Run(RunArgs),
     /// Serve the simulator on FIRASim's interface (protobuf over UDP) to any VSSS client.
-    Serve(crate::serve_sim_cmd::ServeArgs),
+    Serve(crate::commands::sim::serve::ServeArgs),
 }
 
 /// Flags of `hymas sim run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Seed of the wheel policy and the camera noise.
-    #[arg(long, default_value_t = 1, value_parser = crate::number_arg::seed)]
+    #[arg(long, default_value_t = 1, value_parser = crate::support::number_arg::seed)]
     seed: u64,
     /// Simulated seconds to run.
     #[arg(long, default_value_t = 10.0, value_parser = number_in(0.0, 86_400.0))]
@@ -39,7 +41,7 @@ pub struct RunArgs {
 pub fn run(command: SimCommand, config: &Config) -> anyhow::Result<ExitCode> {
     let args = match command {
         SimCommand::Run(args) => args,
-        SimCommand::Serve(args) => return crate::serve_sim_cmd::run(&args, config),
+        SimCommand::Serve(args) => return crate::commands::sim::serve::run(&args, config),
     };
     let (league, team_size) = args.league.resolve(&config.sim);
     let report = RandomRun::play(&config.sim, league, team_size, args.seed, args.seconds)?;

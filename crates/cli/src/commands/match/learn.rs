@@ -15,11 +15,11 @@ use hymas_team::r#match::{
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use serde::Serialize;
 
+use crate::commands::r#match::args::{MatchArgs, inputs, shot_decision, with_flag};
+use crate::commands::r#match::tables::print_series;
 use crate::config::Config;
-use crate::match_args::{MatchArgs, inputs, shot_decision, with_flag};
-use crate::match_tables::print_series;
-use crate::output;
-use crate::say::say;
+use crate::support::output;
+use crate::support::say::say;
 
 /// Matches at each end of the series that the comparison pools: 50, or half the series
 /// when it is shorter than 100.
@@ -134,7 +134,7 @@ pub fn run(
     let interrupted = reports.len() < n as usize;
     if reports.is_empty() {
         eprintln!("interrupted before the first match was over: nothing to report");
-        return Ok(crate::interrupt::exit_code());
+        return Ok(crate::support::interrupt::exit_code());
     }
     let series = SeriesReport::of(setup, &reports);
     let comparison = if interrupted || (args.learning_figure.is_none() && compare_with.is_none()) {
@@ -172,7 +172,7 @@ pub fn run(
             "interrupted: {} of {n} matches played ({seeds}){resume}",
             reports.len()
         );
-        return Ok(crate::interrupt::exit_code());
+        return Ok(crate::support::interrupt::exit_code());
     }
     Ok(std::process::ExitCode::SUCCESS)
 }
@@ -219,7 +219,7 @@ fn play(
     if resumed > 0 {
         eprintln!("resuming: {resumed} of {n} matches already in the store");
     }
-    crate::interrupt::catch("match");
+    crate::support::interrupt::catch("match");
     let bar = bar(u64::from(n), "learning");
     bar.set_position(resumed as u64);
     let mut played = |k: u64, report: &MatchReport| -> anyhow::Result<()> {
@@ -231,7 +231,7 @@ fn play(
     };
     let mut watch = LearningWatch {
         played: &mut played,
-        stop: &crate::interrupt::requested,
+        stop: &crate::support::interrupt::requested,
     };
     let reports = play_learning_series(
         &config.sim,

@@ -13,8 +13,8 @@ use hymas_rbf::{
     TuneWatch, WidthRule, cross_validate, score,
 };
 
-use crate::interrupt;
-use crate::output::{self, Kind};
+use crate::support::interrupt;
+use crate::support::output::{self, Kind};
 
 /// `hymas rbf ...`
 #[derive(Debug, Subcommand)]
@@ -74,7 +74,7 @@ pub struct FitArgs {
     #[arg(long)]
     classify: bool,
     /// Seed of every random draw (k-means++, fold split, candidate sample).
-    #[arg(long, default_value_t = 0, value_parser = crate::number_arg::seed)]
+    #[arg(long, default_value_t = 0, value_parser = crate::support::number_arg::seed)]
     seed: u64,
     /// Where to write the model (JSON).
     #[arg(long, value_name = "FILE")]
