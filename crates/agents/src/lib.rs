@@ -89,3 +89,8 @@ pub use trace::{
 pub use transport::{Delivery, InProcess, LinkFaults, Presence, Routing, Transport};
 pub use wheels::WheelSpeeds;
 pub use world::World;
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -40,3 +40,8 @@ pub const TARGETS: &[(&str, Harness)] = &[
     ("viewer_command", viewer_command),
     ("league_datagram", league_datagram),
 ];
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -27,3 +27,8 @@ pub use angle::{angle_between, heading_to, wrap_angle};
 pub use distance::{distance, norm};
 pub use point::Point;
 pub use pose::Pose;
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

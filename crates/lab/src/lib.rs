@@ -32,3 +32,8 @@ mod watch;
 pub use error::{LabError, Result};
 pub use files::write_whole;
 pub use watch::Watch;
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

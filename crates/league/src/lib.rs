@@ -39,3 +39,8 @@ pub use wire::{
     Datagram, MAX_DATAGRAM, WireError, decode, decode_command, decode_environment, decode_packet,
     decode_placement, encode,
 };
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -16,3 +16,8 @@ mod transport;
 pub use error::{NetError, Result};
 pub use session::{DEFAULT_MASTER_ENDPOINT, NetConfig};
 pub use transport::{CountsHandle, TransportCounts, ZenohTransport};
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -66,3 +66,8 @@ pub use metrics::{accuracy, log_loss, rmse};
 pub use network::{FORMAT_VERSION, NetworkFile, OutputKind, RbfNetwork, Standardiser, Widths};
 pub use ols::{OlsParams, OlsStep, OlsValidParams};
 pub use validation::{CvReport, FoldScore, cross_validate, score};
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

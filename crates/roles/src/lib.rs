@@ -69,3 +69,8 @@ pub use range::MAX_MAGNITUDE;
 pub use report::{FailedRequirement, NamedPair, Report, RobotExplanation, TaskExplanation};
 pub use robot::Robot;
 pub use task::Task;
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -62,3 +62,8 @@ pub use robot::{Fault, RobotCondition, Wheel, WheelCommand, WheelHealth};
 pub use state::{BallState, RobotState, WorldState};
 pub use vision::{RobotObservation, VisionFrame};
 pub use world::{Snapshot, StepOutput, World};
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

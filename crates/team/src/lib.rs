@@ -43,3 +43,8 @@ pub mod shooting;
 
 pub use convert::{agent_id, player_id};
 pub use error::{MatchField, Result, TeamError};
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

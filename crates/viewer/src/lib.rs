@@ -51,3 +51,8 @@ pub use replays::{
 pub use scene::{Scene, SceneHeader, TrialSummary, trial_scene};
 pub use server::{Viewer, bind, parse_command};
 pub use session::{Command, MAX_SPEED, Message, Session, now_ms};
+
+// The README's examples run as doctests, so that they cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
