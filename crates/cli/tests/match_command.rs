@@ -199,7 +199,10 @@ fn a_series_stores_every_committed_shot_and_tallies_blue_s_by_match() {
             .filter(|s| s.record.outcome == hymas_team::learning::ShotOutcome::Goal)
             .count();
         assert_eq!(tally["goals_from_shots"].as_u64(), Some(goals as u64));
-        assert!(blue.iter().all(|s| s.team == "hymas"));
+        assert!(
+            blue.iter()
+                .all(|s| s.team == hymas_team::r#match::TeamKind::Hymas)
+        );
     }
     assert!(
         !shots.is_empty(),

@@ -6,6 +6,7 @@ use hymas_lab::experiments::{ExperimentConfig, collect};
 use hymas_lab::protocol::ShootConfig;
 use hymas_lab::store::Store;
 use hymas_sim::SimConfig;
+use hymas_team::r#match::TeamKind;
 
 fn temp_db(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("hymas-store-test-{}", std::process::id()));
@@ -262,13 +263,13 @@ fn match_shots_are_stored_whole_and_a_schema_2_file_gains_the_table() {
     let yellow = [shot(0, 12.0, ShotOutcome::Touched)];
     assert_eq!(
         store
-            .insert_shots(7, hymas_sim::Team::Blue, "hymas", &blue)
+            .insert_shots(7, hymas_sim::Team::Blue, TeamKind::Hymas, &blue)
             .unwrap(),
         2
     );
     assert_eq!(
         store
-            .insert_shots(7, hymas_sim::Team::Yellow, "simple", &yellow)
+            .insert_shots(7, hymas_sim::Team::Yellow, TeamKind::Simple, &yellow)
             .unwrap(),
         1
     );
@@ -282,7 +283,7 @@ fn match_shots_are_stored_whole_and_a_schema_2_file_gains_the_table() {
         (stored[2].match_seed, stored[2].side),
         (7, hymas_sim::Team::Yellow)
     );
-    assert_eq!(stored[2].team, "simple");
+    assert_eq!(stored[2].team, TeamKind::Simple);
 
     // A shot the table cannot take (a NaN angle) stores none of its match's shots.
     let mut bad = shot(3, 50.0, ShotOutcome::TimedOut);
@@ -290,7 +291,7 @@ fn match_shots_are_stored_whole_and_a_schema_2_file_gains_the_table() {
     let batch = [shot(4, 49.0, ShotOutcome::PlayedOn), bad];
     assert!(
         store
-            .insert_shots(8, hymas_sim::Team::Blue, "hymas", &batch)
+            .insert_shots(8, hymas_sim::Team::Blue, TeamKind::Hymas, &batch)
             .is_err()
     );
     assert_eq!(
@@ -311,7 +312,7 @@ fn a_schema_3_file_gains_explored_and_the_series_table_and_a_series_match_is_one
             .insert_shots(
                 3,
                 hymas_sim::Team::Blue,
-                "hymas",
+                TeamKind::Hymas,
                 &[shot(1, 5.0, ShotOutcome::Goal)],
             )
             .unwrap();
@@ -338,7 +339,7 @@ fn a_schema_3_file_gains_explored_and_the_series_table_and_a_series_match_is_one
     let report = |seed: u64, records: Vec<hymas_team::learning::ShotRecord>| MatchReport {
         seed,
         blue: SideReport {
-            team: "hymas".into(),
+            team: TeamKind::Hymas,
             goals: 1,
             shot_records: records,
             ..SideReport::default()

@@ -232,7 +232,7 @@ fn open_store(db: &FsPath) -> Result<Store> {
 struct ExperimentRow {
     id: i64,
     kind: String,
-    policy: String,
+    policy: hymas_lab::policies::PolicyKind,
     seed: u64,
     split: hymas_lab::protocol::Split,
     program_version: String,

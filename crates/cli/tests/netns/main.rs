@@ -136,7 +136,7 @@ fn with_delay_and_loss_every_process_lives_and_faults_are_still_seen() {
         .iter()
         .filter(|l| l.reason.starts_with("no heartbeat"))
     {
-        if loss.robot != "blue:2" {
+        if loss.robot.to_string() != "blue:2" {
             assert!(loss.back_after_ms.is_some(), "{loss:?}");
         }
     }
@@ -173,7 +173,7 @@ fn after_a_link_cut_of_2_s_the_robots_rejoin_within_5_s() {
         let loss = report
             .losses
             .iter()
-            .find(|l| l.robot == name)
+            .find(|l| l.robot.to_string() == name)
             .unwrap_or_else(|| panic!("{name} was never lost: {:?}", report.losses));
         let lost_ms = report.started_unix_ms + loss.at_s * 1000.0;
         assert!(lost_ms >= cut_ms, "{loss:?} before the cut");

@@ -41,7 +41,7 @@ impl ExperimentConfig {
     ) -> ExperimentMeta {
         ExperimentMeta {
             kind: kind.to_owned(),
-            policy: policy.name().to_owned(),
+            policy,
             seed,
             split,
             config: self.to_json(),

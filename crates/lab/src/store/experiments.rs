@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::database::{Store, store_error};
 use super::schema::SEEN_COLUMNS;
 use crate::error::{LabError, Result};
+use crate::policies::PolicyKind;
 use crate::protocol::{Reason, SeenAtStep1, Split, TrialRecord};
 
 /// What an experiment was.
@@ -17,7 +18,7 @@ pub struct ExperimentMeta {
     /// `collect`, `eval`, `oracle`, `learn` or `calibrate`.
     pub kind: String,
     /// The policy that chose the shot angles.
-    pub policy: String,
+    pub policy: PolicyKind,
     /// The run seed the trials' streams derive from.
     pub seed: u64,
     /// The split the trials were drawn from.
@@ -67,7 +68,7 @@ impl Store {
                  VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
                 params![
                     meta.kind,
-                    meta.policy,
+                    meta.policy.name(),
                     seed,
                     meta.split.name(),
                     meta.config,
@@ -210,12 +211,15 @@ impl Store {
 
 /// An experiment from a row of [`Store::select_experiments`]'s query.
 fn experiment_from_row(row: &Row<'_>) -> rusqlite::Result<Experiment> {
+    let policy: String = row.get(2)?;
     let split: String = row.get(4)?;
     Ok(Experiment {
         id: row.get(0)?,
         meta: ExperimentMeta {
             kind: row.get(1)?,
-            policy: row.get(2)?,
+            policy: policy
+                .parse()
+                .map_err(|_| unknown_value(2, "experiments.policy", &policy))?,
             seed: row.get::<_, i64>(3)? as u64,
             split: split_named(&split)
                 .ok_or_else(|| unknown_value(4, "experiments.split", &split))?,

@@ -23,45 +23,45 @@ pub(super) fn upgrade_from(version: i64) -> &'static str {
         2 => "",
         1 => {
             "ALTER TABLE trials ADD COLUMN seen_ball_x REAL;
-         ALTER TABLE trials ADD COLUMN seen_ball_y REAL;
-         ALTER TABLE trials ADD COLUMN seen_d1_x REAL;
-         ALTER TABLE trials ADD COLUMN seen_d1_y REAL;
-         ALTER TABLE trials ADD COLUMN seen_d1_theta REAL;
-         ALTER TABLE trials ADD COLUMN seen_d2_x REAL;
-         ALTER TABLE trials ADD COLUMN seen_d2_y REAL;
-         ALTER TABLE trials ADD COLUMN seen_d2_theta REAL;"
+             ALTER TABLE trials ADD COLUMN seen_ball_y REAL;
+             ALTER TABLE trials ADD COLUMN seen_d1_x REAL;
+             ALTER TABLE trials ADD COLUMN seen_d1_y REAL;
+             ALTER TABLE trials ADD COLUMN seen_d1_theta REAL;
+             ALTER TABLE trials ADD COLUMN seen_d2_x REAL;
+             ALTER TABLE trials ADD COLUMN seen_d2_y REAL;
+             ALTER TABLE trials ADD COLUMN seen_d2_theta REAL;"
         }
         _ => {
             "CREATE TABLE IF NOT EXISTS experiments (
-             id INTEGER PRIMARY KEY,
-             kind TEXT NOT NULL,
-             policy TEXT NOT NULL,
-             seed INTEGER NOT NULL,
-             split TEXT NOT NULL,
-             config TEXT NOT NULL,
-             program_version TEXT NOT NULL,
-             model TEXT
-         );
-         CREATE TABLE IF NOT EXISTS trials (
-             experiment_id INTEGER NOT NULL REFERENCES experiments(id),
-             trial_index INTEGER NOT NULL,
-             seed INTEGER NOT NULL,
-             split TEXT NOT NULL,
-             theta_s REAL NOT NULL,
-             d1 REAL NOT NULL, theta_d1 REAL NOT NULL,
-             d2 REAL NOT NULL, theta_d2 REAL NOT NULL,
-             mouth_low REAL NOT NULL, mouth_high REAL NOT NULL,
-             step3_d1 REAL, step3_theta_d1 REAL,
-             step3_d2 REAL, step3_theta_d2 REAL,
-             turn_a1 REAL NOT NULL, turn_a2 REAL NOT NULL,
-             success INTEGER NOT NULL,
-             reason TEXT NOT NULL,
-             duration REAL NOT NULL,
-             seen_ball_x REAL, seen_ball_y REAL,
-             seen_d1_x REAL, seen_d1_y REAL, seen_d1_theta REAL,
-             seen_d2_x REAL, seen_d2_y REAL, seen_d2_theta REAL,
-             PRIMARY KEY (experiment_id, trial_index)
-         );"
+                 id INTEGER PRIMARY KEY,
+                 kind TEXT NOT NULL,
+                 policy TEXT NOT NULL,
+                 seed INTEGER NOT NULL,
+                 split TEXT NOT NULL,
+                 config TEXT NOT NULL,
+                 program_version TEXT NOT NULL,
+                 model TEXT
+             );
+             CREATE TABLE IF NOT EXISTS trials (
+                 experiment_id INTEGER NOT NULL REFERENCES experiments(id),
+                 trial_index INTEGER NOT NULL,
+                 seed INTEGER NOT NULL,
+                 split TEXT NOT NULL,
+                 theta_s REAL NOT NULL,
+                 d1 REAL NOT NULL, theta_d1 REAL NOT NULL,
+                 d2 REAL NOT NULL, theta_d2 REAL NOT NULL,
+                 mouth_low REAL NOT NULL, mouth_high REAL NOT NULL,
+                 step3_d1 REAL, step3_theta_d1 REAL,
+                 step3_d2 REAL, step3_theta_d2 REAL,
+                 turn_a1 REAL NOT NULL, turn_a2 REAL NOT NULL,
+                 success INTEGER NOT NULL,
+                 reason TEXT NOT NULL,
+                 duration REAL NOT NULL,
+                 seen_ball_x REAL, seen_ball_y REAL,
+                 seen_d1_x REAL, seen_d1_y REAL, seen_d1_theta REAL,
+                 seen_d2_x REAL, seen_d2_y REAL, seen_d2_theta REAL,
+                 PRIMARY KEY (experiment_id, trial_index)
+             );"
         }
     }
 }

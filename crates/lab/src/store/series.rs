@@ -48,7 +48,7 @@ impl Store {
                 &path,
                 report.seed,
                 side,
-                &played.team,
+                played.team,
                 &played.shot_records,
             )?;
         }

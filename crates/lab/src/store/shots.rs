@@ -3,6 +3,7 @@
 
 use hymas_sim::{Pose, Team};
 use hymas_team::learning::{ShotOutcome, ShotRecord};
+use hymas_team::r#match::TeamKind;
 use hymas_team::shooting::ShotFeatures;
 use rusqlite::{Row, params};
 use serde::{Deserialize, Serialize};
@@ -18,8 +19,8 @@ pub struct StoredShot {
     pub match_seed: u64,
     /// The side that shot.
     pub side: Team,
-    /// The team that played it (`hymas` or `simple`).
-    pub team: String,
+    /// The team that played it.
+    pub team: TeamKind,
     /// The shot.
     pub record: ShotRecord,
 }
@@ -31,7 +32,7 @@ impl Store {
         &mut self,
         match_seed: u64,
         side: Team,
-        team: &str,
+        team: TeamKind,
         records: &[ShotRecord],
     ) -> Result<usize> {
         let path = self.path.clone();
@@ -84,11 +85,17 @@ fn shot_row(row: &Row<'_>) -> rusqlite::Result<Result<StoredShot>> {
             "a stored shot has the unknown side `{side}`"
         ))));
     };
+    let team: String = row.get(2)?;
+    let Ok(team) = team.parse::<TeamKind>() else {
+        return Ok(Err(LabError::Protocol(format!(
+            "a stored shot has the unknown team `{team}`"
+        ))));
+    };
     let seed: i64 = row.get(0)?;
     Ok(Ok(StoredShot {
         match_seed: seed as u64,
         side,
-        team: row.get(2)?,
+        team,
         record: ShotRecord {
             shooter: row.get(3)?,
             time: row.get(4)?,
@@ -129,7 +136,7 @@ pub(super) fn insert_shot_rows(
     path: &std::path::Path,
     match_seed: u64,
     side: Team,
-    team: &str,
+    team: TeamKind,
     records: &[ShotRecord],
 ) -> Result<()> {
     let seed = seed_column(path, match_seed)?;
@@ -151,7 +158,7 @@ pub(super) fn insert_shot_rows(
             .execute(params![
                 seed,
                 side.to_string(),
-                team,
+                team.to_string(),
                 r.shooter,
                 r.time,
                 r.ball[0],

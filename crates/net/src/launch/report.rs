@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use hymas_sim::Team;
+use hymas_sim::{PlayerId, Team};
 use serde::Serialize;
 
 use crate::error::Result;
@@ -27,11 +27,20 @@ pub struct Score {
     pub yellow: u64,
 }
 
+/// A value written in its text form (`blue:2` for a robot), as the report's readers expect.
+fn as_text<S: serde::Serializer>(
+    value: &impl std::fmt::Display,
+    out: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    out.collect_str(value)
+}
+
 /// A robot killed or hung, and how the master took it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FaultReport {
-    /// `blue:2`.
-    pub robot: String,
+    /// The robot, written `blue:2`.
+    #[serde(serialize_with = "as_text")]
+    pub robot: PlayerId,
     /// When, wall seconds from the start.
     pub at_s: f64,
     /// From the fault to the start of the master's cycle that marked the robot lost (ms).
@@ -46,8 +55,9 @@ pub struct FaultReport {
 /// A robot the master marked lost (for a fault or not), and when it was back.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Loss {
-    /// `blue:2`.
-    pub robot: String,
+    /// The robot, written `blue:2`.
+    #[serde(serialize_with = "as_text")]
+    pub robot: PlayerId,
     /// When the master marked it lost, wall seconds from the start.
     pub at_s: f64,
     /// The master's reason.
@@ -70,8 +80,8 @@ pub struct ProcessUsage {
 /// A master killed and a new one started.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MasterRestart {
-    /// `blue`.
-    pub team: String,
+    /// The team.
+    pub team: Team,
     /// When the new master was started, wall seconds from the start.
     pub at_s: f64,
     /// From its start to its first assignment giving every robot a role (ms).
@@ -208,7 +218,7 @@ fn fault_report(said: &[Said], fault: &Fault, at_ms: f64) -> FaultReport {
         _ => None,
     };
     FaultReport {
-        robot: format!("{}:{}", fault.team, fault.robot.unwrap_or_default()),
+        robot: PlayerId::new(fault.team, fault.robot.unwrap_or_default()),
         at_s: fault.at_s,
         detect_ms,
         reassigned_ms,
@@ -223,11 +233,15 @@ fn losses(said: &[Said], team: Team, started_ms: f64) -> Vec<Loss> {
         let Some((robot, reason)) = s.text.split_once(" lost: ") else {
             continue;
         };
+        // The master names its robots `rN`; a note naming none is not a loss.
+        let Ok(number) = robot.trim_start_matches('r').parse() else {
+            continue;
+        };
         let back = said[k + 1..].iter().find(|b| {
             b.text == format!("{robot} rejoins") || b.text.starts_with(&format!("{robot} back"))
         });
         out.push(Loss {
-            robot: format!("{team}:{}", robot.trim_start_matches('r')),
+            robot: PlayerId::new(team, number),
             at_s: (s.t_ms - started_ms) / 1000.0,
             reason: reason.to_owned(),
             back_after_ms: back.map(|b| b.t_ms - s.t_ms),
@@ -259,7 +273,7 @@ fn master_restart(said: &[Said], fault: &Fault, at_ms: f64, robots_alive: usize)
         .filter_map(|s| roles_of(&s.text).map(|r| (s.t_ms, r)))
         .find(|(_, roles)| roles.len() >= robots_alive);
     MasterRestart {
-        team: fault.team.to_string(),
+        team: fault.team,
         at_s: fault.at_s,
         all_roles_ms: all_roles.map(|(t, _)| (t - at_ms).max(0.0)),
     }

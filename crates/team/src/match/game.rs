@@ -289,7 +289,7 @@ impl Match {
             let slot = &self.sides[k];
             let tally = slot.play.tally();
             SideReport {
-                team: slot.kind.to_string(),
+                team: slot.kind,
                 goals: slot.goals,
                 possession: self.possession[k] as f64 / cycles,
                 shots: slot.shots,

@@ -6,12 +6,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::learning::{LearningTally, ShotRecord};
 use crate::master::Role;
+use crate::r#match::setup::TeamKind;
 
 /// What happened to one side.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct SideReport {
     /// The team that played it.
-    pub team: String,
+    pub team: TeamKind,
     /// Goals scored.
     pub goals: u32,
     /// Share of the time the side touched the ball last, in [0, 1].

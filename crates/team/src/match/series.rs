@@ -12,7 +12,7 @@ use crate::error::{Result, TeamError};
 use crate::learning::{LearningTally, ShotOutcome, ShotRecord};
 use crate::r#match::game::Match;
 use crate::r#match::report::MatchReport;
-use crate::r#match::setup::{MatchSetup, TeamConfig};
+use crate::r#match::setup::{MatchSetup, TeamConfig, TeamKind};
 use crate::r#match::side::LearningStart;
 use crate::shooting::ShotDecision;
 
@@ -85,9 +85,9 @@ pub struct SeriesReport {
     /// Matches played.
     pub matches: usize,
     /// Blue's team.
-    pub blue: String,
+    pub blue: TeamKind,
     /// Yellow's team.
-    pub yellow: String,
+    pub yellow: TeamKind,
     /// Blue's goals minus yellow's.
     pub goal_difference: MeanInterval,
     /// Blue's goals.
@@ -323,8 +323,8 @@ impl SeriesReport {
             * reports.len();
         Self {
             matches: reports.len(),
-            blue: setup.blue.to_string(),
-            yellow: setup.yellow.to_string(),
+            blue: setup.blue,
+            yellow: setup.yellow,
             goal_difference: of(&|r| r.goal_difference() as f64),
             blue_goals: of(&|r| f64::from(r.blue.goals)),
             yellow_goals: of(&|r| f64::from(r.yellow.goals)),

@@ -15,10 +15,11 @@ use crate::r#match::spec::{Failure, Join, SpecError};
 use crate::perception::FilterConfig;
 
 /// Which team plays a side.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TeamKind {
     /// The architecture: master, roles, reasoning and actuator agents.
+    #[default]
     Hymas,
     /// Nearest robot chases the ball, the others hold fixed positions.
     Simple,

@@ -90,7 +90,7 @@ fn store_shots(
             (Team::Blue, setup.blue, &report.blue),
             (Team::Yellow, setup.yellow, &report.yellow),
         ] {
-            store.insert_shots(report.seed, side, &kind.to_string(), &played.shot_records)?;
+            store.insert_shots(report.seed, side, kind, &played.shot_records)?;
         }
     }
     Ok(())
