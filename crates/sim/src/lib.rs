@@ -46,7 +46,7 @@ pub use config::{
     VisionConfig,
 };
 pub use error::{ConfigError, Result, SimError};
-pub use field::{FieldGeometry, League, MarkedArea, Side, WallShape};
+pub use field::{FieldGeometry, League, MarkedArea, Side, UnknownLeague, WallShape};
 pub use hymas_geom::{Pose, wrap_angle};
 pub use lineup::{Lineup, MAX_TEAM_SIZE, kickoff_pose};
 pub use physics::ball_contact;

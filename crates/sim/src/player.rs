@@ -29,6 +29,14 @@ impl Team {
 impl Team {
     /// Both colours, blue first.
     pub const ALL: [Team; 2] = [Team::Blue, Team::Yellow];
+
+    /// The colour's name, as every command, file and page writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Team::Blue => "blue",
+            Team::Yellow => "yellow",
+        }
+    }
 }
 
 /// Text that is not a team colour or a player.
@@ -47,17 +55,14 @@ impl FromStr for Team {
     fn from_str(s: &str) -> Result<Self, PlayerParseError> {
         Team::ALL
             .into_iter()
-            .find(|team| team.to_string() == s)
+            .find(|team| team.name() == s)
             .ok_or_else(|| PlayerParseError::UnknownColour(s.to_owned()))
     }
 }
 
 impl fmt::Display for Team {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Team::Blue => "blue",
-            Team::Yellow => "yellow",
-        })
+        f.write_str(self.name())
     }
 }
 

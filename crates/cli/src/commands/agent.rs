@@ -15,9 +15,8 @@ use hymas_net::{DEFAULT_MASTER_ENDPOINT, NetConfig};
 use hymas_sim::{League, Team};
 use hymas_team::r#match::MatchSetup;
 
-use crate::commands::play::Colour;
 use crate::config::Config;
-use crate::support::league_args::LeagueName;
+use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
 
@@ -43,8 +42,8 @@ pub enum Only {
 #[derive(Debug, Args)]
 pub struct ProcessArgs {
     /// The team (its colour in the simulator, and its key space on the network).
-    #[arg(long, value_enum)]
-    team: Colour,
+    #[arg(long, value_parser = choice::<Team>())]
+    team: Team,
     /// Connect to these zenoh endpoints (repeatable) [default: the master's, tcp/127.0.0.1:7447].
     #[arg(long, value_name = "ENDPOINT")]
     connect: Vec<String>,
@@ -55,8 +54,8 @@ pub struct ProcessArgs {
     #[arg(long)]
     multicast_scouting: bool,
     /// The field.
-    #[arg(long, value_enum, default_value_t = LeagueName::Small)]
-    league: LeagueName,
+    #[arg(long, default_value = "small", value_parser = choice::<League>())]
+    league: League,
     /// Robots a side [default: 3 on the small field, 5 on the middle one].
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=7))]
     team_size: Option<u8>,
@@ -163,14 +162,11 @@ fn options(
     shot_model: Option<&std::path::Path>,
     config: &Config,
 ) -> anyhow::Result<ProcessOptions> {
-    let league = League::from(common.league);
+    let league = common.league;
     let team_size = common
         .team_size
         .map_or(config.sim.league_spec(league).team_size, usize::from);
-    let colour = match common.team {
-        Colour::Blue => Team::Blue,
-        Colour::Yellow => Team::Yellow,
-    };
+    let colour = common.team;
     let mut setup = MatchSetup::new(league, team_size, 1);
     setup.minutes = common.minutes;
     if let AgentProcess::Robot { number, .. } = which

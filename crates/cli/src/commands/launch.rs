@@ -6,10 +6,11 @@ use std::process::ExitCode;
 
 use clap::Args;
 use hymas_net::launch::{FaultKind, Hosts, LaunchOptions, LaunchReport, launch, parse_fault};
+use hymas_sim::League;
+use hymas_team::r#match::TeamKind;
 
-use crate::commands::play::TeamName;
 use crate::config::Config;
-use crate::support::league_args::LeagueName;
+use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
 
@@ -17,8 +18,8 @@ use crate::support::say::say;
 #[derive(Debug, Args)]
 pub struct LaunchArgs {
     /// The field.
-    #[arg(long, value_enum, default_value_t = LeagueName::Small)]
-    league: LeagueName,
+    #[arg(long, default_value = "small", value_parser = choice::<League>())]
+    league: League,
     /// Robots a side [default: 3 on the small field, 5 on the middle one].
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=7))]
     team_size: Option<u8>,
@@ -29,11 +30,11 @@ pub struct LaunchArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Who plays blue.
-    #[arg(long, value_enum, default_value_t = TeamName::Hymas)]
-    blue: TeamName,
+    #[arg(long, default_value = "hymas", value_parser = choice::<TeamKind>())]
+    blue: TeamKind,
     /// Who plays yellow.
-    #[arg(long, value_enum, default_value_t = TeamName::Simple)]
-    yellow: TeamName,
+    #[arg(long, default_value = "simple", value_parser = choice::<TeamKind>())]
+    yellow: TeamKind,
     /// One process per agent (reasoning and actuator apart) rather than per robot.
     #[arg(long)]
     split: bool,
@@ -65,7 +66,7 @@ pub fn run(
     config_path: Option<&std::path::Path>,
     config: &Config,
 ) -> anyhow::Result<ExitCode> {
-    let league = hymas_sim::League::from(args.league);
+    let league = args.league;
     let team_size = args
         .team_size
         .map_or(config.sim.league_spec(league).team_size, usize::from);
@@ -102,15 +103,12 @@ pub fn run(
     let options = LaunchOptions {
         program: std::env::current_exe()?,
         config: config_path.map(std::path::Path::to_path_buf),
-        league: match args.league {
-            LeagueName::Small => "small".into(),
-            LeagueName::Middle => "middle".into(),
-        },
+        league: args.league,
         team_size,
         seconds: args.seconds,
         seed: args.seed,
-        blue: kind(args.blue),
-        yellow: kind(args.yellow),
+        blue: args.blue,
+        yellow: args.yellow,
         split: args.split,
         faults,
         workdir,
@@ -129,13 +127,6 @@ pub fn run(
     } else {
         ExitCode::SUCCESS
     })
-}
-
-fn kind(name: TeamName) -> hymas_team::r#match::TeamKind {
-    match name {
-        TeamName::Hymas => hymas_team::r#match::TeamKind::Hymas,
-        TeamName::Simple => hymas_team::r#match::TeamKind::Simple,
-    }
 }
 
 fn ms(value: Option<f64>) -> String {

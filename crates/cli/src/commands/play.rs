@@ -6,46 +6,28 @@ use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
 use std::process::ExitCode;
 use std::time::Duration;
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 use hymas_league::{ClientEndpoints, Ended, FIRASIM_WHEEL_RADIUS, PlayOptions, play};
 use hymas_sim::{League, Side, Team};
 use hymas_team::r#match::{MatchSetup, RemoteTeam, TeamKind};
 
 use crate::config::Config;
-use crate::support::league_args::LeagueName;
+use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
-
-/// A team colour.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Colour {
-    /// Blue: defends the left goal (negative x), as in FIRASim.
-    Blue,
-    /// Yellow: defends the right goal.
-    Yellow,
-}
-
-/// Which team plays.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum TeamName {
-    /// The paper's architecture: master, reasoning and actuator agents.
-    Hymas,
-    /// Every robot chases the ball.
-    Simple,
-}
 
 /// Flags of `hymas play`.
 #[derive(Debug, Args)]
 pub struct PlayArgs {
     /// The team's colour.
-    #[arg(long, value_enum)]
-    color: Colour,
+    #[arg(long, value_parser = choice::<Team>())]
+    color: Team,
     /// Which team plays.
-    #[arg(long, value_enum, default_value_t = TeamName::Hymas)]
-    team: TeamName,
+    #[arg(long, default_value = "hymas", value_parser = choice::<TeamKind>())]
+    team: TeamKind,
     /// The field.
-    #[arg(long, value_enum, default_value_t = LeagueName::Small)]
-    league: LeagueName,
+    #[arg(long, default_value = "small", value_parser = choice::<League>())]
+    league: League,
     /// Robots a side [default: the league's `team_size`: 3 on the small field, 5 on the middle one].
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=11))]
     team_size: Option<u8>,
@@ -83,18 +65,17 @@ pub struct PlayArgs {
 }
 
 pub fn run(args: &PlayArgs, config: &Config) -> anyhow::Result<ExitCode> {
-    let league = League::from(args.league);
+    let league = args.league;
     let team_size = args
         .team_size
         .map_or(config.sim.league_spec(league).team_size, usize::from);
-    let (colour, defends) = match args.color {
-        Colour::Blue => (Team::Blue, Side::Left),
-        Colour::Yellow => (Team::Yellow, Side::Right),
+    let colour = args.color;
+    // As FIRASim: blue defends the left goal.
+    let defends = match colour {
+        Team::Blue => Side::Left,
+        Team::Yellow => Side::Right,
     };
-    let kind = match args.team {
-        TeamName::Hymas => TeamKind::Hymas,
-        TeamName::Simple => TeamKind::Simple,
-    };
+    let kind = args.team;
     let mut setup = MatchSetup::new(league, team_size, 1);
     setup.minutes = args.minutes;
     setup.blue = kind;

@@ -51,7 +51,7 @@ fn options(
     LaunchOptions {
         program: env!("CARGO_BIN_EXE_hymas").into(),
         config: None,
-        league: "small".into(),
+        league: hymas_sim::League::Small,
         team_size: 3,
         seconds,
         seed: 1,

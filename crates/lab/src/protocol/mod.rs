@@ -10,7 +10,7 @@ mod trial;
 
 pub use run::{run_trials, success_count};
 pub use scenario::{Scenario, ShootConfig};
-pub use streams::{Purpose, Split, stream};
+pub use streams::{Purpose, Split, UnknownSplit, stream};
 pub use trial::{DefenderPhase, Reason, SeenAtStep1, ShootArena, TraceFrame, TrialRecord};
 
 pub(crate) use run::outcome_pairs;

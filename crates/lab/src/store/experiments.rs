@@ -221,8 +221,9 @@ fn experiment_from_row(row: &Row<'_>) -> rusqlite::Result<Experiment> {
                 .parse()
                 .map_err(|_| unknown_value(2, "experiments.policy", &policy))?,
             seed: row.get::<_, i64>(3)? as u64,
-            split: split_named(&split)
-                .ok_or_else(|| unknown_value(4, "experiments.split", &split))?,
+            split: split
+                .parse()
+                .map_err(|_| unknown_value(4, "experiments.split", &split))?,
             config: row.get(5)?,
             program_version: row.get(6)?,
             model: row.get(7)?,
@@ -269,7 +270,9 @@ fn trial_from_row(row: &Row<'_>) -> rusqlite::Result<TrialRecord> {
     let reason =
         Reason::from_name(&reason).ok_or_else(|| unknown_value(14, "trials.reason", &reason))?;
     Ok(TrialRecord {
-        split: split_named(&split).ok_or_else(|| unknown_value(1, "trials.split", &split))?,
+        split: split
+            .parse()
+            .map_err(|_| unknown_value(1, "trials.split", &split))?,
         index: row.get::<_, i64>(0)? as u64,
         theta_s: row.get(2)?,
         step1: ShotFeatures {
@@ -288,15 +291,6 @@ fn trial_from_row(row: &Row<'_>) -> rusqlite::Result<TrialRecord> {
         trace: None,
         events: None,
     })
-}
-
-fn split_named(name: &str) -> Option<Split> {
-    match name {
-        "collection" => Some(Split::Collection),
-        "calibration" => Some(Split::Calibration),
-        "evaluation" => Some(Split::Evaluation),
-        _ => None,
-    }
 }
 
 /// A stored value this version does not know: the row is reported, not guessed at.

@@ -8,7 +8,7 @@ use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant, SystemTime};
 
-use hymas_sim::Team;
+use hymas_sim::{League, Team};
 use hymas_team::r#match::TeamKind;
 use nix::sys::signal::{Signal, kill, killpg};
 use nix::unistd::Pid;
@@ -25,8 +25,8 @@ pub struct LaunchOptions {
     pub program: PathBuf,
     /// `--config FILE` for every process, if any.
     pub config: Option<PathBuf>,
-    /// `small` or `middle`.
-    pub league: String,
+    /// The field.
+    pub league: League,
     /// Robots a side.
     pub team_size: usize,
     /// Wall seconds to play.
@@ -226,7 +226,7 @@ impl<'a> Launcher<'a> {
             "--commands".into(),
             format!("{}:{}", self.world_host(on_robots_host), p.commands),
             "--league".into(),
-            self.options.league.clone(),
+            self.options.league.to_string(),
             "--team-size".into(),
             self.options.team_size.to_string(),
             "--parent-pid".into(),

@@ -25,23 +25,32 @@ pub enum TeamKind {
     Simple,
 }
 
+impl TeamKind {
+    /// Both teams.
+    pub const ALL: [TeamKind; 2] = [TeamKind::Hymas, TeamKind::Simple];
+
+    /// The team's name, as the flags, the reports and the store write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            TeamKind::Hymas => "hymas",
+            TeamKind::Simple => "simple",
+        }
+    }
+}
+
 impl FromStr for TeamKind {
     type Err = SpecError;
     fn from_str(s: &str) -> std::result::Result<Self, SpecError> {
-        match s {
-            "hymas" => Ok(TeamKind::Hymas),
-            "simple" => Ok(TeamKind::Simple),
-            other => Err(SpecError::UnknownTeam(other.to_owned())),
-        }
+        TeamKind::ALL
+            .into_iter()
+            .find(|kind| kind.name() == s)
+            .ok_or_else(|| SpecError::UnknownTeam(s.to_owned()))
     }
 }
 
 impl fmt::Display for TeamKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            TeamKind::Hymas => "hymas",
-            TeamKind::Simple => "simple",
-        })
+        f.write_str(self.name())
     }
 }
 

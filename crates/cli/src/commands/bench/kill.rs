@@ -87,7 +87,7 @@ pub fn run(args: &KillBenchArgs, config_path: Option<&Path>) -> anyhow::Result<E
     let options = LaunchOptions {
         program: std::env::current_exe()?,
         config: config_path.map(Path::to_path_buf),
-        league: "middle".into(),
+        league: hymas_sim::League::Middle,
         team_size,
         seconds,
         seed: 1,

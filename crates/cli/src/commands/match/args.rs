@@ -10,6 +10,7 @@ use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_team::{MatchField, TeamError};
 
 use crate::config::Config;
+use crate::support::choice::choice;
 use crate::support::league_args::LeagueArgs;
 
 /// Flags of `hymas match`.
@@ -23,12 +24,12 @@ pub struct MatchArgs {
     /// Seed of the match (the first of a series).
     #[arg(long, default_value_t = 1, value_parser = crate::support::number_arg::seed)]
     seed: u64,
-    /// Blue's team: hymas or simple.
-    #[arg(long, default_value = "hymas")]
-    blue: String,
-    /// Yellow's team: hymas or simple.
-    #[arg(long, default_value = "simple")]
-    yellow: String,
+    /// Blue's team.
+    #[arg(long, default_value = "hymas", value_parser = choice::<TeamKind>())]
+    blue: TeamKind,
+    /// Yellow's team.
+    #[arg(long, default_value = "simple", value_parser = choice::<TeamKind>())]
+    yellow: TeamKind,
     /// A breakdown, TEAM:ROBOT@TIME (robots count from 0), e.g. blue:2@30s; repeatable.
     #[arg(long)]
     fail: Vec<String>,
@@ -139,8 +140,8 @@ pub(crate) fn setup(
     let (league, team_size) = args.league.resolve(&config.sim);
     let mut setup = MatchSetup::new(league, team_size, args.seed);
     setup.minutes = args.minutes;
-    setup.blue = args.blue.parse::<TeamKind>().context("--blue")?;
-    setup.yellow = args.yellow.parse::<TeamKind>().context("--yellow")?;
+    setup.blue = args.blue;
+    setup.yellow = args.yellow;
     setup.failures = parse_all::<Failure>(&args.fail, "--fail")?;
     setup.joins = parse_all::<Join>(&args.join, "--join")?;
     setup.loss = args.loss;

@@ -3,11 +3,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use clap::builder::TypedValueParser;
 use hymas_lab::policies::PolicyKind;
 use hymas_lab::protocol::Split;
 use hymas_team::shooting::{ModelKind, PaperVariant};
 
+use crate::support::choice::{choice, choice_of};
 use crate::support::number_arg::number_in;
 
 /// Flags every `shoot` command shares.
@@ -43,31 +44,9 @@ const EVAL_POLICIES: [PolicyKind; 5] = [
 /// The policies `train` can fit.
 const LEARNED_POLICIES: [PolicyKind; 2] = [PolicyKind::RbfPaper, PolicyKind::RbfSuccess];
 
-/// A `--policy` value: one of `kinds`, each listed with what it does in `--help`.
-fn policy_parser(kinds: &'static [PolicyKind]) -> impl TypedValueParser<Value = PolicyKind> {
-    let values = kinds
-        .iter()
-        .map(|kind| PossibleValue::new(kind.name()).help(kind.description()));
-    PossibleValuesParser::new(values).map(|name| {
-        name.parse::<PolicyKind>()
-            .expect("a possible value names a policy")
-    })
-}
-
 /// `--policy` of `train`: a learned policy, as its model.
 fn model_parser() -> impl TypedValueParser<Value = ModelKind> {
-    policy_parser(&LEARNED_POLICIES).map(|kind| kind.model().expect("a learned policy has a model"))
-}
-
-/// A `--paper-variant` or `--variant` value, each listed with what it changes in `--help`.
-fn variant_parser() -> impl TypedValueParser<Value = PaperVariant> {
-    let values = PaperVariant::ALL
-        .iter()
-        .map(|variant| PossibleValue::new(variant.name()).help(variant.description()));
-    PossibleValuesParser::new(values).map(|name| {
-        name.parse::<PaperVariant>()
-            .expect("a possible value names a variant")
-    })
+    choice_of(&LEARNED_POLICIES).map(|kind| kind.model().expect("a learned policy has a model"))
 }
 
 /// Flags of `hymas shoot train`.
@@ -89,7 +68,7 @@ pub(crate) struct TrainArgs {
     #[arg(long, default_value_t = 1, value_parser = crate::support::number_arg::seed)]
     pub(super) seed: u64,
     /// How rbf-paper learns (see `hymas shoot variants`).
-    #[arg(long, default_value = "paper", value_parser = variant_parser())]
+    #[arg(long, default_value = "paper", value_parser = choice::<PaperVariant>())]
     pub(super) paper_variant: PaperVariant,
     #[command(flatten)]
     pub(super) db: DbArgs,
@@ -102,7 +81,7 @@ pub(crate) struct VariantsArgs {
     #[arg(long, default_value_t = 1, value_parser = crate::support::number_arg::seed)]
     pub(super) seed: u64,
     /// A variant to score, repeatable [default: every one]; `paper` is always scored.
-    #[arg(long = "variant", value_parser = variant_parser())]
+    #[arg(long = "variant", value_parser = choice::<PaperVariant>())]
     pub(super) variants: Vec<PaperVariant>,
     /// Collection trials (the paper's 1000).
     #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(20..=10_000_000))]
@@ -112,7 +91,7 @@ pub(crate) struct VariantsArgs {
     pub(super) eval_trials: u64,
     /// Score on fresh scenarios (evaluation) or on the collection's own, the first
     /// --collect-trials of which the networks learned from (collection).
-    #[arg(long, default_value = "evaluation", value_parser = scenarios_parser())]
+    #[arg(long, default_value = "evaluation", value_parser = choice_of(&SCENARIOS))]
     pub(super) scenarios: Split,
     /// Print the report as JSON.
     #[arg(long)]
@@ -161,13 +140,8 @@ pub(crate) struct LearnArgs {
     pub(super) db: DbArgs,
 }
 
-/// A `--scenarios` value: the evaluation or the collection split.
-fn scenarios_parser() -> impl TypedValueParser<Value = Split> {
-    PossibleValuesParser::new(["evaluation", "collection"]).map(|name| match name.as_str() {
-        "collection" => Split::Collection,
-        _ => Split::Evaluation,
-    })
-}
+/// The splits `--scenarios` takes.
+const SCENARIOS: [Split; 2] = [Split::Evaluation, Split::Collection];
 
 /// Flags of `hymas shoot reproduce`.
 #[derive(Debug, Args)]
@@ -204,7 +178,7 @@ pub(crate) struct EvalArgs {
     #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     pub(super) trials: u64,
     /// The policy to score.
-    #[arg(long, value_parser = policy_parser(&EVAL_POLICIES))]
+    #[arg(long, value_parser = choice_of(&EVAL_POLICIES))]
     pub(super) policy: PolicyKind,
     /// The model file of rbf-paper or rbf-success (from `hymas shoot train`).
     #[arg(long, value_name = "MODEL.json")]

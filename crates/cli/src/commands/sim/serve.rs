@@ -14,7 +14,7 @@ use hymas_league::{
 use hymas_sim::League;
 
 use crate::config::Config;
-use crate::support::league_args::LeagueName;
+use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
 
@@ -44,8 +44,8 @@ pub enum RefereeName {
 #[derive(Debug, Args)]
 pub struct ServeArgs {
     /// The field: small is FIRASim's default (1.50 x 1.30 m), middle its --5v5.
-    #[arg(long, value_enum, default_value_t = LeagueName::Small)]
-    league: LeagueName,
+    #[arg(long, default_value = "small", value_parser = choice::<League>())]
+    league: League,
     /// Robots a side, 1 to 7 (a larger frame would not fit in 1024 bytes) [default: 3 on
     /// the small field, 5 on the middle one].
     #[arg(long)]
@@ -191,7 +191,7 @@ impl ServeArgs {
 
 /// The arena the flags ask for, checked before any socket opens.
 fn arena(args: &ServeArgs, config: &Config, referee: RefereeMode) -> anyhow::Result<Arena> {
-    let league = League::from(args.league);
+    let league = args.league;
     let team_size = args
         .team_size
         .unwrap_or(config.sim.league_spec(league).team_size);

@@ -1,0 +1,121 @@
+//! Flags whose value is one of a library type's values, written in the type's own text form
+//! (`FromStr` and `Display`, defined beside the type) and listed with a line of help each
+//! in `--help`. The help is the command line's; the spelling is the library's.
+
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use hymas_lab::policies::PolicyKind;
+use hymas_lab::protocol::Split;
+use hymas_sim::{League, Team};
+use hymas_team::r#match::TeamKind;
+use hymas_team::shooting::PaperVariant;
+
+/// A library type a flag can take by name.
+pub(crate) trait Choice: Copy + Send + Sync + std::str::FromStr + 'static {
+    /// Every value, in the order `--help` lists them.
+    fn all() -> &'static [Self];
+    /// The value's text form, which `FromStr` reads back.
+    fn name(self) -> &'static str;
+    /// What the value means, for `--help`.
+    fn help(self) -> &'static str;
+}
+
+/// The parser of a flag taking any value of `T`.
+pub(crate) fn choice<T: Choice>() -> impl TypedValueParser<Value = T> {
+    choice_of(T::all())
+}
+
+/// The parser of a flag taking one of `values`.
+pub(crate) fn choice_of<T: Choice>(values: &'static [T]) -> impl TypedValueParser<Value = T> {
+    let possible = values
+        .iter()
+        .map(|value| PossibleValue::new(value.name()).help(value.help()));
+    PossibleValuesParser::new(possible).map(|name| {
+        name.parse::<T>()
+            .unwrap_or_else(|_| unreachable!("a possible value is the text form of a value"))
+    })
+}
+
+impl Choice for League {
+    fn all() -> &'static [Self] {
+        &League::ALL
+    }
+    fn name(self) -> &'static str {
+        League::name(self)
+    }
+    fn help(self) -> &'static str {
+        match self {
+            League::Middle => "FIRA MiroSot middle league, 2.20 x 1.80 m, 5 a side",
+            League::Small => "Small league (IEEE Very Small Size), 1.50 x 1.30 m, 3 a side",
+        }
+    }
+}
+
+impl Choice for Team {
+    fn all() -> &'static [Self] {
+        &Team::ALL
+    }
+    fn name(self) -> &'static str {
+        Team::name(self)
+    }
+    fn help(self) -> &'static str {
+        match self {
+            Team::Blue => "Blue: defends the left goal (negative x), as in FIRASim",
+            Team::Yellow => "Yellow: defends the right goal",
+        }
+    }
+}
+
+impl Choice for TeamKind {
+    fn all() -> &'static [Self] {
+        &TeamKind::ALL
+    }
+    fn name(self) -> &'static str {
+        TeamKind::name(self)
+    }
+    fn help(self) -> &'static str {
+        match self {
+            TeamKind::Hymas => "The paper's architecture: master, reasoning and actuator agents",
+            TeamKind::Simple => "Every robot chases the ball",
+        }
+    }
+}
+
+impl Choice for PolicyKind {
+    fn all() -> &'static [Self] {
+        &PolicyKind::ALL
+    }
+    fn name(self) -> &'static str {
+        PolicyKind::name(self)
+    }
+    fn help(self) -> &'static str {
+        self.description()
+    }
+}
+
+impl Choice for PaperVariant {
+    fn all() -> &'static [Self] {
+        &PaperVariant::ALL
+    }
+    fn name(self) -> &'static str {
+        PaperVariant::name(self)
+    }
+    fn help(self) -> &'static str {
+        self.description()
+    }
+}
+
+impl Choice for Split {
+    fn all() -> &'static [Self] {
+        &Split::ALL
+    }
+    fn name(self) -> &'static str {
+        Split::name(self)
+    }
+    fn help(self) -> &'static str {
+        match self {
+            Split::Collection => "The collection's scenarios, which the models learned from",
+            Split::Evaluation => "Fresh scenarios no model has seen",
+            Split::Calibration => "The scenarios that tuned the defenders' speed",
+        }
+    }
+}
