@@ -27,4 +27,4 @@ pub use series::{
 pub use setup::{MatchSetup, TeamConfig, TeamKind};
 pub use side::{LearningStart, MatchSide, SideContext, SideInput, SideOutput};
 pub use simple_side::SimpleSide;
-pub use spec::{Failure, Join, SpecError, parse_duration};
+pub use spec::{Failure, Join, SeedRange, SpecError, format_duration, parse_duration};

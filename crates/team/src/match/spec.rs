@@ -1,7 +1,10 @@
-//! The text forms of a match's scheduled events and times, as the CLI's flags and the
-//! viewer's fields give them: `blue:2@30s`, `yellow@1.5m`, `20ms`. Errors quote the text
-//! and say what was expected; the caller names the flag or field.
+//! The text forms of a match's scheduled events, times and seed ranges, as the CLI's flags
+//! and the viewer's fields give them and every report prints them: `blue:2@30s`,
+//! `yellow@1.5m`, `20ms`, `1-50`. Each is read by one parser and written by one printer
+//! that reads back to the same value. Errors quote the text and say what was expected; the
+//! caller names the flag or field.
 
+use std::fmt;
 use std::str::FromStr;
 
 use hymas_sim::{PlayerId, PlayerParseError, Team};
@@ -28,6 +31,9 @@ pub enum SpecError {
     /// A team other than the ones a side can be.
     #[error("unknown team \"{0}\"; the teams are hymas and simple")]
     UnknownTeam(String),
+    /// Not `FIRST-LAST` or `SEED`.
+    #[error("\"{0}\" is not a range of seeds such as 1-50, or one seed")]
+    NotSeeds(String),
 }
 
 fn parse_colour(s: &str) -> Result<Team, SpecError> {
@@ -54,6 +60,11 @@ pub fn parse_duration(s: &str) -> Result<f64, SpecError> {
         return Err(SpecError::BadTime(s.to_owned()));
     }
     Ok(value * scale)
+}
+
+/// `seconds` as [`parse_duration`] reads it back exactly: `30s`, `1.5s`, `0.25s`.
+pub fn format_duration(seconds: f64) -> String {
+    format!("{seconds}s")
 }
 
 /// `blue:2@30s`: robot 2 of blue switches off 30 s into the match.
@@ -85,6 +96,13 @@ impl FromStr for Failure {
     }
 }
 
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let player = PlayerId::new(self.team, self.number);
+        write!(f, "{player}@{}", format_duration(self.at))
+    }
+}
+
 /// `blue@60s`: a new robot joins blue 60 s into the match.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Join {
@@ -104,6 +122,60 @@ impl FromStr for Join {
             team: parse_colour(team)?,
             at: parse_duration(at)?,
         })
+    }
+}
+
+impl fmt::Display for Join {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}@{}", self.team, format_duration(self.at))
+    }
+}
+
+/// `1-50`: the seeds of a series, first and last included; `7` is the one seed 7.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SeedRange {
+    /// The first seed.
+    pub first: u64,
+    /// The last seed, at least the first.
+    pub last: u64,
+}
+
+impl SeedRange {
+    /// The `count` seeds from `first` on; at least one.
+    pub fn starting_at(first: u64, count: u64) -> Self {
+        Self {
+            first,
+            last: first.saturating_add(count.max(1) - 1),
+        }
+    }
+
+    /// How many seeds it holds.
+    pub fn count(self) -> u64 {
+        self.last - self.first + 1
+    }
+}
+
+impl fmt::Display for SeedRange {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.first == self.last {
+            write!(f, "{}", self.first)
+        } else {
+            write!(f, "{}-{}", self.first, self.last)
+        }
+    }
+}
+
+impl FromStr for SeedRange {
+    type Err = SpecError;
+    fn from_str(s: &str) -> Result<Self, SpecError> {
+        let bad = || SpecError::NotSeeds(s.to_owned());
+        let (first, last) = s.split_once('-').unwrap_or((s, s));
+        let first: u64 = first.parse().map_err(|_| bad())?;
+        let last: u64 = last.parse().map_err(|_| bad())?;
+        if last < first {
+            return Err(bad());
+        }
+        Ok(Self { first, last })
     }
 }
 
@@ -138,5 +210,27 @@ mod tests {
                 .contains("hymas and simple")
         );
         assert_eq!(parse_duration("20ms").unwrap(), 0.02);
+    }
+
+    #[test]
+    fn every_form_reads_back_what_it_prints() {
+        for text in ["blue:2@30s", "yellow:0@1.5s", "blue:10@0.1s"] {
+            assert_eq!(text.parse::<Failure>().unwrap().to_string(), text);
+        }
+        let failure: Failure = "blue:2@1m".parse().unwrap();
+        assert_eq!(failure.to_string(), "blue:2@60s");
+        let join: Join = "yellow@250ms".parse().unwrap();
+        assert_eq!(join.to_string().parse::<Join>().unwrap(), join);
+        for seconds in [0.0, 0.02, 1.0 / 3.0, 90.0, 1e-9] {
+            assert_eq!(parse_duration(&format_duration(seconds)).unwrap(), seconds);
+        }
+        let seeds = SeedRange::starting_at(1, 50);
+        assert_eq!((seeds.to_string(), seeds.count()), ("1-50".to_owned(), 50));
+        assert_eq!("1-50".parse::<SeedRange>().unwrap(), seeds);
+        assert_eq!(SeedRange::starting_at(7, 1).to_string(), "7");
+        assert_eq!("7".parse::<SeedRange>().unwrap().count(), 1);
+        for bad in ["", "5-2", "a-b", "1..50", "-3"] {
+            assert!(bad.parse::<SeedRange>().is_err(), "{bad}");
+        }
     }
 }

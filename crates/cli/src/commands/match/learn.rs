@@ -9,8 +9,8 @@ use std::sync::Arc;
 
 use hymas_lab::store::Store;
 use hymas_team::r#match::{
-    LearningSummary, LearningWatch, MatchReport, MatchSetup, MeanInterval, SeriesReport, ShotTally,
-    play_learning_series, play_series,
+    LearningSummary, LearningWatch, MatchReport, MatchSetup, MeanInterval, SeedRange, SeriesReport,
+    ShotTally, play_learning_series, play_series,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use serde::Serialize;
@@ -144,9 +144,8 @@ pub fn run(
         frozen_arms(config, setup, compare_with, &series, figure)?
     };
     let seeds = format!(
-        "seeds {}..{}",
-        setup.seed,
-        setup.seed + reports.len() as u64 - 1
+        "seeds {}",
+        SeedRange::starting_at(setup.seed, reports.len() as u64)
     );
     let learning = LearningSummary::of(&reports);
     if args.json {
@@ -287,11 +286,10 @@ fn frozen_arms(
     }
     if let Some(path) = figure {
         let title = format!(
-            "Conversion per match, {} (blue) vs {} (yellow), seeds {}..{}",
+            "Conversion per match, {} (blue) vs {} (yellow), seeds {}",
             learner.blue,
             learner.yellow,
-            setup.seed,
-            setup.seed + n as u64 - 1
+            SeedRange::starting_at(setup.seed, n as u64)
         );
         let conversions: Vec<(String, Vec<f64>)> = lines
             .into_iter()

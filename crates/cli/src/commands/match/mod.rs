@@ -13,7 +13,7 @@ use anyhow::Context;
 use hymas_lab::store::Store;
 use hymas_sim::Team;
 use hymas_team::r#match::{
-    Match, MatchReport, MatchSetup, SeriesReport, SeriesWatch, play_series_watched,
+    Match, MatchReport, MatchSetup, SeedRange, SeriesReport, SeriesWatch, play_series_watched,
 };
 use hymas_team::shooting::ShotDecision;
 
@@ -162,9 +162,8 @@ fn series(
     }
     let series = SeriesReport::of(setup, &reports);
     let seeds = format!(
-        "seeds {}..{}",
-        setup.seed,
-        setup.seed + reports.len() as u64 - 1
+        "seeds {}",
+        SeedRange::starting_at(setup.seed, reports.len() as u64)
     );
     if let Some(path) = &args.figure {
         let gd = series.goal_difference;
