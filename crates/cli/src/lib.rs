@@ -2,11 +2,10 @@
 //! module and only parses flags, calls a library and prints; the work is in the crates.
 //!
 //! The program is this library plus a thin binary (`src/main.rs`), so the parsers of its
-//! inputs (the `--config` TOML, the CSV files of `hymas rbf`) can be fuzzed and tested from
-//! other crates: [`config::Config::parse`] and [`read_columns_from`].
+//! inputs can be fuzzed and tested from other crates: the CSV files of `hymas rbf`
+//! ([`read_columns_from`]); the `--config` TOML is read by `hymas_lab::config::Config`.
 
 mod commands;
-pub mod config;
 mod support;
 
 pub use commands::rbf::{MAX_CELL_MAGNITUDE, read_columns, read_columns_from};
@@ -44,7 +43,7 @@ enum Command {
     Bench(commands::bench::BenchCommand),
     /// Show the configuration.
     #[command(subcommand)]
-    Config(config::ConfigCommand),
+    Config(commands::config::ConfigCommand),
     /// The shooting experiment of Section 4.3 of the paper.
     #[command(subcommand)]
     Shoot(commands::shoot::ShootCommand),
@@ -99,12 +98,12 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     if let Some(parent) = cli.parent_pid {
         support::interrupt::exit_with_parent(parent);
     }
-    let config = config::Config::load(cli.config.as_deref())?;
+    let config = hymas_lab::config::Config::load(cli.config.as_deref())?;
     support::output::protect_config(cli.config.as_deref());
     match cli.command {
         Command::Sim(command) => commands::sim::run(command, &config),
         Command::Bench(command) => commands::bench::run(command, cli.config.as_deref(), &config),
-        Command::Config(command) => config::run(command, &config),
+        Command::Config(command) => commands::config::run(command, &config),
         Command::Roles(command) => commands::roles::run(command),
         Command::Shoot(command) => commands::shoot::run(command, &config),
         Command::Rbf(command) => commands::rbf::run(command),

@@ -2,7 +2,7 @@
 //! commands.
 
 use hymas_agents::{Facts, RuleBook};
-use hymas_cli::config::Config;
+use hymas_lab::config::Config;
 use hymas_sim::{League, Lineup, World};
 use hymas_team::r#match::{Failure, Join, TeamKind, parse_duration};
 use hymas_viewer::{ChaseFactory, Command, Session, parse_command};

@@ -1,8 +1,8 @@
 //! Property tests: a configuration with any accepted values, printed as `hymas config show`
-//! prints it, parses back (`hymas_cli::config::Config::parse`) to the same configuration;
+//! prints it, parses back (`hymas_lab::config::Config::parse`) to the same configuration;
 //! and a file naming a few keys overrides exactly those.
 
-use hymas_cli::config::Config;
+use hymas_lab::config::Config;
 use proptest::prelude::*;
 
 const TYPES: [&str; 3] = ["standard", "sprinter", "handler"];

@@ -13,6 +13,30 @@ pub enum LabError {
         /// What is wrong and what is accepted.
         message: String,
     },
+    /// The configuration file cannot be read.
+    #[error("cannot read config file {file}: {why}")]
+    ConfigUnreadable {
+        /// The file.
+        file: String,
+        /// Why.
+        why: std::io::Error,
+    },
+    /// The configuration file is not TOML.
+    #[error("config file {file} is not valid TOML: {message}")]
+    ConfigSyntax {
+        /// The file.
+        file: String,
+        /// The parser's account, with the line.
+        message: String,
+    },
+    /// A key of the configuration file is unknown, of the wrong type or out of range.
+    #[error("config file {file}: {message}")]
+    ConfigValue {
+        /// The file.
+        file: String,
+        /// The key and what is wrong with it.
+        message: String,
+    },
     /// The protocol cannot be carried out as configured.
     #[error("{0}")]
     Protocol(String),

@@ -3,6 +3,7 @@
 //!
 //! | module | what it holds |
 //! |---|---|
+//! | [`config`] | every crate's parameters under one TOML document, checked once |
 //! | [`protocol`] | Steps 1 to 5 on the simulator: [`ShootArena`](protocol::ShootArena) plays one trial, [`Scenario`](protocol::Scenario) draws its placements from seeded streams so splits never share a scenario and policies meet identical ones |
 //! | [`policies`] | how the attacker picks the shot angle: the rules, the learned models, and the one name each has ([`PolicyKind`](policies::PolicyKind)) |
 //! | [`experiments`] | what `hymas shoot` runs, one function a mode: collect, train, evaluate, reproduce, the paper's variants, learn, calibrate, replay |
@@ -20,6 +21,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod config;
 mod error;
 pub mod experiments;
 mod files;

@@ -15,10 +15,10 @@ use hymas_net::{DEFAULT_MASTER_ENDPOINT, NetConfig};
 use hymas_sim::{League, Team};
 use hymas_team::r#match::MatchSetup;
 
-use crate::config::Config;
 use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
+use hymas_lab::config::Config;
 
 /// The processes of a team.
 #[derive(Debug, Subcommand)]

@@ -9,10 +9,10 @@ use hymas_net::launch::{FaultKind, Hosts, LaunchOptions, LaunchReport, launch, p
 use hymas_sim::League;
 use hymas_team::r#match::TeamKind;
 
-use crate::config::Config;
 use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
+use hymas_lab::config::Config;
 
 /// Flags of `hymas launch`.
 #[derive(Debug, Args)]

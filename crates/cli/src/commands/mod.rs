@@ -4,6 +4,7 @@
 #[cfg(feature = "net")]
 pub(crate) mod agent;
 pub(crate) mod bench;
+pub(crate) mod config;
 #[cfg(feature = "net")]
 pub(crate) mod launch;
 pub(crate) mod r#match;

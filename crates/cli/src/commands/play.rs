@@ -11,10 +11,10 @@ use hymas_league::{ClientEndpoints, Ended, FIRASIM_WHEEL_RADIUS, PlayOptions, pl
 use hymas_sim::{League, Side, Team};
 use hymas_team::r#match::{MatchSetup, RemoteTeam, TeamKind};
 
-use crate::config::Config;
 use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
+use hymas_lab::config::Config;
 
 /// Flags of `hymas play`.
 #[derive(Debug, Args)]

@@ -7,8 +7,8 @@ use std::time::Duration;
 use anyhow::Context;
 use clap::Args;
 
-use crate::config::Config;
 use crate::support::number_arg::{byte_size, number_in};
+use hymas_lab::config::Config;
 
 /// `hymas serve` flags.
 #[derive(Debug, Args)]

@@ -113,6 +113,25 @@ pub struct ReproduceReport {
     pub order: Vec<PolicyKind>,
 }
 
+impl ReproduceReport {
+    /// The JSON `reproduce --json` prints: `collection`, `policies` (each with the collection's
+    /// keys plus `successes_300` and `rate_300`), `mcnemar_p`, the training details and, with
+    /// `--oracle`, `oracle_3000`: the oracle's rate over every evaluation scenario.
+    pub fn to_json(&self) -> serde_json::Value {
+        let mut json = serde_json::json!({
+            "seed": self.seed,
+            "collection": self.collection,
+            "policies": self.policies,
+            "mcnemar_p": self.mcnemar_p,
+            "training": self.training,
+        });
+        if let Some(oracle) = self.policies.get(&PolicyKind::Oracle) {
+            json["oracle_3000"] = serde_json::to_value(oracle.rate).expect("a rate is JSON");
+        }
+        json
+    }
+}
+
 /// The trained networks, returned with the report for figures.
 pub struct Reproduction {
     /// The numbers.

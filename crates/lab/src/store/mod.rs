@@ -15,4 +15,5 @@ mod shots;
 pub use database::Store;
 pub use experiments::{Experiment, ExperimentMeta};
 pub use schema::PROGRAM_VERSION;
+pub use series::learning_series_key;
 pub use shots::StoredShot;

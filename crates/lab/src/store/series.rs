@@ -4,13 +4,34 @@
 //! and its shots are written in one transaction.
 
 use hymas_sim::Team;
-use hymas_team::r#match::MatchReport;
+use hymas_team::r#match::{MatchReport, MatchSetup};
 use rusqlite::params;
 
 use super::database::{Store, store_error};
 use super::schema::PROGRAM_VERSION;
 use super::shots::{insert_shot_rows, seed_column};
+use crate::config::Config;
 use crate::error::{LabError, Result};
+
+/// A learning series' identity in the store: everything that shapes its matches (the setup,
+/// the team's and the simulator's settings, the decision it starts from, the model file),
+/// so that a resumed series continues only the one it was.
+pub fn learning_series_key(
+    config: &Config,
+    setup: &MatchSetup,
+    start: &str,
+    shot_model: Option<&std::path::Path>,
+) -> String {
+    serde_json::json!({
+        "learn": true,
+        "setup": setup,
+        "team": config.team,
+        "sim": config.sim,
+        "start": start,
+        "shot_model": shot_model.map(|p| p.display().to_string()),
+    })
+    .to_string()
+}
 
 impl Store {
     /// Stores match `index` (from 0) of the series `series` (its settings, as text) with

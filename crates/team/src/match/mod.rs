@@ -1,10 +1,12 @@
 //! A match between two teams on the simulator, one concept a file: the text forms of
 //! scheduled events (`spec`), the setup and the team's parameters (`setup`), the timetable
-//! (`schedule`), the report (`report`), a series of matches (`series`), the loop (`game`),
+//! (`schedule`), the report (`report`), a series of matches (`series`) and a learning
+//! series' comparison with frozen arms (`comparison`), the loop (`game`),
 //! and the sides: the [`MatchSide`] trait (`side`) with the hymas side (master + agents
 //! under the lockstep runtime) and the simple side. Both sides read one world model,
 //! filtered from the camera and the commanded wheel speeds.
 
+mod comparison;
 mod game;
 mod hymas_side;
 mod remote;
@@ -16,6 +18,7 @@ mod side;
 mod simple_side;
 mod spec;
 
+pub use comparison::{ArmComparison, EndComparison, LearningSeriesReport};
 pub use game::Match;
 pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};

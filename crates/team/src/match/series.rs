@@ -305,6 +305,16 @@ pub fn play_learning_series<E: From<TeamError>>(
 }
 
 impl SeriesReport {
+    /// The series as `hymas match --series N --json` prints it: every field, in the order
+    /// of their names, and `interrupted: true` when Ctrl-C stopped it early.
+    pub fn to_json(&self, interrupted: bool) -> serde_json::Value {
+        let mut json = serde_json::to_value(self).expect("a series report is plain data");
+        if interrupted && let Some(fields) = json.as_object_mut() {
+            fields.insert("interrupted".into(), true.into());
+        }
+        json
+    }
+
     /// The summary of `reports`, played from `setup`.
     pub fn of(setup: &MatchSetup, reports: &[MatchReport]) -> Self {
         let of = |f: &dyn Fn(&MatchReport) -> f64| {

@@ -15,8 +15,8 @@ use hymas_sim::League;
 use hymas_sim::bench::{bare_rapier_realtime_factor, chase_realtime_factor};
 use serde::Serialize;
 
-use crate::config::Config;
 use crate::support::say::say;
+use hymas_lab::config::Config;
 
 /// `hymas bench ...`
 #[derive(Debug, Subcommand)]

@@ -10,8 +10,8 @@ use hymas_sim::League;
 use hymas_sim::bench::chase_realtime_factor;
 use serde::Serialize;
 
-use crate::config::Config;
 use crate::support::say::say;
+use hymas_lab::config::Config;
 
 /// Flags of `hymas bench serve`.
 #[derive(Debug, Args)]

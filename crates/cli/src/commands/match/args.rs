@@ -9,9 +9,9 @@ use hymas_team::r#match::{Failure, Join, MatchSetup, TeamKind, parse_duration};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_team::{MatchField, TeamError};
 
-use crate::config::Config;
 use crate::support::choice::choice;
 use crate::support::league_args::LeagueArgs;
+use hymas_lab::config::Config;
 
 /// Flags of `hymas match`.
 #[derive(Debug, Args)]

@@ -7,113 +7,18 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use hymas_lab::store::Store;
+use hymas_lab::store::{Store, learning_series_key};
 use hymas_team::r#match::{
-    LearningSummary, LearningWatch, MatchReport, MatchSetup, MeanInterval, SeedRange, SeriesReport,
-    ShotTally, play_learning_series, play_series,
+    ArmComparison, LearningSeriesReport, LearningSummary, LearningWatch, MatchReport, MatchSetup,
+    SeedRange, SeriesReport, play_learning_series, play_series,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
-use serde::Serialize;
 
 use crate::commands::r#match::args::{MatchArgs, inputs, shot_decision, with_flag};
 use crate::commands::r#match::tables::print_series;
-use crate::config::Config;
 use crate::support::output;
 use crate::support::say::say;
-
-/// Matches at each end of the series that the comparison pools: 50, or half the series
-/// when it is shorter than 100.
-fn window(n: usize) -> usize {
-    if n >= 100 { 50 } else { (n / 2).max(1) }
-}
-
-/// One frozen arm beside the learner, at both ends of the series.
-#[derive(Debug, Clone, Serialize)]
-struct ArmComparison {
-    /// The arm's shooting decision.
-    arm: String,
-    /// Its conversion over the first matches, and the learner's.
-    first: EndComparison,
-    /// The same over the last matches.
-    last: EndComparison,
-}
-
-/// Conversion (goals from shots / shots, pooled) over one end of the series.
-#[derive(Debug, Clone, Serialize)]
-struct EndComparison {
-    matches: usize,
-    learner: f64,
-    arm: f64,
-    /// The learner's per-match conversion minus the arm's, paired by seed.
-    paired_difference: MeanInterval,
-}
-
-fn pooled(tallies: &[ShotTally]) -> f64 {
-    let shots: usize = tallies.iter().map(|t| t.shots).sum();
-    let goals: usize = tallies.iter().map(|t| t.goals_from_shots).sum();
-    if shots == 0 {
-        0.0
-    } else {
-        goals as f64 / shots as f64
-    }
-}
-
-fn end_comparison(learner: &[ShotTally], arm: &[ShotTally]) -> EndComparison {
-    let differences: Vec<f64> = learner
-        .iter()
-        .zip(arm)
-        .map(|(l, a)| l.conversion - a.conversion)
-        .collect();
-    EndComparison {
-        matches: learner.len(),
-        learner: pooled(learner),
-        arm: pooled(arm),
-        paired_difference: MeanInterval::of(&differences),
-    }
-}
-
-fn compare(name: &str, learner: &[ShotTally], arm: &[ShotTally]) -> ArmComparison {
-    let w = window(learner.len());
-    let n = learner.len();
-    ArmComparison {
-        arm: name.to_owned(),
-        first: end_comparison(&learner[..w], &arm[..w]),
-        last: end_comparison(&learner[n - w..], &arm[n - w..]),
-    }
-}
-
-/// The series' identity in the store: everything that shapes its matches, so that a
-/// resumed series continues only the one it was.
-fn series_key(
-    config: &Config,
-    setup: &MatchSetup,
-    start: &dyn ShotDecision,
-    args: &MatchArgs,
-) -> String {
-    serde_json::json!({
-        "learn": true,
-        "setup": setup,
-        "team": config.team,
-        "sim": config.sim,
-        "start": start.name(),
-        "shot_model": args.shot_model.as_ref().map(|p| p.display().to_string()),
-    })
-    .to_string()
-}
-
-/// What `--learn` prints as JSON: the series, then its learning and comparison.
-#[derive(Serialize)]
-struct LearningSeries<'a> {
-    #[serde(flatten)]
-    series: &'a SeriesReport,
-    learning: LearningSummary,
-    /// Matches taken from the store rather than played.
-    resumed: usize,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    comparison: Vec<ArmComparison>,
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    interrupted: bool,
-}
+use hymas_lab::config::Config;
 
 /// `--series N --learn`.
 pub fn run(
@@ -149,7 +54,7 @@ pub fn run(
     );
     let learning = LearningSummary::of(&reports);
     if args.json {
-        let report = LearningSeries {
+        let report = LearningSeriesReport {
             series: &series,
             learning,
             resumed,
@@ -208,7 +113,7 @@ fn play(
     mut store: Option<&mut Store>,
     args: &MatchArgs,
 ) -> anyhow::Result<(Vec<MatchReport>, usize)> {
-    let key = series_key(config, setup, shot.as_ref(), args);
+    let key = learning_series_key(config, setup, shot.name(), args.shot_model.as_deref());
     let mut before = match store.as_deref() {
         Some(store) => store.series_matches(&key)?,
         None => Vec::new(),
@@ -281,7 +186,11 @@ fn frozen_arms(
         let reports =
             play_series(&config.sim, &config.team, setup, &arm, n as u64).map_err(with_flag)?;
         let tallies = SeriesReport::of(setup, &reports).blue_shots_by_match;
-        comparison.push(compare(&name, &learner.blue_shots_by_match, &tallies));
+        comparison.push(ArmComparison::of(
+            &name,
+            &learner.blue_shots_by_match,
+            &tallies,
+        ));
         lines.push((name, tallies));
     }
     if let Some(path) = figure {
@@ -295,7 +204,12 @@ fn frozen_arms(
             .into_iter()
             .map(|(name, t)| (name, t.iter().map(|t| t.conversion).collect()))
             .collect();
-        hymas_lab::report::conversion_figure(path, &title, &conversions, window(n).min(20))?;
+        hymas_lab::report::conversion_figure(
+            path,
+            &title,
+            &conversions,
+            ArmComparison::window(n).min(20),
+        )?;
     }
     Ok(comparison)
 }

@@ -19,9 +19,9 @@ use hymas_team::shooting::ShotDecision;
 
 use crate::commands::r#match::args::{MatchArgs, inputs, setup, with_flag};
 use crate::commands::r#match::tables::{print_match, print_series};
-use crate::config::Config;
 use crate::support::output::{self, Kind};
 use crate::support::say::say;
+use hymas_lab::config::Config;
 
 pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let (setup, shot) = setup(&args, config)?;
@@ -181,11 +181,10 @@ fn series(
         )?;
     }
     if args.json {
-        let mut json = serde_json::to_value(&series)?;
-        if interrupted && let Some(fields) = json.as_object_mut() {
-            fields.insert("interrupted".into(), true.into());
-        }
-        say!("{}", serde_json::to_string_pretty(&json)?);
+        say!(
+            "{}",
+            serde_json::to_string_pretty(&series.to_json(interrupted))?
+        );
     } else {
         print_series(&series, &seeds);
     }

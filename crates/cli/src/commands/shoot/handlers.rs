@@ -19,9 +19,7 @@ use super::args::{
     VariantsArgs,
 };
 use super::progress::{BarWatch, Bars, progress_bar};
-use super::tables::{
-    json_report, print_learning, print_rate, print_table, print_trial, print_variants,
-};
+use super::tables::{print_learning, print_rate, print_table, print_trial, print_variants};
 use crate::support::output::{self, Kind};
 use crate::support::say::say;
 
@@ -137,7 +135,7 @@ pub(super) fn reproduce_paper(
     let figures = write_figures(&experiment.arena()?, &reproduction, &args.figures)?;
     let report = &reproduction.report;
     if args.json {
-        say!("{}", serde_json::to_string_pretty(&json_report(report))?);
+        say!("{}", serde_json::to_string_pretty(&report.to_json())?);
         return Ok(());
     }
     print_table(report, args.oracle, options.first.min(options.eval_trials));

@@ -12,7 +12,6 @@ use std::process::ExitCode;
 use clap::Subcommand;
 use hymas_lab::LabError;
 
-use crate::config::Config;
 use crate::support::interrupt;
 use crate::support::say::say;
 use args::{
@@ -23,6 +22,7 @@ use handlers::{
     calibrate_defenders, collect_trials, evaluate_policy, learn_while_shooting, reproduce_paper,
     score_variants, show_trial, train_model,
 };
+use hymas_lab::config::Config;
 
 /// `hymas shoot ...`
 #[derive(Debug, Subcommand)]

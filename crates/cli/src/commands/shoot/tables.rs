@@ -173,23 +173,6 @@ fn points(d: PairedDifference) -> String {
     )
 }
 
-/// The JSON `reproduce --json` prints: `collection`, `policies` (each with the collection's
-/// keys plus `successes_300` and `rate_300`), `mcnemar_p`, the training details and, with
-/// `--oracle`, `oracle_3000`: the oracle's rate over every evaluation scenario.
-pub(super) fn json_report(report: &ReproduceReport) -> serde_json::Value {
-    let mut json = serde_json::json!({
-        "seed": report.seed,
-        "collection": report.collection,
-        "policies": report.policies,
-        "mcnemar_p": report.mcnemar_p,
-        "training": report.training,
-    });
-    if let Some(oracle) = report.policies.get(&PolicyKind::Oracle) {
-        json["oracle_3000"] = serde_json::to_value(oracle.rate).expect("a rate is JSON");
-    }
-    json
-}
-
 pub(super) fn print_table(report: &ReproduceReport, oracle: bool, first: u64) {
     let paper = |policy: PolicyKind| match policy.paper_result() {
         Some((successes, trials)) => format!(

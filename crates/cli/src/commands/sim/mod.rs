@@ -8,10 +8,10 @@ use clap::{Args, Subcommand};
 use hymas_geom::norm;
 use hymas_sim::{RandomRun, RefereeEvent};
 
-use crate::config::Config;
 use crate::support::league_args::LeagueArgs;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
+use hymas_lab::config::Config;
 
 /// `hymas sim ...`
 #[derive(Debug, Subcommand)]

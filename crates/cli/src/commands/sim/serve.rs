@@ -13,10 +13,10 @@ use hymas_league::{
 };
 use hymas_sim::League;
 
-use crate::config::Config;
 use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
+use hymas_lab::config::Config;
 
 /// How the server keeps time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
