@@ -19,6 +19,12 @@ pub(crate) trait Choice: Copy + Send + Sync + std::str::FromStr + 'static {
     fn help(self) -> &'static str;
 }
 
+/// The parser of a flag written in `T`'s text form (`blue:2@30s`), for clap's
+/// `value_parser`: `T`'s own parser, whose error clap reports as the flag's.
+pub(crate) fn text_form<T: std::str::FromStr>(text: &str) -> Result<T, T::Err> {
+    text.parse()
+}
+
 /// The parser of a flag taking any value of `T`.
 pub(crate) fn choice<T: Choice>() -> impl TypedValueParser<Value = T> {
     choice_of(T::all())

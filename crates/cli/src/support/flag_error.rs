@@ -58,6 +58,10 @@ mod tests {
 
     #[test]
     fn a_value_its_parser_refuses_says_why() {
+        assert_eq!(
+            line(&["hymas", "match", "--fail", "blue2@30s"]).as_deref(),
+            Some("--fail: \"blue2@30s\" is not TEAM:ROBOT@TIME, for example blue:2@30s")
+        );
         let seed = line(&["hymas", "match", "--seed", "-3"]).unwrap();
         assert!(seed.starts_with("--seed: "), "{seed}");
         assert!(!seed.contains('\n'), "{seed}");

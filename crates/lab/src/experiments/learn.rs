@@ -103,7 +103,10 @@ pub fn learn(
     options: &LearnOptions,
     progress: &dyn Progress,
 ) -> Result<LearnReport> {
-    options.exploration.check().map_err(LabError::Protocol)?;
+    options
+        .exploration
+        .validate()
+        .map_err(|e| LabError::Protocol(e.to_string()))?;
     if options.retrain_every == 0 {
         return Err(LabError::Protocol(
             "learn: retrain every 0 shots: give at least 1".into(),

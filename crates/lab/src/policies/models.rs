@@ -78,7 +78,7 @@ fn samples<'a>(
 
 impl From<ShotModelError> for LabError {
     fn from(error: ShotModelError) -> Self {
-        LabError::Model(error.0)
+        LabError::Model(error.to_string())
     }
 }
 

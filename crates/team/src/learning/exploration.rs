@@ -4,6 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::Result;
+use crate::error::parameter;
+
 /// The exploration schedule.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -37,18 +40,24 @@ impl Exploration {
     /// # Errors
     ///
     /// A start or floor outside 0 to 1, or a half-life that is not a positive number.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<()> {
         let probability = |p: f64| (0.0..=1.0).contains(&p);
         if !(probability(self.start) && probability(self.floor)) {
-            return Err(format!(
-                "exploration: start {} and floor {} must be probabilities (0 to 1)",
-                self.start, self.floor
+            return Err(parameter(
+                "exploration",
+                format!(
+                    "start {} and floor {} must be probabilities (0 to 1)",
+                    self.start, self.floor
+                ),
             ));
         }
         if !(self.half_life.is_finite() && self.half_life > 0.0) {
-            return Err(format!(
-                "exploration: the half-life must be a positive number of shots, not {}",
-                self.half_life
+            return Err(parameter(
+                "exploration",
+                format!(
+                    "the half-life must be a positive number of shots, not {}",
+                    self.half_life
+                ),
             ));
         }
         Ok(())
@@ -62,16 +71,27 @@ mod tests {
     #[test]
     fn a_bad_schedule_names_what_is_wrong() {
         let schedule = Exploration::default();
-        assert!(schedule.check().is_ok());
+        assert!(schedule.validate().is_ok());
         let flat = Exploration {
             half_life: 0.0,
             ..schedule
         };
-        assert!(flat.check().unwrap_err().contains("half-life"));
+        assert!(
+            flat.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("half-life")
+        );
         let certain = Exploration {
             floor: 1.5,
             ..schedule
         };
-        assert!(certain.check().unwrap_err().contains("probabilities"));
+        assert!(
+            certain
+                .validate()
+                .unwrap_err()
+                .to_string()
+                .contains("probabilities")
+        );
     }
 }

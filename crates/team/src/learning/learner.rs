@@ -18,6 +18,7 @@ use std::thread::JoinHandle;
 use hymas_agents::{Experience, Learning, ModelUpdate, RobotId};
 use serde::{Deserialize, Serialize};
 
+use crate::error::{TeamError, parameter};
 use crate::learning::{Exploration, ShotOutcome, ShotRecord};
 use crate::shooting::{
     ShotDecision, ShotEnd, ShotModel, ShotModelError, ShotPhysics, ShotSample, ShotSituation,
@@ -59,30 +60,36 @@ impl Default for LearningConfig {
 
 impl LearningConfig {
     /// Why the section is not valid, as (key, reason).
-    pub(crate) fn check(&self) -> Result<(), (&'static str, String)> {
+    pub(crate) fn validate(&self) -> crate::Result<()> {
         if self.retrain_every == 0 {
-            return Err((
+            return Err(parameter(
                 "team.learning.retrain_every",
-                "must be at least 1 shot".into(),
+                "must be at least 1 shot",
             ));
         }
         if self.first_model_after < 40 {
-            return Err((
+            return Err(parameter(
                 "team.learning.first_model_after",
-                "must be at least 40 shots: five folds of them must outnumber the 25 centres of the smallest network".into(),
+                "must be at least 40 shots: five folds of them must outnumber the 25 centres of the smallest network",
             ));
         }
         if self.delay_cycles > 100_000 {
-            return Err((
+            return Err(parameter(
                 "team.learning.delay_cycles",
-                "must be at most 100000 cycles".into(),
+                "must be at most 100000 cycles",
             ));
         }
-        self.exploration
-            .check()
-            .map_err(|e| ("team.learning.exploration", e))?;
+        self.exploration.validate().map_err(|error| match error {
+            TeamError::Parameter { field, message } => {
+                parameter(&format!("team.learning.{field}"), message)
+            }
+            other => other,
+        })?;
         if !(self.shot_speed.is_finite() && (0.1..=10.0).contains(&self.shot_speed)) {
-            return Err(("team.learning.shot_speed", "must be 0.1 to 10 m/s".into()));
+            return Err(parameter(
+                "team.learning.shot_speed",
+                "must be 0.1 to 10 m/s",
+            ));
         }
         Ok(())
     }
@@ -488,7 +495,10 @@ mod tests {
             retrain_every: 0,
             ..LearningConfig::default()
         };
-        assert_eq!(config.check().unwrap_err().0, "team.learning.retrain_every");
-        assert!(LearningConfig::default().check().is_ok());
+        assert!(matches!(
+            config.validate().unwrap_err(),
+            TeamError::Parameter { field, .. } if field == "team.learning.retrain_every"
+        ));
+        assert!(LearningConfig::default().validate().is_ok());
     }
 }

@@ -175,9 +175,7 @@ impl TeamConfig {
         if !(self.shot_timeout.is_finite() && (0.1..=60.0).contains(&self.shot_timeout)) {
             return Err(parameter("team.shot_timeout", "must be 0.1 to 60 seconds"));
         }
-        self.learning
-            .check()
-            .map_err(|(key, reason)| parameter(key, reason))?;
+        self.learning.validate()?;
         if self
             .max_team
             .is_some_and(|max| !(1..=MAX_TEAM_SIZE).contains(&max))

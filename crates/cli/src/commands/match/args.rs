@@ -9,7 +9,7 @@ use hymas_team::r#match::{Failure, Join, MatchSetup, TeamKind, parse_duration};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_team::{MatchField, TeamError};
 
-use crate::support::choice::choice;
+use crate::support::choice::{choice, text_form};
 use crate::support::league_args::LeagueArgs;
 use hymas_lab::config::Config;
 
@@ -31,17 +31,17 @@ pub struct MatchArgs {
     #[arg(long, default_value = "simple", value_parser = choice::<TeamKind>())]
     yellow: TeamKind,
     /// A breakdown, TEAM:ROBOT@TIME (robots count from 0), e.g. blue:2@30s; repeatable.
-    #[arg(long)]
-    fail: Vec<String>,
+    #[arg(long, value_parser = text_form::<Failure>)]
+    fail: Vec<Failure>,
     /// A robot joining, TEAM@TIME, e.g. blue@60s; repeatable.
-    #[arg(long)]
-    join: Vec<String>,
+    #[arg(long, value_parser = text_form::<Join>)]
+    join: Vec<Join>,
     /// Probability that an agent message is lost.
     #[arg(long, default_value_t = 0.0)]
     loss: f64,
     /// Extra delay of agent messages, e.g. 20ms.
-    #[arg(long, default_value = "0ms")]
-    latency: String,
+    #[arg(long, default_value = "0ms", value_parser = parse_duration)]
+    latency: f64,
     /// Vision noise scale (1: the simulator's default noise).
     #[arg(long, default_value_t = 1.0)]
     noise: f64,
@@ -108,17 +108,6 @@ pub(crate) fn with_flag(error: TeamError) -> anyhow::Error {
     }
 }
 
-/// Each of `specs`, parsed, or an error naming `flag`.
-fn parse_all<T: std::str::FromStr>(specs: &[String], flag: &str) -> anyhow::Result<Vec<T>>
-where
-    T::Err: std::error::Error + Send + Sync + 'static,
-{
-    specs
-        .iter()
-        .map(|s| s.parse::<T>().with_context(|| flag.to_owned()))
-        .collect()
-}
-
 /// The files the match reads, which its outputs must not replace.
 pub(crate) fn inputs(args: &MatchArgs) -> Vec<(&'static str, &Path)> {
     let models = args.shot_model.iter().map(|path| ("--shot-model", path));
@@ -142,10 +131,10 @@ pub(crate) fn setup(
     setup.minutes = args.minutes;
     setup.blue = args.blue;
     setup.yellow = args.yellow;
-    setup.failures = parse_all::<Failure>(&args.fail, "--fail")?;
-    setup.joins = parse_all::<Join>(&args.join, "--join")?;
+    setup.failures = args.fail.clone();
+    setup.joins = args.join.clone();
     setup.loss = args.loss;
-    setup.latency = parse_duration(&args.latency).context("--latency")?;
+    setup.latency = args.latency;
     setup.noise = args.noise;
     setup.hysteresis = !args.no_hysteresis;
     Ok((setup, shot_decision(args.shot_model.as_deref())?))

@@ -47,39 +47,39 @@ impl ShotModel {
             network,
             miss_network,
         };
-        serde_json::to_string_pretty(&file).map_err(|e| ShotModelError(e.to_string()))
+        serde_json::to_string_pretty(&file).map_err(|e| ShotModelError::Json(e.to_string()))
     }
 
     /// Reads a model written by [`ShotModel::to_json`].
     pub fn from_json(json: &str) -> Result<Self> {
-        let file: ModelFile = serde_json::from_str(json)
-            .map_err(|e| ShotModelError(format!("not a hymas shooting model: {e}")))?;
+        let file: ModelFile =
+            serde_json::from_str(json).map_err(|e| ShotModelError::NotAModel(e.to_string()))?;
         let readable = matches!(file.format_version, 2 | MODEL_FORMAT_VERSION)
             || (file.format_version == 1 && file.policy == ModelKind::RbfPaper);
         if !readable {
-            return Err(ShotModelError(format!(
-                "format version {} of a {} model is not one this hymas reads (2 or \
-                 {MODEL_FORMAT_VERSION}): train it again with `hymas shoot train`",
-                file.format_version,
-                file.policy.name()
-            )));
+            return Err(ShotModelError::Version {
+                version: file.format_version,
+                policy: file.policy,
+            });
         }
         if file.policy == ModelKind::RbfSuccess && file.physics.is_none() {
-            return Err(ShotModelError(
-                "an rbf-success model needs its `physics`, and this file has none".into(),
-            ));
+            return Err(ShotModelError::NoPhysics);
         }
         if file.policy == ModelKind::RbfSuccess && file.paper_variant != PaperVariant::Paper {
-            return Err(ShotModelError(
-                "`paper_variant` is for rbf-paper models, and this one is rbf-success".into(),
-            ));
+            return Err(ShotModelError::ForeignField {
+                field: "paper_variant",
+                owner: ModelKind::RbfPaper,
+                policy: ModelKind::RbfSuccess,
+            });
         }
         let network = read_network(file.network, "network")?;
         let networks = match (file.policy, file.miss_network) {
             (ModelKind::RbfPaper, Some(_)) => {
-                return Err(ShotModelError(
-                    "`miss_network` is for rbf-success models, and this one is rbf-paper".into(),
-                ));
+                return Err(ShotModelError::ForeignField {
+                    field: "miss_network",
+                    owner: ModelKind::RbfSuccess,
+                    policy: ModelKind::RbfPaper,
+                });
             }
             (ModelKind::RbfPaper, None) => {
                 check_shape(&network, "network", file.paper_variant.inputs())?;
@@ -113,18 +113,19 @@ fn is_paper(variant: &PaperVariant) -> bool {
     *variant == PaperVariant::Paper
 }
 
-fn read_network(file: NetworkFile, field: &str) -> Result<RbfNetwork> {
-    RbfNetwork::from_file(file).map_err(|e| ShotModelError(format!("`{field}`: {e}")))
+fn read_network(file: NetworkFile, field: &'static str) -> Result<RbfNetwork> {
+    RbfNetwork::from_file(file).map_err(|error| ShotModelError::Network { field, error })
 }
 
 /// Checks that the network in `field` has `inputs` inputs and one output.
-fn check_shape(network: &RbfNetwork, field: &str, inputs: usize) -> Result<()> {
+fn check_shape(network: &RbfNetwork, field: &'static str, inputs: usize) -> Result<()> {
     if (network.n_inputs(), network.n_outputs()) == (inputs, 1) {
         return Ok(());
     }
-    Err(ShotModelError(format!(
-        "`{field}` needs {inputs} inputs and 1 output, this network has {} and {}",
-        network.n_inputs(),
-        network.n_outputs()
-    )))
+    Err(ShotModelError::Shape {
+        field,
+        inputs,
+        found_inputs: network.n_inputs(),
+        found_outputs: network.n_outputs(),
+    })
 }

@@ -37,10 +37,90 @@ pub use training::{SuccessSettings, Training};
 
 use inputs::{SuccessParts, factored_probability, probability};
 
-/// A model that cannot be trained, read or written, in words.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct ShotModelError(pub String);
+/// A model that cannot be trained, read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum ShotModelError {
+    /// A network of the model could not be trained: which (`rbf-success`, or `rbf-success,
+    /// its miss network`), and why.
+    #[error("{network}: {error}")]
+    Training {
+        /// The model, and the network of it.
+        network: String,
+        /// What the RBF trainer said.
+        error: hymas_rbf::RbfError,
+    },
+    /// The shots do not make a data set (a value that is not a number, say).
+    #[error(transparent)]
+    Data(hymas_rbf::RbfError),
+    /// Fewer shots than a model learns from.
+    #[error("{policy} needs at least 20 training trials, the collection has {trials}")]
+    TooFewTrials {
+        /// The model.
+        policy: ModelKind,
+        /// The shots given.
+        trials: usize,
+    },
+    /// The Step 3 variant learns from Step 3 records, and a shot has none.
+    #[error("rbf-paper {variant}: successful shot {shot} has no Step 3 record")]
+    NoStep3 {
+        /// The variant.
+        variant: PaperVariant,
+        /// The successful shot's index among the successes.
+        shot: usize,
+    },
+    /// The text is not a model file.
+    #[error("not a hymas shooting model: {0}")]
+    NotAModel(String),
+    /// A model file of a format this build does not read.
+    #[error(
+        "format version {version} of a {policy} model is not one this hymas reads (2 or \
+         {MODEL_FORMAT_VERSION}): train it again with `hymas shoot train`"
+    )]
+    Version {
+        /// The file's format version.
+        version: u32,
+        /// Its policy.
+        policy: ModelKind,
+    },
+    /// An rbf-success file without the physics its inputs are computed with.
+    #[error("an rbf-success model needs its `physics`, and this file has none")]
+    NoPhysics,
+    /// A field that belongs to the other kind of model.
+    #[error("`{field}` is for {owner} models, and this one is {policy}")]
+    ForeignField {
+        /// The field.
+        field: &'static str,
+        /// The kind of model it is for.
+        owner: ModelKind,
+        /// The file's kind.
+        policy: ModelKind,
+    },
+    /// A network in the file cannot be read.
+    #[error("`{field}`: {error}")]
+    Network {
+        /// The field holding it.
+        field: &'static str,
+        /// Why.
+        error: hymas_rbf::RbfError,
+    },
+    /// A network in the file has the wrong number of inputs or outputs.
+    #[error(
+        "`{field}` needs {inputs} inputs and 1 output, this network has {found_inputs} and {found_outputs}"
+    )]
+    Shape {
+        /// The field holding it.
+        field: &'static str,
+        /// The inputs it needs.
+        inputs: usize,
+        /// The inputs it has.
+        found_inputs: usize,
+        /// The outputs it has.
+        found_outputs: usize,
+    },
+    /// The model could not be written as JSON.
+    #[error("{0}")]
+    Json(String),
+}
 
 type Result<T> = std::result::Result<T, ShotModelError>;
 
@@ -54,6 +134,12 @@ pub enum ModelKind {
     /// P(success | state, theta_s), trained on every collection trial; the attacker shoots
     /// at the most promising of [`ShotModel::CANDIDATES`] angles across the mouth.
     RbfSuccess,
+}
+
+impl std::fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 impl ModelKind {

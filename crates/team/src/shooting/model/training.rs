@@ -46,9 +46,7 @@ impl ShotModel {
         for (k, trial) in successes.iter().enumerate() {
             let step3 = match (variant, trial.step3) {
                 (PaperVariant::Step3, None) => {
-                    return Err(ShotModelError(format!(
-                        "rbf-paper {variant}: successful shot {k} has no Step 3 record"
-                    )));
+                    return Err(ShotModelError::NoStep3 { variant, shot: k });
                 }
                 (PaperVariant::Step3, step3) => step3,
                 _ => None,
@@ -119,9 +117,10 @@ impl ShotModel {
         );
         let (defender_trainer, miss_trainer) = (defender_trainer?, miss_trainer?);
         let fit = |trainer: &GridBase, data: &Dataset| {
-            trainer
-                .fit(data)
-                .map_err(|e| ShotModelError(format!("{name}: {e}")))
+            trainer.fit(data).map_err(|error| ShotModelError::Training {
+                network: name.to_owned(),
+                error,
+            })
         };
         let folds = (0..FACTOR_FOLDS)
             .into_par_iter()
@@ -203,7 +202,10 @@ impl ShotModel {
         let network = settings
             .trainer
             .fit(&data)
-            .map_err(|e| ShotModelError(format!("rbf-success: {e}")))?;
+            .map_err(|error| ShotModelError::Training {
+                network: ModelKind::RbfSuccess.name().to_owned(),
+                error,
+            })?;
         Ok(Self {
             kind: ModelKind::RbfSuccess,
             networks: Networks::One(network),
@@ -219,8 +221,10 @@ impl ShotModel {
         data: &Dataset,
         trials: usize,
     ) -> Result<(Self, Training, GridBase)> {
-        let model_error =
-            |error: hymas_rbf::RbfError| ShotModelError(format!("{}: {error}", kind.name()));
+        let model_error = |error: hymas_rbf::RbfError| ShotModelError::Training {
+            network: kind.name().to_owned(),
+            error,
+        };
         check_trials(kind, trials)?;
         let report = grid
             .check()
@@ -322,7 +326,10 @@ fn factor_grid(seed: u64) -> GridSearchParams {
 
 /// The settings `grid` finds best on `data`, for rbf-success's network `which`.
 fn best_trainer(grid: &GridSearchParams, data: &Dataset, which: &str) -> Result<GridBase> {
-    let error = |e: hymas_rbf::RbfError| ShotModelError(format!("rbf-success, {which}: {e}"));
+    let error = |error: hymas_rbf::RbfError| ShotModelError::Training {
+        network: format!("rbf-success, {which}"),
+        error,
+    };
     let report = grid
         .check()
         .map_err(error)?
@@ -333,10 +340,10 @@ fn best_trainer(grid: &GridSearchParams, data: &Dataset, which: &str) -> Result<
 
 fn check_trials(kind: ModelKind, trials: usize) -> Result<()> {
     if trials < 20 {
-        return Err(ShotModelError(format!(
-            "{} needs at least 20 training trials, the collection has {trials}",
-            kind.name()
-        )));
+        return Err(ShotModelError::TooFewTrials {
+            policy: kind,
+            trials,
+        });
     }
     Ok(())
 }
@@ -354,5 +361,5 @@ fn success_data(shots: &[ShotSample], physics: &ShotPhysics) -> Result<Dataset> 
 }
 
 fn dataset(rows: &[Vec<f64>], targets: &[Vec<f64>]) -> Result<Dataset> {
-    Dataset::from_rows(rows, targets).map_err(|e| ShotModelError(e.to_string()))
+    Dataset::from_rows(rows, targets).map_err(ShotModelError::Data)
 }
