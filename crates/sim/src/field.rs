@@ -1,9 +1,6 @@
 //! Field geometry as data: the playing area, its walls, corner triangles, goal pockets and
 //! marked areas. The frame has its origin at the centre of the field, x along the length.
 
-use std::fmt;
-use std::str::FromStr;
-
 use serde::{Deserialize, Serialize};
 
 use crate::check::Checker;
@@ -18,39 +15,15 @@ pub enum League {
     Small,
 }
 
-impl League {
-    /// Both leagues.
-    pub const ALL: [League; 2] = [League::Middle, League::Small];
-
-    /// The league's name, as the config, the replays and the command line write it.
-    pub fn name(self) -> &'static str {
-        match self {
-            League::Middle => "middle",
-            League::Small => "small",
-        }
-    }
-}
-
-impl fmt::Display for League {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
+crate::text_form!(League, UnknownLeague, UnknownLeague, [
+    Middle => "middle",
+    Small => "small",
+]);
 
 /// A league's name that is not one.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("unknown league \"{0}\"; expected middle or small")]
 pub struct UnknownLeague(pub String);
-
-impl FromStr for League {
-    type Err = UnknownLeague;
-    fn from_str(s: &str) -> Result<Self, UnknownLeague> {
-        League::ALL
-            .into_iter()
-            .find(|league| league.name() == s)
-            .ok_or_else(|| UnknownLeague(s.to_owned()))
-    }
-}
 
 /// One end of the field.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -38,6 +38,7 @@ mod referee;
 mod replay;
 mod robot;
 mod state;
+mod text_form;
 mod vision;
 mod world;
 

@@ -26,18 +26,10 @@ impl Team {
     }
 }
 
-impl Team {
-    /// Both colours, blue first.
-    pub const ALL: [Team; 2] = [Team::Blue, Team::Yellow];
-
-    /// The colour's name, as every command, file and page writes it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Team::Blue => "blue",
-            Team::Yellow => "yellow",
-        }
-    }
-}
+crate::text_form!(Team, PlayerParseError, PlayerParseError::UnknownColour, [
+    Blue => "blue",
+    Yellow => "yellow",
+]);
 
 /// Text that is not a team colour or a player.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -48,22 +40,6 @@ pub enum PlayerParseError {
     /// Not `TEAM:NUMBER`.
     #[error("\"{0}\" is not TEAM:ROBOT, for example blue:2")]
     NotPlayer(String),
-}
-
-impl FromStr for Team {
-    type Err = PlayerParseError;
-    fn from_str(s: &str) -> Result<Self, PlayerParseError> {
-        Team::ALL
-            .into_iter()
-            .find(|team| team.name() == s)
-            .ok_or_else(|| PlayerParseError::UnknownColour(s.to_owned()))
-    }
-}
-
-impl fmt::Display for Team {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
 }
 
 /// A robot on the field: its team and its number in the team, counting from 0.

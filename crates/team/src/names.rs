@@ -1,20 +1,18 @@
-//! Enums spelt by name in text (the rules file, traces, replays): one lookup for all.
+//! Enums spelt by name in text (the rules file, traces, replays): one error for a name none
+//! of them has.
 
 use crate::error::TeamError;
 
-/// The one of `all` whose `name` is `text`, or an error naming `kind` and every name.
-pub(crate) fn from_name<T: Copy>(
+/// `text`, which is none of `all`'s names, as an error naming `kind` and every name.
+pub(crate) fn unknown_name<T: Copy>(
     kind: &'static str,
     all: &[T],
     name: fn(T) -> &'static str,
-    text: &str,
-) -> Result<T, TeamError> {
-    all.iter()
-        .copied()
-        .find(|&t| name(t) == text)
-        .ok_or_else(|| TeamError::UnknownName {
-            kind,
-            name: text.to_owned(),
-            known: all.iter().map(|&t| name(t)).collect::<Vec<_>>().join(", "),
-        })
+    text: String,
+) -> TeamError {
+    TeamError::UnknownName {
+        kind,
+        name: text,
+        known: all.iter().map(|&t| name(t)).collect::<Vec<_>>().join(", "),
+    }
 }

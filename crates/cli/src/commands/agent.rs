@@ -16,6 +16,7 @@ use hymas_sim::{League, Team};
 use hymas_team::r#match::MatchSetup;
 
 use crate::support::choice::choice;
+use crate::support::league_args::team_size;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
 use hymas_lab::config::Config;
@@ -163,9 +164,7 @@ fn options(
     config: &Config,
 ) -> anyhow::Result<ProcessOptions> {
     let league = common.league;
-    let team_size = common
-        .team_size
-        .map_or(config.sim.league_spec(league).team_size, usize::from);
+    let team_size = team_size(&config.sim, league, common.team_size);
     let colour = common.team;
     let mut setup = MatchSetup::new(league, team_size, 1);
     setup.minutes = common.minutes;

@@ -10,6 +10,7 @@ use hymas_sim::League;
 use hymas_team::r#match::TeamKind;
 
 use crate::support::choice::choice;
+use crate::support::league_args::team_size;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
 use hymas_lab::config::Config;
@@ -67,9 +68,7 @@ pub fn run(
     config: &Config,
 ) -> anyhow::Result<ExitCode> {
     let league = args.league;
-    let team_size = args
-        .team_size
-        .map_or(config.sim.league_spec(league).team_size, usize::from);
+    let team_size = team_size(&config.sim, league, args.team_size);
     let mut faults = Vec::new();
     for (kind, texts, flag) in [
         (FaultKind::Kill, &args.kill, "--kill"),

@@ -12,6 +12,7 @@ use hymas_sim::{League, Side, Team};
 use hymas_team::r#match::{MatchSetup, RemoteTeam, TeamKind};
 
 use crate::support::choice::choice;
+use crate::support::league_args::team_size;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
 use hymas_lab::config::Config;
@@ -66,9 +67,7 @@ pub struct PlayArgs {
 
 pub fn run(args: &PlayArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let league = args.league;
-    let team_size = args
-        .team_size
-        .map_or(config.sim.league_spec(league).team_size, usize::from);
+    let team_size = team_size(&config.sim, league, args.team_size);
     let colour = args.color;
     // As FIRASim: blue defends the left goal.
     let defends = match colour {

@@ -41,87 +41,42 @@ pub(crate) fn choice_of<T: Choice>(values: &'static [T]) -> impl TypedValueParse
     })
 }
 
-impl Choice for League {
-    fn all() -> &'static [Self] {
-        &League::ALL
-    }
-    fn name(self) -> &'static str {
-        League::name(self)
-    }
-    fn help(self) -> &'static str {
-        match self {
-            League::Middle => "FIRA MiroSot middle league, 2.20 x 1.80 m, 5 a side",
-            League::Small => "Small league (IEEE Very Small Size), 1.50 x 1.30 m, 3 a side",
-        }
-    }
+/// `Choice` for each type, its `--help` line by value.
+macro_rules! choices {
+    ($($type:ident: $help:expr;)+) => {
+        $(impl Choice for $type {
+            fn all() -> &'static [Self] {
+                &$type::ALL
+            }
+            fn name(self) -> &'static str {
+                $type::name(self)
+            }
+            fn help(self) -> &'static str {
+                let help: fn($type) -> &'static str = $help;
+                help(self)
+            }
+        })+
+    };
 }
 
-impl Choice for Team {
-    fn all() -> &'static [Self] {
-        &Team::ALL
-    }
-    fn name(self) -> &'static str {
-        Team::name(self)
-    }
-    fn help(self) -> &'static str {
-        match self {
-            Team::Blue => "Blue: defends the left goal (negative x), as in FIRASim",
-            Team::Yellow => "Yellow: defends the right goal",
-        }
-    }
-}
-
-impl Choice for TeamKind {
-    fn all() -> &'static [Self] {
-        &TeamKind::ALL
-    }
-    fn name(self) -> &'static str {
-        TeamKind::name(self)
-    }
-    fn help(self) -> &'static str {
-        match self {
-            TeamKind::Hymas => "The paper's architecture: master, reasoning and actuator agents",
-            TeamKind::Simple => "Every robot chases the ball",
-        }
-    }
-}
-
-impl Choice for PolicyKind {
-    fn all() -> &'static [Self] {
-        &PolicyKind::ALL
-    }
-    fn name(self) -> &'static str {
-        PolicyKind::name(self)
-    }
-    fn help(self) -> &'static str {
-        self.description()
-    }
-}
-
-impl Choice for PaperVariant {
-    fn all() -> &'static [Self] {
-        &PaperVariant::ALL
-    }
-    fn name(self) -> &'static str {
-        PaperVariant::name(self)
-    }
-    fn help(self) -> &'static str {
-        self.description()
-    }
-}
-
-impl Choice for Split {
-    fn all() -> &'static [Self] {
-        &Split::ALL
-    }
-    fn name(self) -> &'static str {
-        Split::name(self)
-    }
-    fn help(self) -> &'static str {
-        match self {
-            Split::Collection => "The collection's scenarios, which the models learned from",
-            Split::Evaluation => "Fresh scenarios no model has seen",
-            Split::Calibration => "The scenarios that tuned the defenders' speed",
-        }
-    }
+choices! {
+    League: |league| match league {
+        League::Middle => "FIRA MiroSot middle league, 2.20 x 1.80 m, 5 a side",
+        League::Small => "Small league (IEEE Very Small Size), 1.50 x 1.30 m, 3 a side",
+    };
+    Team: |team| match team {
+        Team::Blue => "Blue: defends the left goal (negative x), as in FIRASim",
+        Team::Yellow => "Yellow: defends the right goal",
+    };
+    TeamKind: |kind| match kind {
+        TeamKind::Hymas => "The paper's architecture: master, reasoning and actuator agents",
+        TeamKind::Simple => "Every robot chases the ball",
+    };
+    PolicyKind: PolicyKind::description;
+    PaperVariant: PaperVariant::description;
+    Split: |split| match split {
+        Split::Collection => "The collection's scenarios, which the models learned from",
+        Split::Evaluation => "Fresh scenarios no model has seen",
+        Split::Calibration => "The scenarios that tuned the defenders' speed",
+    };
 }

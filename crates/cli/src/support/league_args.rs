@@ -20,9 +20,11 @@ impl LeagueArgs {
     /// The league and team size these flags choose under `config`.
     pub fn resolve(&self, config: &SimConfig) -> (League, usize) {
         let league = self.league.unwrap_or(config.league);
-        let size = self
-            .team_size
-            .map_or(config.league_spec(league).team_size, usize::from);
-        (league, size)
+        (league, team_size(config, league, self.team_size))
     }
+}
+
+/// The robots a side: `--team-size` when given, else the league's `team_size` in `config`.
+pub fn team_size(config: &SimConfig, league: League, flag: Option<u8>) -> usize {
+    flag.map_or(config.league_spec(league).team_size, usize::from)
 }

@@ -2,8 +2,6 @@
 //! command line share.
 
 use std::cmp::Ordering;
-use std::fmt;
-use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
@@ -26,29 +24,16 @@ pub enum PolicyKind {
     Oracle,
 }
 
+hymas_sim::text_form!(PolicyKind, UnknownPolicy, UnknownPolicy, [
+    Random => "random",
+    RbfPaper => "rbf-paper",
+    Center => "center",
+    Gap => "gap",
+    RbfSuccess => "rbf-success",
+    Oracle => "oracle",
+]);
+
 impl PolicyKind {
-    /// Every kind, in the order of the paper's table.
-    pub const ALL: [PolicyKind; 6] = [
-        PolicyKind::Random,
-        PolicyKind::RbfPaper,
-        PolicyKind::Center,
-        PolicyKind::Gap,
-        PolicyKind::RbfSuccess,
-        PolicyKind::Oracle,
-    ];
-
-    /// The name, as stored and printed.
-    pub fn name(self) -> &'static str {
-        match self {
-            PolicyKind::Random => "random",
-            PolicyKind::Center => "center",
-            PolicyKind::Gap => "gap",
-            PolicyKind::RbfPaper => "rbf-paper",
-            PolicyKind::RbfSuccess => "rbf-success",
-            PolicyKind::Oracle => "oracle",
-        }
-    }
-
     /// The successes and trials the paper reports for the policy, where it reports any:
     /// 597 of 1000 collection trials for random angles, 224 of 300 for its regression.
     pub fn paper_result(self) -> Option<(u64, u64)> {
@@ -72,13 +57,6 @@ impl PolicyKind {
     }
 }
 
-impl fmt::Display for PolicyKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        // `pad`, not `write_str`, so a table's `{:<11}` widths apply.
-        f.pad(self.name())
-    }
-}
-
 /// A policy name that is none of [`PolicyKind::ALL`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("unknown policy `{0}` (the policies: {names})", names = known_names())]
@@ -86,17 +64,6 @@ pub struct UnknownPolicy(pub String);
 
 fn known_names() -> String {
     PolicyKind::ALL.map(PolicyKind::name).join(", ")
-}
-
-impl FromStr for PolicyKind {
-    type Err = UnknownPolicy;
-
-    fn from_str(name: &str) -> Result<Self, UnknownPolicy> {
-        PolicyKind::ALL
-            .into_iter()
-            .find(|kind| kind.name() == name)
-            .ok_or_else(|| UnknownPolicy(name.to_owned()))
-    }
 }
 
 /// By name, so that maps keyed by policy list them in the order the reports' JSON always

@@ -20,6 +20,12 @@ pub enum Split {
     Calibration,
 }
 
+hymas_sim::text_form!(Split, UnknownSplit, UnknownSplit, [
+    Collection => "collection",
+    Evaluation => "evaluation",
+    Calibration => "calibration",
+]);
+
 impl Split {
     fn key(self) -> u64 {
         match self {
@@ -28,40 +34,12 @@ impl Split {
             Split::Calibration => 3,
         }
     }
-
-    /// Every split.
-    pub const ALL: [Split; 3] = [Split::Collection, Split::Evaluation, Split::Calibration];
-
-    /// The split's name, as stored.
-    pub fn name(self) -> &'static str {
-        match self {
-            Split::Collection => "collection",
-            Split::Evaluation => "evaluation",
-            Split::Calibration => "calibration",
-        }
-    }
 }
 
 /// A split's name that is not one.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("unknown split \"{0}\"; expected collection, evaluation or calibration")]
 pub struct UnknownSplit(pub String);
-
-impl std::str::FromStr for Split {
-    type Err = UnknownSplit;
-    fn from_str(s: &str) -> Result<Self, UnknownSplit> {
-        Split::ALL
-            .into_iter()
-            .find(|split| split.name() == s)
-            .ok_or_else(|| UnknownSplit(s.to_owned()))
-    }
-}
-
-impl std::fmt::Display for Split {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
 
 /// What a stream is used for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

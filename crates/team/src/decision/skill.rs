@@ -1,13 +1,10 @@
 //! The skills a robot plays, by name in the agents' decisions, traces and replays, and
 //! what a skill asks of the planning level.
 
-use std::fmt;
-use std::str::FromStr;
-
 use hymas_sim::Pose;
 
 use crate::error::TeamError;
-use crate::names::from_name;
+use crate::names::unknown_name;
 
 /// A skill of a soccer robot. MiroSot robots have no kicker: every push, dribble and shot
 /// is driving through the ball.
@@ -37,58 +34,27 @@ pub enum Skill {
     Hold,
 }
 
+hymas_sim::text_form!(Skill, TeamError, |text| unknown_name("skill", &Skill::ALL, Skill::name, text), [
+    KeepGoal => "keep_goal",
+    Clear => "clear",
+    ApproachBall => "approach_ball",
+    Dribble => "dribble",
+    Shoot => "shoot",
+    Position => "position",
+    Block => "block",
+    Support => "support",
+    WaitForClearance => "wait_for_clearance",
+    BackOff => "back_off",
+    Hold => "hold",
+]);
+
 impl Skill {
-    /// Every skill.
-    pub const ALL: [Skill; 11] = [
-        Skill::KeepGoal,
-        Skill::Clear,
-        Skill::ApproachBall,
-        Skill::Dribble,
-        Skill::Shoot,
-        Skill::Position,
-        Skill::Block,
-        Skill::Support,
-        Skill::WaitForClearance,
-        Skill::BackOff,
-        Skill::Hold,
-    ];
-
-    /// The skill's name in decisions, traces and replays.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Skill::KeepGoal => "keep_goal",
-            Skill::Clear => "clear",
-            Skill::ApproachBall => "approach_ball",
-            Skill::Dribble => "dribble",
-            Skill::Shoot => "shoot",
-            Skill::Position => "position",
-            Skill::Block => "block",
-            Skill::Support => "support",
-            Skill::WaitForClearance => "wait_for_clearance",
-            Skill::BackOff => "back_off",
-            Skill::Hold => "hold",
-        }
-    }
-
     /// Whether the robot drives into the ball (opponents are not steered round then).
     pub const fn pushes_ball(self) -> bool {
         matches!(
             self,
             Skill::Shoot | Skill::Dribble | Skill::Clear | Skill::Block | Skill::ApproachBall
         )
-    }
-}
-
-impl fmt::Display for Skill {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Skill {
-    type Err = TeamError;
-    fn from_str(s: &str) -> Result<Self, TeamError> {
-        from_name("skill", &Skill::ALL, Skill::name, s)
     }
 }
 

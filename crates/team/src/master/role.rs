@@ -1,12 +1,9 @@
 //! The soccer roles the master assigns, by name in the rules file, traces and replays.
 
-use std::fmt;
-use std::str::FromStr;
-
 use serde::{Deserialize, Serialize};
 
 use crate::error::TeamError;
-use crate::names::from_name;
+use crate::names::unknown_name;
 
 /// A soccer role: a task of the role-assignment model (its requirement matrix and reward
 /// are in [`crate::master::ROLES`]).
@@ -28,29 +25,14 @@ pub enum Role {
     Wing,
 }
 
-impl Role {
-    /// Every role, in the order of [`crate::master::ROLES`].
-    pub const ALL: [Role; 6] = [
-        Role::Goalkeeper,
-        Role::Attacker,
-        Role::Defender,
-        Role::Supporter,
-        Role::Sweeper,
-        Role::Wing,
-    ];
-
-    /// The role's name, as the master's tasks and the rules file spell it.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Role::Goalkeeper => "goalkeeper",
-            Role::Attacker => "attacker",
-            Role::Defender => "defender",
-            Role::Supporter => "supporter",
-            Role::Sweeper => "sweeper",
-            Role::Wing => "wing",
-        }
-    }
-}
+hymas_sim::text_form!(Role, TeamError, |text| unknown_name("role", &Role::ALL, Role::name, text), [
+    Goalkeeper => "goalkeeper",
+    Attacker => "attacker",
+    Defender => "defender",
+    Supporter => "supporter",
+    Sweeper => "sweeper",
+    Wing => "wing",
+]);
 
 impl From<Role> for &'static str {
     fn from(role: Role) -> Self {
@@ -62,19 +44,6 @@ impl TryFrom<String> for Role {
     type Error = TeamError;
     fn try_from(name: String) -> Result<Self, TeamError> {
         name.parse()
-    }
-}
-
-impl fmt::Display for Role {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Role {
-    type Err = TeamError;
-    fn from_str(s: &str) -> Result<Self, TeamError> {
-        from_name("role", &Role::ALL, Role::name, s)
     }
 }
 

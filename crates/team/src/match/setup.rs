@@ -2,8 +2,6 @@
 //! the config) and one match's setup, each checked before a match starts.
 
 use std::collections::BTreeMap;
-use std::fmt;
-use std::str::FromStr;
 
 use hymas_agents::MasterConfig;
 use hymas_sim::{League, MAX_TEAM_SIZE, RobotType};
@@ -25,34 +23,10 @@ pub enum TeamKind {
     Simple,
 }
 
-impl TeamKind {
-    /// Both teams.
-    pub const ALL: [TeamKind; 2] = [TeamKind::Hymas, TeamKind::Simple];
-
-    /// The team's name, as the flags, the reports and the store write it.
-    pub fn name(self) -> &'static str {
-        match self {
-            TeamKind::Hymas => "hymas",
-            TeamKind::Simple => "simple",
-        }
-    }
-}
-
-impl FromStr for TeamKind {
-    type Err = SpecError;
-    fn from_str(s: &str) -> std::result::Result<Self, SpecError> {
-        TeamKind::ALL
-            .into_iter()
-            .find(|kind| kind.name() == s)
-            .ok_or_else(|| SpecError::UnknownTeam(s.to_owned()))
-    }
-}
-
-impl fmt::Display for TeamKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
+hymas_sim::text_form!(TeamKind, SpecError, SpecError::UnknownTeam, [
+    Hymas => "hymas",
+    Simple => "simple",
+]);
 
 /// Team parameters (the `[team]` section of the config).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

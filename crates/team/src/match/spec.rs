@@ -67,6 +67,11 @@ pub fn format_duration(seconds: f64) -> String {
     format!("{seconds}s")
 }
 
+/// `who@time` split at the `@`, or `not` of the text when it has none.
+fn split_time(s: &str, not: fn(String) -> SpecError) -> Result<(&str, &str), SpecError> {
+    s.split_once('@').ok_or_else(|| not(s.to_owned()))
+}
+
 /// `blue:2@30s`: robot 2 of blue switches off 30 s into the match.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Failure {
@@ -81,9 +86,7 @@ pub struct Failure {
 impl FromStr for Failure {
     type Err = SpecError;
     fn from_str(s: &str) -> Result<Self, SpecError> {
-        let (who, at) = s
-            .split_once('@')
-            .ok_or_else(|| SpecError::NotFailure(s.to_owned()))?;
+        let (who, at) = split_time(s, SpecError::NotFailure)?;
         let player: PlayerId = who.parse().map_err(|e| match e {
             PlayerParseError::UnknownColour(colour) => SpecError::UnknownColour(colour),
             PlayerParseError::NotPlayer(_) => SpecError::NotFailure(s.to_owned()),
@@ -115,9 +118,7 @@ pub struct Join {
 impl FromStr for Join {
     type Err = SpecError;
     fn from_str(s: &str) -> Result<Self, SpecError> {
-        let (team, at) = s
-            .split_once('@')
-            .ok_or_else(|| SpecError::NotJoin(s.to_owned()))?;
+        let (team, at) = split_time(s, SpecError::NotJoin)?;
         Ok(Join {
             team: parse_colour(team)?,
             at: parse_duration(at)?,

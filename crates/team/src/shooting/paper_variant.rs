@@ -7,9 +7,6 @@
 //! the data are mirrored, what the robots' headings add and what to do with an angle past a
 //! post. hymas's choices are [`PaperVariant::Paper`]; each other variant changes one.
 
-use std::fmt;
-use std::str::FromStr;
-
 use hymas_geom::{heading_to, wrap_angle};
 use serde::{Deserialize, Serialize};
 
@@ -37,29 +34,16 @@ pub enum PaperVariant {
     Unclamped,
 }
 
+hymas_sim::text_form!(PaperVariant, UnknownVariant, UnknownVariant, [
+    Paper => "paper",
+    NoMirror => "no-mirror",
+    Step3 => "step3",
+    Headings => "headings",
+    NearestFirst => "nearest-first",
+    Unclamped => "unclamped",
+]);
+
 impl PaperVariant {
-    /// Every variant, hymas's choices first.
-    pub const ALL: [PaperVariant; 6] = [
-        PaperVariant::Paper,
-        PaperVariant::NoMirror,
-        PaperVariant::Step3,
-        PaperVariant::Headings,
-        PaperVariant::NearestFirst,
-        PaperVariant::Unclamped,
-    ];
-
-    /// The name, as printed and given to `--paper-variant`.
-    pub fn name(self) -> &'static str {
-        match self {
-            PaperVariant::Paper => "paper",
-            PaperVariant::NoMirror => "no-mirror",
-            PaperVariant::Step3 => "step3",
-            PaperVariant::Headings => "headings",
-            PaperVariant::NearestFirst => "nearest-first",
-            PaperVariant::Unclamped => "unclamped",
-        }
-    }
-
     /// One line on what changes, for help texts and the table.
     pub fn description(self) -> &'static str {
         match self {
@@ -129,27 +113,10 @@ impl PaperVariant {
     }
 }
 
-impl fmt::Display for PaperVariant {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.pad(self.name())
-    }
-}
-
 /// A variant name that is none of [`PaperVariant::ALL`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("unknown rbf-paper variant `{0}` (the variants: {names})", names = PaperVariant::ALL.map(PaperVariant::name).join(", "))]
 pub struct UnknownVariant(pub String);
-
-impl FromStr for PaperVariant {
-    type Err = UnknownVariant;
-
-    fn from_str(name: &str) -> Result<Self, UnknownVariant> {
-        PaperVariant::ALL
-            .into_iter()
-            .find(|variant| variant.name() == name)
-            .ok_or_else(|| UnknownVariant(name.to_owned()))
-    }
-}
 
 #[cfg(test)]
 mod tests {

@@ -1,0 +1,56 @@
+//! The one text form of an enum whose values each have a name: `ALL`, `name()`, `Display`
+//! and `FromStr` made from one list by [`text_form!`](crate::text_form), so that what a
+//! report prints reads back, and every crate spells a value the same way.
+
+/// Gives the enum `$type` its text form: `$type::ALL` in the listed order, `name()`,
+/// `Display` (padded, so that a table's widths apply) and `FromStr`, whose error of type
+/// `$error` is made by `$unknown` from the text that is none of the names.
+///
+/// ```
+/// #[derive(Debug, Clone, Copy, PartialEq)]
+/// enum Light {
+///     Red,
+///     Green,
+/// }
+/// hymas_sim::text_form!(Light, String, |text| format!("no light {text}"), [
+///     Red => "red",
+///     Green => "green",
+/// ]);
+///
+/// assert_eq!("green".parse::<Light>(), Ok(Light::Green));
+/// assert_eq!(Light::Red.to_string(), "red");
+/// assert_eq!(Light::ALL.len(), 2);
+/// assert!("blue".parse::<Light>().is_err());
+/// ```
+#[macro_export]
+macro_rules! text_form {
+    ($type:ident, $error:ty, $unknown:expr, [$($variant:ident => $name:literal),+ $(,)?]) => {
+        impl $type {
+            /// Every value, in the order of its names' list.
+            pub const ALL: [$type; [$($name),+].len()] = [$($type::$variant),+];
+
+            /// The value's name: its text form in every command, file and report.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $($type::$variant => $name),+
+                }
+            }
+        }
+
+        impl ::std::fmt::Display for $type {
+            fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
+                f.pad(self.name())
+            }
+        }
+
+        impl ::std::str::FromStr for $type {
+            type Err = $error;
+            fn from_str(text: &str) -> ::std::result::Result<Self, $error> {
+                $type::ALL
+                    .into_iter()
+                    .find(|value| value.name() == text)
+                    .ok_or_else(|| ($unknown)(text.to_owned()))
+            }
+        }
+    };
+}
