@@ -8,7 +8,7 @@
 //! assert_eq!(setup.seed, 7);
 //! ```
 
-pub use crate::error::{MatchField, Result, TeamError};
+pub use crate::error::{MatchField, TeamError};
 pub use crate::learning::{LearningConfig, ShotRecord};
 pub use crate::r#match::{
     HymasSide, Match, MatchReport, MatchSetup, MatchSide, SeriesReport, SimpleSide, TeamConfig,

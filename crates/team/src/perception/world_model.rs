@@ -158,7 +158,7 @@ struct RobotTrack {
 /// control step.
 ///
 /// ```
-/// use hymas_team::{FilterConfig, WorldModel};
+/// use hymas_team::perception::{FilterConfig, WorldModel};
 /// let model = WorldModel::new(FilterConfig::default());
 /// assert!(model.ball().is_none());
 /// ```
