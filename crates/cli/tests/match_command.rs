@@ -201,7 +201,7 @@ fn a_series_stores_every_committed_shot_and_tallies_blue_s_by_match() {
         assert_eq!(tally["goals_from_shots"].as_u64(), Some(goals as u64));
         assert!(
             blue.iter()
-                .all(|s| s.team == hymas_team::r#match::TeamKind::Hymas)
+                .all(|s| s.team == hymas_team::matches::TeamKind::Hymas)
         );
     }
     assert!(

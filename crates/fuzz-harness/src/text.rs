@@ -4,7 +4,7 @@
 use hymas_agents::{Facts, RuleBook};
 use hymas_lab::config::Config;
 use hymas_sim::{League, Lineup, World};
-use hymas_team::r#match::{Failure, Join, TeamKind, parse_duration};
+use hymas_team::matches::{Failure, Join, TeamKind, parse_duration};
 use hymas_viewer::{ChaseFactory, Command, Session, parse_command};
 
 /// `hymas --config FILE`: [`Config::parse`], with every crate's validation. An accepted

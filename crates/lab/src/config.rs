@@ -18,7 +18,7 @@ pub struct Config {
     /// The shooting experiment's protocol.
     pub shoot: crate::protocol::ShootConfig,
     /// The soccer team and its matches.
-    pub team: hymas_team::r#match::TeamConfig,
+    pub team: hymas_team::matches::TeamConfig,
 }
 
 impl Config {

@@ -6,7 +6,7 @@ use hymas_lab::experiments::{ExperimentConfig, collect};
 use hymas_lab::protocol::ShootConfig;
 use hymas_lab::store::Store;
 use hymas_sim::SimConfig;
-use hymas_team::r#match::TeamKind;
+use hymas_team::matches::TeamKind;
 
 fn temp_db(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("hymas-store-test-{}", std::process::id()));
@@ -304,7 +304,7 @@ fn match_shots_are_stored_whole_and_a_schema_2_file_gains_the_table() {
 #[test]
 fn a_schema_3_file_gains_explored_and_the_series_table_and_a_series_match_is_one_transaction() {
     use hymas_team::learning::ShotOutcome;
-    use hymas_team::r#match::{MatchReport, SideReport};
+    use hymas_team::matches::{MatchReport, SideReport};
     let path = temp_db("series.db");
     {
         let mut store = Store::open(&path).unwrap();

@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use hymas_sim::{PlayerId, Pose, RobotObservation, Team, VisionFrame};
-use hymas_team::r#match::RemoteTeam;
+use hymas_team::matches::RemoteTeam;
 use serde::Serialize;
 
 use crate::fira::{Command, Commands, Environment, Packet};

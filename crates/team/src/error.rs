@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::r#match::SpecError;
+use crate::matches::SpecError;
 
 /// Everything that can go wrong setting up or playing a match.
 #[derive(Debug, thiserror::Error)]
@@ -54,25 +54,25 @@ pub enum TeamError {
     Replay(#[from] hymas_sim::ReplayError),
 }
 
-/// A field of [`MatchSetup`](crate::r#match::MatchSetup) that is out of range; the CLI and the viewer name it their
+/// A field of [`MatchSetup`](crate::matches::MatchSetup) that is out of range; the CLI and the viewer name it their
 /// way (a flag, a form field).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MatchField {
-    /// [`crate::r#match::MatchSetup::team_size`].
+    /// [`crate::matches::MatchSetup::team_size`].
     TeamSize,
-    /// [`crate::r#match::MatchSetup::minutes`].
+    /// [`crate::matches::MatchSetup::minutes`].
     Minutes,
-    /// [`crate::r#match::MatchSetup::loss`].
+    /// [`crate::matches::MatchSetup::loss`].
     Loss,
-    /// [`crate::r#match::MatchSetup::latency`].
+    /// [`crate::matches::MatchSetup::latency`].
     Latency,
-    /// [`crate::r#match::MatchSetup::noise`].
+    /// [`crate::matches::MatchSetup::noise`].
     Noise,
-    /// [`crate::r#match::MatchSetup::failures`].
+    /// [`crate::matches::MatchSetup::failures`].
     Failures,
-    /// [`crate::r#match::MatchSetup::joins`].
+    /// [`crate::matches::MatchSetup::joins`].
     Joins,
-    /// [`crate::r#match::MatchSetup::seed`].
+    /// [`crate::matches::MatchSetup::seed`].
     Seed,
 }
 

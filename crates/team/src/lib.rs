@@ -10,7 +10,7 @@
 //! | Fig. 1 actuator agent; Fig. 2 action level | [`action`]: the [`SoccerController`](action::SoccerController) and the robot's [`DriveLimits`](action::DriveLimits) |
 //! | Fig. 3 decision layer; Sec. 4.2-4.3 | [`shooting`]: the [`ShotDecision`](shooting::ShotDecision), the protocol's kinematics, the paper's variants and the learned [`ShotModel`](shooting::ShotModel) |
 //! | Sec. 2 (3): learning from experience | [`learning`]: each side's shot records, exploration, the master's [`ShotLearner`](learning::ShotLearner) |
-//! | the test bed | [`r#match`]: two [`MatchSide`](r#match::MatchSide)s on the simulator, the architecture ([`HymasSide`](r#match::HymasSide)) or the nearest-robot baseline, and series of matches |
+//! | the test bed | [`matches`](mod@matches): two [`MatchSide`](matches::MatchSide)s on the simulator, the architecture ([`HymasSide`](matches::HymasSide)) or the nearest-robot baseline, and series of matches |
 //!
 //! The [`prelude`] holds what playing a match and training a shot model need.
 //!
@@ -34,7 +34,7 @@ pub mod decision;
 mod error;
 pub mod learning;
 pub mod master;
-pub mod r#match;
+pub mod matches;
 mod names;
 pub mod perception;
 pub mod planning;

@@ -10,7 +10,7 @@
 
 pub use crate::error::{MatchField, TeamError};
 pub use crate::learning::{LearningConfig, ShotRecord};
-pub use crate::r#match::{
+pub use crate::matches::{
     HymasSide, Match, MatchReport, MatchSetup, MatchSide, SeriesReport, SimpleSide, TeamConfig,
     TeamKind, play_series,
 };

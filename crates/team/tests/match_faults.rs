@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use hymas_sim::{League, SimConfig, Team};
 use hymas_team::master::Role;
-use hymas_team::r#match::{Failure, Join, Match, MatchSetup, TeamConfig};
+use hymas_team::matches::{Failure, Join, Match, MatchSetup, TeamConfig};
 use hymas_team::shooting::GeometricShot;
 use hymas_team::{MatchField, TeamError};
 

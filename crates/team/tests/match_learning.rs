@@ -7,7 +7,7 @@ use std::sync::Arc;
 use hymas_sim::{League, SimConfig};
 use hymas_team::TeamError;
 use hymas_team::learning::LearningConfig;
-use hymas_team::r#match::{
+use hymas_team::matches::{
     LearningSummary, LearningWatch, MatchReport, MatchSetup, TeamConfig, TeamKind,
     play_learning_series,
 };

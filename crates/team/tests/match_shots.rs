@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use hymas_sim::{League, SimConfig};
 use hymas_team::learning::ShotOutcome;
-use hymas_team::r#match::{Match, MatchReport, MatchSetup, SeriesReport, TeamConfig, TeamKind};
+use hymas_team::matches::{Match, MatchReport, MatchSetup, SeriesReport, TeamConfig, TeamKind};
 use hymas_team::shooting::GeometricShot;
 
 fn play(seed: u64) -> MatchReport {

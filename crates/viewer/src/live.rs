@@ -11,7 +11,7 @@ use hymas_sim::{
     Annotations, Fault, League, Lineup, MAX_TEAM_SIZE, PlannedPath, PlayerId, PlayerParseError,
     REPLAY_FORMAT_VERSION, ReplayFrame, ReplayHeader, RoleLabel, SimConfig, Team, Wheel, World,
 };
-use hymas_team::r#match::parse_duration;
+use hymas_team::matches::parse_duration;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, ViewerError};
@@ -63,7 +63,7 @@ pub struct MatchFactory {
     /// The simulator's parameters.
     pub sim: SimConfig,
     /// The soccer team's parameters.
-    pub team: hymas_team::r#match::TeamConfig,
+    pub team: hymas_team::matches::TeamConfig,
 }
 
 impl LiveFactory for MatchFactory {
@@ -78,7 +78,7 @@ impl LiveFactory for MatchFactory {
                 settings.teams
             ))
         })?;
-        let mut setup = hymas_team::r#match::MatchSetup::new(
+        let mut setup = hymas_team::matches::MatchSetup::new(
             settings.league,
             settings.team_size,
             settings.seed,
@@ -86,7 +86,7 @@ impl LiveFactory for MatchFactory {
         setup.minutes = LIVE_MATCH_MINUTES;
         let team = |text: &str| {
             text.parse()
-                .map_err(|e: hymas_team::r#match::SpecError| bad(format!("teams: {e}")))
+                .map_err(|e: hymas_team::matches::SpecError| bad(format!("teams: {e}")))
         };
         setup.blue = team(blue)?;
         setup.yellow = team(yellow)?;
@@ -97,10 +97,10 @@ impl LiveFactory for MatchFactory {
             .filter(|part| !part.is_empty())
             .map(|part| {
                 part.parse()
-                    .map_err(|e: hymas_team::r#match::SpecError| bad(format!("failures: {e}")))
+                    .map_err(|e: hymas_team::matches::SpecError| bad(format!("failures: {e}")))
             })
             .collect::<Result<_>>()?;
-        let game = hymas_team::r#match::Match::new(
+        let game = hymas_team::matches::Match::new(
             &self.sim,
             &self.team,
             &setup,
@@ -115,7 +115,7 @@ impl LiveFactory for MatchFactory {
 
 /// A match between the soccer teams of `crates/team`.
 pub struct TeamMatch {
-    game: hymas_team::r#match::Match,
+    game: hymas_team::matches::Match,
     header: ReplayHeader,
 }
 
@@ -371,7 +371,7 @@ mod tests {
     fn the_soccer_teams_play_live_with_roles_and_scheduled_failures() {
         let factory = MatchFactory {
             sim: SimConfig::default(),
-            team: hymas_team::r#match::TeamConfig::default(),
+            team: hymas_team::matches::TeamConfig::default(),
         };
         let mut game = factory
             .start(&MatchSettings {

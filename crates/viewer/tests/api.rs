@@ -104,11 +104,11 @@ async fn without_a_database_the_experiments_say_how_to_give_one() {
 
 /// Records a short match of the soccer teams; returns the file's bytes and its frames.
 fn record_match(path: &std::path::Path) -> Vec<ReplayFrame> {
-    let mut setup = hymas_team::r#match::MatchSetup::new(hymas_sim::League::Small, 3, 2);
+    let mut setup = hymas_team::matches::MatchSetup::new(hymas_sim::League::Small, 3, 2);
     setup.minutes = 0.2;
-    let mut game = hymas_team::r#match::Match::new(
+    let mut game = hymas_team::matches::Match::new(
         &SimConfig::default(),
-        &hymas_team::r#match::TeamConfig::default(),
+        &hymas_team::matches::TeamConfig::default(),
         &setup,
         std::sync::Arc::new(hymas_team::shooting::GeometricShot),
     )

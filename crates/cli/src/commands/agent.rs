@@ -13,7 +13,7 @@ use hymas_league::FIRASIM_WHEEL_RADIUS;
 use hymas_net::process::{AgentProcess, CameraEndpoints, ProcessOptions, run_process};
 use hymas_net::{DEFAULT_MASTER_ENDPOINT, NetConfig};
 use hymas_sim::{League, Team};
-use hymas_team::r#match::MatchSetup;
+use hymas_team::matches::MatchSetup;
 
 use crate::support::choice::choice;
 use crate::support::league_args::team_size;

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::Args;
 use hymas_net::launch::{FaultKind, Hosts, LaunchOptions, LaunchReport, launch, parse_fault};
 use hymas_sim::League;
-use hymas_team::r#match::TeamKind;
+use hymas_team::matches::TeamKind;
 
 use crate::support::choice::choice;
 use crate::support::league_args::team_size;

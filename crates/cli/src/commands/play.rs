@@ -9,7 +9,7 @@ use std::time::Duration;
 use clap::Args;
 use hymas_league::{ClientEndpoints, Ended, FIRASIM_WHEEL_RADIUS, PlayOptions, play};
 use hymas_sim::{League, Side, Team};
-use hymas_team::r#match::{MatchSetup, RemoteTeam, TeamKind};
+use hymas_team::matches::{MatchSetup, RemoteTeam, TeamKind};
 
 use crate::support::choice::choice;
 use crate::support::league_args::team_size;

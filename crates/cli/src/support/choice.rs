@@ -6,7 +6,7 @@ use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use hymas_lab::policies::PolicyKind;
 use hymas_lab::protocol::Split;
 use hymas_sim::{League, Team};
-use hymas_team::r#match::TeamKind;
+use hymas_team::matches::TeamKind;
 use hymas_team::shooting::PaperVariant;
 
 /// A library type a flag can take by name.

@@ -17,7 +17,7 @@ use hymas_net::launch::{
     Fault, FaultKind, Hosts, LaunchOptions, LaunchPorts, LaunchReport, launch,
 };
 use hymas_sim::Team;
-use hymas_team::r#match::TeamKind;
+use hymas_team::matches::TeamKind;
 use relay::Relay;
 
 /// One launch at a time: each is a dozen processes on two cores.

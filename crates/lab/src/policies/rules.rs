@@ -61,7 +61,7 @@ impl ShotPolicy for CenterPolicy {
 /// defender whether it covers that angle: either the ball passes within reach of where the
 /// defender stands, or the defender, leaving when the ball crosses the Step 3 distance and
 /// after turning by the mean |A|, reaches a point of the path before the ball does
-/// ([`time_to_reach`]). Covered angles are removed from the mouth; the policy aims at the
+/// ([`time_to_reach`](hymas_team::perception::time_to_reach)). Covered angles are removed from the mouth; the policy aims at the
 /// middle of the widest remaining interval, or, when none remains, at the angle whose best
 /// defender would be latest.
 #[derive(Debug, Clone)]

@@ -4,7 +4,7 @@
 //! and its shots are written in one transaction.
 
 use hymas_sim::Team;
-use hymas_team::r#match::{MatchReport, MatchSetup};
+use hymas_team::matches::{MatchReport, MatchSetup};
 use rusqlite::params;
 
 use super::database::{Store, store_error};

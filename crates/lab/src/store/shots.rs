@@ -3,7 +3,7 @@
 
 use hymas_sim::{Pose, Team};
 use hymas_team::learning::{ShotOutcome, ShotRecord};
-use hymas_team::r#match::TeamKind;
+use hymas_team::matches::TeamKind;
 use hymas_team::shooting::ShotFeatures;
 use rusqlite::{Row, params};
 use serde::{Deserialize, Serialize};

@@ -1,7 +1,7 @@
 //! Faults on the schedule: `blue:2@20s` (robot 2 of blue at 20 s), `blue@40s` (blue's master).
 
 use hymas_sim::{PlayerId, Team};
-use hymas_team::r#match::parse_duration;
+use hymas_team::matches::parse_duration;
 use serde::Serialize;
 
 /// What is done to a process.

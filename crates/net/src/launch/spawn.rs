@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant, SystemTime};
 
 use hymas_sim::{League, Team};
-use hymas_team::r#match::TeamKind;
+use hymas_team::matches::TeamKind;
 use nix::sys::signal::{Signal, kill, killpg};
 use nix::unistd::Pid;
 

@@ -13,7 +13,7 @@ use hymas_league::fira::{Command, Commands, Packet};
 use hymas_league::{decode_environment, encode, listen, sender, vision_frame};
 use hymas_sim::{Team, WheelCommand};
 use hymas_team::master::team_percepts;
-use hymas_team::r#match::FrameFeed;
+use hymas_team::matches::FrameFeed;
 
 /// Where a team process's camera and motors are.
 #[derive(Debug, Clone)]

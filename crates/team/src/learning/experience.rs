@@ -8,7 +8,7 @@
 //! answer. The shot is committed in the cycle the robot then touches the ball, and it ends
 //! at the first of: a goal, an opponent's touch, the ball against the end wall outside the
 //! posts, a teammate's touch or a restart, or
-//! [`TeamConfig::shot_timeout`](crate::r#match::TeamConfig) seconds.
+//! [`TeamConfig::shot_timeout`](crate::matches::TeamConfig) seconds.
 
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, PoisonError, RwLock};

@@ -80,10 +80,10 @@ struct LearningBench {
 
 /// The blue shots of the ten matches a learning bench starts from.
 fn bench_experience(config: &Config) -> anyhow::Result<Vec<hymas_team::learning::ShotRecord>> {
-    let setup = hymas_team::r#match::MatchSetup::new(League::Middle, 5, 101);
+    let setup = hymas_team::matches::MatchSetup::new(League::Middle, 5, 101);
     let shot: std::sync::Arc<dyn hymas_team::shooting::ShotDecision> =
         std::sync::Arc::new(hymas_team::shooting::GeometricShot);
-    let reports = hymas_team::r#match::play_series(&config.sim, &config.team, &setup, &shot, 10)?;
+    let reports = hymas_team::matches::play_series(&config.sim, &config.team, &setup, &shot, 10)?;
     Ok(reports
         .into_iter()
         .flat_map(|r| r.blue.shot_records)
@@ -96,13 +96,13 @@ fn learning_round(
     seed: u64,
     experience: &[hymas_team::learning::ShotRecord],
 ) -> anyhow::Result<(f64, u32, u64)> {
-    let setup = hymas_team::r#match::MatchSetup::new(League::Middle, 5, seed);
-    let start = hymas_team::r#match::LearningStart {
+    let setup = hymas_team::matches::MatchSetup::new(League::Middle, 5, seed);
+    let start = hymas_team::matches::LearningStart {
         experience: experience.to_vec(),
         seed,
     };
     let started = Instant::now();
-    let game = hymas_team::r#match::Match::learning(
+    let game = hymas_team::matches::Match::learning(
         &config.sim,
         &config.team,
         &setup,
@@ -131,8 +131,8 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
             models += versions;
             waits += waited;
         }
-        let setup = hymas_team::r#match::MatchSetup::new(League::Middle, 5, seed);
-        let game = hymas_team::r#match::Match::new(
+        let setup = hymas_team::matches::MatchSetup::new(League::Middle, 5, seed);
+        let game = hymas_team::matches::Match::new(
             &config.sim,
             &config.team,
             &setup,

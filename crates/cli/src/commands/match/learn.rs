@@ -8,7 +8,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use hymas_lab::store::{Store, learning_series_key};
-use hymas_team::r#match::{
+use hymas_team::matches::{
     ArmComparison, LearningSeriesReport, LearningSummary, LearningWatch, MatchReport, MatchSetup,
     SeedRange, SeriesReport, play_learning_series, play_series,
 };
@@ -91,7 +91,7 @@ fn check_flags(args: &MatchArgs, setup: &MatchSetup) -> anyhow::Result<()> {
             "--figure draws goal differences of a frozen series; with --learn use --learning-figure"
         );
     }
-    if setup.blue != hymas_team::r#match::TeamKind::Hymas {
+    if setup.blue != hymas_team::matches::TeamKind::Hymas {
         anyhow::bail!(
             "--learn: blue learns, and a {} side does not; use --blue hymas",
             setup.blue

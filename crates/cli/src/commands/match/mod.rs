@@ -12,7 +12,7 @@ use std::sync::Arc;
 use anyhow::Context;
 use hymas_lab::store::Store;
 use hymas_sim::Team;
-use hymas_team::r#match::{
+use hymas_team::matches::{
     Match, MatchReport, MatchSetup, SeedRange, SeriesReport, SeriesWatch, play_series_watched,
 };
 use hymas_team::shooting::ShotDecision;

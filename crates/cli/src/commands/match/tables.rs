@@ -1,6 +1,6 @@
 //! The text forms of `hymas match`'s reports: one match, and a series' means.
 
-use hymas_team::r#match::{MatchReport, MeanInterval, SeriesReport};
+use hymas_team::matches::{MatchReport, MeanInterval, SeriesReport};
 
 use crate::support::say::say;
 

@@ -43,7 +43,7 @@ pub enum ShotModelError {
     /// A network of the model could not be trained: which (`rbf-success`, or `rbf-success,
     /// its miss network`), and why.
     #[error("{network}: {error}")]
-    Training {
+    Fit {
         /// The model, and the network of it.
         network: String,
         /// What the RBF trainer said.

@@ -117,7 +117,7 @@ impl ShotModel {
         );
         let (defender_trainer, miss_trainer) = (defender_trainer?, miss_trainer?);
         let fit = |trainer: &GridBase, data: &Dataset| {
-            trainer.fit(data).map_err(|error| ShotModelError::Training {
+            trainer.fit(data).map_err(|error| ShotModelError::Fit {
                 network: name.to_owned(),
                 error,
             })
@@ -202,7 +202,7 @@ impl ShotModel {
         let network = settings
             .trainer
             .fit(&data)
-            .map_err(|error| ShotModelError::Training {
+            .map_err(|error| ShotModelError::Fit {
                 network: ModelKind::RbfSuccess.name().to_owned(),
                 error,
             })?;
@@ -221,7 +221,7 @@ impl ShotModel {
         data: &Dataset,
         trials: usize,
     ) -> Result<(Self, Training, GridBase)> {
-        let model_error = |error: hymas_rbf::RbfError| ShotModelError::Training {
+        let model_error = |error: hymas_rbf::RbfError| ShotModelError::Fit {
             network: kind.name().to_owned(),
             error,
         };
@@ -326,7 +326,7 @@ fn factor_grid(seed: u64) -> GridSearchParams {
 
 /// The settings `grid` finds best on `data`, for rbf-success's network `which`.
 fn best_trainer(grid: &GridSearchParams, data: &Dataset, which: &str) -> Result<GridBase> {
-    let error = |error: hymas_rbf::RbfError| ShotModelError::Training {
+    let error = |error: hymas_rbf::RbfError| ShotModelError::Fit {
         network: format!("rbf-success, {which}"),
         error,
     };

@@ -183,7 +183,7 @@ impl FromStr for SeedRange {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::r#match::setup::TeamKind;
+    use crate::matches::setup::TeamKind;
 
     #[test]
     fn specs_parse_and_bad_ones_say_what_was_expected() {

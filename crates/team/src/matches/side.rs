@@ -9,8 +9,8 @@ use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCo
 use crate::error::Result;
 use crate::learning::{LearningTally, ShotLog, ShotRecord};
 use crate::master::Role;
-use crate::r#match::report::SideTally;
-use crate::r#match::setup::{MatchSetup, TeamConfig};
+use crate::matches::report::SideTally;
+use crate::matches::setup::{MatchSetup, TeamConfig};
 use crate::perception::{SharedView, WorldModel};
 use crate::shooting::ShotDecision;
 

@@ -11,11 +11,11 @@ use hymas_sim::{PlayerId, Pose, Side, Team, VisionFrame, WheelCommand, World, ki
 use crate::action::DriveLimits;
 use crate::error::Result;
 use crate::learning::ShotLog;
-use crate::r#match::game::{match_lineup, match_sim_config};
-use crate::r#match::hymas_side::HymasSide;
-use crate::r#match::setup::{MatchSetup, TeamConfig, TeamKind};
-use crate::r#match::side::{MatchSide, SideContext, SideInput};
-use crate::r#match::simple_side::SimpleSide;
+use crate::matches::game::{match_lineup, match_sim_config};
+use crate::matches::hymas_side::HymasSide;
+use crate::matches::setup::{MatchSetup, TeamConfig, TeamKind};
+use crate::matches::side::{MatchSide, SideContext, SideInput};
+use crate::matches::simple_side::SimpleSide;
 use crate::perception::{GameView, Mate, SharedView, WorldModel};
 use crate::shooting::ShotDecision;
 

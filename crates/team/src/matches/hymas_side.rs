@@ -14,9 +14,9 @@ use crate::decision::SoccerPolicy;
 use crate::error::Result;
 use crate::learning::{LearningTally, ShotLearner, ShotLog};
 use crate::master::{Role, master_agent, robot_agents_with, team_percepts};
-use crate::r#match::report::SideTally;
-use crate::r#match::setup::TeamConfig;
-use crate::r#match::side::{LearningStart, MatchSide, SideContext, SideInput, SideOutput};
+use crate::matches::report::SideTally;
+use crate::matches::setup::TeamConfig;
+use crate::matches::side::{LearningStart, MatchSide, SideContext, SideInput, SideOutput};
 use crate::perception::SharedView;
 use crate::shooting::{ShotDecision, ShotPhysics};
 

@@ -14,12 +14,12 @@ use crate::action::DriveLimits;
 use crate::error::{Result, parameter};
 use crate::learning::{DecidedShot, Explore, ShotBook, ShotLog, ShotOutcome};
 use crate::master::Role;
-use crate::r#match::hymas_side::HymasSide;
-use crate::r#match::report::{MatchReport, SideReport};
-use crate::r#match::schedule::Schedule;
-use crate::r#match::setup::{MatchSetup, TeamConfig, TeamKind};
-use crate::r#match::side::{LearningStart, MatchSide, SideContext, SideInput};
-use crate::r#match::simple_side::SimpleSide;
+use crate::matches::hymas_side::HymasSide;
+use crate::matches::report::{MatchReport, SideReport};
+use crate::matches::schedule::Schedule;
+use crate::matches::setup::{MatchSetup, TeamConfig, TeamKind};
+use crate::matches::side::{LearningStart, MatchSide, SideContext, SideInput};
+use crate::matches::simple_side::SimpleSide;
 use crate::perception::{GameView, Mate, SharedView, WorldModel};
 use crate::shooting::ShotDecision;
 

@@ -10,10 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, TeamError};
 use crate::learning::{LearningTally, ShotOutcome, ShotRecord};
-use crate::r#match::game::Match;
-use crate::r#match::report::MatchReport;
-use crate::r#match::setup::{MatchSetup, TeamConfig, TeamKind};
-use crate::r#match::side::LearningStart;
+use crate::matches::game::Match;
+use crate::matches::report::MatchReport;
+use crate::matches::setup::{MatchSetup, TeamConfig, TeamKind};
+use crate::matches::side::LearningStart;
 use crate::shooting::ShotDecision;
 
 /// A sample's mean and its 95% confidence interval.
@@ -119,7 +119,7 @@ pub struct SeriesReport {
     pub blue_shots_by_match: Vec<ShotTally>,
 }
 
-/// A side's committed shots in one match ([`SideReport::shot_records`](crate::r#match::SideReport)).
+/// A side's committed shots in one match ([`SideReport::shot_records`](crate::matches::SideReport)).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ShotTally {
     /// Shots committed.

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{MatchField, Result, TeamError, parameter};
 use crate::learning::LearningConfig;
-use crate::r#match::spec::{Failure, Join, SpecError};
+use crate::matches::spec::{Failure, Join, SpecError};
 use crate::perception::FilterConfig;
 
 /// Which team plays a side.

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::r#match::series::{LearningSummary, MeanInterval, SeriesReport, ShotTally};
+use crate::matches::series::{LearningSummary, MeanInterval, SeriesReport, ShotTally};
 
 /// One frozen arm beside the learner, at both ends of the series.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::learning::{LearningTally, ShotRecord};
 use crate::master::Role;
-use crate::r#match::setup::TeamKind;
+use crate::matches::setup::TeamKind;
 
 /// What happened to one side.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]

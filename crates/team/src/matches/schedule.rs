@@ -1,7 +1,7 @@
 //! The match's timetable of breakdowns and joins: each event fires once, at the first
 //! control cycle at or after its time.
 
-use crate::r#match::spec::{Failure, Join};
+use crate::matches::spec::{Failure, Join};
 
 /// Something that happens at a time into the match.
 trait Timed {
