@@ -29,11 +29,9 @@ pub mod policies;
 pub mod protocol;
 pub mod report;
 pub mod store;
-mod watch;
 
 pub use error::{LabError, Result};
 pub use files::write_whole;
-pub use watch::Watch;
 
 // The README's examples run as doctests, so that they cannot go stale.
 #[cfg(doctest)]

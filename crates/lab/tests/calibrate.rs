@@ -4,10 +4,11 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use hymas_lab::LabError;
 use hymas_lab::experiments::{CalibrationTarget, calibrate};
 use hymas_lab::protocol::ShootConfig;
-use hymas_lab::{LabError, Watch};
 use hymas_sim::SimConfig;
+use hymas_watch::{Unwatched, Watch};
 
 /// Stops the work once `limit` trials are done.
 struct StopAfter {
@@ -16,7 +17,7 @@ struct StopAfter {
 }
 
 impl Watch for StopAfter {
-    fn tick(&self) {
+    fn done(&self, _: &()) {
         self.done.fetch_add(1, Ordering::SeqCst);
     }
     fn stopped(&self) -> bool {
@@ -39,7 +40,7 @@ fn bisection_brackets_the_rate_and_reports_every_step() {
         &SimConfig::default(),
         &ShootConfig::default(),
         &target(200),
-        &|| {},
+        &Unwatched,
         &mut |step| told.push(*step),
     )
     .unwrap();
@@ -69,7 +70,7 @@ fn a_target_the_region_cannot_reach_is_refused_after_the_two_ends() {
         &SimConfig::default(),
         &ShootConfig::default(),
         &unreachable,
-        &|| {},
+        &Unwatched,
         &mut |_| told += 1,
     )
     .unwrap_err();

@@ -7,6 +7,7 @@ use hymas_lab::protocol::ShootConfig;
 use hymas_lab::store::Store;
 use hymas_sim::SimConfig;
 use hymas_team::learning::Exploration;
+use hymas_watch::Unwatched;
 
 fn config() -> ExperimentConfig {
     ExperimentConfig {
@@ -48,7 +49,7 @@ fn a_learning_run_is_the_same_with_one_and_two_threads() {
             .build()
             .unwrap();
         let report = pool
-            .install(|| learn(&mut store, &config(), &small(), &()))
+            .install(|| learn(&mut store, &config(), &small(), &Unwatched))
             .unwrap();
         let stored: Vec<_> = report
             .experiments
@@ -120,7 +121,7 @@ fn the_schedule_halves_down_to_its_floor_and_bad_settings_are_refused() {
             exploration,
             ..small()
         };
-        let error = learn(&mut store, &config(), &options, &()).unwrap_err();
+        let error = learn(&mut store, &config(), &options, &Unwatched).unwrap_err();
         assert!(error.to_string().contains("exploration"), "{error}");
         assert!(store.experiments().unwrap().is_empty(), "nothing is stored");
     }

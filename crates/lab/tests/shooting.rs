@@ -6,6 +6,7 @@ use hymas_lab::policies::{CenterPolicy, RandomPolicy};
 use hymas_lab::protocol::{DefenderPhase, Reason, ShootArena, ShootConfig, Split, run_trials};
 use hymas_lab::store::Store;
 use hymas_sim::{Side, SimConfig};
+use hymas_watch::Unwatched;
 
 fn arena() -> ShootArena {
     ShootArena::new(&SimConfig::default(), &ShootConfig::default()).unwrap()
@@ -37,7 +38,7 @@ fn the_same_seed_gives_identical_rows_with_one_and_two_threads() {
         let path = temp_db(&format!("threads-{threads}.db"));
         let mut store = Store::open(&path).unwrap();
         let outcome = pool(threads)
-            .install(|| collect(&mut store, &config, 9, 120, &|| {}))
+            .install(|| collect(&mut store, &config, 9, 120, &Unwatched))
             .unwrap();
         let stored = store.trials(outcome.id).unwrap();
         assert_eq!(
@@ -171,8 +172,8 @@ fn a_shot_outside_the_posts_is_never_a_success() {
 #[test]
 fn two_policies_see_identical_scenarios_and_turns() {
     let arena = arena();
-    let a = run_trials(&arena, 4, Split::Evaluation, 50, &RandomPolicy, &|| {}).unwrap();
-    let b = run_trials(&arena, 4, Split::Evaluation, 50, &CenterPolicy, &|| {}).unwrap();
+    let a = run_trials(&arena, 4, Split::Evaluation, 50, &RandomPolicy, &Unwatched).unwrap();
+    let b = run_trials(&arena, 4, Split::Evaluation, 50, &CenterPolicy, &Unwatched).unwrap();
     for (x, y) in a.iter().zip(&b) {
         assert_eq!(x.step1, y.step1, "trial {}", x.index);
         assert_eq!(x.turns, y.turns);
@@ -206,7 +207,9 @@ fn reproduce_gives_the_same_table_with_one_and_two_threads() {
         let path = temp_db(&format!("reproduce-{threads}.db"));
         let mut store = Store::open(&path).unwrap();
         let reproduction = pool(threads)
-            .install(|| hymas_lab::experiments::reproduce(&mut store, &config, &options, &()))
+            .install(|| {
+                hymas_lab::experiments::reproduce(&mut store, &config, &options, &Unwatched)
+            })
             .unwrap();
         let rows: Vec<_> = store
             .experiments()
@@ -244,7 +247,7 @@ fn reproduce_gives_the_same_table_with_one_and_two_threads() {
 #[test]
 fn an_rbf_success_model_keeps_its_physics_and_an_older_file_is_refused() {
     let arena = arena();
-    let trials = run_trials(&arena, 1, Split::Collection, 60, &RandomPolicy, &|| {}).unwrap();
+    let trials = run_trials(&arena, 1, Split::Collection, 60, &RandomPolicy, &Unwatched).unwrap();
     let physics = arena.physics();
     let (model, _) = hymas_lab::policies::fit_success(&trials, &physics, 1).unwrap();
     assert!(physics.faces_ball);

@@ -7,6 +7,7 @@ use hymas_lab::protocol::ShootConfig;
 use hymas_lab::store::Store;
 use hymas_sim::SimConfig;
 use hymas_team::matches::TeamKind;
+use hymas_watch::Unwatched;
 
 fn temp_db(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("hymas-store-test-{}", std::process::id()));
@@ -47,10 +48,10 @@ fn a_corrupt_file_is_one_clear_error_and_is_left_alone() {
 fn a_locked_database_is_one_clear_error_and_earlier_experiments_survive() {
     let path = temp_db("locked.db");
     let mut store = Store::open(&path).unwrap();
-    let first = collect(&mut store, &config(), 1, 20, &|| {}).unwrap();
+    let first = collect(&mut store, &config(), 1, 20, &Unwatched).unwrap();
     let locker = rusqlite::Connection::open(&path).unwrap();
     locker.execute_batch("BEGIN EXCLUSIVE;").unwrap();
-    let error = collect(&mut store, &config(), 2, 20, &|| {}).expect_err("locked");
+    let error = collect(&mut store, &config(), 2, 20, &Unwatched).expect_err("locked");
     let text = message(error);
     assert!(text.contains("locked"), "{text}");
     locker.execute_batch("ROLLBACK;").unwrap();
@@ -64,14 +65,14 @@ fn a_read_only_database_is_one_clear_error_and_still_reads() {
     let path = temp_db("readonly.db");
     let first = {
         let mut store = Store::open(&path).unwrap();
-        collect(&mut store, &config(), 1, 10, &|| {}).unwrap()
+        collect(&mut store, &config(), 1, 10, &Unwatched).unwrap()
     };
     let mut permissions = std::fs::metadata(&path).unwrap().permissions();
     permissions.set_readonly(true);
     std::fs::set_permissions(&path, permissions.clone()).unwrap();
     let mut store = Store::open(&path).unwrap();
     assert_eq!(store.trials(first.id).unwrap(), first.trials);
-    let text = message(collect(&mut store, &config(), 2, 10, &|| {}).expect_err("read-only"));
+    let text = message(collect(&mut store, &config(), 2, 10, &Unwatched).expect_err("read-only"));
     assert!(text.contains("read-only"), "{text}");
     #[allow(clippy::permissions_set_readonly_false)]
     permissions.set_readonly(false);
@@ -83,7 +84,7 @@ fn a_read_only_database_is_one_clear_error_and_still_reads() {
 fn an_unknown_experiment_or_trial_is_a_clear_error() {
     let path = temp_db("missing.db");
     let mut store = Store::open(&path).unwrap();
-    let outcome = collect(&mut store, &config(), 1, 5, &|| {}).unwrap();
+    let outcome = collect(&mut store, &config(), 1, 5, &Unwatched).unwrap();
     let text = message(
         hymas_lab::experiments::replay_trial(&store, outcome.id + 7, 0)
             .err()
@@ -108,7 +109,7 @@ fn an_unknown_experiment_or_trial_is_a_clear_error() {
 fn a_stored_value_this_version_does_not_know_is_named_not_guessed() {
     let path = temp_db("unknown-reason.db");
     let mut store = Store::open(&path).unwrap();
-    let outcome = collect(&mut store, &config(), 1, 5, &|| {}).unwrap();
+    let outcome = collect(&mut store, &config(), 1, 5, &Unwatched).unwrap();
     let editor = rusqlite::Connection::open(&path).unwrap();
     editor
         .execute(
@@ -151,7 +152,7 @@ fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
     let path = temp_db("schema1.db");
     let old = {
         let mut store = Store::open(&path).unwrap();
-        collect(&mut store, &config(), 1, 25, &|| {}).unwrap()
+        collect(&mut store, &config(), 1, 25, &Unwatched).unwrap()
     };
     assert!(old.trials.iter().all(|t| t.seen.is_some()));
     downgrade_to_schema_1(&path);
@@ -179,7 +180,7 @@ fn a_schema_1_file_keeps_its_trials_and_gains_the_step_1_view() {
     // Writable, it is upgraded: the old trials are as they were, new ones keep the view.
     let mut store = Store::open(&path).unwrap();
     assert_eq!(store.trials(old.id).unwrap(), without_view);
-    let new = collect(&mut store, &config(), 2, 25, &|| {}).unwrap();
+    let new = collect(&mut store, &config(), 2, 25, &Unwatched).unwrap();
     assert_eq!(store.trials(new.id).unwrap(), new.trials);
     assert!(new.trials.iter().all(|t| t.seen.is_some()));
 
@@ -245,7 +246,7 @@ fn match_shots_are_stored_whole_and_a_schema_2_file_gains_the_table() {
     let path = temp_db("shots.db");
     let experiment = {
         let mut store = Store::open(&path).unwrap();
-        let experiment = collect(&mut store, &config(), 1, 10, &|| {}).unwrap();
+        let experiment = collect(&mut store, &config(), 1, 10, &Unwatched).unwrap();
         // Back to schema 2, as the hymas before the shots table wrote it.
         rusqlite::Connection::open(&path)
             .unwrap()

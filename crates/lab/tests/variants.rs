@@ -7,6 +7,7 @@ use hymas_lab::protocol::{ShootArena, Split, run_trials};
 use hymas_lab::store::Store;
 use hymas_sim::SimConfig;
 use hymas_team::shooting::{PaperVariant, ShotModel};
+use hymas_watch::Unwatched;
 
 fn config() -> ExperimentConfig {
     ExperimentConfig {
@@ -22,7 +23,7 @@ fn every_variant_keeps_its_variant_in_its_file() {
         &hymas_lab::protocol::ShootConfig::default(),
     )
     .unwrap();
-    let trials = run_trials(&arena, 3, Split::Collection, 120, &RandomPolicy, &|| {}).unwrap();
+    let trials = run_trials(&arena, 3, Split::Collection, 120, &RandomPolicy, &Unwatched).unwrap();
     let view = trials[0].view().unwrap();
     let mut angles = Vec::new();
     for variant in PaperVariant::ALL {
@@ -76,7 +77,7 @@ fn the_report_pairs_each_variant_with_the_paper_choices() {
         first: 10,
         variants: vec![PaperVariant::Unclamped, PaperVariant::NoMirror],
     };
-    let report = paper_variants(&mut store, &config(), &options, &()).unwrap();
+    let report = paper_variants(&mut store, &config(), &options, &Unwatched).unwrap();
     let names: Vec<PaperVariant> = report.variants.iter().map(|v| v.variant).collect();
     assert_eq!(
         names,
@@ -122,7 +123,7 @@ fn on_the_collection_scenarios_random_angles_replay_the_collection() {
         first: 30,
         variants: vec![PaperVariant::Paper],
     };
-    let report = paper_variants(&mut store, &config(), &options, &()).unwrap();
+    let report = paper_variants(&mut store, &config(), &options, &Unwatched).unwrap();
     assert_eq!(report.scenarios, Split::Collection);
     assert_eq!(report.random.rate, report.collection);
     let collection = store.trials(report.collection_experiment).unwrap();

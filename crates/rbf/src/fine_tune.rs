@@ -1,5 +1,6 @@
 //! Gradient fine-tuning of centres, widths and weights, started from hybrid training.
 
+use hymas_watch::{Unwatched, Watch};
 use serde::{Deserialize, Serialize};
 
 use crate::adam::Adam;
@@ -73,24 +74,6 @@ impl ParamGuard for FineTuneParams {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FineTuneValidParams(FineTuneParams);
 
-/// What watches fine-tuning: told of each step done, and asked before each whether to stop
-/// (a user's Ctrl-C).
-pub trait TuneWatch {
-    /// One more step is done; `objective` is the lowest seen so far.
-    fn step(&self, objective: f64);
-    /// Whether to stop before the next step; never, unless said.
-    fn stopped(&self) -> bool {
-        false
-    }
-}
-
-/// A closure is told of each step and never stops the work.
-impl<F: Fn(f64)> TuneWatch for F {
-    fn step(&self, objective: f64) {
-        self(objective)
-    }
-}
-
 /// The outcome of watched fine-tuning.
 #[derive(Debug, Clone)]
 pub struct Tuned {
@@ -105,7 +88,7 @@ pub struct Tuned {
 /// Fits the hybrid start, then tunes it.
 impl Fit for FineTuneValidParams {
     fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
-        Ok(self.fit_watched(data, &|_: f64| {})?.network)
+        Ok(self.fit_watched(data, &Unwatched)?.network)
     }
 }
 
@@ -116,14 +99,14 @@ impl FineTuneValidParams {
     }
 
     /// Fits the hybrid start, then tunes it under `watch`.
-    pub fn fit_watched(&self, data: &Dataset, watch: &dyn TuneWatch) -> Result<Tuned> {
+    pub fn fit_watched(&self, data: &Dataset, watch: &dyn Watch<f64>) -> Result<Tuned> {
         let start = self.0.start.check()?.fit(data)?;
         self.tune_watched(start, data, watch)
     }
 
     /// Tunes an existing linear network on `data` (same input and output counts).
     pub fn tune(&self, start: RbfNetwork, data: &Dataset) -> Result<RbfNetwork> {
-        Ok(self.tune_watched(start, data, &|_: f64| {})?.network)
+        Ok(self.tune_watched(start, data, &Unwatched)?.network)
     }
 
     /// Tunes an existing linear network under `watch`; stopped, it keeps the best seen.
@@ -131,7 +114,7 @@ impl FineTuneValidParams {
         &self,
         start: RbfNetwork,
         data: &Dataset,
-        watch: &dyn TuneWatch,
+        watch: &dyn Watch<f64>,
     ) -> Result<Tuned> {
         check_tunable(&start, data)?;
         let layout = Layout::of(&start);
@@ -156,7 +139,7 @@ impl FineTuneValidParams {
         mut params: Vec<f64>,
         z_all: &[f64],
         data: &Dataset,
-        watch: &dyn TuneWatch,
+        watch: &dyn Watch<f64>,
     ) -> (Vec<f64>, usize) {
         let ridge = self.0.start.ridge;
         let scale = 1.0 / (data.len() * layout.out) as f64;
@@ -185,7 +168,7 @@ impl FineTuneValidParams {
             grad.iter_mut().for_each(|g| *g *= scale);
             adam.step(&mut params, &grad);
             steps += 1;
-            watch.step(best.0);
+            watch.done(&best.0);
         }
         (best.1, steps)
     }

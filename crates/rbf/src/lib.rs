@@ -52,7 +52,7 @@ mod validation;
 
 pub use dataset::Dataset;
 pub use error::{RbfError, Result};
-pub use fine_tune::{FineTuneParams, FineTuneValidParams, TuneWatch, Tuned};
+pub use fine_tune::{FineTuneParams, FineTuneValidParams, Tuned};
 pub use fit::{Fit, ParamGuard};
 pub use grid_search::{
     GridBase, GridPoint, GridSearchParams, GridSearchReport, GridSearchValidParams,

@@ -5,9 +5,10 @@ mod common;
 use common::{gaussian, peer_data, rng, uniform};
 use hymas_rbf::{
     Accumulation, Dataset, FineTuneParams, Fit, HybridParams, LogisticParams, LogisticSolver,
-    OlsParams, ParamGuard, RbfError, Solver, StreamedLeastSquares, TuneWatch, WidthRule, Widths,
-    accuracy, rmse,
+    OlsParams, ParamGuard, RbfError, Solver, StreamedLeastSquares, WidthRule, Widths, accuracy,
+    rmse,
 };
+use hymas_watch::Watch;
 use nalgebra::{DMatrix, DVector};
 use rand::RngExt;
 
@@ -307,9 +308,9 @@ struct StopAfter {
     told: std::cell::RefCell<Vec<f64>>,
 }
 
-impl TuneWatch for StopAfter {
-    fn step(&self, objective: f64) {
-        self.told.borrow_mut().push(objective);
+impl Watch<f64> for StopAfter {
+    fn done(&self, objective: &f64) {
+        self.told.borrow_mut().push(*objective);
     }
     fn stopped(&self) -> bool {
         self.told.borrow().len() >= self.limit
@@ -340,7 +341,7 @@ fn stopped_fine_tuning_keeps_the_best_of_the_steps_taken() {
         "the best never rises: {told:?}"
     );
     // Twenty epochs measure the objective 21 times: the same descent, bit for bit.
-    let whole = tune(20).fit_watched(&data, &|_: f64| {}).unwrap();
+    let whole = tune(20).fit_watched(&data, &|_: &f64| {}).unwrap();
     assert!(!whole.interrupted);
     assert_eq!(whole.steps, 21);
     assert_eq!(stopped.network, whole.network);

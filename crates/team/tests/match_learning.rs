@@ -12,6 +12,7 @@ use hymas_team::matches::{
     play_learning_series,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
+use hymas_watch::Unwatched;
 
 fn team() -> TeamConfig {
     TeamConfig {
@@ -36,10 +37,10 @@ fn setup(threads: usize) -> MatchSetup {
 
 fn series(threads: usize, n: u64, before: Vec<MatchReport>) -> Vec<MatchReport> {
     let shot: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
-    let mut played = |_: u64, _: &MatchReport| Ok::<(), TeamError>(());
+    let mut keep = |_: u64, _: &MatchReport| Ok::<(), TeamError>(());
     let mut watch = LearningWatch {
-        played: &mut played,
-        stop: &|| false,
+        keep: &mut keep,
+        watch: &Unwatched,
     };
     let sim = SimConfig::default();
     play_learning_series(&sim, &team(), &setup(threads), &shot, n, before, &mut watch).unwrap()

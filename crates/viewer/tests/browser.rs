@@ -335,7 +335,7 @@ async fn stored_trials_re_run_on_the_page_and_experiments_list_their_rates() {
     };
     let outcome = {
         let mut store = Store::open(&db).unwrap();
-        hymas_lab::experiments::collect(&mut store, &config, 1, 4, &|| {}).unwrap()
+        hymas_lab::experiments::collect(&mut store, &config, 1, 4, &|_: &()| {}).unwrap()
     };
     let successes = outcome.trials.iter().filter(|t| t.success).count();
 

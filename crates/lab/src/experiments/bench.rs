@@ -9,12 +9,20 @@ use crate::policies::RandomPolicy;
 use crate::protocol::{ShootArena, Split, run_trials};
 use crate::report::write_figures;
 use crate::store::Store;
+use hymas_watch::Unwatched;
 
 /// Seconds `trials` collection trials of run seed 1 take with random angles on the
 /// current rayon pool; nothing is stored.
 pub fn time_collection(arena: &ShootArena, trials: u64) -> Result<f64> {
     let started = Instant::now();
-    run_trials(arena, 1, Split::Collection, trials, &RandomPolicy, &|| {})?;
+    run_trials(
+        arena,
+        1,
+        Split::Collection,
+        trials,
+        &RandomPolicy,
+        &Unwatched,
+    )?;
     Ok(started.elapsed().as_secs_f64())
 }
 
@@ -28,7 +36,12 @@ pub fn time_reproduction(
 ) -> Result<f64> {
     let started = Instant::now();
     let mut store = Store::open(db)?;
-    let reproduction = reproduce(&mut store, experiment, &ReproduceOptions::default(), &())?;
+    let reproduction = reproduce(
+        &mut store,
+        experiment,
+        &ReproduceOptions::default(),
+        &Unwatched,
+    )?;
     write_figures(arena, &reproduction, figures)?;
     Ok(started.elapsed().as_secs_f64())
 }

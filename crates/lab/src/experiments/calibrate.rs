@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{LabError, Result};
 use crate::policies::RandomPolicy;
 use crate::protocol::{ShootArena, ShootConfig, Split, run_trials, success_count};
-use crate::watch::Watch;
+use hymas_watch::Watch;
 
 /// One step of the search.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -66,7 +66,7 @@ pub fn calibrate(
     sim: &hymas_sim::SimConfig,
     shoot: &ShootConfig,
     target: &CalibrationTarget,
-    watch: &dyn Watch,
+    watch: &(dyn Watch + Sync),
     on_step: &mut dyn FnMut(&CalibrationStep),
 ) -> Result<Calibration> {
     let mut search = Calibration {
@@ -96,7 +96,7 @@ fn bisect(
     sim: &hymas_sim::SimConfig,
     shoot: &ShootConfig,
     target: &CalibrationTarget,
-    watch: &dyn Watch,
+    watch: &(dyn Watch + Sync),
     measured: &mut dyn FnMut(CalibrationStep),
 ) -> Result<()> {
     let mut measure = |speed: f64| -> Result<CalibrationStep> {

@@ -7,7 +7,7 @@ use hymas_team::shooting::ShotModel;
 use crate::policies::{CenterPolicy, GapPolicy, PolicyKind, RandomPolicy, ShotPolicy};
 use crate::protocol::{ShootArena, Split};
 use crate::store::Store;
-use crate::watch::Watch;
+use hymas_watch::Watch;
 
 /// What an evaluation plays.
 #[derive(Debug, Clone)]
@@ -27,7 +27,7 @@ pub fn evaluate(
     store: &mut Store,
     config: &ExperimentConfig,
     request: EvalRequest,
-    progress: &dyn Watch,
+    progress: &(dyn Watch + Sync),
 ) -> Result<Outcome> {
     let arena = config.arena()?;
     let policy = policy_for(request.policy, &arena, request.model)?;

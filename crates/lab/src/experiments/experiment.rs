@@ -9,7 +9,7 @@ use crate::policies::{PolicyKind, RandomPolicy, ShotPolicy};
 use crate::protocol::{ShootArena, ShootConfig, Split, TrialRecord, run_trials, success_count};
 use crate::report::Rate;
 use crate::store::{ExperimentMeta, PROGRAM_VERSION, Store};
-use crate::watch::Watch;
+use hymas_watch::Watch;
 
 /// Everything that determines a shooting trial, stored with every experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -97,7 +97,7 @@ pub struct ExperimentPlan<'a> {
 pub fn run_experiment(
     store: &mut Store,
     plan: &ExperimentPlan<'_>,
-    progress: &dyn Watch,
+    progress: &(dyn Watch + Sync),
 ) -> Result<Outcome> {
     let records = run_trials(
         plan.arena,
@@ -126,7 +126,7 @@ pub fn collect(
     config: &ExperimentConfig,
     seed: u64,
     trials: u64,
-    progress: &dyn Watch,
+    progress: &(dyn Watch + Sync),
 ) -> Result<Outcome> {
     let arena = config.arena()?;
     let plan = ExperimentPlan {

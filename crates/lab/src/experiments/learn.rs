@@ -258,7 +258,7 @@ fn play_batch(
                 },
                 false,
             )?;
-            progress.tick();
+            progress.done(&());
             Ok((record, explore))
         })
         .collect()

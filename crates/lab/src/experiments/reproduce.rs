@@ -15,28 +15,23 @@ use crate::policies::{
 use crate::protocol::{ShootArena, Split, TrialRecord, outcome_pairs, success_count};
 use crate::report::{Rate, mcnemar_paired};
 use crate::store::Store;
-use crate::watch::Watch;
+use hymas_watch::{Unwatched, Watch};
 
-/// Reports the progress of long steps.
-pub trait Progress: Sync {
+/// Watches work of several steps: told as each starts and ends, and, as a [`Watch`], of
+/// each unit of it done (a trial, a network trained) and asked whether to stop.
+pub trait Progress: Watch + Sync {
     /// A step of `total` units starts.
     fn start(&self, step: &str, total: u64);
-    /// One unit is done.
-    fn tick(&self);
     /// The step is done.
     fn finish(&self);
-    /// Whether to stop before the next trial (a user's Ctrl-C); never, unless said.
-    fn stopped(&self) -> bool {
-        false
-    }
 }
 
 /// The trials of a step, watched through its [`Progress`].
 struct Trials<'a>(&'a dyn Progress);
 
 impl Watch for Trials<'_> {
-    fn tick(&self) {
-        self.0.tick();
+    fn done(&self, unit: &()) {
+        self.0.done(unit);
     }
     fn stopped(&self) -> bool {
         self.0.stopped()
@@ -44,9 +39,8 @@ impl Watch for Trials<'_> {
 }
 
 /// No progress reports.
-impl Progress for () {
+impl Progress for Unwatched {
     fn start(&self, _: &str, _: u64) {}
-    fn tick(&self) {}
     fn finish(&self) {}
 }
 
@@ -163,9 +157,9 @@ pub fn reproduce(
     let ((rbf_paper, paper_training), (rbf_success, success_training)) =
         step(progress, "training rbf-paper and rbf-success", 2, || {
             let paper = fit_paper(&collection.trials, PaperVariant::Paper, options.seed)?;
-            progress.tick();
+            progress.done(&());
             let success = fit_success(&collection.trials, &physics, options.seed)?;
-            progress.tick();
+            progress.done(&());
             Ok::<_, LabError>((paper, success))
         })?;
     let mut results = Results::default();
@@ -370,7 +364,7 @@ pub fn oracle(
                     break;
                 }
             }
-            progress.tick();
+            progress.done(&());
             Ok(last.expect("at least two candidates"))
         })
         .collect()

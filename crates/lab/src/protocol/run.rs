@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use crate::error::{LabError, Result};
 use crate::policies::ShotPolicy;
 use crate::protocol::{Purpose, ShootArena, Split, TrialRecord, stream};
-use crate::watch::Watch;
+use hymas_watch::Watch;
 
 /// Plays trials `0..count` of `split` under `seed` with `policy`, in parallel on the
 /// current rayon pool. The records come back in trial order and do not depend on the
@@ -16,7 +16,7 @@ pub fn run_trials(
     split: Split,
     count: u64,
     policy: &dyn ShotPolicy,
-    progress: &dyn Watch,
+    progress: &(dyn Watch + Sync),
 ) -> Result<Vec<TrialRecord>> {
     (0..count)
         .into_par_iter()
@@ -32,7 +32,7 @@ pub fn run_trials(
                 |view| policy.choose(view, &mut rng),
                 false,
             );
-            progress.tick();
+            progress.done(&());
             record
         })
         .collect()

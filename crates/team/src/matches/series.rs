@@ -5,6 +5,7 @@
 use std::sync::Arc;
 
 use hymas_sim::{SimConfig, Team};
+use hymas_watch::{Unwatched, Watch};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -159,16 +160,7 @@ pub fn play_series(
     shot: &Arc<dyn ShotDecision>,
     n: u64,
 ) -> Result<Vec<MatchReport>> {
-    play_series_watched(sim, team, setup, shot, n, &SeriesWatch::default())
-}
-
-/// What watches a series: told of each match played, asked before each whether to stop.
-#[derive(Default)]
-pub struct SeriesWatch<'a> {
-    /// Called after each match.
-    pub played: Option<&'a (dyn Fn() + Sync)>,
-    /// Whether to start no more matches.
-    pub stop: Option<&'a (dyn Fn() -> bool + Sync)>,
+    play_series_watched(sim, team, setup, shot, n, &Unwatched)
 }
 
 /// [`play_series`], watched. Stopped, it returns the matches played from the first seed
@@ -180,7 +172,7 @@ pub fn play_series_watched(
     setup: &MatchSetup,
     shot: &Arc<dyn ShotDecision>,
     n: u64,
-    watch: &SeriesWatch<'_>,
+    watch: &(dyn Watch<MatchReport> + Sync),
 ) -> Result<Vec<MatchReport>> {
     if n > 0 && setup.seed.checked_add(n - 1).is_none() {
         return Err(crate::TeamError::Match {
@@ -195,15 +187,13 @@ pub fn play_series_watched(
     let played: Vec<Option<MatchReport>> = (0..n)
         .into_par_iter()
         .map(|k| {
-            if watch.stop.is_some_and(|stop| stop()) {
+            if watch.stopped() {
                 return Ok(None);
             }
             let mut s = setup.clone();
             s.seed = setup.seed + k;
             let report = Match::new(sim, team, &s, shot.clone())?.play()?;
-            if let Some(played) = watch.played {
-                played();
-            }
+            watch.done(&report);
             Ok(Some(report))
         })
         .collect::<Result<_>>()?;
@@ -255,22 +245,24 @@ impl LearningSummary {
     }
 }
 
-/// What watches a learning series: told of each match as it ends (to store it) before
-/// the next starts, asked before each whether to stop.
+/// What a learning series does with each match as it ends: `keep` it (to store it, with
+/// its index from 0) before the next starts, then tell `watch`, which is also asked before
+/// each match whether to stop.
 pub struct LearningWatch<'a, E> {
-    /// Called with each match's index (from 0) and report; an error stops the series.
-    pub played: &'a mut dyn FnMut(u64, &MatchReport) -> std::result::Result<(), E>,
-    /// Whether to start no more matches.
-    pub stop: &'a dyn Fn() -> bool,
+    /// Called with each match's index and report; an error stops the series.
+    pub keep: &'a mut dyn FnMut(u64, &MatchReport) -> std::result::Result<(), E>,
+    /// Told of each match kept; asked whether to start the next.
+    pub watch: &'a dyn Watch<MatchReport>,
 }
 
 /// Plays matches `before.len()` to `n - 1` of a series in which blue learns, in order,
 /// each from the blue shots of every match before it (`before` holds those already
-/// played, from a store). Returns every match, `before`'s first.
+/// played, from a store), each handed to `watch` as it ends. Returns every match,
+/// `before`'s first.
 ///
 /// # Errors
 ///
-/// A setup the match refuses, or what `watch.played` returns.
+/// A setup the match refuses, or what `watch.keep` returns.
 pub fn play_learning_series<E: From<TeamError>>(
     sim: &SimConfig,
     team: &TeamConfig,
@@ -286,7 +278,7 @@ pub fn play_learning_series<E: From<TeamError>>(
         .flat_map(|r| r.blue.shot_records.iter().cloned())
         .collect();
     for k in reports.len() as u64..n {
-        if (watch.stop)() {
+        if watch.watch.stopped() {
             break;
         }
         let mut s = setup.clone();
@@ -298,7 +290,8 @@ pub fn play_learning_series<E: From<TeamError>>(
         let report = Match::learning(sim, team, &s, shot.clone(), &start)?.play()?;
         experience = start.experience;
         experience.extend(report.blue.shot_records.iter().cloned());
-        (watch.played)(k, &report)?;
+        (watch.keep)(k, &report)?;
+        watch.watch.done(&report);
         reports.push(report);
     }
     Ok(reports)

@@ -13,6 +13,7 @@ use hymas_team::matches::{
     SeedRange, SeriesReport, play_learning_series, play_series,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
+use hymas_watch::Watching;
 
 use crate::commands::r#match::args::{MatchArgs, inputs, shot_decision, with_flag};
 use crate::commands::r#match::tables::print_series;
@@ -126,16 +127,19 @@ fn play(
     crate::support::interrupt::catch("match");
     let bar = bar(u64::from(n), "learning");
     bar.set_position(resumed as u64);
-    let mut played = |k: u64, report: &MatchReport| -> anyhow::Result<()> {
+    let mut keep = |k: u64, report: &MatchReport| -> anyhow::Result<()> {
         if let Some(store) = store.as_deref_mut() {
             store.insert_series_match(&key, k, report)?;
         }
-        bar.inc(1);
         Ok(())
     };
+    let progress = Watching {
+        done: |_: &MatchReport| bar.inc(1),
+        stop: crate::support::interrupt::requested,
+    };
     let mut watch = LearningWatch {
-        played: &mut played,
-        stop: &crate::support::interrupt::requested,
+        keep: &mut keep,
+        watch: &progress,
     };
     let reports = play_learning_series(
         &config.sim,

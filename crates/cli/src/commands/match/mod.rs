@@ -13,9 +13,10 @@ use anyhow::Context;
 use hymas_lab::store::Store;
 use hymas_sim::Team;
 use hymas_team::matches::{
-    Match, MatchReport, MatchSetup, SeedRange, SeriesReport, SeriesWatch, play_series_watched,
+    Match, MatchReport, MatchSetup, SeedRange, SeriesReport, play_series_watched,
 };
 use hymas_team::shooting::ShotDecision;
+use hymas_watch::Watching;
 
 use crate::commands::r#match::args::{MatchArgs, inputs, setup, with_flag};
 use crate::commands::r#match::tables::{print_match, print_series};
@@ -112,9 +113,9 @@ fn play_with_a_bar(
         .expect("the template is valid")
         .progress_chars("=> "),
     );
-    let watch = SeriesWatch {
-        played: Some(&|| bar.inc(1)),
-        stop: Some(&crate::support::interrupt::requested),
+    let watch = Watching {
+        done: |_: &MatchReport| bar.inc(1),
+        stop: crate::support::interrupt::requested,
     };
     let reports = play_series_watched(&config.sim, &config.team, setup, shot, u64::from(n), &watch)
         .map_err(with_flag)?;

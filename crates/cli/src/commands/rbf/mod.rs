@@ -10,8 +10,10 @@ use clap::{Args, Subcommand, ValueEnum};
 use hymas_rbf::{
     CvReport, Dataset, FineTuneParams, FineTuneValidParams, Fit, GridBase, GridSearchParams,
     HybridParams, LogisticParams, OlsParams, OutputKind, ParamGuard, RbfError, RbfNetwork,
-    TuneWatch, WidthRule, cross_validate, score,
+    WidthRule, cross_validate, score,
 };
+
+use hymas_watch::Watch;
 
 use crate::support::interrupt;
 use crate::support::output::{self, Kind};
@@ -354,8 +356,8 @@ impl Fit for WatchedTuning {
     }
 }
 
-impl TuneWatch for WatchedTuning {
-    fn step(&self, objective: f64) {
+impl Watch<f64> for WatchedTuning {
+    fn done(&self, objective: &f64) {
         self.bar.inc(1);
         self.bar.set_message(format!("{objective:.3e}"));
     }

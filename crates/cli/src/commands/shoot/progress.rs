@@ -1,7 +1,7 @@
 //! Progress on standard error: a bar per long step, which also passes on Ctrl-C.
 
-use hymas_lab::Watch;
 use hymas_lab::experiments::Progress;
+use hymas_watch::Watch;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::support::interrupt;
@@ -10,7 +10,7 @@ use crate::support::interrupt;
 pub(super) struct BarWatch<'a>(pub(super) &'a ProgressBar);
 
 impl Watch for BarWatch<'_> {
-    fn tick(&self) {
+    fn done(&self, _: &()) {
         self.0.inc(1);
     }
     fn stopped(&self) -> bool {
@@ -24,13 +24,8 @@ pub(super) struct Bars {
     current: std::sync::Mutex<Option<ProgressBar>>,
 }
 
-impl Progress for Bars {
-    fn start(&self, step: &str, total: u64) {
-        let bar = progress_bar(total, step);
-        *self.current.lock().unwrap_or_else(|e| e.into_inner()) = Some(bar);
-    }
-
-    fn tick(&self) {
+impl Watch for Bars {
+    fn done(&self, _: &()) {
         if let Some(bar) = &*self.current.lock().unwrap_or_else(|e| e.into_inner()) {
             bar.inc(1);
         }
@@ -38,6 +33,13 @@ impl Progress for Bars {
 
     fn stopped(&self) -> bool {
         interrupt::requested()
+    }
+}
+
+impl Progress for Bars {
+    fn start(&self, step: &str, total: u64) {
+        let bar = progress_bar(total, step);
+        *self.current.lock().unwrap_or_else(|e| e.into_inner()) = Some(bar);
     }
 
     fn finish(&self) {
