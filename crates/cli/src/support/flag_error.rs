@@ -62,9 +62,10 @@ mod tests {
             line(&["hymas", "match", "--fail", "blue2@30s"]).as_deref(),
             Some("--fail: \"blue2@30s\" is not TEAM:ROBOT@TIME, for example blue:2@30s")
         );
-        let seed = line(&["hymas", "match", "--seed", "-3"]).unwrap();
-        assert!(seed.starts_with("--seed: "), "{seed}");
-        assert!(!seed.contains('\n'), "{seed}");
+        assert_eq!(
+            line(&["hymas", "match", "--seed", "many"]).as_deref(),
+            Some("--seed: `many` is not a seed: a whole number from 0 to 9223372036854775807")
+        );
     }
 
     #[test]
