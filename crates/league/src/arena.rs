@@ -5,7 +5,7 @@
 
 use hymas_sim::{
     Annotations, League, Lineup, PlayerId, Pose, REPLAY_FORMAT_VERSION, RefereeEvent, ReplayFrame,
-    ReplayHeader, Side, SimConfig, StepOutput, Team, WheelCommand, World, wrap_angle,
+    ReplayHeader, Side, SimConfig, SimError, StepOutput, Team, WheelCommand, World, wrap_angle,
 };
 use serde::Serialize;
 
@@ -104,6 +104,26 @@ pub struct Applied {
     pub replaced: bool,
 }
 
+/// An arena that cannot be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum ArenaError {
+    /// More robots a side than a frame FIRASim's clients read can hold.
+    #[error(
+        "--team-size {0}: 1 to {MAX_TEAM_SIZE} (a frame of more robots would not fit in the \
+         1024-byte datagram FIRASim's clients read)"
+    )]
+    TeamSize(usize),
+    /// A wheel radius that is not a positive length.
+    #[error("wheel radius {0}: a positive number of metres")]
+    WheelRadius(f64),
+    /// A match length that is not a positive time.
+    #[error("match length {0} s: a positive number")]
+    Duration(f64),
+    /// The simulator refused its configuration.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
 /// The simulator behind FIRASim's messages.
 pub struct Arena {
     world: World,
@@ -141,33 +161,22 @@ impl Arena {
     ///
     /// A team size outside 1 to [`MAX_TEAM_SIZE`], a non-positive wheel radius or duration,
     /// or a simulator configuration the world refuses.
-    pub fn new(config: ArenaConfig) -> Result<Self, String> {
+    pub fn new(config: ArenaConfig) -> Result<Self, ArenaError> {
         if !(1..=MAX_TEAM_SIZE).contains(&config.team_size) {
-            return Err(format!(
-                "--team-size {}: 1 to {MAX_TEAM_SIZE} (a frame of more robots would not fit \
-                 in the 1024-byte datagram FIRASim's clients read)",
-                config.team_size
-            ));
+            return Err(ArenaError::TeamSize(config.team_size));
         }
         if !(config.wheel_radius.is_finite() && config.wheel_radius > 0.0) {
-            return Err(format!(
-                "wheel radius {}: a positive number of metres",
-                config.wheel_radius
-            ));
+            return Err(ArenaError::WheelRadius(config.wheel_radius));
         }
         if !(config.duration.is_finite() && config.duration > 0.0) {
-            return Err(format!(
-                "match length {} s: a positive number",
-                config.duration
-            ));
+            return Err(ArenaError::Duration(config.duration));
         }
         let mut world = World::new(
             &config.sim,
             config.league,
             &Lineup::uniform(config.team_size),
             config.seed,
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         world.set_blue_defends(Side::Left);
         let commands = world
             .state()
@@ -372,7 +381,7 @@ impl Arena {
     /// # Errors
     ///
     /// Only if the simulator fails (it refuses nothing the arena passes it).
-    pub fn step(&mut self) -> Result<fira::Environment, String> {
+    pub fn step(&mut self) -> Result<fira::Environment, SimError> {
         let playing = self.flow.as_ref().is_none_or(Flow::playing);
         let commands: Vec<(PlayerId, WheelCommand)> = self
             .commands
@@ -382,7 +391,7 @@ impl Arena {
                 (id, if stands { WheelCommand::STOP } else { wheels })
             })
             .collect();
-        let output = self.world.step(&commands).map_err(|e| e.to_string())?;
+        let output = self.world.step(&commands)?;
         // A goal counts once per entry of the ball into the goal, set piece or not.
         for event in &output.events {
             if let RefereeEvent::Goal { scored_by, .. } = event {

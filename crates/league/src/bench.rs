@@ -67,6 +67,7 @@ fn arena(sim: &SimConfig, league: League, team_size: usize, seconds: f64) -> Res
         referee: RefereeMode::Off,
         timings: FlowTimings::LOCKSTEP,
     })
+    .map_err(|e| e.to_string())
 }
 
 /// The robots' top speed and track (m/s, m), from the league's robot type.
@@ -97,7 +98,7 @@ pub fn in_process(
     let mut env = arena.environment();
     for _ in 0..steps {
         arena.apply(&chase(&env, top, track));
-        env = arena.step()?;
+        env = arena.step().map_err(|e| e.to_string())?;
     }
     Ok(seconds / started.elapsed().as_secs_f64())
 }

@@ -27,7 +27,8 @@ mod serve;
 mod wire;
 
 pub use arena::{
-    Applied, Arena, ArenaConfig, Dropped, FIRASIM_WHEEL_RADIUS, MAX_TEAM_SIZE, RefereeMode,
+    Applied, Arena, ArenaConfig, ArenaError, Dropped, FIRASIM_WHEEL_RADIUS, MAX_TEAM_SIZE,
+    RefereeMode,
 };
 pub use client::{ClientEndpoints, Ended, PlayOptions, PlayReport, play, vision_frame};
 pub use flow::{Calls, Decision, Flow, FlowTimings, Placements, quadrant};

@@ -211,7 +211,7 @@ fn arena(args: &ServeArgs, config: &Config, referee: RefereeMode) -> anyhow::Res
         referee,
         timings: args.timings(),
     })
-    .map_err(anyhow::Error::msg)
+    .map_err(anyhow::Error::from)
 }
 
 fn options(args: &ServeArgs, referee: RefereeMode) -> ServeOptions {
