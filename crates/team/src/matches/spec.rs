@@ -1,6 +1,6 @@
 //! The text forms of a match's scheduled events, times and seed ranges, as the CLI's flags
 //! and the viewer's fields give them and every report prints them: `blue:2@30s`,
-//! `yellow@1.5m`, `20ms`, `1-50`. Each is read by one parser and written by one printer
+//! `yellow@1.5m`, `20ms`, `1..50`. Each is read by one parser and written by one printer
 //! that reads back to the same value. Errors quote the text and say what was expected; the
 //! caller names the flag or field.
 
@@ -31,8 +31,8 @@ pub enum SpecError {
     /// A team other than the ones a side can be.
     #[error("unknown team \"{0}\"; the teams are hymas and simple")]
     UnknownTeam(String),
-    /// Not `FIRST-LAST` or `SEED`.
-    #[error("\"{0}\" is not a range of seeds such as 1-50, or one seed")]
+    /// Not `FIRST..LAST` or `SEED`.
+    #[error("\"{0}\" is not a range of seeds such as 1..50, or one seed")]
     NotSeeds(String),
 }
 
@@ -132,7 +132,8 @@ impl fmt::Display for Join {
     }
 }
 
-/// `1-50`: the seeds of a series, first and last included; `7` is the one seed 7.
+/// `1..50`: the seeds of a series, first and last included, as every series report has
+/// printed them (`7..7` for one seed, which `7` also reads as).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SeedRange {
     /// The first seed.
@@ -158,11 +159,7 @@ impl SeedRange {
 
 impl fmt::Display for SeedRange {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.first == self.last {
-            write!(f, "{}", self.first)
-        } else {
-            write!(f, "{}-{}", self.first, self.last)
-        }
+        write!(f, "{}..{}", self.first, self.last)
     }
 }
 
@@ -170,7 +167,7 @@ impl FromStr for SeedRange {
     type Err = SpecError;
     fn from_str(s: &str) -> Result<Self, SpecError> {
         let bad = || SpecError::NotSeeds(s.to_owned());
-        let (first, last) = s.split_once('-').unwrap_or((s, s));
+        let (first, last) = s.split_once("..").unwrap_or((s, s));
         let first: u64 = first.parse().map_err(|_| bad())?;
         let last: u64 = last.parse().map_err(|_| bad())?;
         if last < first {
@@ -226,11 +223,11 @@ mod tests {
             assert_eq!(parse_duration(&format_duration(seconds)).unwrap(), seconds);
         }
         let seeds = SeedRange::starting_at(1, 50);
-        assert_eq!((seeds.to_string(), seeds.count()), ("1-50".to_owned(), 50));
-        assert_eq!("1-50".parse::<SeedRange>().unwrap(), seeds);
-        assert_eq!(SeedRange::starting_at(7, 1).to_string(), "7");
+        assert_eq!((seeds.to_string(), seeds.count()), ("1..50".to_owned(), 50));
+        assert_eq!("1..50".parse::<SeedRange>().unwrap(), seeds);
+        assert_eq!(SeedRange::starting_at(7, 1).to_string(), "7..7");
         assert_eq!("7".parse::<SeedRange>().unwrap().count(), 1);
-        for bad in ["", "5-2", "a-b", "1..50", "-3"] {
+        for bad in ["", "5..2", "a..b", "1-50", "..3", "1...3"] {
             assert!(bad.parse::<SeedRange>().is_err(), "{bad}");
         }
     }
