@@ -26,7 +26,9 @@ pub trait Progress: Watch + Sync {
     fn finish(&self);
 }
 
-/// The trials of a step, watched through its [`Progress`].
+/// The trials of a step, watched through its [`Progress`]. A `&dyn Progress` cannot be
+/// passed as a `&dyn Watch` without trait upcasting, which is newer (Rust 1.86) than the
+/// workspace's `rust-version`.
 struct Trials<'a>(&'a dyn Progress);
 
 impl Watch for Trials<'_> {
