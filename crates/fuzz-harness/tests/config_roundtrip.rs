@@ -18,10 +18,14 @@ fn config() -> impl Strategy<Value = Config> {
         .prop_map(
             |(bonus, max_team, lineup, batteries, (rolling, restitution, speed))| {
                 let mut config = Config::default();
-                config.team.switching_bonus = bonus;
-                config.team.max_team = max_team;
-                config.team.lineup = lineup.into_iter().map(str::to_owned).collect();
-                config.team.batteries = batteries;
+                let mut team = config.team.into_inner();
+                team.switching_bonus = bonus;
+                team.max_team = max_team;
+                team.lineup = lineup.into_iter().map(str::to_owned).collect();
+                team.batteries = batteries;
+                config.team = team
+                    .check()
+                    .expect("the strategy draws valid team settings");
                 config.sim.ball.rolling_deceleration = rolling;
                 config.sim.ball.wall_restitution = restitution;
                 let mut fast = config.sim.robot_types["standard"].clone();
@@ -58,7 +62,9 @@ proptest! {
         let parsed = Config::parse(&text, "partial.toml").unwrap();
         let mut expected = Config::default();
         expected.sim.ball.rolling_deceleration = rolling;
-        expected.team.switching_bonus = bonus;
+        let mut team = expected.team.into_inner();
+        team.switching_bonus = bonus;
+        expected.team = team.check().unwrap();
         prop_assert_eq!(toml::to_string(&parsed).unwrap(), toml::to_string(&expected).unwrap());
     }
 }

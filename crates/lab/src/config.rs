@@ -4,21 +4,42 @@
 
 use std::path::Path;
 
+use hymas_team::matches::{TeamConfig, ValidTeamConfig};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
 use crate::experiments::ExperimentConfig;
 
-/// Every parameter hymas uses, one section per crate.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+/// Every parameter hymas uses, one section per crate. Written as the TOML document it was
+/// read from; read only through [`Config::parse`], which checks every section.
+#[derive(Debug, Clone, Default, Serialize)]
 pub struct Config {
     /// The simulated world.
     pub sim: hymas_sim::SimConfig,
     /// The shooting experiment's protocol.
     pub shoot: crate::protocol::ShootConfig,
-    /// The soccer team and its matches.
-    pub team: hymas_team::matches::TeamConfig,
+    /// The soccer team and its matches, checked.
+    pub team: ValidTeamConfig,
+}
+
+/// The document as written, before its sections are checked.
+#[derive(Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct Document {
+    sim: hymas_sim::SimConfig,
+    shoot: crate::protocol::ShootConfig,
+    team: TeamConfig,
+}
+
+impl Default for Document {
+    fn default() -> Self {
+        let Config { sim, shoot, team } = Config::default();
+        Self {
+            sim,
+            shoot,
+            team: team.into_inner(),
+        }
+    }
 }
 
 impl Config {
@@ -36,7 +57,7 @@ impl Config {
 
     /// The defaults, overridden by `text`, a TOML document; `name` (the file's name) starts
     /// every error. A document naming an unknown key, a wrong type or an out-of-range value
-    /// is refused, so a config this returns passes every crate's `validate`.
+    /// is refused, so a config this returns passes every crate's `check`.
     pub fn parse(text: &str, name: &str) -> Result<Self> {
         let document = toml::Deserializer::parse(text).map_err(|error| LabError::ConfigSyntax {
             file: name.to_owned(),
@@ -46,12 +67,12 @@ impl Config {
             file: name.to_owned(),
             message,
         };
-        let config: Self = serde_path_to_error::deserialize(document)
+        let Document { sim, shoot, team } = serde_path_to_error::deserialize(document)
             .map_err(|error| value(format!("key `{}`: {}", error.path(), error.inner())))?;
-        config.sim.validate().map_err(|e| value(e.to_string()))?;
-        config.shoot.validate().map_err(|e| value(e.to_string()))?;
-        config.team.validate().map_err(|e| value(e.to_string()))?;
-        Ok(config)
+        sim.check().map_err(|e| value(e.to_string()))?;
+        shoot.check().map_err(|e| value(e.to_string()))?;
+        let team = team.check().map_err(|e| value(e.to_string()))?;
+        Ok(Self { sim, shoot, team })
     }
 
     /// The settings of a shooting experiment.

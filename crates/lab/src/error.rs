@@ -1,6 +1,10 @@
 //! Errors of the experiments and their store.
 
+use hymas_team::TeamError;
+use hymas_team::shooting::{PaperVariant, ShotModelError};
+
 use crate::policies::PolicyKind;
+use crate::protocol::Split;
 
 /// Everything that can go wrong running or storing an experiment.
 #[derive(Debug, thiserror::Error)]
@@ -57,9 +61,44 @@ pub enum LabError {
     /// An experiment or trial asked for is not in the database.
     #[error("{0}")]
     NotFound(String),
-    /// A decision model is unreadable or of the wrong shape.
+    /// A decision model is unreadable, of the wrong shape, or cannot be trained.
     #[error("model: {0}")]
-    Model(String),
+    ShotModel(#[from] ShotModelError),
+    /// A retrain of `hymas shoot learn` failed.
+    #[error(
+        "model: {source} (model {version}, on the first {shots} shots: retrain after more \
+         shots, `--retrain-every`)"
+    )]
+    Retrain {
+        /// Why the training failed.
+        source: ShotModelError,
+        /// The model that was being trained, from 1.
+        version: u32,
+        /// The shots it was trained on.
+        shots: u64,
+    },
+    /// A model needs the Step 1 positions of a trial stored without them.
+    #[error(
+        "model: {model}: {split} trial {index} has no Step 1 positions (stored by an older \
+         hymas): collect again with `hymas shoot collect`"
+    )]
+    NoPositions {
+        /// The model being trained.
+        model: String,
+        /// The trial's split.
+        split: Split,
+        /// The trial's index in its split.
+        index: u64,
+    },
+    /// A policy chose a shot angle that is not a number.
+    #[error("model: the policy chose a shot angle of {0}")]
+    NotAnAngle(f64),
+    /// A paper variant asked of a model that has none.
+    #[error("model: the variant `{0}` is one of rbf-paper's; rbf-success has none")]
+    NoVariant(PaperVariant),
+    /// The team refused a setting.
+    #[error(transparent)]
+    Team(#[from] TeamError),
     /// A learned policy was asked for without its model.
     #[error("{policy} needs a trained model")]
     MissingModel {

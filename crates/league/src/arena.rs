@@ -3,12 +3,16 @@
 //! here: [`Arena`] takes decoded messages and gives the messages to send, so the server's
 //! modes and the tests drive the same code.
 
+use std::ops::Bound::{Excluded, Unbounded};
+
 use hymas_sim::{
     Annotations, League, Lineup, PlayerId, Pose, REPLAY_FORMAT_VERSION, RefereeEvent, ReplayFrame,
-    ReplayHeader, Side, SimConfig, SimError, StepOutput, Team, WheelCommand, World, wrap_angle,
+    ReplayHeader, Side, SimConfig, SimError, StepOutput, Team, UnknownName, WheelCommand, World,
+    wrap_angle,
 };
 use serde::Serialize;
 
+use crate::check::in_range;
 use crate::fira;
 use crate::flow::{Flow, FlowTimings, Placements};
 use crate::referee::{Color, VssRefCommand, VssRefPlacement};
@@ -29,6 +33,12 @@ pub enum RefereeMode {
     /// Nobody: the ball stays where it goes, as in FIRASim; goals are counted.
     Off,
 }
+
+hymas_sim::text_form!(RefereeMode, UnknownName, |text| UnknownName::of("referee", &RefereeMode::ALL, RefereeMode::name, text), [
+    Internal => "internal",
+    External => "external",
+    Off => "off",
+]);
 
 /// What an arena is built from.
 #[derive(Debug, Clone)]
@@ -119,6 +129,14 @@ pub enum ArenaError {
     /// A match length that is not a positive time.
     #[error("match length {0} s: a positive number")]
     Duration(f64),
+    /// A phase of the referee's set pieces that is not a time of 0 s or more.
+    #[error("referee {name} time {value}: 0 s or more")]
+    Timing {
+        /// The phase, as [`FlowTimings`]' field.
+        name: &'static str,
+        /// Its time (s).
+        value: f64,
+    },
     /// The simulator refused its configuration.
     #[error(transparent)]
     Sim(#[from] SimError),
@@ -160,17 +178,18 @@ impl Arena {
     /// # Errors
     ///
     /// A team size outside 1 to [`MAX_TEAM_SIZE`], a non-positive wheel radius or duration,
-    /// or a simulator configuration the world refuses.
+    /// a negative referee time, or a simulator configuration the world refuses.
     pub fn new(config: ArenaConfig) -> Result<Self, ArenaError> {
         if !(1..=MAX_TEAM_SIZE).contains(&config.team_size) {
             return Err(ArenaError::TeamSize(config.team_size));
         }
-        if !(config.wheel_radius.is_finite() && config.wheel_radius > 0.0) {
+        if !in_range(config.wheel_radius, (Excluded(0.0), Unbounded)) {
             return Err(ArenaError::WheelRadius(config.wheel_radius));
         }
-        if !(config.duration.is_finite() && config.duration > 0.0) {
+        if !in_range(config.duration, (Excluded(0.0), Unbounded)) {
             return Err(ArenaError::Duration(config.duration));
         }
+        config.timings.check()?;
         let mut world = World::new(
             &config.sim,
             config.league,

@@ -9,14 +9,31 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use hymas_sim::bench::drive_toward;
-use hymas_sim::{League, Lineup, PlayerId, Pose, SimConfig, Team, World};
+use hymas_sim::{League, Lineup, PlayerId, Pose, SimConfig, SimError, Team, World};
 use serde::Serialize;
 
-use crate::arena::{Arena, ArenaConfig, FIRASIM_WHEEL_RADIUS, RefereeMode};
+use crate::arena::{Arena, ArenaConfig, ArenaError, FIRASIM_WHEEL_RADIUS, RefereeMode};
 use crate::fira::{Command, Commands, Environment, Packet};
 use crate::flow::FlowTimings;
 use crate::serve::{Endpoints, Mode, ServeOptions, listen, serve};
-use crate::{decode_environment, encode};
+use crate::{WireError, decode_environment, encode};
+
+/// Why a workload could not run: its sentence is the failing part's own.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// The arena refused its settings.
+    #[error(transparent)]
+    Arena(#[from] ArenaError),
+    /// The simulator refused its settings or a step.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// A socket could not be opened, or a frame did not come in time.
+    #[error(transparent)]
+    Socket(#[from] std::io::Error),
+    /// A message that could not be written or read.
+    #[error(transparent)]
+    Wire(#[from] WireError),
+}
 
 /// One timed run.
 #[derive(Debug, Clone, Copy, Serialize)]
@@ -56,7 +73,12 @@ fn chase(env: &Environment, top_speed: f64, track: f64) -> Packet {
     }
 }
 
-fn arena(sim: &SimConfig, league: League, team_size: usize, seconds: f64) -> Result<Arena, String> {
+fn arena(
+    sim: &SimConfig,
+    league: League,
+    team_size: usize,
+    seconds: f64,
+) -> Result<Arena, BenchError> {
     Arena::new(ArenaConfig {
         sim: sim.clone(),
         league,
@@ -67,15 +89,13 @@ fn arena(sim: &SimConfig, league: League, team_size: usize, seconds: f64) -> Res
         referee: RefereeMode::Off,
         timings: FlowTimings::LOCKSTEP,
     })
-    .map_err(|e| e.to_string())
+    .map_err(BenchError::from)
 }
 
 /// The robots' top speed and track (m/s, m), from the league's robot type.
-fn robot(sim: &SimConfig, league: League) -> Result<(f64, f64), String> {
-    let world = World::new(sim, league, &Lineup::uniform(1), 1).map_err(|e| e.to_string())?;
-    let spec = world
-        .robot_type(PlayerId::new(Team::Blue, 0))
-        .map_err(|e| e.to_string())?;
+fn robot(sim: &SimConfig, league: League) -> Result<(f64, f64), BenchError> {
+    let world = World::new(sim, league, &Lineup::uniform(1), 1)?;
+    let spec = world.robot_type(PlayerId::new(Team::Blue, 0))?;
     Ok((spec.max_wheel_speed, spec.track_width))
 }
 
@@ -90,7 +110,7 @@ pub fn in_process(
     league: League,
     team_size: usize,
     seconds: f64,
-) -> Result<f64, String> {
+) -> Result<f64, BenchError> {
     let (top, track) = robot(sim, league)?;
     let mut arena = arena(sim, league, team_size, seconds)?;
     let steps = (seconds * sim.physics.control_hz).round() as u64;
@@ -98,7 +118,7 @@ pub fn in_process(
     let mut env = arena.environment();
     for _ in 0..steps {
         arena.apply(&chase(&env, top, track));
-        env = arena.step().map_err(|e| e.to_string())?;
+        env = arena.step()?;
     }
     Ok(seconds / started.elapsed().as_secs_f64())
 }
@@ -115,7 +135,7 @@ pub fn over_udp(
     team_size: usize,
     seconds: f64,
     base: u16,
-) -> Result<Timing, String> {
+) -> Result<Timing, BenchError> {
     let (top, track) = robot(sim, league)?;
     let arena = arena(sim, league, team_size, seconds)?;
     let local = Ipv4Addr::LOCALHOST;
@@ -127,10 +147,8 @@ pub fn over_udp(
         placements: SocketAddrV4::new(Ipv4Addr::new(224, 5, 23, 2), base + 3),
         interface: local,
     };
-    let vision = listen(endpoints.vision, local).map_err(|e| e.to_string())?;
-    vision
-        .set_read_timeout(Some(Duration::from_secs(5)))
-        .map_err(|e| e.to_string())?;
+    let vision = listen(endpoints.vision, local)?;
+    vision.set_read_timeout(Some(Duration::from_secs(5)))?;
     let options = ServeOptions {
         mode: Mode::Lockstep,
         speed: 1.0,
@@ -142,22 +160,20 @@ pub fn over_udp(
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
     let server = std::thread::spawn(move || serve(arena, &options, &flag, &mut |_| {}, None));
-    let client = UdpSocket::bind((local, 0)).map_err(|e| e.to_string())?;
+    let client = UdpSocket::bind((local, 0))?;
     let mut buffer = vec![0; 2048];
-    let mut receive = || -> Result<Environment, String> {
-        let n = vision.recv(&mut buffer).map_err(|e| e.to_string())?;
-        decode_environment(&buffer[..n]).map_err(|e| e.to_string())
+    let mut receive = || -> Result<Environment, BenchError> {
+        let n = vision.recv(&mut buffer)?;
+        Ok(decode_environment(&buffer[..n])?)
     };
     let mut env = receive()?;
     let steps = (seconds * sim.physics.control_hz).round() as u64;
     let mut trips = Vec::with_capacity(steps as usize);
     let started = Instant::now();
     for _ in 0..steps {
-        let bytes = encode(&chase(&env, top, track)).map_err(|e| e.to_string())?;
+        let bytes = encode(&chase(&env, top, track))?;
         let sent = Instant::now();
-        client
-            .send_to(&bytes, endpoints.commands)
-            .map_err(|e| e.to_string())?;
+        client.send_to(&bytes, endpoints.commands)?;
         let before = env.step;
         while env.step <= before {
             env = receive()?;

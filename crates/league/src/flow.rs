@@ -6,6 +6,8 @@
 use hymas_sim::{PlayerId, Pose, RefereeEvent, Team};
 use serde::Serialize;
 
+use crate::arena::ArenaError;
+use crate::check::in_range;
 use crate::referee::{Color, Foul, Half, Quadrant, VssRefCommand};
 
 /// How long each phase of a set piece lasts (s of simulated time).
@@ -39,14 +41,14 @@ impl FlowTimings {
     /// # Errors
     ///
     /// The first bad field, by name.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ArenaError> {
         for (name, value) in [
             ("placement", self.placement),
             ("after_goal", self.after_goal),
             ("stop", self.stop),
         ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(format!("referee {name} time {value}: 0 s or more"));
+            if !in_range(value, 0.0..) {
+                return Err(ArenaError::Timing { name, value });
             }
         }
         Ok(())

@@ -18,6 +18,7 @@
 
 mod arena;
 pub mod bench;
+mod check;
 mod client;
 mod finite;
 pub mod fira;

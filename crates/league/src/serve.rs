@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use hymas_sim::Team;
+use hymas_sim::{Team, UnknownName};
 use serde::Serialize;
 use socket2::{Domain, Protocol, Socket, Type};
 
@@ -31,6 +31,12 @@ pub enum Mode {
     /// goes out at once.
     Lockstep,
 }
+
+hymas_sim::text_form!(Mode, UnknownName, |text| UnknownName::of("mode", &Mode::ALL, Mode::name, text), [
+    Realtime => "realtime",
+    Sync => "sync",
+    Lockstep => "lockstep",
+]);
 
 /// Where the server listens and sends.
 #[derive(Debug, Clone)]

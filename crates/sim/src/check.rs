@@ -24,7 +24,7 @@ pub(crate) fn finite(what: &str, value: f64) -> Result<f64> {
     })
 }
 
-/// Collects the first out-of-range value, so `validate` reads as a list of limits.
+/// Collects the first out-of-range value, so `check` reads as a list of limits.
 #[derive(Default)]
 pub(crate) struct Checker {
     first: Option<ConfigError>,

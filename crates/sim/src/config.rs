@@ -1,7 +1,7 @@
 //! Every parameter of the simulated world, with documented defaults.
 //!
 //! All values are SI: metres, seconds, kilograms, radians. A config is checked once by
-//! [`SimConfig::validate`] before a world is built, so a bad value fails with the key that
+//! [`SimConfig::check`] before a world is built, so a bad value fails with the key that
 //! holds it rather than as odd physics later.
 
 use std::collections::BTreeMap;
@@ -351,31 +351,31 @@ impl SimConfig {
     }
 
     /// Checks every value; the error names the first bad key, with `sim.` prefixed.
-    pub fn validate(&self) -> std::result::Result<(), ConfigError> {
+    pub fn check(&self) -> std::result::Result<(), ConfigError> {
         let mut check = Checker::default();
         for (name, spec) in [("middle", &self.middle), ("small", &self.small)] {
             let team_size = spec.team_size as f64;
             check.range(&format!("{name}.team_size"), team_size, 1.0, 11.0);
-            spec.field.validate(&format!("{name}.field"), &mut check);
+            spec.field.check(&format!("{name}.field"), &mut check);
         }
-        self.physics.validate(&mut check);
-        self.ball.validate(&mut check);
+        self.physics.check(&mut check);
+        self.ball.check(&mut check);
         if self.robot_types.is_empty() {
             let message = "at least one robot type is needed".to_owned();
             check.fail("robot_types", message);
         }
         for (name, robot_type) in &self.robot_types {
-            robot_type.validate(&format!("robot_types.{name}."), &mut check);
+            robot_type.check(&format!("robot_types.{name}."), &mut check);
         }
-        self.battery.validate(&mut check);
-        self.vision.validate(&mut check);
-        self.referee.validate(&mut check);
+        self.battery.check(&mut check);
+        self.vision.check(&mut check);
+        self.referee.check(&mut check);
         check.finish()
     }
 }
 
 impl PhysicsConfig {
-    fn validate(&self, check: &mut Checker) {
+    fn check(&self, check: &mut Checker) {
         let iterations = self.solver_iterations as f64;
         let substeps = f64::from(self.substeps);
         check.ranges(
@@ -393,7 +393,7 @@ impl PhysicsConfig {
 }
 
 impl BallConfig {
-    fn validate(&self, check: &mut Checker) {
+    fn check(&self, check: &mut Checker) {
         check.ranges(
             "ball.",
             &[
@@ -410,7 +410,7 @@ impl BallConfig {
 
 impl RobotType {
     /// Checks the type's values, at keys `{prefix}{field}`.
-    fn validate(&self, prefix: &str, check: &mut Checker) {
+    fn check(&self, prefix: &str, check: &mut Checker) {
         let acceleration = self.max_wheel_acceleration;
         check.ranges(
             prefix,
@@ -429,7 +429,7 @@ impl RobotType {
 }
 
 impl BatteryConfig {
-    fn validate(&self, check: &mut Checker) {
+    fn check(&self, check: &mut Checker) {
         check.ranges(
             "battery.",
             &[
@@ -442,7 +442,7 @@ impl BatteryConfig {
 }
 
 impl VisionConfig {
-    fn validate(&self, check: &mut Checker) {
+    fn check(&self, check: &mut Checker) {
         check.ranges(
             "vision.",
             &[
@@ -457,7 +457,7 @@ impl VisionConfig {
 }
 
 impl RefereeConfig {
-    fn validate(&self, check: &mut Checker) {
+    fn check(&self, check: &mut Checker) {
         check.ranges(
             "referee.",
             &[
@@ -476,18 +476,18 @@ mod tests {
 
     #[test]
     fn defaults_are_valid() {
-        SimConfig::default().validate().unwrap();
+        SimConfig::default().check().unwrap();
     }
 
     #[test]
     fn out_of_range_value_names_its_key() {
         let mut config = SimConfig::default();
         config.ball.radius = -1.0;
-        let error = config.validate().unwrap_err();
+        let error = config.check().unwrap_err();
         assert_eq!(error.key, "sim.ball.radius");
         let mut config = SimConfig::default();
         config.physics.substeps = 1;
-        let error = config.validate().unwrap_err();
+        let error = config.check().unwrap_err();
         assert!(error.key.contains("substeps"), "{error}");
     }
 
@@ -496,7 +496,7 @@ mod tests {
         let mut config = SimConfig::default();
         config.robot_types.get_mut("standard").unwrap().mass = f64::NAN;
         assert_eq!(
-            config.validate().unwrap_err().key,
+            config.check().unwrap_err().key,
             "sim.robot_types.standard.mass"
         );
     }

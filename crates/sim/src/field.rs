@@ -214,7 +214,7 @@ impl FieldGeometry {
         walls
     }
 
-    pub(crate) fn validate(&self, key: &str, check: &mut Checker) {
+    pub(crate) fn check(&self, key: &str, check: &mut Checker) {
         let k = |field: &str| format!("{key}.{field}");
         check.ranges(
             &k(""),

@@ -61,6 +61,7 @@ pub use replay::{
 };
 pub use robot::{Fault, RobotCondition, Wheel, WheelCommand, WheelHealth};
 pub use state::{BallState, RobotState, WorldState};
+pub use text_form::UnknownName;
 pub use vision::{RobotObservation, VisionFrame};
 pub use world::{Snapshot, StepOutput, World};
 

@@ -54,3 +54,31 @@ macro_rules! text_form {
         }
     };
 }
+
+/// A name that is none of an enum's text forms, naming what it was of and every name.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {kind} \"{name}\"; the {kind}s are {known}")]
+pub struct UnknownName {
+    /// What the name was of (a mode, a referee).
+    pub kind: &'static str,
+    /// The name.
+    pub name: String,
+    /// Every name it could have been, comma-separated.
+    pub known: String,
+}
+
+impl UnknownName {
+    /// `text`, which is none of `all`'s names, as an error naming `kind` and every name.
+    pub fn of<T: Copy>(
+        kind: &'static str,
+        all: &[T],
+        name: fn(T) -> &'static str,
+        text: String,
+    ) -> Self {
+        Self {
+            kind,
+            name: text,
+            known: all.iter().map(|&t| name(t)).collect::<Vec<_>>().join(", "),
+        }
+    }
+}

@@ -88,7 +88,7 @@ impl World {
     /// A world for `league` with `lineup` in the kick-off formation, blue defending the
     /// left goal, the ball on the centre spot. `seed` drives the camera noise.
     pub fn new(config: &SimConfig, league: League, lineup: &Lineup, seed: u64) -> Result<Self> {
-        config.validate()?;
+        config.check()?;
         for team in [&lineup.blue, &lineup.yellow] {
             if team.len() > MAX_TEAM_SIZE {
                 return Err(SimError::TeamSize {

@@ -21,7 +21,8 @@
 //!
 //! let mut setup = MatchSetup::new(League::Small, 3, 1);
 //! setup.minutes = 0.05; // three seconds
-//! let report = Match::new(&SimConfig::default(), &TeamConfig::default(), &setup, Arc::new(GeometricShot))?
+//! let team = TeamConfig::default().check()?; // checked once, then taken by every match
+//! let report = Match::new(&SimConfig::default(), &team, &setup, Arc::new(GeometricShot))?
 //!     .play()?;
 //! assert!((report.seconds - 3.0).abs() < 1e-9);
 //! # Ok::<(), hymas_team::TeamError>(())
@@ -29,6 +30,7 @@
 #![deny(missing_docs)]
 
 pub mod action;
+mod check;
 mod convert;
 pub mod decision;
 mod error;

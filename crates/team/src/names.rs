@@ -10,9 +10,7 @@ pub(crate) fn unknown_name<T: Copy>(
     name: fn(T) -> &'static str,
     text: String,
 ) -> TeamError {
-    TeamError::UnknownName {
-        kind,
-        name: text,
-        known: all.iter().map(|&t| name(t)).collect::<Vec<_>>().join(", "),
-    }
+    let hymas_sim::UnknownName { kind, name, known } =
+        hymas_sim::UnknownName::of(kind, all, name, text);
+    TeamError::UnknownName { kind, name, known }
 }

@@ -12,7 +12,7 @@ pub use crate::error::{MatchField, TeamError};
 pub use crate::learning::{LearningConfig, ShotRecord};
 pub use crate::matches::{
     HymasSide, Match, MatchReport, MatchSetup, MatchSide, SeriesReport, SimpleSide, TeamConfig,
-    TeamKind, play_series,
+    TeamKind, ValidTeamConfig, play_series,
 };
 pub use crate::shooting::{
     GeometricShot, ModelKind, ShotDecision, ShotModel, ShotPhysics, ShotSample, ShotSituation,

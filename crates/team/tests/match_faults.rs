@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use hymas_sim::{League, SimConfig, Team};
 use hymas_team::master::Role;
-use hymas_team::matches::{Failure, Join, Match, MatchSetup, TeamConfig};
+use hymas_team::matches::{Failure, Join, Match, MatchSetup, ValidTeamConfig};
 use hymas_team::shooting::GeometricShot;
 use hymas_team::{MatchField, TeamError};
 
@@ -23,7 +23,7 @@ fn goalkeeper_is_refilled_within_three_cycles_of_the_heartbeat_timeout() {
     }];
     let mut game = Match::new(
         &SimConfig::default(),
-        &TeamConfig::default(),
+        &ValidTeamConfig::default(),
         &setup,
         Arc::new(GeometricShot),
     )
@@ -69,7 +69,7 @@ fn a_robot_joining_mid_match_gets_a_role() {
     }];
     let report = Match::new(
         &SimConfig::default(),
-        &TeamConfig::default(),
+        &ValidTeamConfig::default(),
         &setup,
         Arc::new(GeometricShot),
     )
@@ -88,7 +88,7 @@ fn a_failure_of_a_robot_not_on_the_field_is_refused_naming_the_field() {
     setup.failures = vec!["blue:7@1s".parse().unwrap()];
     let error = Match::new(
         &SimConfig::default(),
-        &TeamConfig::default(),
+        &ValidTeamConfig::default(),
         &setup,
         Arc::new(GeometricShot),
     )

@@ -8,14 +8,14 @@ use hymas_sim::{League, SimConfig};
 use hymas_team::TeamError;
 use hymas_team::learning::LearningConfig;
 use hymas_team::matches::{
-    LearningSummary, LearningWatch, MatchReport, MatchSetup, TeamConfig, TeamKind,
+    LearningSummary, LearningWatch, MatchReport, MatchSetup, TeamConfig, TeamKind, ValidTeamConfig,
     play_learning_series,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Unwatched;
 
-fn team() -> TeamConfig {
-    TeamConfig {
+fn team() -> ValidTeamConfig {
+    let team = TeamConfig {
         learning: LearningConfig {
             first_model_after: 40,
             retrain_every: 8,
@@ -23,7 +23,8 @@ fn team() -> TeamConfig {
             ..LearningConfig::default()
         },
         ..TeamConfig::default()
-    }
+    };
+    team.check().unwrap()
 }
 
 fn setup(threads: usize) -> MatchSetup {

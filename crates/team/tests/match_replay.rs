@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use hymas_sim::{League, Replay, ReplayWriter, SimConfig};
-use hymas_team::matches::{Match, MatchSetup, TeamConfig, TeamKind};
+use hymas_team::matches::{Match, MatchSetup, TeamKind, ValidTeamConfig};
 use hymas_team::shooting::GeometricShot;
 
 fn game(seed: u64, threads: usize) -> Match {
@@ -15,7 +15,7 @@ fn game(seed: u64, threads: usize) -> Match {
     setup.threads = threads;
     Match::new(
         &SimConfig::default(),
-        &TeamConfig::default(),
+        &ValidTeamConfig::default(),
         &setup,
         Arc::new(GeometricShot),
     )

@@ -6,7 +6,9 @@ use std::sync::Arc;
 
 use hymas_sim::{League, SimConfig};
 use hymas_team::learning::ShotOutcome;
-use hymas_team::matches::{Match, MatchReport, MatchSetup, SeriesReport, TeamConfig, TeamKind};
+use hymas_team::matches::{
+    Match, MatchReport, MatchSetup, SeriesReport, TeamConfig, TeamKind, ValidTeamConfig,
+};
 use hymas_team::shooting::GeometricShot;
 
 fn play(seed: u64) -> MatchReport {
@@ -14,7 +16,7 @@ fn play(seed: u64) -> MatchReport {
     setup.minutes = 1.0;
     setup.blue = TeamKind::Hymas;
     setup.yellow = TeamKind::Simple;
-    let team = TeamConfig::default();
+    let team = ValidTeamConfig::default();
     Match::new(
         &SimConfig::default(),
         &team,
@@ -84,13 +86,7 @@ fn a_shot_timeout_out_of_range_is_refused() {
         shot_timeout: 0.0,
         ..TeamConfig::default()
     };
-    let setup = MatchSetup::new(League::Middle, 5, 1);
-    let Err(error) = Match::new(
-        &SimConfig::default(),
-        &team,
-        &setup,
-        Arc::new(GeometricShot),
-    ) else {
+    let Err(error) = team.check() else {
         panic!("a zero shot timeout was accepted");
     };
     assert!(error.to_string().contains("team.shot_timeout"), "{error}");

@@ -63,7 +63,7 @@ pub struct MatchFactory {
     /// The simulator's parameters.
     pub sim: SimConfig,
     /// The soccer team's parameters.
-    pub team: hymas_team::matches::TeamConfig,
+    pub team: hymas_team::matches::ValidTeamConfig,
 }
 
 impl LiveFactory for MatchFactory {
@@ -371,7 +371,7 @@ mod tests {
     fn the_soccer_teams_play_live_with_roles_and_scheduled_failures() {
         let factory = MatchFactory {
             sim: SimConfig::default(),
-            team: hymas_team::matches::TeamConfig::default(),
+            team: hymas_team::matches::ValidTeamConfig::default(),
         };
         let mut game = factory
             .start(&MatchSettings {

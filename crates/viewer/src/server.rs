@@ -54,7 +54,7 @@ impl Viewer {
             db,
             factory: Arc::new(MatchFactory {
                 sim: config,
-                team: hymas_team::matches::TeamConfig::default(),
+                team: hymas_team::matches::ValidTeamConfig::default(),
             }),
             replays: Arc::new(Replays::new(ReplayLimits::default())?),
             token: access::new_token()?.into(),

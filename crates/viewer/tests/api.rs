@@ -108,7 +108,7 @@ fn record_match(path: &std::path::Path) -> Vec<ReplayFrame> {
     setup.minutes = 0.2;
     let mut game = hymas_team::matches::Match::new(
         &SimConfig::default(),
-        &hymas_team::matches::TeamConfig::default(),
+        &hymas_team::matches::ValidTeamConfig::default(),
         &setup,
         std::sync::Arc::new(hymas_team::shooting::GeometricShot),
     )

@@ -5,6 +5,7 @@
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use hymas_lab::policies::PolicyKind;
 use hymas_lab::protocol::Split;
+use hymas_league::{Mode, RefereeMode};
 use hymas_sim::{League, Team};
 use hymas_team::matches::TeamKind;
 use hymas_team::shooting::PaperVariant;
@@ -71,6 +72,20 @@ choices! {
     TeamKind: |kind| match kind {
         TeamKind::Hymas => "The paper's architecture: master, reasoning and actuator agents",
         TeamKind::Simple => "Every robot chases the ball",
+    };
+    Mode: |mode| match mode {
+        Mode::Realtime => "60 steps a second of wall time (times --speed), as FIRASim",
+        Mode::Sync => "A step waits for a command, up to ten ticks (FIRASim's SyncWithPython)",
+        Mode::Lockstep => {
+            "A step runs as soon as every connected team has sent its commands: full speed"
+        }
+    };
+    RefereeMode: |referee| match referee {
+        RefereeMode::Internal => "hymas's referee, speaking VSSReferee's protocol",
+        RefereeMode::External => {
+            "An external referee (VSSReferee) sends replacements; goals are still counted"
+        }
+        RefereeMode::Off => "No set pieces at all",
     };
     PolicyKind: PolicyKind::description;
     PaperVariant: PaperVariant::description;

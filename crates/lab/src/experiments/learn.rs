@@ -103,10 +103,7 @@ pub fn learn(
     options: &LearnOptions,
     progress: &dyn Progress,
 ) -> Result<LearnReport> {
-    options
-        .exploration
-        .validate()
-        .map_err(|e| LabError::Protocol(e.to_string()))?;
+    options.exploration.check()?;
     if options.retrain_every == 0 {
         return Err(LabError::Protocol(
             "learn: retrain every 0 shots: give at least 1".into(),
@@ -208,10 +205,11 @@ fn learn_shots(
             fit_success(&shots, physics, options.seed)
         });
         model = Some(trained.map_err(|error| match error {
-            LabError::Model(message) => LabError::Model(format!(
-                "{message} (model {version}, on the first {end} shots: retrain after more \
-                 shots, `--retrain-every`)"
-            )),
+            LabError::ShotModel(source) => LabError::Retrain {
+                source,
+                version,
+                shots: end,
+            },
             other => other,
         })?);
     }

@@ -35,9 +35,7 @@ pub struct Trained {
 pub fn train(store: &Store, request: &TrainRequest) -> Result<Trained> {
     let variant = request.paper_variant;
     if request.model == ModelKind::RbfSuccess && variant != PaperVariant::Paper {
-        return Err(LabError::Model(format!(
-            "the variant `{variant}` is one of rbf-paper's; rbf-success has none"
-        )));
+        return Err(LabError::NoVariant(variant));
     }
     let source = match request.experiment {
         Some(id) => store.experiment(id)?,

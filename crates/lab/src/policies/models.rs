@@ -2,9 +2,7 @@
 //! with the team that shoots by it): the trials as the models' samples, fitting on them,
 //! and the policies the models drive.
 
-use hymas_team::shooting::{
-    ModelKind, PaperVariant, ShotModel, ShotModelError, ShotSample, Training,
-};
+use hymas_team::shooting::{ModelKind, PaperVariant, ShotModel, ShotSample, Training};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{LabError, Result};
@@ -51,13 +49,11 @@ fn samples<'a>(
             let situation = match trial.view() {
                 Some(view) => view,
                 None if needs_positions => {
-                    return Err(LabError::Model(format!(
-                        "{}: {} trial {} has no Step 1 positions (stored by an older \
-                         hymas): collect again with `hymas shoot collect`",
-                        model(),
-                        trial.split.name(),
-                        trial.index
-                    )));
+                    return Err(LabError::NoPositions {
+                        model: model(),
+                        split: trial.split,
+                        index: trial.index,
+                    });
                 }
                 None => ShotSituation {
                     ball: [0.0; 2],
@@ -74,12 +70,6 @@ fn samples<'a>(
             })
         })
         .collect()
-}
-
-impl From<ShotModelError> for LabError {
-    fn from(error: ShotModelError) -> Self {
-        LabError::Model(error.to_string())
-    }
 }
 
 /// The policy a model drives.

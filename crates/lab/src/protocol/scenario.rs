@@ -79,7 +79,7 @@ impl Default for ShootConfig {
 
 impl ShootConfig {
     /// Checks every value; the error names the key under `shoot.`.
-    pub fn validate(&self) -> Result<()> {
+    pub fn check(&self) -> Result<()> {
         let bad = |key: &str, value: f64, min: f64, max: f64| {
             (!(value.is_finite() && (min..=max).contains(&value))).then(|| LabError::Config {
                 key: format!("shoot.{key}"),

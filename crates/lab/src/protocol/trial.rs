@@ -202,8 +202,8 @@ pub struct ShootArena {
 impl ShootArena {
     /// Checks both configs and prepares the defenders' robot type.
     pub fn new(sim: &SimConfig, shoot: &ShootConfig) -> Result<Self> {
-        shoot.validate()?;
-        sim.validate().map_err(hymas_sim::SimError::from)?;
+        shoot.check()?;
+        sim.check().map_err(hymas_sim::SimError::from)?;
         let mut sim = sim.clone();
         let standard = sim.robot_type(RobotType::STANDARD)?.clone();
         sim.robot_types
@@ -304,9 +304,7 @@ impl ShootArena {
         let view = self.view(&frame, radius);
         let chosen = decide(&view);
         if !chosen.is_finite() {
-            return Err(LabError::Model(format!(
-                "the policy chose a shot angle of {chosen}"
-            )));
+            return Err(LabError::NotAnAngle(chosen));
         }
         // Not clamped to the mouth: a policy that aims outside it misses.
         let theta_s = chosen;

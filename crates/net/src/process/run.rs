@@ -11,7 +11,7 @@ use hymas_agents::{Agent, AgentId, AgentKind, RealTime, RobotId};
 use hymas_sim::{Side, SimConfig, Team};
 use hymas_team::agent_id;
 use hymas_team::master::{master_agent, robot_agents};
-use hymas_team::matches::{FrameFeed, MatchSetup, TeamConfig};
+use hymas_team::matches::{FrameFeed, MatchSetup, ValidTeamConfig};
 use hymas_team::shooting::ShotDecision;
 use serde::Serialize;
 use zenoh::Wait;
@@ -49,7 +49,7 @@ pub struct ProcessOptions {
     /// The simulator's parameters (robot types, control rate).
     pub sim: SimConfig,
     /// The team's parameters.
-    pub team: TeamConfig,
+    pub team: ValidTeamConfig,
     /// The match (league, team size, length).
     pub setup: MatchSetup,
     /// The zenoh endpoints.

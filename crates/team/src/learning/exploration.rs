@@ -2,9 +2,12 @@
 //! of its best one with probability `max(floor, start * 0.5^(n / half_life))`, so that it
 //! learns from nothing at first and mostly exploits later.
 
+use std::ops::Bound::{Excluded, Unbounded};
+
 use serde::{Deserialize, Serialize};
 
 use crate::Result;
+use crate::check::in_range;
 use crate::error::parameter;
 
 /// The exploration schedule.
@@ -40,8 +43,8 @@ impl Exploration {
     /// # Errors
     ///
     /// A start or floor outside 0 to 1, or a half-life that is not a positive number.
-    pub fn validate(&self) -> Result<()> {
-        let probability = |p: f64| (0.0..=1.0).contains(&p);
+    pub fn check(&self) -> Result<()> {
+        let probability = |p: f64| in_range(p, 0.0..=1.0);
         if !(probability(self.start) && probability(self.floor)) {
             return Err(parameter(
                 "exploration",
@@ -51,7 +54,7 @@ impl Exploration {
                 ),
             ));
         }
-        if !(self.half_life.is_finite() && self.half_life > 0.0) {
+        if !in_range(self.half_life, (Excluded(0.0), Unbounded)) {
             return Err(parameter(
                 "exploration",
                 format!(
@@ -71,24 +74,19 @@ mod tests {
     #[test]
     fn a_bad_schedule_names_what_is_wrong() {
         let schedule = Exploration::default();
-        assert!(schedule.validate().is_ok());
+        assert!(schedule.check().is_ok());
         let flat = Exploration {
             half_life: 0.0,
             ..schedule
         };
-        assert!(
-            flat.validate()
-                .unwrap_err()
-                .to_string()
-                .contains("half-life")
-        );
+        assert!(flat.check().unwrap_err().to_string().contains("half-life"));
         let certain = Exploration {
             floor: 1.5,
             ..schedule
         };
         assert!(
             certain
-                .validate()
+                .check()
                 .unwrap_err()
                 .to_string()
                 .contains("probabilities")

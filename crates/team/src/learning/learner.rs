@@ -18,6 +18,7 @@ use std::thread::JoinHandle;
 use hymas_agents::{Experience, Learning, ModelUpdate, RobotId};
 use serde::{Deserialize, Serialize};
 
+use crate::check::in_range;
 use crate::error::{TeamError, parameter};
 use crate::learning::{Exploration, ShotOutcome, ShotRecord};
 use crate::shooting::{
@@ -59,8 +60,8 @@ impl Default for LearningConfig {
 }
 
 impl LearningConfig {
-    /// Why the section is not valid, as (key, reason).
-    pub(crate) fn validate(&self) -> crate::Result<()> {
+    /// Checks the ranges; a refusal names the key under `team.learning`.
+    pub(crate) fn check(&self) -> crate::Result<()> {
         if self.retrain_every == 0 {
             return Err(parameter(
                 "team.learning.retrain_every",
@@ -79,13 +80,13 @@ impl LearningConfig {
                 "must be at most 100000 cycles",
             ));
         }
-        self.exploration.validate().map_err(|error| match error {
+        self.exploration.check().map_err(|error| match error {
             TeamError::Parameter { field, message } => {
                 parameter(&format!("team.learning.{field}"), message)
             }
             other => other,
         })?;
-        if !(self.shot_speed.is_finite() && (0.1..=10.0).contains(&self.shot_speed)) {
+        if !in_range(self.shot_speed, 0.1..=10.0) {
             return Err(parameter(
                 "team.learning.shot_speed",
                 "must be 0.1 to 10 m/s",
@@ -496,9 +497,9 @@ mod tests {
             ..LearningConfig::default()
         };
         assert!(matches!(
-            config.validate().unwrap_err(),
+            config.check().unwrap_err(),
             TeamError::Parameter { field, .. } if field == "team.learning.retrain_every"
         ));
-        assert!(LearningConfig::default().validate().is_ok());
+        assert!(LearningConfig::default().check().is_ok());
     }
 }

@@ -17,7 +17,7 @@ use crate::master::Role;
 use crate::matches::hymas_side::HymasSide;
 use crate::matches::report::{MatchReport, SideReport};
 use crate::matches::schedule::Schedule;
-use crate::matches::setup::{MatchSetup, TeamConfig, TeamKind};
+use crate::matches::setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
 use crate::matches::side::{LearningStart, MatchSide, SideContext, SideInput};
 use crate::matches::simple_side::SimpleSide;
 use crate::perception::{GameView, Mate, SharedView, WorldModel};
@@ -103,7 +103,7 @@ impl Match {
     /// Sets up a match; `shot` is the attackers' shooting decision.
     pub fn new(
         sim: &SimConfig,
-        team: &TeamConfig,
+        team: &ValidTeamConfig,
         setup: &MatchSetup,
         shot: Arc<dyn ShotDecision>,
     ) -> Result<Self> {
@@ -114,7 +114,7 @@ impl Match {
     /// starting from `start` and from `shot` until it has a model of its own.
     pub fn learning(
         sim: &SimConfig,
-        team: &TeamConfig,
+        team: &ValidTeamConfig,
         setup: &MatchSetup,
         shot: Arc<dyn ShotDecision>,
         start: &LearningStart,
@@ -130,14 +130,13 @@ impl Match {
 
     fn build(
         sim: &SimConfig,
-        team: &TeamConfig,
+        team: &ValidTeamConfig,
         setup: &MatchSetup,
         shot: Arc<dyn ShotDecision>,
         learning: Option<&LearningStart>,
     ) -> Result<Self> {
-        setup.validate()?;
-        team.validate()?;
-        setup.validate_joins(team)?;
+        setup.check()?;
+        setup.check_joins(team)?;
         let sim = match_sim_config(sim, team, setup);
         let lineup = match_lineup(team, setup);
         sim.robot_type(&team.join_type).map_err(|_| {

@@ -27,7 +27,7 @@ pub use series::{
     LearningSummary, LearningWatch, MeanInterval, SeriesReport, ShotTally, play_learning_series,
     play_series, play_series_watched,
 };
-pub use setup::{MatchSetup, TeamConfig, TeamKind};
+pub use setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
 pub use side::{LearningStart, MatchSide, SideContext, SideInput, SideOutput};
 pub use simple_side::SimpleSide;
 pub use spec::{Failure, Join, SeedRange, SpecError, format_duration, parse_duration};

@@ -13,7 +13,7 @@ use crate::error::Result;
 use crate::learning::ShotLog;
 use crate::matches::game::{match_lineup, match_sim_config};
 use crate::matches::hymas_side::HymasSide;
-use crate::matches::setup::{MatchSetup, TeamConfig, TeamKind};
+use crate::matches::setup::{MatchSetup, TeamKind, ValidTeamConfig};
 use crate::matches::side::{MatchSide, SideContext, SideInput};
 use crate::matches::simple_side::SimpleSide;
 use crate::perception::{GameView, Mate, SharedView, WorldModel};
@@ -41,13 +41,12 @@ impl FrameFeed {
     /// A setup or team configuration the match would refuse.
     pub fn new(
         sim: &hymas_sim::SimConfig,
-        team: &TeamConfig,
+        team: &ValidTeamConfig,
         setup: &MatchSetup,
         colour: Team,
         defends: Side,
     ) -> Result<Self> {
-        setup.validate()?;
-        team.validate()?;
+        setup.check()?;
         let sim = match_sim_config(sim, team, setup);
         let lineup = match_lineup(team, setup);
         let mut world = World::new(&sim, setup.league, &lineup, setup.seed)?;
@@ -199,7 +198,7 @@ impl RemoteTeam {
     /// A setup or team configuration the match would refuse.
     pub fn new(
         sim: &hymas_sim::SimConfig,
-        team: &TeamConfig,
+        team: &ValidTeamConfig,
         setup: &MatchSetup,
         colour: Team,
         defends: Side,

@@ -13,7 +13,7 @@ use crate::error::{Result, TeamError};
 use crate::learning::{LearningTally, ShotOutcome, ShotRecord};
 use crate::matches::game::Match;
 use crate::matches::report::MatchReport;
-use crate::matches::setup::{MatchSetup, TeamConfig, TeamKind};
+use crate::matches::setup::{MatchSetup, TeamKind, ValidTeamConfig};
 use crate::matches::side::LearningStart;
 use crate::shooting::ShotDecision;
 
@@ -155,7 +155,7 @@ impl ShotTally {
 /// parallel; the reports come in seed order whatever the thread count.
 pub fn play_series(
     sim: &SimConfig,
-    team: &TeamConfig,
+    team: &ValidTeamConfig,
     setup: &MatchSetup,
     shot: &Arc<dyn ShotDecision>,
     n: u64,
@@ -168,7 +168,7 @@ pub fn play_series(
 /// `setup.seed..`; fewer than `n` tell it was stopped.
 pub fn play_series_watched(
     sim: &SimConfig,
-    team: &TeamConfig,
+    team: &ValidTeamConfig,
     setup: &MatchSetup,
     shot: &Arc<dyn ShotDecision>,
     n: u64,
@@ -265,7 +265,7 @@ pub struct LearningWatch<'a, E> {
 /// A setup the match refuses, or what `watch.keep` returns.
 pub fn play_learning_series<E: From<TeamError>>(
     sim: &SimConfig,
-    team: &TeamConfig,
+    team: &ValidTeamConfig,
     setup: &MatchSetup,
     shot: &Arc<dyn ShotDecision>,
     n: u64,

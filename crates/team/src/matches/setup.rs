@@ -2,11 +2,14 @@
 //! the config) and one match's setup, each checked before a match starts.
 
 use std::collections::BTreeMap;
+use std::ops::Bound::{Excluded, Included};
+use std::ops::Deref;
 
 use hymas_agents::MasterConfig;
 use hymas_sim::{League, MAX_TEAM_SIZE, RobotType};
 use serde::{Deserialize, Serialize};
 
+use crate::check::in_range;
 use crate::error::{MatchField, Result, TeamError, parameter};
 use crate::learning::LearningConfig;
 use crate::matches::spec::{Failure, Join, SpecError};
@@ -126,30 +129,33 @@ impl TeamConfig {
         }
     }
 
-    /// Checks the ranges.
-    pub fn validate(&self) -> Result<()> {
+    /// Checks the ranges, once: what passes is what a match, a remote team and a series
+    /// take, so none of them checks again.
+    pub fn check(&self) -> Result<ValidTeamConfig> {
+        self.check_ranges()?;
+        Ok(ValidTeamConfig(self.clone()))
+    }
+
+    fn check_ranges(&self) -> Result<()> {
         if self.lineup.is_empty() {
             return Err(parameter("team.lineup", "needs at least one robot type"));
         }
-        if !(self.switching_bonus.is_finite()
-            && (0.0..=MAX_SWITCHING_BONUS).contains(&self.switching_bonus))
-        {
+        if !in_range(self.switching_bonus, 0.0..=MAX_SWITCHING_BONUS) {
             return Err(parameter(
                 "team.switching_bonus",
                 format!("must be a number from 0 to {MAX_SWITCHING_BONUS:e}"),
             ));
         }
-        if !(self.heartbeat_timeout.is_finite() && (0.05..=60.0).contains(&self.heartbeat_timeout))
-        {
+        if !in_range(self.heartbeat_timeout, 0.05..=60.0) {
             return Err(parameter(
                 "team.heartbeat_timeout",
                 "must be 0.05 to 60 seconds",
             ));
         }
-        if !(self.shot_timeout.is_finite() && (0.1..=60.0).contains(&self.shot_timeout)) {
+        if !in_range(self.shot_timeout, 0.1..=60.0) {
             return Err(parameter("team.shot_timeout", "must be 0.1 to 60 seconds"));
         }
-        self.learning.validate()?;
+        self.learning.check()?;
         if self
             .max_team
             .is_some_and(|max| !(1..=MAX_TEAM_SIZE).contains(&max))
@@ -160,6 +166,49 @@ impl TeamConfig {
             ));
         }
         Ok(())
+    }
+}
+
+/// Team parameters that passed [`TeamConfig::check`] (in the manner of linfa's `ParamGuard`):
+/// read through `Deref`, written as the `TeamConfig` they hold, and read back only through
+/// the check.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "TeamConfig", into = "TeamConfig")]
+pub struct ValidTeamConfig(TeamConfig);
+
+impl ValidTeamConfig {
+    /// The parameters, to change and check again.
+    pub fn into_inner(self) -> TeamConfig {
+        self.0
+    }
+}
+
+impl Default for ValidTeamConfig {
+    /// The defaults, which pass the check (a test says so).
+    fn default() -> Self {
+        Self(TeamConfig::default())
+    }
+}
+
+impl Deref for ValidTeamConfig {
+    type Target = TeamConfig;
+
+    fn deref(&self) -> &TeamConfig {
+        &self.0
+    }
+}
+
+impl TryFrom<TeamConfig> for ValidTeamConfig {
+    type Error = TeamError;
+
+    fn try_from(config: TeamConfig) -> Result<Self> {
+        config.check()
+    }
+}
+
+impl From<ValidTeamConfig> for TeamConfig {
+    fn from(config: ValidTeamConfig) -> Self {
+        config.0
     }
 }
 
@@ -222,29 +271,29 @@ impl MatchSetup {
     }
 
     /// Checks the ranges, and that every failing robot is on the field.
-    pub fn validate(&self) -> Result<()> {
+    pub fn check(&self) -> Result<()> {
         if !(1..=MAX_TEAM_SIZE).contains(&self.team_size) {
             return Err(out_of_range(
                 MatchField::TeamSize,
                 format!("must be 1 to {MAX_TEAM_SIZE}"),
             ));
         }
-        if !(self.minutes.is_finite() && self.minutes > 0.0 && self.minutes <= 600.0) {
+        if !in_range(self.minutes, (Excluded(0.0), Included(600.0))) {
             return Err(out_of_range(
                 MatchField::Minutes,
                 "must be a finite number of minutes in (0, 600]",
             ));
         }
-        if !(self.loss.is_finite() && (0.0..1.0).contains(&self.loss)) {
+        if !in_range(self.loss, 0.0..1.0) {
             return Err(out_of_range(
                 MatchField::Loss,
                 "must be a probability in [0, 1)",
             ));
         }
-        if !(self.latency.is_finite() && (0.0..=10.0).contains(&self.latency)) {
+        if !in_range(self.latency, 0.0..=10.0) {
             return Err(out_of_range(MatchField::Latency, "must be 0 to 10 s"));
         }
-        if !(self.noise.is_finite() && (0.0..=100.0).contains(&self.noise)) {
+        if !in_range(self.noise, 0.0..=100.0) {
             return Err(out_of_range(
                 MatchField::Noise,
                 "must be a finite scale from 0 to 100",
@@ -289,7 +338,7 @@ impl MatchSetup {
 
     /// Checks that no side starts with more than the team's `max_team`, nor grows past it
     /// (or past 11) with its joins.
-    pub fn validate_joins(&self, team: &TeamConfig) -> Result<()> {
+    pub fn check_joins(&self, team: &TeamConfig) -> Result<()> {
         if let Some(max) = team.max_team
             && self.team_size > max
         {
@@ -319,5 +368,30 @@ impl MatchSetup {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_defaults_pass_the_check_and_a_bad_value_does_not_even_through_serde() {
+        let checked = TeamConfig::default().check().unwrap();
+        assert_eq!(checked, ValidTeamConfig::default());
+        let json = serde_json::to_string(&checked).unwrap();
+        assert_eq!(
+            json,
+            serde_json::to_string(&ValidTeamConfig::default()).unwrap()
+        );
+        let bad = json.replace("\"shot_timeout\":3.0", "\"shot_timeout\":-1.0");
+        assert_ne!(bad, json);
+        let error = serde_json::from_str::<ValidTeamConfig>(&bad).unwrap_err();
+        assert!(error.to_string().contains("team.shot_timeout"), "{error}");
+        let bonus = TeamConfig {
+            switching_bonus: f64::NAN,
+            ..TeamConfig::default()
+        };
+        assert!(bonus.check().is_err());
     }
 }

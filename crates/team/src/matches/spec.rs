@@ -10,6 +10,8 @@ use std::str::FromStr;
 use hymas_sim::{PlayerId, PlayerParseError, Team};
 use serde::{Deserialize, Serialize};
 
+use crate::check::in_range;
+
 /// Why a spec does not parse.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum SpecError {
@@ -56,7 +58,7 @@ pub fn parse_duration(s: &str) -> Result<f64, SpecError> {
     let value: f64 = number
         .parse()
         .map_err(|_| SpecError::NotTime(s.to_owned()))?;
-    if !(value.is_finite() && value >= 0.0) {
+    if !in_range(value, 0.0..) {
         return Err(SpecError::BadTime(s.to_owned()));
     }
     Ok(value * scale)

@@ -57,9 +57,8 @@ pub fn run(args: &ServeBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for round in 1..=args.rounds {
             world.push(chase_realtime_factor(sim, league, team_size, seconds)?);
-            arena.push(in_process(sim, league, team_size, seconds).map_err(anyhow::Error::msg)?);
-            let timing =
-                over_udp(sim, league, team_size, seconds, args.port).map_err(anyhow::Error::msg)?;
+            arena.push(in_process(sim, league, team_size, seconds)?);
+            let timing = over_udp(sim, league, team_size, seconds, args.port)?;
             udp.push(timing.realtime_factor);
             p50.push(timing.round_trip_p50_us);
             p99.push(timing.round_trip_p99_us);

@@ -6,7 +6,7 @@ use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
 use std::process::ExitCode;
 use std::time::Duration;
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 use hymas_league::{
     Arena, ArenaConfig, Endpoints, FIRASIM_WHEEL_RADIUS, FlowTimings, MAX_TEAM_SIZE, Mode,
     RefereeMode, ServeOptions, serve,
@@ -17,28 +17,6 @@ use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
 use hymas_lab::config::Config;
-
-/// How the server keeps time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ModeName {
-    /// 60 steps a second of wall time (times --speed), as FIRASim.
-    Realtime,
-    /// A step waits for a command, up to ten ticks (FIRASim's SyncWithPython).
-    Sync,
-    /// A step runs as soon as every connected team has sent its commands: full speed.
-    Lockstep,
-}
-
-/// Who runs the set pieces.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum RefereeName {
-    /// hymas's referee, speaking VSSReferee's protocol.
-    Internal,
-    /// An external referee (VSSReferee) sends replacements; goals are still counted.
-    External,
-    /// No set pieces at all.
-    Off,
-}
 
 /// Flags of `hymas sim serve`.
 #[derive(Debug, Args)]
@@ -51,8 +29,8 @@ pub struct ServeArgs {
     #[arg(long)]
     team_size: Option<usize>,
     /// How time runs.
-    #[arg(long, value_enum, default_value_t = ModeName::Realtime)]
-    mode: ModeName,
+    #[arg(long, default_value = "realtime", value_parser = choice::<Mode>())]
+    mode: Mode,
     /// Real-time and sync modes: simulated seconds per wall second.
     #[arg(long, default_value_t = 1.0, value_parser = number_in(0.01, 1000.0))]
     speed: f64,
@@ -69,8 +47,8 @@ pub struct ServeArgs {
     #[arg(long, default_value = "0.0.0.0:20011", value_name = "ADDR:PORT")]
     commands: SocketAddr,
     /// Who runs the set pieces.
-    #[arg(long, value_enum, default_value_t = RefereeName::Internal)]
-    referee: RefereeName,
+    #[arg(long, default_value = "internal", value_parser = choice::<RefereeMode>())]
+    referee: RefereeMode,
     /// Referee commands out (internal referee).
     #[arg(long, default_value = "224.5.23.2:10003", value_name = "ADDR:PORT")]
     referee_addr: SocketAddrV4,
@@ -176,7 +154,7 @@ impl Recording {
 
 impl ServeArgs {
     fn timings(&self) -> FlowTimings {
-        let base = if self.mode == ModeName::Lockstep {
+        let base = if self.mode == Mode::Lockstep {
             FlowTimings::LOCKSTEP
         } else {
             FlowTimings::VSSREFEREE
@@ -216,11 +194,7 @@ fn arena(args: &ServeArgs, config: &Config, referee: RefereeMode) -> anyhow::Res
 
 fn options(args: &ServeArgs, referee: RefereeMode) -> ServeOptions {
     ServeOptions {
-        mode: match args.mode {
-            ModeName::Realtime => Mode::Realtime,
-            ModeName::Sync => Mode::Sync,
-            ModeName::Lockstep => Mode::Lockstep,
-        },
+        mode: args.mode,
         speed: args.speed,
         lockstep_timeout: Duration::from_secs_f64(args.lockstep_timeout),
         wait_for_teams: usize::from(args.wait_for_teams),
@@ -237,11 +211,7 @@ fn options(args: &ServeArgs, referee: RefereeMode) -> ServeOptions {
 }
 
 pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
-    let referee = match args.referee {
-        RefereeName::Internal => RefereeMode::Internal,
-        RefereeName::External => RefereeMode::External,
-        RefereeName::Off => RefereeMode::Off,
-    };
+    let referee = args.referee;
     let arena = arena(args, config, referee)?;
     let options = options(args, referee);
     let team_size = arena.world().state().robots.len() / 2;
