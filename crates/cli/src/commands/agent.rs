@@ -42,8 +42,9 @@ pub enum Only {
 /// Flags every team process takes.
 #[derive(Debug, Args)]
 pub struct ProcessArgs {
-    /// The team (its colour in the simulator, and its key space on the network).
-    #[arg(long, value_parser = choice::<Team>())]
+    /// The team's colour (in the simulator, and its key space on the network), as `hymas
+    /// play --color`; `--team` is read as before.
+    #[arg(long = "color", alias = "team", value_parser = choice::<Team>())]
     team: Team,
     /// Connect to these zenoh endpoints (repeatable) [default: the master's, tcp/127.0.0.1:7447].
     #[arg(long, value_name = "ENDPOINT")]

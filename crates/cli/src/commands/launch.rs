@@ -5,11 +5,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use hymas_net::launch::{FaultKind, Hosts, LaunchOptions, LaunchReport, launch, parse_fault};
+use hymas_net::launch::{Fault, FaultKind, Hosts, LaunchOptions, LaunchReport, launch};
 use hymas_sim::League;
-use hymas_team::matches::TeamKind;
+use hymas_team::matches::{Failure, Join, TeamKind};
 
-use crate::support::choice::choice;
+use crate::support::choice::{choice, text_form};
 use crate::support::league_args::team_size;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
@@ -40,20 +40,20 @@ pub struct LaunchArgs {
     #[arg(long)]
     split: bool,
     /// SIGKILL a robot's processes: TEAM:ROBOT@TIME, like blue:2@20s (repeatable).
-    #[arg(long, value_name = "TEAM:ROBOT@Ts")]
-    kill: Vec<String>,
+    #[arg(long, value_name = "TEAM:ROBOT@TIME", value_parser = text_form::<Failure>)]
+    kill: Vec<Failure>,
     /// SIGSTOP a robot's processes (a robot that hangs): TEAM:ROBOT@TIME (repeatable).
-    #[arg(long, value_name = "TEAM:ROBOT@Ts")]
-    stop: Vec<String>,
+    #[arg(long, value_name = "TEAM:ROBOT@TIME", value_parser = text_form::<Failure>)]
+    stop: Vec<Failure>,
     /// Start a new process for a robot, which asks to join: TEAM:ROBOT@TIME (repeatable).
-    #[arg(long, value_name = "TEAM:ROBOT@Ts")]
-    restart: Vec<String>,
-    /// SIGKILL a team's master: TEAM@TIME (repeatable).
-    #[arg(long, value_name = "TEAM@Ts")]
-    kill_master: Vec<String>,
+    #[arg(long, value_name = "TEAM:ROBOT@TIME", value_parser = text_form::<Failure>)]
+    restart: Vec<Failure>,
+    /// SIGKILL a team's master: TEAM@TIME, like blue@40s (repeatable).
+    #[arg(long, value_name = "TEAM@TIME", value_parser = text_form::<Join>)]
+    kill_master: Vec<Join>,
     /// Start a new master for a team: TEAM@TIME (repeatable).
-    #[arg(long, value_name = "TEAM@Ts")]
-    restart_master: Vec<String>,
+    #[arg(long, value_name = "TEAM@TIME", value_parser = text_form::<Join>)]
+    restart_master: Vec<Join>,
     /// Keep the processes' events and output here [default: a temporary folder, removed].
     #[arg(long, value_name = "DIR")]
     keep: Option<PathBuf>,
@@ -70,29 +70,26 @@ pub fn run(
     let league = args.league;
     let team_size = team_size(&config.sim, league, args.team_size);
     let mut faults = Vec::new();
-    for (kind, texts, flag) in [
+    for (kind, robots, flag) in [
         (FaultKind::Kill, &args.kill, "--kill"),
         (FaultKind::Stop, &args.stop, "--stop"),
         (FaultKind::Restart, &args.restart, "--restart"),
-        (FaultKind::KillMaster, &args.kill_master, "--kill-master"),
-        (
-            FaultKind::RestartMaster,
-            &args.restart_master,
-            "--restart-master",
-        ),
     ] {
-        for text in texts {
-            let fault = parse_fault(kind, text).map_err(|e| anyhow::anyhow!("{flag} {e}"))?;
-            if let Some(robot) = fault.robot
-                && usize::from(robot) >= team_size
-            {
+        for &at in robots {
+            if usize::from(at.number) >= team_size {
                 anyhow::bail!(
-                    "{flag} {text}: a team of {team_size} has robots 0 to {}",
+                    "{flag} {at}: a team of {team_size} has robots 0 to {}",
                     team_size - 1
                 );
             }
-            faults.push(fault);
+            faults.push(Fault::robot(kind, at));
         }
+    }
+    for (kind, masters) in [
+        (FaultKind::KillMaster, &args.kill_master),
+        (FaultKind::RestartMaster, &args.restart_master),
+    ] {
+        faults.extend(masters.iter().map(|&at| Fault::master(kind, at)));
     }
     let temp = tempfile::tempdir()?;
     let workdir = args

@@ -1,7 +1,7 @@
 //! Faults on the schedule: `blue:2@20s` (robot 2 of blue at 20 s), `blue@40s` (blue's master).
 
-use hymas_sim::{PlayerId, Team};
-use hymas_team::matches::parse_duration;
+use hymas_sim::Team;
+use hymas_team::matches::{Failure, Join, SpecError};
 use serde::Serialize;
 
 /// What is done to a process.
@@ -33,35 +33,39 @@ pub struct Fault {
     pub at_s: f64,
 }
 
-/// Parses `TEAM:ROBOT@Ts` (robot faults) or `TEAM@Ts` (master faults) for `kind`.
+impl Fault {
+    /// `kind` done to the robot of `at` (`blue:2@20s`, the form of `hymas match --fail`).
+    pub fn robot(kind: FaultKind, at: Failure) -> Self {
+        Self {
+            kind,
+            team: at.team,
+            robot: Some(at.number),
+            at_s: at.at,
+        }
+    }
+
+    /// `kind` done to the master of `at`'s team (`blue@40s`, the form of `hymas match
+    /// --join`).
+    pub fn master(kind: FaultKind, at: Join) -> Self {
+        Self {
+            kind,
+            team: at.team,
+            robot: None,
+            at_s: at.at,
+        }
+    }
+}
+
+/// Parses `TEAM:ROBOT@TIME` (robot faults) or `TEAM@TIME` (master faults) for `kind`, in
+/// the text forms of [`Failure`] and [`Join`].
 ///
 /// # Errors
 ///
 /// The form expected, in one sentence.
-pub fn parse_fault(kind: FaultKind, text: &str) -> Result<Fault, String> {
-    let master = matches!(kind, FaultKind::KillMaster | FaultKind::RestartMaster);
-    let form = if master {
-        "TEAM@TIME, like blue@40s"
-    } else {
-        "TEAM:ROBOT@TIME, like blue:2@20s or blue:2@1m"
-    };
-    let bad = || format!("{text:?}: expected {form}");
-    let (who, at) = text.split_once('@').ok_or_else(bad)?;
-    let at_s = parse_duration(at).map_err(|e| format!("{text:?}: {e}"))?;
-    let (team, robot) = match (who.split_once(':'), master) {
-        (None, true) => (who.parse::<Team>(), None),
-        (Some(_), false) => {
-            let player: PlayerId = who.parse().map_err(|e| format!("{text:?}: {e}"))?;
-            (Ok(player.team), Some(player.number))
-        }
-        _ => return Err(bad()),
-    };
-    let team = team.map_err(|e| format!("{text:?}: {e}"))?;
-    Ok(Fault {
-        kind,
-        team,
-        robot,
-        at_s,
+pub fn parse_fault(kind: FaultKind, text: &str) -> Result<Fault, SpecError> {
+    Ok(match kind {
+        FaultKind::KillMaster | FaultKind::RestartMaster => Fault::master(kind, text.parse()?),
+        FaultKind::Kill | FaultKind::Stop | FaultKind::Restart => Fault::robot(kind, text.parse()?),
     })
 }
 
@@ -76,7 +80,7 @@ mod tests {
         let m = parse_fault(FaultKind::KillMaster, "yellow@4.5").unwrap();
         assert_eq!((m.team, m.robot, m.at_s), (Team::Yellow, None, 4.5));
         let e = parse_fault(FaultKind::Kill, "blue@20s").unwrap_err();
-        assert!(e.contains("TEAM:ROBOT@TIME"), "{e}");
+        assert!(e.to_string().contains("TEAM:ROBOT@TIME"), "{e}");
         assert!(parse_fault(FaultKind::Stop, "red:1@2s").is_err());
         assert!(parse_fault(FaultKind::Stop, "blue:1@-2s").is_err());
         assert!(parse_fault(FaultKind::KillMaster, "blue:1@2s").is_err());

@@ -273,7 +273,7 @@ impl<'a> Launcher<'a> {
     fn agent_args(&self, team: Team, name: &str, on_robots_host: bool) -> Vec<String> {
         let mut args = self.camera_args(on_robots_host);
         args.extend([
-            "--team".into(),
+            "--color".into(),
             team.to_string(),
             "--minutes".into(),
             self.minutes(),
