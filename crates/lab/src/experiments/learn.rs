@@ -22,6 +22,7 @@ use crate::protocol::{
 use crate::report::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::{ExperimentMeta, Store};
 use hymas_team::learning::Exploration;
+use hymas_team::matches::IndexRange;
 
 /// What `learn` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -184,7 +185,8 @@ fn learn_shots(
             Some((model, _)) => model,
             None => &gap,
         };
-        let name = format!("shots {start}-{end} (model {version})");
+        let shots_played = IndexRange::counted_from_one(start, end);
+        let name = format!("shots {shots_played} (model {version})");
         let batch = step(progress, &name, end - start, || {
             play_batch(arena, options, start..end, exploit, progress)
         })?;

@@ -30,4 +30,4 @@ pub use series::{
 pub use setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
 pub use side::{LearningStart, MatchSide, SideContext, SideInput, SideOutput};
 pub use simple_side::SimpleSide;
-pub use spec::{Failure, Join, SeedRange, SpecError, format_duration, parse_duration};
+pub use spec::{Failure, IndexRange, Join, Part, SpecError, format_duration, parse_duration};

@@ -33,9 +33,12 @@ pub enum SpecError {
     /// A team other than the ones a side can be.
     #[error("unknown team \"{0}\"; the teams are hymas and simple")]
     UnknownTeam(String),
-    /// Not `FIRST..LAST` or `SEED`.
-    #[error("\"{0}\" is not a range of seeds such as 1..50, or one seed")]
-    NotSeeds(String),
+    /// Not `FIRST..LAST` or one number.
+    #[error("\"{0}\" is not a range such as 1..50, or one number")]
+    NotRange(String),
+    /// Not `I/K` with `1 <= I <= K`.
+    #[error("\"{0}\" is not a part I/K with I from 1 to K, such as 2/5")]
+    NotPart(String),
 }
 
 fn parse_colour(s: &str) -> Result<Team, SpecError> {
@@ -134,18 +137,19 @@ impl fmt::Display for Join {
     }
 }
 
-/// `1..50`: the seeds of a series, first and last included, as every series report has
-/// printed them (`7..7` for one seed, which `7` also reads as).
+/// `1..50`: numbered things, the first and the last included (the seeds of a series, a run
+/// of matches, shots or trials), as every series report has printed its seeds; `7..7` for
+/// one, which `7` also reads as.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct SeedRange {
-    /// The first seed.
+pub struct IndexRange {
+    /// The first.
     pub first: u64,
-    /// The last seed, at least the first.
+    /// The last, at least the first.
     pub last: u64,
 }
 
-impl SeedRange {
-    /// The `count` seeds from `first` on; at least one.
+impl IndexRange {
+    /// The `count` numbers from `first` on; at least one.
     pub fn starting_at(first: u64, count: u64) -> Self {
         Self {
             first,
@@ -153,22 +157,28 @@ impl SeedRange {
         }
     }
 
-    /// How many seeds it holds.
+    /// The numbers `start + 1` to `end` of things counted from 1, for the half-open
+    /// `start..end` of the same things counted from 0; at least one.
+    pub fn counted_from_one(start: u64, end: u64) -> Self {
+        Self::starting_at(start + 1, end.saturating_sub(start))
+    }
+
+    /// How many it holds.
     pub fn count(self) -> u64 {
         self.last - self.first + 1
     }
 }
 
-impl fmt::Display for SeedRange {
+impl fmt::Display for IndexRange {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}..{}", self.first, self.last)
     }
 }
 
-impl FromStr for SeedRange {
+impl FromStr for IndexRange {
     type Err = SpecError;
     fn from_str(s: &str) -> Result<Self, SpecError> {
-        let bad = || SpecError::NotSeeds(s.to_owned());
+        let bad = || SpecError::NotRange(s.to_owned());
         let (first, last) = s.split_once("..").unwrap_or((s, s));
         let first: u64 = first.parse().map_err(|_| bad())?;
         let last: u64 = last.parse().map_err(|_| bad())?;
@@ -176,6 +186,60 @@ impl FromStr for SeedRange {
             return Err(bad());
         }
         Ok(Self { first, last })
+    }
+}
+
+/// `2/5`: the second of five parts of a piece of work split over machines; parts count from
+/// 1, and part `I` of `K` of `n` things is always the same block of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Part {
+    index: u32,
+    count: u32,
+}
+
+impl Part {
+    /// The whole work as one part.
+    pub const WHOLE: Part = Part { index: 1, count: 1 };
+
+    /// Part `index` of `count`, if `1 <= index <= count`.
+    pub fn new(index: u32, count: u32) -> Option<Self> {
+        (1..=count)
+            .contains(&index)
+            .then_some(Self { index, count })
+    }
+
+    /// Which part, 1 to [`Part::count`].
+    pub fn index(self) -> u32 {
+        self.index
+    }
+
+    /// How many parts the work is split into.
+    pub fn count(self) -> u32 {
+        self.count
+    }
+
+    /// The indices (from 0) of this part's things among `n`: consecutive, the parts of a
+    /// split in order covering `0..n` once, their sizes differing by at most one.
+    pub fn of(self, n: u64) -> std::ops::Range<u64> {
+        let bound = |i: u32| (u128::from(n) * u128::from(i) / u128::from(self.count)) as u64;
+        bound(self.index - 1)..bound(self.index)
+    }
+}
+
+impl fmt::Display for Part {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl FromStr for Part {
+    type Err = SpecError;
+    fn from_str(s: &str) -> Result<Self, SpecError> {
+        let bad = || SpecError::NotPart(s.to_owned());
+        let (index, count) = s.split_once('/').ok_or_else(bad)?;
+        let index: u32 = index.parse().map_err(|_| bad())?;
+        let count: u32 = count.parse().map_err(|_| bad())?;
+        Self::new(index, count).ok_or_else(bad)
     }
 }
 
@@ -224,13 +288,53 @@ mod tests {
         for seconds in [0.0, 0.02, 1.0 / 3.0, 90.0, 1e-9] {
             assert_eq!(parse_duration(&format_duration(seconds)).unwrap(), seconds);
         }
-        let seeds = SeedRange::starting_at(1, 50);
+        let seeds = IndexRange::starting_at(1, 50);
         assert_eq!((seeds.to_string(), seeds.count()), ("1..50".to_owned(), 50));
-        assert_eq!("1..50".parse::<SeedRange>().unwrap(), seeds);
-        assert_eq!(SeedRange::starting_at(7, 1).to_string(), "7..7");
-        assert_eq!("7".parse::<SeedRange>().unwrap().count(), 1);
+        assert_eq!("1..50".parse::<IndexRange>().unwrap(), seeds);
+        assert_eq!(IndexRange::starting_at(7, 1).to_string(), "7..7");
+        assert_eq!("7".parse::<IndexRange>().unwrap().count(), 1);
         for bad in ["", "5..2", "a..b", "1-50", "..3", "1...3"] {
-            assert!(bad.parse::<SeedRange>().is_err(), "{bad}");
+            assert!(bad.parse::<IndexRange>().is_err(), "{bad}");
         }
+        assert_eq!(IndexRange::counted_from_one(0, 100).to_string(), "1..100");
+        assert_eq!(
+            IndexRange::counted_from_one(100, 150).to_string(),
+            "101..150"
+        );
+    }
+
+    #[test]
+    fn the_parts_of_a_split_cover_the_work_once_in_order_in_near_equal_blocks() {
+        for (n, count) in [(0, 1), (1, 3), (50, 1), (50, 7), (200, 8), (7, 7), (3, 5)] {
+            let parts: Vec<_> = (1..=count)
+                .map(|index| Part::new(index, count).unwrap().of(n))
+                .collect();
+            assert_eq!(parts.first().unwrap().start, 0);
+            assert_eq!(parts.last().unwrap().end, n);
+            assert!(parts.windows(2).all(|w| w[0].end == w[1].start));
+            let sizes: Vec<u64> = parts.iter().map(|p| p.end - p.start).collect();
+            assert!(
+                sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1,
+                "{sizes:?}"
+            );
+        }
+        assert_eq!(Part::WHOLE.of(u64::MAX), 0..u64::MAX);
+        let part: Part = "2/5".parse().unwrap();
+        assert_eq!(
+            (part.index(), part.count(), part.to_string()),
+            (2, 5, "2/5".to_owned())
+        );
+        assert_eq!(Part::new(0, 3), None);
+        for bad in ["0/5", "6/5", "1/0", "2", "a/b", "-1/3", "1/3/4", ""] {
+            assert!(bad.parse::<Part>().is_err(), "{bad}");
+        }
+        assert!(
+            "0/5"
+                .parse::<Part>()
+                .unwrap_err()
+                .to_string()
+                .contains("I/K"),
+            "the error names the form"
+        );
     }
 }

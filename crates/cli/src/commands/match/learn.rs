@@ -9,8 +9,8 @@ use std::sync::Arc;
 
 use hymas_lab::store::{Store, learning_series_key};
 use hymas_team::matches::{
-    ArmComparison, LearningSeriesReport, LearningSummary, LearningWatch, MatchReport, MatchSetup,
-    SeedRange, SeriesReport, play_learning_series, play_series,
+    ArmComparison, IndexRange, LearningSeriesReport, LearningSummary, LearningWatch, MatchReport,
+    MatchSetup, SeriesReport, play_learning_series, play_series,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watching;
@@ -51,7 +51,7 @@ pub fn run(
     };
     let seeds = format!(
         "seeds {}",
-        SeedRange::starting_at(setup.seed, reports.len() as u64)
+        IndexRange::starting_at(setup.seed, reports.len() as u64)
     );
     let learning = LearningSummary::of(&reports);
     if args.json {
@@ -202,7 +202,7 @@ fn frozen_arms(
             "Conversion per match, {} (blue) vs {} (yellow), seeds {}",
             learner.blue,
             learner.yellow,
-            SeedRange::starting_at(setup.seed, n as u64)
+            IndexRange::starting_at(setup.seed, n as u64)
         );
         let conversions: Vec<(String, Vec<f64>)> = lines
             .into_iter()

@@ -13,7 +13,7 @@ use anyhow::Context;
 use hymas_lab::store::Store;
 use hymas_sim::Team;
 use hymas_team::matches::{
-    Match, MatchReport, MatchSetup, SeedRange, SeriesReport, play_series_watched,
+    IndexRange, Match, MatchReport, MatchSetup, SeriesReport, play_series_watched,
 };
 use hymas_team::shooting::ShotDecision;
 use hymas_watch::Watching;
@@ -164,7 +164,7 @@ fn series(
     let series = SeriesReport::of(setup, &reports);
     let seeds = format!(
         "seeds {}",
-        SeedRange::starting_at(setup.seed, reports.len() as u64)
+        IndexRange::starting_at(setup.seed, reports.len() as u64)
     );
     if let Some(path) = &args.figure {
         let gd = series.goal_difference;

@@ -7,6 +7,7 @@ use hymas_lab::experiments::{LearnReport, Outcome, PolicyReport, ReproduceReport
 use hymas_lab::policies::PolicyKind;
 use hymas_lab::protocol::TrialRecord;
 use hymas_lab::report::{PairedDifference, Rate};
+use hymas_team::matches::IndexRange;
 
 use crate::support::say::say;
 
@@ -96,7 +97,7 @@ pub(super) fn print_learning(report: &LearnReport) {
     for point in &report.curve {
         say!(
             "| {:<12} | {:<7} | {:<8} | {:<8} |",
-            format!("{from}-{}", point.trials),
+            IndexRange::counted_from_one(from, point.trials).to_string(),
             if point.model_version == 0 {
                 "gap".to_owned()
             } else {

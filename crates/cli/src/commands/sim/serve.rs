@@ -219,9 +219,7 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
     if !args.json {
         eprintln!(
             "serving {team_size} a side, {} mode: vision {}, commands {}",
-            format!("{:?}", args.mode).to_lowercase(),
-            args.vision,
-            args.commands
+            args.mode, args.vision, args.commands
         );
     }
     let mut recording = args
