@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use crate::check::in_range;
 use crate::fira;
-use crate::flow::{Flow, FlowTimings, Placements};
+use crate::flow::{Flow, FlowTimings, Placements, TimingError};
 use crate::referee::{Color, VssRefCommand, VssRefPlacement};
 
 /// FIRASim's VSSS robot wheel radius (m): wheel speeds arrive in rad/s and are rim speeds
@@ -130,13 +130,8 @@ pub enum ArenaError {
     #[error("match length {0} s: a positive number")]
     Duration(f64),
     /// A phase of the referee's set pieces that is not a time of 0 s or more.
-    #[error("referee {name} time {value}: 0 s or more")]
-    Timing {
-        /// The phase, as [`FlowTimings`]' field.
-        name: &'static str,
-        /// Its time (s).
-        value: f64,
-    },
+    #[error(transparent)]
+    Timing(#[from] TimingError),
     /// The simulator refused its configuration.
     #[error(transparent)]
     Sim(#[from] SimError),

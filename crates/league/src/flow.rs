@@ -6,7 +6,6 @@
 use hymas_sim::{PlayerId, Pose, RefereeEvent, Team};
 use serde::Serialize;
 
-use crate::arena::ArenaError;
 use crate::check::in_range;
 use crate::referee::{Color, Foul, Half, Quadrant, VssRefCommand};
 
@@ -41,18 +40,28 @@ impl FlowTimings {
     /// # Errors
     ///
     /// The first bad field, by name.
-    pub fn check(&self) -> Result<(), ArenaError> {
+    pub fn check(&self) -> Result<(), TimingError> {
         for (name, value) in [
             ("placement", self.placement),
             ("after_goal", self.after_goal),
             ("stop", self.stop),
         ] {
             if !in_range(value, 0.0..) {
-                return Err(ArenaError::Timing { name, value });
+                return Err(TimingError { name, value });
             }
         }
         Ok(())
     }
+}
+
+/// A phase of the referee's set pieces that is not a time of 0 s or more.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("referee {name} time {value}: 0 s or more")]
+pub struct TimingError {
+    /// The phase, as [`FlowTimings`]' field.
+    pub name: &'static str,
+    /// Its time (s).
+    pub value: f64,
 }
 
 /// Where the ball and robots go when a set piece starts.

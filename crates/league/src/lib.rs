@@ -32,7 +32,7 @@ pub use arena::{
     RefereeMode,
 };
 pub use client::{ClientEndpoints, Ended, PlayOptions, PlayReport, play, vision_frame};
-pub use flow::{Calls, Decision, Flow, FlowTimings, Placements, quadrant};
+pub use flow::{Calls, Decision, Flow, FlowTimings, Placements, TimingError, quadrant};
 pub use serve::{
     Endpoints, Mode, Recorder, ServeOptions, ServeReport, Status, listen, sender, serve,
 };
