@@ -16,6 +16,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use crate::support::say::tell;
+
 /// hymas: a hybrid multi-agent architecture for cooperating robot teams.
 #[derive(Debug, Parser)]
 #[command(name = "hymas", version, about)]
@@ -79,7 +81,7 @@ where
         Ok(cli) => cli,
         Err(error) => match support::flag_error::one_line(&error) {
             Some(line) => {
-                eprintln!("error: {line}");
+                tell!("error: {line}");
                 return ExitCode::from(2);
             }
             None => error.exit(),
@@ -88,7 +90,7 @@ where
     match run(cli) {
         Ok(code) => code,
         Err(error) => {
-            eprintln!("error: {error:#}");
+            tell!("error: {error:#}");
             ExitCode::from(2)
         }
     }

@@ -227,18 +227,22 @@ impl Client<'_> {
                 self.report.dropped += 1;
                 continue;
             };
+            let Ok(foul) = Foul::try_from(call.foul) else {
+                // A foul this client does not know is dropped, not obeyed: not a call.
+                self.report.dropped += 1;
+                continue;
+            };
             self.report.referee_calls += 1;
-            match Foul::try_from(call.foul) {
-                Ok(Foul::GameOn) => self.play = Play::On,
-                Ok(Foul::Stop | Foul::Halt) => self.play = Play::Stand,
-                Ok(_) => {
+            match foul {
+                Foul::GameOn => self.play = Play::On,
+                Foul::Stop | Foul::Halt => self.play = Play::Stand,
+                _ => {
                     self.play = Play::Stand;
                     if let Ok(bytes) = encode(&placement(self.team, self.yellow())) {
                         let _ = self.out.send_to(&bytes, self.options.endpoints.placements);
                         self.report.placements_sent += 1;
                     }
                 }
-                Err(_) => self.report.dropped += 1,
             }
         }
     }

@@ -107,6 +107,9 @@ pub struct ServeReport {
     pub final_ball: [f64; 2],
     /// Whether a signal ended it before the match's end.
     pub interrupted: bool,
+    /// Why the recording stopped before the end (a full disk), the match served on.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub record_error: Option<String>,
 }
 
 /// What the status line shows, about once a second.
@@ -167,7 +170,8 @@ struct Connection {
 struct Server<'a, 'r> {
     arena: Arena,
     record: Option<Recorder<'r>>,
-    /// The first error of `record`; recording stops there and `serve` returns it.
+    /// The first error of `record`; recording stops there, the match goes on, and the
+    /// report says why.
     record_error: Option<io::Error>,
     options: &'a ServeOptions,
     commands: UdpSocket,
@@ -232,22 +236,10 @@ pub fn serve(
         last_status: now,
     };
     server.send_calls();
-    server.send_frame().map_err(|err| {
-        named(
-            err,
-            &format!(
-                "cannot send vision to {} on {} (multicast on loopback may need `ip link set \
-                 lo multicast on`)",
-                e.vision, e.interface
-            ),
-        )
-    })?;
+    server.send_frame()?;
     match options.mode {
         Mode::Lockstep => server.lockstep(stop, status),
         Mode::Realtime | Mode::Sync => server.ticking(stop, status),
-    }
-    if let Some(error) = server.record_error.take() {
-        return Err(error);
     }
     Ok(server.report(stop.load(Ordering::SeqCst)))
 }
@@ -283,6 +275,7 @@ impl Server<'_, '_> {
             sim_seconds: self.arena.world().time(),
             final_ball: self.arena.world().state().ball.position,
             interrupted: interrupted && !self.arena.is_over(),
+            record_error: self.record_error.as_ref().map(io::Error::to_string),
         }
     }
 
@@ -305,9 +298,21 @@ impl Server<'_, '_> {
     fn send_frame(&mut self) -> io::Result<()> {
         let bytes = encode(&self.arena.environment()).map_err(io::Error::other)?;
         let e = &self.options.endpoints;
-        self.out.send_to(&bytes, e.vision)?;
+        self.out.send_to(&bytes, e.vision).map_err(|err| {
+            let what = format!(
+                "cannot send vision to {} on {} (multicast on loopback may need `ip link set lo \
+                 multicast on`)",
+                e.vision, e.interface
+            );
+            named(err, &what)
+        })?;
         for to in &e.vision_unicast {
-            self.out.send_to(&bytes, to)?;
+            self.out.send_to(&bytes, to).map_err(|err| {
+                named(
+                    err,
+                    &format!("cannot send vision to {to} (--vision-unicast)"),
+                )
+            })?;
         }
         Ok(())
     }
@@ -384,7 +389,7 @@ impl Server<'_, '_> {
     fn lockstep(&mut self, stop: &AtomicBool, status: &mut dyn FnMut(&Status)) {
         let silence = self.options.lockstep_timeout;
         let mut idle_frame = Instant::now();
-        while !stop.load(Ordering::SeqCst) && !self.arena.is_over() && self.record_error.is_none() {
+        while !stop.load(Ordering::SeqCst) && !self.arena.is_over() {
             let now = Instant::now();
             let wait = self
                 .teams
@@ -440,7 +445,7 @@ impl Server<'_, '_> {
         let mut next = Instant::now() + period;
         let mut commanded = false;
         let mut skipped = 0;
-        while !stop.load(Ordering::SeqCst) && !self.arena.is_over() && self.record_error.is_none() {
+        while !stop.load(Ordering::SeqCst) && !self.arena.is_over() {
             let now = Instant::now();
             if now < next {
                 let teams = self.receive(next - now);

@@ -32,6 +32,9 @@ pub enum NetError {
     /// The session could not be opened.
     #[error("cannot open the zenoh session: {0}")]
     Open(String),
+    /// A launch asked for what it cannot do (a fault, a work folder), in one sentence.
+    #[error("{0}")]
+    Fault(String),
     /// A process of a launch ended by itself with an error.
     #[error("{name} exited ({status}): {stderr}")]
     ProcessFailed {

@@ -32,6 +32,32 @@ impl Default for NetConfig {
     }
 }
 
+/// Why `host` is neither an IP address (`10.0.0.2`, `[::1]`) nor a host name, if it is not.
+fn bad_host(host: &str) -> Option<&'static str> {
+    if let Some(v6) = host.strip_prefix('[').and_then(|h| h.strip_suffix(']')) {
+        return v6
+            .parse::<std::net::Ipv6Addr>()
+            .is_err()
+            .then_some("the host in brackets is not an IPv6 address");
+    }
+    if host.parse::<std::net::Ipv4Addr>().is_ok() {
+        return None;
+    }
+    if host.bytes().all(|b| b.is_ascii_digit() || b == b'.') {
+        return Some("the host is not an IPv4 address (four numbers 0 to 255)");
+    }
+    let label_ok = |label: &str| {
+        (1..=63).contains(&label.len())
+            && label
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'-')
+            && !label.starts_with('-')
+            && !label.ends_with('-')
+    };
+    (host.len() > 253 || !host.split('.').all(label_ok))
+        .then_some("the host is not an IP address nor a host name (letters, digits, '-' and '.')")
+}
+
 /// The default endpoint a master listens on.
 pub const DEFAULT_MASTER_ENDPOINT: &str = "tcp/127.0.0.1:7447";
 
@@ -45,13 +71,19 @@ impl NetConfig {
                     reason: "only tcp/HOST:PORT endpoints are built in".into(),
                 });
             };
-            let port_ok = address
+            let Some((host, _port)) = address
                 .rsplit_once(':')
-                .is_some_and(|(host, port)| !host.is_empty() && port.parse::<u16>().is_ok());
-            if !port_ok {
+                .filter(|(host, port)| !host.is_empty() && port.parse::<u16>().is_ok())
+            else {
                 return Err(NetError::Endpoint {
                     endpoint: endpoint.clone(),
                     reason: "expected tcp/HOST:PORT".into(),
+                });
+            };
+            if let Some(reason) = bad_host(host) {
+                return Err(NetError::Endpoint {
+                    endpoint: endpoint.clone(),
+                    reason: reason.into(),
                 });
             }
         }
@@ -136,6 +168,10 @@ mod tests {
             "tcp/127.0.0.1",
             "tcp/:7447",
             "tcp/h:99999",
+            "tcp/256.1.1.1:7447",
+            "tcp/a b:7447",
+            "tcp/[::g]:7447",
+            "tcp/-host:7447",
         ] {
             let config = NetConfig {
                 connect: vec![endpoint.into()],
@@ -143,6 +179,23 @@ mod tests {
             };
             let error = config.check().expect_err(endpoint).to_string();
             assert!(error.contains(endpoint), "{error}");
+        }
+    }
+
+    #[test]
+    fn addresses_and_host_names_are_taken() {
+        for endpoint in [
+            "tcp/127.0.0.1:7447",
+            "tcp/0.0.0.0:0",
+            "tcp/[::1]:7447",
+            "tcp/robot-2.lab.example:7447",
+            "tcp/localhost:7447",
+        ] {
+            let config = NetConfig {
+                listen: vec![endpoint.into()],
+                ..NetConfig::default()
+            };
+            assert!(config.check().is_ok(), "{endpoint}");
         }
     }
 }

@@ -18,6 +18,7 @@ use hymas_team::matches::MatchSetup;
 use crate::support::choice::choice;
 use crate::support::league_args::team_size;
 use crate::support::number_arg::number_in;
+use crate::support::output::{self, Kind};
 use crate::support::say::say;
 use hymas_lab::config::Config;
 
@@ -83,9 +84,13 @@ pub struct ProcessArgs {
     /// Stop after this many wall seconds [default: at a signal].
     #[arg(long, value_parser = number_in(0.0, 86_400.0))]
     seconds: Option<f64>,
-    /// Append decisions and counts to this file, one JSON object a line.
+    /// Append decisions and counts to this file, one JSON object a line: a new file, or the
+    /// events file of an earlier process (a restarted robot's); any other file is refused.
     #[arg(long, value_name = "FILE")]
     events: Option<PathBuf>,
+    /// With --events: replace whatever the file holds, even the --config file.
+    #[arg(long)]
+    force: bool,
     /// Print a JSON report at the end.
     #[arg(long)]
     json: bool,
@@ -195,6 +200,16 @@ fn options(
         ..NetConfig::default()
     };
     net.check()?;
+    if let Some(path) = &common.events {
+        let model = shot_model.map(|model| ("--shot-model", model));
+        let inputs: Vec<_> = model.into_iter().collect();
+        output::check("--events", path, &Kind::Events, &inputs, common.force)?;
+        if common.force {
+            std::fs::File::create(path).map_err(|e| {
+                anyhow::anyhow!("--events {}: cannot replace it: {e}", path.display())
+            })?;
+        }
+    }
     Ok(ProcessOptions {
         team_name: colour.to_string(),
         colour,

@@ -54,7 +54,8 @@ pub struct LaunchArgs {
     /// Start a new master for a team: TEAM@TIME (repeatable).
     #[arg(long, value_name = "TEAM@TIME", value_parser = text_form::<Join>)]
     restart_master: Vec<Join>,
-    /// Keep the processes' events and output here [default: a temporary folder, removed].
+    /// Keep the processes' events and output in this new or empty folder [default: a
+    /// temporary folder, removed].
     #[arg(long, value_name = "DIR")]
     keep: Option<PathBuf>,
     /// Print a JSON report at the end.
@@ -70,20 +71,12 @@ pub fn run(
     let league = args.league;
     let team_size = team_size(&config.sim, league, args.team_size);
     let mut faults = Vec::new();
-    for (kind, robots, flag) in [
-        (FaultKind::Kill, &args.kill, "--kill"),
-        (FaultKind::Stop, &args.stop, "--stop"),
-        (FaultKind::Restart, &args.restart, "--restart"),
+    for (kind, robots) in [
+        (FaultKind::Kill, &args.kill),
+        (FaultKind::Stop, &args.stop),
+        (FaultKind::Restart, &args.restart),
     ] {
-        for &at in robots {
-            if usize::from(at.number) >= team_size {
-                anyhow::bail!(
-                    "{flag} {at}: a team of {team_size} has robots 0 to {}",
-                    team_size - 1
-                );
-            }
-            faults.push(Fault::robot(kind, at));
-        }
+        faults.extend(robots.iter().map(|&at| Fault::robot(kind, at)));
     }
     for (kind, masters) in [
         (FaultKind::KillMaster, &args.kill_master),

@@ -8,6 +8,7 @@ use anyhow::Context;
 use clap::Args;
 
 use crate::support::number_arg::{byte_size, number_in};
+use crate::support::say::tell;
 use hymas_lab::config::Config;
 
 /// `hymas serve` flags.
@@ -63,7 +64,7 @@ pub fn run(args: ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
             .await
             .with_context(|| format!("listening on 127.0.0.1:{}", args.port))?;
         let address = listener.local_addr().context("reading the bound address")?;
-        eprintln!(
+        tell!(
             "hymas viewer on http://{address}/ (database {}, replays from {})\n\
              token for scripts (the page has it): X-Hymas-Token: {}",
             args.db.display(),

@@ -5,6 +5,8 @@
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use crate::support::say::tell;
+
 static REQUESTED: AtomicBool = AtomicBool::new(false);
 
 /// The exit code of an interrupted command.
@@ -18,7 +20,7 @@ pub fn catch(unit: &'static str) {
         if REQUESTED.swap(true, Ordering::SeqCst) {
             std::process::exit(i32::from(EXIT_CODE));
         }
-        eprintln!("interrupted: finishing the {unit} under way (Ctrl-C again to stop at once)");
+        tell!("interrupted: finishing the {unit} under way (Ctrl-C again to stop at once)");
     });
 }
 
@@ -43,7 +45,7 @@ pub fn exit_with_parent(parent: u32) {
     std::thread::spawn(move || {
         loop {
             if std::os::unix::process::parent_id() != parent {
-                eprintln!("the launcher ({parent}) is gone: stopping");
+                tell!("the launcher ({parent}) is gone: stopping");
                 std::process::exit(1);
             }
             std::thread::sleep(std::time::Duration::from_millis(100));

@@ -18,6 +18,8 @@ pub enum Kind {
     Replay,
     /// An SVG figure.
     Svg,
+    /// A team process's events (JSON lines), appended to.
+    Events,
     /// A CSV file whose header is exactly these columns.
     Csv(Vec<String>),
 }
@@ -28,6 +30,7 @@ impl Kind {
             Kind::Model => "a model (JSON)",
             Kind::Replay => "a replay",
             Kind::Svg => "an SVG figure",
+            Kind::Events => "an events file",
             Kind::Csv(_) => "a CSV of the columns this command writes",
         }
     }
@@ -41,6 +44,7 @@ enum Found {
     Replay,
     Model,
     Svg,
+    Events,
     /// Anything else, by its first line (a CSV's header).
     Text(String),
 }
@@ -53,6 +57,7 @@ impl Found {
             Found::Replay => "a replay",
             Found::Model => "a model (JSON)",
             Found::Svg => "an SVG figure",
+            Found::Events => "an events file",
             Found::Text(_) => "a file of another kind",
         }
     }
@@ -62,7 +67,8 @@ impl Found {
             (Found::Empty, _) => true,
             (Found::Model, Kind::Model)
             | (Found::Replay, Kind::Replay)
-            | (Found::Svg, Kind::Svg) => true,
+            | (Found::Svg, Kind::Svg)
+            | (Found::Events, Kind::Events) => true,
             (Found::Text(first_line), Kind::Csv(columns)) => first_line
                 .split(',')
                 .map(str::trim)
@@ -88,6 +94,9 @@ fn look_at(path: &Path) -> std::io::Result<Found> {
     let first_line = text.lines().next().unwrap_or("");
     if serde_json::from_str::<hymas_sim::ReplayHeader>(first_line).is_ok() {
         return Ok(Found::Replay);
+    }
+    if serde_json::from_str::<hymas_net::process::Event>(first_line).is_ok() {
+        return Ok(Found::Events);
     }
     let trimmed = text.trim_start();
     if trimmed.starts_with('{') && text.contains("\"format_version\"") {

@@ -90,9 +90,10 @@ impl Store {
         }
         let upgrade = schema::upgrade_from(version);
         let batch = format!(
-            "BEGIN; {upgrade} {} {} PRAGMA user_version = {SCHEMA_VERSION}; COMMIT;",
+            "BEGIN; {upgrade} {} {} {} PRAGMA user_version = {SCHEMA_VERSION}; COMMIT;",
             schema::CREATE_SHOTS,
-            schema::CREATE_SERIES_MATCHES
+            schema::CREATE_SERIES_MATCHES,
+            schema::CREATE_MATCHES
         );
         self.connection.execute_batch(&batch).map_err(fail)?;
         Ok(schema::SCHEMA_VERSION)
@@ -112,15 +113,19 @@ pub(super) fn store_error(path: &Path, error: &rusqlite::Error) -> LabError {
                 .to_owned()
         }
         Some(ErrorCode::DatabaseBusy | ErrorCode::DatabaseLocked) => {
-            "is locked by another process; nothing was written, try again when it is done"
+            "is locked by another process; the write under way was not made, try again when \
+             it is done"
                 .to_owned()
         }
         Some(ErrorCode::ReadOnly) => {
-            "is read-only; nothing was written (make it writable or use --db with another file)"
+            "is read-only; the write under way was not made (make it writable or use --db \
+             with another file)"
                 .to_owned()
         }
         Some(ErrorCode::CannotOpen) => "cannot be opened (does its folder exist?)".to_owned(),
-        Some(ErrorCode::DiskFull) => "is on a full disk; nothing was written".to_owned(),
+        Some(ErrorCode::DiskFull) => {
+            "is on a full disk; the write under way was not made".to_owned()
+        }
         _ => error.to_string(),
     };
     LabError::Store {

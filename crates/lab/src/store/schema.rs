@@ -9,16 +9,19 @@ pub const PROGRAM_VERSION: &str = concat!("hymas ", env!("CARGO_PKG_VERSION"));
 /// empty for its trials, when it is opened for writing. Schema 3 added the `shots` table
 /// (the team's shots in matches), which an older file gains the same way. Schema 4 added
 /// whether a shot explored (`shots.explored`, 0 for older shots) and the
-/// `series_matches` table (the matches of learning series, for resuming them).
-pub(super) const SCHEMA_VERSION: i64 = 4;
+/// `series_matches` table (the matches of learning series, for resuming them). Schema 5
+/// added the `matches` table (plain matches stored whole, once per seed and settings).
+pub(super) const SCHEMA_VERSION: i64 = 5;
 /// The Step 1 columns of schema 2: ball, defender 1, defender 2.
 pub(super) const SEEN_COLUMNS: &str = "seen_ball_x, seen_ball_y, seen_d1_x, seen_d1_y, seen_d1_theta, \
                             seen_d2_x, seen_d2_y, seen_d2_theta";
 
-/// What brings a file at schema `version` up to the tables [`CREATE_SHOTS`] and
-/// [`CREATE_SERIES_MATCHES`] complete: the whole schema for a new file.
+/// What brings a file at schema `version` up to the tables [`CREATE_SHOTS`],
+/// [`CREATE_SERIES_MATCHES`] and [`CREATE_MATCHES`] complete: the whole schema for a new
+/// file.
 pub(super) fn upgrade_from(version: i64) -> &'static str {
     match version {
+        4 => "",
         3 => "ALTER TABLE shots ADD COLUMN explored INTEGER NOT NULL DEFAULT 0;",
         2 => "",
         1 => {
@@ -65,6 +68,15 @@ pub(super) fn upgrade_from(version: i64) -> &'static str {
         }
     }
 }
+
+/// The table, as schema 5 made it.
+pub(super) const CREATE_MATCHES: &str = "CREATE TABLE IF NOT EXISTS matches (
+    settings TEXT NOT NULL,
+    match_seed INTEGER NOT NULL,
+    report TEXT NOT NULL,
+    program_version TEXT NOT NULL,
+    PRIMARY KEY (settings, match_seed)
+);";
 
 /// The table, as schema 4 made it.
 pub(super) const CREATE_SERIES_MATCHES: &str = "CREATE TABLE IF NOT EXISTS series_matches (

@@ -13,6 +13,25 @@ use super::shots::{insert_shot_rows, seed_column};
 use crate::config::Config;
 use crate::error::{LabError, Result};
 
+/// Writes both sides' shots of `report` inside `transaction`.
+pub(super) fn insert_report_shots(
+    transaction: &rusqlite::Transaction<'_>,
+    path: &std::path::Path,
+    report: &MatchReport,
+) -> Result<()> {
+    for (side, played) in [(Team::Blue, &report.blue), (Team::Yellow, &report.yellow)] {
+        insert_shot_rows(
+            transaction,
+            path,
+            report.seed,
+            side,
+            played.team,
+            &played.shot_records,
+        )?;
+    }
+    Ok(())
+}
+
 /// A learning series' identity in the store: everything that shapes its matches (the setup,
 /// the team's and the simulator's settings, the decision it starts from, the model file),
 /// so that a resumed series continues only the one it was.
@@ -63,16 +82,7 @@ impl Store {
                 ],
             )
             .map_err(fail)?;
-        for (side, played) in [(Team::Blue, &report.blue), (Team::Yellow, &report.yellow)] {
-            insert_shot_rows(
-                &transaction,
-                &path,
-                report.seed,
-                side,
-                played.team,
-                &played.shot_records,
-            )?;
-        }
+        insert_report_shots(&transaction, &path, report)?;
         transaction.commit().map_err(fail)
     }
 

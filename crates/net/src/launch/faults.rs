@@ -1,8 +1,13 @@
 //! Faults on the schedule: `blue:2@20s` (robot 2 of blue at 20 s), `blue@40s` (blue's master).
 
-use hymas_sim::Team;
-use hymas_team::matches::{Failure, Join, SpecError};
+use std::fmt;
+use std::path::Path;
+
+use hymas_sim::{PlayerId, Team, UnknownName};
+use hymas_team::matches::{Failure, Join, SpecError, TeamKind, format_duration};
 use serde::Serialize;
+
+use crate::error::{NetError, Result};
 
 /// What is done to a process.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -19,6 +24,14 @@ pub enum FaultKind {
     /// A new master.
     RestartMaster,
 }
+
+hymas_sim::text_form!(FaultKind, UnknownName, |text| UnknownName::of("fault", &FaultKind::ALL, FaultKind::name, text), [
+    Kill => "kill",
+    Stop => "stop",
+    Restart => "restart",
+    KillMaster => "kill-master",
+    RestartMaster => "restart-master",
+]);
 
 /// One scheduled fault.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -56,13 +69,85 @@ impl Fault {
     }
 }
 
+impl fmt::Display for Fault {
+    /// `--kill blue:2@20s`: the flag of `hymas launch` that schedules it, and its value.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let at = format_duration(self.at_s);
+        match self.robot {
+            Some(number) => write!(
+                f,
+                "--{} {}@{at}",
+                self.kind,
+                PlayerId::new(self.team, number)
+            ),
+            None => write!(f, "--{} {}@{at}", self.kind, self.team),
+        }
+    }
+}
+
+/// Refuses, before anything starts, a fault the launch could not carry out as asked: on a
+/// robot the team does not have, on a team that has no process per robot and no master
+/// (the simple team is one process), or after the end (`seconds`).
+pub(crate) fn check_faults(
+    faults: &[Fault],
+    teams: [TeamKind; 2],
+    team_size: usize,
+    seconds: f64,
+) -> Result<()> {
+    for fault in faults {
+        let refuse = |why: String| Err(NetError::Fault(format!("{fault}: {why}")));
+        let kind = teams[usize::from(fault.team == Team::Yellow)];
+        if kind != TeamKind::Hymas {
+            return refuse(format!(
+                "{} is the {kind} team, one process for all its robots: only a hymas team's \
+                 robots and master have processes of their own to fault",
+                fault.team
+            ));
+        }
+        if let Some(number) = fault.robot
+            && usize::from(number) >= team_size
+        {
+            return refuse(format!(
+                "a team of {team_size} has robots 0 to {}",
+                team_size - 1
+            ));
+        }
+        if fault.at_s > seconds {
+            return refuse(format!(
+                "at {} s is after the end of the launch, at {seconds} s",
+                fault.at_s
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a work folder that holds files (an earlier run's events would be read as this
+/// run's), making it when it is missing.
+pub(crate) fn check_workdir(workdir: &Path) -> Result<()> {
+    std::fs::create_dir_all(workdir)?;
+    let first = std::fs::read_dir(workdir)?
+        .filter_map(|entry| entry.ok())
+        .map(|entry| entry.file_name())
+        .min();
+    match first {
+        Some(name) => Err(NetError::Fault(format!(
+            "--keep {}: holds {} and maybe more, from an earlier run, whose events this run \
+             would read as its own: give a new or empty folder",
+            workdir.display(),
+            name.to_string_lossy()
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// Parses `TEAM:ROBOT@TIME` (robot faults) or `TEAM@TIME` (master faults) for `kind`, in
 /// the text forms of [`Failure`] and [`Join`].
 ///
 /// # Errors
 ///
 /// The form expected, in one sentence.
-pub fn parse_fault(kind: FaultKind, text: &str) -> Result<Fault, SpecError> {
+pub fn parse_fault(kind: FaultKind, text: &str) -> std::result::Result<Fault, SpecError> {
     Ok(match kind {
         FaultKind::KillMaster | FaultKind::RestartMaster => Fault::master(kind, text.parse()?),
         FaultKind::Kill | FaultKind::Stop | FaultKind::Restart => Fault::robot(kind, text.parse()?),

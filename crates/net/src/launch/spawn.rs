@@ -14,7 +14,7 @@ use nix::sys::signal::{Signal, kill, killpg};
 use nix::unistd::Pid;
 
 use crate::error::{NetError, Result};
-use crate::launch::faults::{Fault, FaultKind};
+use crate::launch::faults::{Fault, FaultKind, check_faults, check_workdir};
 use crate::launch::report::{Ending, LaunchReport, ProcessUsage, Timeline, build_report};
 use crate::process::unix_ms;
 
@@ -118,6 +118,8 @@ pub(crate) struct Started {
     pub name: String,
     pub child: Child,
     pub stopped: bool,
+    /// Whether the launcher signalled it (a death by its signal is the fault asked for).
+    pub faulted: bool,
     /// When it was started.
     pub started: Instant,
     /// Which robot it plays, if any.
@@ -204,6 +206,7 @@ impl<'a> Launcher<'a> {
             name,
             child,
             stopped: false,
+            faulted: false,
             started: Instant::now(),
             robot,
         });
@@ -346,6 +349,7 @@ impl<'a> Launcher<'a> {
             if ours && p.child.try_wait().ok().flatten().is_none() {
                 let _ = kill(Pid::from_raw(p.child.id() as i32), signal);
                 p.stopped = signal == Signal::SIGSTOP;
+                p.faulted = true;
             }
         }
     }
@@ -368,23 +372,28 @@ impl<'a> Launcher<'a> {
         Ok(())
     }
 
-    /// The first process that ended by itself with a failure (not one the launcher
-    /// faulted), with the last line of its standard error.
+    /// The first process that failed or died by a signal the launcher did not send, with
+    /// the last line of its standard error.
     fn failed(&mut self) -> Option<NetError> {
         for k in 0..self.processes.len() {
             let p = &mut self.processes[k];
             let Ok(Some(status)) = p.child.try_wait() else {
                 continue;
             };
-            if status.success() || status.code().is_none() {
+            let signal = std::os::unix::process::ExitStatusExt::signal(&status);
+            if status.success() || (signal.is_some() && p.faulted) {
                 continue;
             }
+            let status = match signal.map(Signal::try_from) {
+                Some(Ok(signal)) => format!("killed by {signal}, which the launch did not send"),
+                _ => status.to_string(),
+            };
             let name = p.name.clone();
             let stderr =
                 std::fs::read_to_string(self.output_file(&name, "err")).unwrap_or_default();
             return Some(NetError::ProcessFailed {
                 name,
-                status: status.to_string(),
+                status,
                 stderr: stderr
                     .lines()
                     .last()
@@ -466,7 +475,9 @@ impl Drop for Launcher<'_> {
 ///
 /// A process that cannot be started, a world that does not report.
 pub fn launch(options: &LaunchOptions, stop: &AtomicBool) -> Result<LaunchReport> {
-    std::fs::create_dir_all(&options.workdir)?;
+    check_workdir(&options.workdir)?;
+    let teams = [options.blue, options.yellow];
+    check_faults(&options.faults, teams, options.team_size, options.seconds)?;
     let epoch_ms = SystemTime::now()
         .duration_since(SystemTime::UNIX_EPOCH)
         .map_or(0, |d| d.as_millis() as u64);

@@ -110,7 +110,8 @@ pub struct LearningTally {
     /// Why the last of them failed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub last_failure: Option<String>,
-    /// Cycles that waited for a retrain not ready when due.
+    /// Cycles that waited for a retrain not ready when due: the one count that depends on
+    /// the machine's speed (the play does not).
     pub waits: u64,
 }
 

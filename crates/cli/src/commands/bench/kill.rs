@@ -10,7 +10,7 @@ use hymas_net::launch::{Fault, FaultKind, Hosts, LaunchOptions, Percentiles, lau
 use hymas_sim::Team;
 use serde::Serialize;
 
-use crate::support::say::say;
+use crate::support::say::{say, tell};
 
 /// Seconds between two faults (the robot restarted halfway).
 const ROUND_SECONDS: f64 = 2.0;
@@ -100,9 +100,12 @@ pub fn run(args: &KillBenchArgs, config_path: Option<&Path>) -> anyhow::Result<E
         ports: None,
     };
     if !args.json {
-        eprintln!(
+        tell!(
             "{} rounds of {:.0} s: a {}-robot team, {:.0} s in all",
-            args.rounds, ROUND_SECONDS, team_size, seconds
+            args.rounds,
+            ROUND_SECONDS,
+            team_size,
+            seconds
         );
     }
     crate::support::interrupt::catch("bench kill");

@@ -15,7 +15,7 @@ use hymas_sim::League;
 use hymas_sim::bench::{bare_rapier_realtime_factor, chase_realtime_factor};
 use serde::Serialize;
 
-use crate::support::say::say;
+use crate::support::say::{say, tell};
 use hymas_lab::config::Config;
 
 /// `hymas bench ...`
@@ -304,7 +304,7 @@ fn sim_bench(args: SimBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
         five.push(chase_realtime_factor(sim, League::Middle, 5, seconds)?);
         bare.push(bare_rapier_realtime_factor(sim, League::Middle, 3, seconds));
         if !args.json {
-            eprintln!(
+            tell!(
                 "round {round}/{}: 3v3 {:.0}x, 5v5 {:.0}x, bare rapier2d 3v3 {:.0}x",
                 args.rounds,
                 three[three.len() - 1],

@@ -10,7 +10,7 @@ use hymas_sim::League;
 use hymas_sim::bench::chase_realtime_factor;
 use serde::Serialize;
 
-use crate::support::say::say;
+use crate::support::say::{say, tell};
 use hymas_lab::config::Config;
 
 /// Flags of `hymas bench serve`.
@@ -63,7 +63,7 @@ pub fn run(args: &ServeBenchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             p50.push(timing.round_trip_p50_us);
             p99.push(timing.round_trip_p99_us);
             if !args.json {
-                eprintln!(
+                tell!(
                     "{team_size}v{team_size} round {round}/{}: world {:.0}x, arena {:.0}x, lockstep UDP {:.0}x",
                     args.rounds,
                     world[world.len() - 1],

@@ -51,9 +51,10 @@ pub struct MatchArgs {
     /// The attackers' shooting model (from `hymas shoot train`); the geometric rule without.
     #[arg(long, value_name = "MODEL")]
     pub(crate) shot_model: Option<PathBuf>,
-    /// Store every committed shot of both sides (what the decision saw, the angle, the
-    /// outcome) in the `shots` table of this database, each match in one transaction;
-    /// with --learn, also each match of the series, which then resumes from the store.
+    /// Store each match whole in this database, in one transaction: its report and every
+    /// committed shot of both sides (what the decision saw, the angle, the outcome). A match
+    /// stored already, with the same seed and settings, is not stored again; with --learn,
+    /// the series resumes from the store.
     #[arg(long, value_name = "FILE")]
     pub(crate) db: Option<PathBuf>,
     /// Write the match as a replay (JSON Lines) to FILE.

@@ -18,7 +18,7 @@ use hymas_watch::Watching;
 use crate::commands::r#match::args::{MatchArgs, inputs, shot_decision, with_flag};
 use crate::commands::r#match::tables::print_series;
 use crate::support::output;
-use crate::support::say::say;
+use crate::support::say::{say, tell};
 use hymas_lab::config::Config;
 
 /// `--series N --learn`.
@@ -39,7 +39,7 @@ pub fn run(
     let (reports, resumed) = play(config, setup, shot, n, store, args)?;
     let interrupted = reports.len() < n as usize;
     if reports.is_empty() {
-        eprintln!("interrupted before the first match was over: nothing to report");
+        tell!("interrupted before the first match was over: nothing to report");
         return Ok(crate::support::interrupt::exit_code());
     }
     let series = SeriesReport::of(setup, &reports);
@@ -73,7 +73,7 @@ pub fn run(
         } else {
             ""
         };
-        eprintln!(
+        tell!(
             "interrupted: {} of {n} matches played ({seeds}){resume}",
             reports.len()
         );
@@ -122,7 +122,7 @@ fn play(
     before.truncate(n as usize);
     let resumed = before.len();
     if resumed > 0 {
-        eprintln!("resuming: {resumed} of {n} matches already in the store");
+        tell!("resuming: {resumed} of {n} matches already in the store");
     }
     crate::support::interrupt::catch("match");
     let bar = bar(u64::from(n), "learning");
@@ -186,7 +186,7 @@ fn frozen_arms(
     let mut lines = vec![("learner".to_owned(), learner.blue_shots_by_match.clone())];
     for arm in arms {
         let name = format!("frozen {}", arm.name());
-        eprintln!("playing the {name} arm on the same seeds");
+        tell!("playing the {name} arm on the same seeds");
         let reports =
             play_series(&config.sim, &config.team, setup, &arm, n as u64).map_err(with_flag)?;
         let tallies = SeriesReport::of(setup, &reports).blue_shots_by_match;

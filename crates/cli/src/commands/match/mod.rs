@@ -9,9 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use anyhow::Context;
-use hymas_lab::store::Store;
-use hymas_sim::Team;
+use anyhow::{Context, bail};
+use hymas_lab::store::{Store, match_settings_key};
 use hymas_team::matches::{
     IndexRange, Match, MatchReport, MatchSetup, SeriesReport, play_series_watched,
 };
@@ -21,7 +20,7 @@ use hymas_watch::Watching;
 use crate::commands::r#match::args::{MatchArgs, inputs, setup, with_flag};
 use crate::commands::r#match::tables::{print_match, print_series};
 use crate::support::output::{self, Kind};
-use crate::support::say::say;
+use crate::support::say::{say, tell};
 use hymas_lab::config::Config;
 
 pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
@@ -69,7 +68,8 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
         None => game.play()?,
     };
     if let Some(store) = store.as_mut() {
-        store_shots(store, &setup, std::slice::from_ref(&report))?;
+        let settings = settings_key(&args, config, &setup)?;
+        store_matches(store, &settings, std::slice::from_ref(&report))?;
     }
     if args.json {
         say!("{}", serde_json::to_string_pretty(&report)?);
@@ -79,22 +79,53 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Stores both sides' shots of each of `reports`, played from `setup`, a match a
-/// transaction.
-fn store_shots(
-    store: &mut Store,
-    setup: &MatchSetup,
-    reports: &[MatchReport],
-) -> anyhow::Result<()> {
-    for report in reports {
-        for (side, kind, played) in [
-            (Team::Blue, setup.blue, &report.blue),
-            (Team::Yellow, setup.yellow, &report.yellow),
-        ] {
-            store.insert_shots(report.seed, side, kind, &played.shot_records)?;
+/// The store's key of the settings of the matches `args` play from `setup`.
+fn settings_key(args: &MatchArgs, config: &Config, setup: &MatchSetup) -> anyhow::Result<String> {
+    let model =
+        match &args.shot_model {
+            Some(path) => Some(std::fs::read(path).map_err(|e| {
+                anyhow::anyhow!("--shot-model: cannot read {}: {e}", path.display())
+            })?),
+            None => None,
+        };
+    Ok(match_settings_key(config, setup, model.as_deref()))
+}
+
+/// Stores each of `reports` whole (its report and both sides' shots in one transaction),
+/// but those stored already with the same seed and settings, which it counts; a failure
+/// says which were stored.
+fn store_matches(store: &mut Store, settings: &str, reports: &[MatchReport]) -> anyhow::Result<()> {
+    let mut skipped = 0;
+    for (k, report) in reports.iter().enumerate() {
+        match store.insert_match(settings, report) {
+            Ok(true) => {}
+            Ok(false) => skipped += 1,
+            Err(error) => bail!("{error}; {}", stored_until(reports, k)),
         }
     }
+    if skipped > 0 {
+        tell!(
+            "{skipped} of {} matches were in the store already, with the same seeds and \
+             settings: not stored again",
+            reports.len()
+        );
+    }
     Ok(())
+}
+
+/// What is stored when storing match `k` (from 0) of `reports` failed.
+fn stored_until(reports: &[MatchReport], k: usize) -> String {
+    let seeds = |count: usize| IndexRange::starting_at(reports[0].seed, count as u64);
+    match (k, reports.len()) {
+        (_, 1) => format!("the match of seed {} was not stored", reports[0].seed),
+        (0, n) => format!("none of the {n} matches was stored (seeds {})", seeds(n)),
+        (k, n) => format!(
+            "matches {} of {n} stored (seeds {}); {} and later not stored",
+            IndexRange::starting_at(1, k as u64),
+            seeds(k),
+            k + 1
+        ),
+    }
 }
 
 /// Plays the series with a progress bar, stopping on Ctrl-C after the matches under way.
@@ -155,11 +186,11 @@ fn series(
                 serde_json::json!({ "interrupted": true, "matches": 0 })
             );
         }
-        eprintln!("interrupted before the first match was over: nothing to report");
+        tell!("interrupted before the first match was over: nothing to report");
         return Ok(crate::support::interrupt::exit_code());
     }
     if let Some(store) = store {
-        store_shots(store, setup, &reports)?;
+        store_matches(store, &settings_key(args, config, setup)?, &reports)?;
     }
     let series = SeriesReport::of(setup, &reports);
     let seeds = format!(
@@ -190,7 +221,7 @@ fn series(
         print_series(&series, &seeds);
     }
     if interrupted {
-        eprintln!(
+        tell!(
             "interrupted: {} of {n} matches played ({seeds}), reported above",
             reports.len()
         );

@@ -17,6 +17,7 @@ use hymas_watch::Watch;
 
 use crate::support::interrupt;
 use crate::support::output::{self, Kind};
+use crate::support::say::tell;
 
 /// `hymas rbf ...`
 #[derive(Debug, Subcommand)]
@@ -210,19 +211,22 @@ fn malformed(name: &str, header: &csv::StringRecord, error: csv::Error) -> anyho
 fn print_cv(label: &str, report: &CvReport) {
     for f in &report.folds {
         match (f.log_loss, f.accuracy) {
-            (Some(l), Some(a)) => eprintln!(
+            (Some(l), Some(a)) => tell!(
                 "  fold {}: {} samples, log-loss {l:.4}, accuracy {a:.4}",
-                f.fold, f.samples
+                f.fold,
+                f.samples
             ),
-            _ => eprintln!(
+            _ => tell!(
                 "  fold {}: {} samples, RMSE {:.5}",
-                f.fold, f.samples, f.rmse
+                f.fold,
+                f.samples,
+                f.rmse
             ),
         }
     }
     match (report.mean_log_loss(), report.mean_accuracy()) {
-        (Some(l), Some(a)) => eprintln!("{label}: mean log-loss {l:.4}, mean accuracy {a:.4}"),
-        _ => eprintln!("{label}: mean RMSE {:.5}", report.mean_rmse()),
+        (Some(l), Some(a)) => tell!("{label}: mean log-loss {l:.4}, mean accuracy {a:.4}"),
+        _ => tell!("{label}: mean RMSE {:.5}", report.mean_rmse()),
     }
 }
 
@@ -258,7 +262,7 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
     let net = match fitted {
         Err(RbfError::Interrupted) => {
             trainer.finish();
-            eprintln!("interrupted: no model written");
+            tell!("interrupted: no model written");
             return Ok(interrupt::exit_code());
         }
         fitted => fitted?.with_names(args.inputs.clone(), args.outputs.clone())?,
@@ -266,12 +270,12 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
     trainer.finish();
     let train = score(&net, &data, 0)?;
     match net.output_kind() {
-        OutputKind::Linear => eprintln!(
+        OutputKind::Linear => tell!(
             "fitted {} centres on {rows} samples: training RMSE {:.5}",
             net.n_centres(),
             train.rmse
         ),
-        OutputKind::Logistic => eprintln!(
+        OutputKind::Logistic => tell!(
             "fitted {} centres on {rows} samples: training log-loss {:.4}, accuracy {:.4}",
             net.n_centres(),
             train.log_loss.unwrap_or(f64::NAN),
@@ -279,9 +283,9 @@ fn fit(args: FitArgs) -> anyhow::Result<ExitCode> {
         ),
     }
     output::write("--out", &args.out, net.to_json()?.as_bytes())?;
-    eprintln!("model written to {}", args.out.display());
+    tell!("model written to {}", args.out.display());
     if let Some(steps) = trainer.interrupted_after() {
-        eprintln!(
+        tell!(
             "interrupted: fine-tuning stopped after {steps} of {} steps; the model written is \
              the best it had seen",
             args.fine_tune.unwrap_or(0) + 1
@@ -439,7 +443,7 @@ fn searched_trainer(
     let report = grid.run(data, &mut |done, _| bar.set_position(done as u64))?;
     bar.finish_and_clear();
     for p in &report.points {
-        eprintln!(
+        tell!(
             "  M {:>4}  width scale {:>5}  ridge {:>7.0e}  mean score {:.5}",
             p.centres,
             p.width_scale,
@@ -525,8 +529,8 @@ fn predict(args: PredictArgs) -> anyhow::Result<ExitCode> {
         )?;
         let s = score(&net, &data, 0)?;
         match (s.log_loss, s.accuracy) {
-            (Some(l), Some(a)) => eprintln!("{rows} rows: log-loss {l:.4}, accuracy {a:.4}"),
-            _ => eprintln!(
+            (Some(l), Some(a)) => tell!("{rows} rows: log-loss {l:.4}, accuracy {a:.4}"),
+            _ => tell!(
                 "{rows} rows: RMSE {:.5} against the file's output columns",
                 s.rmse
             ),

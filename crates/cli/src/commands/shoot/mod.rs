@@ -13,7 +13,7 @@ use clap::Subcommand;
 use hymas_lab::LabError;
 
 use crate::support::interrupt;
-use crate::support::say::say;
+use crate::support::say::{say, tell};
 use args::{
     CalibrateArgs, CollectArgs, EvalArgs, LearnArgs, ReproduceArgs, ShowArgs, TrainArgs,
     VariantsArgs,
@@ -85,12 +85,12 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
                 say!("{}", serde_json::json!({ "interrupted": true }));
             }
             if stores {
-                eprintln!(
+                tell!(
                     "interrupted: every experiment finished before Ctrl-C is stored; the one \
                      under way was not (an experiment is stored whole)"
                 );
             } else {
-                eprintln!("interrupted: the steps above were measured; the one under way was not");
+                tell!("interrupted: the steps above were measured; the one under way was not");
             }
             Ok(interrupt::exit_code())
         }

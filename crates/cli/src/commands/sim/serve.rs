@@ -15,7 +15,7 @@ use hymas_sim::League;
 
 use crate::support::choice::choice;
 use crate::support::number_arg::number_in;
-use crate::support::say::say;
+use crate::support::say::{say, tell, tell_partial};
 use hymas_lab::config::Config;
 
 /// Flags of `hymas sim serve`.
@@ -127,9 +127,12 @@ impl Recording {
     }
 
     fn frame(&mut self, frame: &hymas_sim::ReplayFrame) -> std::io::Result<()> {
-        self.writer.frame(frame).map_err(std::io::Error::other)?;
+        let named = |e: hymas_sim::ReplayError| {
+            std::io::Error::other(format!("--record {}: {e}", self.partial.display()))
+        };
+        self.writer.frame(frame).map_err(named)?;
         if self.flushed.elapsed() >= crate::commands::r#match::RECORD_FLUSH {
-            self.writer.flush().map_err(std::io::Error::other)?;
+            self.writer.flush().map_err(named)?;
             self.flushed = std::time::Instant::now();
         }
         Ok(())
@@ -217,9 +220,11 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let team_size = arena.world().state().robots.len() / 2;
     crate::support::interrupt::catch("step");
     if !args.json {
-        eprintln!(
+        tell!(
             "serving {team_size} a side, {} mode: vision {}, commands {}",
-            args.mode, args.vision, args.commands
+            args.mode,
+            args.vision,
+            args.commands
         );
     }
     let mut recording = args
@@ -236,7 +241,7 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let shows_status = std::io::stderr().is_terminal();
     let report = serve(arena, &options, crate::support::interrupt::flag(), &mut |status| {
         if shows_status {
-            eprint!(
+            tell_partial!(
                 "\r{:.1} s simulated, {} steps, blue {} - {} yellow, {} dropped, {:.1}x real time  ",
                 status.sim_seconds,
                 status.steps,
@@ -249,9 +254,9 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
     }, record)
     .map_err(|e| anyhow::anyhow!("{e}"))?;
     if shows_status {
-        eprintln!();
+        tell!("");
     }
-    if let (Some(r), Some(path)) = (recording, &args.record) {
+    if let (Some(r), Some(path), None) = (recording, &args.record, &report.record_error) {
         r.finish(path)?;
     }
     if args.json {
@@ -265,6 +270,12 @@ pub fn run(args: &ServeArgs, config: &Config) -> anyhow::Result<ExitCode> {
             report.goals_blue,
             report.goals_yellow,
             report.dropped.total()
+        );
+    }
+    if let Some(error) = &report.record_error {
+        anyhow::bail!(
+            "{error}: the replay stops there, at the last whole frame; the match was served to \
+             its end"
         );
     }
     Ok(if report.interrupted {
