@@ -386,3 +386,46 @@ fn an_endpoint_that_is_no_address_is_refused_before_the_process_runs() {
         assert!(error.contains(endpoint), "{error}");
     }
 }
+
+#[test]
+fn sim_serve_on_a_full_disk_serves_to_the_end_then_names_the_partial_replay() {
+    let dir = folder("serve-full");
+    let disk = SmallDisk::mount(&dir.join("disk"), 128);
+    let replay = dir.join("disk").join("league.jsonl");
+    let output = hymas(&[
+        "sim",
+        "serve",
+        "--minutes",
+        "0.5",
+        "--speed",
+        "200",
+        "--vision",
+        "224.0.0.1:29520",
+        "--commands",
+        "127.0.0.1:29521",
+        "--referee-addr",
+        "224.5.23.2:29522",
+        "--placements-addr",
+        "224.5.23.2:29523",
+        "--record",
+        arg(&replay),
+    ]);
+    let error = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{error}");
+    assert!(
+        error.contains("league.jsonl.partial") && error.contains("served to its end"),
+        "{error}"
+    );
+    let said = text(&output.stdout);
+    assert!(
+        said.contains(" steps (30.0 s simulated"),
+        "served to the end: {said}"
+    );
+    let partial = std::fs::read_to_string(dir.join("disk").join("league.jsonl.partial")).unwrap();
+    assert!(
+        partial.lines().count() > 10,
+        "the frames before the disk filled are kept"
+    );
+    assert!(!replay.exists());
+    drop(disk);
+}

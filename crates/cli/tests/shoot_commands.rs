@@ -327,7 +327,7 @@ fn learn_json_has_the_documented_keys_and_a_bad_schedule_is_refused() {
     assert!(text(&not_svg.stderr).contains("name a .svg file"));
     let stdout = text(&table.stdout);
     assert!(
-        stdout.contains("| 0-45") && stdout.contains("offline rbf-success:"),
+        stdout.contains("| 1..45 ") && stdout.contains("offline rbf-success:"),
         "{stdout}"
     );
 

@@ -137,6 +137,17 @@ impl fmt::Display for Join {
     }
 }
 
+/// The two numbers of a pair of texts, or `bad` when either is not one.
+fn numbers<T: FromStr>(
+    (first, second): (&str, &str),
+    bad: impl Fn() -> SpecError,
+) -> Result<(T, T), SpecError> {
+    Ok((
+        first.parse().map_err(|_| bad())?,
+        second.parse().map_err(|_| bad())?,
+    ))
+}
+
 /// `1..50`: numbered things, the first and the last included (the seeds of a series, a run
 /// of matches, shots or trials), as every series report has printed its seeds; `7..7` for
 /// one, which `7` also reads as.
@@ -179,9 +190,7 @@ impl FromStr for IndexRange {
     type Err = SpecError;
     fn from_str(s: &str) -> Result<Self, SpecError> {
         let bad = || SpecError::NotRange(s.to_owned());
-        let (first, last) = s.split_once("..").unwrap_or((s, s));
-        let first: u64 = first.parse().map_err(|_| bad())?;
-        let last: u64 = last.parse().map_err(|_| bad())?;
+        let (first, last): (u64, u64) = numbers(s.split_once("..").unwrap_or((s, s)), bad)?;
         if last < first {
             return Err(bad());
         }
@@ -236,9 +245,7 @@ impl FromStr for Part {
     type Err = SpecError;
     fn from_str(s: &str) -> Result<Self, SpecError> {
         let bad = || SpecError::NotPart(s.to_owned());
-        let (index, count) = s.split_once('/').ok_or_else(bad)?;
-        let index: u32 = index.parse().map_err(|_| bad())?;
-        let count: u32 = count.parse().map_err(|_| bad())?;
+        let (index, count) = numbers(s.split_once('/').ok_or_else(bad)?, bad)?;
         Self::new(index, count).ok_or_else(bad)
     }
 }
