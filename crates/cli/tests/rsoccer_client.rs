@@ -54,6 +54,13 @@ fn rsoccers_fira_class_resets_drives_and_scores_against_the_server() {
         .unwrap_or_else(|e| panic!("{e}: {}", text(&served.stderr)));
 
     assert_eq!(seen["goals_blue"], 1, "{seen}");
+    // rSoccer's modules read every frame's ball with its height, the first (the ball at rest
+    // on the centre spot) too.
+    assert!(seen["frames"].as_u64().unwrap() > 10, "{seen}");
+    assert!(
+        (seen["min_ball_z"].as_f64().unwrap() - 0.02135).abs() < 1e-12,
+        "{seen}"
+    );
     assert_eq!(report["goals_blue"], 1, "{report}");
     assert_eq!(report["goals_yellow"], 0, "{report}");
     // Every datagram the client sent was taken: the reset, then one step per command.

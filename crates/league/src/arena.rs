@@ -40,6 +40,29 @@ hymas_sim::text_form!(RefereeMode, UnknownName, |text| UnknownName::of("referee"
     Off => "off",
 ]);
 
+/// Whose replacements (`Packet.replace`) the arena takes.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Replacements {
+    /// The referee's, as in the league: while hymas's own referee runs, a team's are
+    /// refused and counted (teams place their robots with `VSSRef_Placement`); with an
+    /// external referee or none, every replacement is taken.
+    #[default]
+    Referee,
+    /// Anyone's, even while hymas's referee runs (tests and training scripts that reset
+    /// scenes).
+    Any,
+}
+
+hymas_sim::text_form!(Replacements, UnknownName, |text| UnknownName::of("replacements", &Replacements::ALL, Replacements::name, text), [
+    Referee => "referee",
+    Any => "any",
+]);
+
+/// The fastest ball or robot a replacement may set moving (m/s): above any shot in the
+/// league, and far below what would take the ball out of the physics.
+pub const MAX_REPLACEMENT_SPEED: f64 = 10.0;
+
 /// What an arena is built from.
 #[derive(Debug, Clone)]
 pub struct ArenaConfig {
@@ -59,6 +82,8 @@ pub struct ArenaConfig {
     pub referee: RefereeMode,
     /// The referee's windows.
     pub timings: FlowTimings,
+    /// Whose replacements are taken.
+    pub replacements: Replacements,
 }
 
 /// The most robots a side: a 7v7 frame is 954 bytes, an 8v8 frame over the 1024 allowed.
@@ -77,8 +102,12 @@ pub struct Dropped {
     pub unknown_robot: u64,
     /// Holding a NaN or an infinite number.
     pub non_finite: u64,
-    /// Placements the field does not take (outside it), counted per ball or robot.
+    /// Placements the field does not take (outside it, or faster than
+    /// [`MAX_REPLACEMENT_SPEED`]), counted per ball or robot.
     pub refused_placement: u64,
+    /// A team's replacements while hymas's referee runs ([`Replacements::Referee`]), counted
+    /// per packet.
+    pub refused_replacement: u64,
 }
 
 impl Dropped {
@@ -100,6 +129,7 @@ impl Dropped {
             + self.unknown_robot
             + self.non_finite
             + self.refused_placement
+            + self.refused_replacement
     }
 }
 
@@ -325,11 +355,16 @@ impl Arena {
     }
 
     fn replace(&mut self, replace: &fira::Replacement) {
+        if self.flow.is_some() && self.config.replacements == Replacements::Referee {
+            self.dropped.refused_replacement += 1;
+            return;
+        }
         if let Some(ball) = &replace.ball
-            && self
-                .world
-                .place_ball([ball.x, ball.y], [ball.vx, ball.vy])
-                .is_err()
+            && (ball.vx.hypot(ball.vy) > MAX_REPLACEMENT_SPEED
+                || self
+                    .world
+                    .place_ball([ball.x, ball.y], [ball.vx, ball.vy])
+                    .is_err())
         {
             self.dropped.refused_placement += 1;
         }
@@ -343,6 +378,10 @@ impl Arena {
                 continue;
             };
             let id = self.commands[slot].0;
+            if position.vx.hypot(position.vy) > MAX_REPLACEMENT_SPEED {
+                self.dropped.refused_placement += 1;
+                continue;
+            }
             let pose = Pose::new(
                 position.x,
                 position.y,
@@ -458,7 +497,9 @@ impl Arena {
             ball: Some(fira::Ball {
                 x: state.ball.position[0],
                 y: state.ball.position[1],
-                z: 0.0,
+                // Its centre's height above the floor, as FIRASim writes it: never 0, so a
+                // ball at rest on the centre spot is not an empty message.
+                z: self.world.config().ball.radius,
                 vx: state.ball.velocity[0],
                 vy: state.ball.velocity[1],
                 vz: 0.0,

@@ -88,6 +88,7 @@ fn arena(
         duration: seconds + 1.0,
         referee: RefereeMode::Off,
         timings: FlowTimings::LOCKSTEP,
+        replacements: crate::arena::Replacements::Any,
     })
     .map_err(BenchError::from)
 }

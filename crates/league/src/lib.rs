@@ -28,8 +28,8 @@ mod serve;
 mod wire;
 
 pub use arena::{
-    Applied, Arena, ArenaConfig, ArenaError, Dropped, FIRASIM_WHEEL_RADIUS, MAX_TEAM_SIZE,
-    RefereeMode,
+    Applied, Arena, ArenaConfig, ArenaError, Dropped, FIRASIM_WHEEL_RADIUS, MAX_REPLACEMENT_SPEED,
+    MAX_TEAM_SIZE, RefereeMode, Replacements,
 };
 pub use client::{ClientEndpoints, Ended, PlayOptions, PlayReport, play, vision_frame};
 pub use flow::{Calls, Decision, Flow, FlowTimings, Placements, TimingError, quadrant};

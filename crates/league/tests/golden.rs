@@ -293,3 +293,39 @@ fn a_golden_datagram_cut_short() {
     assert_eq!(decode_packet(&bytes[..0]).unwrap(), Packet::default());
     assert!(decode_packet(&bytes[..bytes.len() - 1]).is_err());
 }
+
+#[test]
+fn rsoccer_ball_at_rest_has_its_height_and_hymas_writes_the_same_ball() {
+    let expected = Environment {
+        step: 16,
+        frame: Some(Frame {
+            ball: Some(Ball {
+                z: 0.02135,
+                ..Ball::default()
+            }),
+            ..Frame::default()
+        }),
+        ..Environment::default()
+    };
+    check(
+        "fira_environment_ball_at_rest.bin",
+        decode_environment,
+        &expected,
+    );
+    // hymas's own frame at kick-off: the ball at rest on the centre spot, as the reference
+    // writes it.
+    let arena = hymas_league::Arena::new(hymas_league::ArenaConfig {
+        sim: hymas_sim::SimConfig::default(),
+        league: hymas_sim::League::Small,
+        team_size: 3,
+        seed: 1,
+        wheel_radius: hymas_league::FIRASIM_WHEEL_RADIUS,
+        duration: 60.0,
+        referee: hymas_league::RefereeMode::Off,
+        timings: hymas_league::FlowTimings::LOCKSTEP,
+        replacements: hymas_league::Replacements::Referee,
+    })
+    .unwrap();
+    let ball = arena.environment().frame.unwrap().ball.unwrap();
+    assert_eq!(ball, expected.frame.unwrap().ball.unwrap());
+}

@@ -61,6 +61,7 @@ fn start(base: u16, referee: RefereeMode, seconds: f64, timeout: Duration) -> Ru
         duration: seconds,
         referee,
         timings: FlowTimings::LOCKSTEP,
+        replacements: hymas_league::Replacements::Any,
     })
     .unwrap();
     let options = ServeOptions {

@@ -5,7 +5,7 @@
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use hymas_lab::policies::PolicyKind;
 use hymas_lab::protocol::Split;
-use hymas_league::{Mode, RefereeMode};
+use hymas_league::{Mode, RefereeMode, Replacements};
 use hymas_sim::{League, Team};
 use hymas_team::matches::TeamKind;
 use hymas_team::shooting::PaperVariant;
@@ -86,6 +86,10 @@ choices! {
             "An external referee (VSSReferee) sends replacements; goals are still counted"
         }
         RefereeMode::Off => "No set pieces at all",
+    };
+    Replacements: |replacements| match replacements {
+        Replacements::Referee => "The referee's: a team's are refused while hymas's referee runs",
+        Replacements::Any => "Anyone's, even while hymas's referee runs",
     };
     PolicyKind: PolicyKind::description;
     PaperVariant: PaperVariant::description;

@@ -58,6 +58,14 @@ def environment(pb):
     return env
 
 
+def ball_at_rest(pb):
+    """A frame with the ball at rest on the centre spot: only its height is not 0."""
+    env = pb.Environment()
+    env.step = 16
+    env.frame.ball.z = 0.02135
+    return env
+
+
 def commands(pb):
     pkt = pb.Packet()
     for yellow in [False, True]:
@@ -101,6 +109,7 @@ def main():
     pb = load_pb_fira(root)
     for name, make in [
         ("fira_environment", environment),
+        ("fira_environment_ball_at_rest", ball_at_rest),
         ("fira_packet_commands", commands),
         ("fira_packet_replacement", replacement),
         ("fira_packet_yellow", yellow),

@@ -9,7 +9,7 @@ use std::time::Duration;
 use clap::Args;
 use hymas_league::{
     Arena, ArenaConfig, Endpoints, FIRASIM_WHEEL_RADIUS, FlowTimings, MAX_TEAM_SIZE, Mode,
-    RefereeMode, ServeOptions, serve,
+    RefereeMode, Replacements, ServeOptions, serve,
 };
 use hymas_sim::League;
 
@@ -49,6 +49,10 @@ pub struct ServeArgs {
     /// Who runs the set pieces.
     #[arg(long, default_value = "internal", value_parser = choice::<RefereeMode>())]
     referee: RefereeMode,
+    /// Whose replacements are taken: the referee's (a team's are refused while hymas's
+    /// referee runs, as in the league) or anyone's.
+    #[arg(long, default_value = "referee", value_parser = choice::<Replacements>())]
+    replacements: Replacements,
     /// Referee commands out (internal referee).
     #[arg(long, default_value = "224.5.23.2:10003", value_name = "ADDR:PORT")]
     referee_addr: SocketAddrV4,
@@ -191,6 +195,7 @@ fn arena(args: &ServeArgs, config: &Config, referee: RefereeMode) -> anyhow::Res
         duration: args.minutes * 60.0,
         referee,
         timings: args.timings(),
+        replacements: args.replacements,
     })
     .map_err(anyhow::Error::from)
 }

@@ -1,0 +1,54 @@
+//! The ball of every frame the league server sends carries its height, as FIRASim's do, so
+//! that no state (a ball at rest on the centre spot) makes the `Ball` message empty.
+
+use hymas_league::fira::{BallReplacement, Packet, Replacement};
+use hymas_league::{
+    Arena, ArenaConfig, FIRASIM_WHEEL_RADIUS, FlowTimings, RefereeMode, decode_environment, encode,
+};
+use hymas_sim::{League, SimConfig};
+use proptest::prelude::*;
+
+fn arena() -> Arena {
+    Arena::new(ArenaConfig {
+        sim: SimConfig::default(),
+        league: League::Small,
+        team_size: 3,
+        seed: 1,
+        wheel_radius: FIRASIM_WHEEL_RADIUS,
+        duration: 60.0,
+        referee: RefereeMode::Off,
+        timings: FlowTimings::LOCKSTEP,
+        replacements: hymas_league::Replacements::Any,
+    })
+    .unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn every_frame_on_the_wire_has_a_ball_with_its_height(
+        x in -0.7..0.7f64,
+        y in -0.6..0.6f64,
+        vx in -3.0..3.0f64,
+        vy in -3.0..3.0f64,
+        steps in 0..40usize,
+    ) {
+        let mut arena = arena();
+        let radius = SimConfig::default().ball.radius;
+        arena.apply(&Packet {
+            cmd: None,
+            replace: Some(Replacement {
+                ball: Some(BallReplacement { x, y, vx, vy }),
+                robots: Vec::new(),
+            }),
+        });
+        let mut env = arena.environment();
+        for _ in 0..steps {
+            env = arena.step().unwrap();
+        }
+        let bytes = encode(&env).unwrap();
+        let ball = decode_environment(&bytes).unwrap().frame.unwrap().ball.unwrap();
+        prop_assert_eq!(ball.z, radius);
+    }
+}
