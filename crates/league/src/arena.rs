@@ -462,7 +462,7 @@ impl Arena {
             return;
         };
         let state = self.world.state();
-        let decision = flow.advance(state.step, &state.ball.position, events);
+        let decision = flow.advance(state.step, &state.ball, events);
         self.calls.extend(decision.calls);
         if let Some(placements) = decision.place {
             self.place(&placements);

@@ -3,7 +3,7 @@
 //! send their placements, then the robots placed (a team's own placement, else the league's
 //! defaults), STOP, and GAME_ON. All counted in simulator steps, so a lockstep run repeats.
 
-use hymas_sim::{PlayerId, Pose, RefereeEvent, Team};
+use hymas_sim::{BallState, PlayerId, Pose, RefereeEvent, Team};
 use serde::Serialize;
 
 use crate::check::in_range;
@@ -117,9 +117,19 @@ pub struct Calls {
     pub halts: u32,
 }
 
+/// VSSReferee's stuck ball (`Checker_StuckedBall`, `constants.json` at 2862742): this
+/// long at or below [`STUCK_SPEED`] during GAME_ON, counted from the last command sent.
+pub const STUCK_SECONDS: f64 = 5.0;
+
+/// VSSReferee's `ballMinSpeedForStuck` (m/s).
+pub const STUCK_SPEED: f64 = 0.1;
+
 /// The referee's state through a match.
 #[derive(Debug)]
 pub struct Flow {
+    /// Seconds of GAME_ON the ball has been at or below [`STUCK_SPEED`] since it last moved
+    /// faster or a command was sent.
+    stuck_for: f64,
     timings: FlowTimings,
     dt: f64,
     duration: f64,
@@ -158,6 +168,7 @@ impl Flow {
             phase: Phase::GameOn,
             half: Half::FirstHalf,
             started: false,
+            stuck_for: 0.0,
             received: Vec::new(),
             field: [length, width],
             calls: Calls::default(),
@@ -192,6 +203,8 @@ impl Flow {
     }
 
     fn call(&mut self, step: u64, foul: Foul, team: Color, quadrant: Quadrant) -> VssRefCommand {
+        // VSSReferee restarts its stuck-ball check at every command it sends.
+        self.stuck_for = 0.0;
         let c = &mut self.calls;
         match foul {
             Foul::Kickoff => c.kickoffs += 1,
@@ -248,8 +261,9 @@ impl Flow {
     }
 
     /// Moves the referee on to `step` (the world's step count after it), given the events
-    /// of the step just run and where the ball lies.
-    pub fn advance(&mut self, step: u64, ball: &[f64; 2], events: &[RefereeEvent]) -> Decision {
+    /// of the step just run (a goal) and the ball. The world's own stuck-ball events are
+    /// not used: the ball is stuck by VSSReferee's rule ([`STUCK_SECONDS`]).
+    pub fn advance(&mut self, step: u64, ball: &BallState, events: &[RefereeEvent]) -> Decision {
         let mut decision = Decision::default();
         let time = step as f64 * self.dt;
         if self.phase == Phase::Over {
@@ -311,22 +325,131 @@ impl Flow {
     fn during_play(
         &mut self,
         step: u64,
-        ball: &[f64; 2],
+        ball: &BallState,
         events: &[RefereeEvent],
     ) -> Option<VssRefCommand> {
-        events.iter().find_map(|event| match *event {
-            RefereeEvent::Goal { scored_by, .. } => {
-                self.calls.goals_announced += 1;
-                let window = self.timings.after_goal;
-                let team = color(scored_by.opponent());
-                Some(self.open(step, Foul::Kickoff, team, [0.0, 0.0], window))
-            }
-            RefereeEvent::BallStuck { .. } => {
-                let mark = self.free_ball_mark(*ball);
-                let window = self.timings.placement;
-                Some(self.open(step, Foul::FreeBall, Color::None, mark, window))
-            }
+        let goal = events.iter().find_map(|event| match *event {
+            RefereeEvent::Goal { scored_by, .. } => Some(scored_by),
             _ => None,
-        })
+        });
+        if let Some(scored_by) = goal {
+            self.calls.goals_announced += 1;
+            let window = self.timings.after_goal;
+            let team = color(scored_by.opponent());
+            return Some(self.open(step, Foul::Kickoff, team, [0.0, 0.0], window));
+        }
+        let [vx, vy] = ball.velocity;
+        if vx.hypot(vy) <= STUCK_SPEED {
+            self.stuck_for += self.dt;
+        } else {
+            self.stuck_for = 0.0;
+        }
+        if self.stuck_for < STUCK_SECONDS - 1e-9 {
+            return None;
+        }
+        let mark = self.free_ball_mark(ball.position);
+        let window = self.timings.placement;
+        Some(self.open(step, Foul::FreeBall, Color::None, mark, window))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DT: f64 = 1.0 / 60.0;
+
+    /// A 10-minute match in lockstep's timings.
+    fn flow() -> Flow {
+        Flow::new(FlowTimings::LOCKSTEP, DT, 600.0, 1.5, 1.3)
+    }
+
+    fn ball(speed: f64) -> BallState {
+        BallState {
+            position: [0.3, 0.2],
+            velocity: [speed, 0.0],
+        }
+    }
+
+    /// Runs `flow` from `from` for `steps` steps with the ball at `speed`, `events` at the
+    /// first; each call with the step it came at.
+    fn run(
+        flow: &mut Flow,
+        from: u64,
+        steps: u64,
+        speed: f64,
+        events: &[RefereeEvent],
+    ) -> Vec<(u64, Foul)> {
+        let mut calls = Vec::new();
+        for step in from..from + steps {
+            let now = if step == from { events } else { &[] };
+            for call in flow.advance(step, &ball(speed), now).calls {
+                calls.push((step, Foul::try_from(call.foul).unwrap()));
+            }
+        }
+        calls
+    }
+
+    fn game_on_at(calls: &[(u64, Foul)]) -> u64 {
+        calls
+            .iter()
+            .rev()
+            .find(|(_, f)| *f == Foul::GameOn)
+            .unwrap()
+            .0
+    }
+
+    fn free_ball_at(calls: &[(u64, Foul)]) -> Option<u64> {
+        calls
+            .iter()
+            .find(|(_, f)| *f == Foul::FreeBall)
+            .map(|c| c.0)
+    }
+
+    #[test]
+    fn a_ball_left_still_is_a_free_ball_vssreferees_time_after_game_on_not_counting_stop() {
+        let mut flow = flow();
+        let calls = run(&mut flow, 0, 60 * 20, 0.0, &[]);
+        let game_on = game_on_at(&calls[..3]);
+        assert_eq!(
+            calls[..3].iter().map(|c| c.1).collect::<Vec<_>>(),
+            [Foul::Kickoff, Foul::Stop, Foul::GameOn]
+        );
+        let stuck = (STUCK_SECONDS / DT).round() as u64;
+        assert_eq!(free_ball_at(&calls), Some(game_on + stuck));
+    }
+
+    #[test]
+    fn a_ball_slower_than_the_threshold_is_stuck_and_a_faster_one_is_not() {
+        let mut slow = flow();
+        let calls = run(&mut slow, 0, 60 * 20, STUCK_SPEED * 0.9, &[]);
+        let stuck = (STUCK_SECONDS / DT).round() as u64;
+        assert_eq!(free_ball_at(&calls), Some(game_on_at(&calls[..3]) + stuck));
+        let mut fast = flow();
+        let calls = run(&mut fast, 0, 60 * 20, STUCK_SPEED * 1.5, &[]);
+        assert_eq!(free_ball_at(&calls), None, "{calls:?}");
+    }
+
+    #[test]
+    fn a_command_in_between_restarts_the_check() {
+        let mut flow = flow();
+        let mut calls = run(&mut flow, 0, 60 * 3, 0.0, &[]);
+        let first_game_on = game_on_at(&calls);
+        // Three seconds of a still ball, then a goal: a kick-off, STOP and GAME_ON.
+        let goal = RefereeEvent::Goal {
+            time: 3.0,
+            side: hymas_sim::Side::Right,
+            scored_by: Team::Blue,
+        };
+        let from = 60 * 3;
+        calls.extend(run(&mut flow, from, 60 * 20, 0.0, &[goal]));
+        let second_game_on = game_on_at(&calls[..6]);
+        assert!(second_game_on > first_game_on);
+        let stuck = (STUCK_SECONDS / DT).round() as u64;
+        assert_eq!(
+            free_ball_at(&calls),
+            Some(second_game_on + stuck),
+            "{calls:?}"
+        );
     }
 }

@@ -133,8 +133,5 @@ fn a_replacement_faster_than_any_shot_or_off_the_field_is_refused_and_the_rest_a
         .iter()
         .find(|r| r.id.number == 2 && r.id.team == hymas_sim::Team::Blue);
     let x = blue2.unwrap().pose.x;
-    assert!(
-        (x + 0.4).abs() < 1e-6,
-        "the good robot was placed: x = {x}"
-    );
+    assert!((x + 0.4).abs() < 1e-6, "the good robot was placed: x = {x}");
 }
