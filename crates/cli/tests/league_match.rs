@@ -90,7 +90,17 @@ fn hymas_and_simple_play_a_match_through_the_server_to_the_end() {
     assert_eq!(calls["goals_announced"].as_u64(), Some(goals), "{server}");
     assert_eq!(calls["kickoffs"].as_u64(), Some(2 + goals), "{server}");
     assert_eq!(calls["halts"], 1);
+    let made: u64 = ["kickoffs", "free_balls", "stops", "game_ons", "halts"]
+        .iter()
+        .map(|k| calls[*k].as_u64().unwrap())
+        .sum();
     for client in [&blue, &yellow] {
+        // The opening KICKOFF too, sent again to a client that came after it.
+        assert_eq!(
+            client["referee_calls"].as_u64(),
+            Some(made),
+            "{client} against {server}"
+        );
         assert_eq!(client["goals_blue"], server["goals_blue"], "{client}");
         assert_eq!(client["goals_yellow"], server["goals_yellow"], "{client}");
         assert_eq!(client["last_step_ms"], 120_000, "{client}");

@@ -14,7 +14,7 @@ use hymas_team::matches::RemoteTeam;
 use serde::Serialize;
 
 use crate::fira::{Command, Commands, Environment, Packet};
-use crate::referee::{Color, Foul, Frame, Robot, VssRefPlacement};
+use crate::referee::{Color, Foul, Frame, Robot, VssRefCommand, VssRefPlacement};
 use crate::serve::{listen, sender};
 use crate::{decode_command, decode_environment, encode};
 
@@ -133,6 +133,8 @@ struct Client<'a> {
     referee: UdpSocket,
     out: UdpSocket,
     play: Play,
+    /// The referee's calls seen, to count a call sent again once.
+    calls: Vec<VssRefCommand>,
     report: PlayReport,
 }
 
@@ -167,6 +169,7 @@ pub fn play(
         referee,
         out: sender(e.interface)?,
         play: Play::On,
+        calls: Vec::new(),
         report: PlayReport {
             frames: 0,
             last_step_ms: 0,
@@ -232,7 +235,22 @@ impl Client<'_> {
                 self.report.dropped += 1;
                 continue;
             };
+            // The server sends a late client the calls it missed, with their own times: one
+            // seen before is not counted again, and one older than the last obeyed is only
+            // counted.
+            if self.calls.contains(&call) {
+                continue;
+            }
             self.report.referee_calls += 1;
+            let when = (call.game_half, call.timestamp);
+            let newest = self
+                .calls
+                .iter()
+                .all(|seen| (seen.game_half, seen.timestamp) <= when);
+            self.calls.push(call);
+            if !newest {
+                continue;
+            }
             match foul {
                 Foul::GameOn => self.play = Play::On,
                 Foul::Stop | Foul::Halt => self.play = Play::Stand,

@@ -16,6 +16,7 @@ use serde::Serialize;
 use socket2::{Domain, Protocol, Socket, Type};
 
 use crate::arena::{Arena, Dropped};
+use crate::referee::Color;
 use crate::{decode_packet, decode_placement, encode};
 
 /// How the server keeps time.
@@ -179,6 +180,11 @@ struct Server<'a, 'r> {
     placements: Option<mpsc::Receiver<Vec<u8>>>,
     buffer: Vec<u8>,
     teams: [Connection; 2],
+    /// Whether each team (blue, yellow) has been heard from yet.
+    heard: [bool; 2],
+    /// The referee's calls each team has not been heard from since, to send again, with
+    /// their own timestamps, when it is: a client started after the opening KICKOFF.
+    missed: [Vec<Vec<u8>>; 2],
     started: Instant,
     last_status: Instant,
 }
@@ -232,6 +238,8 @@ pub fn serve(
         placements,
         buffer: vec![0; 65_536],
         teams: [Connection::default(); 2],
+        heard: [false; 2],
+        missed: [Vec::new(), Vec::new()],
         started: now,
         last_status: now,
     };
@@ -327,6 +335,25 @@ impl Server<'_, '_> {
             if let Ok(bytes) = encode(&call) {
                 // A lost datagram is what UDP allows; the next call follows.
                 let _ = self.out.send_to(&bytes, self.options.endpoints.referee);
+                for (heard, missed) in self.heard.iter().zip(&mut self.missed) {
+                    if !heard {
+                        missed.push(bytes.clone());
+                    }
+                }
+            }
+        }
+    }
+
+    /// Marks the teams of `sent` (blue, yellow) heard from, sending each the calls it
+    /// missed. Both teams share the group: a client counts a call it has seen once.
+    fn heard_from(&mut self, sent: [bool; 2]) {
+        let referee = self.options.endpoints.referee;
+        for ((sent, heard), missed) in sent.into_iter().zip(&mut self.heard).zip(&mut self.missed) {
+            if sent && !*heard {
+                *heard = true;
+                for bytes in std::mem::take(missed) {
+                    let _ = self.out.send_to(&bytes, referee);
+                }
             }
         }
     }
@@ -355,7 +382,15 @@ impl Server<'_, '_> {
         let waiting: Vec<Vec<u8>> = receiver.try_iter().collect();
         for bytes in waiting {
             match decode_placement(&bytes) {
-                Ok(placement) => self.arena.take_placement(&placement),
+                Ok(placement) => {
+                    // Outside lockstep a team may speak first with a placement.
+                    let colour = placement.world.as_ref().map(|w| w.team_color);
+                    if self.options.mode != Mode::Lockstep {
+                        let of = |c: Color| colour == Some(c as i32);
+                        self.heard_from([of(Color::Blue), of(Color::Yellow)]);
+                    }
+                    self.arena.take_placement(&placement);
+                }
                 Err(error) => self.arena.dropped.count(&error),
             }
         }
@@ -379,6 +414,7 @@ impl Server<'_, '_> {
             }
         };
         let applied = self.arena.apply(&packet);
+        self.heard_from([applied.blue, applied.yellow]);
         if applied.replaced {
             // rSoccer's reset sends a replacement and waits for a frame of it.
             let _ = self.send_frame();

@@ -310,6 +310,8 @@ fn the_referee_calls_a_kickoff_after_a_goal_then_stop_and_game_on() {
     assert_eq!(
         calls,
         [
+            // The opening KICKOFF again: blue was not heard from when it was first sent.
+            Foul::Kickoff,
             Foul::Stop,
             Foul::GameOn,
             Foul::Kickoff,
