@@ -32,7 +32,10 @@ pub use arena::{
     MAX_TEAM_SIZE, RefereeMode, Replacements,
 };
 pub use client::{ClientEndpoints, Ended, PlayOptions, PlayReport, play, vision_frame};
-pub use flow::{Calls, Decision, Flow, FlowTimings, Placements, TimingError, quadrant};
+pub use flow::{
+    Calls, Decision, Flow, FlowTimings, Placements, STUCK_SECONDS, STUCK_SPEED, TimingError,
+    quadrant,
+};
 pub use serve::{
     Endpoints, Mode, Recorder, ServeOptions, ServeReport, Status, listen, sender, serve,
 };
