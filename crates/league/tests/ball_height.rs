@@ -2,26 +2,12 @@
 //! that no state (a ball at rest on the centre spot) makes the `Ball` message empty.
 
 use hymas_league::fira::{BallReplacement, Packet, Replacement};
-use hymas_league::{
-    Arena, ArenaConfig, FIRASIM_WHEEL_RADIUS, FlowTimings, RefereeMode, decode_environment, encode,
-};
-use hymas_sim::{League, SimConfig};
+use hymas_league::{RefereeMode, Replacements, decode_environment, encode};
+use hymas_sim::SimConfig;
 use proptest::prelude::*;
+use support::arena;
 
-fn arena() -> Arena {
-    Arena::new(ArenaConfig {
-        sim: SimConfig::default(),
-        league: League::Small,
-        team_size: 3,
-        seed: 1,
-        wheel_radius: FIRASIM_WHEEL_RADIUS,
-        duration: 60.0,
-        referee: RefereeMode::Off,
-        timings: FlowTimings::LOCKSTEP,
-        replacements: hymas_league::Replacements::Any,
-    })
-    .unwrap()
-}
+mod support;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
@@ -34,7 +20,7 @@ proptest! {
         vy in -3.0..3.0f64,
         steps in 0..40usize,
     ) {
-        let mut arena = arena();
+        let mut arena = arena(RefereeMode::Off, Replacements::Any);
         let radius = SimConfig::default().ball.radius;
         arena.apply(&Packet {
             cmd: None,

@@ -18,6 +18,8 @@ use hymas_league::{
 };
 use std::path::PathBuf;
 
+mod support;
+
 fn golden(name: &str) -> Vec<u8> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("tests/golden")
@@ -314,18 +316,10 @@ fn rsoccer_ball_at_rest_has_its_height_and_hymas_writes_the_same_ball() {
     );
     // hymas's own frame at kick-off: the ball at rest on the centre spot, as the reference
     // writes it.
-    let arena = hymas_league::Arena::new(hymas_league::ArenaConfig {
-        sim: hymas_sim::SimConfig::default(),
-        league: hymas_sim::League::Small,
-        team_size: 3,
-        seed: 1,
-        wheel_radius: hymas_league::FIRASIM_WHEEL_RADIUS,
-        duration: 60.0,
-        referee: hymas_league::RefereeMode::Off,
-        timings: hymas_league::FlowTimings::LOCKSTEP,
-        replacements: hymas_league::Replacements::Referee,
-    })
-    .unwrap();
+    let arena = support::arena(
+        hymas_league::RefereeMode::Off,
+        hymas_league::Replacements::Referee,
+    );
     let ball = arena.environment().frame.unwrap().ball.unwrap();
     assert_eq!(ball, expected.frame.unwrap().ball.unwrap());
 }

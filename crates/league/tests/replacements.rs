@@ -3,26 +3,10 @@
 //! replacement may set the ball or a robot moving faster than any shot.
 
 use hymas_league::fira::{BallReplacement, Packet, Replacement, Robot, RobotReplacement};
-use hymas_league::{
-    Arena, ArenaConfig, FIRASIM_WHEEL_RADIUS, FlowTimings, MAX_REPLACEMENT_SPEED, RefereeMode,
-    Replacements,
-};
-use hymas_sim::{League, SimConfig};
+use hymas_league::{Arena, MAX_REPLACEMENT_SPEED, RefereeMode, Replacements};
+use support::arena;
 
-fn arena(referee: RefereeMode, replacements: Replacements) -> Arena {
-    Arena::new(ArenaConfig {
-        sim: SimConfig::default(),
-        league: League::Small,
-        team_size: 3,
-        seed: 1,
-        wheel_radius: FIRASIM_WHEEL_RADIUS,
-        duration: 60.0,
-        referee,
-        timings: FlowTimings::LOCKSTEP,
-        replacements,
-    })
-    .unwrap()
-}
+mod support;
 
 /// The ball put just before yellow's goal line, rolling in.
 fn ball_into_the_goal() -> Packet {
