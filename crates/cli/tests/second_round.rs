@@ -219,29 +219,19 @@ fn launch_refuses_an_earlier_runs_folder_and_faults_it_cannot_carry_out() {
         error.contains("--keep") && error.contains("blue-r1.jsonl"),
         "{error}"
     );
-    let error = one_clear_error(&hymas(&[
-        "launch",
-        "--seconds",
-        "6",
-        "--kill",
-        "yellow:1@2s",
-    ]));
+    let kill =
+        |fault: &str| one_clear_error(&hymas(&["launch", "--seconds", "6", "--kill", fault]));
+    let error = kill("yellow:1@2s");
     assert!(
         error.contains("--kill yellow:1@2s") && error.contains("simple"),
         "{error}"
     );
-    let error = one_clear_error(&hymas(&[
-        "launch",
-        "--seconds",
-        "6",
-        "--kill",
-        "blue:0@30s",
-    ]));
+    let error = kill("blue:0@30s");
     assert!(
         error.contains("after the end of the launch, at 6 s"),
         "{error}"
     );
-    let error = one_clear_error(&hymas(&["launch", "--kill", "blue:7@1s"]));
+    let error = kill("blue:7@1s");
     assert!(error.contains("robots 0 to 2"), "{error}");
 }
 

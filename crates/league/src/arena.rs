@@ -7,8 +7,7 @@ use std::ops::Bound::{Excluded, Unbounded};
 
 use hymas_sim::{
     Annotations, League, Lineup, PlayerId, Pose, REPLAY_FORMAT_VERSION, RefereeEvent, ReplayFrame,
-    ReplayHeader, Side, SimConfig, SimError, StepOutput, Team, UnknownName, WheelCommand, World,
-    wrap_angle,
+    ReplayHeader, Side, SimConfig, SimError, StepOutput, Team, WheelCommand, World, wrap_angle,
 };
 use serde::Serialize;
 
@@ -34,7 +33,7 @@ pub enum RefereeMode {
     Off,
 }
 
-hymas_sim::text_form!(RefereeMode, UnknownName, |text| UnknownName::of("referee", &RefereeMode::ALL, RefereeMode::name, text), [
+hymas_sim::text_form!(RefereeMode, "referee", [
     Internal => "internal",
     External => "external",
     Off => "off",
@@ -54,7 +53,7 @@ pub enum Replacements {
     Any,
 }
 
-hymas_sim::text_form!(Replacements, UnknownName, |text| UnknownName::of("replacements", &Replacements::ALL, Replacements::name, text), [
+hymas_sim::text_form!(Replacements, "replacements", [
     Referee => "referee",
     Any => "any",
 ]);

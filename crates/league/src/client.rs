@@ -135,6 +135,8 @@ struct Client<'a> {
     play: Play,
     /// The referee's calls seen, to count a call sent again once.
     calls: Vec<VssRefCommand>,
+    /// The half and time of the newest call obeyed.
+    latest: Option<(i32, f64)>,
     report: PlayReport,
 }
 
@@ -170,6 +172,7 @@ pub fn play(
         out: sender(e.interface)?,
         play: Play::On,
         calls: Vec::new(),
+        latest: None,
         report: PlayReport {
             frames: 0,
             last_step_ms: 0,
@@ -243,14 +246,11 @@ impl Client<'_> {
             }
             self.report.referee_calls += 1;
             let when = (call.game_half, call.timestamp);
-            let newest = self
-                .calls
-                .iter()
-                .all(|seen| (seen.game_half, seen.timestamp) <= when);
             self.calls.push(call);
-            if !newest {
+            if self.latest.is_some_and(|latest| when < latest) {
                 continue;
             }
+            self.latest = Some(when);
             match foul {
                 Foul::GameOn => self.play = Play::On,
                 Foul::Stop | Foul::Halt => self.play = Play::Stand,

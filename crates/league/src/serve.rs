@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use hymas_sim::{Team, UnknownName};
+use hymas_sim::Team;
 use serde::Serialize;
 use socket2::{Domain, Protocol, Socket, Type};
 
@@ -33,7 +33,7 @@ pub enum Mode {
     Lockstep,
 }
 
-hymas_sim::text_form!(Mode, UnknownName, |text| UnknownName::of("mode", &Mode::ALL, Mode::name, text), [
+hymas_sim::text_form!(Mode, "mode", [
     Realtime => "realtime",
     Sync => "sync",
     Lockstep => "lockstep",

@@ -4,7 +4,8 @@
 
 /// Gives the enum `$type` its text form: `$type::ALL` in the listed order, `name()`,
 /// `Display` (padded, so that a table's widths apply) and `FromStr`, whose error of type
-/// `$error` is made by `$unknown` from the text that is none of the names.
+/// `$error` is made by `$unknown` from the text that is none of the names; or, given the
+/// name of what the values are (`text_form!(Mode, "mode", [...])`), an [`UnknownName`].
 ///
 /// ```
 /// #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,6 +25,15 @@
 /// ```
 #[macro_export]
 macro_rules! text_form {
+    // An unknown name is an `UnknownName` naming `$kind` and every name.
+    ($type:ident, $kind:literal, [$($variant:ident => $name:literal),+ $(,)?]) => {
+        $crate::text_form!(
+            $type,
+            $crate::UnknownName,
+            |text| $crate::UnknownName::of($kind, &$type::ALL, $type::name, text),
+            [$($variant => $name),+]
+        );
+    };
     ($type:ident, $error:ty, $unknown:expr, [$($variant:ident => $name:literal),+ $(,)?]) => {
         impl $type {
             /// Every value, in the order of its names' list.

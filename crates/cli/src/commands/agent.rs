@@ -201,8 +201,10 @@ fn options(
     };
     net.check()?;
     if let Some(path) = &common.events {
-        let model = shot_model.map(|model| ("--shot-model", model));
-        let inputs: Vec<_> = model.into_iter().collect();
+        let inputs: Vec<_> = shot_model
+            .iter()
+            .map(|&model| ("--shot-model", model))
+            .collect();
         output::check("--events", path, &Kind::Events, &inputs, common.force)?;
         if common.force {
             std::fs::File::create(path).map_err(|e| {

@@ -29,13 +29,9 @@ pub fn match_settings_key(
         "setup": unseeded,
         "team": config.team,
         "sim": config.sim,
-        "shot_model": shot_model.map(|bytes| hex(&Sha256::digest(bytes))),
+        "shot_model": shot_model.map(|bytes| format!("{:x}", Sha256::digest(bytes))),
     });
-    hex(&Sha256::digest(settings.to_string().as_bytes()))
-}
-
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
+    format!("{:x}", Sha256::digest(settings.to_string().as_bytes()))
 }
 
 impl Store {

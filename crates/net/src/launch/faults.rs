@@ -3,8 +3,8 @@
 use std::fmt;
 use std::path::Path;
 
-use hymas_sim::{PlayerId, Team, UnknownName};
-use hymas_team::matches::{Failure, Join, SpecError, TeamKind, format_duration};
+use hymas_sim::Team;
+use hymas_team::matches::{Failure, Join, TeamKind};
 use serde::Serialize;
 
 use crate::error::{NetError, Result};
@@ -25,7 +25,7 @@ pub enum FaultKind {
     RestartMaster,
 }
 
-hymas_sim::text_form!(FaultKind, UnknownName, |text| UnknownName::of("fault", &FaultKind::ALL, FaultKind::name, text), [
+hymas_sim::text_form!(FaultKind, "fault", [
     Kill => "kill",
     Stop => "stop",
     Restart => "restart",
@@ -72,15 +72,10 @@ impl Fault {
 impl fmt::Display for Fault {
     /// `--kill blue:2@20s`: the flag of `hymas launch` that schedules it, and its value.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let at = format_duration(self.at_s);
+        let (team, at) = (self.team, self.at_s);
         match self.robot {
-            Some(number) => write!(
-                f,
-                "--{} {}@{at}",
-                self.kind,
-                PlayerId::new(self.team, number)
-            ),
-            None => write!(f, "--{} {}@{at}", self.kind, self.team),
+            Some(number) => write!(f, "--{} {}", self.kind, Failure { team, number, at }),
+            None => write!(f, "--{} {}", self.kind, Join { team, at }),
         }
     }
 }
@@ -141,22 +136,22 @@ pub(crate) fn check_workdir(workdir: &Path) -> Result<()> {
     }
 }
 
-/// Parses `TEAM:ROBOT@TIME` (robot faults) or `TEAM@TIME` (master faults) for `kind`, in
-/// the text forms of [`Failure`] and [`Join`].
-///
-/// # Errors
-///
-/// The form expected, in one sentence.
-pub fn parse_fault(kind: FaultKind, text: &str) -> std::result::Result<Fault, SpecError> {
-    Ok(match kind {
-        FaultKind::KillMaster | FaultKind::RestartMaster => Fault::master(kind, text.parse()?),
-        FaultKind::Kill | FaultKind::Stop | FaultKind::Restart => Fault::robot(kind, text.parse()?),
-    })
-}
-
 #[cfg(test)]
 mod tests {
+    use hymas_team::matches::SpecError;
+
     use super::*;
+
+    /// `text` read as `hymas launch` reads the flag of `kind`: a robot's faults in
+    /// `Failure`'s form, a master's in `Join`'s.
+    fn parse_fault(kind: FaultKind, text: &str) -> std::result::Result<Fault, SpecError> {
+        Ok(match kind {
+            FaultKind::KillMaster | FaultKind::RestartMaster => Fault::master(kind, text.parse()?),
+            FaultKind::Kill | FaultKind::Stop | FaultKind::Restart => {
+                Fault::robot(kind, text.parse()?)
+            }
+        })
+    }
 
     #[test]
     fn faults_parse_and_bad_ones_say_the_form() {

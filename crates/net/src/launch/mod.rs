@@ -8,7 +8,7 @@ mod faults;
 mod report;
 mod spawn;
 
-pub use faults::{Fault, FaultKind, parse_fault};
+pub use faults::{Fault, FaultKind};
 pub use report::{
     FaultReport, LaunchReport, Loss, MasterRestart, Percentiles, ProcessUsage, Score,
 };
