@@ -68,6 +68,10 @@ enum Command {
     /// A match with every agent in a process of its own, with faults on schedule.
     #[cfg(feature = "net")]
     Launch(commands::launch::LaunchArgs),
+    /// A team's certificates for `hymas agent --tls`: its authority, its agents'.
+    #[command(subcommand)]
+    #[cfg(feature = "net")]
+    Certs(commands::certs::CertsCommand),
 }
 
 /// Runs the program on its command line, `args` with the program's name first (as
@@ -116,5 +120,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Agent(command) => commands::agent::run(command, &config),
         #[cfg(feature = "net")]
         Command::Launch(args) => commands::launch::run(&args, cli.config.as_deref(), &config),
+        #[cfg(feature = "net")]
+        Command::Certs(command) => commands::certs::run(command),
     }
 }

@@ -304,6 +304,7 @@ fn settings_at_the_edges_are_taken_or_refused_naming_what_is_wrong() {
         arg(&timeout),
         "agent",
         "master",
+        "--insecure",
         "--color",
         "blue",
     ]);

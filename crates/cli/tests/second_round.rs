@@ -53,6 +53,7 @@ fn events_never_go_into_the_config_a_replay_or_another_kind_of_file() {
             arg(&config),
             "agent",
             "robot",
+            "--insecure",
             "--color",
             "blue",
             "--id",
@@ -364,6 +365,7 @@ fn an_endpoint_that_is_no_address_is_refused_before_the_process_runs() {
         let error = one_clear_error(&hymas(&[
             "agent",
             "robot",
+            "--insecure",
             "--color",
             "blue",
             "--id",

@@ -45,6 +45,12 @@ pub enum NetError {
         /// The last line of its standard error.
         stderr: String,
     },
+    /// A certificate or key: missing, unreadable, of another team or agent, or out of date.
+    #[error("{0}")]
+    Certificate(String),
+    /// This agent of the team is running already (or a process is of the wrong team).
+    #[error("{0}")]
+    Refused(String),
     /// A declaration (subscriber, token, queryable) failed.
     #[error("zenoh refused to declare {what}: {reason}")]
     Declare {

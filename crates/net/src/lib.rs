@@ -2,10 +2,14 @@
 //! session (the middleware of ROS 2's rmw_zenoh), with each agent's liveliness token seen
 //! by the others as presence, so that a robot whose process dies is lost at once rather
 //! than after the heartbeat timeout. [`NetConfig`] opens the session: peer mode, explicit
-//! endpoints, multicast scouting off by default. [`process`] runs a team's processes
+//! endpoints, multicast scouting off by default, and with a team's certificates
+//! ([`certs`]) mutual TLS on every link and the team's access control ([`access`]).
+//! [`process`] runs a team's processes
 //! (`hymas agent master`, `hymas agent robot`), each agent on the wall clock with a camera
 //! of its own.
 
+pub mod access;
+pub mod certs;
 mod error;
 pub mod keys;
 pub mod launch;
@@ -14,7 +18,7 @@ mod session;
 mod transport;
 
 pub use error::{NetError, Result};
-pub use session::{DEFAULT_MASTER_ENDPOINT, NetConfig};
+pub use session::{DEFAULT_MASTER_ADDRESS, NetConfig};
 pub use transport::{CountsHandle, TransportCounts, ZenohTransport};
 
 // The README's examples run as doctests, so that they cannot go stale.

@@ -1,10 +1,15 @@
 //! Opening a zenoh session for a hymas process: peer mode, explicit endpoints, multicast
 //! scouting off unless asked for (slow or broken in containers), and quick reconnection so
-//! that a restarted master is found again within a fraction of a second.
+//! that a restarted master is found again within a fraction of a second. With a team's
+//! certificates ([`crate::certs`]), every link is mutual TLS and the team's access control
+//! ([`crate::access`]) filters what each peer may do.
+
+use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 use zenoh::Wait;
 
+use crate::certs::AgentFiles;
 use crate::error::{NetError, Result};
 
 /// Where a process listens and whom it connects to.
@@ -19,6 +24,10 @@ pub struct NetConfig {
     pub multicast_scouting: bool,
     /// The longest wait between two attempts to reach a `connect` endpoint, ms.
     pub reconnect_max_ms: u64,
+    /// The agent's folder of certificates (`hymas certs issue`): mutual TLS on every link
+    /// (`tls/HOST:PORT` endpoints) and the team's access control. None: plain TCP, open to
+    /// any process that reaches an endpoint.
+    pub tls: Option<PathBuf>,
 }
 
 impl Default for NetConfig {
@@ -28,6 +37,7 @@ impl Default for NetConfig {
             connect: Vec::new(),
             multicast_scouting: false,
             reconnect_max_ms: 200,
+            tls: None,
         }
     }
 }
@@ -58,17 +68,39 @@ fn bad_host(host: &str) -> Option<&'static str> {
         .then_some("the host is not an IP address nor a host name (letters, digits, '-' and '.')")
 }
 
-/// The default endpoint a master listens on.
-pub const DEFAULT_MASTER_ENDPOINT: &str = "tcp/127.0.0.1:7447";
+/// The default address a master listens on, as `tcp/` or `tls/` endpoints.
+pub const DEFAULT_MASTER_ADDRESS: &str = "127.0.0.1:7447";
 
 impl NetConfig {
-    /// Checks every endpoint's form: `tcp/HOST:PORT`, the only transport built in.
+    /// The scheme of every endpoint: `tls` with certificates, `tcp` without.
+    pub fn scheme(&self) -> &'static str {
+        if self.tls.is_some() { "tls" } else { "tcp" }
+    }
+
+    /// The endpoint of `address` (`HOST:PORT`) in this configuration's scheme.
+    pub fn endpoint(&self, address: &str) -> String {
+        format!("{}/{address}", self.scheme())
+    }
+
+    /// Checks every endpoint's form: `tcp/HOST:PORT` without certificates, `tls/HOST:PORT`
+    /// with them (so that no plain link is left open beside the TLS ones).
     pub fn check(&self) -> Result<()> {
+        let scheme = self.scheme();
         for endpoint in self.listen.iter().chain(&self.connect) {
-            let Some(address) = endpoint.strip_prefix("tcp/") else {
+            let Some(address) = endpoint
+                .strip_prefix(scheme)
+                .and_then(|rest| rest.strip_prefix('/'))
+            else {
+                let reason = match (scheme, endpoint.starts_with("tcp/")) {
+                    ("tls", true) => "with --tls every endpoint is tls/HOST:PORT".into(),
+                    ("tcp", _) if endpoint.starts_with("tls/") => {
+                        "a tls/ endpoint needs the certificates of --tls DIR".into()
+                    }
+                    _ => format!("expected {scheme}/HOST:PORT"),
+                };
                 return Err(NetError::Endpoint {
                     endpoint: endpoint.clone(),
-                    reason: "only tcp/HOST:PORT endpoints are built in".into(),
+                    reason,
                 });
             };
             let Some((host, _port)) = address
@@ -77,7 +109,7 @@ impl NetConfig {
             else {
                 return Err(NetError::Endpoint {
                     endpoint: endpoint.clone(),
-                    reason: "expected tcp/HOST:PORT".into(),
+                    reason: format!("expected {scheme}/HOST:PORT"),
                 });
             };
             if let Some(reason) = bad_host(host) {
@@ -96,10 +128,38 @@ impl NetConfig {
         Ok(())
     }
 
+    /// The agent's certificates, read and checked, if any.
+    ///
+    /// # Errors
+    ///
+    /// A folder without its files, a certificate that names no agent or is out of date.
+    pub fn agent_files(&self) -> Result<Option<AgentFiles>> {
+        self.tls.as_deref().map(AgentFiles::load).transpose()
+    }
+
     /// The zenoh configuration.
     fn zenoh_config(&self) -> Result<zenoh::Config> {
         let mut config = zenoh::Config::default();
         let json = |v: &Vec<String>| serde_json::to_string(v).unwrap_or_default();
+        let path = |p: PathBuf| serde_json::to_string(&p.display().to_string()).unwrap_or_default();
+        let mut secure = Vec::new();
+        if let Some(files) = self.agent_files()? {
+            let tls = "transport/link/tls";
+            secure = vec![
+                (format!("{tls}/root_ca_certificate"), path(files.ca())),
+                (format!("{tls}/listen_certificate"), path(files.cert())),
+                (format!("{tls}/listen_private_key"), path(files.key())),
+                (format!("{tls}/connect_certificate"), path(files.cert())),
+                (format!("{tls}/connect_private_key"), path(files.key())),
+                (format!("{tls}/enable_mtls"), "true".to_owned()),
+                // The peer's address must be in its certificate, as on the web.
+                (format!("{tls}/verify_name_on_connect"), "true".to_owned()),
+                (
+                    "access_control".to_owned(),
+                    crate::access::access_control(&files.identity.team).to_string(),
+                ),
+            ];
+        }
         let retry_max = self.reconnect_max_ms;
         let retry_init = retry_max.min(100);
         let settings = [
@@ -123,9 +183,10 @@ impl NetConfig {
             ),
             ("scouting/gossip/enabled", "true".to_owned()),
         ];
-        for (key, value) in settings {
+        let settings = settings.map(|(k, v)| (k.to_owned(), v));
+        for (key, value) in settings.into_iter().chain(secure) {
             config
-                .insert_json5(key, &value)
+                .insert_json5(&key, &value)
                 .map_err(|e| NetError::Config(format!("{key} = {value}: {e}")))?;
         }
         Ok(config)

@@ -3,14 +3,19 @@
 //! format, with `CongestionControl::Drop` so a hung peer never blocks a sender; every local
 //! agent subscribes to its own key and its kind's broadcasts and gets what arrived at its
 //! next cycle. Every local agent holds a liveliness token; the tokens of the team that
-//! appear and vanish reach the local agents as [`Presence`] changes.
+//! appear and vanish reach the local agents as [`Presence`] changes. An envelope whose
+//! payload names another sender or recipient than the key it came on, or a direction its
+//! sender cannot send (a reasoning agent commanding another robot's actuator), is dropped
+//! and counted as forged: zenoh's access control checks the key, this the payload.
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use hymas_agents::message::Envelope;
-use hymas_agents::{AgentId, Delivery, Presence, Routing, SharedEnvelope, Transport, Wire};
+use hymas_agents::message::{Envelope, Message};
+use hymas_agents::{
+    AgentId, AgentKind, Delivery, Presence, Recipient, Routing, SharedEnvelope, Transport, Wire,
+};
 use serde::Serialize;
 use zenoh::Wait;
 use zenoh::liveliness::LivelinessToken;
@@ -28,6 +33,7 @@ struct Counters {
     send_failed: AtomicU64,
     received: AtomicU64,
     undecodable: AtomicU64,
+    forged: AtomicU64,
 }
 
 /// A snapshot of a transport's counts.
@@ -41,6 +47,9 @@ pub struct TransportCounts {
     pub received: u64,
     /// Samples on an agent's key that were not an envelope (dropped).
     pub undecodable: u64,
+    /// Envelopes whose payload's sender, recipient or direction the key they came on
+    /// belies (dropped, never acted on).
+    pub forged: u64,
 }
 
 #[derive(Default)]
@@ -88,11 +97,17 @@ impl ZenohTransport {
             lock(&queues.messages).entry(agent).or_default();
             for key in keys::inbox_keys(team, agent) {
                 let sink = Arc::clone(&queues);
+                let team_name = team.to_owned();
                 let subscriber = session
                     .declare_subscriber(&key)
                     .callback(move |sample| {
                         let bytes = sample.payload().to_bytes();
                         match Envelope::decode(&bytes) {
+                            Ok(envelope)
+                                if !genuine(&team_name, sample.key_expr().as_str(), &envelope) =>
+                            {
+                                sink.counters.forged.fetch_add(1, Ordering::Relaxed);
+                            }
                             // A broadcast comes back to its sender too.
                             Ok(envelope) if envelope.from != agent => {
                                 sink.counters.received.fetch_add(1, Ordering::Relaxed);
@@ -155,8 +170,36 @@ impl CountsHandle {
             send_failed: c.send_failed.load(Ordering::Relaxed),
             received: c.received.load(Ordering::Relaxed),
             undecodable: c.undecodable.load(Ordering::Relaxed),
+            forged: c.forged.load(Ordering::Relaxed),
         }
     }
+}
+
+/// Whether `envelope`, which came on `key`, is what its key says: the key its own sender
+/// and recipient give, and a direction that sender may send to that recipient.
+fn genuine(team: &str, key: &str, envelope: &Envelope) -> bool {
+    let (from, to) = (envelope.from, envelope.to);
+    let to_kind = match to {
+        Recipient::One(agent) => agent.kind(),
+        Recipient::Broadcast(kind) => kind,
+    };
+    let same_robot = matches!(to, Recipient::One(agent) if agent.robot() == from.robot());
+    let direction = match &envelope.message {
+        Message::MasterToReasoning(_) => from == AgentId::Master && to_kind == AgentKind::Reasoning,
+        Message::ReasoningToMaster(_) => {
+            from.kind() == AgentKind::Reasoning && to == Recipient::One(AgentId::Master)
+        }
+        Message::ReasoningToReasoning(_) => {
+            from.kind() == AgentKind::Reasoning && to_kind == AgentKind::Reasoning
+        }
+        Message::ReasoningToActuator(_) => {
+            from.kind() == AgentKind::Reasoning && to_kind == AgentKind::Actuator && same_robot
+        }
+        Message::ActuatorToReasoning(_) => {
+            from.kind() == AgentKind::Actuator && to_kind == AgentKind::Reasoning && same_robot
+        }
+    };
+    direction && key == keys::message_key(team, to, from)
 }
 
 /// Subscribes to the team's liveliness tokens (those already there included) and queues

@@ -2,49 +2,13 @@
 //! have), messages to one agent and broadcasts, presence as tokens come and go, and bad
 //! endpoints refused with the endpoint named.
 
-use std::net::TcpListener;
-use std::sync::Arc;
-use std::time::{Duration, Instant};
+mod support;
 
-use hymas_agents::message::{Envelope, MotionCommand, ReasoningToActuator};
-use hymas_agents::{
-    AgentId, AgentKind, Message, Presence, Recipient, RobotId, SharedEnvelope, Transport,
-};
+use std::time::Duration;
+
+use hymas_agents::{AgentId, AgentKind, Presence, Recipient, RobotId, Transport};
 use hymas_net::{NetConfig, ZenohTransport};
-
-fn free_port() -> u16 {
-    TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
-
-fn envelope(from: AgentId, to: Recipient, sequence: u64) -> SharedEnvelope {
-    Arc::new(Envelope {
-        from,
-        to,
-        sent_cycle: 1,
-        sent_time: 0.0,
-        sequence,
-        message: Message::ReasoningToActuator(ReasoningToActuator::Command(MotionCommand::Stop)),
-    })
-}
-
-/// Polls `f` every 5 ms until it gives something, for at most 5 s.
-fn eventually<T>(mut f: impl FnMut() -> Option<T>) -> (T, Duration) {
-    let start = Instant::now();
-    loop {
-        if let Some(v) = f() {
-            return (v, start.elapsed());
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(5),
-            "nothing within 5 s"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
+use support::{envelope, eventually, free_port};
 
 /// A master's session listening on a port of its own, and a robot's connecting to it.
 fn two_sessions() -> (zenoh::Session, zenoh::Session) {

@@ -11,7 +11,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use hymas_agents::AgentKind;
 use hymas_league::FIRASIM_WHEEL_RADIUS;
 use hymas_net::process::{AgentProcess, CameraEndpoints, ProcessOptions, run_process};
-use hymas_net::{DEFAULT_MASTER_ENDPOINT, NetConfig};
+use hymas_net::{DEFAULT_MASTER_ADDRESS, NetConfig};
 use hymas_sim::{League, Team};
 use hymas_team::matches::MatchSetup;
 
@@ -19,7 +19,7 @@ use crate::support::choice::choice;
 use crate::support::league_args::team_size;
 use crate::support::number_arg::number_in;
 use crate::support::output::{self, Kind};
-use crate::support::say::say;
+use crate::support::say::{say, tell};
 use hymas_lab::config::Config;
 
 /// The processes of a team.
@@ -47,10 +47,20 @@ pub struct ProcessArgs {
     /// play --color`; `--team` is read as before.
     #[arg(long = "color", alias = "team", value_parser = choice::<Team>())]
     team: Team,
-    /// Connect to these zenoh endpoints (repeatable) [default: the master's, tcp/127.0.0.1:7447].
+    /// This agent's certificates (`hymas certs issue`): mutual TLS on every link and the
+    /// team's access control. Required unless --insecure.
+    #[arg(long, value_name = "DIR", required_unless_present = "insecure")]
+    tls: Option<PathBuf>,
+    /// Plain TCP, without certificates: any process that reaches an endpoint can read and
+    /// forge the team's messages. For a machine of your own only.
+    #[arg(long, conflicts_with = "tls")]
+    insecure: bool,
+    /// Connect to these zenoh endpoints (repeatable) [default: the master's,
+    /// tls/127.0.0.1:7447, or tcp/ with --insecure].
     #[arg(long, value_name = "ENDPOINT")]
     connect: Vec<String>,
-    /// Listen on these zenoh endpoints (repeatable) [default: tcp/127.0.0.1:0, any free port].
+    /// Listen on these zenoh endpoints (repeatable) [default: tls/127.0.0.1:0 (tcp/ with
+    /// --insecure), any free port; the master's on tls/127.0.0.1:7447].
     #[arg(long, value_name = "ENDPOINT")]
     listen: Vec<String>,
     /// zenoh's multicast scouting (off by default: slow or broken in containers).
@@ -140,6 +150,12 @@ pub fn run(command: AgentCommand, config: &Config) -> anyhow::Result<ExitCode> {
         ),
     };
     let options = options(common, which, shot_model, config)?;
+    if common.insecure {
+        tell!(
+            "warning: --insecure: plain TCP, no certificates: any process that reaches this \
+             one's endpoints can read and forge its team's messages"
+        );
+    }
     crate::support::interrupt::catch("cycle");
     let report = run_process(&options, which, crate::support::interrupt::flag())?;
     if common.json {
@@ -183,23 +199,26 @@ fn options(
         );
     }
     let master_listens = which == AgentProcess::Master;
-    let net = NetConfig {
-        listen: if common.listen.is_empty() && master_listens && common.connect.is_empty() {
-            vec![DEFAULT_MASTER_ENDPOINT.to_owned()]
-        } else if common.listen.is_empty() {
-            NetConfig::default().listen
-        } else {
-            common.listen.clone()
-        },
-        connect: if common.connect.is_empty() && !master_listens {
-            vec![DEFAULT_MASTER_ENDPOINT.to_owned()]
-        } else {
-            common.connect.clone()
-        },
+    let mut net = NetConfig {
         multicast_scouting: common.multicast_scouting,
+        tls: common.tls.clone(),
         ..NetConfig::default()
     };
+    let master = net.endpoint(DEFAULT_MASTER_ADDRESS);
+    net.listen = if common.listen.is_empty() && master_listens && common.connect.is_empty() {
+        vec![master.clone()]
+    } else if common.listen.is_empty() {
+        vec![net.endpoint("127.0.0.1:0")]
+    } else {
+        common.listen.clone()
+    };
+    net.connect = if common.connect.is_empty() && !master_listens {
+        vec![master]
+    } else {
+        common.connect.clone()
+    };
     net.check()?;
+    net.agent_files()?;
     if let Some(path) = &common.events {
         let inputs: Vec<_> = shot_model
             .iter()
@@ -231,5 +250,6 @@ fn options(
         seconds: common.seconds,
         events: common.events.clone(),
         shot: crate::commands::r#match::args::shot_decision(shot_model)?,
+        notice: |text| tell!("{text}"),
     })
 }

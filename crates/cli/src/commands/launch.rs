@@ -58,6 +58,11 @@ pub struct LaunchArgs {
     /// temporary folder, removed].
     #[arg(long, value_name = "DIR")]
     keep: Option<PathBuf>,
+    /// Plain TCP between the agents, no certificates: any process that reaches them can
+    /// read and forge their messages [default: a fresh authority and certificates per team
+    /// for this run, mutual TLS and access control on every link].
+    #[arg(long)]
+    insecure: bool,
     /// Print a JSON report at the end.
     #[arg(long)]
     json: bool,
@@ -103,6 +108,7 @@ pub fn run(
         workdir,
         hosts: Hosts::default(),
         ports: None,
+        insecure: args.insecure,
     };
     crate::support::interrupt::catch("launch");
     let report = launch(&options, crate::support::interrupt::flag())?;

@@ -4,6 +4,8 @@
 #[cfg(feature = "net")]
 pub(crate) mod agent;
 pub(crate) mod bench;
+#[cfg(feature = "net")]
+pub(crate) mod certs;
 pub(crate) mod config;
 #[cfg(feature = "net")]
 pub(crate) mod launch;

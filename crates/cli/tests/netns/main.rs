@@ -1,7 +1,9 @@
 //! The team across a real network: the world and the master on one host, the robots on
 //! another (network namespaces joined by a veth pair), with 20 ms of delay each way (a
-//! relay), 10% packet loss (iptables' `statistic` match) and a link cut for 2 s. These
-//! need root; under `CI=true` they fail rather than skip without namespaces.
+//! relay), 10% packet loss (iptables' `statistic` match) and a link cut for 2 s; the
+//! team's links are mutual TLS, as by default, and one test runs a TLS team and an
+//! insecure one side by side. These need root; under `CI=true` they fail rather than skip
+//! without namespaces.
 
 #![cfg(feature = "net")]
 
@@ -40,7 +42,8 @@ fn fault(kind: FaultKind, robot: u8, at_s: f64) -> Fault {
     }
 }
 
-/// A 3-a-side launch, hymas blue across the link, the simple team on the field's host.
+/// A 3-a-side launch, hymas blue across the link over TLS, the simple team on the field's
+/// host.
 fn options(
     hosts: &TwoHosts,
     dir: &Path,
@@ -66,6 +69,7 @@ fn options(
             world_for_robots: Some(FIELD_ADDR),
         },
         ports: Some(ports),
+        insecure: false,
     }
 }
 
@@ -194,4 +198,48 @@ fn after_a_link_cut_of_2_s_the_robots_rejoin_within_5_s() {
         dir.path(),
         &["world", "blue-master", "blue-r0", "blue-r1", "blue-r2"],
     );
+}
+
+#[test]
+fn a_tls_team_plays_across_the_link_as_an_insecure_one_does() {
+    let _one = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let Some(hosts) = two_hosts_or_skip("tls") else {
+        return;
+    };
+    let mut runs = Vec::new();
+    // One after the other on the same hosts, the relay passing bytes on at once.
+    for insecure in [false, true] {
+        let ports = LaunchPorts::pick().unwrap();
+        let _relay = Relay::start(&hosts, &ports, Duration::ZERO).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let faults = vec![fault(FaultKind::Kill, 1, 8.0)];
+        let options = LaunchOptions {
+            insecure,
+            ..options(&hosts, dir.path(), 14.0, faults, ports)
+        };
+        let report = launch(&options, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+        let links = if insecure { "insecure" } else { "tls" };
+        print(links, &report);
+        assert!(
+            std::fs::read_to_string(dir.path().join("blue-r0.err"))
+                .unwrap_or_default()
+                .contains("--insecure")
+                == insecure
+        );
+        runs.push((links, report));
+    }
+    for (links, report) in &runs {
+        let trips = report.round_trip_ms;
+        let detect = report.kills[0].detect_ms;
+        eprintln!(
+            "{links}: round trip p50 {:?} ms, p99 {:?} ms ({} samples); killed robot lost after \
+             {detect:?} ms; {} false losses",
+            trips.p50, trips.p99, trips.samples, report.false_losses
+        );
+        assert!(trips.samples > 50, "{links}: {trips:?}");
+        assert!(detect.is_some_and(|ms| ms < 100.0), "{links}: {:?}", report.kills);
+        assert_eq!(report.processes_left, 0);
+    }
 }

@@ -114,6 +114,9 @@ pub struct LaunchReport {
     pub deadline_misses: BTreeMap<String, u64>,
     /// Master to robot process and back.
     pub round_trip_ms: Percentiles,
+    /// Envelopes each process dropped as forged (their payload belied their key), summed
+    /// over restarts; processes that dropped none are left out.
+    pub forged: BTreeMap<String, u64>,
     /// Every robot marked lost, in order.
     pub losses: Vec<Loss>,
     /// Robots marked lost that were alive.
@@ -299,29 +302,47 @@ impl Percentiles {
     }
 }
 
-/// The per-agent deadline misses (the last count of each process, summed over restarts)
-/// and every round trip the masters measured.
-fn counts(events: &[(String, Vec<Event>)]) -> (BTreeMap<String, u64>, Vec<f64>) {
-    let mut misses = BTreeMap::new();
-    let mut trips = Vec::new();
+/// What the processes counted: the per-agent deadline misses and per-process forged
+/// envelopes (the last count of each process, summed over restarts), and every round trip
+/// the masters measured.
+struct Counted {
+    misses: BTreeMap<String, u64>,
+    forged: BTreeMap<String, u64>,
+    trips: Vec<f64>,
+}
+
+fn counts(events: &[(String, Vec<Event>)]) -> Counted {
+    let mut counted = Counted {
+        misses: BTreeMap::new(),
+        forged: BTreeMap::new(),
+        trips: Vec::new(),
+    };
     for (_, list) in events {
         let mut last = None;
         for e in list {
             if let Event::Stats {
+                process,
                 deadline_misses,
                 round_trips_ms,
+                forged,
                 ..
             } = e
             {
-                trips.extend(round_trips_ms.iter().copied());
-                last = Some(deadline_misses);
+                counted.trips.extend(round_trips_ms.iter().copied());
+                last = Some((process, deadline_misses, *forged));
             }
         }
-        for (agent, n) in last.into_iter().flatten() {
-            *misses.entry(agent.clone()).or_insert(0) += n;
+        let Some((process, misses, forged)) = last else {
+            continue;
+        };
+        for (agent, n) in misses {
+            *counted.misses.entry(agent.clone()).or_insert(0) += n;
+        }
+        if forged > 0 {
+            *counted.forged.entry(process.clone()).or_insert(0) += forged;
         }
     }
-    (misses, trips)
+    counted
 }
 
 /// How the processes ended.
@@ -363,6 +384,7 @@ pub(crate) fn build_report(
         master_restart: Vec::new(),
         deadline_misses: BTreeMap::new(),
         round_trip_ms: Percentiles::of(Vec::new()),
+        forged: BTreeMap::new(),
         losses: Vec::new(),
         false_losses: 0,
         processes_left,
@@ -400,8 +422,9 @@ pub(crate) fn build_report(
             }
         }
     }
-    let (misses, trips) = counts(&events);
-    report.deadline_misses = misses;
-    report.round_trip_ms = Percentiles::of(trips);
+    let counted = counts(&events);
+    report.deadline_misses = counted.misses;
+    report.forged = counted.forged;
+    report.round_trip_ms = Percentiles::of(counted.trips);
     Ok(report)
 }

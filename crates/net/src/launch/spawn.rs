@@ -13,6 +13,7 @@ use hymas_team::matches::TeamKind;
 use nix::sys::signal::{Signal, kill, killpg};
 use nix::unistd::Pid;
 
+use crate::certs::{self, Holder, IssueRequest, MAX_ROBOT};
 use crate::error::{NetError, Result};
 use crate::launch::faults::{Fault, FaultKind, check_faults, check_workdir};
 use crate::launch::report::{Ending, LaunchReport, ProcessUsage, Timeline, build_report};
@@ -47,6 +48,10 @@ pub struct LaunchOptions {
     pub hosts: Hosts,
     /// The ports to use (free ones when not given).
     pub ports: Option<LaunchPorts>,
+    /// Plain TCP between the agents, open to any process that reaches them; otherwise
+    /// (the default) each team gets a fresh authority and certificates for this launch,
+    /// and every link is mutual TLS under the team's access control.
+    pub insecure: bool,
 }
 
 /// Where the processes of a launch run: by default all on this host. A test of a real
@@ -105,10 +110,10 @@ impl LaunchPorts {
         })
     }
 
-    /// Team `team`'s master's endpoint at `host`.
-    pub fn master(&self, team: Team, host: Ipv4Addr) -> String {
+    /// Team `team`'s master's endpoint at `host`, in `scheme` (`tcp` or `tls`).
+    pub fn master(&self, team: Team, host: Ipv4Addr, scheme: &str) -> String {
         let port = self.masters[usize::from(team == Team::Yellow)];
-        format!("tcp/{host}:{port}")
+        format!("{scheme}/{host}:{port}")
     }
 }
 
@@ -309,7 +314,8 @@ impl<'a> Launcher<'a> {
             args.extend(["--id".into(), number.to_string()]);
             args.extend([
                 "--connect".into(),
-                self.ports.master(team, self.world_host(true)),
+                self.ports
+                    .master(team, self.world_host(true), self.scheme()),
             ]);
             if let Some(only) = only {
                 args.extend(["--only".into(), (*only).to_owned()]);
@@ -317,6 +323,7 @@ impl<'a> Launcher<'a> {
             if candidate {
                 args.push("--candidate".into());
             }
+            args.extend(self.security_args(team, Holder::Robot(number)));
             args.extend(self.agent_args(team, &name, true));
             self.spawn(name, args, Some((team, number)))?;
         }
@@ -332,10 +339,64 @@ impl<'a> Launcher<'a> {
         let mut args: Vec<String> = vec!["agent".into(), "master".into()];
         args.extend([
             "--listen".into(),
-            self.ports.master(team, Ipv4Addr::LOCALHOST),
+            self.ports.master(team, Ipv4Addr::LOCALHOST, self.scheme()),
         ]);
+        args.extend(self.security_args(team, Holder::Master));
         args.extend(self.agent_args(team, &name, false));
         self.spawn(name, args, None)
+    }
+
+    fn scheme(&self) -> &'static str {
+        if self.options.insecure { "tcp" } else { "tls" }
+    }
+
+    /// Where the certificates of `holder` of `team` are, for this launch.
+    fn certs_dir(&self, team: Team, holder: Option<Holder>) -> PathBuf {
+        let who = match holder {
+            None | Some(Holder::Authority) => "ca".to_owned(),
+            Some(Holder::Master) => "master".to_owned(),
+            Some(Holder::Robot(n)) => format!("r{n}"),
+        };
+        self.options
+            .workdir
+            .join("certs")
+            .join(team.to_string())
+            .join(who)
+    }
+
+    fn security_args(&self, team: Team, holder: Holder) -> Vec<String> {
+        if self.options.insecure {
+            return vec!["--insecure".into()];
+        }
+        let dir = self.certs_dir(team, Some(holder));
+        vec!["--tls".into(), dir.display().to_string()]
+    }
+
+    /// A fresh authority for `team` and a certificate for its master and each robot that
+    /// can play (a restart or a join reuses its robot's): the master's names the address
+    /// the robots reach it at too.
+    fn make_certificates(&self, team: Team) -> Result<()> {
+        let name = team.to_string();
+        let ca = self.certs_dir(team, None);
+        certs::init(&ca, &name, 2, false)?;
+        let holders = std::iter::once(Holder::Master).chain((0..=MAX_ROBOT).map(Holder::Robot));
+        for holder in holders {
+            let addresses = match (holder, self.options.hosts.world_for_robots) {
+                (Holder::Master, Some(address)) => vec![address.into()],
+                _ => Vec::new(),
+            };
+            certs::issue(&IssueRequest {
+                ca: ca.clone(),
+                team: name.clone(),
+                holder,
+                addresses,
+                names: Vec::new(),
+                days: 2,
+                out: self.certs_dir(team, Some(holder)),
+                force: false,
+            })?;
+        }
+        Ok(())
     }
 
     /// Sends `signal` to every live process of robot `number` of `team` (or of its master).
@@ -497,6 +558,9 @@ pub fn launch(options: &LaunchOptions, stop: &AtomicBool) -> Result<LaunchReport
         match kind {
             TeamKind::Simple => launcher.start_simple(team)?,
             TeamKind::Hymas => {
+                if !options.insecure {
+                    launcher.make_certificates(team)?;
+                }
                 // Robots first: the master's first cycle then hears them all.
                 for number in 0..options.team_size as u8 {
                     launcher.start_robot(team, number, false)?;

@@ -53,6 +53,9 @@ pub enum Event {
         round_trips_ms: Vec<f64>,
         /// Camera frames taken in so far.
         frames: u64,
+        /// Envelopes dropped so far as forged (their payload belied their key).
+        #[serde(default)]
+        forged: u64,
     },
 }
 

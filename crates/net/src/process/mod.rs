@@ -6,6 +6,7 @@
 
 mod camera;
 mod events;
+pub mod guard;
 mod run;
 
 pub use camera::{Camera, CameraEndpoints};

@@ -16,10 +16,12 @@ use hymas_team::shooting::ShotDecision;
 use serde::Serialize;
 use zenoh::Wait;
 
+use crate::certs::{AgentFiles, Holder, Identity};
 use crate::error::{NetError, Result};
 use crate::keys;
 use crate::process::camera::{Camera, CameraEndpoints};
 use crate::process::events::{Event, EventLog, unix_ms};
+use crate::process::guard;
 use crate::session::NetConfig;
 use crate::transport::ZenohTransport;
 
@@ -64,6 +66,8 @@ pub struct ProcessOptions {
     pub events: Option<PathBuf>,
     /// The attackers' shooting decision.
     pub shot: Arc<dyn ShotDecision>,
+    /// Told why a start waits (a restart waiting out an old process's token).
+    pub notice: fn(&str),
 }
 
 /// What a process says at the end.
@@ -149,6 +153,31 @@ fn build_agents(
             Ok(agents)
         }
     }
+}
+
+/// Refuses certificates of another team or agent than the process's own.
+fn check_identity(files: &AgentFiles, team: &str, which: AgentProcess) -> Result<()> {
+    let wanted = match which {
+        AgentProcess::Master => Holder::Master,
+        AgentProcess::Robot { number, .. } => Holder::Robot(number),
+    };
+    let own = Identity {
+        team: team.to_owned(),
+        holder: wanted,
+    };
+    if files.identity == own {
+        return Ok(());
+    }
+    let flag = match wanted {
+        Holder::Robot(n) => format!("--robot {n}"),
+        _ => "--master".to_owned(),
+    };
+    Err(NetError::Certificate(format!(
+        "--tls {}: the certificate is {} ({}), but this process is {own}: issue it one with          `hymas certs issue --team {team} {flag}`",
+        files.dir.display(),
+        files.identity,
+        files.identity.common_name(),
+    )))
 }
 
 /// The wall-clock instant of `epoch`.
@@ -287,9 +316,22 @@ pub fn run_process(
     let dt = feed.control_dt();
     let agents = build_agents(options, &feed, which)?;
     let ids: Vec<AgentId> = agents.iter().map(|a| a.id()).collect();
+    if let Some(files) = options.net.agent_files()? {
+        check_identity(&files, team, which)?;
+    }
     let mut log = EventLog::open(options.events.as_deref())?;
     let session = options.net.open()?;
+    let candidate = matches!(
+        which,
+        AgentProcess::Robot {
+            candidate: true,
+            ..
+        }
+    );
+    let insecure = options.net.tls.is_none();
+    guard::refuse_duplicates(&session, team, &ids, candidate, insecure, options.notice)?;
     let transport = ZenohTransport::new(&session, team, &ids)?;
+    let _names = guard::declare_names(&session, team, &ids, &name)?;
     let counts = transport.counts_handle();
     let _echo = match which {
         AgentProcess::Robot { number, .. } => Some(declare_echo(&session, team, number)?),
@@ -308,6 +350,7 @@ pub fn run_process(
         .then(|| Pinger::start(&session, team, options.setup.team_size));
     let mut journal = Journal {
         log,
+        counts: &counts,
         team,
         process: &name,
         ids: &ids,
@@ -351,6 +394,7 @@ pub fn run_process(
 /// What a process writes to its events file as it runs.
 struct Journal<'a> {
     log: EventLog,
+    counts: &'a crate::CountsHandle,
     team: &'a str,
     process: &'a str,
     ids: &'a [AgentId],
@@ -388,6 +432,7 @@ impl Journal<'_> {
             cycles,
             round_trips_ms,
             frames: runtime.with_world(Camera::frames),
+            forged: self.counts.snapshot().forged,
         })?;
         Ok(())
     }

@@ -32,6 +32,10 @@ pub struct KillBenchArgs {
     /// Keep the processes' events and output here [default: a temporary folder, removed].
     #[arg(long, value_name = "DIR")]
     keep: Option<PathBuf>,
+    /// Plain TCP between the agents [default: mutual TLS and access control, as `hymas
+    /// launch`].
+    #[arg(long)]
+    insecure: bool,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -40,6 +44,8 @@ pub struct KillBenchArgs {
 #[derive(Serialize)]
 struct KillBenchReport {
     fault: &'static str,
+    /// `tls` or `insecure`.
+    links: &'static str,
     rounds: u32,
     team_size: u8,
     detected: usize,
@@ -98,6 +104,7 @@ pub fn run(args: &KillBenchArgs, config_path: Option<&Path>) -> anyhow::Result<E
         workdir,
         hosts: Hosts::default(),
         ports: None,
+        insecure: args.insecure,
     };
     if !args.json {
         tell!(
@@ -119,6 +126,7 @@ pub fn run(args: &KillBenchArgs, config_path: Option<&Path>) -> anyhow::Result<E
     let reassigned: Vec<f64> = faulted.iter().filter_map(|f| f.reassigned_ms).collect();
     let report = KillBenchReport {
         fault: if args.hang { "hang" } else { "kill" },
+        links: if args.insecure { "insecure" } else { "tls" },
         rounds: args.rounds,
         team_size: args.team_size,
         detected: detect.len(),
@@ -133,10 +141,11 @@ pub fn run(args: &KillBenchArgs, config_path: Option<&Path>) -> anyhow::Result<E
     } else {
         let ms = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), |v| format!("{v:.1}"));
         say!(
-            "{} x{}: lost after p50 {} ms, p99 {} ms ({} of {}); role taken after p50 {} ms, \
-             p99 {} ms ({}); {} false losses, {} processes left",
+            "{} x{} over {}: lost after p50 {} ms, p99 {} ms ({} of {}); role taken after p50 {} \
+             ms, p99 {} ms ({}); {} false losses, {} processes left",
             report.fault,
             report.rounds,
+            report.links,
             ms(report.detect_ms.p50),
             ms(report.detect_ms.p99),
             report.detected,
