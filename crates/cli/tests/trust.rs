@@ -440,7 +440,8 @@ fn a_restart_after_a_hang_waits_out_the_old_token_then_plays() {
     let waited = stopped.elapsed();
     let stderr = restart.stderr();
     assert!(stderr.contains("waiting up to 11 s"), "{stderr}");
-    assert!(stderr.contains(&format!("pid {}", hung.pid())), "{stderr}");
+    // The hung process cannot say who it is; the master's roster says its token is there.
+    assert!(stderr.contains("does not answer"), "{stderr}");
     assert!(
         waited >= Duration::from_secs(5),
         "let in after {waited:?}: {stderr}"

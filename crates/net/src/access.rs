@@ -9,8 +9,8 @@
 //!
 //! | who | may |
 //! |---|---|
-//! | the master (`hymas.T.master`) | put as the master; subscribe to its inbox; hold its token; ask every robot's echo and every agent's name |
-//! | robot N (`hymas.T.rN`) | put as robot N's agents; subscribe to their inboxes and their kinds' broadcasts; hold their tokens; answer its own echo and names |
+//! | the master (`hymas.T.master`) | put as the master; subscribe to its inbox; hold its token; answer its name and the team's roster; ask every robot's echo, every agent's name and the roster |
+//! | robot N (`hymas.T.rN`) | put as robot N's agents; subscribe to their inboxes and their kinds' broadcasts; hold their tokens; answer its own echo and names; ask every agent's name and the master's roster |
 //! | both | watch and ask the team's tokens (`liveliness_query`, `declare_liveliness_subscriber`) |
 
 use serde_json::{Value, json};
@@ -78,12 +78,16 @@ fn rules_of(team: &str, holder: Holder, who: &str) -> Vec<Value> {
             rules.push(rule(
                 &format!("{who}-ask"),
                 &["query"],
-                &[format!("{t}/echo/*"), format!("{t}/who/**")],
+                &[
+                    format!("{t}/echo/*"),
+                    format!("{t}/who/**"),
+                    format!("{t}/roster"),
+                ],
             ));
             rules.push(rule(
                 &format!("{who}-answer"),
                 &["declare_queryable", "reply"],
-                &[format!("{t}/who/master")],
+                &[format!("{t}/who/master"), format!("{t}/roster")],
             ));
         }
         Holder::Robot(n) => {
@@ -114,7 +118,7 @@ fn rules_of(team: &str, holder: Holder, who: &str) -> Vec<Value> {
             rules.push(rule(
                 &format!("{who}-ask"),
                 &["query"],
-                &[format!("{t}/who/**")],
+                &[format!("{t}/who/**"), format!("{t}/roster")],
             ));
             let mut answers = vec![format!("{t}/echo/r{n}")];
             answers.extend(agents.iter().map(|a| format!("{t}/who/{a}")));

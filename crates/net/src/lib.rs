@@ -25,3 +25,9 @@ pub use transport::{CountsHandle, TransportCounts, ZenohTransport};
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
+
+/// Turns on zenoh's own log, on stderr, when `RUST_LOG` asks for it (`RUST_LOG=zenoh=debug`);
+/// without it zenoh stays quiet.
+pub fn zenoh_log_from_env() {
+    zenoh::try_init_log_from_env();
+}

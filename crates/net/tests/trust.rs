@@ -115,7 +115,6 @@ fn without_a_certificate_of_the_team_no_session_opens() {
 
 #[test]
 fn robot_2s_certificate_speaks_only_as_robot_2() {
-    zenoh::init_log_from_env_or("error");
     let dir = tempfile::tempdir().unwrap();
     let paths = team_certificates(
         dir.path(),
@@ -158,6 +157,8 @@ fn robot_2s_certificate_speaks_only_as_robot_2() {
     let count = std::sync::Arc::clone(&overheard);
     let _ear = rogue
         .declare_subscriber("hymas/blue/to/master/**")
+        // Not its own puts, which zenoh hands its own subscribers.
+        .allowed_origin(zenoh::sample::Locality::Remote)
         .callback(move |_| {
             count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         })

@@ -49,7 +49,7 @@ pub struct ProcessArgs {
     team: Team,
     /// This agent's certificates (`hymas certs issue`): mutual TLS on every link and the
     /// team's access control. Required unless --insecure.
-    #[arg(long, value_name = "DIR", required_unless_present = "insecure")]
+    #[arg(long, value_name = "DIR")]
     tls: Option<PathBuf>,
     /// Plain TCP, without certificates: any process that reaches an endpoint can read and
     /// forge the team's messages. For a machine of your own only.
@@ -134,6 +134,7 @@ pub struct RobotArgs {
 }
 
 pub fn run(command: AgentCommand, config: &Config) -> anyhow::Result<ExitCode> {
+    hymas_net::zenoh_log_from_env();
     let (common, which, shot_model) = match &command {
         AgentCommand::Master(args) => (&args.common, AgentProcess::Master, None),
         AgentCommand::Robot(args) => (
@@ -185,6 +186,12 @@ fn options(
     shot_model: Option<&std::path::Path>,
     config: &Config,
 ) -> anyhow::Result<ProcessOptions> {
+    if common.tls.is_none() && !common.insecure {
+        anyhow::bail!(
+            "--tls DIR is needed: the certificates `hymas certs issue` made for this agent \
+             (or --insecure, for plain TCP that any process can join)"
+        );
+    }
     let league = common.league;
     let team_size = team_size(&config.sim, league, common.team_size);
     let colour = common.team;

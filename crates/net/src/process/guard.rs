@@ -1,16 +1,22 @@
 //! One process per agent: before a process declares its agents' liveliness tokens it looks
 //! for the same agents alive elsewhere in the team, and a newcomer is refused, naming the
-//! process already there, which plays on. A robot restarted with `--candidate` after a hang
-//! or a power cut may find its old token still held until zenoh's lease ends it (the old
-//! process sent no goodbye): it waits for that, saying so, and is refused only if the token
-//! outlives the lease. Without certificates, a robot that reaches another team's master and
+//! process already there, which plays on. It asks the tokens it sees itself and the master's
+//! roster (the tokens the master sees), because peers do not pass on each other's tokens and
+//! a hung process completes no handshake with a newcomer. A robot restarted with
+//! `--candidate` after a hang or a power cut may find its old token still held until zenoh's
+//! lease ends it (the old process sent no goodbye): it waits for that, saying so, and is
+//! refused only if the token outlives the lease. Without certificates, a robot that reaches another team's master and
 //! none of its own is refused too (with them, the other team's authority refuses the link).
 
+use std::collections::BTreeSet;
+use std::sync::{Arc, Mutex, PoisonError};
 use std::time::{Duration, Instant, SystemTime};
 
 use hymas_agents::AgentId;
 use zenoh::Wait;
+use zenoh::pubsub::Subscriber;
 use zenoh::query::Queryable;
+use zenoh::sample::SampleKind;
 
 use crate::error::{NetError, Result};
 use crate::keys;
@@ -60,6 +66,79 @@ fn tokens(session: &zenoh::Session, key: &str) -> Vec<String> {
     keys
 }
 
+/// The key on which a team's master answers with the team's tokens it sees, one per line.
+pub fn roster_key(team: &str) -> String {
+    format!("hymas/{team}/roster")
+}
+
+/// The tokens the master of `team` sees, if a master answers.
+fn roster(session: &zenoh::Session, team: &str) -> BTreeSet<String> {
+    let Ok(replies) = session.get(roster_key(team)).timeout(QUERY_WAIT).wait() else {
+        return BTreeSet::new();
+    };
+    let mut keys = BTreeSet::new();
+    while let Ok(reply) = replies.recv() {
+        if let Ok(sample) = reply.result() {
+            let text = sample.payload().to_bytes();
+            keys.extend(String::from_utf8_lossy(&text).lines().map(str::to_owned));
+        }
+    }
+    keys
+}
+
+/// The master's roster: a liveliness subscriber keeping the team's tokens, and the
+/// queryable answering with them. Dropping it ends both.
+pub struct Roster {
+    _watch: Subscriber<()>,
+    _answer: Queryable<()>,
+}
+
+/// Keeps and answers the roster of `team` (the master does).
+///
+/// # Errors
+///
+/// A declaration zenoh refuses.
+pub fn declare_roster(session: &zenoh::Session, team: &str) -> Result<Roster> {
+    let seen = Arc::new(Mutex::new(BTreeSet::new()));
+    let keep = Arc::clone(&seen);
+    let watch = session
+        .liveliness()
+        .declare_subscriber(format!("hymas/{team}/alive/**"))
+        .history(true)
+        .callback(move |sample| {
+            let key = sample.key_expr().as_str().to_owned();
+            let mut seen = keep.lock().unwrap_or_else(PoisonError::into_inner);
+            match sample.kind() {
+                SampleKind::Put => seen.insert(key),
+                SampleKind::Delete => seen.remove(&key),
+            };
+        })
+        .wait()
+        .map_err(|e| NetError::Declare {
+            what: "the roster's liveliness subscriber".into(),
+            reason: e.to_string(),
+        })?;
+    let key = roster_key(team);
+    let answer = session
+        .declare_queryable(&key)
+        .callback(move |query| {
+            let text = {
+                let seen = seen.lock().unwrap_or_else(PoisonError::into_inner);
+                seen.iter().cloned().collect::<Vec<_>>().join("\n")
+            };
+            let _ = query.reply(query.key_expr().clone(), text).wait();
+        })
+        .wait()
+        .map_err(|e| NetError::Declare {
+            what: format!("the roster on {key}"),
+            reason: e.to_string(),
+        })?;
+    Ok(Roster {
+        _watch: watch,
+        _answer: answer,
+    })
+}
+
 /// How the process holding `agent` describes itself, if it answers.
 fn holder_of(session: &zenoh::Session, team: &str, agent: AgentId) -> String {
     let key = who_key(team, agent);
@@ -77,7 +156,7 @@ fn holder_of(session: &zenoh::Session, team: &str, agent: AgentId) -> String {
         });
     match answer {
         Some(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
-        None => "a process that does not say which".to_owned(),
+        None => "a process that does not answer (hung, cut off, or not a hymas process)".to_owned(),
     }
 }
 
@@ -86,9 +165,10 @@ pub fn who_key(team: &str, agent: AgentId) -> String {
     format!("hymas/{team}/who/{}", keys::agent_path(agent))
 }
 
-/// Refuses to start `local` when any of them is alive elsewhere in `team` (waiting up to
-/// the lease first when `candidate`), or when `insecure` and a robot's session reaches only
-/// another team's master. `notice` is told why a start waits.
+/// Refuses to start `local` when any of them is alive elsewhere in `team`, by its own view
+/// of the tokens or by the master's roster (waiting up to the lease first when
+/// `candidate`), or when `insecure` and a robot's session reaches only another team's
+/// master. `notice` is told why a start waits.
 ///
 /// # Errors
 ///
@@ -117,10 +197,14 @@ pub fn refuse_duplicates(
     let deadline = Instant::now() + LEASE + Duration::from_secs(1);
     let mut told = false;
     loop {
+        let master_sees = roster(session, team);
         let alive: Vec<AgentId> = local
             .iter()
             .copied()
-            .filter(|&agent| !tokens(session, &keys::token_key(team, agent)).is_empty())
+            .filter(|&agent| {
+                let token = keys::token_key(team, agent);
+                master_sees.contains(&token) || !tokens(session, &token).is_empty()
+            })
             .collect();
         let Some(&agent) = alive.first() else {
             return Ok(());

@@ -332,6 +332,10 @@ pub fn run_process(
     guard::refuse_duplicates(&session, team, &ids, candidate, insecure, options.notice)?;
     let transport = ZenohTransport::new(&session, team, &ids)?;
     let _names = guard::declare_names(&session, team, &ids, &name)?;
+    let _roster = match which {
+        AgentProcess::Master => Some(guard::declare_roster(&session, team)?),
+        AgentProcess::Robot { .. } => None,
+    };
     let counts = transport.counts_handle();
     let _echo = match which {
         AgentProcess::Robot { number, .. } => Some(declare_echo(&session, team, number)?),
