@@ -115,6 +115,33 @@ impl Process {
         false
     }
 
+    /// Blue's master with its certificates in `dir/master`, and `extra` flags.
+    fn blue_master(dir: &Path, name: &str, extra: &[&str]) -> Self {
+        let tls = dir.join("master").display().to_string();
+        let mut args = vec!["master", "--color", "blue", "--tls", &tls];
+        args.extend(extra);
+        Self::start(dir, name, &args)
+    }
+
+    /// Blue's robot 1 with its certificates in `dir/r1`, connecting to `endpoint`.
+    fn blue_robot_1(dir: &Path, name: &str, endpoint: &str, extra: &[&str]) -> Self {
+        let tls = dir.join("r1").display().to_string();
+        let mut args = vec!["robot", "--color", "blue", "--id", "1", "--tls", &tls];
+        args.extend(["--connect", endpoint]);
+        args.extend(extra);
+        Self::start(dir, name, &args)
+    }
+
+    /// Itself, once it has started (within 10 s), or the test fails with its stderr.
+    fn started(self) -> Self {
+        assert!(
+            self.started_within(Duration::from_secs(10)),
+            "{}",
+            self.stderr()
+        );
+        self
+    }
+
     /// Its exit within `limit`, if it exited.
     fn exit_within(&mut self, limit: Duration) -> Option<std::process::ExitStatus> {
         let start = Instant::now();
@@ -228,76 +255,15 @@ fn a_second_master_or_robot_is_refused_naming_the_first_which_plays_on() {
         dir.path(),
         &[("master", &["--master"]), ("r1", &["--robot", "1"])],
     );
-    let tls = |name: &str| dir.path().join(name).display().to_string();
     let endpoint = format!("tls/127.0.0.1:{}", free_tcp_port());
-    let master = Process::start(
-        dir.path(),
-        "master",
-        &[
-            "master",
-            "--color",
-            "blue",
-            "--tls",
-            &tls("master"),
-            "--listen",
-            &endpoint,
-        ],
-    );
-    assert!(
-        master.started_within(Duration::from_secs(10)),
-        "{}",
-        master.stderr()
-    );
-    let robot = Process::start(
-        dir.path(),
-        "r1",
-        &[
-            "robot",
-            "--color",
-            "blue",
-            "--id",
-            "1",
-            "--tls",
-            &tls("r1"),
-            "--connect",
-            &endpoint,
-        ],
-    );
-    assert!(
-        robot.started_within(Duration::from_secs(10)),
-        "{}",
-        robot.stderr()
-    );
-    let mut second_master = Process::start(
+    let master = Process::blue_master(dir.path(), "master", &["--listen", &endpoint]).started();
+    let robot = Process::blue_robot_1(dir.path(), "r1", &endpoint, &[]).started();
+    let mut second_master = Process::blue_master(
         dir.path(),
         "master2",
-        &[
-            "master",
-            "--color",
-            "blue",
-            "--tls",
-            &tls("master"),
-            "--listen",
-            "tls/127.0.0.1:0",
-            "--connect",
-            &endpoint,
-        ],
+        &["--listen", "tls/127.0.0.1:0", "--connect", &endpoint],
     );
-    let mut second_robot = Process::start(
-        dir.path(),
-        "r1-2",
-        &[
-            "robot",
-            "--color",
-            "blue",
-            "--id",
-            "1",
-            "--tls",
-            &tls("r1"),
-            "--connect",
-            &endpoint,
-        ],
-    );
+    let mut second_robot = Process::blue_robot_1(dir.path(), "r1-2", &endpoint, &[]);
     for (second, first) in [(&mut second_master, &master), (&mut second_robot, &robot)] {
         let status = second.exit_within(Duration::from_secs(10));
         let stderr = second.stderr();
@@ -369,46 +335,9 @@ fn a_restart_after_a_hang_waits_out_the_old_token_then_plays() {
         dir.path(),
         &[("master", &["--master"]), ("r1", &["--robot", "1"])],
     );
-    let tls = |name: &str| dir.path().join(name).display().to_string();
     let endpoint = format!("tls/127.0.0.1:{}", free_tcp_port());
-    let master = Process::start(
-        dir.path(),
-        "master",
-        &[
-            "master",
-            "--color",
-            "blue",
-            "--tls",
-            &tls("master"),
-            "--listen",
-            &endpoint,
-        ],
-    );
-    let hung = Process::start(
-        dir.path(),
-        "r1",
-        &[
-            "robot",
-            "--color",
-            "blue",
-            "--id",
-            "1",
-            "--tls",
-            &tls("r1"),
-            "--connect",
-            &endpoint,
-        ],
-    );
-    assert!(
-        master.started_within(Duration::from_secs(10)),
-        "{}",
-        master.stderr()
-    );
-    assert!(
-        hung.started_within(Duration::from_secs(10)),
-        "{}",
-        hung.stderr()
-    );
+    let _master = Process::blue_master(dir.path(), "master", &["--listen", &endpoint]).started();
+    let hung = Process::blue_robot_1(dir.path(), "r1", &endpoint, &[]).started();
     // A hang: its sockets stay open, so its token lives until zenoh's lease runs out.
     nix::sys::signal::kill(
         nix::unistd::Pid::from_raw(hung.pid() as i32),
@@ -416,22 +345,7 @@ fn a_restart_after_a_hang_waits_out_the_old_token_then_plays() {
     )
     .unwrap();
     let stopped = Instant::now();
-    let mut restart = Process::start(
-        dir.path(),
-        "r1-restart",
-        &[
-            "robot",
-            "--color",
-            "blue",
-            "--id",
-            "1",
-            "--candidate",
-            "--tls",
-            &tls("r1"),
-            "--connect",
-            &endpoint,
-        ],
-    );
+    let mut restart = Process::blue_robot_1(dir.path(), "r1-restart", &endpoint, &["--candidate"]);
     assert!(
         restart.started_within(Duration::from_secs(20)),
         "{}",
@@ -528,11 +442,9 @@ fn attack(rogue: &zenoh::Session, seconds: f64) {
     }
 }
 
-#[test]
-fn a_rogue_with_robot_2s_certificate_changes_nothing_in_a_match() {
-    let dir = tempfile::tempdir().unwrap();
-    let ports = LaunchPorts::pick().unwrap();
-    let options = LaunchOptions {
+/// A 16-second 3v3 TLS match on `ports`, hymas's blue against the simple team.
+fn rogue_match(workdir: &Path, ports: LaunchPorts) -> LaunchOptions {
+    LaunchOptions {
         program: env!("CARGO_BIN_EXE_hymas").into(),
         config: None,
         league: hymas_sim::League::Small,
@@ -543,11 +455,18 @@ fn a_rogue_with_robot_2s_certificate_changes_nothing_in_a_match() {
         yellow: hymas_team::matches::TeamKind::Simple,
         split: false,
         faults: Vec::new(),
-        workdir: dir.path().to_path_buf(),
+        workdir: workdir.to_path_buf(),
         hosts: Hosts::default(),
         ports: Some(ports),
         insecure: false,
-    };
+    }
+}
+
+#[test]
+fn a_rogue_with_robot_2s_certificate_changes_nothing_in_a_match() {
+    let dir = tempfile::tempdir().unwrap();
+    let ports = LaunchPorts::pick().unwrap();
+    let options = rogue_match(dir.path(), ports);
     let stop = std::sync::atomic::AtomicBool::new(false);
     let report = std::thread::scope(|s| {
         let playing = s.spawn(|| launch(&options, &stop));
@@ -594,30 +513,32 @@ fn a_rogue_with_robot_2s_certificate_changes_nothing_in_a_match() {
     for robot in ["r0=", "r1=", "r2="] {
         assert!(last_roles.contains(robot), "{last_roles}");
     }
-    // Every robot process cycled on through the attack: cycles counted before it (at 4 s)
-    // and after it (from 12 s), at least 30 a second in between.
-    let (attack_start, attack_end) = (
-        report.started_unix_ms + 4_000.0,
-        report.started_unix_ms + 12_000.0,
-    );
+    // Every robot process cycled on through the attack (from 4 s to 12 s).
     for robot in ["blue-r0", "blue-r1", "blue-r2"] {
-        let events = EventLog::read(&dir.path().join(format!("{robot}.jsonl"))).unwrap();
-        let cycles: Vec<(f64, u64)> = events
-            .iter()
-            .filter_map(|e| match e {
-                Event::Stats { t_ms, cycles, .. } => Some((*t_ms, cycles.values().sum())),
-                _ => None,
-            })
-            .collect();
-        let before = cycles.iter().rev().find(|(t, _)| *t <= attack_start);
-        let after = cycles.iter().find(|(t, _)| *t >= attack_end);
-        let (Some(&(t0, c0)), Some(&(t1, c1))) = (before, after) else {
-            panic!("{robot}: no counts around the attack: {cycles:?}");
-        };
-        let rate = (c1 - c0) as f64 / ((t1 - t0) / 1000.0);
-        assert!(
-            rate >= 30.0,
-            "{robot} cycled {rate:.0} times a second: {cycles:?}"
-        );
+        assert_cycled_on(dir.path(), robot, report.started_unix_ms);
     }
+}
+
+/// `robot`'s cycles counted before the attack (at 4 s) and after it (from 12 s): at least
+/// 30 a second in between.
+fn assert_cycled_on(dir: &Path, robot: &str, started_unix_ms: f64) {
+    let (attack_start, attack_end) = (started_unix_ms + 4_000.0, started_unix_ms + 12_000.0);
+    let events = EventLog::read(&dir.join(format!("{robot}.jsonl"))).unwrap();
+    let cycles: Vec<(f64, u64)> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Stats { t_ms, cycles, .. } => Some((*t_ms, cycles.values().sum())),
+            _ => None,
+        })
+        .collect();
+    let before = cycles.iter().rev().find(|(t, _)| *t <= attack_start);
+    let after = cycles.iter().find(|(t, _)| *t >= attack_end);
+    let (Some(&(t0, c0)), Some(&(t1, c1))) = (before, after) else {
+        panic!("{robot}: no counts around the attack: {cycles:?}");
+    };
+    let rate = (c1 - c0) as f64 / ((t1 - t0) / 1000.0);
+    assert!(
+        rate >= 30.0,
+        "{robot} cycled {rate:.0} times a second: {cycles:?}"
+    );
 }

@@ -239,7 +239,11 @@ fn a_tls_team_plays_across_the_link_as_an_insecure_one_does() {
             trips.p50, trips.p99, trips.samples, report.false_losses
         );
         assert!(trips.samples > 50, "{links}: {trips:?}");
-        assert!(detect.is_some_and(|ms| ms < 100.0), "{links}: {:?}", report.kills);
+        assert!(
+            detect.is_some_and(|ms| ms < 100.0),
+            "{links}: {:?}",
+            report.kills
+        );
         assert_eq!(report.processes_left, 0);
     }
 }

@@ -7,6 +7,7 @@ use std::io::{self, BufWriter, Write};
 use std::path::Path;
 use std::time::{SystemTime, UNIX_EPOCH};
 
+use hymas_agents::AgentId;
 use serde::{Deserialize, Serialize};
 
 /// Milliseconds since the Unix epoch.
@@ -111,5 +112,14 @@ impl EventLog {
             .lines()
             .filter_map(|line| serde_json::from_str(line).ok())
             .collect())
+    }
+}
+
+/// The name of `agent` of `team` in reports: `blue/master`, `blue/r2/reasoning`.
+pub fn agent_name(team: &str, agent: AgentId) -> String {
+    match agent {
+        AgentId::Master => format!("{team}/master"),
+        AgentId::Reasoning(r) => format!("{team}/{r}/reasoning"),
+        AgentId::Actuator(r) => format!("{team}/{r}/actuator"),
     }
 }

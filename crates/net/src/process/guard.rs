@@ -20,6 +20,7 @@ use zenoh::sample::SampleKind;
 
 use crate::error::{NetError, Result};
 use crate::keys;
+use crate::process::events::agent_name;
 
 /// zenoh's lease (its default): a peer silent this long is dropped with its tokens.
 pub const LEASE: Duration = Duration::from_secs(10);
@@ -219,14 +220,14 @@ pub fn refuse_duplicates(
             return Err(NetError::Refused(format!(
                 "{} is running already{waited}: {holder}; this process is refused and that one \
                  plays on",
-                crate::process::run::agent_name(team, agent)
+                agent_name(team, agent)
             )));
         }
         if !told {
             notice(&format!(
                 "{} is still held by {holder} (a hung or cut-off process): waiting up to {} s \
                  for zenoh's lease to end it",
-                crate::process::run::agent_name(team, agent),
+                agent_name(team, agent),
                 (LEASE + Duration::from_secs(1)).as_secs()
             ));
             told = true;

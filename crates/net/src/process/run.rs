@@ -20,7 +20,7 @@ use crate::certs::{AgentFiles, Holder, Identity};
 use crate::error::{NetError, Result};
 use crate::keys;
 use crate::process::camera::{Camera, CameraEndpoints};
-use crate::process::events::{Event, EventLog, unix_ms};
+use crate::process::events::{Event, EventLog, agent_name, unix_ms};
 use crate::process::guard;
 use crate::session::NetConfig;
 use crate::transport::ZenohTransport;
@@ -85,15 +85,6 @@ pub struct ProcessReport {
     pub frames: u64,
     /// Envelopes sent and received.
     pub transport: crate::TransportCounts,
-}
-
-/// The name of `agent` of `team` in reports: `blue/master`, `blue/r2/reasoning`.
-pub fn agent_name(team: &str, agent: AgentId) -> String {
-    match agent {
-        AgentId::Master => format!("{team}/master"),
-        AgentId::Reasoning(r) => format!("{team}/{r}/reasoning"),
-        AgentId::Actuator(r) => format!("{team}/{r}/actuator"),
-    }
 }
 
 fn process_name(team: &str, which: AgentProcess) -> String {
@@ -186,6 +177,36 @@ fn instant_of(epoch: SystemTime) -> Instant {
     match SystemTime::now().duration_since(epoch) {
         Ok(ago) => now.checked_sub(ago).unwrap_or(now),
         Err(ahead) => now + ahead.duration(),
+    }
+}
+
+/// What a process answers while it runs: who holds its agents, and the master's roster or
+/// a robot's echo. Dropping it ends them.
+struct Answers {
+    _names: Vec<zenoh::query::Queryable<()>>,
+    _roster: Option<guard::Roster>,
+    _echo: Option<zenoh::query::Queryable<()>>,
+}
+
+impl Answers {
+    fn declare(
+        session: &zenoh::Session,
+        team: &str,
+        ids: &[AgentId],
+        name: &str,
+        which: AgentProcess,
+    ) -> Result<Self> {
+        let (roster, echo) = match which {
+            AgentProcess::Master => (Some(guard::declare_roster(session, team)?), None),
+            AgentProcess::Robot { number, .. } => {
+                (None, Some(declare_echo(session, team, number)?))
+            }
+        };
+        Ok(Self {
+            _names: guard::declare_names(session, team, ids, name)?,
+            _roster: roster,
+            _echo: echo,
+        })
     }
 }
 
@@ -331,16 +352,8 @@ pub fn run_process(
     let insecure = options.net.tls.is_none();
     guard::refuse_duplicates(&session, team, &ids, candidate, insecure, options.notice)?;
     let transport = ZenohTransport::new(&session, team, &ids)?;
-    let _names = guard::declare_names(&session, team, &ids, &name)?;
-    let _roster = match which {
-        AgentProcess::Master => Some(guard::declare_roster(&session, team)?),
-        AgentProcess::Robot { .. } => None,
-    };
+    let _answers = Answers::declare(&session, team, &ids, &name, which)?;
     let counts = transport.counts_handle();
-    let _echo = match which {
-        AgentProcess::Robot { number, .. } => Some(declare_echo(&session, team, number)?),
-        AgentProcess::Master => None,
-    };
     let camera = Camera::open(feed, options.camera.clone())?;
     let epoch = options.epoch.unwrap_or_else(SystemTime::now);
     let runtime = RealTime::start_at(camera, Box::new(transport), dt, agents, instant_of(epoch))?;
