@@ -248,16 +248,20 @@ fn certs_are_made_private_never_overwritten_and_refused_for_another_agent() {
     assert!(text(&insecure.stderr).contains("warning: --insecure"));
 }
 
+/// Blue's master and robot 1, started with certificates of one authority, and the master's
+/// endpoint.
+fn blue_master_and_robot_1(dir: &Path) -> (String, Process, Process) {
+    certificates(dir, &[("master", &["--master"]), ("r1", &["--robot", "1"])]);
+    let endpoint = format!("tls/127.0.0.1:{}", free_tcp_port());
+    let master = Process::blue_master(dir, "master", &["--listen", &endpoint]).started();
+    let robot = Process::blue_robot_1(dir, "r1", &endpoint, &[]).started();
+    (endpoint, master, robot)
+}
+
 #[test]
 fn a_second_master_or_robot_is_refused_naming_the_first_which_plays_on() {
     let dir = tempfile::tempdir().unwrap();
-    certificates(
-        dir.path(),
-        &[("master", &["--master"]), ("r1", &["--robot", "1"])],
-    );
-    let endpoint = format!("tls/127.0.0.1:{}", free_tcp_port());
-    let master = Process::blue_master(dir.path(), "master", &["--listen", &endpoint]).started();
-    let robot = Process::blue_robot_1(dir.path(), "r1", &endpoint, &[]).started();
+    let (endpoint, master, robot) = blue_master_and_robot_1(dir.path());
     let mut second_master = Process::blue_master(
         dir.path(),
         "master2",
@@ -331,13 +335,7 @@ fn without_certificates_a_robot_of_the_other_colour_is_refused() {
 #[test]
 fn a_restart_after_a_hang_waits_out_the_old_token_then_plays() {
     let dir = tempfile::tempdir().unwrap();
-    certificates(
-        dir.path(),
-        &[("master", &["--master"]), ("r1", &["--robot", "1"])],
-    );
-    let endpoint = format!("tls/127.0.0.1:{}", free_tcp_port());
-    let _master = Process::blue_master(dir.path(), "master", &["--listen", &endpoint]).started();
-    let hung = Process::blue_robot_1(dir.path(), "r1", &endpoint, &[]).started();
+    let (endpoint, _master, hung) = blue_master_and_robot_1(dir.path());
     // A hang: its sockets stay open, so its token lives until zenoh's lease runs out.
     nix::sys::signal::kill(
         nix::unistd::Pid::from_raw(hung.pid() as i32),
