@@ -144,6 +144,28 @@ fn a_trained_shooting_model_drives_the_attackers_decision() {
     assert!(report["blue"]["goals"].is_number(), "{report}");
     let bad = error_for(&["match", "--minutes", "0.1", "--shot-model", db]);
     assert!(bad.contains("--shot-model"), "{bad}");
+    // `bench match` times the model's matches beside the geometric rule's.
+    let bench = hymas(&[
+        "bench",
+        "match",
+        "--rounds",
+        "1",
+        "--shot-model",
+        model,
+        "--json",
+    ]);
+    assert!(
+        bench.status.success(),
+        "{}",
+        String::from_utf8_lossy(&bench.stderr)
+    );
+    let bench: serde_json::Value = serde_json::from_slice(&bench.stdout).unwrap();
+    let timed = &bench["shot_model"];
+    assert_eq!(timed["model"], model, "{bench}");
+    let ratio = timed["ratio"].as_f64().unwrap_or_else(|| panic!("{bench}"));
+    let expected = timed["median_wall_seconds"].as_f64().unwrap()
+        / bench["median_wall_seconds"].as_f64().unwrap();
+    assert!(ratio > 0.0 && (ratio - expected).abs() < 1e-12, "{bench}");
 }
 
 #[test]

@@ -122,17 +122,19 @@ impl BallPath {
 
     /// Where it will be after `t` seconds.
     pub fn position_at(&self, t: f64) -> [f64; 2] {
+        self.positions().at(t)
+    }
+
+    /// Its positions, with what stays the same along the path worked out once: for
+    /// sampling it at many times.
+    pub fn positions(&self) -> PathPositions {
         let speed = self.speed();
-        if speed == 0.0 {
-            return self.position;
+        PathPositions {
+            path: *self,
+            speed,
+            stop_time: self.stop_time(),
+            direction: [self.velocity[0] / speed, self.velocity[1] / speed],
         }
-        let t = t.clamp(0.0, self.stop_time());
-        let travelled = speed * t - self.deceleration * t * t / 2.0;
-        let (ux, uy) = (self.velocity[0] / speed, self.velocity[1] / speed);
-        [
-            self.position[0] + ux * travelled,
-            self.position[1] + uy * travelled,
-        ]
     }
 
     /// When it will cross the line `x = line` moving toward it, if it gets there.
@@ -151,6 +153,32 @@ impl BallPath {
         }
         let discriminant = speed * speed - 2.0 * a * along;
         (discriminant >= 0.0).then(|| (speed - discriminant.sqrt()) / a)
+    }
+}
+
+/// A [`BallPath`]'s positions ([`BallPath::positions`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathPositions {
+    path: BallPath,
+    speed: f64,
+    stop_time: f64,
+    /// The unit vector of its motion (NaN at rest, and then unused).
+    direction: [f64; 2],
+}
+
+impl PathPositions {
+    /// Where the ball will be after `t` seconds: [`BallPath::position_at`].
+    pub fn at(&self, t: f64) -> [f64; 2] {
+        if self.speed == 0.0 {
+            return self.path.position;
+        }
+        let t = t.clamp(0.0, self.stop_time);
+        let travelled = self.speed * t - self.path.deceleration * t * t / 2.0;
+        let [ux, uy] = self.direction;
+        [
+            self.path.position[0] + ux * travelled,
+            self.path.position[1] + uy * travelled,
+        ]
     }
 }
 

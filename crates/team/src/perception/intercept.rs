@@ -28,20 +28,33 @@ impl Interception {
 /// turn on the spot to face it (either end first) at its top turn rate, then a
 /// trapezoidal speed profile over the distance.
 pub fn time_to_reach(pose: Pose, point: [f64; 2], reach: f64, limits: &DriveLimits) -> f64 {
-    let distance = (distance(point, pose.position()) - reach).max(0.0);
-    if distance == 0.0 {
-        return 0.0;
+    match drive_time(distance(point, pose.position()), reach, limits) {
+        None => 0.0,
+        Some(drive) => turn_time(heading_to(pose.position(), point), pose.theta, limits) + drive,
     }
-    let error = wrap_angle(heading_to(pose.position(), point) - pose.theta).abs();
-    let turn = error.min(std::f64::consts::PI - error) / limits.max_turn_rate();
+}
+
+/// The drive of [`time_to_reach`] to a point `distance` (m) away, centre to point: `None`
+/// when the robot is within `reach` already (it needs no time, and no turn).
+pub fn drive_time(distance: f64, reach: f64, limits: &DriveLimits) -> Option<f64> {
+    let distance = (distance - reach).max(0.0);
+    if distance == 0.0 {
+        return None;
+    }
     let (v, a) = (limits.max_wheel_speed, limits.max_wheel_acceleration);
     let ramp = v * v / a;
-    let drive = if distance < ramp {
+    Some(if distance < ramp {
         2.0 * (distance / a).sqrt()
     } else {
         (distance - ramp) / v + 2.0 * v / a
-    };
-    turn + drive
+    })
+}
+
+/// The turn of [`time_to_reach`]: a robot facing `theta` turns on the spot to face
+/// `bearing`, either end first.
+pub fn turn_time(bearing: f64, theta: f64, limits: &DriveLimits) -> f64 {
+    let error = wrap_angle(bearing - theta).abs();
+    error.min(std::f64::consts::PI - error) / limits.max_turn_rate()
 }
 
 /// The earliest point of `path`, within `horizon` seconds, that a robot at `pose` reaches

@@ -9,7 +9,7 @@ mod intercept;
 mod view;
 mod world_model;
 
-pub use ball_track::{BallPath, BallTracker};
-pub use intercept::{Interception, intercept_point, time_to_reach};
+pub use ball_track::{BallPath, BallTracker, PathPositions};
+pub use intercept::{Interception, drive_time, intercept_point, time_to_reach, turn_time};
 pub use view::{GameView, Mate, SharedView};
 pub use world_model::{FilterConfig, RobotEstimate, WorldModel};

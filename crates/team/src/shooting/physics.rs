@@ -8,7 +8,7 @@ use hymas_sim::{FieldGeometry, Pose, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::action::DriveLimits;
-use crate::perception::{BallPath, time_to_reach};
+use crate::perception::{BallPath, drive_time, turn_time};
 use crate::shooting::shot_heading;
 
 /// The shot and the defenders as the protocol makes them, stored with a model that reads
@@ -105,8 +105,11 @@ impl ShotPhysics {
             return f64::NEG_INFINITY;
         };
         let heading = self.leaving_heading(&shot, pose);
-        let leaving = Pose::new(pose.x, pose.y, heading);
-        shot.lateness(self, leaving, self.mean_turn_delay())
+        let [[late]] = shot.lateness(
+            self,
+            [(pose.position(), [(heading, self.mean_turn_delay())])],
+        );
+        late
     }
 
     /// The lateness of each of `defenders` turned by -A_max, 0 and +A_max at Step 3: the
@@ -121,17 +124,21 @@ impl ShotPhysics {
         let Some(shot) = self.shot(ball, theta_s) else {
             return [[f64::NEG_INFINITY; 3]; 2];
         };
-        defenders.map(|pose| self.turned(&shot, pose))
-    }
-
-    /// [`ShotPhysics::turned_lateness`] of the defender at `pose` for `shot`.
-    fn turned(&self, shot: &Shot, pose: Pose) -> [f64; 3] {
-        let heading = self.leaving_heading(shot, pose);
         if self.max_turn == 0.0 {
             // No turn (a match's opponents): the three are one.
-            let late = shot.lateness(self, Pose::new(pose.x, pose.y, heading), 0.0);
-            return [late; 3];
+            let at_once = defenders.map(|pose| {
+                let heading = self.leaving_heading(&shot, pose);
+                (pose.position(), [(heading, 0.0)])
+            });
+            return shot.lateness(self, at_once).map(|[late]| [late; 3]);
         }
+        let turned = defenders.map(|pose| (pose.position(), self.turns(&shot, pose)));
+        shot.lateness(self, turned)
+    }
+
+    /// The headings and delays of the defender at `pose` turned by -A_max, 0 and +A_max.
+    fn turns(&self, shot: &Shot, pose: Pose) -> [(f64, f64); 3] {
+        let heading = self.leaving_heading(shot, pose);
         [-1.0, 0.0, 1.0].map(|k: f64| {
             let turn = k * self.max_turn;
             let delay = if self.faces_ball {
@@ -139,7 +146,7 @@ impl ShotPhysics {
             } else {
                 self.mean_turn_delay()
             };
-            shot.lateness(self, Pose::new(pose.x, pose.y, heading + turn), delay)
+            (heading + turn, delay)
         })
     }
 
@@ -148,6 +155,9 @@ impl ShotPhysics {
         self.max_turn / 2.0 / self.defender.max_turn_rate()
     }
 }
+
+/// A defender's position, and the ways it may leave (heading, delay before it goes).
+type Leaving<const N: usize> = ([f64; 2], [(f64, f64); N]);
 
 /// The time step (s) paths are sampled at: the camera's rate.
 const STEP: f64 = 1.0 / 120.0;
@@ -161,22 +171,55 @@ struct Shot {
 }
 
 impl Shot {
-    /// How late (s) the defender at `pose` is for the shot, leaving when the ball crosses the
-    /// trigger distance after a turn taking `turn_delay` (s): negative when it covers the
-    /// shot, -1 when the ball passes within its reach where it stands. A shot that never
-    /// reaches the goal line has no `Shot`, and its lateness is minus infinity.
-    fn lateness(&self, physics: &ShotPhysics, pose: Pose, turn_delay: f64) -> f64 {
-        let start = self.trigger_time + turn_delay;
-        let mut lateness = f64::INFINITY;
+    /// How late (s) each defender (at its position, with its turns) is for the shot, for
+    /// each of its turns (heading, delay): leaving with that heading when the ball crosses
+    /// the trigger distance, after a turn taking that delay (s). Negative when it covers
+    /// the shot, -1 when the ball passes within its reach where it stands. A shot that
+    /// never reaches the goal line has no `Shot`, and its lateness is minus infinity. One
+    /// pass over the ball's path serves every defender and turn: where the ball is, and how
+    /// far and in which direction from a defender, do not depend on the turn.
+    fn lateness<const D: usize, const N: usize>(
+        &self,
+        physics: &ShotPhysics,
+        defenders: [Leaving<N>; D],
+    ) -> [[f64; N]; D] {
+        let starts = defenders.map(|(_, turns)| turns.map(|(_, delay)| self.trigger_time + delay));
+        let first_starts = starts.map(|s| s.iter().copied().fold(f64::INFINITY, f64::min));
+        let mut lateness = [[f64::INFINITY; N]; D];
+        let mut touched = [false; D];
+        let positions = self.path.positions();
         let mut t = 0.0;
-        while t <= self.arrival {
-            let point = self.path.position_at(t);
-            if distance(point, pose.position()) <= physics.reach {
-                return -1.0;
-            }
-            if t >= start {
-                let reach = time_to_reach(pose, point, physics.reach, &physics.defender);
-                lateness = lateness.min(start + reach - t);
+        while t <= self.arrival && !touched.iter().all(|&done| done) {
+            let point = positions.at(t);
+            for (d, &(position, turns)) in defenders.iter().enumerate() {
+                if touched[d] {
+                    continue;
+                }
+                let far = distance(point, position);
+                if far <= physics.reach {
+                    (touched[d], lateness[d]) = (true, [-1.0; N]);
+                    continue;
+                }
+                if t < first_starts[d] {
+                    continue;
+                }
+                let drive = drive_time(far, physics.reach, &physics.defender);
+                // The turn only adds to the drive: where the drive alone is no earlier than
+                // the best so far, neither is the whole, and the bearing (an atan2) is not
+                // needed.
+                let mut bearing = None;
+                for ((late, &start), (heading, _)) in
+                    lateness[d].iter_mut().zip(&starts[d]).zip(turns)
+                {
+                    if t < start || start + drive.unwrap_or(0.0) - t >= *late {
+                        continue;
+                    }
+                    let reach = drive.map_or(0.0, |drive| {
+                        let bearing = *bearing.get_or_insert_with(|| heading_to(position, point));
+                        turn_time(bearing, heading, &physics.defender) + drive
+                    });
+                    *late = late.min(start + reach - t);
+                }
             }
             t += STEP;
         }
@@ -225,5 +268,77 @@ pub(crate) mod tests {
         // than after the mean turn.
         let [[_, straight, _], _] = facing.turned_lateness(ball, theta_s, [at(0.0), at(2.5)]);
         assert!(straight <= facing.mean_turn_lateness(ball, theta_s, at(0.0)));
+    }
+}
+
+#[cfg(test)]
+mod one_pass {
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::tests::physics;
+    use super::*;
+    use crate::perception::time_to_reach;
+
+    /// The lateness of one defender for one turn, the plain way: a pass over the path per
+    /// turn, every time to reach worked out whole.
+    fn plain(physics: &ShotPhysics, shot: &Shot, pose: Pose, turn_delay: f64) -> f64 {
+        let start = shot.trigger_time + turn_delay;
+        let mut lateness = f64::INFINITY;
+        let mut t = 0.0;
+        while t <= shot.arrival {
+            let point = shot.path.position_at(t);
+            if distance(point, pose.position()) <= physics.reach {
+                return -1.0;
+            }
+            if t >= start {
+                let reach = time_to_reach(pose, point, physics.reach, &physics.defender);
+                lateness = lateness.min(start + reach - t);
+            }
+            t += STEP;
+        }
+        lateness
+    }
+
+    #[test]
+    fn one_pass_for_both_defenders_and_every_turn_gives_the_plain_bits() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut covered = 0;
+        for physics in [physics(true), physics(false), {
+            let mut at_once = physics(false);
+            at_once.max_turn = 0.0;
+            at_once
+        }] {
+            for _ in 0..400 {
+                let ball = [rng.random_range(-0.6..0.6), rng.random_range(-0.5..0.5)];
+                let theta_s = rng.random_range(-0.3..0.3);
+                let defenders = [(); 2].map(|()| {
+                    Pose::new(
+                        rng.random_range(0.0..1.1),
+                        rng.random_range(-0.6..0.6),
+                        rng.random_range(-3.2..3.2),
+                    )
+                });
+                let got = physics.turned_lateness(ball, theta_s, defenders);
+                let Some(shot) = physics.shot(ball, theta_s) else {
+                    assert_eq!(got, [[f64::NEG_INFINITY; 3]; 2]);
+                    continue;
+                };
+                for (pose, got) in defenders.into_iter().zip(got) {
+                    let turns = if physics.max_turn == 0.0 {
+                        [(physics.leaving_heading(&shot, pose), 0.0); 3]
+                    } else {
+                        physics.turns(&shot, pose)
+                    };
+                    let want = turns.map(|(heading, delay)| {
+                        plain(&physics, &shot, Pose::new(pose.x, pose.y, heading), delay)
+                    });
+                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{pose:?}");
+                    covered += usize::from(want.iter().any(|&w| w > -1.0 && w.is_finite()));
+                }
+            }
+        }
+        // Most situations are neither a touch nor a shot that misses the line.
+        assert!(covered > 1000, "{covered}");
     }
 }

@@ -48,6 +48,10 @@ pub struct MatchBenchArgs {
     /// plays, from the blue shots of ten matches (seeds 101..110) played first.
     #[arg(long)]
     learning: bool,
+    /// Also time, beside each match, the same seed with blue's attackers shooting by this
+    /// model (`hymas shoot train`), and report it against the geometric rule.
+    #[arg(long, value_name = "MODEL")]
+    shot_model: Option<std::path::PathBuf>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -63,6 +67,80 @@ struct MatchBenchReport {
     realtime_factor: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     learning: Option<LearningBench>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    shot_model: Option<ShotModelBench>,
+}
+
+impl MatchBenchReport {
+    /// The report as text.
+    fn say(&self) {
+        say!(
+            "5-minute 5v5 match, hymas vs simple, one thread, {} rounds: median {:.3} s \
+             (min {:.3}, max {:.3}), {:.0}x real time",
+            self.rounds,
+            self.median_wall_seconds,
+            self.min_wall_seconds,
+            self.max_wall_seconds,
+            self.realtime_factor
+        );
+        if let Some(l) = &self.learning {
+            say!(
+                "the same seeds, blue learning from {} shots: median {:.3} s (min {:.3}, max \
+                 {:.3}), {} models trained, {} cycles waited for one",
+                l.experience,
+                l.median_wall_seconds,
+                l.min_wall_seconds,
+                l.max_wall_seconds,
+                l.model_versions,
+                l.waits
+            );
+        }
+        if let Some(m) = &self.shot_model {
+            say!(
+                "the same seeds, blue shooting by {}: median {:.3} s (min {:.3}, max {:.3}), \
+                 {:.2} times the geometric rule's",
+                m.model,
+                m.median_wall_seconds,
+                m.min_wall_seconds,
+                m.max_wall_seconds,
+                m.ratio
+            );
+        }
+    }
+}
+
+/// The matches with a shot model, timed beside the geometric rule's.
+#[derive(Serialize)]
+struct ShotModelBench {
+    model: String,
+    median_wall_seconds: f64,
+    min_wall_seconds: f64,
+    max_wall_seconds: f64,
+    /// The median with the model over the median with the geometric rule.
+    ratio: f64,
+}
+
+/// One 5-minute 5v5 middle-league match of `seed` with `shot`; its wall time and
+/// simulated seconds.
+fn timed_match(
+    config: &Config,
+    seed: u64,
+    shot: std::sync::Arc<dyn hymas_team::shooting::ShotDecision>,
+) -> anyhow::Result<(f64, f64)> {
+    let setup = hymas_team::matches::MatchSetup::new(League::Middle, 5, seed);
+    let game = hymas_team::matches::Match::new(&config.sim, &config.team, &setup, shot)?;
+    let started = Instant::now();
+    let report = game.play()?;
+    Ok((started.elapsed().as_secs_f64(), report.seconds))
+}
+
+/// The least, median and greatest of `times`.
+fn spread(times: &[f64]) -> (f64, f64, f64) {
+    (
+        times.iter().copied().fold(f64::INFINITY, f64::min),
+        median(times),
+        times.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    )
 }
 
 /// The learning team's matches, timed beside the frozen ones.
@@ -124,6 +202,12 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
         Vec::new()
     };
     let (mut learning_times, mut models, mut waits) = (Vec::new(), 0, 0);
+    let model = args
+        .shot_model
+        .as_deref()
+        .map(|path| crate::commands::r#match::args::shot_decision(Some(path)))
+        .transpose()?;
+    let mut model_times = Vec::new();
     for seed in 1..=u64::from(args.rounds) {
         if args.learning {
             let (wall, versions, waited) = learning_round(config, seed, &experience)?;
@@ -131,62 +215,49 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
             models += versions;
             waits += waited;
         }
-        let setup = hymas_team::matches::MatchSetup::new(League::Middle, 5, seed);
-        let game = hymas_team::matches::Match::new(
-            &config.sim,
-            &config.team,
-            &setup,
-            std::sync::Arc::new(hymas_team::shooting::GeometricShot),
-        )?;
-        let started = Instant::now();
-        let report = game.play()?;
-        times.push(started.elapsed().as_secs_f64());
-        simulated = report.seconds;
+        if let Some(model) = &model {
+            model_times.push(timed_match(config, seed, std::sync::Arc::clone(model))?.0);
+        }
+        let geometric = std::sync::Arc::new(hymas_team::shooting::GeometricShot);
+        let (wall, seconds) = timed_match(config, seed, geometric)?;
+        times.push(wall);
+        simulated = seconds;
     }
-    let median = median(&times);
+    let (min, median, max) = spread(&times);
+    let shot_model = args.shot_model.as_ref().map(|path| {
+        let (min, median_model, max) = spread(&model_times);
+        ShotModelBench {
+            model: path.display().to_string(),
+            median_wall_seconds: median_model,
+            min_wall_seconds: min,
+            max_wall_seconds: max,
+            ratio: median_model / median,
+        }
+    });
     let report = MatchBenchReport {
         rounds: args.rounds,
         simulated_seconds: simulated,
         median_wall_seconds: median,
-        min_wall_seconds: times.iter().copied().fold(f64::INFINITY, f64::min),
-        max_wall_seconds: times.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        min_wall_seconds: min,
+        max_wall_seconds: max,
         realtime_factor: simulated / median,
-        learning: args.learning.then(|| LearningBench {
-            experience: experience.len(),
-            median_wall_seconds: self::median(&learning_times),
-            min_wall_seconds: learning_times.iter().copied().fold(f64::INFINITY, f64::min),
-            max_wall_seconds: learning_times
-                .iter()
-                .copied()
-                .fold(f64::NEG_INFINITY, f64::max),
-            model_versions: models,
-            waits,
+        learning: args.learning.then(|| {
+            let (min, median, max) = spread(&learning_times);
+            LearningBench {
+                experience: experience.len(),
+                median_wall_seconds: median,
+                min_wall_seconds: min,
+                max_wall_seconds: max,
+                model_versions: models,
+                waits,
+            }
         }),
+        shot_model,
     };
     if args.json {
         say!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        say!(
-            "5-minute 5v5 match, hymas vs simple, one thread, {} rounds: median {:.3} s \
-             (min {:.3}, max {:.3}), {:.0}x real time",
-            report.rounds,
-            report.median_wall_seconds,
-            report.min_wall_seconds,
-            report.max_wall_seconds,
-            report.realtime_factor
-        );
-        if let Some(l) = &report.learning {
-            say!(
-                "the same seeds, blue learning from {} shots: median {:.3} s (min {:.3}, max \
-                 {:.3}), {} models trained, {} cycles waited for one",
-                l.experience,
-                l.median_wall_seconds,
-                l.min_wall_seconds,
-                l.max_wall_seconds,
-                l.model_versions,
-                l.waits
-            );
-        }
+        report.say();
     }
     Ok(ExitCode::SUCCESS)
 }
