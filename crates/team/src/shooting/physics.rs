@@ -301,7 +301,7 @@ mod one_pass {
     }
 
     #[test]
-    fn one_pass_for_both_defenders_and_every_turn_gives_the_plain_bits() {
+    fn one_pass_for_both_defenders_and_every_turn_gives_the_plain_bits_as_does_the_mean_turn() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut covered = 0;
         for physics in [physics(true), physics(false), {
@@ -334,6 +334,11 @@ mod one_pass {
                         plain(&physics, &shot, Pose::new(pose.x, pose.y, heading), delay)
                     });
                     assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{pose:?}");
+                    let leaving = Pose::new(pose.x, pose.y, physics.leaving_heading(&shot, pose));
+                    assert_eq!(
+                        physics.mean_turn_lateness(ball, theta_s, pose).to_bits(),
+                        plain(&physics, &shot, leaving, physics.mean_turn_delay()).to_bits()
+                    );
                     covered += usize::from(want.iter().any(|&w| w > -1.0 && w.is_finite()));
                 }
             }
