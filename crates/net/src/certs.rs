@@ -48,6 +48,18 @@ pub enum Holder {
     Robot(u8),
 }
 
+impl Holder {
+    /// The holder's part of a common name, and of `hymas launch`'s certificate folders:
+    /// `ca`, `master`, `r2`.
+    pub fn name(self) -> String {
+        match self {
+            Holder::Authority => "ca".to_owned(),
+            Holder::Master => "master".to_owned(),
+            Holder::Robot(n) => format!("r{n}"),
+        }
+    }
+}
+
 /// A certificate's common name, read: a team and whom in it.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct Identity {
@@ -60,12 +72,7 @@ pub struct Identity {
 impl Identity {
     /// The common name: `hymas.blue.ca`, `hymas.blue.master`, `hymas.blue.r2`.
     pub fn common_name(&self) -> String {
-        let holder = match self.holder {
-            Holder::Authority => "ca".to_owned(),
-            Holder::Master => "master".to_owned(),
-            Holder::Robot(n) => format!("r{n}"),
-        };
-        format!("hymas.{}.{holder}", self.team)
+        format!("hymas.{}.{}", self.team, self.holder.name())
     }
 
     /// The identity a common name gives, if it has the form of one.

@@ -137,13 +137,13 @@ impl NetConfig {
         self.tls.as_deref().map(AgentFiles::load).transpose()
     }
 
-    /// The zenoh configuration.
-    fn zenoh_config(&self) -> Result<zenoh::Config> {
+    /// The zenoh configuration, with `files`' certificates.
+    fn zenoh_config(&self, files: Option<&AgentFiles>) -> Result<zenoh::Config> {
         let mut config = zenoh::Config::default();
         let json = |v: &Vec<String>| serde_json::to_string(v).unwrap_or_default();
         let path = |p: PathBuf| serde_json::to_string(&p.display().to_string()).unwrap_or_default();
         let mut secure = Vec::new();
-        if let Some(files) = self.agent_files()? {
+        if let Some(files) = files {
             let tls = "transport/link/tls";
             secure = vec![
                 (format!("{tls}/root_ca_certificate"), path(files.ca())),
@@ -198,8 +198,17 @@ impl NetConfig {
     ///
     /// An endpoint of the wrong form, or one zenoh cannot listen on (the port taken).
     pub fn open(&self) -> Result<zenoh::Session> {
+        self.open_with(self.agent_files()?.as_ref())
+    }
+
+    /// [`NetConfig::open`] with the agent's certificates already read ([`NetConfig::agent_files`]).
+    ///
+    /// # Errors
+    ///
+    /// As [`NetConfig::open`].
+    pub fn open_with(&self, files: Option<&AgentFiles>) -> Result<zenoh::Session> {
         self.check()?;
-        let config = self.zenoh_config()?;
+        let config = self.zenoh_config(files)?;
         zenoh::open(config)
             .wait()
             .map_err(|e| NetError::Open(e.to_string()))
@@ -217,7 +226,7 @@ mod tests {
             reconnect_max_ms: 500,
             ..NetConfig::default()
         };
-        let zenoh = config.zenoh_config().expect("zenoh refused a setting");
+        let zenoh = config.zenoh_config(None).expect("zenoh refused a setting");
         let retry = zenoh.get_json("connect/retry").expect("no connect/retry");
         assert!(retry.contains("500"), "{retry}");
     }

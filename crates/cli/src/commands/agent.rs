@@ -225,7 +225,6 @@ fn options(
         common.connect.clone()
     };
     net.check()?;
-    net.agent_files()?;
     if let Some(path) = &common.events {
         let inputs: Vec<_> = shot_model
             .iter()

@@ -351,24 +351,19 @@ impl<'a> Launcher<'a> {
     }
 
     /// Where the certificates of `holder` of `team` are, for this launch.
-    fn certs_dir(&self, team: Team, holder: Option<Holder>) -> PathBuf {
-        let who = match holder {
-            None | Some(Holder::Authority) => "ca".to_owned(),
-            Some(Holder::Master) => "master".to_owned(),
-            Some(Holder::Robot(n)) => format!("r{n}"),
-        };
+    fn certs_dir(&self, team: Team, holder: Holder) -> PathBuf {
         self.options
             .workdir
             .join("certs")
             .join(team.to_string())
-            .join(who)
+            .join(holder.name())
     }
 
     fn security_args(&self, team: Team, holder: Holder) -> Vec<String> {
         if self.options.insecure {
             return vec!["--insecure".into()];
         }
-        let dir = self.certs_dir(team, Some(holder));
+        let dir = self.certs_dir(team, holder);
         vec!["--tls".into(), dir.display().to_string()]
     }
 
@@ -377,7 +372,7 @@ impl<'a> Launcher<'a> {
     /// the robots reach it at too.
     fn make_certificates(&self, team: Team) -> Result<()> {
         let name = team.to_string();
-        let ca = self.certs_dir(team, None);
+        let ca = self.certs_dir(team, Holder::Authority);
         certs::init(&ca, &name, 2, false)?;
         let holders = std::iter::once(Holder::Master).chain((0..=MAX_ROBOT).map(Holder::Robot));
         for holder in holders {
@@ -392,7 +387,7 @@ impl<'a> Launcher<'a> {
                 addresses,
                 names: Vec::new(),
                 days: 2,
-                out: self.certs_dir(team, Some(holder)),
+                out: self.certs_dir(team, holder),
                 force: false,
             })?;
         }

@@ -164,7 +164,8 @@ fn check_identity(files: &AgentFiles, team: &str, which: AgentProcess) -> Result
         _ => "--master".to_owned(),
     };
     Err(NetError::Certificate(format!(
-        "--tls {}: the certificate is {} ({}), but this process is {own}: issue it one with          `hymas certs issue --team {team} {flag}`",
+        "--tls {}: the certificate is {} ({}), but this process is {own}: issue one with \
+         `hymas certs issue --team {team} {flag}`",
         files.dir.display(),
         files.identity,
         files.identity.common_name(),
@@ -337,11 +338,12 @@ pub fn run_process(
     let dt = feed.control_dt();
     let agents = build_agents(options, &feed, which)?;
     let ids: Vec<AgentId> = agents.iter().map(|a| a.id()).collect();
-    if let Some(files) = options.net.agent_files()? {
-        check_identity(&files, team, which)?;
+    let files = options.net.agent_files()?;
+    if let Some(files) = &files {
+        check_identity(files, team, which)?;
     }
     let mut log = EventLog::open(options.events.as_deref())?;
-    let session = options.net.open()?;
+    let session = options.net.open_with(files.as_ref())?;
     let candidate = matches!(
         which,
         AgentProcess::Robot {
