@@ -193,7 +193,9 @@ fn robot_2s_certificate_speaks_only_as_robot_2() {
             with_message(R2, broadcast, 6, message_for(MASTER, broadcast)),
         ),
     ];
-    // Until the genuine message from robot 2 arrives, the sessions are not all connected.
+    // Until the genuine message from robot 2 reaches the master and a forged one reaches
+    // robot 3 (over the link gossip opens between the robots, which comes later), the
+    // sessions are not all connected.
     let genuine = envelope(R2, Recipient::One(MASTER), 7);
     let genuine_key = keys::message_key("blue", Recipient::One(MASTER), R2);
     let (_, _) = eventually(|| {
@@ -211,7 +213,8 @@ fn robot_2s_certificate_speaks_only_as_robot_2() {
         let mut got = Vec::new();
         master.collect(MASTER, 0, &mut got);
         assert!(got.iter().all(|e| e.from == R2), "{got:?}");
-        got.iter().any(|e| e.sequence == 7).then_some(())
+        let robot_heard = robot.counts().forged >= 1;
+        (got.iter().any(|e| e.sequence == 7) && robot_heard).then_some(())
     });
     // Robot 3 sends the master something the rogue would overhear.
     assert!(robot.submit_envelope(envelope(R3, Recipient::One(MASTER), 0)));

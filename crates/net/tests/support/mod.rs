@@ -65,7 +65,8 @@ pub fn with_message(
     })
 }
 
-/// Polls `f` every 5 ms until it gives something, for at most 5 s.
+/// Polls `f` every 5 ms until it gives something, for at most 15 s: links come up in
+/// well under a second here, but CI's machine runs the other test binaries beside this one.
 pub fn eventually<T>(mut f: impl FnMut() -> Option<T>) -> (T, Duration) {
     let start = Instant::now();
     loop {
@@ -73,8 +74,8 @@ pub fn eventually<T>(mut f: impl FnMut() -> Option<T>) -> (T, Duration) {
             return (v, start.elapsed());
         }
         assert!(
-            start.elapsed() < Duration::from_secs(5),
-            "nothing within 5 s"
+            start.elapsed() < Duration::from_secs(15),
+            "nothing within 15 s"
         );
         std::thread::sleep(Duration::from_millis(5));
     }
