@@ -1,11 +1,13 @@
 //! A grid search over M, width scale and ridge lambda, each combination cross-validated.
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::dataset::Dataset;
 use crate::error::{RbfError, Result};
 use crate::fit::{Fit, ParamGuard};
-use crate::hybrid::HybridParams;
+use crate::fold_fits::Fold;
+use crate::hybrid::{HybridParams, WidthRule};
 use crate::logistic::LogisticParams;
 use crate::network::RbfNetwork;
 use crate::range::{Range, check_each, check_range};
@@ -166,6 +168,14 @@ impl GridSearchValidParams {
                 train_size(data.len(), p.folds)
             )));
         }
+        // Every combination is scored on the same folds; outside the validated width rule
+        // (which fits networks of its own) their fits share each fold's work.
+        let validated = matches!(p.base.hidden().width_rule, WidthRule::Validated { .. });
+        let mut folds = if validated {
+            None
+        } else {
+            Some(Fold::split(data, p.folds, p.seed)?)
+        };
         let mut points = Vec::with_capacity(total);
         let mut best: Option<(f64, usize, GridBase)> = None;
         for &m in p
@@ -176,7 +186,19 @@ impl GridSearchValidParams {
             for &scale in &p.width_scales {
                 for &ridge in &p.ridges {
                     let trainer = p.base.with(m, scale, ridge);
-                    let cv = cross_validate(&trainer, data, p.folds, p.seed)?;
+                    let cv = match &mut folds {
+                        // The folds are independent: scored side by side, then the first
+                        // error in fold order, as one after another would give.
+                        Some(folds) => CvReport {
+                            folds: folds
+                                .par_iter_mut()
+                                .map(|fold| fold.score(&trainer))
+                                .collect::<Vec<_>>()
+                                .into_iter()
+                                .collect::<Result<_>>()?,
+                        },
+                        None => cross_validate(&trainer, data, p.folds, p.seed)?,
+                    };
                     let objective = cv.objective();
                     if best.as_ref().is_none_or(|(b, _, _)| objective < *b) {
                         best = Some((objective, points.len(), trainer));

@@ -204,6 +204,26 @@ impl Fit for HybridValidParams {
         {
             return self.fit_validated(data, scales, *holdout_fraction);
         }
+        let hidden = self.hidden_layer(&self.clusters(data), data.n_outputs())?;
+        fit_output_weights(hidden, data, p.ridge, p.solver)
+    }
+}
+
+/// The standardiser and k-means++ centres of a dataset: what a hidden layer takes from the
+/// data whatever its width and ridge, so that a grid search clusters each fold once for
+/// every width and ridge it tries.
+#[derive(Debug, Clone)]
+pub(crate) struct Clusters {
+    standardiser: Standardiser,
+    centres: Vec<f64>,
+}
+
+impl HybridValidParams {
+    /// Standardises `data` and places the centres (any width rule but
+    /// [`WidthRule::Validated`], which fits networks of its own). `data` has passed
+    /// `check_for_fit`.
+    pub(crate) fn clusters(&self, data: &Dataset) -> Clusters {
+        let p = &self.0;
         let standardiser = if p.standardise {
             Standardiser::fit(data)
         } else {
@@ -223,13 +243,25 @@ impl Fit for HybridValidParams {
             p.kmeans_tolerance,
             &mut rng,
         );
-        let widths = rule_widths(&centres, d, &p.width_rule, p.width_scale);
-        let skeleton = skeleton(standardiser, centres, widths, data.n_outputs())?;
-        fit_output_weights(skeleton, data, p.ridge, p.solver)
+        Clusters {
+            standardiser,
+            centres,
+        }
     }
-}
 
-impl HybridValidParams {
+    /// The hidden layer on `clusters` with this rule's widths, its output weights zero.
+    pub(crate) fn hidden_layer(&self, clusters: &Clusters, n_outputs: usize) -> Result<RbfNetwork> {
+        let p = &self.0;
+        let d = clusters.standardiser.mean.len();
+        let widths = rule_widths(&clusters.centres, d, &p.width_rule, p.width_scale);
+        skeleton(
+            clusters.standardiser.clone(),
+            clusters.centres.clone(),
+            widths,
+            n_outputs,
+        )
+    }
+
     fn fit_validated(
         &self,
         data: &Dataset,

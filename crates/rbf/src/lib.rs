@@ -37,6 +37,7 @@ mod dataset;
 mod error;
 mod fine_tune;
 mod fit;
+mod fold_fits;
 mod gaussian;
 mod grid_search;
 mod hybrid;

@@ -9,7 +9,7 @@ use crate::fit::{Fit, ParamGuard};
 use crate::hybrid::{HybridParams, WidthRule};
 use crate::least_squares::{Accumulation, StreamedLeastSquares};
 use crate::network::{OutputKind, RbfNetwork, logistic};
-use crate::output_layer::skeleton;
+use crate::output_layer::{Design, skeleton};
 use crate::range::{Range, check_range};
 
 /// How the logistic output weights are fitted.
@@ -112,9 +112,22 @@ impl ParamGuard for LogisticParams {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogisticValidParams(LogisticParams);
 
-/// Fails unless every target is 0 or 1 and the data is finite.
+/// Fails unless every target is 0 or 1 and the data is finite. The solvers pass over the
+/// design rows `[h(x), 1]` many times, so they are computed once and kept: n (M + 1) values,
+/// where the regression streams its rows in O(M^2).
 impl Fit for LogisticValidParams {
     fn fit(&self, data: &Dataset) -> Result<RbfNetwork> {
+        self.check_data(data)?;
+        // The hidden layer is the hybrid one, without its linear weights.
+        let layer = self.0.hidden.check()?;
+        let hidden = layer.hidden_layer(&layer.clusters(data), data.n_outputs())?;
+        self.fit_output(&hidden, &Design::new(&hidden, data), data)
+    }
+}
+
+impl LogisticValidParams {
+    /// Fails unless `data` can be fitted: finite, enough rows for the centres, targets 0 or 1.
+    pub(crate) fn check_data(&self, data: &Dataset) -> Result<()> {
         let p = &self.0;
         data.check_for_fit(
             p.hidden.centres,
@@ -127,14 +140,18 @@ impl Fit for LogisticValidParams {
                 data.targets()[k]
             )));
         }
-        // The hidden layer is the hybrid one; its linear weights are discarded.
-        let hidden = p.hidden.check()?.fit(data)?;
+        Ok(())
+    }
+
+    /// The logistic outputs on `hidden`, whose design rows on `data` are `design`.
+    pub(crate) fn fit_output(
+        &self,
+        hidden: &RbfNetwork,
+        design: &Design,
+        data: &Dataset,
+    ) -> Result<RbfNetwork> {
+        let p = &self.0;
         let m = hidden.n_centres();
-        let d = data.n_inputs();
-        let mut design = HiddenRows {
-            z: vec![0.0; d],
-            row: vec![0.0; m + 1],
-        };
         let mut weights = vec![0.0; m * data.n_outputs()];
         let mut bias = vec![0.0; data.n_outputs()];
         for out in 0..data.n_outputs() {
@@ -142,27 +159,11 @@ impl Fit for LogisticValidParams {
                 LogisticSolver::Irls {
                     max_iterations,
                     tolerance,
-                } => irls(
-                    &hidden,
-                    data,
-                    out,
-                    p.hidden.ridge,
-                    max_iterations,
-                    tolerance,
-                    &mut design,
-                )?,
+                } => irls(design, data, out, p.hidden.ridge, max_iterations, tolerance)?,
                 LogisticSolver::GradientDescent {
                     epochs,
                     learning_rate,
-                } => gradient_descent(
-                    &hidden,
-                    data,
-                    out,
-                    p.hidden.ridge,
-                    epochs,
-                    learning_rate,
-                    &mut design,
-                ),
+                } => gradient_descent(design, data, out, p.hidden.ridge, epochs, learning_rate),
             };
             for k in 0..m {
                 weights[k * data.n_outputs() + out] = w[k];
@@ -179,38 +180,16 @@ impl Fit for LogisticValidParams {
     }
 }
 
-/// Scratch space for one design row `[h(x), 1]`.
-struct HiddenRows {
-    z: Vec<f64>,
-    row: Vec<f64>,
-}
-
-impl HiddenRows {
-    fn fill(&mut self, net: &RbfNetwork, x: &[f64]) -> &[f64] {
-        let m = net.n_centres();
-        net.hidden_raw(x, &mut self.z, &mut self.row[..m]);
-        self.row[m] = 1.0;
-        &self.row
-    }
-}
-
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// Penalised negative log-likelihood of weights `w` (bias last, unpenalised).
-fn objective(
-    net: &RbfNetwork,
-    data: &Dataset,
-    out: usize,
-    ridge: f64,
-    w: &[f64],
-    rows: &mut HiddenRows,
-) -> f64 {
+fn objective(design: &Design, data: &Dataset, out: usize, ridge: f64, w: &[f64]) -> f64 {
     let m = w.len() - 1;
     let mut nll = 0.0;
     for i in 0..data.len() {
-        let a = dot(rows.fill(net, data.input(i)), w);
+        let a = dot(design.row(i), w);
         let t = data.target(i)[out];
         // log(1 + e^a) - t a, computed without overflow.
         nll += a.max(0.0) + (-a.abs()).exp().ln_1p() - t * a;
@@ -219,23 +198,22 @@ fn objective(
 }
 
 fn irls(
-    net: &RbfNetwork,
+    design: &Design,
     data: &Dataset,
     out: usize,
     ridge: f64,
     max_iterations: usize,
     tolerance: f64,
-    rows: &mut HiddenRows,
 ) -> Result<Vec<f64>> {
-    let m = net.n_centres();
+    let m = design.width() - 1;
     let mut penalty = vec![ridge; m + 1];
     penalty[m] = 0.0;
     let mut w = vec![0.0; m + 1];
-    let mut current = objective(net, data, out, ridge, &w, rows);
+    let mut current = objective(design, data, out, ridge, &w);
     for _ in 0..max_iterations {
         let mut ls = StreamedLeastSquares::new(m + 1, 1, Accumulation::NormalEquations);
         for i in 0..data.len() {
-            let h = rows.fill(net, data.input(i));
+            let h = design.row(i);
             let a = dot(h, &w);
             let prob = logistic(a);
             // Curvature floor: saturated samples would otherwise give a singular system.
@@ -247,7 +225,7 @@ fn irls(
         // Step-halving: Newton can overshoot on nearly separable data.
         let mut step = 1.0;
         let mut next = proposal.clone();
-        let mut value = objective(net, data, out, ridge, &next, rows);
+        let mut value = objective(design, data, out, ridge, &next);
         while value > current && step > 1e-4 {
             step *= 0.5;
             next = w
@@ -255,7 +233,7 @@ fn irls(
                 .zip(&proposal)
                 .map(|(a, b)| a + step * (b - a))
                 .collect();
-            value = objective(net, data, out, ridge, &next, rows);
+            value = objective(design, data, out, ridge, &next);
         }
         if value > current {
             break;
@@ -275,15 +253,14 @@ fn irls(
 }
 
 fn gradient_descent(
-    net: &RbfNetwork,
+    design: &Design,
     data: &Dataset,
     out: usize,
     ridge: f64,
     epochs: usize,
     learning_rate: f64,
-    rows: &mut HiddenRows,
 ) -> Vec<f64> {
-    let m = net.n_centres();
+    let m = design.width() - 1;
     let n = data.len() as f64;
     let mut w = vec![0.0; m + 1];
     let mut adam = Adam::new(m + 1, learning_rate);
@@ -291,7 +268,7 @@ fn gradient_descent(
     for _ in 0..epochs {
         grad.iter_mut().for_each(|g| *g = 0.0);
         for i in 0..data.len() {
-            let h = rows.fill(net, data.input(i));
+            let h = design.row(i);
             let e = logistic(dot(h, &w)) - data.target(i)[out];
             grad.iter_mut().zip(h).for_each(|(g, hk)| *g += e * hk / n);
         }

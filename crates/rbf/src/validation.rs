@@ -79,24 +79,36 @@ pub fn cross_validate(
     folds: usize,
     seed: u64,
 ) -> Result<CvReport> {
-    check_range("folds", folds as f64, Range::AtLeast(2.0))?;
-    if folds > data.len() {
-        return Err(RbfError::InvalidData(format!(
-            "{folds} folds need at least {folds} samples, got {}",
-            data.len()
-        )));
-    }
-    let order = shuffled_indices(data.len(), seed);
-    let n = data.len();
     let mut report = CvReport {
         folds: Vec::with_capacity(folds),
     };
-    for f in 0..folds {
-        let (lo, hi) = (f * n / folds, (f + 1) * n / folds);
-        let test: Vec<usize> = order[lo..hi].to_vec();
-        let train: Vec<usize> = order[..lo].iter().chain(&order[hi..]).copied().collect();
+    for (f, (train, test)) in fold_split(data.len(), folds, seed)?.into_iter().enumerate() {
         let net = trainer.fit(&data.subset(&train))?;
         report.folds.push(score(&net, &data.subset(&test), f)?);
     }
     Ok(report)
+}
+
+/// The rows of each fold of a k-fold split of `n` samples shuffled with `seed`: its
+/// training rows, then its held-out rows.
+pub(crate) fn fold_split(
+    n: usize,
+    folds: usize,
+    seed: u64,
+) -> Result<Vec<(Vec<usize>, Vec<usize>)>> {
+    check_range("folds", folds as f64, Range::AtLeast(2.0))?;
+    if folds > n {
+        return Err(RbfError::InvalidData(format!(
+            "{folds} folds need at least {folds} samples, got {n}"
+        )));
+    }
+    let order = shuffled_indices(n, seed);
+    Ok((0..folds)
+        .map(|f| {
+            let (lo, hi) = (f * n / folds, (f + 1) * n / folds);
+            let test: Vec<usize> = order[lo..hi].to_vec();
+            let train: Vec<usize> = order[..lo].iter().chain(&order[hi..]).copied().collect();
+            (train, test)
+        })
+        .collect())
 }

@@ -4,8 +4,8 @@ mod common;
 
 use common::{peer_data, uniform};
 use hymas_rbf::{
-    Dataset, Fit, GridBase, GridSearchParams, HybridParams, OlsParams, ParamGuard, RbfError,
-    RbfNetwork, WidthRule, cross_validate,
+    Dataset, Fit, GridBase, GridSearchParams, HybridParams, LogisticParams, OlsParams, ParamGuard,
+    RbfError, RbfNetwork, WidthRule, cross_validate,
 };
 
 #[test]
@@ -171,6 +171,65 @@ fn grid_search_prefers_settings_that_generalise() {
     );
     let net = report.best_trainer.fit(&data).unwrap();
     assert_eq!(net.n_centres(), 40);
+}
+
+#[test]
+fn a_grid_scores_each_setting_as_its_own_cross_validation_does_bit_for_bit() {
+    // The search shares each fold's clusters and designs across widths and ridges, and
+    // scores the folds side by side; none of that may change a score.
+    let regression = peer_data(300, 7);
+    let inputs = uniform(300, 2, 9);
+    let labels = inputs
+        .chunks_exact(2)
+        .map(|p| f64::from(u8::from(p[0] * p[1] > 0.1)))
+        .collect();
+    let classes = Dataset::new(2, 1, inputs, labels).unwrap();
+    let bases = [
+        (GridBase::Hybrid(HybridParams::new(5).seed(4)), &regression),
+        (
+            GridBase::Logistic(LogisticParams::new(HybridParams::new(5).seed(4))),
+            &classes,
+        ),
+    ];
+    for (base, data) in bases {
+        let grid = GridSearchParams {
+            centres: vec![4, 12, 30],
+            width_scales: vec![0.5, 2.0],
+            ridges: vec![1e-6, 1e-2, 1.0],
+            folds: 4,
+            seed: 3,
+            base: base.clone(),
+        };
+        let report = grid.check().unwrap().run(data, &mut |_, _| {}).unwrap();
+        assert_eq!(report.points.len(), 18);
+        let bits = |cv: &hymas_rbf::CvReport| -> Vec<[u64; 2]> {
+            cv.folds
+                .iter()
+                .map(|f| [f.rmse.to_bits(), f.log_loss.unwrap_or(-1.0).to_bits()])
+                .collect()
+        };
+        for point in &report.points {
+            let trainer = match &base {
+                GridBase::Hybrid(h) => GridBase::Hybrid(HybridParams {
+                    centres: point.centres,
+                    width_scale: point.width_scale,
+                    ridge: point.ridge,
+                    ..h.clone()
+                }),
+                GridBase::Logistic(l) => GridBase::Logistic(LogisticParams {
+                    hidden: HybridParams {
+                        centres: point.centres,
+                        width_scale: point.width_scale,
+                        ridge: point.ridge,
+                        ..l.hidden.clone()
+                    },
+                    ..l.clone()
+                }),
+            };
+            let alone = cross_validate(&trainer, data, 4, 3).unwrap();
+            assert_eq!(bits(&point.cv), bits(&alone), "{point:?}");
+        }
+    }
 }
 
 #[test]
