@@ -68,21 +68,32 @@ pub fn intercept_point(
 ) -> Interception {
     const STEP: f64 = 1.0 / 120.0;
     let end = horizon.min(path.stop_time()).max(0.0);
+    let positions = path.positions();
+    let lateness = |c: &Interception| c.robot_time - c.ball_time;
     let mut best: Option<Interception> = None;
     let mut t = 0.0;
     loop {
-        let point = path.position_at(t);
-        let candidate = Interception {
-            point,
-            ball_time: t,
-            robot_time: time_to_reach(pose, point, reach, limits),
-        };
-        if candidate.in_time() {
-            return candidate;
-        }
-        let lateness = |c: &Interception| c.robot_time - c.ball_time;
-        if best.is_none_or(|b| lateness(&candidate) < lateness(&b)) {
-            best = Some(candidate);
+        let point = positions.at(t);
+        let drive = drive_time(distance(point, pose.position()), reach, limits);
+        // The turn only adds to the drive: where the drive alone is late and no earlier
+        // than the best so far, so is the whole, and the bearing (an atan2) is not needed.
+        let hopeless =
+            drive.is_some_and(|drive| drive > t && best.is_some_and(|b| drive - t >= lateness(&b)));
+        if !hopeless {
+            let robot_time = drive.map_or(0.0, |drive| {
+                turn_time(heading_to(pose.position(), point), pose.theta, limits) + drive
+            });
+            let candidate = Interception {
+                point,
+                ball_time: t,
+                robot_time,
+            };
+            if candidate.in_time() {
+                return candidate;
+            }
+            if best.is_none_or(|b| lateness(&candidate) < lateness(&b)) {
+                best = Some(candidate);
+            }
         }
         if t >= end {
             break;
@@ -108,6 +119,66 @@ mod tests {
         assert!(aside.ball_time > on_path.ball_time);
         let hopeless = intercept_point(Pose::new(-1.0, 0.8, 0.0), &path, 0.06, 1.0, &limits);
         assert!(!hopeless.in_time());
+    }
+
+    /// `intercept_point` as it was written first: every step's time in full.
+    fn plain_intercept_point(
+        pose: Pose,
+        path: &BallPath,
+        reach: f64,
+        horizon: f64,
+        limits: &DriveLimits,
+    ) -> Interception {
+        let end = horizon.min(path.stop_time()).max(0.0);
+        let mut best: Option<Interception> = None;
+        let mut t = 0.0;
+        loop {
+            let point = path.position_at(t);
+            let candidate = Interception {
+                point,
+                ball_time: t,
+                robot_time: time_to_reach(pose, point, reach, limits),
+            };
+            if candidate.in_time() {
+                return candidate;
+            }
+            let lateness = |c: &Interception| c.robot_time - c.ball_time;
+            if best.is_none_or(|b| lateness(&candidate) < lateness(&b)) {
+                best = Some(candidate);
+            }
+            if t >= end {
+                break;
+            }
+            t = (t + 1.0 / 120.0).min(end);
+        }
+        best.unwrap()
+    }
+
+    #[test]
+    fn skipping_the_bearing_where_the_drive_alone_is_too_late_changes_no_bit() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let limits = DriveLimits::of(&RobotType::default());
+        let mut late = 0;
+        for _ in 0..3000 {
+            let mut draw = |low: f64, high: f64| low + (high - low) * rng.random::<f64>();
+            let pose = Pose::new(draw(-1.1, 1.1), draw(-0.9, 0.9), draw(-3.2, 3.2));
+            let path = BallPath::new(
+                [draw(-1.1, 1.1), draw(-0.9, 0.9)],
+                [draw(-3.0, 3.0), draw(-3.0, 3.0)],
+                draw(0.0, 1.0),
+            );
+            let (reach, horizon) = (draw(0.0, 0.1), draw(0.0, 3.0));
+            let fast = intercept_point(pose, &path, reach, horizon, &limits);
+            let plain = plain_intercept_point(pose, &path, reach, horizon, &limits);
+            let bits = |i: Interception| {
+                [i.point[0], i.point[1], i.ball_time, i.robot_time].map(f64::to_bits)
+            };
+            assert_eq!(bits(fast), bits(plain), "{pose:?} {path:?}");
+            late += usize::from(!fast.in_time());
+        }
+        // Both kinds of answer were checked.
+        assert!(late > 300 && late < 2700, "{late} of 3000 late");
     }
 
     #[test]

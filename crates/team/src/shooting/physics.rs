@@ -53,10 +53,9 @@ impl ShotPhysics {
         );
         let goal = self.field.goal_center(Side::Right);
         let arrival = path.time_to_x(self.field.length / 2.0)?;
+        let positions = path.positions();
         let mut trigger_time = 0.0;
-        while trigger_time < arrival
-            && distance(path.position_at(trigger_time), goal) > self.trigger
-        {
+        while trigger_time < arrival && distance(positions.at(trigger_time), goal) > self.trigger {
             trigger_time += STEP;
         }
         Some(Shot {
