@@ -1,6 +1,5 @@
 //! Shooting policies: how the attacker picks theta_s at Step 1 from what it sees.
 
-use hymas_sim::Pose;
 use hymas_team::shooting::ShotPhysics;
 use hymas_team::shooting::ShotSituation;
 use rand::RngExt;
@@ -79,12 +78,6 @@ impl GapPolicy {
             physics: arena.physics(),
         }
     }
-
-    /// How late (s) the defender at `pose` is for the shot at `theta_s` from `ball`: negative
-    /// when it covers it ([`ShotPhysics::mean_turn_lateness`]).
-    pub fn lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> f64 {
-        self.physics.mean_turn_lateness(ball, theta_s, pose)
-    }
 }
 
 impl ShotPolicy for GapPolicy {
@@ -101,9 +94,9 @@ impl ShotPolicy for GapPolicy {
         let margins: Vec<f64> = angles
             .iter()
             .map(|&angle| {
-                view.defenders
-                    .iter()
-                    .map(|&pose| self.lateness(view.ball, angle, pose))
+                self.physics
+                    .mean_turn_lateness_of(view.ball, angle, view.defenders)
+                    .into_iter()
                     .fold(f64::INFINITY, f64::min)
             })
             .collect();

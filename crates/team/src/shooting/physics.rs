@@ -100,15 +100,26 @@ impl ShotPhysics {
     /// gap rule's estimate: it turns by the mean |A| before it leaves. Negative when it
     /// covers the shot; minus infinity when the ball never reaches the goal line.
     pub fn mean_turn_lateness(&self, ball: [f64; 2], theta_s: f64, pose: Pose) -> f64 {
-        let Some(shot) = self.shot(ball, theta_s) else {
-            return f64::NEG_INFINITY;
-        };
-        let heading = self.leaving_heading(&shot, pose);
-        let [[late]] = shot.lateness(
-            self,
-            [(pose.position(), [(heading, self.mean_turn_delay())])],
-        );
+        let [late] = self.mean_turn_lateness_of(ball, theta_s, [pose]);
         late
+    }
+
+    /// [`ShotPhysics::mean_turn_lateness`] of each of `defenders`, the ball's path worked
+    /// out and walked once for all of them.
+    pub fn mean_turn_lateness_of<const D: usize>(
+        &self,
+        ball: [f64; 2],
+        theta_s: f64,
+        defenders: [Pose; D],
+    ) -> [f64; D] {
+        let Some(shot) = self.shot(ball, theta_s) else {
+            return [f64::NEG_INFINITY; D];
+        };
+        let leaving = defenders.map(|pose| {
+            let heading = self.leaving_heading(&shot, pose);
+            (pose.position(), [(heading, self.mean_turn_delay())])
+        });
+        shot.lateness(self, leaving).map(|[late]| late)
     }
 
     /// The lateness of each of `defenders` turned by -A_max, 0 and +A_max at Step 3: the
@@ -319,6 +330,9 @@ mod one_pass {
                     )
                 });
                 let got = physics.turned_lateness(ball, theta_s, defenders);
+                let both = physics.mean_turn_lateness_of(ball, theta_s, defenders);
+                let each = defenders.map(|pose| physics.mean_turn_lateness(ball, theta_s, pose));
+                assert_eq!(both.map(f64::to_bits), each.map(f64::to_bits));
                 let Some(shot) = physics.shot(ball, theta_s) else {
                     assert_eq!(got, [[f64::NEG_INFINITY; 3]; 2]);
                     continue;
