@@ -481,6 +481,38 @@ fn ctrl_c_ends_a_series_with_the_matches_played() {
 }
 
 #[test]
+fn ctrl_c_stops_a_learning_series_and_the_frozen_arms_beside_it() {
+    let dir = folder("ctrl-c-learn");
+    let figure = dir.join("learning.svg");
+    let mut child = start(
+        &[
+            "match",
+            "--series",
+            "10000",
+            "--minutes",
+            "0.05",
+            "--learn",
+            "--learning-figure",
+            arg(&figure),
+            "--json",
+        ],
+        true,
+    );
+    std::thread::sleep(Duration::from_secs(3));
+    let status = interrupt(&mut child);
+    let output = child.wait_with_output().unwrap();
+    let stderr = text(&output.stderr);
+    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("beside the learner"), "{stderr}");
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(report["interrupted"], true, "{report}");
+    // An empty comparison is left out of the JSON.
+    assert!(report.get("comparison").is_none(), "{report}");
+    assert!(!figure.exists(), "no figure of a cut series");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn an_output_over_the_config_file_is_refused() {
     let dir = folder("config-clobber");
     let config = dir.join("hymas.toml");

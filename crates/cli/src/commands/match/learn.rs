@@ -6,11 +6,12 @@
 
 use std::path::Path;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use hymas_lab::store::{Store, learning_series_key};
 use hymas_team::matches::{
     ArmComparison, IndexRange, LearningSeriesReport, LearningSummary, LearningWatch, MatchReport,
-    MatchSetup, SeriesReport, play_learning_series, play_series,
+    MatchSetup, SeriesReport, play_learning_series, play_series_watched,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watching;
@@ -36,18 +37,24 @@ pub fn run(
         .as_deref()
         .map(|path| shot_decision(Some(path)).map_err(|e| anyhow::anyhow!("--compare-model: {e}")))
         .transpose()?;
-    let (reports, resumed) = play(config, setup, shot, n, store, args)?;
-    let interrupted = reports.len() < n as usize;
+    let (played, arms) = play_beside_arms(config, setup, shot, n, store, args, compare_with);
+    let (reports, resumed) = played?;
+    let arms = arms.transpose()?;
+    // Ctrl-C after the learner's last match can still cut the arms short.
+    let arms_cut = arms
+        .as_ref()
+        .is_some_and(|arms| arms.iter().any(|(_, r)| r.len() < n as usize));
+    let interrupted = reports.len() < n as usize || arms_cut;
     if reports.is_empty() {
         tell!("interrupted before the first match was over: nothing to report");
         return Ok(crate::support::interrupt::exit_code());
     }
     let series = SeriesReport::of(setup, &reports);
-    let comparison = if interrupted || (args.learning_figure.is_none() && compare_with.is_none()) {
-        Vec::new()
-    } else {
-        let figure = args.learning_figure.as_deref();
-        frozen_arms(config, setup, compare_with, &series, figure)?
+    let comparison = match arms {
+        Some(arms) if !interrupted => {
+            compare_arms(&series, arms, args.learning_figure.as_deref(), setup)?
+        }
+        _ => Vec::new(),
     };
     let seeds = format!(
         "seeds {}",
@@ -73,14 +80,61 @@ pub fn run(
         } else {
             ""
         };
-        tell!(
-            "interrupted: {} of {n} matches played ({seeds}){resume}",
-            reports.len()
-        );
+        if arms_cut && reports.len() == n as usize {
+            tell!(
+                "interrupted: the learner played all {n} matches ({seeds}){resume}, the frozen arms did not: no comparison"
+            );
+        } else {
+            tell!(
+                "interrupted: {} of {n} matches played ({seeds}){resume}",
+                reports.len()
+            );
+        }
         return Ok(crate::support::interrupt::exit_code());
     }
     Ok(std::process::ExitCode::SUCCESS)
 }
+
+/// Plays the learner and, when `wants_arms`, the frozen arms beside it. The arms need
+/// nothing from the learner but its seeds: they play on the core its matches (one after
+/// another) leave free, and stop when it stops.
+fn play_beside_arms(
+    config: &Config,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    n: u32,
+    store: Option<&mut Store>,
+    args: &MatchArgs,
+    compare_with: Option<Arc<dyn ShotDecision>>,
+) -> (Played, Option<anyhow::Result<Arms>>) {
+    let wants_arms = args.learning_figure.is_some() || compare_with.is_some();
+    if wants_arms {
+        tell!("playing the frozen arms on the same seeds beside the learner");
+    }
+    let bars = indicatif::MultiProgress::new();
+    let learner_stopped = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let arms = wants_arms.then(|| {
+            let (bars, stopped) = (&bars, &learner_stopped);
+            scope.spawn(move || play_arms(config, setup, compare_with, n, bars, stopped))
+        });
+        let played = play(config, setup, shot, n, store, args, &bars);
+        if !played
+            .as_ref()
+            .is_ok_and(|(reports, _)| reports.len() == n as usize)
+        {
+            learner_stopped.store(true, Ordering::Relaxed);
+        }
+        let arms = arms.map(|arms| arms.join().unwrap_or_else(|e| std::panic::resume_unwind(e)));
+        (played, arms)
+    })
+}
+
+/// The learner's matches and how many came from the store.
+type Played = anyhow::Result<(Vec<MatchReport>, usize)>;
+
+/// Each frozen arm's name and matches.
+type Arms = Vec<(String, Vec<MatchReport>)>;
 
 /// The flags --learn refuses, and the figure's path checked before the play.
 fn check_flags(args: &MatchArgs, setup: &MatchSetup) -> anyhow::Result<()> {
@@ -113,7 +167,8 @@ fn play(
     n: u32,
     mut store: Option<&mut Store>,
     args: &MatchArgs,
-) -> anyhow::Result<(Vec<MatchReport>, usize)> {
+    bars: &indicatif::MultiProgress,
+) -> Played {
     let key = learning_series_key(config, setup, shot.name(), args.shot_model.as_deref());
     let mut before = match store.as_deref() {
         Some(store) => store.series_matches(&key)?,
@@ -125,7 +180,7 @@ fn play(
         tell!("resuming: {resumed} of {n} matches already in the store");
     }
     crate::support::interrupt::catch("match");
-    let bar = bar(u64::from(n), "learning");
+    let bar = bars.add(bar(u64::from(n), "learning   "));
     bar.set_position(resumed as u64);
     let mut keep = |k: u64, report: &MatchReport| -> anyhow::Result<()> {
         if let Some(store) = store.as_deref_mut() {
@@ -170,25 +225,45 @@ fn bar(n: u64, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
-/// Plays the frozen arms on the series' seeds, compares the learner with each, and draws
-/// the figure when asked.
-fn frozen_arms(
+/// Plays the frozen arms (the geometric rule; `model`, when given) on the series' `n`
+/// seeds, one after the other, each stopped when the learner stops.
+fn play_arms(
     config: &Config,
     setup: &MatchSetup,
     model: Option<Arc<dyn ShotDecision>>,
-    learner: &SeriesReport,
-    figure: Option<&Path>,
-) -> anyhow::Result<Vec<ArmComparison>> {
-    let n = learner.matches;
+    n: u32,
+    bars: &indicatif::MultiProgress,
+    learner_stopped: &AtomicBool,
+) -> anyhow::Result<Arms> {
     let mut arms: Vec<Arc<dyn ShotDecision>> = vec![Arc::new(GeometricShot)];
     arms.extend(model);
+    let bar = bars.add(bar(u64::from(n) * arms.len() as u64, "frozen arms"));
+    let watch = Watching {
+        done: |_: &MatchReport| bar.inc(1),
+        stop: || crate::support::interrupt::requested() || learner_stopped.load(Ordering::Relaxed),
+    };
+    let mut played = Vec::new();
+    for arm in arms {
+        let reports =
+            play_series_watched(&config.sim, &config.team, setup, &arm, u64::from(n), &watch)
+                .map_err(with_flag)?;
+        played.push((format!("frozen {}", arm.name()), reports));
+    }
+    bar.finish_and_clear();
+    Ok(played)
+}
+
+/// Compares the learner with each frozen arm, and draws the figure when asked.
+fn compare_arms(
+    learner: &SeriesReport,
+    arms: Arms,
+    figure: Option<&Path>,
+    setup: &MatchSetup,
+) -> anyhow::Result<Vec<ArmComparison>> {
+    let n = learner.matches;
     let mut comparison = Vec::new();
     let mut lines = vec![("learner".to_owned(), learner.blue_shots_by_match.clone())];
-    for arm in arms {
-        let name = format!("frozen {}", arm.name());
-        tell!("playing the {name} arm on the same seeds");
-        let reports =
-            play_series(&config.sim, &config.team, setup, &arm, n as u64).map_err(with_flag)?;
+    for (name, reports) in arms {
         let tallies = SeriesReport::of(setup, &reports).blue_shots_by_match;
         comparison.push(ArmComparison::of(
             &name,
