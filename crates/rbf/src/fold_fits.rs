@@ -6,7 +6,7 @@
 use crate::dataset::Dataset;
 use crate::error::Result;
 use crate::fit::ParamGuard;
-use crate::grid_search::GridBase;
+use crate::grid_base::GridBase;
 use crate::hybrid::Clusters;
 use crate::network::RbfNetwork;
 use crate::output_layer::{Design, OutputProblem};

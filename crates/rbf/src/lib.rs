@@ -39,6 +39,7 @@ mod fine_tune;
 mod fit;
 mod fold_fits;
 mod gaussian;
+mod grid_base;
 mod grid_search;
 mod hybrid;
 mod kmeans;
@@ -55,9 +56,8 @@ pub use dataset::Dataset;
 pub use error::{RbfError, Result};
 pub use fine_tune::{FineTuneParams, FineTuneValidParams, Tuned};
 pub use fit::{Fit, ParamGuard};
-pub use grid_search::{
-    GridBase, GridPoint, GridSearchParams, GridSearchReport, GridSearchValidParams,
-};
+pub use grid_base::GridBase;
+pub use grid_search::{GridPoint, GridSearchParams, GridSearchReport, GridSearchValidParams};
 pub use hybrid::{HybridParams, HybridValidParams, WidthRule};
 pub use least_squares::{
     AUTO_QR_CONDITION, Accumulation, LeastSquaresSolution, Solver, StreamedLeastSquares,
