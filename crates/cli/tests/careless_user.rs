@@ -367,6 +367,12 @@ fn output_into_a_closed_pipe_ends_quietly() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Sends Ctrl-C's signal to `child`, waits for it (at most 60 s) and returns what it printed.
+fn interrupted(mut child: std::process::Child) -> std::process::Output {
+    interrupt(&mut child);
+    child.wait_with_output().unwrap()
+}
+
 /// Sends Ctrl-C's signal to `child` and waits for it, at most 60 s.
 fn interrupt(child: &mut std::process::Child) -> std::process::ExitStatus {
     let sent = Command::new("kill")
@@ -388,7 +394,7 @@ fn interrupt(child: &mut std::process::Child) -> std::process::ExitStatus {
 fn ctrl_c_stops_after_the_trial_under_way_keeping_whole_experiments() {
     let dir = folder("ctrl-c");
     let db = dir.join("hymas.db");
-    let mut child = start(
+    let child = start(
         &[
             "shoot",
             "reproduce",
@@ -425,10 +431,9 @@ fn ctrl_c_stops_after_the_trial_under_way_keeping_whole_experiments() {
         );
         std::thread::sleep(Duration::from_millis(300));
     }
-    let status = interrupt(&mut child);
-    let output = child.wait_with_output().unwrap();
+    let output = interrupted(child);
     let stderr = text(&output.stderr);
-    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("the one under way was not"), "{stderr}");
     let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(report["interrupted"], true);
@@ -466,14 +471,13 @@ fn ctrl_c_stops_after_the_trial_under_way_keeping_whole_experiments() {
 
 #[test]
 fn ctrl_c_ends_a_series_with_the_matches_played() {
-    let mut child = start(
+    let child = start(
         &["match", "--series", "10000", "--minutes", "0.05", "--json"],
         true,
     );
     std::thread::sleep(Duration::from_secs(3));
-    let status = interrupt(&mut child);
-    let output = child.wait_with_output().unwrap();
-    assert_eq!(status.code(), Some(130), "{}", text(&output.stderr));
+    let output = interrupted(child);
+    assert_eq!(output.status.code(), Some(130), "{}", text(&output.stderr));
     let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(report["interrupted"], true, "{report}");
     let played = report["matches"].as_u64().unwrap();
@@ -484,7 +488,7 @@ fn ctrl_c_ends_a_series_with_the_matches_played() {
 fn ctrl_c_stops_a_learning_series_and_the_frozen_arms_beside_it() {
     let dir = folder("ctrl-c-learn");
     let figure = dir.join("learning.svg");
-    let mut child = start(
+    let child = start(
         &[
             "match",
             "--series",
@@ -499,10 +503,9 @@ fn ctrl_c_stops_a_learning_series_and_the_frozen_arms_beside_it() {
         true,
     );
     std::thread::sleep(Duration::from_secs(3));
-    let status = interrupt(&mut child);
-    let output = child.wait_with_output().unwrap();
+    let output = interrupted(child);
     let stderr = text(&output.stderr);
-    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("beside the learner"), "{stderr}");
     let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(report["interrupted"], true, "{report}");
@@ -552,7 +555,7 @@ fn ctrl_c_stops_fine_tuning_after_the_step_under_way_keeping_the_best_model() {
         .collect();
     std::fs::write(&data, format!("x,y\n{rows}")).unwrap();
     let model = dir.join("model.json");
-    let mut child = start(
+    let child = start(
         &[
             "rbf",
             "fit",
@@ -572,10 +575,9 @@ fn ctrl_c_stops_fine_tuning_after_the_step_under_way_keeping_the_best_model() {
         true,
     );
     std::thread::sleep(Duration::from_secs(3));
-    let status = interrupt(&mut child);
-    let output = child.wait_with_output().unwrap();
+    let output = interrupted(child);
     let stderr = text(&output.stderr);
-    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
     assert!(
         stderr.contains("fine-tuning stopped after") && stderr.contains("of 1000000001 steps"),
         "{stderr}"
@@ -588,12 +590,11 @@ fn ctrl_c_stops_fine_tuning_after_the_step_under_way_keeping_the_best_model() {
 
 #[test]
 fn ctrl_c_stops_a_calibration_between_trials() {
-    let mut child = start(&["shoot", "calibrate", "--trials", "10000000"], true);
+    let child = start(&["shoot", "calibrate", "--trials", "10000000"], true);
     std::thread::sleep(Duration::from_secs(3));
-    let status = interrupt(&mut child);
-    let output = child.wait_with_output().unwrap();
+    let output = interrupted(child);
     let stderr = text(&output.stderr);
-    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("the one under way was not"), "{stderr}");
     assert!(text(&output.stdout).contains("no step was measured"));
 }
