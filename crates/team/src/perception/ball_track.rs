@@ -167,6 +167,13 @@ pub struct PathPositions {
 }
 
 impl PathPositions {
+    /// The ball's speed (m/s) after `t` seconds: no faster from then on, so the ball
+    /// moves no farther than this times the time.
+    pub fn speed_at(&self, t: f64) -> f64 {
+        let t = t.clamp(0.0, self.stop_time);
+        (self.speed - self.path.deceleration * t).max(0.0)
+    }
+
     /// Where the ball will be after `t` seconds: [`BallPath::position_at`].
     pub fn at(&self, t: f64) -> [f64; 2] {
         if self.speed == 0.0 {

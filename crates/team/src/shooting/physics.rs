@@ -8,7 +8,7 @@ use hymas_sim::{FieldGeometry, Pose, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::action::DriveLimits;
-use crate::perception::{BallPath, drive_time, turn_time};
+use crate::perception::{BallPath, PathPositions, drive_time, turn_time};
 use crate::shooting::shot_heading;
 
 /// The shot and the defenders as the protocol makes them, stored with a model that reads
@@ -197,12 +197,14 @@ impl Shot {
         let first_starts = starts.map(|s| s.iter().copied().fold(f64::INFINITY, f64::min));
         let mut lateness = [[f64::INFINITY; N]; D];
         let mut touched = [false; D];
+        // Steps before this time cannot touch a defender or better its lateness.
+        let mut skip_until = [f64::NEG_INFINITY; D];
         let positions = self.path.positions();
         let mut t = 0.0;
         while t <= self.arrival && !touched.iter().all(|&done| done) {
             let point = positions.at(t);
             for (d, &(position, turns)) in defenders.iter().enumerate() {
-                if touched[d] {
+                if touched[d] || t < skip_until[d] {
                     continue;
                 }
                 let far = distance(point, position);
@@ -210,7 +212,11 @@ impl Shot {
                     (touched[d], lateness[d]) = (true, [-1.0; N]);
                     continue;
                 }
+                let skip = |lateness: &[f64; N]| {
+                    self.skippable(physics, &positions, t, far, &starts[d], lateness)
+                };
                 if t < first_starts[d] {
+                    skip_until[d] = skip(&lateness[d]);
                     continue;
                 }
                 let drive = drive_time(far, physics.reach, &physics.defender);
@@ -230,10 +236,54 @@ impl Shot {
                     });
                     *late = late.min(start + reach - t);
                 }
+                skip_until[d] = skip(&lateness[d]);
             }
             t += STEP;
         }
         lateness
+    }
+
+    /// Until when (s) the steps after `t` can be skipped for a defender `far` (m) from the
+    /// ball at `t`, leaving at `starts` and as late as `lateness` so far: the ball moves no
+    /// faster than it does at `t`, so no step before then brings it within reach, and the
+    /// drive (which grows with the distance, and the turn only adds to) cannot make a
+    /// turn's lateness smaller. Doubled from one step while that holds; the margins cover
+    /// rounding many times over.
+    fn skippable<const N: usize>(
+        &self,
+        physics: &ShotPhysics,
+        positions: &PathPositions,
+        t: f64,
+        far: f64,
+        starts: &[f64; N],
+        lateness: &[f64; N],
+    ) -> f64 {
+        const DISTANCE_MARGIN: f64 = 1e-9;
+        const TIME_MARGIN: f64 = 1e-9;
+        let speed = positions.speed_at(t) * (1.0 + 1e-9) + 1e-12;
+        let room = far - physics.reach - DISTANCE_MARGIN;
+        let holds = |tau: f64| {
+            if speed * tau >= room {
+                return false;
+            }
+            let drive = drive_time(
+                far - speed * tau - DISTANCE_MARGIN,
+                physics.reach,
+                &physics.defender,
+            );
+            starts.iter().zip(lateness).all(|(&start, &late)| {
+                start > t + tau + TIME_MARGIN
+                    || drive.is_some_and(|drive| start + drive - (t + tau) > late + TIME_MARGIN)
+            })
+        };
+        if !holds(STEP) {
+            return f64::NEG_INFINITY;
+        }
+        let mut tau = STEP;
+        while tau < self.arrival && holds(2.0 * tau) {
+            tau *= 2.0;
+        }
+        t + tau - TIME_MARGIN
     }
 }
 
@@ -319,16 +369,29 @@ mod one_pass {
             at_once.max_turn = 0.0;
             at_once
         }] {
-            for _ in 0..400 {
+            for k in 0..800 {
                 let ball = [rng.random_range(-0.6..0.6), rng.random_range(-0.5..0.5)];
                 let theta_s = rng.random_range(-0.3..0.3);
-                let defenders = [(); 2].map(|()| {
+                let mut defenders = [(); 2].map(|()| {
                     Pose::new(
                         rng.random_range(0.0..1.1),
                         rng.random_range(-0.6..0.6),
                         rng.random_range(-3.2..3.2),
                     )
                 });
+                // Every other situation, the defenders graze the ball's path: their
+                // distance from it within a few percent of the reach, where a walk that
+                // skipped steps too boldly would miss the touch.
+                if let (1, Some(shot)) = (k % 2, physics.shot(ball, theta_s)) {
+                    let [vx, vy] = shot.path.velocity;
+                    let speed = vx.hypot(vy);
+                    for pose in &mut defenders {
+                        let [x, y] = shot.path.position_at(rng.random_range(0.0..shot.arrival));
+                        let side = physics.reach * rng.random_range(0.97..1.03);
+                        let side = if rng.random::<bool>() { side } else { -side };
+                        (pose.x, pose.y) = (x - vy / speed * side, y + vx / speed * side);
+                    }
+                }
                 let got = physics.turned_lateness(ball, theta_s, defenders);
                 let both = physics.mean_turn_lateness_of(ball, theta_s, defenders);
                 let each = defenders.map(|pose| physics.mean_turn_lateness(ball, theta_s, pose));
