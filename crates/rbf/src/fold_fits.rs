@@ -55,16 +55,17 @@ impl Fold {
 
     fn fit(&mut self, trainer: &GridBase) -> Result<RbfNetwork> {
         // The checks each trainer's `fit` makes, in its order.
-        let layer_params = match trainer {
+        let (layer_params, logistic) = match trainer {
             GridBase::Hybrid(h) => {
                 let checked = h.check()?;
                 let what = format!("hybrid training with {} centres", h.centres);
                 self.train.check_for_fit(h.centres, &what)?;
-                checked
+                (checked, None)
             }
             GridBase::Logistic(l) => {
-                l.check()?.check_data(&self.train)?;
-                l.hidden.check()?
+                let checked = l.check()?;
+                checked.check_data(&self.train)?;
+                (l.hidden.check()?, Some(checked))
             }
         };
         let params = trainer.hidden();
@@ -85,16 +86,18 @@ impl Fold {
             self.layer = Some((key, layer));
         }
         let (_, layer) = self.layer.as_mut().expect("made above");
-        match trainer {
-            GridBase::Hybrid(h) => layer
-                .regression
-                .get_or_insert_with(|| OutputProblem::new(layer.hidden.clone()))
-                .solve(&self.train, h.ridge, h.solver),
-            GridBase::Logistic(l) => {
+        match logistic {
+            None => layer.regression.get_or_insert_default().solve(
+                &layer.hidden,
+                &self.train,
+                params.ridge,
+                params.solver,
+            ),
+            Some(logistic) => {
                 let design = layer
                     .design
                     .get_or_insert_with(|| Design::new(&layer.hidden, &self.train));
-                l.check()?.fit_output(&layer.hidden, design, &self.train)
+                logistic.fit_output(&layer.hidden, design, &self.train)
             }
         }
     }

@@ -49,51 +49,46 @@ pub(crate) fn fit_output_weights(
     ridge: f64,
     solver: Solver,
 ) -> Result<RbfNetwork> {
-    OutputProblem::new(net).solve(data, ridge, solver)
+    OutputProblem::default().solve(&net, data, ridge, solver)
 }
 
 /// The least-squares problem of a hidden layer's output weights, its design on the data
 /// accumulated once (for each factorisation, when first needed) and solved for any ridge.
-/// Every call is given the same data.
+/// Every call is given the same hidden layer and data.
+#[derive(Default)]
 pub(crate) struct OutputProblem {
-    net: RbfNetwork,
     normal: Option<StreamedLeastSquares>,
     qr: Option<StreamedLeastSquares>,
 }
 
 impl OutputProblem {
-    /// The problem of `net`'s output weights; nothing is accumulated yet.
-    pub(crate) fn new(net: RbfNetwork) -> Self {
-        Self {
-            net,
-            normal: None,
-            qr: None,
-        }
-    }
-
-    /// The network with the weights and bias that minimise the squared error on `data`
-    /// plus `ridge` times the weights' squares (the bias is not penalised), solved as
-    /// `solver` says.
+    /// `net` with the weights and bias that minimise the squared error on `data` plus
+    /// `ridge` times the weights' squares (the bias is not penalised), solved as `solver`
+    /// says.
     pub(crate) fn solve(
         &mut self,
+        net: &RbfNetwork,
         data: &Dataset,
         ridge: f64,
         solver: Solver,
     ) -> Result<RbfNetwork> {
-        let m = self.net.n_centres();
+        let m = net.n_centres();
         let mut penalty = vec![ridge; m + 1];
         penalty[m] = 0.0;
-        let solution = match solver {
-            Solver::NormalEquations => self
-                .accumulated(data, Accumulation::NormalEquations)
-                .solve(&penalty)?,
-            Solver::Qr => self.accumulated(data, Accumulation::Qr).solve(&penalty)?,
-            Solver::Auto => match self
-                .accumulated(data, Accumulation::NormalEquations)
+        let mut accumulated = |mode: Accumulation| {
+            let slot = match mode {
+                Accumulation::NormalEquations => &mut self.normal,
+                Accumulation::Qr => &mut self.qr,
+            };
+            slot.get_or_insert_with(|| accumulate(net, data, mode))
                 .solve(&penalty)
-            {
+        };
+        let solution = match solver {
+            Solver::NormalEquations => accumulated(Accumulation::NormalEquations)?,
+            Solver::Qr => accumulated(Accumulation::Qr)?,
+            Solver::Auto => match accumulated(Accumulation::NormalEquations) {
                 Ok(s) if s.condition_estimate.is_some_and(|c| c <= AUTO_QR_CONDITION) => s,
-                _ => self.accumulated(data, Accumulation::Qr).solve(&penalty)?,
+                _ => accumulated(Accumulation::Qr)?,
             },
         };
         let w = solution.coefficients;
@@ -103,19 +98,7 @@ impl OutputProblem {
             .map(|(k, i)| w[(k, i)])
             .collect();
         let bias = (0..n_out).map(|i| w[(m, i)]).collect();
-        self.net
-            .clone()
-            .with_output(weights, bias, OutputKind::Linear)
-    }
-
-    /// The design on `data` streamed into an accumulator of `mode`, once.
-    fn accumulated(&mut self, data: &Dataset, mode: Accumulation) -> &mut StreamedLeastSquares {
-        let net = &self.net;
-        let slot = match mode {
-            Accumulation::NormalEquations => &mut self.normal,
-            Accumulation::Qr => &mut self.qr,
-        };
-        slot.get_or_insert_with(|| accumulate(net, data, mode))
+        net.clone().with_output(weights, bias, OutputKind::Linear)
     }
 }
 

@@ -95,7 +95,8 @@ pub fn run(
     Ok(std::process::ExitCode::SUCCESS)
 }
 
-/// Plays the learner and, when `wants_arms`, the frozen arms beside it. The arms need
+/// Plays the learner and, when a figure or a model to compare with asks for them, the
+/// frozen arms beside it. The arms need
 /// nothing from the learner but its seeds: they play on the core its matches (one after
 /// another) leave free, and stop when it stops.
 fn play_beside_arms(
