@@ -61,7 +61,7 @@ impl SuccessParts {
                 DefenderInputs::of(first, f.d1, f.theta_d1, theta_s),
                 DefenderInputs::of(second, f.d2, f.theta_d2, theta_s),
             ],
-            post_margin: (theta_s - view.mouth.0).min(view.mouth.1 - theta_s),
+            post_margin: post_margin(view, theta_s),
         }
     }
 
@@ -74,6 +74,11 @@ impl SuccessParts {
         let ([a, b], [c, d]) = (first.inputs(), second.inputs());
         [a, b, c, d, self.post_margin]
     }
+}
+
+/// The shot at `theta_s`'s angular margin to the nearer post of `view`'s mouth.
+pub(super) fn post_margin(view: &ShotSituation, theta_s: f64) -> f64 {
+    (theta_s - view.mouth.0).min(view.mouth.1 - theta_s)
 }
 
 /// The first output of `network` at `inputs`, kept within [0, 1].
@@ -91,9 +96,24 @@ pub(super) fn factored_probability(
     miss: &RbfNetwork,
     parts: &SuccessParts,
 ) -> f64 {
+    factored_through(defender, parts, on_target(miss, parts.post_margin))
+}
+
+/// The factored model's chance that a shot with `post_margin` is on target; `None` when
+/// the miss network cannot say. It bounds the probability of scoring from above.
+pub(super) fn on_target(miss: &RbfNetwork, post_margin: f64) -> Option<f64> {
+    probability(miss, &[post_margin]).map(|q| 1.0 - q)
+}
+
+/// [`factored_probability`] of a shot whose [`on_target`] chance is known. Each factor is
+/// in [0, 1] and rounding is monotone, so the product is never above `on_target`.
+pub(super) fn factored_through(
+    defender: &RbfNetwork,
+    parts: &SuccessParts,
+    on_target: Option<f64>,
+) -> f64 {
     let through =
         |inputs: &DefenderInputs| probability(defender, &inputs.inputs()).map(|p| 1.0 - p);
-    let on_target = probability(miss, &[parts.post_margin]).map(|q| 1.0 - q);
     match (
         through(&parts.defenders[0]),
         through(&parts.defenders[1]),
@@ -102,4 +122,39 @@ pub(super) fn factored_probability(
         (Some(a), Some(b), Some(c)) => a * b * c,
         _ => 0.0,
     }
+}
+
+/// The factored model's best of `candidates` for `view`: the first of the highest
+/// probabilities in the candidates' order, as a plain scan finds it, with fewer ball paths
+/// walked; only among the candidates whose probability `counts`, which must hold of any
+/// probability above one it holds of (a threshold); `None` when none does. The candidates
+/// are tried likeliest on target first, and one whose on-target chance (which bounds its
+/// probability) cannot count or beat the best so far is not walked.
+pub(super) fn best_factored<const N: usize>(
+    physics: &ShotPhysics,
+    (defender, miss): (&RbfNetwork, &RbfNetwork),
+    view: &ShotSituation,
+    candidates: [f64; N],
+    counts: impl Fn(f64) -> bool,
+) -> Option<(f64, f64)> {
+    let on_target = candidates.map(|angle| on_target(miss, post_margin(view, angle)));
+    let ceiling = |k: usize| on_target[k].unwrap_or(0.0);
+    let mut order: [usize; N] = std::array::from_fn(|k| k);
+    // Stable: among equal ceilings, the candidates' order.
+    order.sort_by(|&i, &j| ceiling(j).total_cmp(&ceiling(i)));
+    // (index, probability): a later candidate takes the lead only with a higher one. A
+    // NaN beats nothing, as in a scan.
+    let mut best = (usize::MAX, f64::NEG_INFINITY);
+    let beats = |k: usize, p: f64, (b, p_b): (usize, f64)| p > p_b || (p == p_b && k < b);
+    for k in order {
+        if !(counts(ceiling(k)) && beats(k, ceiling(k), best)) {
+            continue;
+        }
+        let parts = SuccessParts::of(physics, view, candidates[k]);
+        let p = factored_through(defender, &parts, on_target[k]);
+        if counts(p) && beats(k, p, best) {
+            best = (k, p);
+        }
+    }
+    (best.0 != usize::MAX).then(|| (candidates[best.0], best.1))
 }

@@ -35,7 +35,7 @@ pub use file::MODEL_FORMAT_VERSION;
 pub use sample::{ShotEnd, ShotSample};
 pub use training::{SuccessSettings, Training};
 
-use inputs::{SuccessParts, factored_probability, probability};
+use inputs::{SuccessParts, best_factored, factored_probability, probability};
 
 /// A model that cannot be trained, read or written.
 #[derive(Debug, thiserror::Error)]
@@ -235,10 +235,21 @@ impl ShotModel {
         if self.kind == ModelKind::RbfPaper {
             return self.angle_for(view);
         }
-        let (best, p_best) = self.best_candidate(view);
         let held = held.clamp(view.mouth.0, view.mouth.1);
-        let gain = p_best - self.success_probability(view, held);
-        if gain > Self::HOLD_MARGIN { best } else { held }
+        let p_held = self.success_probability(view, held);
+        let leaves = |p: f64| p - p_held > Self::HOLD_MARGIN;
+        if let (Networks::Factored { defender, miss }, Some(physics)) =
+            (&self.networks, &self.physics)
+        {
+            // The best candidate is left for only when it leaves: only such are searched.
+            let candidates = self.candidates(view);
+            return match best_factored(physics, (defender, miss), view, candidates, leaves) {
+                Some((best, _)) => best,
+                None => held,
+            };
+        }
+        let (best, p_best) = self.best_candidate(view);
+        if leaves(p_best) { best } else { held }
     }
 
     /// The shot angle for `view`. rbf-paper: the network's angle, kept inside the goal
@@ -265,12 +276,33 @@ impl ShotModel {
     }
 
     /// rbf-success's most promising candidate angle across `view`'s mouth, and its
-    /// probability of scoring.
+    /// probability of scoring: the first of the highest.
     fn best_candidate(&self, view: &ShotSituation) -> (f64, f64) {
+        let candidates = self.candidates(view);
+        if let (Networks::Factored { defender, miss }, Some(physics)) =
+            (&self.networks, &self.physics)
+        {
+            return best_factored(physics, (defender, miss), view, candidates, |_| true)
+                .unwrap_or((0.0, f64::NEG_INFINITY));
+        }
+        self.scanned_best_candidate(view, candidates)
+    }
+
+    /// The angles rbf-success scores across `view`'s mouth, from its low end.
+    fn candidates(&self, view: &ShotSituation) -> [f64; Self::CANDIDATES] {
         let (low, high) = view.mouth;
         let n = Self::CANDIDATES;
-        (0..n)
-            .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
+        std::array::from_fn(|k| low + (high - low) * k as f64 / (n - 1) as f64)
+    }
+
+    /// The first of `candidates` with the highest probability, each one scored.
+    fn scanned_best_candidate(
+        &self,
+        view: &ShotSituation,
+        candidates: [f64; Self::CANDIDATES],
+    ) -> (f64, f64) {
+        candidates
+            .into_iter()
             .map(|angle| (angle, self.success_probability(view, angle)))
             .fold((0.0, f64::NEG_INFINITY), |best, c| {
                 if c.1 > best.1 { c } else { best }

@@ -124,3 +124,66 @@ fn unknown_interceptors_give_the_joint_network_and_a_format_2_file_still_decides
     assert_eq!(read.angle_for(&view), model.angle_for(&view));
     assert_eq!(read, model);
 }
+
+#[test]
+fn the_factored_model_walks_fewer_paths_to_the_angles_a_plain_scan_finds() {
+    use rand::{RngExt, SeedableRng};
+    let physics = physics();
+    let shots: Vec<ShotSample> = (0..120).map(shot).collect();
+    let (model, _) = ShotModel::train_success(&shots, &physics, 1).unwrap();
+    let Networks::Factored { miss, .. } = &model.networks else {
+        panic!("not factored");
+    };
+    let field = FieldGeometry::middle_league();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let mut bounded = 0;
+    for view_index in 0..600 {
+        let ball = [rng.random_range(-0.6..0.7), rng.random_range(-0.5..0.5)];
+        // Defenders between the ball and the goal, within a few centimetres of the line
+        // between them, stop many shots: the best chance is then low, and below some
+        // candidates' on-target chance.
+        let defenders = [(); 2].map(|()| {
+            let along = rng.random_range(0.2..0.9);
+            Pose::new(
+                ball[0] + (0.75 - ball[0]) * along,
+                ball[1] * (1.0 - along) + rng.random_range(-0.1..0.1),
+                rng.random_range(-3.2..3.2),
+            )
+        });
+        let view = ShotSituation::seen(&field, ball, defenders, 0.02);
+        let candidates = model.candidates(&view);
+        let (angle, p) = model.best_candidate(&view);
+        let (plain_angle, plain_p) = model.scanned_best_candidate(&view, candidates);
+        assert_eq!(
+            (angle.to_bits(), p.to_bits()),
+            (plain_angle.to_bits(), plain_p.to_bits()),
+            "{view:?}"
+        );
+        // Lining up an angle, the attacker leaves it for the best candidate only when that
+        // is likelier by the margin, as a plain scan decides.
+        let (low, high) = view.mouth;
+        let mut helds = vec![low + (high - low) * rng.random_range(0.0..1.0), high + 0.1];
+        // Every fourth view, each candidate held: some a little less likely than the best,
+        // by about the margin.
+        if view_index % 4 == 0 {
+            helds.extend(candidates);
+        }
+        for held in helds {
+            let p_held = model.success_probability(&view, held.clamp(low, high));
+            let plain_held = if plain_p - p_held > ShotModel::HOLD_MARGIN {
+                plain_angle
+            } else {
+                held.clamp(low, high)
+            };
+            let got = model.held_angle_for(&view, held);
+            assert_eq!(got.to_bits(), plain_held.to_bits(), "{view:?}, held {held}");
+        }
+        // Some candidate's on-target chance is below the best: one the search need not walk.
+        let ceilings = candidates.map(|a| inputs::on_target(miss, inputs::post_margin(&view, a)));
+        bounded += usize::from(ceilings.iter().any(|c| c.is_some_and(|c| c < p)));
+    }
+    assert!(
+        bounded > 100,
+        "only {bounded} of 600 views let the search skip a walk"
+    );
+}
