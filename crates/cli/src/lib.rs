@@ -72,6 +72,15 @@ enum Command {
     #[command(subcommand)]
     #[cfg(feature = "net")]
     Certs(commands::certs::CertsCommand),
+    /// One process of a team over zenoh (built with `--features net`).
+    #[cfg(not(feature = "net"))]
+    Agent(commands::without_net::WithoutNet),
+    /// A match with every agent in a process of its own (built with `--features net`).
+    #[cfg(not(feature = "net"))]
+    Launch(commands::without_net::WithoutNet),
+    /// A team's certificates (built with `--features net`).
+    #[cfg(not(feature = "net"))]
+    Certs(commands::without_net::WithoutNet),
 }
 
 /// Runs the program on its command line, `args` with the program's name first (as
@@ -122,5 +131,11 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Launch(args) => commands::launch::run(&args, cli.config.as_deref(), &config),
         #[cfg(feature = "net")]
         Command::Certs(command) => commands::certs::run(command),
+        #[cfg(not(feature = "net"))]
+        Command::Agent(_) => commands::without_net::refuse("agent"),
+        #[cfg(not(feature = "net"))]
+        Command::Launch(_) => commands::without_net::refuse("launch"),
+        #[cfg(not(feature = "net"))]
+        Command::Certs(_) => commands::without_net::refuse("certs"),
     }
 }

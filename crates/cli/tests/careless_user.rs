@@ -297,21 +297,25 @@ fn settings_at_the_edges_are_taken_or_refused_naming_what_is_wrong() {
         error.contains("bonus.toml") && error.contains("team.switching_bonus"),
         "{error}"
     );
-    let timeout = dir.join("timeout.toml");
-    std::fs::write(&timeout, "[team]\nheartbeat_timeout = 0\n").unwrap();
-    let error = refused(&[
-        "--config",
-        arg(&timeout),
-        "agent",
-        "master",
-        "--insecure",
-        "--color",
-        "blue",
-    ]);
-    assert!(
-        error.contains("timeout.toml") && error.contains("team.heartbeat_timeout"),
-        "{error}"
-    );
+    // `agent` is the `net` feature's; without it the same config fails at the command.
+    #[cfg(feature = "net")]
+    {
+        let timeout = dir.join("timeout.toml");
+        std::fs::write(&timeout, "[team]\nheartbeat_timeout = 0\n").unwrap();
+        let error = refused(&[
+            "--config",
+            arg(&timeout),
+            "agent",
+            "master",
+            "--insecure",
+            "--color",
+            "blue",
+        ]);
+        assert!(
+            error.contains("timeout.toml") && error.contains("team.heartbeat_timeout"),
+            "{error}"
+        );
+    }
 
     let error = refused(&["match", "--seed", "18446744073709551615"]);
     assert!(error.contains("largest seed"), "{error}");

@@ -7,9 +7,12 @@ mod support;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+#[cfg(feature = "net")]
 use std::time::{Duration, Instant};
 
-use support::{hymas, one_clear_error, text};
+#[cfg(feature = "net")]
+use support::one_clear_error;
+use support::{hymas, text};
 
 /// A scratch folder for one test.
 fn folder(name: &str) -> PathBuf {
@@ -23,6 +26,8 @@ fn arg(path: &Path) -> &str {
     path.to_str().unwrap()
 }
 
+// `agent` and `launch` are the `net` feature's.
+#[cfg(feature = "net")]
 #[test]
 fn events_never_go_into_the_config_a_replay_or_another_kind_of_file() {
     let dir = folder("events");
@@ -211,6 +216,8 @@ fn on_a_full_disk_each_match_is_stored_whole_or_not_and_a_rerun_with_space_compl
     );
 }
 
+// `agent` and `launch` are the `net` feature's.
+#[cfg(feature = "net")]
 #[test]
 fn launch_refuses_an_earlier_runs_folder_and_faults_it_cannot_carry_out() {
     let dir = folder("launch");
@@ -236,6 +243,8 @@ fn launch_refuses_an_earlier_runs_folder_and_faults_it_cannot_carry_out() {
     assert!(error.contains("robots 0 to 2"), "{error}");
 }
 
+// `agent` and `launch` are the `net` feature's.
+#[cfg(feature = "net")]
 #[test]
 fn launch_ends_at_once_naming_a_process_killed_by_a_signal_it_did_not_send() {
     let dir = folder("world").join("run");
@@ -359,6 +368,8 @@ fn sim_serve_blames_the_unicast_address_it_cannot_send_to() {
     assert!(!error.contains("ip link set lo multicast on"), "{error}");
 }
 
+// `agent` and `launch` are the `net` feature's.
+#[cfg(feature = "net")]
 #[test]
 fn an_endpoint_that_is_no_address_is_refused_before_the_process_runs() {
     for endpoint in ["tcp/256.1.1.1:7447", "tcp/a b:7447"] {

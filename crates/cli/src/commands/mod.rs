@@ -16,3 +16,4 @@ pub(crate) mod roles;
 pub(crate) mod serve;
 pub(crate) mod shoot;
 pub(crate) mod sim;
+pub(crate) mod without_net;

@@ -19,6 +19,7 @@ pub enum Kind {
     /// An SVG figure.
     Svg,
     /// A team process's events (JSON lines), appended to.
+    #[cfg(feature = "net")]
     Events,
     /// A CSV file whose header is exactly these columns.
     Csv(Vec<String>),
@@ -30,6 +31,7 @@ impl Kind {
             Kind::Model => "a model (JSON)",
             Kind::Replay => "a replay",
             Kind::Svg => "an SVG figure",
+            #[cfg(feature = "net")]
             Kind::Events => "an events file",
             Kind::Csv(_) => "a CSV of the columns this command writes",
         }
@@ -44,6 +46,7 @@ enum Found {
     Replay,
     Model,
     Svg,
+    #[cfg(feature = "net")]
     Events,
     /// Anything else, by its first line (a CSV's header).
     Text(String),
@@ -57,6 +60,7 @@ impl Found {
             Found::Replay => "a replay",
             Found::Model => "a model (JSON)",
             Found::Svg => "an SVG figure",
+            #[cfg(feature = "net")]
             Found::Events => "an events file",
             Found::Text(_) => "a file of another kind",
         }
@@ -67,8 +71,9 @@ impl Found {
             (Found::Empty, _) => true,
             (Found::Model, Kind::Model)
             | (Found::Replay, Kind::Replay)
-            | (Found::Svg, Kind::Svg)
-            | (Found::Events, Kind::Events) => true,
+            | (Found::Svg, Kind::Svg) => true,
+            #[cfg(feature = "net")]
+            (Found::Events, Kind::Events) => true,
             (Found::Text(first_line), Kind::Csv(columns)) => first_line
                 .split(',')
                 .map(str::trim)
@@ -95,6 +100,8 @@ fn look_at(path: &Path) -> std::io::Result<Found> {
     if serde_json::from_str::<hymas_sim::ReplayHeader>(first_line).is_ok() {
         return Ok(Found::Replay);
     }
+    // Without `net` an events file reads as a file of another kind: refused all the same.
+    #[cfg(feature = "net")]
     if serde_json::from_str::<hymas_net::process::Event>(first_line).is_ok() {
         return Ok(Found::Events);
     }

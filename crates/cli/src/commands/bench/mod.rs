@@ -36,6 +36,10 @@ pub enum BenchCommand {
     /// soon its master marks it lost and hands its role on, p50 and p99.
     #[cfg(feature = "net")]
     Kill(crate::commands::bench::kill::KillBenchArgs),
+    /// A robot process of a launched match killed round after round (built with
+    /// `--features net`).
+    #[cfg(not(feature = "net"))]
+    Kill(crate::commands::without_net::WithoutNet),
 }
 
 /// Flags of `hymas bench match`.
@@ -361,6 +365,8 @@ pub fn run(
         BenchCommand::Serve(args) => crate::commands::bench::serve::run(&args, config),
         #[cfg(feature = "net")]
         BenchCommand::Kill(args) => crate::commands::bench::kill::run(&args, config_path),
+        #[cfg(not(feature = "net"))]
+        BenchCommand::Kill(_) => crate::commands::without_net::refuse("bench kill"),
     }
 }
 
