@@ -12,7 +12,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rapier2d::prelude::{ColliderHandle, PhysicsPipeline, RigidBodyHandle, Vector};
 
-use crate::check::{check_range, finite};
+use crate::check::{check_range, finite, finite_named};
 use crate::config::{RobotType, SimConfig};
 use crate::error::{Result, SimError};
 use crate::field::{FieldGeometry, League, Side};
@@ -138,8 +138,8 @@ impl World {
         let mut indices = Vec::with_capacity(commands.len());
         for &(id, command) in commands {
             let index = self.robot_index(id)?;
-            finite(&format!("left wheel speed of robot {id}"), command.left)?;
-            finite(&format!("right wheel speed of robot {id}"), command.right)?;
+            finite_named(|| format!("left wheel speed of robot {id}"), command.left)?;
+            finite_named(|| format!("right wheel speed of robot {id}"), command.right)?;
             if indices.contains(&index) {
                 return Err(SimError::DuplicateCommand(id));
             }
