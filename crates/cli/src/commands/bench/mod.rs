@@ -52,8 +52,9 @@ pub struct MatchBenchArgs {
     /// plays, from the blue shots of ten matches (seeds 101..110) played first.
     #[arg(long)]
     learning: bool,
-    /// Also time, beside each match, the same seed with blue's attackers shooting by this
-    /// model (`hymas shoot train`), and report it against the geometric rule.
+    /// Also time, beside each match, the same seed with both sides' attackers shooting by
+    /// this model (`hymas shoot train`), as `hymas match --shot-model` does, and report it
+    /// against the geometric rule.
     #[arg(long, value_name = "MODEL")]
     shot_model: Option<std::path::PathBuf>,
     /// Print JSON instead of a table.
