@@ -166,6 +166,11 @@ fn a_trained_shooting_model_drives_the_attackers_decision() {
     let expected = timed["median_wall_seconds"].as_f64().unwrap()
         / bench["median_wall_seconds"].as_f64().unwrap();
     assert!(ratio > 0.0 && (ratio - expected).abs() < 1e-12, "{bench}");
+    // One round: its own ratio is the median of the paired ones.
+    let paired = timed["paired_ratio"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{bench}"));
+    assert!((paired - ratio).abs() < 1e-12, "{bench}");
 }
 
 #[test]

@@ -269,7 +269,16 @@ mod tests {
     fn the_halved_gram_update_gives_gemm_trs_bits() {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        for (rows, p) in [(1, 1), (7, 3), (8, 2), (9, 8), (16, 5), (256, 17), (250, 101), (255, 100)] {
+        for (rows, p) in [
+            (1, 1),
+            (7, 3),
+            (8, 2),
+            (9, 8),
+            (16, 5),
+            (256, 17),
+            (250, 101),
+            (255, 100),
+        ] {
             let mut ours = DMatrix::<f64>::zeros(p, p);
             let mut theirs = DMatrix::<f64>::zeros(p, p);
             for _ in 0..3 {

@@ -91,24 +91,27 @@ impl MatchBenchReport {
         if let Some(l) = &self.learning {
             say!(
                 "the same seeds, blue learning from {} shots: median {:.3} s (min {:.3}, max \
-                 {:.3}), {} models trained, {} cycles waited for one",
+                 {:.3}), {} models trained, {} cycles waited for one; paired by seed, {:.2} \
+                 times the frozen match (median)",
                 l.experience,
                 l.median_wall_seconds,
                 l.min_wall_seconds,
                 l.max_wall_seconds,
                 l.model_versions,
-                l.waits
+                l.waits,
+                l.paired_ratio
             );
         }
         if let Some(m) = &self.shot_model {
             say!(
-                "the same seeds, blue shooting by {}: median {:.3} s (min {:.3}, max {:.3}), \
-                 {:.2} times the geometric rule's",
+                "the same seeds, both sides shooting by {}: median {:.3} s (min {:.3}, max \
+                 {:.3}), {:.2} times the geometric rule's; paired by seed, {:.2} times (median)",
                 m.model,
                 m.median_wall_seconds,
                 m.min_wall_seconds,
                 m.max_wall_seconds,
-                m.ratio
+                m.ratio,
+                m.paired_ratio
             );
         }
     }
@@ -123,6 +126,10 @@ struct ShotModelBench {
     max_wall_seconds: f64,
     /// The median with the model over the median with the geometric rule.
     ratio: f64,
+    /// The median over seeds of each seed's time with the model over its time with the
+    /// geometric rule, played one after the other: steadier than `ratio` on a busy machine,
+    /// and blind to the seeds' spread.
+    paired_ratio: f64,
 }
 
 /// One 5-minute 5v5 middle-league match of `seed` with `shot`; its wall time and
@@ -137,6 +144,12 @@ fn timed_match(
     let started = Instant::now();
     let report = game.play()?;
     Ok((started.elapsed().as_secs_f64(), report.seconds))
+}
+
+/// The median over rounds of `times` over `baseline`, round by round.
+fn paired_ratio(times: &[f64], baseline: &[f64]) -> f64 {
+    let ratios: Vec<f64> = times.iter().zip(baseline).map(|(t, b)| t / b).collect();
+    median(&ratios)
 }
 
 /// The least, median and greatest of `times`.
@@ -159,6 +172,8 @@ struct LearningBench {
     /// Models trained over the rounds, and the cycles that waited for one.
     model_versions: u32,
     waits: u64,
+    /// The median over seeds of each seed's learning time over its frozen time.
+    paired_ratio: f64,
 }
 
 /// The blue shots of the ten matches a learning bench starts from.
@@ -237,6 +252,7 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
             min_wall_seconds: min,
             max_wall_seconds: max,
             ratio: median_model / median,
+            paired_ratio: paired_ratio(&model_times, &times),
         }
     });
     let report = MatchBenchReport {
@@ -255,6 +271,7 @@ fn match_bench(args: MatchBenchArgs, config: &Config) -> anyhow::Result<ExitCode
                 max_wall_seconds: max,
                 model_versions: models,
                 waits,
+                paired_ratio: paired_ratio(&learning_times, &times),
             }
         }),
         shot_model,
@@ -429,4 +446,14 @@ fn print_sim_bench(report: &SimBenchReport) {
         "hymas / bare rapier2d, 3v3",
         report.ratio_to_rapier_3v3
     );
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_paired_ratio_is_the_median_of_each_rounds_own() {
+        // Round by round 2, 3 and 1: the median is 2, where the medians' ratio is 3 / 1.
+        let ratio = super::paired_ratio(&[2.0, 3.0, 10.0], &[1.0, 1.0, 10.0]);
+        assert_eq!(ratio, 2.0);
+    }
 }
