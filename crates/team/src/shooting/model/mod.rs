@@ -238,12 +238,10 @@ impl ShotModel {
         let held = held.clamp(view.mouth.0, view.mouth.1);
         let p_held = self.success_probability(view, held);
         let leaves = |p: f64| p - p_held > Self::HOLD_MARGIN;
-        if let (Networks::Factored { defender, miss }, Some(physics)) =
-            (&self.networks, &self.physics)
-        {
+        if let Some((physics, networks)) = self.factored() {
             // The best candidate is left for only when it leaves: only such are searched.
-            let candidates = self.candidates(view);
-            return match best_factored(physics, (defender, miss), view, candidates, leaves) {
+            let candidates = Self::candidates(view);
+            return match best_factored(physics, networks, view, candidates, leaves) {
                 Some((best, _)) => best,
                 None => held,
             };
@@ -278,18 +276,27 @@ impl ShotModel {
     /// rbf-success's most promising candidate angle across `view`'s mouth, and its
     /// probability of scoring: the first of the highest.
     fn best_candidate(&self, view: &ShotSituation) -> (f64, f64) {
-        let candidates = self.candidates(view);
-        if let (Networks::Factored { defender, miss }, Some(physics)) =
-            (&self.networks, &self.physics)
-        {
-            return best_factored(physics, (defender, miss), view, candidates, |_| true)
+        let candidates = Self::candidates(view);
+        if let Some((physics, networks)) = self.factored() {
+            return best_factored(physics, networks, view, candidates, |_| true)
                 .unwrap_or((0.0, f64::NEG_INFINITY));
         }
         self.scanned_best_candidate(view, candidates)
     }
 
+    /// The physics and the defender and miss networks of a factored rbf-success, which
+    /// [`best_factored`] searches with.
+    fn factored(&self) -> Option<(&ShotPhysics, (&RbfNetwork, &RbfNetwork))> {
+        match (&self.networks, &self.physics) {
+            (Networks::Factored { defender, miss }, Some(physics)) => {
+                Some((physics, (defender, &**miss)))
+            }
+            _ => None,
+        }
+    }
+
     /// The angles rbf-success scores across `view`'s mouth, from its low end.
-    fn candidates(&self, view: &ShotSituation) -> [f64; Self::CANDIDATES] {
+    fn candidates(view: &ShotSituation) -> [f64; Self::CANDIDATES] {
         let (low, high) = view.mouth;
         let n = Self::CANDIDATES;
         std::array::from_fn(|k| low + (high - low) * k as f64 / (n - 1) as f64)

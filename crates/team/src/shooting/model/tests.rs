@@ -151,7 +151,7 @@ fn the_factored_model_walks_fewer_paths_to_the_angles_a_plain_scan_finds() {
             )
         });
         let view = ShotSituation::seen(&field, ball, defenders, 0.02);
-        let candidates = model.candidates(&view);
+        let candidates = ShotModel::candidates(&view);
         let (angle, p) = model.best_candidate(&view);
         let (plain_angle, plain_p) = model.scanned_best_candidate(&view, candidates);
         assert_eq!(
