@@ -1,7 +1,7 @@
 //! Negotiation (Sec. 2 (4)): in 100 seeded crossings, robots that do not negotiate collide
 //! in some, and robots that do collide in none and all arrive, at 0% and 20% message loss.
 
-mod common;
+use crate::common;
 
 use common::*;
 

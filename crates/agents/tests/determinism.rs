@@ -1,7 +1,7 @@
 //! The lockstep runtime is reproducible: the same seed gives the same message trace and the
 //! same per-cycle records with one thread and with two.
 
-mod common;
+use crate::common;
 
 use common::*;
 use hymas_agents::{InProcess, LinkFaults, Pose, RobotId};

@@ -1,7 +1,7 @@
 //! Robustness (Sec. 2 (1)): a lost robot's task is reassigned, a robot that comes back
 //! competes again, and robots keep their roles and reflexes when the master dies.
 
-mod common;
+use crate::common;
 
 use common::*;
 use hymas_agents::{AgentId, CycleRecord, RobotId};

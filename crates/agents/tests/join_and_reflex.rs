@@ -2,7 +2,7 @@
 //! with a reason otherwise; real-time reactivity (Sec. 2 (2)): the actuator's reflex stops
 //! a robot before a wall while its reasoning is silent.
 
-mod common;
+use crate::common;
 
 use common::*;
 use hymas_agents::{

@@ -2,7 +2,7 @@
 //! experience to the master, whose learning yields models that reach every reasoning agent,
 //! a robot admitted later included, each version once and in order.
 
-mod common;
+use crate::common;
 
 use std::sync::{Arc, Mutex};
 

@@ -3,7 +3,7 @@
 //! not bring it back until its process does; robots note a vanished master and keep their
 //! roles.
 
-mod common;
+use crate::common;
 
 use std::sync::{Arc, Mutex};
 

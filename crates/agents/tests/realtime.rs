@@ -1,7 +1,7 @@
 //! The failure, join and crossing scenarios under the real-time runtime (a thread per
 //! agent, the wall clock). Bounds are generous: the machine may be loaded.
 
-mod common;
+use crate::common;
 
 use std::time::Duration;
 

@@ -1,7 +1,7 @@
 //! The master's rational rules from `examples/agents/rules.toml`: strategies change when
 //! the facts say so, but not more often than the minimum interval.
 
-mod common;
+use crate::common;
 
 use common::*;
 use hymas_agents::{Agent, AgentId, RobotId, RuleBook};

@@ -2,7 +2,7 @@
 //! matches killed mid-recording, outputs that cannot be written, settings at the edges.
 //! Nothing already stored is lost, and each mistake is one clear error before any work.
 
-mod support;
+use crate::support;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

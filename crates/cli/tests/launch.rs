@@ -4,7 +4,7 @@
 
 #![cfg(feature = "net")]
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 use std::process::{Command, Stdio};

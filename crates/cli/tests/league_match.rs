@@ -2,7 +2,7 @@
 //! lockstep with hymas's referee, the hymas team as blue and the simple team as yellow,
 //! each a `hymas play` client. Loopback multicast only, on ports of this test's own.
 
-mod support;
+use crate::support;
 
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};

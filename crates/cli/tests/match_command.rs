@@ -1,7 +1,7 @@
 //! `hymas match` end to end: a short match prints JSON with the score, a recorded replay
 //! reads back, and each malformed flag is one clear sentence naming it, never a panic.
 
-mod support;
+use crate::support;
 
 use support::{hymas, one_clear_error, text, train_success_model};
 

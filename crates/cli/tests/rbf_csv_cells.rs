@@ -1,7 +1,7 @@
 //! The CSV files of `hymas rbf fit` and `predict`: a bad cell is refused where it is read,
 //! with the file, the line and the column, not later in training with no place.
 
-mod support;
+use crate::support;
 
 use support::{hymas, one_clear_error};
 

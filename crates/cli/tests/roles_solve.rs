@@ -1,7 +1,7 @@
 //! `hymas roles solve` end to end: the documented example, and one clear sentence (no panic)
 //! for each kind of malformed input.
 
-mod support;
+use crate::support;
 
 use std::path::PathBuf;
 use std::process::{Command, Output};

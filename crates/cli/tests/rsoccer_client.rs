@@ -6,7 +6,7 @@
 //! (`.ci/run` makes one from a 3.10 it finds, or fails). Elsewhere it says it skipped;
 //! under `CI=true` a missing Python fails it.
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 use std::process::{Child, Command, Stdio};

@@ -3,7 +3,7 @@
 //! an earlier run or missing a death, faults it cannot carry out, and a closed or full
 //! standard error or output.
 
-mod support;
+use crate::support;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

@@ -2,7 +2,7 @@
 //! clear error, and the server it starts answers only to its own host names and to the
 //! names given with `--allow-host`, and opens replays only with its token.
 
-mod support;
+use crate::support;
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;

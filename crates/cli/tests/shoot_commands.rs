@@ -1,6 +1,6 @@
 //! The `shoot` commands end to end, through the real binary and a real database file.
 
-mod support;
+use crate::support;
 
 use std::path::PathBuf;
 

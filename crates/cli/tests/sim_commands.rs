@@ -1,6 +1,6 @@
 //! The `sim`, `config` and `bench` commands end to end, through the real binary.
 
-mod support;
+use crate::support;
 
 use std::path::PathBuf;
 use std::process::Output;

@@ -5,7 +5,7 @@
 
 #![cfg(feature = "net")]
 
-mod support;
+use crate::support;
 
 use std::net::UdpSocket;
 use std::os::unix::fs::PermissionsExt;

@@ -7,7 +7,7 @@ use hymas_sim::SimConfig;
 use proptest::prelude::*;
 use support::arena;
 
-mod support;
+use crate::support;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]

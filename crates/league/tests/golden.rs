@@ -18,7 +18,7 @@ use hymas_league::{
 };
 use std::path::PathBuf;
 
-mod support;
+use crate::support;
 
 fn golden(name: &str) -> Vec<u8> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))

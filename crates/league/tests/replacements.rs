@@ -6,7 +6,7 @@ use hymas_league::fira::{BallReplacement, Packet, Replacement, Robot, RobotRepla
 use hymas_league::{Arena, MAX_REPLACEMENT_SPEED, RefereeMode, Replacements};
 use support::arena;
 
-mod support;
+use crate::support;
 
 /// The ball put just before yellow's goal line, rolling in.
 fn ball_into_the_goal() -> Packet {

@@ -2,7 +2,7 @@
 //! have), messages to one agent and broadcasts, presence as tokens come and go, and bad
 //! endpoints refused with the endpoint named.
 
-mod support;
+use crate::support;
 
 use std::time::Duration;
 

@@ -4,7 +4,7 @@
 //! robot 3 or listen on the master's inbox; what it forges on its own keys is dropped and
 //! counted. zenoh's refusals are tested by their effect: nothing arrives.
 
-mod support;
+use crate::support;
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;

@@ -1,6 +1,6 @@
 //! Parameter errors come from `check()`, data errors from `fit()`; models survive a save.
 
-mod common;
+use crate::common;
 
 use common::{peer_data, uniform};
 use hymas_rbf::{

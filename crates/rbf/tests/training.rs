@@ -1,6 +1,6 @@
 //! What each trainer must achieve on problems whose answer is known.
 
-mod common;
+use crate::common;
 
 use common::{gaussian, peer_data, rng, uniform};
 use hymas_rbf::{

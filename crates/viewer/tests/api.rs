@@ -1,7 +1,7 @@
 //! The HTTP API answers bad requests with a clear error, never a crash, and serves the
 //! embedded page; replays open by path or upload and stream their frames by range.
 
-mod support;
+use crate::support;
 
 use hymas_sim::{ReplayFrame, SimConfig};
 use hymas_viewer::{ReplayLimits, Viewer};

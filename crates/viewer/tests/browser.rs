@@ -2,7 +2,7 @@
 //! from replays, trials and the experiment store. Screenshots go to
 //! `target/viewer-screenshots/`.
 
-mod support;
+use crate::support;
 
 use hymas_lab::experiments::ExperimentConfig;
 use hymas_lab::protocol::ShootConfig;

@@ -3,7 +3,7 @@
 //! that would leak their content into an error, files too large, and many slow requests at
 //! once. Each answer is checked for its status and for what it must not say.
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 use std::time::{Duration, Instant};

@@ -17,7 +17,7 @@ use hymas_league::{listen, sender};
 use hymas_net::launch::LaunchPorts;
 use nix::sched::{CloneFlags, setns};
 
-use crate::hosts::{FIELD_ADDR, ROBOTS_ADDR, TwoHosts};
+use super::hosts::{FIELD_ADDR, ROBOTS_ADDR, TwoHosts};
 
 const VISION_GROUP: Ipv4Addr = Ipv4Addr::new(224, 0, 0, 1);
 const POLL: Duration = Duration::from_millis(50);

@@ -1,0 +1,13 @@
+//! hymas-league's integration tests in one binary, a module a file: one link instead of
+//! 7, and the tests of every file run side by side. Cargo.toml turns off `autotests`,
+//! so a file left out here would never run; `.ci/test-targets` fails when one is.
+
+mod support;
+
+mod ball_height;
+mod client_udp;
+mod golden;
+mod limits;
+mod props;
+mod replacements;
+mod serve_udp;

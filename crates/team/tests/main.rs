@@ -1,0 +1,10 @@
+//! hymas-team's integration tests in one binary, a module a file: one link instead of
+//! 6, and the tests of every file run side by side. Cargo.toml turns off `autotests`,
+//! so a file left out here would never run; `.ci/test-targets` fails when one is.
+
+mod crossing;
+mod match_faults;
+mod match_learning;
+mod match_replay;
+mod match_shots;
+mod world_model_prediction;

@@ -1,0 +1,10 @@
+//! hymas-viewer's integration tests in one binary, a module a file: one link instead of
+//! 4, and the tests of every file run side by side. Cargo.toml turns off `autotests`,
+//! so a file left out here would never run; `.ci/test-targets` fails when one is.
+
+mod support;
+
+mod api;
+mod browser;
+mod chase_settings;
+mod security;
