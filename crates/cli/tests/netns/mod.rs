@@ -1,9 +1,9 @@
 //! The team across a real network: the world and the master on one host, the robots on
 //! another (network namespaces joined by a veth pair), with 20 ms of delay each way (a
 //! relay), 10% packet loss (iptables' `statistic` match) and a link cut for 2 s; the
-//! team's links are mutual TLS, as by default, and one test runs a TLS team and an
-//! insecure one side by side. These need root; under `CI=true` they fail rather than skip
-//! without namespaces.
+//! team's links are mutual TLS, as by default, and one scenario plays a TLS team and then
+//! an insecure one on the same hosts. These need root; under `CI=true` they fail rather
+//! than skip without namespaces.
 
 #![cfg(feature = "net")]
 
@@ -11,7 +11,6 @@ mod hosts;
 mod relay;
 
 use std::path::Path;
-use std::sync::Mutex;
 use std::time::{Duration, SystemTime};
 
 use hosts::{FIELD_ADDR, TwoHosts, two_hosts_or_skip};
@@ -21,9 +20,6 @@ use hymas_net::launch::{
 use hymas_sim::Team;
 use hymas_team::matches::TeamKind;
 use relay::Relay;
-
-/// One launch at a time: each is a dozen processes on two cores.
-static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 const DELAY: Duration = Duration::from_millis(20);
 
@@ -89,11 +85,37 @@ fn print(what: &str, report: &LaunchReport) {
     eprintln!("{what}: {json}");
 }
 
+/// The scenarios one after another, in one test: each is a dozen processes on two cores,
+/// and a test waiting for another's launch to end would hold a test thread idle meanwhile.
+/// Every scenario runs, and the test names those that failed.
 #[test]
+fn across_two_hosts_each_scenario_holds() {
+    let scenarios: [(&str, fn()); 3] = [
+        (
+            "with delay and loss, every process lives and faults are still seen",
+            with_delay_and_loss_every_process_lives_and_faults_are_still_seen,
+        ),
+        (
+            "after a link cut of 2 s, the robots rejoin within 5 s",
+            after_a_link_cut_of_2_s_the_robots_rejoin_within_5_s,
+        ),
+        (
+            "a TLS team plays across the link as an insecure one does",
+            a_tls_team_plays_across_the_link_as_an_insecure_one_does,
+        ),
+    ];
+    let failed: Vec<&str> = scenarios
+        .into_iter()
+        .filter(|(_, scenario)| std::panic::catch_unwind(scenario).is_err())
+        .map(|(name, _)| name)
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "failed (each one's panic is above): {failed:?}"
+    );
+}
+
 fn with_delay_and_loss_every_process_lives_and_faults_are_still_seen() {
-    let _one = ONE_AT_A_TIME
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let Some(hosts) = two_hosts_or_skip("loss") else {
         return;
     };
@@ -148,11 +170,7 @@ fn with_delay_and_loss_every_process_lives_and_faults_are_still_seen() {
     eprintln!("false losses per minute: {per_minute:.1}");
 }
 
-#[test]
 fn after_a_link_cut_of_2_s_the_robots_rejoin_within_5_s() {
-    let _one = ONE_AT_A_TIME
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let Some(hosts) = two_hosts_or_skip("cut") else {
         return;
     };
@@ -200,11 +218,7 @@ fn after_a_link_cut_of_2_s_the_robots_rejoin_within_5_s() {
     );
 }
 
-#[test]
 fn a_tls_team_plays_across_the_link_as_an_insecure_one_does() {
-    let _one = ONE_AT_A_TIME
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let Some(hosts) = two_hosts_or_skip("tls") else {
         return;
     };
