@@ -1,6 +1,6 @@
 //! hymas-lab's integration tests in one binary, a module a file: one link instead of
-//! 5, and the tests of every file run side by side. Cargo.toml turns off `autotests`,
-//! so a file left out here would never run; `.ci/test-targets` fails when one is.
+//! one a file, and the tests of every file run side by side. Cargo.toml turns off
+//! `autotests`, so a file left out here would never run; `.ci/test-targets` fails when one is.
 
 mod calibrate;
 mod learn;
