@@ -41,7 +41,7 @@ pub struct ShotPhysics {
 impl ShotPhysics {
     /// The ball's path for the shot at `theta_s` from `ball`; `None` when it never reaches
     /// the goal line.
-    fn shot(&self, ball: [f64; 2], theta_s: f64) -> Option<Shot> {
+    pub(crate) fn shot(&self, ball: [f64; 2], theta_s: f64) -> Option<Shot> {
         let heading = shot_heading(&self.field, ball, theta_s);
         let path = BallPath::new(
             ball,
@@ -131,18 +131,29 @@ impl ShotPhysics {
         theta_s: f64,
         defenders: [Pose; 2],
     ) -> [[f64; 3]; 2] {
-        let Some(shot) = self.shot(ball, theta_s) else {
-            return [[f64::NEG_INFINITY; 3]; 2];
-        };
+        match self.shot(ball, theta_s) {
+            Some(shot) => self.turned_lateness_on(&shot, defenders),
+            None => [[f64::NEG_INFINITY; 3]; 2],
+        }
+    }
+
+    /// [`ShotPhysics::turned_lateness`] of `defenders` for `shot`, a path from
+    /// [`ShotPhysics::shot`]. Each defender's lateness is its own: walked one at a time,
+    /// they give the same bits as walked together.
+    pub(crate) fn turned_lateness_on<const D: usize>(
+        &self,
+        shot: &Shot,
+        defenders: [Pose; D],
+    ) -> [[f64; 3]; D] {
         if self.max_turn == 0.0 {
             // No turn (a match's opponents): the three are one.
             let at_once = defenders.map(|pose| {
-                let heading = self.leaving_heading(&shot, pose);
+                let heading = self.leaving_heading(shot, pose);
                 (pose.position(), [(heading, 0.0)])
             });
             return shot.lateness(self, at_once).map(|[late]| [late; 3]);
         }
-        let turned = defenders.map(|pose| (pose.position(), self.turns(&shot, pose)));
+        let turned = defenders.map(|pose| (pose.position(), self.turns(shot, pose)));
         shot.lateness(self, turned)
     }
 
@@ -174,7 +185,7 @@ const STEP: f64 = 1.0 / 120.0;
 
 /// A shot's ball path up to the goal line, and when the ball comes within the trigger
 /// distance.
-struct Shot {
+pub(crate) struct Shot {
     path: BallPath,
     arrival: f64,
     trigger_time: f64,
@@ -400,6 +411,11 @@ mod one_pass {
                     assert_eq!(got, [[f64::NEG_INFINITY; 3]; 2]);
                     continue;
                 };
+                let one_at_a_time = defenders.map(|pose| {
+                    let [late] = physics.turned_lateness_on(&shot, [pose]);
+                    late.map(f64::to_bits)
+                });
+                assert_eq!(got.map(|late| late.map(f64::to_bits)), one_at_a_time);
                 for (pose, got) in defenders.into_iter().zip(got) {
                     let turns = if physics.max_turn == 0.0 {
                         [(physics.leaving_heading(&shot, pose), 0.0); 3]

@@ -112,24 +112,75 @@ pub(super) fn factored_through(
     parts: &SuccessParts,
     on_target: Option<f64>,
 ) -> f64 {
-    let through =
-        |inputs: &DefenderInputs| probability(defender, &inputs.inputs()).map(|p| 1.0 - p);
-    match (
-        through(&parts.defenders[0]),
-        through(&parts.defenders[1]),
-        on_target,
-    ) {
+    let [first, second] = parts.defenders.map(|inputs| through(defender, &inputs));
+    product(first, second, on_target)
+}
+
+/// The chance that the defender with `inputs` lets the shot through; `None` when the
+/// defender network cannot say.
+fn through(defender: &RbfNetwork, inputs: &DefenderInputs) -> Option<f64> {
+    probability(defender, &inputs.inputs()).map(|p| 1.0 - p)
+}
+
+/// The factored probability from its three factors, in this order; 0 when one is unknown.
+fn product(first: Option<f64>, second: Option<f64>, on_target: Option<f64>) -> f64 {
+    match (first, second, on_target) {
         (Some(a), Some(b), Some(c)) => a * b * c,
         _ => 0.0,
     }
+}
+
+/// [`factored_through`] of the shot at `theta_s` in `view`, bit for bit, its defenders
+/// walked one at a time, the one nearer the shot line first; `None`, without the second
+/// walk, when `promising` does not hold of the first defender's factor times `on_target`.
+/// That bounds the probability from above: the other factor is in [0, 1], and rounding is
+/// monotone.
+fn factored_unless(
+    physics: &ShotPhysics,
+    defender: &RbfNetwork,
+    view: &ShotSituation,
+    theta_s: f64,
+    on_target: Option<f64>,
+    promising: impl Fn(f64) -> bool,
+) -> Option<f64> {
+    let f = view.features;
+    let seen = [(f.d1, f.theta_d1), (f.d2, f.theta_d2)];
+    let shot = physics.shot(view.ball, theta_s);
+    let through_of = |i: usize| {
+        let lates = shot.as_ref().map_or([f64::NEG_INFINITY; 3], |shot| {
+            let [lates] = physics.turned_lateness_on(shot, [view.defenders[i]]);
+            lates
+        });
+        through(
+            defender,
+            &DefenderInputs::of(lates, seen[i].0, seen[i].1, theta_s),
+        )
+    };
+    let off_line = |(d, theta): (f64, f64)| (d * (theta - theta_s).sin()).abs();
+    let first = usize::from(off_line(seen[1]) < off_line(seen[0]));
+    let first_through = through_of(first);
+    let bound = match (first_through, on_target) {
+        (Some(a), Some(c)) => a * c,
+        _ => 0.0,
+    };
+    if !promising(bound) {
+        return None;
+    }
+    let second_through = through_of(1 - first);
+    Some(if first == 0 {
+        product(first_through, second_through, on_target)
+    } else {
+        product(second_through, first_through, on_target)
+    })
 }
 
 /// The factored model's best of `candidates` for `view`: the first of the highest
 /// probabilities in the candidates' order, as a plain scan finds it, with fewer ball paths
 /// walked; only among the candidates whose probability `counts`, which must hold of any
 /// probability above one it holds of (a threshold); `None` when none does. The candidates
-/// are tried likeliest on target first, and one whose on-target chance (which bounds its
-/// probability) cannot count or beat the best so far is not walked.
+/// are tried likeliest on target first; one whose on-target chance (which bounds its
+/// probability) cannot count or beat the best so far is not walked, and one whose first
+/// defender already rules it out is not walked for the second.
 pub(super) fn best_factored<const N: usize>(
     physics: &ShotPhysics,
     (defender, miss): (&RbfNetwork, &RbfNetwork),
@@ -147,12 +198,13 @@ pub(super) fn best_factored<const N: usize>(
     let mut best = (usize::MAX, f64::NEG_INFINITY);
     let beats = |k: usize, p: f64, (b, p_b): (usize, f64)| p > p_b || (p == p_b && k < b);
     for k in order {
-        if !(counts(ceiling(k)) && beats(k, ceiling(k), best)) {
+        let wins = |p: f64| counts(p) && beats(k, p, best);
+        if !wins(ceiling(k)) {
             continue;
         }
-        let parts = SuccessParts::of(physics, view, candidates[k]);
-        let p = factored_through(defender, &parts, on_target[k]);
-        if counts(p) && beats(k, p, best) {
+        let probability =
+            factored_unless(physics, defender, view, candidates[k], on_target[k], wins);
+        if let Some(p) = probability.filter(|&p| wins(p)) {
             best = (k, p);
         }
     }

@@ -131,12 +131,12 @@ fn the_factored_model_walks_fewer_paths_to_the_angles_a_plain_scan_finds() {
     let physics = physics();
     let shots: Vec<ShotSample> = (0..120).map(shot).collect();
     let (model, _) = ShotModel::train_success(&shots, &physics, 1).unwrap();
-    let Networks::Factored { miss, .. } = &model.networks else {
+    let Networks::Factored { defender, miss } = &model.networks else {
         panic!("not factored");
     };
     let field = FieldGeometry::middle_league();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-    let mut bounded = 0;
+    let (mut bounded, mut one_walk) = (0, 0);
     for view_index in 0..600 {
         let ball = [rng.random_range(-0.6..0.7), rng.random_range(-0.5..0.5)];
         // Defenders between the ball and the goal, within a few centimetres of the line
@@ -181,9 +181,23 @@ fn the_factored_model_walks_fewer_paths_to_the_angles_a_plain_scan_finds() {
         // Some candidate's on-target chance is below the best: one the search need not walk.
         let ceilings = candidates.map(|a| inputs::on_target(miss, inputs::post_margin(&view, a)));
         bounded += usize::from(ceilings.iter().any(|c| c.is_some_and(|c| c < p)));
+        // Some candidate could beat the best by its on-target chance, but not once one
+        // defender is walked: one the search walks for that defender only.
+        one_walk += usize::from(candidates.iter().zip(ceilings).any(|(&angle, c)| {
+            let parts = SuccessParts::of(&physics, &view, angle);
+            let through = parts.defenders.map(|d| {
+                let p_intercept = inputs::probability(defender, &d.inputs()).unwrap();
+                1.0 - p_intercept
+            });
+            c.is_some_and(|c| c > p && through.iter().any(|t| t * c < p))
+        }));
     }
     assert!(
         bounded > 100,
         "only {bounded} of 600 views let the search skip a walk"
+    );
+    assert!(
+        one_walk > 100,
+        "only {one_walk} of 600 views let the search skip a second defender's walk"
     );
 }
