@@ -8,8 +8,8 @@ use hymas_sim::{League, SimConfig};
 use hymas_team::TeamError;
 use hymas_team::learning::LearningConfig;
 use hymas_team::matches::{
-    LearningSummary, LearningWatch, MatchReport, MatchSetup, TeamConfig, TeamKind, ValidTeamConfig,
-    play_learning_series,
+    LearningStart, LearningSummary, LearningWatch, Match, MatchReport, MatchSetup, TeamConfig,
+    TeamKind, ValidTeamConfig, play_learning_series,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Unwatched;
@@ -59,7 +59,7 @@ fn without_waits(mut reports: Vec<MatchReport>) -> Vec<MatchReport> {
 
 #[test]
 fn a_learning_series_repeats_across_thread_counts_and_resumes_to_the_same_end() {
-    let straight = without_waits(series(1, 5, Vec::new()));
+    let straight = without_waits(series(1, 6, Vec::new()));
     let summary = LearningSummary::of(&straight);
     assert!(summary.model_versions >= 2, "{summary:?}");
     assert_eq!(summary.failed_retrains, 0, "{summary:?}");
@@ -92,7 +92,35 @@ fn a_learning_series_repeats_across_thread_counts_and_resumes_to_the_same_end() 
             "{reports} of {ended}"
         );
     }
-    assert_eq!(without_waits(series(2, 5, Vec::new())), straight);
-    let resumed = series(1, 5, straight[..3].to_vec());
+    assert_eq!(without_waits(series(2, 6, Vec::new())), straight);
+    let resumed = series(1, 6, straight[..3].to_vec());
     assert_eq!(without_waits(resumed), straight);
+    // The series runs a match's first grid search ahead, beside the match before (here the
+    // sixth match's: the fifth is the first to start with a model); the matches played one
+    // by one, each learner searching for itself, end the same.
+    assert_eq!(without_waits(one_by_one(6)), straight);
+}
+
+/// `n` learning matches played one after another, each from the shots of those before,
+/// outside a series.
+fn one_by_one(n: u64) -> Vec<MatchReport> {
+    let sim = SimConfig::default();
+    let mut experience = Vec::new();
+    let mut reports = Vec::new();
+    for k in 0..n {
+        let mut setup = setup(1);
+        setup.seed += k;
+        let start = LearningStart {
+            experience: experience.clone(),
+            seed: setup.seed,
+            ahead: None,
+        };
+        let report = Match::learning(&sim, &team(), &setup, Arc::new(GeometricShot), &start)
+            .unwrap()
+            .play()
+            .unwrap();
+        experience.extend(report.blue.shot_records.iter().cloned());
+        reports.push(report);
+    }
+    reports
 }

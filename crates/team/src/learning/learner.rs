@@ -8,7 +8,9 @@
 //! learning match gives the same result for its seed however fast the machine is. A retrain
 //! refits the network with the settings a grid search chose, which keeps it short; the
 //! search itself runs again each time the experience has grown by half, on the first shots
-//! only, so that the settings a retrain uses depend on nothing but the experience.
+//! only, so that the settings a retrain uses depend on nothing but the experience. In a
+//! series, the next match's first search runs beside this match's play
+//! ([`SearchesAhead`]).
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -20,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check::in_range;
 use crate::error::{TeamError, parameter};
-use crate::learning::{Exploration, ShotOutcome, ShotRecord};
+use crate::learning::{Exploration, SearchesAhead, ShotOutcome, ShotRecord};
 use crate::shooting::{
     ShotDecision, ShotEnd, ShotModel, ShotModelError, ShotPhysics, ShotSample, ShotSituation,
     SuccessSettings,
@@ -210,6 +212,9 @@ pub struct ShotLearner {
     trained_on: Option<usize>,
     /// The settings each grid search chose, by the number of samples it searched.
     searches: BTreeMap<usize, SuccessSettings>,
+    /// In a series with a match after this one: the searches its learners share, and the
+    /// next match's seed, whose first search is started as soon as its shots are known.
+    next_search: Option<(SearchesAhead, u64)>,
     version: u32,
     /// A model ready before the first cycle, from the experience it started with.
     ready: Option<ShotModel>,
@@ -228,6 +233,30 @@ impl ShotLearner {
         seed: u64,
         experience: Vec<ShotRecord>,
     ) -> Self {
+        Self::starting(config, physics, seed, experience, None)
+    }
+
+    /// [`ShotLearner::new`] for a match of a series whose learners share `ahead`: the
+    /// first model's search is taken from there when the match before started it, and the
+    /// search of the next match, seeded `next_seed`, is started there to run beside this
+    /// one's play. The match plays the same as with [`ShotLearner::new`].
+    pub fn in_series(
+        config: LearningConfig,
+        physics: ShotPhysics,
+        (seed, next_seed): (u64, Option<u64>),
+        experience: Vec<ShotRecord>,
+        ahead: &SearchesAhead,
+    ) -> Self {
+        Self::starting(config, physics, seed, experience, Some((ahead, next_seed)))
+    }
+
+    fn starting(
+        config: LearningConfig,
+        physics: ShotPhysics,
+        seed: u64,
+        experience: Vec<ShotRecord>,
+        series: Option<(&SearchesAhead, Option<u64>)>,
+    ) -> Self {
         let mut learner = Self {
             config,
             physics,
@@ -236,6 +265,7 @@ impl ShotLearner {
             trained_on: None,
             experience,
             searches: BTreeMap::new(),
+            next_search: series.and_then(|(ahead, next)| next.map(|seed| (ahead.clone(), seed))),
             version: 0,
             ready: None,
             pending: None,
@@ -243,6 +273,12 @@ impl ShotLearner {
             tally: Arc::new(Mutex::new(LearningTally::default())),
         };
         if learner.usable >= config.first_model_after {
+            let size = search_size(config.first_model_after, learner.usable);
+            if let Some((ahead, _)) = series {
+                let found = ahead.take(seed, size, &learner.experience);
+                learner.keep_search(found.map(|settings| (size, settings)));
+            }
+            learner.search_ahead();
             match learner.job()() {
                 Ok((model, search)) => {
                     learner.keep_search(search);
@@ -252,6 +288,20 @@ impl ShotLearner {
             }
         }
         learner
+    }
+
+    /// Starts the next match's first search, of the size its experience needs if this
+    /// match brings no shot that reaches the next size (a search grows by half, so few
+    /// matches do; restarting on such a shot left the abandoned search running and
+    /// measured slower).
+    fn search_ahead(&self) {
+        let first = self.config.first_model_after;
+        if let Some((ahead, next_seed)) = &self.next_search
+            && self.usable >= first
+        {
+            let size = search_size(first, self.usable);
+            ahead.start(&self.physics, *next_seed, size, &self.experience);
+        }
     }
 
     /// Set to ask for a retrain at the next cycle (the match sets it at half time).
@@ -384,13 +434,13 @@ impl Learning for ShotLearner {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use hymas_sim::{FieldGeometry, Pose, RobotType, SimConfig};
 
     use super::*;
 
     /// Shot `k` of a made-up team: it scores when it aims left of the goal's centre.
-    fn record(k: usize) -> ShotRecord {
+    pub(crate) fn record(k: usize) -> ShotRecord {
         let field = FieldGeometry::middle_league();
         let y = 0.3 * ((k * 7 % 11) as f64 / 10.0 - 0.5);
         let defenders = [Pose::new(0.7, y - 0.1, 0.0), Pose::new(0.75, y + 0.12, 1.0)];
@@ -417,15 +467,19 @@ mod tests {
         }
     }
 
-    fn learner(config: LearningConfig, shots: usize) -> ShotLearner {
+    /// A match's shots against the middle league's robots.
+    pub(crate) fn physics() -> ShotPhysics {
         let sim = SimConfig::default();
-        let physics = ShotPhysics::for_match(
+        ShotPhysics::for_match(
             &FieldGeometry::middle_league(),
             &sim.ball,
             &RobotType::default(),
             1.2,
-        );
-        ShotLearner::new(config, physics, 3, (0..shots).map(record).collect())
+        )
+    }
+
+    fn learner(config: LearningConfig, shots: usize) -> ShotLearner {
+        ShotLearner::new(config, physics(), 3, (0..shots).map(record).collect())
     }
 
     fn report(learner: &mut ShotLearner, k: usize) {

@@ -1,12 +1,15 @@
 //! Learning from experience during play (Sec. 2 (3)): each side's record of the shots its
 //! attackers commit to ([`ShotLog`], [`ShotRecord`]), how a learner explores
 //! ([`Exploration`]), and the master's [`ShotLearner`], which retrains the success model on
-//! the team's shots and shares it with every reasoning agent.
+//! the team's shots and shares it with every reasoning agent; in a series, the grid
+//! searches its learners run ahead of the matches that need them ([`SearchesAhead`]).
 
+mod ahead;
 mod experience;
 mod exploration;
 mod learner;
 
+pub use ahead::SearchesAhead;
 pub use experience::{DecidedShot, Explore, RobotShots, ShotLog, ShotOutcome, ShotRecord};
 pub use exploration::Exploration;
 pub use learner::{

@@ -150,12 +150,17 @@ impl HymasSide {
             opponent,
             team.learning.shot_speed,
         );
-        Ok(ShotLearner::new(
-            team.learning,
-            physics,
-            start.seed,
-            start.experience.clone(),
-        ))
+        let experience = start.experience.clone();
+        Ok(match &start.ahead {
+            Some((ahead, next_seed)) => ShotLearner::in_series(
+                team.learning,
+                physics,
+                (start.seed, *next_seed),
+                experience,
+                ahead,
+            ),
+            None => ShotLearner::new(team.learning, physics, start.seed, experience),
+        })
     }
 
     /// A robot's reasoning and actuator agents; a `candidate` asks the master to join.

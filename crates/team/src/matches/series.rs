@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, TeamError};
-use crate::learning::{LearningTally, ShotOutcome, ShotRecord};
+use crate::learning::{LearningTally, SearchesAhead, ShotOutcome, ShotRecord};
 use crate::matches::game::Match;
 use crate::matches::report::MatchReport;
 use crate::matches::setup::{MatchSetup, TeamKind, ValidTeamConfig};
@@ -277,15 +277,18 @@ pub fn play_learning_series<E: From<TeamError>>(
         .iter()
         .flat_map(|r| r.blue.shot_records.iter().cloned())
         .collect();
+    let ahead = SearchesAhead::default();
     for k in reports.len() as u64..n {
         if watch.watch.stopped() {
             break;
         }
         let mut s = setup.clone();
         s.seed = setup.seed + k;
+        let next_seed = (k + 1 < n).then(|| s.seed + 1);
         let start = LearningStart {
             experience,
             seed: s.seed,
+            ahead: Some((ahead.clone(), next_seed)),
         };
         let report = Match::learning(sim, team, &s, shot.clone(), &start)?.play()?;
         experience = start.experience;

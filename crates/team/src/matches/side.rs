@@ -7,7 +7,7 @@ use std::sync::Arc;
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::error::Result;
-use crate::learning::{LearningTally, ShotLog, ShotRecord};
+use crate::learning::{LearningTally, SearchesAhead, ShotLog, ShotRecord};
 use crate::master::Role;
 use crate::matches::report::SideTally;
 use crate::matches::setup::{MatchSetup, TeamConfig};
@@ -100,4 +100,7 @@ pub struct LearningStart {
     pub experience: Vec<ShotRecord>,
     /// The seed of its retrains and of its exploring draws.
     pub seed: u64,
+    /// In a series: the grid searches its learners share, and the seed of the next match,
+    /// whose first search this match starts ([`SearchesAhead`]).
+    pub ahead: Option<(SearchesAhead, Option<u64>)>,
 }

@@ -198,6 +198,7 @@ fn learning_round(
     let start = hymas_team::matches::LearningStart {
         experience: experience.to_vec(),
         seed,
+        ahead: None,
     };
     let started = Instant::now();
     let game = hymas_team::matches::Match::learning(
