@@ -43,12 +43,17 @@ fn free_tcp_port() -> u16 {
 /// `hymas certs init` for blue in `dir/ca`, and `issue` for each of `who` (`--master`,
 /// `--robot N`) in `dir/<name>`.
 fn certificates(dir: &Path, who: &[(&str, &[&str])]) {
+    certificates_of(dir, "blue", who);
+}
+
+/// [`certificates`] of an authority of `team`'s own.
+fn certificates_of(dir: &Path, team: &str, who: &[(&str, &[&str])]) {
     let ca = dir.join("ca");
     let init = hymas(&[
         "certs",
         "init",
         "--team",
-        "blue",
+        team,
         "--out",
         ca.to_str().unwrap(),
     ]);
@@ -59,7 +64,7 @@ fn certificates(dir: &Path, who: &[(&str, &[&str])]) {
             "certs",
             "issue",
             "--team",
-            "blue",
+            team,
             "--ca",
             ca.to_str().unwrap(),
         ];
@@ -333,6 +338,102 @@ fn without_certificates_a_robot_of_the_other_colour_is_refused() {
 }
 
 #[test]
+fn with_certificates_a_robot_of_another_team_or_authority_is_refused_naming_the_master() {
+    let dir = tempfile::tempdir().unwrap();
+    certificates(dir.path(), &[("master", &["--master"])]);
+    let endpoint = format!("tls/127.0.0.1:{}", free_tcp_port());
+    let mut master = Process::blue_master(dir.path(), "master", &["--listen", &endpoint]).started();
+    // Yellow's robot 1 sent to blue's master, and a blue robot 1 of another authority.
+    certificates_of(
+        &dir.path().join("yellow"),
+        "yellow",
+        &[("r1", &["--robot", "1"])],
+    );
+    certificates_of(
+        &dir.path().join("other"),
+        "blue",
+        &[("r1", &["--robot", "1"])],
+    );
+    for (name, colour, expected) in [
+        ("yellow", "yellow", "blue's master (hymas.blue.master)"),
+        ("other", "blue", "did not sign"),
+    ] {
+        let tls = dir.path().join(name).join("r1").display().to_string();
+        let mut robot = Process::start(
+            dir.path(),
+            name,
+            &[
+                "robot",
+                "--color",
+                colour,
+                "--id",
+                "1",
+                "--tls",
+                &tls,
+                "--connect",
+                &endpoint,
+            ],
+        );
+        let status = robot.exit_within(Duration::from_secs(10));
+        let stderr = robot.stderr();
+        assert_eq!(status.and_then(|s| s.code()), Some(2), "{name}: {stderr}");
+        assert!(
+            stderr.contains(expected) && stderr.contains(&endpoint),
+            "{name}: {stderr}"
+        );
+    }
+    assert!(
+        master.exit_within(Duration::from_millis(200)).is_none(),
+        "{}",
+        master.stderr()
+    );
+}
+
+#[test]
+fn a_robots_two_agents_in_processes_of_their_own_are_both_let_in() {
+    let dir = tempfile::tempdir().unwrap();
+    certificates(
+        dir.path(),
+        &[("master", &["--master"]), ("r1", &["--robot", "1"])],
+    );
+    let endpoint = format!("tls/127.0.0.1:{}", free_tcp_port());
+    let _master = Process::blue_master(dir.path(), "master", &["--listen", &endpoint]).started();
+    let reasoning = Process::blue_robot_1(
+        dir.path(),
+        "r1-reasoning",
+        &endpoint,
+        &["--only", "reasoning"],
+    )
+    .started();
+    let mut actuator = Process::blue_robot_1(
+        dir.path(),
+        "r1-actuator",
+        &endpoint,
+        &["--only", "actuator"],
+    )
+    .started();
+    // A second reasoning agent for robot 1 is a duplicate all the same.
+    let mut again =
+        Process::blue_robot_1(dir.path(), "r1-again", &endpoint, &["--only", "reasoning"]);
+    let status = again.exit_within(Duration::from_secs(10));
+    let stderr = again.stderr();
+    assert_eq!(status.and_then(|s| s.code()), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("blue/r1/reasoning is running already")
+            && stderr.contains(&format!("pid {}", reasoning.pid())),
+        "{stderr}"
+    );
+    let mut reasoning = reasoning;
+    for process in [&mut reasoning, &mut actuator] {
+        assert!(
+            process.exit_within(Duration::from_millis(500)).is_none(),
+            "{}",
+            process.stderr()
+        );
+    }
+}
+
+#[test]
 fn a_restart_after_a_hang_waits_out_the_old_token_then_plays() {
     let dir = tempfile::tempdir().unwrap();
     let (endpoint, _master, hung) = blue_master_and_robot_1(dir.path());
@@ -477,7 +578,22 @@ fn a_rogue_with_robot_2s_certificate_changes_nothing_in_a_match() {
         }
         .open()
         .unwrap();
-        attack(&rogue, 8.0);
+        // And one with no certificate at all, on plain TCP to the same port.
+        let stranger = NetConfig {
+            connect: vec![ports.master(hymas_sim::Team::Blue, [127, 0, 0, 1].into(), "tcp")],
+            ..NetConfig::default()
+        }
+        .open()
+        .unwrap();
+        std::thread::scope(|attacks| {
+            attacks.spawn(|| attack(&stranger, 8.0));
+            attack(&rogue, 8.0);
+        });
+        assert_eq!(
+            stranger.info().peers_zid().wait().count(),
+            0,
+            "a session opened"
+        );
         drop(rogue);
         playing.join().unwrap().unwrap()
     });
@@ -511,9 +627,22 @@ fn a_rogue_with_robot_2s_certificate_changes_nothing_in_a_match() {
     for robot in ["r0=", "r1=", "r2="] {
         assert!(last_roles.contains(robot), "{last_roles}");
     }
-    // Every robot process cycled on through the attack (from 4 s to 12 s).
+    // Every robot process cycled on through the attack (from 4 s to 12 s), and no robot
+    // took the forged roles (none for anyone).
     for robot in ["blue-r0", "blue-r1", "blue-r2"] {
         assert_cycled_on(dir.path(), robot, report.started_unix_ms);
+        let events = EventLog::read(&dir.path().join(format!("{robot}.jsonl"))).unwrap();
+        let roles: Vec<&str> = events
+            .iter()
+            .filter_map(|e| match e {
+                Event::Decision { text, .. } if text.starts_with("role ") => Some(text.as_str()),
+                _ => None,
+            })
+            .collect();
+        assert!(
+            !roles.is_empty() && !roles.iter().any(|text| text.ends_with("-> none")),
+            "{robot}: {roles:?}"
+        );
     }
 }
 

@@ -451,6 +451,23 @@ mod tests {
         issue(&request).unwrap();
         let files = AgentFiles::load(&request.out).unwrap();
         assert_eq!(files.identity.common_name(), "hymas.blue.r2");
+        // Valid for the days asked, for the addresses and names given and loopback's.
+        let pem = std::fs::read(files.cert()).unwrap();
+        let (_, pem) = x509_parser::pem::parse_x509_pem(&pem).unwrap();
+        let cert = pem.parse_x509().unwrap();
+        let validity = cert.validity();
+        let days = (validity.not_after.timestamp() - validity.not_before.timestamp()) / 86_400;
+        assert_eq!(days, 7);
+        let sans = cert.subject_alternative_name().unwrap().unwrap();
+        let sans = format!("{:?}", sans.value.general_names);
+        for name in [
+            "robot-2.lab",
+            "localhost",
+            "[10, 0, 0, 2]",
+            "[127, 0, 0, 1]",
+        ] {
+            assert!(sans.contains(name), "{name} not in {sans}");
+        }
         for key in [ca.join(CA_KEY), files.key()] {
             let mode = std::fs::metadata(&key).unwrap().permissions().mode();
             assert_eq!(mode & 0o777, 0o600, "{}", key.display());

@@ -1,8 +1,8 @@
 //! Mutual TLS and the team's access control over real TLS on loopback: a peer without a
 //! certificate of the team's authority opens no session, and a peer holding robot 2's
 //! certificate cannot speak as the master or as robot 3, hold robot 3's token, answer as
-//! robot 3 or listen on the master's inbox; what it forges on its own keys is dropped and
-//! counted. zenoh's refusals are tested by their effect: nothing arrives.
+//! robot 3 or ask its echo, or listen on the master's inbox; what it forges on its own keys
+//! is dropped and counted. zenoh's refusals are tested by their effect: nothing arrives.
 
 use crate::support;
 
@@ -114,6 +114,37 @@ fn without_a_certificate_of_the_team_no_session_opens() {
 }
 
 #[test]
+fn a_master_whose_certificate_does_not_name_its_address_is_not_connected_to() {
+    // 127.0.0.2 is loopback too, but only a certificate issued with `--san 127.0.0.2`
+    // names it (every certificate names 127.0.0.1, ::1 and localhost).
+    let dir = tempfile::tempdir().unwrap();
+    let paths = team_certificates(
+        dir.path(),
+        "blue",
+        &[(Holder::Master, "master"), (Holder::Robot(1), "r1")],
+    );
+    let named = dir.path().join("named");
+    certs::issue(&IssueRequest {
+        ca: dir.path().join("ca"),
+        team: "blue".into(),
+        holder: Holder::Master,
+        addresses: vec!["127.0.0.2".parse().unwrap()],
+        names: Vec::new(),
+        days: 1,
+        out: named.clone(),
+        force: false,
+    })
+    .unwrap();
+    for (master, connects) in [(&paths[0], false), (&named, true)] {
+        let address = format!("tls/127.0.0.2:{}", free_port());
+        let _master = tls_session(master, vec![address.clone()], Vec::new());
+        let robot = tls_session(&paths[1], Vec::new(), vec![address]);
+        let peers = peers_after_a_while(&robot);
+        assert_eq!(peers, usize::from(connects), "{}", master.display());
+    }
+}
+
+#[test]
 fn robot_2s_certificate_speaks_only_as_robot_2() {
     let dir = tempfile::tempdir().unwrap();
     let paths = team_certificates(
@@ -141,9 +172,30 @@ fn robot_2s_certificate_speaks_only_as_robot_2() {
     // What the rogue may not do: put as the master or as robot 3, hold robot 3's (or 4's)
     // token, answer as robot 3, listen on the master's inbox, delete.
     let r4 = AgentId::Reasoning(RobotId(4));
-    let _token = rogue
-        .liveliness()
-        .declare_token(keys::token_key("blue", r4))
+    let _tokens: Vec<_> = [r4, R3]
+        .into_iter()
+        .map(|agent| {
+            rogue
+                .liveliness()
+                .declare_token(keys::token_key("blue", agent))
+                .wait()
+                .unwrap()
+        })
+        .collect();
+    // Robot 3's echo, answered by robot 3 only (the master asks; robot 2 may not).
+    let echo = keys::echo_key("blue", RobotId(3));
+    let _echo = robot_session
+        .declare_queryable(&echo)
+        .callback(|q| {
+            let _ = q.reply(q.key_expr().clone(), "robot 3").wait();
+        })
+        .wait()
+        .unwrap();
+    let _rogue_echo = rogue
+        .declare_queryable(&echo)
+        .callback(|q| {
+            let _ = q.reply(q.key_expr().clone(), "the rogue").wait();
+        })
         .wait()
         .unwrap();
     let _answer = rogue
@@ -261,4 +313,40 @@ fn robot_2s_certificate_speaks_only_as_robot_2() {
     assert!(counts.forged >= 1 && counts.undecodable == 0, "{counts:?}");
     let r3_counts = robot.counts();
     assert!(r3_counts.forged >= 1, "{r3_counts:?}");
+    let answers = |session: &zenoh::Session| -> Vec<String> {
+        session
+            .get(&echo)
+            // Not the rogue's own queryable.
+            .allowed_destination(zenoh::sample::Locality::Remote)
+            .timeout(Duration::from_millis(500))
+            .wait()
+            .unwrap()
+            .iter()
+            .filter_map(|r| {
+                r.result()
+                    .ok()
+                    .map(|s| s.payload().try_to_string().unwrap().into_owned())
+            })
+            .collect()
+    };
+    assert_eq!(answers(&master_session), ["robot 3"]);
+    assert_eq!(
+        answers(&rogue),
+        Vec::<String>::new(),
+        "robot 2 asked robot 3's echo"
+    );
+    // Robot 3 goes: the master sees it go, as the rogue's token of robot 3 was never let in.
+    drop(robot);
+    drop(_echo);
+    robot_session.close().wait().unwrap();
+    let (_, _) = eventually(|| {
+        let mut changes = Vec::new();
+        master.presence(MASTER, &mut changes);
+        changes
+            .contains(&Presence {
+                agent: R3,
+                alive: false,
+            })
+            .then_some(())
+    });
 }

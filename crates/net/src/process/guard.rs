@@ -5,8 +5,10 @@
 //! a hung process completes no handshake with a newcomer. A robot restarted with
 //! `--candidate` after a hang or a power cut may find its old token still held until zenoh's
 //! lease ends it (the old process sent no goodbye): it waits for that, saying so, and is
-//! refused only if the token outlives the lease. Without certificates, a robot that reaches another team's master and
-//! none of its own is refused too (with them, the other team's authority refuses the link).
+//! refused only if the token outlives the lease. A robot that reaches another team's master and
+//! none of its own is refused too: without certificates by the master's token, with them by
+//! the certificate the master shows ([`probe`]), since the other team's authority refuses
+//! the link.
 
 use std::collections::BTreeSet;
 use std::sync::{Arc, Mutex, PoisonError};
@@ -18,9 +20,11 @@ use zenoh::pubsub::Subscriber;
 use zenoh::query::Queryable;
 use zenoh::sample::SampleKind;
 
+use crate::certs::AgentFiles;
 use crate::error::{NetError, Result};
 use crate::keys;
 use crate::process::events::agent_name;
+use crate::process::probe;
 
 /// zenoh's lease (its default): a peer silent this long is dropped with its tokens.
 pub const LEASE: Duration = Duration::from_secs(10);
@@ -168,8 +172,10 @@ pub fn who_key(team: &str, agent: AgentId) -> String {
 
 /// Refuses to start `local` when any of them is alive elsewhere in `team`, by its own view
 /// of the tokens or by the master's roster (waiting up to the lease first when
-/// `candidate`), or when `insecure` and a robot's session reaches only another team's
-/// master. `notice` is told why a start waits.
+/// `candidate`), or when a robot's session reaches only another team's master: without
+/// certificates by the master's token, with them (`tls`: the process's certificates and
+/// the endpoints it connects to) by the certificate an endpoint that opened no link shows.
+/// `notice` is told why a start waits.
 ///
 /// # Errors
 ///
@@ -179,12 +185,18 @@ pub fn refuse_duplicates(
     team: &str,
     local: &[AgentId],
     candidate: bool,
-    insecure: bool,
+    tls: Option<(&AgentFiles, &[String])>,
     notice: fn(&str),
 ) -> Result<()> {
     settle(session);
     let is_robot = local.iter().any(|a| *a != AgentId::Master);
-    if insecure && is_robot {
+    if let Some((files, connect)) = tls
+        && is_robot
+        && peers(session) == 0
+    {
+        probe::refuse_foreign(files, connect)?;
+    }
+    if tls.is_none() && is_robot {
         let masters = tokens(session, "hymas/*/alive/master");
         let ours = keys::token_key(team, AgentId::Master);
         if !masters.is_empty() && !masters.contains(&ours) {

@@ -7,6 +7,7 @@
 mod camera;
 mod events;
 pub mod guard;
+mod probe;
 mod run;
 
 pub use camera::{Camera, CameraEndpoints};

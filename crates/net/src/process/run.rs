@@ -351,8 +351,8 @@ pub fn run_process(
             ..
         }
     );
-    let insecure = options.net.tls.is_none();
-    guard::refuse_duplicates(&session, team, &ids, candidate, insecure, options.notice)?;
+    let tls = files.as_ref().map(|f| (f, options.net.connect.as_slice()));
+    guard::refuse_duplicates(&session, team, &ids, candidate, tls, options.notice)?;
     let transport = ZenohTransport::new(&session, team, &ids)?;
     let _answers = Answers::declare(&session, team, &ids, &name, which)?;
     let counts = transport.counts_handle();
