@@ -8,6 +8,11 @@ use crate::error::{RbfError, Result};
 /// Rows buffered before they are folded into the accumulator. Blocking turns per-row rank-1
 /// updates into matrix products; the buffer's size is fixed, so memory still does not grow.
 const BLOCK_ROWS: usize = 256;
+/// Rows allocated for the buffer, a few more than it fills. The buffer is column-major and
+/// filled a row at a time: with columns 256 doubles apart (2 KiB) every entry of a row falls
+/// in the same few cache sets and evicts the others, so writing the rows cost as much as
+/// the products; an odd number of cache lines apart they spread over all the sets.
+const BLOCK_STRIDE: usize = BLOCK_ROWS + 8;
 
 /// Above this estimated condition number of the normal matrix, `Solver::Auto` re-solves by
 /// QR: the normal equations lose about log10(cond) of the 16 digits a double holds.
@@ -68,8 +73,8 @@ impl StreamedLeastSquares {
     pub fn new(n_features: usize, n_outputs: usize, mode: Accumulation) -> Self {
         Self {
             mode,
-            block: DMatrix::zeros(BLOCK_ROWS, n_features),
-            block_targets: DMatrix::zeros(BLOCK_ROWS, n_outputs),
+            block: DMatrix::zeros(BLOCK_STRIDE, n_features),
+            block_targets: DMatrix::zeros(BLOCK_STRIDE, n_outputs),
             filled: 0,
             rows: 0,
             square: DMatrix::zeros(n_features, n_features),

@@ -184,12 +184,40 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// Penalised negative log-likelihood of weights `w` (bias last, unpenalised).
-fn objective(design: &Design, data: &Dataset, out: usize, ridge: f64, w: &[f64]) -> f64 {
+/// `dot(design.row(i), w)` for each of the first `n` rows. Four rows at a time: each sum
+/// still adds its products in `dot`'s order from `Sum`'s own zero, so every value is the
+/// same bit for bit, but the four chains of additions overlap instead of waiting on each
+/// other.
+fn margins(design: &Design, n: usize, w: &[f64]) -> Vec<f64> {
+    let zero: f64 = std::iter::empty::<f64>().sum();
+    let mut out = Vec::with_capacity(n);
+    let mut i = 0;
+    while i + 4 <= n {
+        let rows = [
+            design.row(i),
+            design.row(i + 1),
+            design.row(i + 2),
+            design.row(i + 3),
+        ];
+        let mut sums = [zero; 4];
+        for (k, wk) in w.iter().enumerate() {
+            for (sum, row) in sums.iter_mut().zip(&rows) {
+                *sum += row[k] * wk;
+            }
+        }
+        out.extend(sums);
+        i += 4;
+    }
+    out.extend((i..n).map(|i| dot(design.row(i), w)));
+    out
+}
+
+/// Penalised negative log-likelihood of weights `w` (bias last, unpenalised), whose
+/// margins on the rows are `margins`.
+fn objective(margins: &[f64], data: &Dataset, out: usize, ridge: f64, w: &[f64]) -> f64 {
     let m = w.len() - 1;
     let mut nll = 0.0;
-    for i in 0..data.len() {
-        let a = dot(design.row(i), w);
+    for (i, &a) in margins.iter().enumerate() {
         let t = data.target(i)[out];
         // log(1 + e^a) - t a, computed without overflow.
         nll += a.max(0.0) + (-a.abs()).exp().ln_1p() - t * a;
@@ -208,13 +236,15 @@ fn irls(
     let m = design.width() - 1;
     let mut penalty = vec![ridge; m + 1];
     penalty[m] = 0.0;
+    let n = data.len();
     let mut w = vec![0.0; m + 1];
-    let mut current = objective(design, data, out, ridge, &w);
+    // The margins of `w`, kept from the objective's evaluation for the next pass.
+    let mut at_w = margins(design, n, &w);
+    let mut current = objective(&at_w, data, out, ridge, &w);
     for _ in 0..max_iterations {
         let mut ls = StreamedLeastSquares::new(m + 1, 1, Accumulation::NormalEquations);
-        for i in 0..data.len() {
+        for (i, &a) in at_w.iter().enumerate() {
             let h = design.row(i);
-            let a = dot(h, &w);
             let prob = logistic(a);
             // Curvature floor: saturated samples would otherwise give a singular system.
             let weight = (prob * (1.0 - prob)).max(1e-10);
@@ -225,7 +255,8 @@ fn irls(
         // Step-halving: Newton can overshoot on nearly separable data.
         let mut step = 1.0;
         let mut next = proposal.clone();
-        let mut value = objective(design, data, out, ridge, &next);
+        let mut at_next = margins(design, n, &next);
+        let mut value = objective(&at_next, data, out, ridge, &next);
         while value > current && step > 1e-4 {
             step *= 0.5;
             next = w
@@ -233,7 +264,8 @@ fn irls(
                 .zip(&proposal)
                 .map(|(a, b)| a + step * (b - a))
                 .collect();
-            value = objective(design, data, out, ridge, &next);
+            at_next = margins(design, n, &next);
+            value = objective(&at_next, data, out, ridge, &next);
         }
         if value > current {
             break;
@@ -244,6 +276,7 @@ fn irls(
             .fold(0.0f64, |c, (a, b)| c.max((a - b).abs()));
         let size = next.iter().fold(1.0f64, |s, v| s.max(v.abs()));
         w = next;
+        at_w = at_next;
         current = value;
         if change <= tolerance * size {
             break;
@@ -278,4 +311,35 @@ fn gradient_descent(
         adam.step(&mut w, &grad);
     }
     w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_margins_four_rows_at_a_time_are_each_rows_dot_bit_for_bit() {
+        // Rows of mixed signs and scales, zeros and negative zeros among them, 51 wide as a
+        // network of 50 centres; 4k + 3 rows so that the tail runs too.
+        let width = 51;
+        let n = 103;
+        let value = |k: usize| {
+            let x = ((k * 2_654_435_761) % 1_000_003) as f64 / 1_000_003.0 - 0.5;
+            match k % 17 {
+                0 => 0.0,
+                1 => -0.0,
+                2 => x * 1e-9,
+                _ => x * (1 + k % 5) as f64,
+            }
+        };
+        let rows: Vec<f64> = (0..n * width).map(value).collect();
+        let design = Design::from_rows(width, rows);
+        for shift in [0, 7, 13] {
+            let w: Vec<f64> = (0..width).map(|k| value(k * 31 + shift) * 3.0).collect();
+            let batched = margins(&design, n, &w);
+            for (i, m) in batched.iter().enumerate() {
+                assert_eq!(m.to_bits(), dot(design.row(i), &w).to_bits(), "row {i}");
+            }
+        }
+    }
 }

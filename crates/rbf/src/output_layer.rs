@@ -123,6 +123,13 @@ impl Design {
         Self { width, rows }
     }
 
+    /// Rows given as they are, `width` entries each.
+    #[cfg(test)]
+    pub(crate) fn from_rows(width: usize, rows: Vec<f64>) -> Self {
+        assert_eq!(rows.len() % width, 0);
+        Self { width, rows }
+    }
+
     /// Entries in a row: the centres and the bias.
     pub(crate) fn width(&self) -> usize {
         self.width
