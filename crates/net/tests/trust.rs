@@ -6,6 +6,7 @@
 
 use crate::support;
 
+use std::net::IpAddr;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -23,26 +24,29 @@ const R3: AgentId = AgentId::Reasoning(RobotId(3));
 
 /// A team's authority in `dir/ca` and the certificates of `holders` in `dir/<name>`.
 fn team_certificates(dir: &Path, team: &str, holders: &[(Holder, &str)]) -> Vec<PathBuf> {
-    let ca = dir.join("ca");
-    certs::init(&ca, team, 1, false).unwrap();
+    certs::init(&dir.join("ca"), team, 1, false).unwrap();
     holders
         .iter()
-        .map(|&(holder, name)| {
-            let out = dir.join(name);
-            certs::issue(&IssueRequest {
-                ca: ca.clone(),
-                team: team.into(),
-                holder,
-                addresses: Vec::new(),
-                names: Vec::new(),
-                days: 1,
-                out: out.clone(),
-                force: false,
-            })
-            .unwrap();
-            out
-        })
+        .map(|&(holder, name)| issue(dir, team, holder, Vec::new(), name))
         .collect()
+}
+
+/// The certificate of `holder`, for `addresses` besides loopback's, issued by the
+/// authority in `dir/ca` into `dir/<name>`.
+fn issue(dir: &Path, team: &str, holder: Holder, addresses: Vec<IpAddr>, name: &str) -> PathBuf {
+    let out = dir.join(name);
+    certs::issue(&IssueRequest {
+        ca: dir.join("ca"),
+        team: team.into(),
+        holder,
+        addresses,
+        names: Vec::new(),
+        days: 1,
+        out: out.clone(),
+        force: false,
+    })
+    .unwrap();
+    out
 }
 
 fn tls_session(tls: &Path, listen: Vec<String>, connect: Vec<String>) -> zenoh::Session {
@@ -123,18 +127,8 @@ fn a_master_whose_certificate_does_not_name_its_address_is_not_connected_to() {
         "blue",
         &[(Holder::Master, "master"), (Holder::Robot(1), "r1")],
     );
-    let named = dir.path().join("named");
-    certs::issue(&IssueRequest {
-        ca: dir.path().join("ca"),
-        team: "blue".into(),
-        holder: Holder::Master,
-        addresses: vec!["127.0.0.2".parse().unwrap()],
-        names: Vec::new(),
-        days: 1,
-        out: named.clone(),
-        force: false,
-    })
-    .unwrap();
+    let second = vec!["127.0.0.2".parse().unwrap()];
+    let named = issue(dir.path(), "blue", Holder::Master, second, "named");
     for (master, connects) in [(&paths[0], false), (&named, true)] {
         let address = format!("tls/127.0.0.2:{}", free_port());
         let _master = tls_session(master, vec![address.clone()], Vec::new());

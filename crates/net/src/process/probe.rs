@@ -77,7 +77,7 @@ impl ServerCertVerifier for Recorder {
         _: &CertificateDer<'_>,
         _: &DigitallySignedStruct,
     ) -> std::result::Result<HandshakeSignatureValid, rustls::Error> {
-        Err(rustls::Error::General("the probe signs nothing".into()))
+        Err(verifies_nothing())
     }
 
     fn verify_tls13_signature(
@@ -86,7 +86,7 @@ impl ServerCertVerifier for Recorder {
         _: &CertificateDer<'_>,
         _: &DigitallySignedStruct,
     ) -> std::result::Result<HandshakeSignatureValid, rustls::Error> {
-        Err(rustls::Error::General("the probe signs nothing".into()))
+        Err(verifies_nothing())
     }
 
     fn supported_verify_schemes(&self) -> Vec<SignatureScheme> {
@@ -94,6 +94,11 @@ impl ServerCertVerifier for Recorder {
             .signature_verification_algorithms
             .supported_schemes()
     }
+}
+
+/// The probe stops at the certificate: it checks no signature of the handshake.
+fn verifies_nothing() -> rustls::Error {
+    rustls::Error::General("the probe verifies no handshake signature".into())
 }
 
 /// The certificate shown at `endpoint` (`tls/HOST:PORT`), judged against the authority of
