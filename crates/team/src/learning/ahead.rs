@@ -6,8 +6,8 @@
 use std::sync::{Arc, Mutex, PoisonError};
 use std::thread::JoinHandle;
 
-use crate::learning::{ShotOutcome, ShotRecord, training_samples};
-use crate::shooting::{ShotModel, ShotModelError, ShotPhysics, SuccessSettings};
+use crate::learning::{ShotOutcome, ShotRecord};
+use crate::shooting::{ShotModel, ShotModelError, ShotPhysics, ShotSample, SuccessSettings};
 
 /// The searches a series has started for matches still to come, shared by its learners:
 /// each learner takes the one made for it, if any, and starts the next match's. A learner
@@ -26,21 +26,17 @@ struct Ahead {
 }
 
 impl SearchesAhead {
-    /// Starts, on a thread of its own, the search of the first `size` usable shots of
-    /// `experience` with `seed`, in place of any search not taken yet (a search that is
-    /// never taken is left to finish on its own).
+    /// Starts, on a thread of its own, the search with `seed` of `samples`, the first
+    /// `size` usable shots, which are those of `records`, in place of any search not taken
+    /// yet (a search that is never taken is left to finish on its own).
     pub(crate) fn start(
         &self,
         physics: &ShotPhysics,
-        seed: u64,
-        size: usize,
-        experience: &[ShotRecord],
+        (seed, size): (u64, usize),
+        records: &[ShotRecord],
+        samples: Vec<ShotSample>,
     ) {
-        let Some(records) = usable_prefix(experience, size) else {
-            return;
-        };
         let records = records.to_vec();
-        let samples = training_samples(&records);
         let physics = physics.clone();
         let job = std::thread::spawn(move || {
             ShotModel::search_success(&samples, &physics, seed).map(|(_, _, settings)| settings)
@@ -97,7 +93,7 @@ impl PartialEq for SearchesAhead {
 
 /// The records of `experience` up to and including its `size`-th usable shot; `None` when
 /// it has fewer.
-fn usable_prefix(experience: &[ShotRecord], size: usize) -> Option<&[ShotRecord]> {
+pub(crate) fn usable_prefix(experience: &[ShotRecord], size: usize) -> Option<&[ShotRecord]> {
     if size == 0 {
         return Some(&[]);
     }
@@ -115,12 +111,14 @@ fn usable_prefix(experience: &[ShotRecord], size: usize) -> Option<&[ShotRecord]
 mod tests {
     use super::*;
     use crate::learning::learner::tests::{physics, record};
+    use crate::learning::training_samples;
 
     #[test]
     fn a_search_ahead_is_taken_once_and_only_for_its_seed_size_and_first_shots() {
         let experience: Vec<ShotRecord> = (0..60).map(record).collect();
         let ahead = SearchesAhead::default();
-        ahead.start(&physics(), 7, 40, &experience);
+        let first = usable_prefix(&experience, 40).unwrap();
+        ahead.start(&physics(), (7, 40), first, training_samples(first));
         assert_eq!(ahead.take(8, 40, &experience), None, "another seed");
         assert_eq!(ahead.take(7, 45, &experience), None, "another size");
         let mut other = experience.clone();

@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check::in_range;
 use crate::error::{TeamError, parameter};
+use crate::learning::ahead::usable_prefix;
 use crate::learning::{Exploration, SearchesAhead, ShotOutcome, ShotRecord};
 use crate::shooting::{
     ShotDecision, ShotEnd, ShotModel, ShotModelError, ShotPhysics, ShotSample, ShotSituation,
@@ -300,7 +301,10 @@ impl ShotLearner {
             && self.usable >= first
         {
             let size = search_size(first, self.usable);
-            ahead.start(&self.physics, *next_seed, size, &self.experience);
+            if let Some(records) = usable_prefix(&self.experience, size) {
+                let samples = training_samples(records);
+                ahead.start(&self.physics, (*next_seed, size), records, samples);
+            }
         }
     }
 
