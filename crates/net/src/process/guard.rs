@@ -5,10 +5,10 @@
 //! a hung process completes no handshake with a newcomer. A robot restarted with
 //! `--candidate` after a hang or a power cut may find its old token still held until zenoh's
 //! lease ends it (the old process sent no goodbye): it waits for that, saying so, and is
-//! refused only if the token outlives the lease. A robot that reaches another team's master and
-//! none of its own is refused too: without certificates by the master's token, with them by
-//! the certificate the master shows ([`probe`]), since the other team's authority refuses
-//! the link.
+//! refused only if the token outlives the lease. A robot that reaches another team's master
+//! and none of its own is refused too: without certificates by the master's token; with them
+//! by the certificate the master shows to a handshake of the robot's own, since the other
+//! team's authority refuses the link.
 
 use std::collections::BTreeSet;
 use std::sync::{Arc, Mutex, PoisonError};
