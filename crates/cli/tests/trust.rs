@@ -436,7 +436,7 @@ fn a_robots_two_agents_in_processes_of_their_own_are_both_let_in() {
 #[test]
 fn a_restart_after_a_hang_waits_out_the_old_token_then_plays() {
     let dir = tempfile::tempdir().unwrap();
-    let (endpoint, _master, hung) = blue_master_and_robot_1(dir.path());
+    let (endpoint, master, hung) = blue_master_and_robot_1(dir.path());
     // A hang: its sockets stay open, so its token lives until zenoh's lease runs out.
     nix::sys::signal::kill(
         nix::unistd::Pid::from_raw(hung.pid() as i32),
@@ -462,6 +462,26 @@ fn a_restart_after_a_hang_waits_out_the_old_token_then_plays() {
     assert!(
         restart.exit_within(Duration::from_millis(500)).is_none(),
         "{stderr}"
+    );
+    // And the master takes it back (with no camera frames here it has no roles to give).
+    let admitted = (0..200).find_map(|_| {
+        let events = EventLog::read(&restart.events).unwrap_or_default();
+        let found = events.iter().find_map(|e| match e {
+            Event::Decision { text, .. } if text.starts_with("admitted as ") => Some(text.clone()),
+            _ => None,
+        });
+        if found.is_none() {
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        found
+    });
+    assert!(admitted.is_some(), "not admitted: {}", restart.stderr());
+    let master = EventLog::read(&master.events).unwrap();
+    assert!(
+        master
+            .iter()
+            .any(|e| matches!(e, Event::Decision { text, .. } if text == "r1 rejoins")),
+        "{master:?}"
     );
 }
 
