@@ -147,6 +147,11 @@ impl Process {
         self
     }
 
+    /// Fails the test, with its stderr, if it exits within `limit`: it plays on.
+    fn plays_on(&mut self, limit: Duration) {
+        assert!(self.exit_within(limit).is_none(), "{}", self.stderr());
+    }
+
     /// Its exit within `limit`, if it exited.
     fn exit_within(&mut self, limit: Duration) -> Option<std::process::ExitStatus> {
         let start = Instant::now();
@@ -282,18 +287,9 @@ fn a_second_master_or_robot_is_refused_naming_the_first_which_plays_on() {
             "{stderr}"
         );
     }
-    let mut master = master;
-    let mut robot = robot;
-    assert!(
-        master.exit_within(Duration::from_millis(200)).is_none(),
-        "{}",
-        master.stderr()
-    );
-    assert!(
-        robot.exit_within(Duration::from_millis(200)).is_none(),
-        "{}",
-        robot.stderr()
-    );
+    let (mut master, mut robot) = (master, robot);
+    master.plays_on(Duration::from_millis(200));
+    robot.plays_on(Duration::from_millis(200));
 }
 
 #[test]
@@ -382,11 +378,7 @@ fn with_certificates_a_robot_of_another_team_or_authority_is_refused_naming_the_
             "{name}: {stderr}"
         );
     }
-    assert!(
-        master.exit_within(Duration::from_millis(200)).is_none(),
-        "{}",
-        master.stderr()
-    );
+    master.plays_on(Duration::from_millis(200));
 }
 
 #[test]
@@ -425,11 +417,7 @@ fn a_robots_two_agents_in_processes_of_their_own_are_both_let_in() {
     );
     let mut reasoning = reasoning;
     for process in [&mut reasoning, &mut actuator] {
-        assert!(
-            process.exit_within(Duration::from_millis(500)).is_none(),
-            "{}",
-            process.stderr()
-        );
+        process.plays_on(Duration::from_millis(500));
     }
 }
 
@@ -459,30 +447,32 @@ fn a_restart_after_a_hang_waits_out_the_old_token_then_plays() {
         waited >= Duration::from_secs(5),
         "let in after {waited:?}: {stderr}"
     );
-    assert!(
-        restart.exit_within(Duration::from_millis(500)).is_none(),
-        "{stderr}"
-    );
+    restart.plays_on(Duration::from_millis(500));
     // And the master takes it back (with no camera frames here it has no roles to give).
-    let admitted = (0..200).find_map(|_| {
-        let events = EventLog::read(&restart.events).unwrap_or_default();
-        let found = events.iter().find_map(|e| match e {
-            Event::Decision { text, .. } if text.starts_with("admitted as ") => Some(text.clone()),
-            _ => None,
-        });
-        if found.is_none() {
+    let admitted = (0..200).any(|_| {
+        let found = decisions(&restart.events)
+            .iter()
+            .any(|text| text.starts_with("admitted as "));
+        if !found {
             std::thread::sleep(Duration::from_millis(50));
         }
         found
     });
-    assert!(admitted.is_some(), "not admitted: {}", restart.stderr());
-    let master = EventLog::read(&master.events).unwrap();
-    assert!(
-        master
-            .iter()
-            .any(|e| matches!(e, Event::Decision { text, .. } if text == "r1 rejoins")),
-        "{master:?}"
-    );
+    assert!(admitted, "not admitted: {}", restart.stderr());
+    let master = decisions(&master.events);
+    assert!(master.iter().any(|text| text == "r1 rejoins"), "{master:?}");
+}
+
+/// The decisions written to the events file at `path` so far, oldest first.
+fn decisions(path: &Path) -> Vec<String> {
+    EventLog::read(path)
+        .unwrap_or_default()
+        .into_iter()
+        .filter_map(|e| match e {
+            Event::Decision { text, .. } => Some(text),
+            _ => None,
+        })
+        .collect()
 }
 
 fn envelope(from: AgentId, to: Recipient, sequence: u64, message: Message) -> Vec<u8> {
@@ -635,14 +625,9 @@ fn a_rogue_with_robot_2s_certificate_changes_nothing_in_a_match() {
         );
     }
     // Every robot held a role to the end, and played (decided) after the attack.
-    let master = EventLog::read(&dir.path().join("blue-master.jsonl")).unwrap();
-    let last_roles = master
-        .iter()
-        .filter_map(|e| match e {
-            Event::Decision { text, .. } if text.starts_with("roles: ") => Some(text.clone()),
-            _ => None,
-        })
-        .next_back()
+    let last_roles = decisions(&dir.path().join("blue-master.jsonl"))
+        .into_iter()
+        .rfind(|text| text.starts_with("roles: "))
         .unwrap_or_else(|| panic!("no roles: {json}"));
     for robot in ["r0=", "r1=", "r2="] {
         assert!(last_roles.contains(robot), "{last_roles}");
@@ -651,13 +636,9 @@ fn a_rogue_with_robot_2s_certificate_changes_nothing_in_a_match() {
     // took the forged roles (none for anyone).
     for robot in ["blue-r0", "blue-r1", "blue-r2"] {
         assert_cycled_on(dir.path(), robot, report.started_unix_ms);
-        let events = EventLog::read(&dir.path().join(format!("{robot}.jsonl"))).unwrap();
-        let roles: Vec<&str> = events
-            .iter()
-            .filter_map(|e| match e {
-                Event::Decision { text, .. } if text.starts_with("role ") => Some(text.as_str()),
-                _ => None,
-            })
+        let roles: Vec<String> = decisions(&dir.path().join(format!("{robot}.jsonl")))
+            .into_iter()
+            .filter(|text| text.starts_with("role "))
             .collect();
         assert!(
             !roles.is_empty() && !roles.iter().any(|text| text.ends_with("-> none")),

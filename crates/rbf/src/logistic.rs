@@ -184,11 +184,12 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// `dot(design.row(i), w)` for each of the first `n` rows. Four rows at a time: each sum
+/// `dot(design.row(i), w)` for each row. Four rows at a time: each sum
 /// still adds its products in `dot`'s order from `Sum`'s own zero, so every value is the
 /// same bit for bit, but the four chains of additions overlap instead of waiting on each
 /// other.
-fn margins(design: &Design, n: usize, w: &[f64]) -> Vec<f64> {
+fn margins(design: &Design, w: &[f64]) -> Vec<f64> {
+    let n = design.len();
     let zero: f64 = std::iter::empty::<f64>().sum();
     let mut out = Vec::with_capacity(n);
     let mut i = 0;
@@ -236,10 +237,9 @@ fn irls(
     let m = design.width() - 1;
     let mut penalty = vec![ridge; m + 1];
     penalty[m] = 0.0;
-    let n = data.len();
     let mut w = vec![0.0; m + 1];
     // The margins of `w`, kept from the objective's evaluation for the next pass.
-    let mut at_w = margins(design, n, &w);
+    let mut at_w = margins(design, &w);
     let mut current = objective(&at_w, data, out, ridge, &w);
     for _ in 0..max_iterations {
         let mut ls = StreamedLeastSquares::new(m + 1, 1, Accumulation::NormalEquations);
@@ -255,7 +255,7 @@ fn irls(
         // Step-halving: Newton can overshoot on nearly separable data.
         let mut step = 1.0;
         let mut next = proposal.clone();
-        let mut at_next = margins(design, n, &next);
+        let mut at_next = margins(design, &next);
         let mut value = objective(&at_next, data, out, ridge, &next);
         while value > current && step > 1e-4 {
             step *= 0.5;
@@ -264,7 +264,7 @@ fn irls(
                 .zip(&proposal)
                 .map(|(a, b)| a + step * (b - a))
                 .collect();
-            at_next = margins(design, n, &next);
+            at_next = margins(design, &next);
             value = objective(&at_next, data, out, ridge, &next);
         }
         if value > current {
@@ -336,7 +336,8 @@ mod tests {
         let design = Design::from_rows(width, rows);
         for shift in [0, 7, 13] {
             let w: Vec<f64> = (0..width).map(|k| value(k * 31 + shift) * 3.0).collect();
-            let batched = margins(&design, n, &w);
+            let batched = margins(&design, &w);
+            assert_eq!(batched.len(), n);
             for (i, m) in batched.iter().enumerate() {
                 assert_eq!(m.to_bits(), dot(design.row(i), &w).to_bits(), "row {i}");
             }

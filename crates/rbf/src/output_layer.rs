@@ -130,6 +130,11 @@ impl Design {
         Self { width, rows }
     }
 
+    /// Rows: one a sample.
+    pub(crate) fn len(&self) -> usize {
+        self.rows.len() / self.width
+    }
+
     /// Entries in a row: the centres and the bias.
     pub(crate) fn width(&self) -> usize {
         self.width
