@@ -1,9 +1,10 @@
 //! Ridge least squares streamed over samples: memory O(p^2) whatever the number of rows.
 
-use nalgebra::{DMatrix, DMatrixView};
+use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{RbfError, Result};
+use crate::gram::add_gram;
 
 /// Rows buffered before they are folded into the accumulator. Blocking turns per-row rank-1
 /// updates into matrix products; the buffer's size is fixed, so memory still does not grow.
@@ -122,7 +123,7 @@ impl StreamedLeastSquares {
         let y = self.block_targets.rows(0, self.filled);
         match self.mode {
             Accumulation::NormalEquations => {
-                add_gram(&mut self.square, &a);
+                add_gram(&mut self.square, &self.block, self.filled);
                 self.cross.gemm_tr(1.0, &a, &y, 1.0);
             }
             Accumulation::Qr => {
@@ -215,21 +216,6 @@ impl StreamedLeastSquares {
     }
 }
 
-/// `square += a^T a`, as `square.gemm_tr(1.0, a, a, 1.0)` computes it, bit for bit, in half
-/// the work: entry (j, i) is the same dot product as (i, j), the same products summed in the
-/// same order, so each pair is computed once and mirrored.
-fn add_gram(square: &mut DMatrix<f64>, a: &DMatrixView<'_, f64>) {
-    for j in 0..square.ncols() {
-        let column = a.column(j);
-        for i in 0..=j {
-            // gemm_tr's own expression, alpha = beta = 1.
-            let value = 1.0 * a.column(i).dot(&column) + 1.0 * square[(i, j)];
-            square[(i, j)] = value;
-            square[(j, i)] = value;
-        }
-    }
-}
-
 /// Condition number of the SPD matrix `a` by power iteration on `a` and inverse iteration
 /// through its Cholesky factor: O(p^2) per step, deterministic start.
 fn condition_estimate(a: &DMatrix<f64>, chol: &nalgebra::Cholesky<f64, nalgebra::Dyn>) -> f64 {
@@ -267,33 +253,6 @@ mod tests {
                 (w[0] - 2.0).abs() < 1e-8 && (w[1] + 3.0).abs() < 1e-8 && (w[2] - 0.5).abs() < 1e-7,
                 "{w}"
             );
-        }
-    }
-
-    #[test]
-    fn the_halved_gram_update_gives_gemm_trs_bits() {
-        use rand::{RngExt, SeedableRng};
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        for (rows, p) in [
-            (1, 1),
-            (7, 3),
-            (8, 2),
-            (9, 8),
-            (16, 5),
-            (256, 17),
-            (250, 101),
-            (255, 100),
-        ] {
-            let mut ours = DMatrix::<f64>::zeros(p, p);
-            let mut theirs = DMatrix::<f64>::zeros(p, p);
-            for _ in 0..3 {
-                let a = DMatrix::from_fn(rows + 3, p, |_, _| rng.random::<f64>() * 4.0 - 2.0);
-                let a = a.rows(0, rows);
-                add_gram(&mut ours, &a);
-                theirs.gemm_tr(1.0, &a, &a, 1.0);
-            }
-            let bits = |m: &DMatrix<f64>| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&ours), bits(&theirs), "{rows} rows of {p}");
         }
     }
 

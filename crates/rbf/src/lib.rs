@@ -40,6 +40,7 @@ mod fit;
 mod fold_fits;
 mod gaussian;
 mod grid_base;
+mod gram;
 mod grid_search;
 mod hybrid;
 mod kmeans;
