@@ -1,0 +1,12 @@
+//! Reinforcement-learning tasks on hymas's simulator, in plain Rust: what an environment
+//! observes, how an action drives the robots, what it is rewarded for and when an episode
+//! ends, each seeded so that a seed replays an episode bit for bit. The Python package
+//! (`crates/py`) wraps them as Gymnasium environments; nothing here knows of Python.
+//!
+//! - [`VssTask`]: rSoccer's `VSS-v0` on hymas's physics.
+
+mod error;
+mod vss;
+
+pub use error::{GymError, Result};
+pub use vss::{MAX_STEPS, OBSERVATIONS, RSOCCER_MAX_V, STEP_SECONDS, Shaping, VssStep, VssTask};

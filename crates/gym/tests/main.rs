@@ -1,0 +1,3 @@
+//! hymas-gym's integration tests, one binary.
+
+mod vss;
