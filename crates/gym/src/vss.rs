@@ -97,8 +97,10 @@ impl VssTask {
     /// A task whose first episode starts from `seed`; call [`reset`](Self::reset) before
     /// stepping.
     pub fn new(seed: u64) -> Result<Self> {
-        let mut config = SimConfig::default();
-        config.league = League::Small;
+        let mut config = SimConfig {
+            league: League::Small,
+            ..SimConfig::default()
+        };
         // 40 steps a second of three 120 Hz substeps; the agent sees the true state.
         config.physics.control_hz = 1.0 / STEP_SECONDS;
         config.physics.substeps = 3;
