@@ -1,0 +1,18 @@
+"""hymas for Python: Gymnasium environments on hymas's robot-soccer simulator.
+
+Importing ``hymas`` registers the environments with Gymnasium:
+
+- ``hymas/VSS-v0``: rSoccer's VSS-v0 (3 a side, blue robot 0 the agent, the others on
+  Ornstein-Uhlenbeck noise) on hymas's rapier2d world; see ``hymas.envs.VSSEnv``.
+"""
+
+from gymnasium.envs.registration import register
+
+from hymas._hymas import HymasError
+from hymas.envs import VSSEnv
+
+__all__ = ["HymasError", "VSSEnv"]
+
+# The 1200-step limit is the task's own (it truncates), as the vectorised environments
+# need it in Rust; no TimeLimit wrapper is added on top.
+register(id="hymas/VSS-v0", entry_point="hymas.envs:VSSEnv")
