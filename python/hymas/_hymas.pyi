@@ -23,6 +23,8 @@ class VssTask:
         self, action: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """Plays 25 ms: ``(observation, reward, terminated, truncated, info)``."""
+    def state(self) -> dict[str, npt.NDArray[np.float64]]:
+        """The world's true state: ``ball``, ``blue``, ``yellow`` and ``sent``."""
     @property
     def steps(self) -> int:
         """Steps played in this episode."""

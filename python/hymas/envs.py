@@ -53,6 +53,14 @@ class VSSEnv(gym.Env):
         self._started = True
         return self._task.reset(task_seed), {}
 
+    def true_state(self) -> dict[str, np.ndarray]:
+        """The world's true state after the last reset or step: ``ball`` (x, y, vx, vy),
+        ``blue`` and ``yellow`` (a row per robot in the observation's order: x, y, θ, vx,
+        vy, ω in m, rad, m/s and rad/s), ``sent`` (blue robot 0's wheel speeds in the last
+        step, m/s, after rSoccer's clipping and dead zone) and ``noise`` (the other robots'
+        Ornstein-Uhlenbeck actions, a row each: blue 1, 2, yellow 0, 1, 2)."""
+        return self._task.state()
+
     def step(
         self, action: np.ndarray
     ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

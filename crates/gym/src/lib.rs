@@ -9,4 +9,5 @@ mod error;
 mod vss;
 
 pub use error::{GymError, Result};
+pub use hymas_sim::Team;
 pub use vss::{MAX_STEPS, OBSERVATIONS, RSOCCER_MAX_V, STEP_SECONDS, Shaping, VssStep, VssTask};

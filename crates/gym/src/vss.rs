@@ -90,6 +90,8 @@ pub struct VssTask {
     previous_potential: Option<f64>,
     shaping: Shaping,
     steps: u32,
+    /// Blue robot 0's wheel speeds sent in the last step (m/s).
+    sent: [f64; 2],
     over: Option<&'static str>,
 }
 
@@ -118,6 +120,7 @@ impl VssTask {
             previous_potential: None,
             shaping: Shaping::default(),
             steps: 0,
+            sent: [0.0; 2],
             over: Some("not started"),
         };
         for id in task.blue.iter().chain(&task.yellow) {
@@ -155,6 +158,7 @@ impl VssTask {
         self.previous_potential = None;
         self.shaping = Shaping::default();
         self.steps = 0;
+        self.sent = [0.0; 2];
         self.over = None;
         Ok(self.observe(&self.world.state()))
     }
@@ -185,6 +189,7 @@ impl VssTask {
         }
         let state = self.world.step(&commands)?.state;
         self.steps += 1;
+        self.sent = sent;
         let observation = self.observe(&state);
         let (reward, terminated) = self.reward(&state, sent);
         let truncated = !terminated && self.steps >= MAX_STEPS;
@@ -210,6 +215,26 @@ impl VssTask {
     /// The world's true state now.
     pub fn state(&self) -> WorldState {
         self.world.state()
+    }
+
+    /// Blue robot 0's wheel speeds (m/s, left then right) sent in the last step, after
+    /// rSoccer's clipping and dead zone: what its energy penalty counts.
+    pub fn sent(&self) -> [f64; 2] {
+        self.sent
+    }
+
+    /// The other five robots' Ornstein-Uhlenbeck noise now (fractions of rSoccer's top
+    /// wheel speed, left then right): blue 1, blue 2, yellow 0, 1, 2.
+    pub fn noise(&self) -> [[f64; 2]; 2 * TEAM_SIZE - 1] {
+        self.noise
+    }
+
+    /// The robots of `team`, in the observation's order.
+    pub fn team(&self, team: Team) -> [PlayerId; 3] {
+        match team {
+            Team::Blue => self.blue,
+            Team::Yellow => self.yellow,
+        }
     }
 
     fn field(&self) -> &FieldGeometry {

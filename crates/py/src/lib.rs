@@ -4,8 +4,8 @@
 //! (`python/hymas`). Every hymas error is raised as a `hymas.HymasError` (a `ValueError`
 //! for bad arguments); PyO3 turns a Rust panic into an exception rather than let it cross.
 
-use hymas_gym::{GymError, OBSERVATIONS, Shaping, VssTask};
-use numpy::{PyArray1, PyReadonlyArray1};
+use hymas_gym::{GymError, OBSERVATIONS, Shaping, Team, VssTask};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
@@ -87,6 +87,40 @@ impl PyVssTask {
             step.truncated,
             info,
         ))
+    }
+
+    /// The world's true state: `ball` (x, y, vx, vy), `blue` and `yellow` (a row per
+    /// robot in the observation's order: x, y, θ, vx, vy, ω; m, rad, m/s, rad/s), `sent`
+    /// (blue robot 0's wheel speeds in the last step, m/s) and `noise` (the other robots'
+    /// Ornstein-Uhlenbeck actions: blue 1, 2, yellow 0, 1, 2).
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let state = self.task.state();
+        let out = PyDict::new(py);
+        let ball = &state.ball;
+        let ball = [
+            ball.position[0],
+            ball.position[1],
+            ball.velocity[0],
+            ball.velocity[1],
+        ];
+        out.set_item("ball", PyArray1::from_slice(py, &ball))?;
+        for (name, team) in [("blue", Team::Blue), ("yellow", Team::Yellow)] {
+            let rows: Vec<Vec<f64>> = (self.task.team(team).iter())
+                .map(|id| {
+                    let robot = state.robot(*id).expect("every robot is in the world");
+                    let p = robot.pose;
+                    let v = robot.velocity;
+                    vec![p.x, p.y, p.theta, v[0], v[1], robot.angular_velocity]
+                })
+                .collect();
+            let rows = PyArray2::from_vec2(py, &rows).expect("rows of six");
+            out.set_item(name, rows)?;
+        }
+        out.set_item("sent", PyArray1::from_slice(py, &self.task.sent()))?;
+        let noise: Vec<Vec<f64>> = self.task.noise().iter().map(|n| n.to_vec()).collect();
+        let noise = PyArray2::from_vec2(py, &noise).expect("rows of two");
+        out.set_item("noise", noise)?;
+        Ok(out)
     }
 
     /// Steps played in this episode.
