@@ -23,8 +23,31 @@ class VssTask:
         self, action: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """Plays 25 ms: ``(observation, reward, terminated, truncated, info)``."""
+    def play(self, count: int, action: tuple[float, float]) -> None:
+        """Plays ``count`` steps with ``action`` in Rust (a new episode whenever one ends)."""
     def state(self) -> dict[str, npt.NDArray[np.float64]]:
         """The world's true state: ``ball``, ``blue``, ``yellow`` and ``sent``."""
     @property
     def steps(self) -> int:
         """Steps played in this episode."""
+
+class VssBatch:
+    """``num_envs`` VSS tasks stepped together on ``num_threads`` threads, with Gymnasium's
+    ``NEXT_STEP`` autoreset; ``hymas.vector.VSSVectorEnv`` wraps it."""
+
+    def __init__(self, num_envs: int, num_threads: int) -> None: ...
+    def reset(self, seeds: list[int] | None = None) -> npt.NDArray[np.float32]:
+        """Starts every episode; returns the ``(num_envs, 40)`` observations."""
+    def step(
+        self, actions: npt.NDArray[np.float64]
+    ) -> tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        dict[str, npt.NDArray[np.float64]],
+    ]:
+        """Steps every environment (or resets those that ended at the last step)."""
+    @property
+    def num_envs(self) -> int:
+        """The number of environments."""

@@ -16,6 +16,9 @@ pub enum GymError {
         /// What it was.
         value: f64,
     },
+    /// A parameter or argument that cannot be, with why.
+    #[error("{0}")]
+    Invalid(String),
     /// `step` after the episode ended, before `reset`.
     #[error("the episode is over ({0}): call reset before step")]
     EpisodeOver(&'static str),

@@ -4,10 +4,14 @@
 //! (`crates/py`) wraps them as Gymnasium environments; nothing here knows of Python.
 //!
 //! - [`VssTask`]: rSoccer's `VSS-v0` on hymas's physics.
+//! - [`VssBatch`]: many of them stepped together on threads, reset as Gymnasium's vector
+//!   environments reset.
 
+mod batch;
 mod error;
 mod vss;
 
+pub use batch::{BatchStep, VssBatch};
 pub use error::{GymError, Result};
 pub use hymas_sim::Team;
 pub use vss::{MAX_STEPS, OBSERVATIONS, RSOCCER_MAX_V, STEP_SECONDS, Shaping, VssStep, VssTask};

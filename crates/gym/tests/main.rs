@@ -1,3 +1,4 @@
 //! hymas-gym's integration tests, one binary.
 
+mod batch;
 mod vss;

@@ -4,8 +4,8 @@
 //! (`python/hymas`). Every hymas error is raised as a `hymas.HymasError` (a `ValueError`
 //! for bad arguments); PyO3 turns a Rust panic into an exception rather than let it cross.
 
-use hymas_gym::{GymError, OBSERVATIONS, Shaping, Team, VssTask};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use hymas_gym::{GymError, OBSERVATIONS, Shaping, Team, VssBatch, VssTask};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
@@ -21,7 +21,9 @@ create_exception!(
 /// A hymas error as the Python exception it stands for.
 fn to_python(error: GymError) -> PyErr {
     match error {
-        GymError::NotAnAction { .. } => PyValueError::new_err(error.to_string()),
+        GymError::NotAnAction { .. } | GymError::Invalid(_) => {
+            PyValueError::new_err(error.to_string())
+        }
         _ => HymasError::new_err(error.to_string()),
     }
 }
@@ -123,11 +125,126 @@ impl PyVssTask {
         Ok(out)
     }
 
+    /// Plays `count` steps with the same `action` in Rust, without coming back to Python,
+    /// starting a new episode whenever one ends: the simulator's own cost of a step, which
+    /// the benchmarks set against `step`'s.
+    fn play(&mut self, py: Python<'_>, count: u64, action: (f64, f64)) -> PyResult<()> {
+        let task = &mut self.task;
+        py.detach(|| {
+            for _ in 0..count {
+                let step = task.step([action.0, action.1])?;
+                if step.terminated || step.truncated {
+                    task.reset(None)?;
+                }
+            }
+            Ok(())
+        })
+        .map_err(to_python)
+    }
+
     /// Steps played in this episode.
     #[getter]
     fn steps(&self) -> u32 {
         self.task.steps()
     }
+}
+
+/// `num_envs` VSS tasks stepped together on `num_threads` threads (`hymas_gym::VssBatch`),
+/// with Gymnasium's `NEXT_STEP` autoreset; `hymas.vector.VSSVectorEnv` wraps it.
+#[pyclass(module = "hymas._hymas", name = "VssBatch")]
+struct PyVssBatch {
+    batch: VssBatch,
+}
+
+/// A batch step's `(observations, rewards, terminations, truncations, shaping)`.
+type BatchArrays<'py> = (
+    Bound<'py, PyArray2<f32>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyDict>,
+);
+
+#[pymethods]
+impl PyVssBatch {
+    #[new]
+    fn new(num_envs: usize, num_threads: usize) -> PyResult<Self> {
+        let batch = VssBatch::new(num_envs, num_threads).map_err(to_python)?;
+        Ok(Self { batch })
+    }
+
+    /// Starts every episode, environment `k` from `seeds[k]` when given; returns the
+    /// observations, `(num_envs, 40)` float32.
+    #[pyo3(signature = (seeds = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seeds: Option<Vec<u64>>,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let batch = &mut self.batch;
+        let observations = py
+            .detach(|| batch.reset(seeds.as_deref()))
+            .map_err(to_python)?;
+        rows(py, observations)
+    }
+
+    /// Steps every environment with its row of `actions` (`(num_envs, 2)`), or resets
+    /// those whose episode ended at the last step. The arrays are new at every step,
+    /// filled in Rust and handed to NumPy without a copy.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<BatchArrays<'py>> {
+        let actions = actions.as_array();
+        let shape = actions.shape();
+        if shape != [self.batch.len(), 2] {
+            return Err(PyValueError::new_err(format!(
+                "actions must be ({}, 2); these are {shape:?}",
+                self.batch.len()
+            )));
+        }
+        // A copy, so that no other Python thread can change them while the GIL is free.
+        let actions = actions.iter().copied().collect::<Vec<f64>>();
+        let batch = &mut self.batch;
+        let step = py.detach(|| batch.step(&actions)).map_err(to_python)?;
+        let info = PyDict::new(py);
+        let column = |f: fn(&Shaping) -> f64| step.shaping.iter().map(f).collect::<Vec<f64>>();
+        info.set_item(
+            "goal_score",
+            PyArray1::from_vec(py, column(|s| f64::from(s.goal_score))),
+        )?;
+        info.set_item("move", PyArray1::from_vec(py, column(|s| s.moving)))?;
+        info.set_item("ball_grad", PyArray1::from_vec(py, column(|s| s.ball_grad)))?;
+        info.set_item("energy", PyArray1::from_vec(py, column(|s| s.energy)))?;
+        info.set_item(
+            "goals_blue",
+            PyArray1::from_vec(py, column(|s| f64::from(s.goals_blue))),
+        )?;
+        info.set_item(
+            "goals_yellow",
+            PyArray1::from_vec(py, column(|s| f64::from(s.goals_yellow))),
+        )?;
+        Ok((
+            rows(py, step.observations)?,
+            PyArray1::from_vec(py, step.rewards),
+            PyArray1::from_vec(py, step.terminated),
+            PyArray1::from_vec(py, step.truncated),
+            info,
+        ))
+    }
+
+    /// The number of environments.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.batch.len()
+    }
+}
+
+/// Observations row after row as a `(rows, 40)` array, without copying them.
+fn rows(py: Python<'_>, observations: Vec<f32>) -> PyResult<Bound<'_, PyArray2<f32>>> {
+    let n = observations.len() / OBSERVATIONS;
+    PyArray1::from_vec(py, observations).reshape([n, OBSERVATIONS])
 }
 
 /// rSoccer's `reward_shaping_total` keys.
@@ -150,5 +267,6 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add("STEP_SECONDS", hymas_gym::STEP_SECONDS)?;
     module.add("RSOCCER_MAX_V", hymas_gym::RSOCCER_MAX_V)?;
     module.add_class::<PyVssTask>()?;
+    module.add_class::<PyVssBatch>()?;
     Ok(())
 }
