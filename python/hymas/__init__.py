@@ -5,17 +5,21 @@ Importing ``hymas`` registers the environments with Gymnasium:
 - ``hymas/VSS-v0``: rSoccer's VSS-v0 (3 a side, blue robot 0 the agent, the others on
   Ornstein-Uhlenbeck noise) on hymas's rapier2d world; see ``hymas.envs.VSSEnv``.
 
-``hymas.vector.make`` steps many of them in Rust threads.
+- ``hymas/Shoot-v0``: the paper's shooting experiment, one trial an episode; see
+  ``hymas.envs.ShootEnv``.
+
+``hymas.vector.make`` steps many VSS-v0 worlds in Rust threads.
 """
 
 from gymnasium.envs.registration import register
 
 from hymas import vector
 from hymas._hymas import HymasError
-from hymas.envs import VSSEnv
+from hymas.envs import ShootEnv, VSSEnv
 
-__all__ = ["HymasError", "VSSEnv", "vector"]
+__all__ = ["HymasError", "ShootEnv", "VSSEnv", "vector"]
 
 # The 1200-step limit is the task's own (it truncates), as the vectorised environments
 # need it in Rust; no TimeLimit wrapper is added on top.
 register(id="hymas/VSS-v0", entry_point="hymas.envs:VSSEnv")
+register(id="hymas/Shoot-v0", entry_point="hymas.envs:ShootEnv")

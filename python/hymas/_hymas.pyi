@@ -9,6 +9,7 @@ OBSERVATIONS: int
 MAX_STEPS: int
 STEP_SECONDS: float
 RSOCCER_MAX_V: float
+SHOOT_OBSERVATIONS: int
 
 class HymasError(Exception):
     """The base of every error hymas raises."""
@@ -51,3 +52,17 @@ class VssBatch:
     @property
     def num_envs(self) -> int:
         """The number of environments."""
+
+class ShootTask:
+    """The paper's shooting experiment, a trial an episode; ``hymas.envs.ShootEnv`` wraps it."""
+
+    def __init__(self, seed: int = 0) -> None: ...
+    def reset(
+        self, seed: int | None = None, trial: tuple[int, str, int] | None = None
+    ) -> npt.NDArray[np.float64]:
+        """Starts an episode: ``trial`` (run seed, split, index) when given."""
+    def step(self, angle: float) -> tuple[float, str, float]:
+        """Shoots at ``angle``: ``(reward, reason, duration)``."""
+    @property
+    def trial(self) -> tuple[int, str, int] | None:
+        """The trial under way."""

@@ -66,3 +66,66 @@ class VSSEnv(gym.Env):
     ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         wheels = np.asarray(action, dtype=np.float64).reshape(-1)
         return self._task.step(wheels)
+
+
+class ShootEnv(gym.Env):
+    """The paper's shooting experiment (Section 4.3) as an environment: an episode is one
+    trial of hymas's protocol, a single decision.
+
+    Observation: ``Box((14,), float64)``, what the attacker sees at Step 1: the
+    ball (x, y, m), ``<d1, theta_d1, d2, theta_d2>`` (m, rad from the ball-to-goal
+    direction), the goal mouth's two shot angles (rad, clockwise end first), each
+    defender's x, y and heading (rad, in (-pi, pi]).
+
+    Action: ``Box(-pi/2, pi/2, (1,), float64)``, the shot angle (rad from the ball-to-goal
+    centre direction; the centre rule's is 0). An angle outside the mouth misses.
+
+    Reward: 1 for a goal, else 0; every episode terminates after its step. ``info`` names
+    why the trial ended (``reason``: goal, intercepted_by_1, intercepted_by_2, missed,
+    stopped, time_up), its ``duration`` and its ``trial``.
+
+    ``reset(options={"trial": (seed, split, index)})`` plays that trial of the experiment:
+    ``(1, "evaluation", k)`` for k < 300 are the scenarios of the README's table. Without
+    it, episodes are collection trials of run seeds drawn from the environment's seed.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, render_mode: str | None = None) -> None:
+        if render_mode is not None:
+            raise ValueError(f"render_mode {render_mode!r}: hymas/Shoot-v0 does not render yet")
+        self.render_mode = render_mode
+        # The middle league's field with its goals (2.2 x 1.8 m), distances across it,
+        # angles.
+        pi = np.pi
+        low = [-1.25, -0.95, 0.0, -pi, 0.0, -pi, -pi / 2, -pi / 2, -1.25, -0.95, -pi, -1.25, -0.95, -pi]
+        high = [1.25, 0.95, 3.0, pi, 3.0, pi, pi / 2, pi / 2, 1.25, 0.95, pi, 1.25, 0.95, pi]
+        self.observation_space = gym.spaces.Box(
+            np.array(low), np.array(high), dtype=np.float64
+        )
+        self.action_space = gym.spaces.Box(-np.pi / 2, np.pi / 2, shape=(1,), dtype=np.float64)
+        self._task = _hymas.ShootTask()
+        self._started = False
+        self._observation = np.zeros(_hymas.SHOOT_OBSERVATIONS)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        task_seed = None
+        if seed is not None or not self._started:
+            task_seed = int(self.np_random.integers(0, 2**63))
+        self._started = True
+        trial = (options or {}).get("trial")
+        if trial is not None:
+            seed_of_run, split, index = trial
+            trial = (int(seed_of_run), str(split), int(index))
+        self._observation = self._task.reset(task_seed, trial)
+        return self._observation, {"trial": self._task.trial}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        angle = float(np.asarray(action, dtype=np.float64).reshape(-1)[0])
+        trial = self._task.trial
+        reward, reason, duration = self._task.step(angle)
+        info = {"reason": reason, "duration": duration, "trial": trial}
+        return self._observation.copy(), reward, True, False, info

@@ -8,6 +8,9 @@ pub enum GymError {
     /// The simulator refused.
     #[error(transparent)]
     Sim(#[from] hymas_sim::SimError),
+    /// The shooting protocol refused.
+    #[error(transparent)]
+    Lab(#[from] hymas_lab::LabError),
     /// An action that is not one.
     #[error("action {index} is {value}: actions must be finite numbers")]
     NotAnAction {

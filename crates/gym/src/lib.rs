@@ -4,14 +4,18 @@
 //! (`crates/py`) wraps them as Gymnasium environments; nothing here knows of Python.
 //!
 //! - [`VssTask`]: rSoccer's `VSS-v0` on hymas's physics.
+//! - [`ShootTask`]: the paper's shooting experiment, a trial an episode.
 //! - [`VssBatch`]: many of them stepped together on threads, reset as Gymnasium's vector
 //!   environments reset.
 
 mod batch;
 mod error;
+mod shoot;
 mod vss;
 
 pub use batch::{BatchStep, VssBatch};
 pub use error::{GymError, Result};
+pub use hymas_lab::protocol::{Split, UnknownSplit};
 pub use hymas_sim::Team;
+pub use shoot::{SHOOT_OBSERVATIONS, ShootStep, ShootTask, Trial};
 pub use vss::{MAX_STEPS, OBSERVATIONS, RSOCCER_MAX_V, STEP_SECONDS, Shaping, VssStep, VssTask};

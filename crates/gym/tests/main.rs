@@ -1,4 +1,5 @@
 //! hymas-gym's integration tests, one binary.
 
 mod batch;
+mod shoot;
 mod vss;

@@ -4,7 +4,10 @@
 //! (`python/hymas`). Every hymas error is raised as a `hymas.HymasError` (a `ValueError`
 //! for bad arguments); PyO3 turns a Rust panic into an exception rather than let it cross.
 
-use hymas_gym::{GymError, OBSERVATIONS, Shaping, Team, VssBatch, VssTask};
+use hymas_gym::{
+    GymError, OBSERVATIONS, SHOOT_OBSERVATIONS, Shaping, ShootTask, Split, Team, Trial, VssBatch,
+    VssTask,
+};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
@@ -247,6 +250,61 @@ fn rows(py: Python<'_>, observations: Vec<f32>) -> PyResult<Bound<'_, PyArray2<f
     PyArray1::from_vec(py, observations).reshape([n, OBSERVATIONS])
 }
 
+/// The paper's shooting experiment, a trial an episode (`hymas_gym::ShootTask`);
+/// `hymas.envs.ShootEnv` is the Gymnasium environment around it.
+#[pyclass(module = "hymas._hymas", name = "ShootTask")]
+struct PyShootTask {
+    task: ShootTask,
+}
+
+#[pymethods]
+impl PyShootTask {
+    #[new]
+    #[pyo3(signature = (seed = 0))]
+    fn new(seed: u64) -> PyResult<Self> {
+        let task = ShootTask::new(seed).map_err(to_python)?;
+        Ok(Self { task })
+    }
+
+    /// Starts an episode: `trial`, a `(run seed, split, index)` of the experiment, when
+    /// given, else a collection trial drawn from `seed`. Returns the 14 observed values.
+    #[pyo3(signature = (seed = None, trial = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+        trial: Option<(u64, String, u64)>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let trial = match trial {
+            Some((seed, split, index)) => {
+                let split: Split = split.parse().map_err(|error: hymas_gym::UnknownSplit| {
+                    PyValueError::new_err(error.to_string())
+                })?;
+                Some(Trial { seed, split, index })
+            }
+            None => None,
+        };
+        let task = &mut self.task;
+        let observation: [f64; SHOOT_OBSERVATIONS] =
+            py.detach(|| task.reset(seed, trial)).map_err(to_python)?;
+        Ok(PyArray1::from_slice(py, &observation))
+    }
+
+    /// Shoots at `angle` (rad from the ball-to-goal-centre direction) and plays the trial
+    /// out: `(reward, reason, duration)`.
+    fn step(&mut self, py: Python<'_>, angle: f64) -> PyResult<(f64, &'static str, f64)> {
+        let task = &mut self.task;
+        let step = py.detach(|| task.step(angle)).map_err(to_python)?;
+        Ok((step.reward, step.reason, step.duration))
+    }
+
+    /// The trial under way, `(run seed, split, index)`, or None between episodes.
+    #[getter]
+    fn trial(&self) -> Option<(u64, String, u64)> {
+        (self.task.trial()).map(|t| (t.seed, t.split.to_string(), t.index))
+    }
+}
+
 /// rSoccer's `reward_shaping_total` keys.
 fn shaping_dict<'py>(py: Python<'py>, shaping: &Shaping) -> PyResult<Bound<'py, PyDict>> {
     let info = PyDict::new(py);
@@ -268,5 +326,7 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add("RSOCCER_MAX_V", hymas_gym::RSOCCER_MAX_V)?;
     module.add_class::<PyVssTask>()?;
     module.add_class::<PyVssBatch>()?;
+    module.add_class::<PyShootTask>()?;
+    module.add("SHOOT_OBSERVATIONS", SHOOT_OBSERVATIONS)?;
     Ok(())
 }

@@ -288,20 +288,9 @@ impl ShootArena {
         decide: impl FnOnce(&ShotSituation) -> f64,
         trace: bool,
     ) -> Result<TrialRecord> {
-        let scenario = self.scenario(seed, split, index)?;
-        let world_seed = stream(seed, split, index, Purpose::Vision).random::<u64>();
-        let mut world = World::new(&self.sim, League::Middle, &self.lineup, world_seed)?;
-        world.place_ball(scenario.ball, [0.0, 0.0])?;
-        world.place_robot(ATTACKER, scenario.attacker)?;
-        for (id, pose) in DEFENDERS.into_iter().zip(scenario.defenders) {
-            world.place_robot(id, pose)?;
-        }
+        let (scenario, mut world, frame, view) = self.step1(seed, split, index)?;
         let field = self.field().clone();
         let radius = self.sim.ball.radius;
-
-        // Step 1.
-        let frame = wait_for_frame(&mut world)?;
-        let view = self.view(&frame, radius);
         let chosen = decide(&view);
         if !chosen.is_finite() {
             return Err(LabError::NotAnAngle(chosen));
@@ -360,6 +349,33 @@ impl ShootArena {
             trace: run.trace,
             events: run.events,
         })
+    }
+
+    /// What the attacker sees at Step 1 of trial `index` of `split` under `seed`, when it
+    /// chooses its angle: the situation [`run`](Self::run) passes to its `decide`.
+    pub fn situation(&self, seed: u64, split: Split, index: u64) -> Result<ShotSituation> {
+        Ok(self.step1(seed, split, index)?.3)
+    }
+
+    /// Trial `index`'s world set up and played to Step 1: its scenario, the world, the
+    /// first camera frame and what the attacker sees in it.
+    fn step1(
+        &self,
+        seed: u64,
+        split: Split,
+        index: u64,
+    ) -> Result<(Scenario, World, VisionFrame, ShotSituation)> {
+        let scenario = self.scenario(seed, split, index)?;
+        let world_seed = stream(seed, split, index, Purpose::Vision).random::<u64>();
+        let mut world = World::new(&self.sim, League::Middle, &self.lineup, world_seed)?;
+        world.place_ball(scenario.ball, [0.0, 0.0])?;
+        world.place_robot(ATTACKER, scenario.attacker)?;
+        for (id, pose) in DEFENDERS.into_iter().zip(scenario.defenders) {
+            world.place_robot(id, pose)?;
+        }
+        let frame = wait_for_frame(&mut world)?;
+        let view = self.view(&frame, self.sim.ball.radius);
+        Ok((scenario, world, frame, view))
     }
 
     fn view(&self, frame: &VisionFrame, radius: f64) -> ShotSituation {
