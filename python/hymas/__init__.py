@@ -8,7 +8,8 @@ Importing ``hymas`` registers the environments with Gymnasium:
 - ``hymas/Shoot-v0``: the paper's shooting experiment, one trial an episode; see
   ``hymas.envs.ShootEnv``.
 
-``hymas.vector.make`` steps many VSS-v0 worlds in Rust threads.
+``hymas.vector.make`` steps many VSS-v0 worlds in Rust threads; ``hymas.match`` plays a
+match, one side of which may be a Python team.
 """
 
 from gymnasium.envs.registration import register
@@ -16,8 +17,9 @@ from gymnasium.envs.registration import register
 from hymas import vector
 from hymas._hymas import HymasError
 from hymas.envs import ShootEnv, VSSEnv
+from hymas.matches import match
 
-__all__ = ["HymasError", "ShootEnv", "VSSEnv", "vector"]
+__all__ = ["HymasError", "ShootEnv", "VSSEnv", "match", "vector"]
 
 # The 1200-step limit is the task's own (it truncates), as the vectorised environments
 # need it in Rust; no TimeLimit wrapper is added on top.

@@ -66,3 +66,8 @@ class ShootTask:
     @property
     def trial(self) -> tuple[int, str, int] | None:
         """The trial under way."""
+
+def match_json(
+    blue: Any, yellow: Any, seed: int = 1, minutes: float = 5.0, league: str = "middle"
+) -> str:
+    """Plays a match; its report as ``hymas match --json`` prints it (see ``hymas.match``)."""

@@ -14,6 +14,8 @@ use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+mod team;
+
 create_exception!(
     _hymas,
     HymasError,
@@ -327,6 +329,7 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PyVssTask>()?;
     module.add_class::<PyVssBatch>()?;
     module.add_class::<PyShootTask>()?;
+    module.add_function(wrap_pyfunction!(team::match_json, module)?)?;
     module.add("SHOOT_OBSERVATIONS", SHOOT_OBSERVATIONS)?;
     Ok(())
 }

@@ -72,6 +72,7 @@ choices! {
     TeamKind: |kind| match kind {
         TeamKind::Hymas => "The paper's architecture: master, reasoning and actuator agents",
         TeamKind::Simple => "Every robot chases the ball",
+        TeamKind::External => "Played from Python (hymas.match); the CLI refuses it",
     };
     Mode: |mode| match mode {
         Mode::Realtime => "60 steps a second of wall time (times --speed), as FIRASim",

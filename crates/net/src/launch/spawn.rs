@@ -552,6 +552,9 @@ pub fn launch(options: &LaunchOptions, stop: &AtomicBool) -> Result<LaunchReport
     for (team, kind) in [(Team::Blue, options.blue), (Team::Yellow, options.yellow)] {
         match kind {
             TeamKind::Simple => launcher.start_simple(team)?,
+            TeamKind::External => {
+                return Err(NetError::Team(hymas_team::matches::external_refused(team)));
+            }
             TeamKind::Hymas => {
                 if !options.insecure {
                     launcher.make_certificates(team)?;

@@ -63,6 +63,18 @@ pub struct Match {
     shot_timeout: f64,
 }
 
+/// What builds an external side from its context.
+pub type ExternalSide<'a> = Box<dyn FnOnce(&SideContext<'_>) -> Result<Box<dyn MatchSide>> + 'a>;
+
+/// The error for an external side with nothing to play it.
+pub fn external_refused(colour: Team) -> crate::error::TeamError {
+    parameter(
+        &colour.to_string(),
+        "an external side is played by code outside hymas (a Python object through \
+         hymas.match); hymas plays only hymas and simple",
+    )
+}
+
 fn side_index(team: Team) -> usize {
     match team {
         Team::Blue => 0,
@@ -107,7 +119,31 @@ impl Match {
         setup: &MatchSetup,
         shot: Arc<dyn ShotDecision>,
     ) -> Result<Self> {
-        Self::build(sim, team, setup, shot, None)
+        Self::build(sim, team, setup, shot, None, None)
+    }
+
+    /// Sets up a match in which `colour`, whose kind in `setup` is
+    /// [`TeamKind::External`], is played by the side `external` builds from its context:
+    /// code outside hymas (a Python object), which then plays through the match's loop
+    /// like any side.
+    pub fn with_external(
+        sim: &SimConfig,
+        team: &ValidTeamConfig,
+        setup: &MatchSetup,
+        shot: Arc<dyn ShotDecision>,
+        (colour, external): (Team, ExternalSide<'_>),
+    ) -> Result<Self> {
+        let kind = match colour {
+            Team::Blue => setup.blue,
+            Team::Yellow => setup.yellow,
+        };
+        if kind != TeamKind::External {
+            return Err(parameter(
+                &colour.to_string(),
+                format!("{colour} is {kind} in the setup; an external side needs external"),
+            ));
+        }
+        Self::build(sim, team, setup, shot, None, Some((colour, external)))
     }
 
     /// Sets up a match in which blue, a hymas side, learns to shoot while it plays,
@@ -125,7 +161,7 @@ impl Match {
                 format!("a {} side does not learn; blue must be hymas", setup.blue),
             ));
         }
-        Self::build(sim, team, setup, shot, Some(start))
+        Self::build(sim, team, setup, shot, Some(start), None)
     }
 
     fn build(
@@ -134,6 +170,7 @@ impl Match {
         setup: &MatchSetup,
         shot: Arc<dyn ShotDecision>,
         learning: Option<&LearningStart>,
+        external: Option<(Team, ExternalSide<'_>)>,
     ) -> Result<Self> {
         setup.check()?;
         setup.check_joins(team)?;
@@ -149,7 +186,12 @@ impl Match {
         let mut filter = team.filter;
         filter.rolling_deceleration = sim.ball.rolling_deceleration;
         let dt = sim.control_dt();
-        let make_side = |colour: Team, kind: TeamKind| {
+        let (mut blue_external, mut yellow_external) = match external {
+            Some((Team::Blue, make)) => (Some(make), None),
+            Some((Team::Yellow, make)) => (None, Some(make)),
+            None => (None, None),
+        };
+        let mut make_side = |colour: Team, kind: TeamKind| {
             let learning = learning.filter(|_| colour == Team::Blue);
             let shot_log = learning.map_or_else(ShotLog::default, |start| {
                 let explore = Explore {
@@ -175,7 +217,11 @@ impl Match {
                 shot_log,
                 learning,
             };
-            Self::side(&context, kind)
+            let external = match colour {
+                Team::Blue => blue_external.take(),
+                Team::Yellow => yellow_external.take(),
+            };
+            Self::side(&context, kind, external)
         };
         let sides = [
             make_side(Team::Blue, setup.blue)?,
@@ -202,16 +248,22 @@ impl Match {
         })
     }
 
-    /// The side of `context.colour`, played by `kind`.
-    fn side(context: &SideContext<'_>, kind: TeamKind) -> Result<SideSlot> {
+    /// The side of `context.colour`, played by `kind` (built by `external` when external).
+    fn side(
+        context: &SideContext<'_>,
+        kind: TeamKind,
+        external: Option<ExternalSide<'_>>,
+    ) -> Result<SideSlot> {
         let mut limits = BTreeMap::new();
         for k in 0..context.setup.team_size {
             let id = PlayerId::new(context.colour, k as u8);
             limits.insert(k as u8, DriveLimits::of(context.world.robot_type(id)?));
         }
-        let play: Box<dyn MatchSide> = match kind {
-            TeamKind::Hymas => Box::new(HymasSide::new(context)?),
-            TeamKind::Simple => Box::new(SimpleSide::new(context)),
+        let play: Box<dyn MatchSide> = match (kind, external) {
+            (TeamKind::Hymas, _) => Box::new(HymasSide::new(context)?),
+            (TeamKind::Simple, _) => Box::new(SimpleSide::new(context)),
+            (TeamKind::External, Some(make)) => make(context)?,
+            (TeamKind::External, None) => return Err(external_refused(context.colour)),
         };
         Ok(SideSlot {
             team: context.colour,

@@ -19,7 +19,7 @@ mod simple_side;
 mod spec;
 
 pub use comparison::{ArmComparison, EndComparison, LearningSeriesReport};
-pub use game::Match;
+pub use game::{ExternalSide, Match, external_refused};
 pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};

@@ -223,6 +223,7 @@ impl RemoteTeam {
         let side: Box<dyn MatchSide> = match kind {
             TeamKind::Hymas => Box::new(HymasSide::new(&context)?),
             TeamKind::Simple => Box::new(SimpleSide::new(&context)),
+            TeamKind::External => return Err(crate::matches::external_refused(colour)),
         };
         Ok(Self { feed, side })
     }

@@ -24,11 +24,15 @@ pub enum TeamKind {
     Hymas,
     /// Nearest robot chases the ball, the others hold fixed positions.
     Simple,
+    /// Played by code outside hymas that drives the match itself (a Python object through
+    /// `hymas.match`), given to [`Match::with_external`](crate::matches::Match::with_external).
+    External,
 }
 
 hymas_sim::text_form!(TeamKind, SpecError, SpecError::UnknownTeam, [
     Hymas => "hymas",
     Simple => "simple",
+    External => "external",
 ]);
 
 /// Team parameters (the `[team]` section of the config).
