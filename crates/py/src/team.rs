@@ -5,13 +5,13 @@
 use std::sync::{Arc, Mutex};
 
 use hymas_lab::config::Config;
+use hymas_team::TeamError;
 use hymas_team::matches::{
     ExternalSide, Match, MatchSetup, MatchSide, SideContext, SideInput, SideOutput, SideTally,
     TeamKind,
 };
 use hymas_team::perception::{GameView, SharedView};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
-use hymas_team::TeamError;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -30,7 +30,11 @@ struct PythonSide {
 
 impl MatchSide for PythonSide {
     fn play(&mut self, _input: &SideInput<'_>) -> hymas_team::Result<SideOutput> {
-        let view = self.view.read().expect("the match writes views whole").clone();
+        let view = self
+            .view
+            .read()
+            .expect("the match writes views whole")
+            .clone();
         // The match loop runs with the GIL released; the callback takes it back, on the
         // thread that called hymas.match.
         Python::attach(|py| {
@@ -121,7 +125,9 @@ fn commands(
             )));
         }
         let pair = pair.cast::<PyTuple>().map_err(|_| {
-            PyValueError::new_err(format!("robot {number}'s wheel speeds must be a tuple (left, right)"))
+            PyValueError::new_err(format!(
+                "robot {number}'s wheel speeds must be a tuple (left, right)"
+            ))
         })?;
         let (left, right): (f64, f64) = pair.extract()?;
         out.push((
@@ -247,4 +253,3 @@ fn team_error(error: TeamError) -> PyErr {
         other => HymasError::new_err(other.to_string()),
     }
 }
-
