@@ -16,7 +16,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
-use crate::HymasError;
+use crate::errors::HymasError;
 
 /// The Python side: its object, the view the match writes, and where a Python exception
 /// raised in it is kept for the caller.

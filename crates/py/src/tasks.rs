@@ -1,0 +1,297 @@
+//! hymas-gym's tasks as Python classes that take and give NumPy arrays.
+
+use hymas_gym::{
+    OBSERVATIONS, SHOOT_OBSERVATIONS, Shaping, ShootTask, Split, Team, Trial, VssBatch, VssTask,
+};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::to_python;
+
+/// rSoccer's VSS-v0 on hymas's world (`hymas_gym::VssTask`); `hymas.envs.VSSEnv` is the
+/// Gymnasium environment around it.
+#[pyclass(module = "hymas._hymas", name = "VssTask")]
+pub(crate) struct PyVssTask {
+    task: VssTask,
+}
+
+#[pymethods]
+impl PyVssTask {
+    #[new]
+    #[pyo3(signature = (seed = 0))]
+    fn new(seed: u64) -> PyResult<Self> {
+        let task = VssTask::new(seed).map_err(to_python)?;
+        Ok(Self { task })
+    }
+
+    /// Starts an episode, from `seed` when given; returns the first observation (40
+    /// float32 values).
+    #[pyo3(signature = (seed = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let observation = self.task.reset(seed).map_err(to_python)?;
+        Ok(PyArray1::from_slice(py, &observation))
+    }
+
+    /// Plays 25 ms with blue robot 0's wheels at `action`, two fractions of rSoccer's top
+    /// wheel speed; returns `(observation, reward, terminated, truncated, info)`, `info`
+    /// being rSoccer's shaping totals.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f32>>,
+        f64,
+        bool,
+        bool,
+        Bound<'py, PyDict>,
+    )> {
+        let action = action.as_slice()?;
+        let &[left, right] = action else {
+            return Err(PyValueError::new_err(format!(
+                "an action is 2 wheel speeds; this one has {}",
+                action.len()
+            )));
+        };
+        let task = &mut self.task;
+        let step = py.detach(|| task.step([left, right])).map_err(to_python)?;
+        let observation: [f32; OBSERVATIONS] = step.observation;
+        let info = shaping_dict(py, &step.shaping)?;
+        Ok((
+            PyArray1::from_slice(py, &observation),
+            step.reward,
+            step.terminated,
+            step.truncated,
+            info,
+        ))
+    }
+
+    /// The world's true state: `ball` (x, y, vx, vy), `blue` and `yellow` (a row per
+    /// robot in the observation's order: x, y, θ, vx, vy, ω; m, rad, m/s, rad/s), `sent`
+    /// (blue robot 0's wheel speeds in the last step, m/s) and `noise` (the other robots'
+    /// Ornstein-Uhlenbeck actions: blue 1, 2, yellow 0, 1, 2).
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let state = self.task.state();
+        let out = PyDict::new(py);
+        let ball = &state.ball;
+        let ball = [
+            ball.position[0],
+            ball.position[1],
+            ball.velocity[0],
+            ball.velocity[1],
+        ];
+        out.set_item("ball", PyArray1::from_slice(py, &ball))?;
+        for (name, team) in [("blue", Team::Blue), ("yellow", Team::Yellow)] {
+            let rows: Vec<Vec<f64>> = (self.task.team(team).iter())
+                .map(|id| {
+                    let robot = state.robot(*id).expect("every robot is in the world");
+                    let p = robot.pose;
+                    let v = robot.velocity;
+                    vec![p.x, p.y, p.theta, v[0], v[1], robot.angular_velocity]
+                })
+                .collect();
+            let rows = PyArray2::from_vec2(py, &rows).expect("rows of six");
+            out.set_item(name, rows)?;
+        }
+        out.set_item("sent", PyArray1::from_slice(py, &self.task.sent()))?;
+        let noise: Vec<Vec<f64>> = self.task.noise().iter().map(|n| n.to_vec()).collect();
+        let noise = PyArray2::from_vec2(py, &noise).expect("rows of two");
+        out.set_item("noise", noise)?;
+        Ok(out)
+    }
+
+    /// Plays `count` steps with the same `action` in Rust, without coming back to Python,
+    /// starting a new episode whenever one ends: the simulator's own cost of a step, which
+    /// the benchmarks set against `step`'s.
+    fn play(&mut self, py: Python<'_>, count: u64, action: (f64, f64)) -> PyResult<()> {
+        let task = &mut self.task;
+        py.detach(|| {
+            for _ in 0..count {
+                let step = task.step([action.0, action.1])?;
+                if step.terminated || step.truncated {
+                    task.reset(None)?;
+                }
+            }
+            Ok(())
+        })
+        .map_err(to_python)
+    }
+
+    /// Steps played in this episode.
+    #[getter]
+    fn steps(&self) -> u32 {
+        self.task.steps()
+    }
+}
+
+/// `num_envs` VSS tasks stepped together on `num_threads` threads (`hymas_gym::VssBatch`),
+/// with Gymnasium's `NEXT_STEP` autoreset; `hymas.vector.VSSVectorEnv` wraps it.
+#[pyclass(module = "hymas._hymas", name = "VssBatch")]
+pub(crate) struct PyVssBatch {
+    batch: VssBatch,
+}
+
+/// A batch step's `(observations, rewards, terminations, truncations, shaping)`.
+type BatchArrays<'py> = (
+    Bound<'py, PyArray2<f32>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyDict>,
+);
+
+#[pymethods]
+impl PyVssBatch {
+    #[new]
+    fn new(num_envs: usize, num_threads: usize) -> PyResult<Self> {
+        let batch = VssBatch::new(num_envs, num_threads).map_err(to_python)?;
+        Ok(Self { batch })
+    }
+
+    /// Starts every episode, environment `k` from `seeds[k]` when given; returns the
+    /// observations, `(num_envs, 40)` float32.
+    #[pyo3(signature = (seeds = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seeds: Option<Vec<u64>>,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let batch = &mut self.batch;
+        let observations = py
+            .detach(|| batch.reset(seeds.as_deref()))
+            .map_err(to_python)?;
+        rows(py, observations)
+    }
+
+    /// Steps every environment with its row of `actions` (`(num_envs, 2)`), or resets
+    /// those whose episode ended at the last step. The arrays are new at every step,
+    /// filled in Rust and handed to NumPy without a copy.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<BatchArrays<'py>> {
+        let actions = actions.as_array();
+        let shape = actions.shape();
+        if shape != [self.batch.len(), 2] {
+            return Err(PyValueError::new_err(format!(
+                "actions must be ({}, 2); these are {shape:?}",
+                self.batch.len()
+            )));
+        }
+        // A copy, so that no other Python thread can change them while the GIL is free.
+        let actions = actions.iter().copied().collect::<Vec<f64>>();
+        let batch = &mut self.batch;
+        let step = py.detach(|| batch.step(&actions)).map_err(to_python)?;
+        let info = PyDict::new(py);
+        let column = |f: fn(&Shaping) -> f64| step.shaping.iter().map(f).collect::<Vec<f64>>();
+        info.set_item(
+            "goal_score",
+            PyArray1::from_vec(py, column(|s| f64::from(s.goal_score))),
+        )?;
+        info.set_item("move", PyArray1::from_vec(py, column(|s| s.moving)))?;
+        info.set_item("ball_grad", PyArray1::from_vec(py, column(|s| s.ball_grad)))?;
+        info.set_item("energy", PyArray1::from_vec(py, column(|s| s.energy)))?;
+        info.set_item(
+            "goals_blue",
+            PyArray1::from_vec(py, column(|s| f64::from(s.goals_blue))),
+        )?;
+        info.set_item(
+            "goals_yellow",
+            PyArray1::from_vec(py, column(|s| f64::from(s.goals_yellow))),
+        )?;
+        Ok((
+            rows(py, step.observations)?,
+            PyArray1::from_vec(py, step.rewards),
+            PyArray1::from_vec(py, step.terminated),
+            PyArray1::from_vec(py, step.truncated),
+            info,
+        ))
+    }
+
+    /// The number of environments.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.batch.len()
+    }
+}
+
+/// Observations row after row as a `(rows, 40)` array, without copying them.
+fn rows(py: Python<'_>, observations: Vec<f32>) -> PyResult<Bound<'_, PyArray2<f32>>> {
+    let n = observations.len() / OBSERVATIONS;
+    PyArray1::from_vec(py, observations).reshape([n, OBSERVATIONS])
+}
+
+/// The paper's shooting experiment, a trial an episode (`hymas_gym::ShootTask`);
+/// `hymas.envs.ShootEnv` is the Gymnasium environment around it.
+#[pyclass(module = "hymas._hymas", name = "ShootTask")]
+pub(crate) struct PyShootTask {
+    task: ShootTask,
+}
+
+#[pymethods]
+impl PyShootTask {
+    #[new]
+    #[pyo3(signature = (seed = 0))]
+    fn new(seed: u64) -> PyResult<Self> {
+        let task = ShootTask::new(seed).map_err(to_python)?;
+        Ok(Self { task })
+    }
+
+    /// Starts an episode: `trial`, a `(run seed, split, index)` of the experiment, when
+    /// given, else a collection trial drawn from `seed`. Returns the 14 observed values.
+    #[pyo3(signature = (seed = None, trial = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+        trial: Option<(u64, String, u64)>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let trial = match trial {
+            Some((seed, split, index)) => {
+                let split: Split = split.parse().map_err(|error: hymas_gym::UnknownSplit| {
+                    PyValueError::new_err(error.to_string())
+                })?;
+                Some(Trial { seed, split, index })
+            }
+            None => None,
+        };
+        let task = &mut self.task;
+        let observation: [f64; SHOOT_OBSERVATIONS] =
+            py.detach(|| task.reset(seed, trial)).map_err(to_python)?;
+        Ok(PyArray1::from_slice(py, &observation))
+    }
+
+    /// Shoots at `angle` (rad from the ball-to-goal-centre direction) and plays the trial
+    /// out: `(reward, reason, duration)`.
+    fn step(&mut self, py: Python<'_>, angle: f64) -> PyResult<(f64, &'static str, f64)> {
+        let task = &mut self.task;
+        let step = py.detach(|| task.step(angle)).map_err(to_python)?;
+        Ok((step.reward, step.reason, step.duration))
+    }
+
+    /// The trial under way, `(run seed, split, index)`, or None between episodes.
+    #[getter]
+    fn trial(&self) -> Option<(u64, String, u64)> {
+        (self.task.trial()).map(|t| (t.seed, t.split.to_string(), t.index))
+    }
+}
+
+/// rSoccer's `reward_shaping_total` keys.
+fn shaping_dict<'py>(py: Python<'py>, shaping: &Shaping) -> PyResult<Bound<'py, PyDict>> {
+    let info = PyDict::new(py);
+    info.set_item("goal_score", shaping.goal_score)?;
+    info.set_item("move", shaping.moving)?;
+    info.set_item("ball_grad", shaping.ball_grad)?;
+    info.set_item("energy", shaping.energy)?;
+    info.set_item("goals_blue", shaping.goals_blue)?;
+    info.set_item("goals_yellow", shaping.goals_yellow)?;
+    Ok(info)
+}
