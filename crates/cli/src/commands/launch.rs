@@ -9,7 +9,7 @@ use hymas_net::launch::{Fault, FaultKind, Hosts, LaunchOptions, LaunchReport, la
 use hymas_sim::League;
 use hymas_team::matches::{Failure, Join, TeamKind};
 
-use crate::support::choice::{choice, text_form};
+use crate::support::choice::{PLAYED_BY_HYMAS, choice, choice_of, text_form};
 use crate::support::league_args::team_size;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
@@ -31,10 +31,10 @@ pub struct LaunchArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Who plays blue.
-    #[arg(long, default_value = "hymas", value_parser = choice::<TeamKind>())]
+    #[arg(long, default_value = "hymas", value_parser = choice_of(&PLAYED_BY_HYMAS))]
     blue: TeamKind,
     /// Who plays yellow.
-    #[arg(long, default_value = "simple", value_parser = choice::<TeamKind>())]
+    #[arg(long, default_value = "simple", value_parser = choice_of(&PLAYED_BY_HYMAS))]
     yellow: TeamKind,
     /// One process per agent (reasoning and actuator apart) rather than per robot.
     #[arg(long)]

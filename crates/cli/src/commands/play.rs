@@ -11,7 +11,7 @@ use hymas_league::{ClientEndpoints, Ended, FIRASIM_WHEEL_RADIUS, PlayOptions, pl
 use hymas_sim::{League, Side, Team};
 use hymas_team::matches::{MatchSetup, RemoteTeam, TeamKind};
 
-use crate::support::choice::choice;
+use crate::support::choice::{PLAYED_BY_HYMAS, choice, choice_of};
 use crate::support::league_args::team_size;
 use crate::support::number_arg::number_in;
 use crate::support::say::say;
@@ -24,7 +24,7 @@ pub struct PlayArgs {
     #[arg(long, value_parser = choice::<Team>())]
     color: Team,
     /// Which team plays.
-    #[arg(long, default_value = "hymas", value_parser = choice::<TeamKind>())]
+    #[arg(long, default_value = "hymas", value_parser = choice_of(&PLAYED_BY_HYMAS))]
     team: TeamKind,
     /// The field.
     #[arg(long, default_value = "small", value_parser = choice::<League>())]

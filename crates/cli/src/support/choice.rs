@@ -42,6 +42,9 @@ pub(crate) fn choice_of<T: Choice>(values: &'static [T]) -> impl TypedValueParse
     })
 }
 
+/// The sides the command line can play: an external one is played from Python.
+pub(crate) const PLAYED_BY_HYMAS: [TeamKind; 2] = [TeamKind::Hymas, TeamKind::Simple];
+
 /// `Choice` for each type, its `--help` line by value.
 macro_rules! choices {
     ($($type:ident: $help:expr;)+) => {
@@ -72,7 +75,7 @@ choices! {
     TeamKind: |kind| match kind {
         TeamKind::Hymas => "The paper's architecture: master, reasoning and actuator agents",
         TeamKind::Simple => "Every robot chases the ball",
-        TeamKind::External => "Played from Python (hymas.match); the CLI refuses it",
+        TeamKind::External => "Played from Python (hymas.match), not from the command line",
     };
     Mode: |mode| match mode {
         Mode::Realtime => "60 steps a second of wall time (times --speed), as FIRASim",

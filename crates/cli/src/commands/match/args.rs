@@ -9,7 +9,7 @@ use hymas_team::matches::{Failure, Join, MatchSetup, TeamKind, parse_duration};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_team::{MatchField, TeamError};
 
-use crate::support::choice::{choice, text_form};
+use crate::support::choice::{PLAYED_BY_HYMAS, choice_of, text_form};
 use crate::support::league_args::LeagueArgs;
 use hymas_lab::config::Config;
 
@@ -25,10 +25,10 @@ pub struct MatchArgs {
     #[arg(long, default_value_t = 1, value_parser = crate::support::number_arg::seed)]
     seed: u64,
     /// Blue's team.
-    #[arg(long, default_value = "hymas", value_parser = choice::<TeamKind>())]
+    #[arg(long, default_value = "hymas", value_parser = choice_of(&PLAYED_BY_HYMAS))]
     blue: TeamKind,
     /// Yellow's team.
-    #[arg(long, default_value = "simple", value_parser = choice::<TeamKind>())]
+    #[arg(long, default_value = "simple", value_parser = choice_of(&PLAYED_BY_HYMAS))]
     yellow: TeamKind,
     /// A breakdown, TEAM:ROBOT@TIME (robots count from 0), e.g. blue:2@30s; repeatable.
     #[arg(long, value_parser = text_form::<Failure>)]
