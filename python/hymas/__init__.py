@@ -14,12 +14,12 @@ match, one side of which may be a Python team.
 
 from gymnasium.envs.registration import register
 
-from hymas import vector
+from hymas import shoot, vector
 from hymas._hymas import HymasError
 from hymas.envs import ShootEnv, VSSEnv
-from hymas.matches import match
+from hymas.matches import match, series
 
-__all__ = ["HymasError", "ShootEnv", "VSSEnv", "match", "vector"]
+__all__ = ["HymasError", "ShootEnv", "VSSEnv", "match", "series", "shoot", "vector"]
 
 # The 1200-step limit is the task's own (it truncates), as the vectorised environments
 # need it in Rust; no TimeLimit wrapper is added on top.

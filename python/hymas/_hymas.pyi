@@ -71,3 +71,16 @@ def match_json(
     blue: Any, yellow: Any, seed: int = 1, minutes: float = 5.0, league: str = "middle"
 ) -> str:
     """Plays a match; its report as ``hymas match --json`` prints it (see ``hymas.match``)."""
+
+def series_json(
+    matches: int,
+    blue: str = "hymas",
+    yellow: str = "simple",
+    seed: int = 1,
+    minutes: float = 5.0,
+    league: str = "middle",
+) -> str:
+    """Plays a series; its report as ``hymas match --series N --json`` prints it."""
+
+def reproduce_json(db: str, seed: int = 1, eval_trials: int = 3000) -> str:
+    """The shooting experiment; its report as ``hymas shoot reproduce --json`` prints it."""

@@ -7,7 +7,7 @@ from typing import Any
 
 from hymas import _hymas
 
-__all__ = ["match"]
+__all__ = ["match", "series"]
 
 
 def match(
@@ -32,3 +32,19 @@ def match(
     exception raised in ``play`` ends the match and is raised here, traceback kept.
     """
     return json.loads(_hymas.match_json(blue, yellow, seed, minutes, league))
+
+
+def series(
+    matches: int,
+    blue: str = "hymas",
+    yellow: str = "simple",
+    *,
+    seed: int = 1,
+    minutes: float = 5.0,
+    league: str = "middle",
+) -> dict[str, Any]:
+    """Plays ``matches`` matches, seeds ``seed`` on, on every core, and returns the series
+    report ``hymas match --series N --json`` prints, as a dict; the same whatever the
+    number of cores. The sides are ``"hymas"`` or ``"simple"``. Ctrl-C stops it after the
+    matches under way (``KeyboardInterrupt``)."""
+    return json.loads(_hymas.series_json(matches, blue, yellow, seed, minutes, league))

@@ -8,6 +8,7 @@
 use pyo3::prelude::*;
 
 mod errors;
+mod long_work;
 mod tasks;
 mod team;
 
@@ -26,6 +27,8 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PyVssBatch>()?;
     module.add_class::<PyShootTask>()?;
     module.add_function(wrap_pyfunction!(team::match_json, module)?)?;
+    module.add_function(wrap_pyfunction!(long_work::series_json, module)?)?;
+    module.add_function(wrap_pyfunction!(long_work::reproduce_json, module)?)?;
     module.add("SHOOT_OBSERVATIONS", SHOOT_OBSERVATIONS)?;
     Ok(())
 }

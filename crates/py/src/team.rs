@@ -245,7 +245,8 @@ pub(crate) fn match_json(
     Ok(serde_json::to_string(&report).expect("a report is JSON"))
 }
 
-fn team_error(error: TeamError) -> PyErr {
+/// A team error as the Python exception it stands for.
+pub(crate) fn team_error(error: TeamError) -> PyErr {
     match error {
         TeamError::Parameter { .. } | TeamError::Match { .. } => {
             PyValueError::new_err(error.to_string())

@@ -1,0 +1,152 @@
+//! Long work from Python, interruptible: a series of matches and the shooting experiment.
+//! The work runs on a thread of its own while the caller's thread, the GIL released, wakes
+//! every few milliseconds to let Python's own Ctrl-C handler speak (`check_signals`); an
+//! interrupt stops the work between units (a match, a trial), as the CLI's Ctrl-C does,
+//! and is raised as `KeyboardInterrupt`.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::thread;
+use std::time::Duration;
+
+use hymas_lab::config::Config;
+use hymas_lab::experiments::{Progress, ReproduceOptions, reproduce};
+use hymas_lab::store::Store;
+use hymas_team::matches::{MatchReport, MatchSetup, SeriesReport, TeamKind, play_series_watched};
+use hymas_team::shooting::{GeometricShot, ShotDecision};
+use hymas_watch::Watch;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::errors::HymasError;
+
+/// How often the caller's thread looks for Ctrl-C while the work runs.
+const SIGNAL_PERIOD: Duration = Duration::from_millis(20);
+
+/// Stops the work once set.
+#[derive(Clone, Default)]
+struct Stop(Arc<AtomicBool>);
+
+impl<D: ?Sized> Watch<D> for Stop {
+    fn done(&self, _: &D) {}
+    fn stopped(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+impl Progress for Stop {
+    fn start(&self, _: &str, _: u64) {}
+    fn finish(&self) {}
+}
+
+/// Runs `work` on a thread of its own, watched by a [`Stop`] that Ctrl-C sets; returns its
+/// result, or the `KeyboardInterrupt` once the work has stopped.
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    work: impl FnOnce(Stop) -> T + Send + 'static,
+) -> PyResult<T> {
+    let stop = Stop::default();
+    let handle = {
+        let stop = stop.clone();
+        thread::Builder::new()
+            .name("hymas-work".into())
+            .spawn(move || work(stop))
+            .map_err(|error| HymasError::new_err(format!("cannot start a thread: {error}")))?
+    };
+    let mut interrupted = None;
+    while !handle.is_finished() {
+        py.detach(|| thread::sleep(SIGNAL_PERIOD));
+        if interrupted.is_none()
+            && let Err(error) = py.check_signals()
+        {
+            stop.0.store(true, Ordering::Relaxed);
+            interrupted = Some(error);
+        }
+    }
+    let done = handle
+        .join()
+        .map_err(|_| HymasError::new_err("the work panicked; this is a bug in hymas"))?;
+    match interrupted {
+        Some(error) => Err(error),
+        None => Ok(done),
+    }
+}
+
+fn kind(name: &str, text: &str) -> PyResult<TeamKind> {
+    match text.parse::<TeamKind>() {
+        Ok(TeamKind::External) | Err(_) => Err(PyValueError::new_err(format!(
+            "{name}={text:?}: a series side is \"hymas\" or \"simple\" (a Python team plays \
+             single matches, hymas.match)"
+        ))),
+        Ok(kind) => Ok(kind),
+    }
+}
+
+/// Plays `matches` matches, seeds `seed..`, and returns the series report as `hymas match
+/// --series N --json` prints it.
+#[pyfunction(name = "series_json")]
+#[pyo3(signature = (matches, blue = "hymas", yellow = "simple", seed = 1, minutes = 5.0, league = "middle"))]
+pub(crate) fn series_json(
+    py: Python<'_>,
+    matches: u64,
+    blue: &str,
+    yellow: &str,
+    seed: u64,
+    minutes: f64,
+    league: &str,
+) -> PyResult<String> {
+    if !(1..=10_000).contains(&matches) {
+        return Err(PyValueError::new_err(format!(
+            "matches={matches}: a series is 1 to 10000 matches"
+        )));
+    }
+    let config = Config::default();
+    let league = league
+        .parse()
+        .map_err(|e: hymas_sim::UnknownLeague| PyValueError::new_err(e.to_string()))?;
+    let team_size = config.sim.league_spec(league).team_size;
+    let mut setup = MatchSetup::new(league, team_size, seed);
+    setup.minutes = minutes;
+    setup.blue = kind("blue", blue)?;
+    setup.yellow = kind("yellow", yellow)?;
+    let shot: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
+    let played = {
+        let setup = setup.clone();
+        interruptible(py, move |stop| {
+            play_series_watched(&config.sim, &config.team, &setup, &shot, matches, &stop)
+        })?
+    };
+    let reports: Vec<MatchReport> = played.map_err(crate::team::team_error)?;
+    let series = SeriesReport::of(&setup, &reports);
+    Ok(series.to_json(false).to_string())
+}
+
+/// The paper's shooting experiment end to end, as `hymas shoot reproduce --json` prints
+/// it, its experiments stored in the SQLite file `db`.
+#[pyfunction(name = "reproduce_json")]
+#[pyo3(signature = (db, seed = 1, eval_trials = 3000))]
+pub(crate) fn reproduce_json(
+    py: Python<'_>,
+    db: std::path::PathBuf,
+    seed: u64,
+    eval_trials: u64,
+) -> PyResult<String> {
+    if eval_trials == 0 {
+        return Err(PyValueError::new_err("eval_trials must be at least 1"));
+    }
+    let options = ReproduceOptions {
+        seed,
+        eval_trials,
+        ..ReproduceOptions::default()
+    };
+    let done = interruptible(py, move |stop| {
+        let mut store = Store::open(&db)?;
+        let experiment = Config::default().experiment();
+        let reproduction = reproduce(&mut store, &experiment, &options, &stop)?;
+        Ok::<_, hymas_lab::LabError>(reproduction.report.to_json().to_string())
+    })?;
+    done.map_err(|error| match error {
+        hymas_lab::LabError::Interrupted => HymasError::new_err("interrupted"),
+        error => HymasError::new_err(error.to_string()),
+    })
+}

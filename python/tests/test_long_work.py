@@ -1,0 +1,62 @@
+"""A series and the shooting experiment from Python: the CLI's --json, as dicts, and
+interruptible by Ctrl-C. HYMAS_BINARY names a `hymas` binary to compare with (.ci/run sets
+it to the one the tests built)."""
+
+import json
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+
+import hymas
+
+
+def cli(*args):
+    binary = os.environ.get("HYMAS_BINARY")
+    if not binary:
+        if os.environ.get("CI"):
+            pytest.fail("HYMAS_BINARY is not set: the comparison with the CLI needs a hymas binary")
+        pytest.skip("HYMAS_BINARY is not set (a hymas binary, e.g. target/release/hymas)")
+    done = subprocess.run([binary, *args], check=True, capture_output=True, text=True)
+    return json.loads(done.stdout)
+
+
+def test_a_series_is_the_clis_series(tmp_path):
+    ours = hymas.series(4, "hymas", "simple", seed=5, minutes=0.5)
+    assert ours["matches"] == 4
+    theirs = cli("match", "--series", "4", "--seed", "5", "--minutes", "0.5", "--json")
+    assert ours == theirs
+
+
+def test_the_experiment_is_the_clis_experiment(tmp_path):
+    ours = hymas.shoot.reproduce(seed=2, db=tmp_path / "ours.db", eval_trials=100)
+    assert set(ours["policies"]) == {"random", "rbf-paper", "center", "gap", "rbf-success"}
+    theirs = cli(
+        "shoot", "reproduce", "--seed", "2", "--eval-trials", "100", "--json",
+        "--db", str(tmp_path / "theirs.db"), "--figures", str(tmp_path / "figures"),
+    )
+    assert ours == theirs
+
+
+def test_bad_arguments_are_refused_by_name():
+    with pytest.raises(ValueError, match="1 to 10000"):
+        hymas.series(0)
+    with pytest.raises(ValueError, match="a series side is"):
+        hymas.series(2, blue="external")
+    with pytest.raises(ValueError, match="eval_trials"):
+        hymas.shoot.reproduce(eval_trials=0)
+
+
+@pytest.mark.parametrize("call", ["hymas.series(2000)", "hymas.shoot.reproduce(eval_trials=100000)"])
+def test_ctrl_c_stops_long_work_between_units(call):
+    script = (
+        "import os, signal, threading, hymas\n"
+        "threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
+        f"{call}\n"
+    )
+    start = time.monotonic()
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0 and "KeyboardInterrupt" in done.stderr, done.stderr
+    assert time.monotonic() - start < 15
