@@ -84,3 +84,14 @@ def series_json(
 
 def reproduce_json(db: str, seed: int = 1, eval_trials: int = 3000) -> str:
     """The shooting experiment; its report as ``hymas shoot reproduce --json`` prints it."""
+
+class VssPlayers:
+    """VSS-v0's world with all six robots agents; ``hymas.zoo`` wraps it."""
+
+    def __init__(self, seed: int = 0) -> None: ...
+    def reset(self, seed: int | None = None) -> npt.NDArray[np.float32]:
+        """Starts an episode; the ``(6, 40)`` observations, blue 0-2 then yellow 0-2."""
+    def step(
+        self, actions: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float64], bool, bool]:
+        """Plays 25 ms: ``(observations, rewards, terminated, truncated)``."""

@@ -83,8 +83,10 @@ def ks_statistic(a, b):
     return np.abs(gap).max()
 
 
-def ks_critical(n, m, alpha=0.001):
-    """The statistic's critical value at `alpha` for samples of n and m (asymptotic)."""
+def ks_critical(n, m, alpha=1e-6):
+    """The statistic's critical value at `alpha` for samples of n and m (asymptotic). A
+    dozen statistics are checked at every run, on rSoccer's unseeded draws: at 1e-6 each, a
+    false alarm is about one run in 100,000."""
     return np.sqrt(-0.5 * np.log(alpha / 2)) * np.sqrt((n + m) / (n * m))
 
 

@@ -4,12 +4,14 @@
 //! (`crates/py`) wraps them as Gymnasium environments; nothing here knows of Python.
 //!
 //! - [`VssTask`]: rSoccer's `VSS-v0` on hymas's physics.
+//! - [`VssPlayers`]: the same world with all six robots agents, for multi-agent learning.
 //! - [`ShootTask`]: the paper's shooting experiment, a trial an episode.
 //! - [`VssBatch`]: many of them stepped together on threads, reset as Gymnasium's vector
 //!   environments reset.
 
 mod batch;
 mod error;
+mod players;
 mod shoot;
 mod vss;
 
@@ -17,5 +19,6 @@ pub use batch::{BatchStep, VssBatch};
 pub use error::{GymError, Result};
 pub use hymas_lab::protocol::{Split, UnknownSplit};
 pub use hymas_sim::Team;
+pub use players::{AGENTS, PlayersStep, VssPlayers, agent_name};
 pub use shoot::{SHOOT_OBSERVATIONS, ShootStep, ShootTask, Trial};
 pub use vss::{MAX_STEPS, OBSERVATIONS, RSOCCER_MAX_V, STEP_SECONDS, Shaping, VssStep, VssTask};

@@ -14,7 +14,8 @@
 //! command is clamped.
 
 use hymas_sim::{
-    FieldGeometry, League, Lineup, PlayerId, Pose, SimConfig, Team, WheelCommand, World, WorldState,
+    FieldGeometry, League, Lineup, PlayerId, Pose, SimConfig, Team, WheelCommand, World,
+    WorldState, wrap_angle,
 };
 use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -32,7 +33,7 @@ pub const MAX_STEPS: u32 = 1200;
 pub const RSOCCER_MAX_V: f64 = 440.0 / 60.0 * 2.0 * std::f64::consts::PI * RSOCCER_WHEEL_RADIUS;
 
 /// rSoccer's wheel radius (m), in which its energy penalty counts.
-const RSOCCER_WHEEL_RADIUS: f64 = 0.026;
+pub(crate) const RSOCCER_WHEEL_RADIUS: f64 = 0.026;
 /// rSoccer's robot radius plus wheel thickness (m): its turn rates are over `max_v` on it.
 const TURN_RADIUS: f64 = 0.04;
 /// Every observed value is clipped to this.
@@ -44,7 +45,7 @@ const OU_THETA: f64 = 0.17;
 const OU_SIGMA: f64 = 0.5;
 /// Random starts keep this far from the walls and from each other (m).
 const START_MARGIN: f64 = 0.1;
-const TEAM_SIZE: usize = 3;
+pub(crate) const TEAM_SIZE: usize = 3;
 
 /// The shaping rewards so far in the episode, and its goals, as rSoccer's `info`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -99,14 +100,7 @@ impl VssTask {
     /// A task whose first episode starts from `seed`; call [`reset`](Self::reset) before
     /// stepping.
     pub fn new(seed: u64) -> Result<Self> {
-        let mut config = SimConfig {
-            league: League::Small,
-            ..SimConfig::default()
-        };
-        // 40 steps a second of three 120 Hz substeps; the agent sees the true state.
-        config.physics.control_hz = 1.0 / STEP_SECONDS;
-        config.physics.substeps = 3;
-        config.vision.enabled = false;
+        let config = vss_config();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let world = new_world(&config, &mut rng)?;
         let ids = |team| std::array::from_fn(|k| PlayerId::new(team, k as u8));
@@ -136,24 +130,8 @@ impl VssTask {
             self.rng = ChaCha8Rng::seed_from_u64(seed);
         }
         self.world = new_world(&self.config, &mut self.rng)?;
-        let field = self.field().clone();
-        let (hl, hw) = (field.length / 2.0, field.width / 2.0);
-        let mut placed: Vec<[f64; 2]> = Vec::with_capacity(1 + 2 * TEAM_SIZE);
-        let ball = random_point(&mut self.rng, hl, hw);
-        placed.push(ball);
-        self.world.place_ball(ball, [0.0, 0.0])?;
-        for id in self.blue.into_iter().chain(self.yellow) {
-            let point = loop {
-                let point = random_point(&mut self.rng, hl, hw);
-                if placed.iter().all(|p| distance(*p, point) >= START_MARGIN) {
-                    break point;
-                }
-            };
-            placed.push(point);
-            let theta = self.rng.random_range(0.0..360.0f64).to_radians();
-            self.world
-                .place_robot(id, Pose::new(point[0], point[1], theta))?;
-        }
+        let robots = self.blue.into_iter().chain(self.yellow);
+        place_start(&mut self.world, &mut self.rng, robots)?;
         self.noise = [[0.0; 2]; 2 * TEAM_SIZE - 1];
         self.previous_potential = None;
         self.shaping = Shaping::default();
@@ -242,41 +220,14 @@ impl VssTask {
     }
 
     fn observe(&self, state: &WorldState) -> [f32; OBSERVATIONS] {
-        let field = self.field();
-        let max_pos = (field.width / 2.0).max(field.length / 2.0 + field.penalty_area.depth);
-        let max_w = RSOCCER_MAX_V / TURN_RADIUS;
-        let pos = |v: f64| (v / max_pos).clamp(-NORM_BOUNDS, NORM_BOUNDS);
-        let speed = |v: f64| (v / RSOCCER_MAX_V).clamp(-NORM_BOUNDS, NORM_BOUNDS);
-        let turn = |w: f64| (w / max_w).clamp(-NORM_BOUNDS, NORM_BOUNDS);
+        let scale = Scale::of(self.field());
         let mut out = Vec::with_capacity(OBSERVATIONS);
-        let ball = &state.ball;
-        out.extend([
-            pos(ball.position[0]),
-            pos(ball.position[1]),
-            speed(ball.velocity[0]),
-            speed(ball.velocity[1]),
-        ]);
+        scale.push_ball(&mut out, seen_ball(state, Team::Blue));
         for id in self.blue {
-            let robot = state.robot(id).expect("every robot is in the world");
-            out.extend([
-                pos(robot.pose.x),
-                pos(robot.pose.y),
-                robot.pose.theta.sin(),
-                robot.pose.theta.cos(),
-                speed(robot.velocity[0]),
-                speed(robot.velocity[1]),
-                turn(robot.angular_velocity),
-            ]);
+            scale.push_mate(&mut out, seen_robot(state, id, Team::Blue));
         }
         for id in self.yellow {
-            let robot = state.robot(id).expect("every robot is in the world");
-            out.extend([
-                pos(robot.pose.x),
-                pos(robot.pose.y),
-                speed(robot.velocity[0]),
-                speed(robot.velocity[1]),
-                turn(robot.angular_velocity),
-            ]);
+            scale.push_opponent(&mut out, seen_robot(state, id, Team::Blue));
         }
         std::array::from_fn(|k| out[k] as f32)
     }
@@ -318,9 +269,135 @@ impl VssTask {
     }
 }
 
-fn new_world(config: &SimConfig, rng: &mut ChaCha8Rng) -> Result<World> {
+/// The simulator as VSS-v0 runs it: the small league, 40 steps a second of three 120 Hz
+/// substeps, no camera (the agents see the true state).
+pub(crate) fn vss_config() -> SimConfig {
+    let mut config = SimConfig {
+        league: League::Small,
+        ..SimConfig::default()
+    };
+    config.physics.control_hz = 1.0 / STEP_SECONDS;
+    config.physics.substeps = 3;
+    config.vision.enabled = false;
+    config
+}
+
+pub(crate) fn new_world(config: &SimConfig, rng: &mut ChaCha8Rng) -> Result<World> {
     let lineup = Lineup::uniform(TEAM_SIZE);
     Ok(World::new(config, League::Small, &lineup, rng.random())?)
+}
+
+/// rSoccer's random start: the ball, then each of `robots` in turn, uniform 0.1 m from the
+/// walls and at least 0.1 m from everything placed before, headings uniform.
+pub(crate) fn place_start(
+    world: &mut World,
+    rng: &mut ChaCha8Rng,
+    robots: impl Iterator<Item = PlayerId>,
+) -> Result<()> {
+    let field = world.field().clone();
+    let (hl, hw) = (field.length / 2.0, field.width / 2.0);
+    let mut placed: Vec<[f64; 2]> = Vec::with_capacity(1 + 2 * TEAM_SIZE);
+    let ball = random_point(rng, hl, hw);
+    placed.push(ball);
+    world.place_ball(ball, [0.0, 0.0])?;
+    for id in robots {
+        let point = loop {
+            let point = random_point(rng, hl, hw);
+            if placed.iter().all(|p| distance(*p, point) >= START_MARGIN) {
+                break point;
+            }
+        };
+        placed.push(point);
+        let theta = rng.random_range(0.0..360.0f64).to_radians();
+        world.place_robot(id, Pose::new(point[0], point[1], theta))?;
+    }
+    Ok(())
+}
+
+/// A body as a team sees it: x, y, θ, vx, vy, ω. Yellow sees the field turned half a turn
+/// about the centre, so that it too attacks towards +x.
+pub(crate) type Seen = [f64; 6];
+
+/// Robot `id` as `team` sees it.
+pub(crate) fn seen_robot(state: &WorldState, id: PlayerId, team: Team) -> Seen {
+    let robot = state.robot(id).expect("every robot is in the world");
+    let (p, v) = (robot.pose, robot.velocity);
+    match team {
+        Team::Blue => [p.x, p.y, p.theta, v[0], v[1], robot.angular_velocity],
+        Team::Yellow => [
+            -p.x,
+            -p.y,
+            wrap_angle(p.theta + std::f64::consts::PI),
+            -v[0],
+            -v[1],
+            robot.angular_velocity,
+        ],
+    }
+}
+
+/// The ball as `team` sees it: x, y, vx, vy.
+pub(crate) fn seen_ball(state: &WorldState, team: Team) -> [f64; 4] {
+    let ([x, y], [vx, vy]) = (state.ball.position, state.ball.velocity);
+    match team {
+        Team::Blue => [x, y, vx, vy],
+        Team::Yellow => [-x, -y, -vx, -vy],
+    }
+}
+
+/// rSoccer's normalisation of the observed values.
+pub(crate) struct Scale {
+    max_pos: f64,
+    max_w: f64,
+}
+
+impl Scale {
+    pub(crate) fn of(field: &FieldGeometry) -> Self {
+        Self {
+            max_pos: (field.width / 2.0).max(field.length / 2.0 + field.penalty_area.depth),
+            max_w: RSOCCER_MAX_V / TURN_RADIUS,
+        }
+    }
+
+    fn pos(&self, v: f64) -> f64 {
+        (v / self.max_pos).clamp(-NORM_BOUNDS, NORM_BOUNDS)
+    }
+
+    fn speed(&self, v: f64) -> f64 {
+        (v / RSOCCER_MAX_V).clamp(-NORM_BOUNDS, NORM_BOUNDS)
+    }
+
+    fn turn(&self, w: f64) -> f64 {
+        (w / self.max_w).clamp(-NORM_BOUNDS, NORM_BOUNDS)
+    }
+
+    /// The ball's x, y, vx, vy.
+    pub(crate) fn push_ball(&self, out: &mut Vec<f64>, [x, y, vx, vy]: [f64; 4]) {
+        out.extend([self.pos(x), self.pos(y), self.speed(vx), self.speed(vy)]);
+    }
+
+    /// A teammate's x, y, sin θ, cos θ, vx, vy, ω.
+    pub(crate) fn push_mate(&self, out: &mut Vec<f64>, [x, y, theta, vx, vy, w]: Seen) {
+        out.extend([
+            self.pos(x),
+            self.pos(y),
+            theta.sin(),
+            theta.cos(),
+            self.speed(vx),
+            self.speed(vy),
+            self.turn(w),
+        ]);
+    }
+
+    /// An opponent's x, y, vx, vy, ω.
+    pub(crate) fn push_opponent(&self, out: &mut Vec<f64>, [x, y, _, vx, vy, w]: Seen) {
+        out.extend([
+            self.pos(x),
+            self.pos(y),
+            self.speed(vx),
+            self.speed(vy),
+            self.turn(w),
+        ]);
+    }
 }
 
 fn random_point(rng: &mut impl Rng, hl: f64, hw: f64) -> [f64; 2] {
@@ -335,7 +412,7 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// rSoccer's `_actions_to_v_wheels` in m/s: a fraction of its top speed, clipped to it,
 /// with its dead zone.
-fn wheel_speeds(action: [f64; 2]) -> [f64; 2] {
+pub(crate) fn wheel_speeds(action: [f64; 2]) -> [f64; 2] {
     action.map(|a| {
         let v = (a * RSOCCER_MAX_V).clamp(-RSOCCER_MAX_V, RSOCCER_MAX_V);
         if -DEAD_ZONE < v && v < DEAD_ZONE {
@@ -346,13 +423,13 @@ fn wheel_speeds(action: [f64; 2]) -> [f64; 2] {
     })
 }
 
-fn command([left, right]: [f64; 2]) -> WheelCommand {
+pub(crate) fn command([left, right]: [f64; 2]) -> WheelCommand {
     WheelCommand::new(left, right)
 }
 
 /// rSoccer's ball potential: how much nearer the ball is to the yellow goal than to the
 /// blue one, in its units (cm, over the field's length).
-fn ball_potential(field: &FieldGeometry, ball: [f64; 2]) -> f64 {
+pub(crate) fn ball_potential(field: &FieldGeometry, ball: [f64; 2]) -> f64 {
     let length_cm = field.length * 100.0;
     let half_length = field.length / 2.0 + field.goal_depth;
     let dx_defence = (half_length + ball[0]) * 100.0;
@@ -366,7 +443,7 @@ fn ball_potential(field: &FieldGeometry, ball: [f64; 2]) -> f64 {
 /// rSoccer's move-to-ball reward: the robot's velocity along the direction to the ball,
 /// over 0.4 m/s, clipped to ±5. 0 with the robot on the ball's centre, where rSoccer
 /// divides by zero.
-fn move_reward(ball: [f64; 2], robot: [f64; 2], velocity: [f64; 2]) -> f64 {
+pub(crate) fn move_reward(ball: [f64; 2], robot: [f64; 2], velocity: [f64; 2]) -> f64 {
     let to_ball = [ball[0] - robot[0], ball[1] - robot[1]];
     let norm = to_ball[0].hypot(to_ball[1]);
     if norm == 0.0 {

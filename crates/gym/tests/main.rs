@@ -1,5 +1,6 @@
 //! hymas-gym's integration tests, one binary.
 
 mod batch;
+mod players;
 mod shoot;
 mod vss;

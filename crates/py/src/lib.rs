@@ -14,7 +14,7 @@ mod team;
 
 use errors::HymasError;
 use hymas_gym::{OBSERVATIONS, SHOOT_OBSERVATIONS};
-use tasks::{PyShootTask, PyVssBatch, PyVssTask};
+use tasks::{PyShootTask, PyVssBatch, PyVssPlayers, PyVssTask};
 
 #[pymodule]
 fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -26,6 +26,7 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PyVssTask>()?;
     module.add_class::<PyVssBatch>()?;
     module.add_class::<PyShootTask>()?;
+    module.add_class::<PyVssPlayers>()?;
     module.add_function(wrap_pyfunction!(team::match_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::series_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::reproduce_json, module)?)?;

@@ -1,7 +1,8 @@
 //! hymas-gym's tasks as Python classes that take and give NumPy arrays.
 
 use hymas_gym::{
-    OBSERVATIONS, SHOOT_OBSERVATIONS, Shaping, ShootTask, Split, Team, Trial, VssBatch, VssTask,
+    AGENTS, OBSERVATIONS, SHOOT_OBSERVATIONS, Shaping, ShootTask, Split, Team, Trial, VssBatch,
+    VssPlayers, VssTask,
 };
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
@@ -294,4 +295,73 @@ fn shaping_dict<'py>(py: Python<'py>, shaping: &Shaping) -> PyResult<Bound<'py, 
     info.set_item("goals_blue", shaping.goals_blue)?;
     info.set_item("goals_yellow", shaping.goals_yellow)?;
     Ok(info)
+}
+
+/// VSS-v0's world with all six robots agents (`hymas_gym::VssPlayers`);
+/// `hymas.zoo.parallel_env()` is the PettingZoo environment around it.
+#[pyclass(module = "hymas._hymas", name = "VssPlayers")]
+pub(crate) struct PyVssPlayers {
+    players: VssPlayers,
+}
+
+#[pymethods]
+impl PyVssPlayers {
+    #[new]
+    #[pyo3(signature = (seed = 0))]
+    fn new(seed: u64) -> PyResult<Self> {
+        let players = VssPlayers::new(seed).map_err(to_python)?;
+        Ok(Self { players })
+    }
+
+    /// Starts an episode, from `seed` when given; returns the `(6, 40)` observations,
+    /// blue 0, 1, 2 then yellow 0, 1, 2.
+    #[pyo3(signature = (seed = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let players = &mut self.players;
+        let observations = py.detach(|| players.reset(seed)).map_err(to_python)?;
+        agent_rows(py, &observations)
+    }
+
+    /// Plays 25 ms with each agent's row of `actions` (`(6, 2)`): `(observations, rewards,
+    /// terminated, truncated)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f32>>,
+        Bound<'py, PyArray1<f64>>,
+        bool,
+        bool,
+    )> {
+        let actions = actions.as_array();
+        if actions.shape() != [AGENTS, 2] {
+            return Err(PyValueError::new_err(format!(
+                "actions must be ({AGENTS}, 2); these are {:?}",
+                actions.shape()
+            )));
+        }
+        let actions: [[f64; 2]; AGENTS] =
+            std::array::from_fn(|k| [actions[[k, 0]], actions[[k, 1]]]);
+        let players = &mut self.players;
+        let step = py.detach(|| players.step(actions)).map_err(to_python)?;
+        Ok((
+            agent_rows(py, &step.observations)?,
+            PyArray1::from_slice(py, &step.rewards),
+            step.terminated,
+            step.truncated,
+        ))
+    }
+}
+
+fn agent_rows<'py>(
+    py: Python<'py>,
+    observations: &[[f32; OBSERVATIONS]; AGENTS],
+) -> PyResult<Bound<'py, PyArray2<f32>>> {
+    rows(py, observations.iter().flatten().copied().collect())
 }
