@@ -24,6 +24,8 @@ class VssTask:
         self, action: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """Plays 25 ms: ``(observation, reward, terminated, truncated, info)``."""
+    def render(self) -> npt.NDArray[np.uint8]:
+        """The world from above, ``(height, width, 3)`` RGB."""
     def play(self, count: int, action: tuple[float, float]) -> None:
         """Plays ``count`` steps with ``action`` in Rust (a new episode whenever one ends)."""
     def state(self) -> dict[str, npt.NDArray[np.float64]]:

@@ -21,17 +21,24 @@ class VSSEnv(gym.Env):
     fractions of rSoccer's 1.198 m/s, with its 0.05 m/s dead zone; hymas's robot clamps
     them to its own 1.2 m/s.
 
+    Rendering: ``render_mode="rgb_array"`` gives the field from above, drawn in Rust;
+    ``gym.make(..., render_mode="human")`` shows those frames in a window through
+    Gymnasium's ``HumanRendering`` (pygame, where there is a display).
+
     Reward: 10 for a blue goal, -10 for a yellow one (either ends the episode); otherwise
     0.2 x moving to the ball + 0.8 x the ball potential's gradient + 2e-4 x the energy
     penalty, as rSoccer's. ``info`` holds the shaping totals under rSoccer's keys. An
     episode is truncated after 1200 steps of 25 ms (30 s).
     """
 
-    metadata = {"render_modes": [], "render_fps": 40}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 40}
 
     def __init__(self, render_mode: str | None = None) -> None:
-        if render_mode is not None:
-            raise ValueError(f"render_mode {render_mode!r}: hymas/VSS-v0 does not render yet")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(
+                f"render_mode {render_mode!r}: hymas/VSS-v0 renders rgb_array frames; "
+                'gym.make(..., render_mode="human") shows them in a window (pygame)'
+            )
         self.render_mode = render_mode
         bound = np.float32(1.2)
         self.observation_space = gym.spaces.Box(
@@ -52,6 +59,13 @@ class VSSEnv(gym.Env):
             task_seed = int(self.np_random.integers(0, 2**63))
         self._started = True
         return self._task.reset(task_seed), {}
+
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``: the field from above, a ``(616, 696, 3)``
+        uint8 RGB array (400 pixels a metre)."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self._task.render()
 
     def true_state(self) -> dict[str, np.ndarray]:
         """The world's true state after the last reset or step: ``ball`` (x, y, vx, vy),

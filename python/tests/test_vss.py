@@ -85,6 +85,20 @@ def test_an_episode_ends_by_a_goal_or_after_1200_steps():
 
 
 @pytest.mark.filterwarnings("ignore:.*render_mode")
-def test_render_modes_other_than_none_are_refused_until_rendering_lands():
-    with pytest.raises(ValueError, match="does not render yet"):
-        gym.make("hymas/VSS-v0", render_mode="rgb_array")
+def test_rgb_array_frames_show_the_ball_where_it_is_and_human_is_refused():
+    env = gym.make("hymas/VSS-v0", render_mode="rgb_array")
+    check_env(env.unwrapped)
+    env.reset(seed=4)
+    frame = env.render()
+    assert frame.shape == (616, 696, 3) and frame.dtype == np.uint8
+    x, y = env.unwrapped.true_state()["ball"][:2]
+    r, g, b = frame[int((0.77 - y) * 400), int((x + 0.87) * 400)]
+    assert r > 200 and 80 < g < 160 and b < 60, (r, g, b)
+    env.step(np.ones(2, dtype=np.float32))
+    assert not np.array_equal(env.render(), frame)
+    # gym.make turns "human" into Gymnasium's HumanRendering over rgb_array (a pygame
+    # window where there is a display); the environment itself draws rgb_array only.
+    human = gym.make("hymas/VSS-v0", render_mode="human")
+    assert isinstance(human, gym.wrappers.HumanRendering)
+    with pytest.raises(ValueError, match="renders rgb_array frames"):
+        hymas.VSSEnv(render_mode="human")

@@ -12,6 +12,7 @@
 mod batch;
 mod error;
 mod players;
+mod render;
 mod shoot;
 mod vss;
 
@@ -20,5 +21,6 @@ pub use error::{GymError, Result};
 pub use hymas_lab::protocol::{Split, UnknownSplit};
 pub use hymas_sim::Team;
 pub use players::{AGENTS, PlayersStep, VssPlayers, agent_name};
+pub use render::{Frame, render};
 pub use shoot::{SHOOT_OBSERVATIONS, ShootStep, ShootTask, Trial};
 pub use vss::{MAX_STEPS, OBSERVATIONS, RSOCCER_MAX_V, STEP_SECONDS, Shaping, VssStep, VssTask};

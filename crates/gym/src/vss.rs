@@ -22,6 +22,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 use crate::error::{GymError, Result};
+use crate::render::{Frame, render};
 
 /// Values in an observation.
 pub const OBSERVATIONS: usize = 40;
@@ -205,6 +206,17 @@ impl VssTask {
     /// wheel speed, left then right): blue 1, blue 2, yellow 0, 1, 2.
     pub fn noise(&self) -> [[f64; 2]; 2 * TEAM_SIZE - 1] {
         self.noise
+    }
+
+    /// The world now, from above.
+    pub fn render(&self) -> Frame {
+        let size = (self.config.robot_types.values().next()).map_or(0.075, |robot| robot.size);
+        render(
+            &self.world.state(),
+            self.field(),
+            size,
+            self.config.ball.radius,
+        )
     }
 
     /// The robots of `team`, in the observation's order.

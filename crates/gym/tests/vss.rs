@@ -121,3 +121,31 @@ fn a_nan_action_or_a_step_before_reset_is_refused_by_name() {
     // The refused step changed nothing: the episode goes on.
     assert!(task.step([0.5, 0.5]).is_ok());
 }
+
+#[test]
+fn a_frame_shows_the_field_the_ball_and_the_robots_where_they_are() {
+    let mut task = VssTask::new(0).unwrap();
+    task.reset(Some(4)).unwrap();
+    let frame = task.render();
+    // 1.50 x 1.30 m and 0.12 m round it, at 400 pixels a metre.
+    assert_eq!((frame.width, frame.height), (696, 616));
+    assert_eq!(frame.rgb.len(), (frame.width * frame.height * 3) as usize);
+    let state = task.state();
+    let pixel = |[x, y]: [f64; 2]| {
+        let column = ((x + 0.75 + 0.12) * 400.0) as usize;
+        let row = ((0.65 + 0.12 - y) * 400.0) as usize;
+        let at = (row * frame.width as usize + column) * 3;
+        [frame.rgb[at], frame.rgb[at + 1], frame.rgb[at + 2]]
+    };
+    let [r, g, b] = pixel(state.ball.position);
+    assert!(r > 200 && g > 80 && g < 160 && b < 60, "ball {r} {g} {b}");
+    let blue = state
+        .robots
+        .iter()
+        .find(|r| r.id.team == hymas_gym::Team::Blue)
+        .unwrap();
+    let [r, _, b] = pixel([blue.pose.x, blue.pose.y]);
+    assert!(b > 200 && r < 80, "blue robot {r} {b}");
+    let [r, g, b] = pixel([0.3, 0.55]);
+    assert!(g > r && g > b, "the carpet {r} {g} {b}");
+}

@@ -108,6 +108,13 @@ impl PyVssTask {
         Ok(out)
     }
 
+    /// The world now from above: a `(height, width, 3)` uint8 RGB array.
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
+        let frame = self.task.render();
+        let (h, w) = (frame.height as usize, frame.width as usize);
+        PyArray1::from_vec(py, frame.rgb).reshape([h, w, 3])
+    }
+
     /// Plays `count` steps with the same `action` in Rust, without coming back to Python,
     /// starting a new episode whenever one ends: the simulator's own cost of a step, which
     /// the benchmarks set against `step`'s.
