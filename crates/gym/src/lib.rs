@@ -23,4 +23,6 @@ pub use hymas_sim::Team;
 pub use players::{AGENTS, PlayersStep, VssPlayers, agent_name};
 pub use render::{Frame, render};
 pub use shoot::{SHOOT_OBSERVATIONS, ShootStep, ShootTask, Trial};
-pub use vss::{MAX_STEPS, OBSERVATIONS, RSOCCER_MAX_V, STEP_SECONDS, Shaping, VssStep, VssTask};
+pub use vss::{
+    MAX_STEPS, OBSERVATIONS, RSOCCER_MAX_V, STEP_SECONDS, Shaping, VssStep, VssTask, vss_config,
+};

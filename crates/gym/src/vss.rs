@@ -283,7 +283,7 @@ impl VssTask {
 
 /// The simulator as VSS-v0 runs it: the small league, 40 steps a second of three 120 Hz
 /// substeps, no camera (the agents see the true state).
-pub(crate) fn vss_config() -> SimConfig {
+pub fn vss_config() -> SimConfig {
     let mut config = SimConfig {
         league: League::Small,
         ..SimConfig::default()
