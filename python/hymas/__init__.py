@@ -7,6 +7,8 @@ Importing ``hymas`` registers the environments with Gymnasium:
 
 - ``hymas/Shoot-v0``: the paper's shooting experiment, one trial an episode; see
   ``hymas.envs.ShootEnv``.
+- ``hymas/Match-v0``: a full match with the blue team the agent's, against hymas or the
+  simple team; see ``hymas.envs.MatchEnv``.
 
 ``hymas.vector.make`` steps many VSS-v0 worlds in Rust threads; ``hymas.match`` plays a
 match, one side of which may be a Python team.
@@ -16,12 +18,13 @@ from gymnasium.envs.registration import register
 
 from hymas import shoot, vector
 from hymas._hymas import HymasError
-from hymas.envs import ShootEnv, VSSEnv
+from hymas.envs import MatchEnv, ShootEnv, VSSEnv
 from hymas.matches import match, series
 
-__all__ = ["HymasError", "ShootEnv", "VSSEnv", "match", "series", "shoot", "vector"]
+__all__ = ["HymasError", "MatchEnv", "ShootEnv", "VSSEnv", "match", "series", "shoot", "vector"]
 
 # The 1200-step limit is the task's own (it truncates), as the vectorised environments
 # need it in Rust; no TimeLimit wrapper is added on top.
 register(id="hymas/VSS-v0", entry_point="hymas.envs:VSSEnv")
 register(id="hymas/Shoot-v0", entry_point="hymas.envs:ShootEnv")
+register(id="hymas/Match-v0", entry_point="hymas.envs:MatchEnv")

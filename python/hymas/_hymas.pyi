@@ -97,3 +97,18 @@ class VssPlayers:
         self, actions: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float64], bool, bool]:
         """Plays 25 ms: ``(observations, rewards, terminated, truncated)``."""
+
+class MatchTask:
+    """A full match with blue the agent's; ``hymas.envs.MatchEnv`` wraps it."""
+
+    def __init__(self, opponent: str = "simple", league: str = "small", minutes: float = 5.0) -> None: ...
+    @property
+    def team_size(self) -> int: ...
+    @property
+    def observation_size(self) -> int: ...
+    def reset(self, seed: int) -> npt.NDArray[np.float32]:
+        """Starts a match from ``seed``; returns the first observation."""
+    def step(
+        self, actions: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float32], float, bool, tuple[int, int]]:
+        """One control cycle: ``(observation, reward, terminated, score)``."""

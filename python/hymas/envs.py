@@ -143,3 +143,56 @@ class ShootEnv(gym.Env):
         reward, reason, duration = self._task.step(angle)
         info = {"reason": reason, "duration": duration, "trial": trial}
         return self._observation.copy(), reward, True, False, info
+
+
+class MatchEnv(gym.Env):
+    """A full hymas match with the blue team under the agent's control: the agent is blue's
+    side in the match layer, so the referee's restarts (kick-offs after goals, half time),
+    the camera's noise and the world model are the match's own. Yellow is ``"simple"`` or
+    ``"hymas"`` (the paper's architecture).
+
+    Observation: ``Box((5 + 11 n + 3,), float32)`` for n robots a side, blue's view
+    filtered from the camera: the ball (x, y over the field's half length and half width,
+    vx, vy over 2 m/s, seen), each blue robot by number (x, y, sin θ, cos θ, vx, vy over
+    1.2 m/s, on), each opponent (x, y, sin θ, cos θ), then blue's goals, yellow's and the
+    share of the match left.
+
+    Action: ``Box(-1, 1, (n, 2), float32)``, each blue robot's left and right wheel speeds
+    as fractions of its top speed.
+
+    Reward: +1 for a blue goal, -1 for a yellow one. A step is one control cycle (1/60 s);
+    the episode is the whole match (``minutes``, 5 by default), then terminated.
+    """
+
+    metadata = {"render_modes": [], "render_fps": 60}
+
+    def __init__(
+        self,
+        opponent: str = "simple",
+        league: str = "small",
+        minutes: float = 5.0,
+        render_mode: str | None = None,
+    ) -> None:
+        if render_mode is not None:
+            raise ValueError(f"render_mode {render_mode!r}: hymas/Match-v0 does not render yet")
+        self.render_mode = render_mode
+        self._task = _hymas.MatchTask(opponent, league, minutes)
+        n = self._task.team_size
+        size = self._task.observation_size
+        low = np.full(size, -5.0, dtype=np.float32)
+        high = np.full(size, 5.0, dtype=np.float32)
+        low[-3:], high[-3:] = 0.0, (1000.0, 1000.0, 1.0)
+        self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=np.float32)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        observation = self._task.reset(int(self.np_random.integers(0, 2**63)))
+        return observation, {"score": (0, 0)}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        rows = np.asarray(action, dtype=np.float64).reshape(-1, 2)
+        observation, reward, terminated, score = self._task.step(rows)
+        return observation, reward, terminated, False, {"score": score}

@@ -8,6 +8,9 @@ pub enum GymError {
     /// The simulator refused.
     #[error(transparent)]
     Sim(#[from] hymas_sim::SimError),
+    /// The match layer refused.
+    #[error(transparent)]
+    Team(#[from] hymas_team::TeamError),
     /// The shooting protocol refused.
     #[error(transparent)]
     Lab(#[from] hymas_lab::LabError),

@@ -5,12 +5,14 @@
 //!
 //! - [`VssTask`]: rSoccer's `VSS-v0` on hymas's physics.
 //! - [`VssPlayers`]: the same world with all six robots agents, for multi-agent learning.
+//! - [`MatchTask`]: a full match with the blue team the agent's.
 //! - [`ShootTask`]: the paper's shooting experiment, a trial an episode.
 //! - [`VssBatch`]: many of them stepped together on threads, reset as Gymnasium's vector
 //!   environments reset.
 
 mod batch;
 mod error;
+mod full_match;
 mod players;
 mod render;
 mod shoot;
@@ -18,8 +20,10 @@ mod vss;
 
 pub use batch::{BatchStep, VssBatch};
 pub use error::{GymError, Result};
+pub use full_match::{MatchStep, MatchTask};
 pub use hymas_lab::protocol::{Split, UnknownSplit};
 pub use hymas_sim::Team;
+pub use hymas_team::matches::TeamKind;
 pub use players::{AGENTS, PlayersStep, VssPlayers, agent_name};
 pub use render::{Frame, render};
 pub use shoot::{SHOOT_OBSERVATIONS, ShootStep, ShootTask, Trial};

@@ -1,6 +1,7 @@
 //! hymas-gym's integration tests, one binary.
 
 mod batch;
+mod full_match;
 mod players;
 mod shoot;
 mod vss;

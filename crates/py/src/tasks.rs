@@ -1,8 +1,8 @@
 //! hymas-gym's tasks as Python classes that take and give NumPy arrays.
 
 use hymas_gym::{
-    AGENTS, OBSERVATIONS, SHOOT_OBSERVATIONS, Shaping, ShootTask, Split, Team, Trial, VssBatch,
-    VssPlayers, VssTask,
+    AGENTS, MatchTask, OBSERVATIONS, SHOOT_OBSERVATIONS, Shaping, ShootTask, Split, Team, TeamKind,
+    Trial, VssBatch, VssPlayers, VssTask,
 };
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
@@ -371,4 +371,83 @@ fn agent_rows<'py>(
     observations: &[[f32; OBSERVATIONS]; AGENTS],
 ) -> PyResult<Bound<'py, PyArray2<f32>>> {
     rows(py, observations.iter().flatten().copied().collect())
+}
+
+/// A full match with blue the agent's (`hymas_gym::MatchTask`); `hymas.envs.MatchEnv` is
+/// the Gymnasium environment around it.
+#[pyclass(module = "hymas._hymas", name = "MatchTask")]
+pub(crate) struct PyMatchTask {
+    /// A match's sides are `Send` but not `Sync`; PyO3's classes must be both.
+    task: std::sync::Mutex<MatchTask>,
+}
+
+impl PyMatchTask {
+    fn task(&mut self) -> &mut MatchTask {
+        self.task
+            .get_mut()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+}
+
+#[pymethods]
+impl PyMatchTask {
+    #[new]
+    #[pyo3(signature = (opponent = "simple", league = "small", minutes = 5.0))]
+    fn new(opponent: &str, league: &str, minutes: f64) -> PyResult<Self> {
+        let opponent: TeamKind = opponent
+            .parse()
+            .map_err(|e: hymas_team::matches::SpecError| PyValueError::new_err(e.to_string()))?;
+        let league = league
+            .parse()
+            .map_err(|e: hymas_sim::UnknownLeague| PyValueError::new_err(e.to_string()))?;
+        let task = MatchTask::new(league, opponent, minutes).map_err(to_python)?;
+        Ok(Self {
+            task: std::sync::Mutex::new(task),
+        })
+    }
+
+    /// Robots a side.
+    #[getter]
+    fn team_size(&mut self) -> usize {
+        self.task().team_size()
+    }
+
+    /// Values in an observation.
+    #[getter]
+    fn observation_size(&mut self) -> usize {
+        self.task().observation_size()
+    }
+
+    /// Starts a match from `seed`; returns the first observation.
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let task = self.task();
+        let observation = py.detach(|| task.reset(seed)).map_err(to_python)?;
+        Ok(PyArray1::from_vec(py, observation))
+    }
+
+    /// Plays one control cycle with each blue robot's row of `actions`: `(observation,
+    /// reward, terminated, (blue goals, yellow goals))`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, f64, bool, (u32, u32))> {
+        let actions = actions.as_array();
+        if actions.ncols() != 2 {
+            return Err(PyValueError::new_err(format!(
+                "actions are a row of 2 wheel speeds a robot; these are {:?}",
+                actions.shape()
+            )));
+        }
+        let rows: Vec<[f64; 2]> = actions.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+        let task = self.task();
+        let step = py.detach(|| task.step(&rows)).map_err(to_python)?;
+        Ok((
+            PyArray1::from_vec(py, step.observation),
+            step.reward,
+            step.terminated,
+            step.score,
+        ))
+    }
 }

@@ -1,0 +1,43 @@
+"""hymas/Match-v0: a whole match with blue the agent's."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import hymas
+
+
+def test_gymnasiums_env_checker_passes_and_a_match_runs_to_its_end():
+    env = gym.make("hymas/Match-v0", opponent="hymas", minutes=0.5)
+    check_env(env.unwrapped)
+    observation, info = env.reset(seed=2)
+    assert observation.shape == (5 + 11 * 3 + 3,) and info["score"] == (0, 0)
+    total, steps = 0.0, 0
+    while True:
+        observation, reward, terminated, truncated, info = env.step(np.tile([0.9, 1.0], (3, 1)))
+        total += reward
+        steps += 1
+        if terminated:
+            break
+    assert steps == 30 * 60 and not truncated
+    assert total == info["score"][0] - info["score"][1]
+
+
+def test_a_seed_replays_the_match_and_bad_settings_are_refused():
+    def run(seed):
+        env = hymas.MatchEnv(minutes=0.2)
+        observation, _ = env.reset(seed=seed)
+        rows = [observation]
+        for _ in range(400):
+            rows.append(env.step(np.full((3, 2), 0.7))[0])
+        return np.array(rows)
+
+    assert np.array_equal(run(4), run(4))
+    assert not np.array_equal(run(4), run(5))
+    with pytest.raises(ValueError, match="hymas or simple"):
+        hymas.MatchEnv(opponent="external")
+    with pytest.raises(ValueError):
+        hymas.MatchEnv(league="tiny")
+    with pytest.raises(ValueError, match="positive time"):
+        hymas.MatchEnv(minutes=0.0)
