@@ -16,12 +16,23 @@ match, one side of which may be a Python team.
 
 from gymnasium.envs.registration import register
 
-from hymas import shoot, vector
+from hymas import rbf, roles, shoot, vector
 from hymas._hymas import HymasError
 from hymas.envs import MatchEnv, ShootEnv, VSSEnv
 from hymas.matches import match, series
 
-__all__ = ["HymasError", "MatchEnv", "ShootEnv", "VSSEnv", "match", "series", "shoot", "vector"]
+__all__ = [
+    "HymasError",
+    "MatchEnv",
+    "ShootEnv",
+    "VSSEnv",
+    "match",
+    "rbf",
+    "roles",
+    "series",
+    "shoot",
+    "vector",
+]
 
 # The 1200-step limit is the task's own (it truncates), as the vectorised environments
 # need it in Rust; no TimeLimit wrapper is added on top.

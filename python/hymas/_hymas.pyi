@@ -112,3 +112,31 @@ class MatchTask:
         self, actions: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float32], float, bool, tuple[int, int]]:
         """One control cycle: ``(observation, reward, terminated, score)``."""
+
+def roles_solve_json(problem: str) -> str:
+    """Solves a role-assignment problem (JSON); the report as JSON."""
+
+class RbfNetwork:
+    """A trained Gaussian RBF network."""
+
+    def predict(self, inputs: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """The outputs for each row of ``inputs``."""
+    def to_json(self) -> str:
+        """The network as JSON (the file ``hymas rbf predict`` reads)."""
+    @staticmethod
+    def from_json(text: str) -> RbfNetwork:
+        """A network from such a JSON text."""
+    @property
+    def n_inputs(self) -> int: ...
+    @property
+    def n_outputs(self) -> int: ...
+
+def rbf_fit(
+    inputs: npt.NDArray[np.float64],
+    targets: npt.NDArray[np.float64],
+    centres: int = 20,
+    classify: bool = False,
+    ridge: float = 1e-6,
+    seed: int = 1,
+) -> RbfNetwork:
+    """Trains a network (see ``hymas.rbf.fit``)."""

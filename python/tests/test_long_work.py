@@ -2,8 +2,6 @@
 interruptible by Ctrl-C. HYMAS_BINARY names a `hymas` binary to compare with (.ci/run sets
 it to the one the tests built)."""
 
-import json
-import os
 import subprocess
 import sys
 import time
@@ -11,16 +9,7 @@ import time
 import pytest
 
 import hymas
-
-
-def cli(*args):
-    binary = os.environ.get("HYMAS_BINARY")
-    if not binary:
-        if os.environ.get("CI"):
-            pytest.fail("HYMAS_BINARY is not set: the comparison with the CLI needs a hymas binary")
-        pytest.skip("HYMAS_BINARY is not set (a hymas binary, e.g. target/release/hymas)")
-    done = subprocess.run([binary, *args], check=True, capture_output=True, text=True)
-    return json.loads(done.stdout)
+from clitool import cli
 
 
 def test_a_series_is_the_clis_series(tmp_path):

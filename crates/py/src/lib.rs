@@ -11,6 +11,7 @@ mod errors;
 mod long_work;
 mod tasks;
 mod team;
+mod tools;
 
 use errors::HymasError;
 use hymas_gym::{OBSERVATIONS, SHOOT_OBSERVATIONS};
@@ -31,6 +32,9 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(team::match_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::series_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::reproduce_json, module)?)?;
+    module.add_function(wrap_pyfunction!(tools::roles_solve_json, module)?)?;
+    module.add_function(wrap_pyfunction!(tools::rbf_fit, module)?)?;
+    module.add_class::<tools::PyRbfNetwork>()?;
     module.add("SHOOT_OBSERVATIONS", SHOOT_OBSERVATIONS)?;
     Ok(())
 }
