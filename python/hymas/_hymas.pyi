@@ -58,6 +58,8 @@ class VssBatch:
 class ShootTask:
     """The paper's shooting experiment, a trial an episode; ``hymas.envs.ShootEnv`` wraps it."""
 
+    def render(self) -> npt.NDArray[np.uint8] | None:
+        """The last trial started, at Step 1, from above."""
     def __init__(self, seed: int = 0) -> None: ...
     def reset(
         self, seed: int | None = None, trial: tuple[int, str, int] | None = None
@@ -90,6 +92,8 @@ def reproduce_json(db: str, seed: int = 1, eval_trials: int = 3000) -> str:
 class VssPlayers:
     """VSS-v0's world with all six robots agents; ``hymas.zoo`` wraps it."""
 
+    def render(self) -> npt.NDArray[np.uint8]:
+        """The world from above, ``(height, width, 3)`` RGB."""
     def __init__(self, seed: int = 0) -> None: ...
     def reset(self, seed: int | None = None) -> npt.NDArray[np.float32]:
         """Starts an episode; the ``(6, 40)`` observations, blue 0-2 then yellow 0-2."""
@@ -101,6 +105,8 @@ class VssPlayers:
 class MatchTask:
     """A full match with blue the agent's; ``hymas.envs.MatchEnv`` wraps it."""
 
+    def render(self) -> npt.NDArray[np.uint8] | None:
+        """The match's world from above, or None before the first reset."""
     def __init__(self, opponent: str = "simple", league: str = "small", minutes: float = 5.0) -> None: ...
     @property
     def team_size(self) -> int: ...

@@ -103,11 +103,14 @@ class ShootEnv(gym.Env):
     it, episodes are collection trials of run seeds drawn from the environment's seed.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 1}
 
     def __init__(self, render_mode: str | None = None) -> None:
-        if render_mode is not None:
-            raise ValueError(f"render_mode {render_mode!r}: hymas/Shoot-v0 does not render yet")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(
+                f"render_mode {render_mode!r}: hymas/Shoot-v0 renders rgb_array frames; "
+                'gym.make(..., render_mode="human") shows them in a window (pygame)'
+            )
         self.render_mode = render_mode
         # The middle league's field with its goals (2.2 x 1.8 m), distances across it,
         # angles.
@@ -137,6 +140,13 @@ class ShootEnv(gym.Env):
         self._observation = self._task.reset(task_seed, trial)
         return self._observation, {"trial": self._task.trial}
 
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``: the trial at Step 1, when the attacker chooses,
+        from above (the middle league's field), a uint8 RGB array."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self._task.render()
+
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         angle = float(np.asarray(action, dtype=np.float64).reshape(-1)[0])
         trial = self._task.trial
@@ -164,7 +174,7 @@ class MatchEnv(gym.Env):
     the episode is the whole match (``minutes``, 5 by default), then terminated.
     """
 
-    metadata = {"render_modes": [], "render_fps": 60}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 60}
 
     def __init__(
         self,
@@ -173,8 +183,11 @@ class MatchEnv(gym.Env):
         minutes: float = 5.0,
         render_mode: str | None = None,
     ) -> None:
-        if render_mode is not None:
-            raise ValueError(f"render_mode {render_mode!r}: hymas/Match-v0 does not render yet")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(
+                f"render_mode {render_mode!r}: hymas/Match-v0 renders rgb_array frames; "
+                'gym.make(..., render_mode="human") shows them in a window (pygame)'
+            )
         self.render_mode = render_mode
         self._task = _hymas.MatchTask(opponent, league, minutes)
         n = self._task.team_size
@@ -191,6 +204,13 @@ class MatchEnv(gym.Env):
         super().reset(seed=seed)
         observation = self._task.reset(int(self.np_random.integers(0, 2**63)))
         return observation, {"score": (0, 0)}
+
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``: the match's field from above (its true state),
+        a uint8 RGB array."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self._task.render()
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         rows = np.asarray(action, dtype=np.float64).reshape(-1, 2)

@@ -41,11 +41,11 @@ class VSSParallelEnv(ParallelEnv):
     terms. Episodes are truncated after 1200 steps of 25 ms.
     """
 
-    metadata = {"name": "hymas_vss_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {"name": "hymas_vss_v0", "render_modes": ["rgb_array"], "is_parallelizable": True}
 
     def __init__(self, render_mode: str | None = None) -> None:
-        if render_mode is not None:
-            raise ValueError(f"render_mode {render_mode!r}: hymas.zoo does not render yet")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode {render_mode!r}: hymas.zoo renders rgb_array frames")
         self.render_mode = render_mode
         self.possible_agents = list(AGENTS)
         self.agents: list[str] = []
@@ -73,6 +73,12 @@ class VSSParallelEnv(ParallelEnv):
         observations = self._players.reset(task_seed)
         self.agents = list(self.possible_agents)
         return dict(zip(self.agents, observations)), {a: {} for a in self.agents}
+
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``: the field from above, a uint8 RGB array."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self._players.render()
 
     def step(self, actions: dict[str, np.ndarray]):
         if not self.agents:

@@ -41,3 +41,12 @@ def test_a_seed_replays_the_match_and_bad_settings_are_refused():
         hymas.MatchEnv(league="tiny")
     with pytest.raises(ValueError, match="positive time"):
         hymas.MatchEnv(minutes=0.0)
+
+
+def test_rgb_array_frames_of_the_middle_league_field():
+    env = gym.make("hymas/Match-v0", league="middle", minutes=0.1, render_mode="rgb_array")
+    env.reset(seed=1)
+    frame = env.render()
+    # 2.20 x 1.80 m and 0.12 m round it, at 400 pixels a metre.
+    assert frame.shape == (816, 976, 3) and frame.dtype == np.uint8
+    assert env.observation_space.shape == (5 + 11 * 5 + 3,)

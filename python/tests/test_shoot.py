@@ -35,6 +35,16 @@ def test_gymnasiums_env_checker_passes_and_an_episode_is_one_shot():
         env.reset(options={"trial": (1, "holdout", 0)})
 
 
+def test_a_frame_shows_the_trial_at_step_1():
+    env = gym.make("hymas/Shoot-v0", render_mode="rgb_array")
+    env.reset(options={"trial": (1, "evaluation", 0)})
+    frame = env.render()
+    assert frame.shape == (816, 976, 3) and frame.dtype == np.uint8
+    ball_x, ball_y = env.unwrapped._observation[:2]
+    r, g, b = frame[int((1.02 - ball_y) * 400), int((ball_x + 1.22) * 400)]
+    assert r > 200 and b < 60, (r, g, b)
+
+
 def test_the_cross_entropy_method_on_a_linear_policy_learns_to_score_as_the_centre_rule():
     """From a policy aiming 0.4 rad off the goal's centre, which almost never scores, the
     cross-entropy method (20 linear policies over the standardised observation a round, the

@@ -8,8 +8,11 @@ import hymas
 from hymas import zoo
 
 
-def test_pettingzoos_parallel_api_test_passes():
+def test_pettingzoos_parallel_api_test_passes_and_frames_are_drawn():
     parallel_api_test(zoo.parallel_env(), num_cycles=1300)
+    env = zoo.parallel_env(render_mode="rgb_array")
+    env.reset(seed=2)
+    assert env.render().shape == (616, 696, 3)
 
 
 def test_a_seed_replays_every_agents_episode():

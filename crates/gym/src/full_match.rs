@@ -16,6 +16,7 @@ use hymas_team::perception::{GameView, SharedView};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 
 use crate::error::{GymError, Result};
+use crate::render::{Frame, render};
 
 /// What the agent's side shares with the task: the wheel speeds to send and the view the
 /// match writes.
@@ -187,6 +188,19 @@ impl MatchTask {
             terminated,
             score,
         })
+    }
+
+    /// The match's world now, from above (the true state, not blue's view of it); `None`
+    /// before the first reset.
+    pub fn render(&self) -> Option<Frame> {
+        let world = self.game.as_ref()?.world();
+        let size = (self.config.sim.robot_types.values().next()).map_or(0.075, |robot| robot.size);
+        Some(render(
+            &world.state(),
+            world.field(),
+            size,
+            self.config.sim.ball.radius,
+        ))
     }
 
     /// Blue's view of the match now.

@@ -12,6 +12,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{GymError, Result};
+use crate::render::{Frame, render};
 use crate::vss::{
     MAX_STEPS, OBSERVATIONS, RSOCCER_WHEEL_RADIUS, STEP_SECONDS, Scale, TEAM_SIZE, ball_potential,
     command, move_reward, new_world, place_start, seen_ball, seen_robot, vss_config, wheel_speeds,
@@ -121,6 +122,17 @@ impl VssPlayers {
             terminated,
             truncated,
         })
+    }
+
+    /// The world now, from above.
+    pub fn render(&self) -> Frame {
+        let size = (self.config.robot_types.values().next()).map_or(0.075, |robot| robot.size);
+        render(
+            &self.world.state(),
+            &self.config.small.field,
+            size,
+            self.config.ball.radius,
+        )
     }
 
     fn observe(&self, state: &WorldState) -> [[f32; OBSERVATIONS]; AGENTS] {

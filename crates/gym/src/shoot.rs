@@ -12,6 +12,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{GymError, Result};
+use crate::render::{Frame, render};
 
 /// Values in an observation: the ball (x, y), `<d1, theta_d1, d2, theta_d2>`, the goal
 /// mouth's two shot angles, each defender's pose (x, y, heading in (-pi, pi]), all as seen.
@@ -45,6 +46,8 @@ pub struct ShootTask {
     arena: ShootArena,
     rng: ChaCha8Rng,
     trial: Option<Trial>,
+    /// The world at Step 1 of the last trial started, for frames.
+    step1: Option<hymas_sim::WorldState>,
 }
 
 impl ShootTask {
@@ -55,6 +58,7 @@ impl ShootTask {
             arena,
             rng: ChaCha8Rng::seed_from_u64(seed),
             trial: None,
+            step1: None,
         })
     }
 
@@ -73,8 +77,10 @@ impl ShootTask {
             split: Split::Collection,
             index: 0,
         });
-        let view = self.arena.situation(trial.seed, trial.split, trial.index)?;
+        let (view, state) =
+            (self.arena).situation_and_state(trial.seed, trial.split, trial.index)?;
         self.trial = Some(trial);
+        self.step1 = Some(state);
         Ok(observation(&view))
     }
 
@@ -100,6 +106,18 @@ impl ShootTask {
             reason: record.reason.name(),
             duration: record.duration,
         })
+    }
+
+    /// The last trial started, at Step 1, from above; `None` before the first reset.
+    pub fn render(&self) -> Option<Frame> {
+        let state = self.step1.as_ref()?;
+        let sim = self.arena.sim_config();
+        let size = sim
+            .robot_types
+            .values()
+            .next()
+            .map_or(0.075, |robot| robot.size);
+        Some(render(state, self.arena.field(), size, sim.ball.radius))
     }
 
     /// The trial of the episode under way.

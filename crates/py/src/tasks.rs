@@ -110,9 +110,7 @@ impl PyVssTask {
 
     /// The world now from above: a `(height, width, 3)` uint8 RGB array.
     fn render<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
-        let frame = self.task.render();
-        let (h, w) = (frame.height as usize, frame.width as usize);
-        PyArray1::from_vec(py, frame.rgb).reshape([h, w, 3])
+        frame_array(py, self.task.render())
     }
 
     /// Plays `count` steps with the same `action` in Rust, without coming back to Python,
@@ -285,6 +283,14 @@ impl PyShootTask {
         Ok((step.reward, step.reason, step.duration))
     }
 
+    /// The last trial started, at Step 1, from above, or None before the first reset.
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, numpy::PyArray3<u8>>>> {
+        self.task
+            .render()
+            .map(|frame| frame_array(py, frame))
+            .transpose()
+    }
+
     /// The trial under way, `(run seed, split, index)`, or None between episodes.
     #[getter]
     fn trial(&self) -> Option<(u64, String, u64)> {
@@ -333,6 +339,11 @@ impl PyVssPlayers {
         agent_rows(py, &observations)
     }
 
+    /// The world now from above: a `(height, width, 3)` uint8 RGB array.
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
+        frame_array(py, self.players.render())
+    }
+
     /// Plays 25 ms with each agent's row of `actions` (`(6, 2)`): `(observations, rewards,
     /// terminated, truncated)`.
     #[allow(clippy::type_complexity)]
@@ -364,6 +375,15 @@ impl PyVssPlayers {
             step.truncated,
         ))
     }
+}
+
+/// A frame as a `(height, width, 3)` uint8 array, without copying its pixels.
+fn frame_array(
+    py: Python<'_>,
+    frame: hymas_gym::Frame,
+) -> PyResult<Bound<'_, numpy::PyArray3<u8>>> {
+    let (h, w) = (frame.height as usize, frame.width as usize);
+    PyArray1::from_vec(py, frame.rgb).reshape([h, w, 3])
 }
 
 fn agent_rows<'py>(
@@ -416,6 +436,17 @@ impl PyMatchTask {
     #[getter]
     fn observation_size(&mut self) -> usize {
         self.task().observation_size()
+    }
+
+    /// The match's world now from above, or None before the first reset.
+    fn render<'py>(
+        &mut self,
+        py: Python<'py>,
+    ) -> PyResult<Option<Bound<'py, numpy::PyArray3<u8>>>> {
+        self.task()
+            .render()
+            .map(|frame| frame_array(py, frame))
+            .transpose()
     }
 
     /// Starts a match from `seed`; returns the first observation.

@@ -357,6 +357,17 @@ impl ShootArena {
         Ok(self.step1(seed, split, index)?.3)
     }
 
+    /// [`situation`](Self::situation), and the world's true state then.
+    pub fn situation_and_state(
+        &self,
+        seed: u64,
+        split: Split,
+        index: u64,
+    ) -> Result<(ShotSituation, WorldState)> {
+        let (_, world, _, view) = self.step1(seed, split, index)?;
+        Ok((view, world.state()))
+    }
+
     /// Trial `index`'s world set up and played to Step 1: its scenario, the world, the
     /// first camera frame and what the attacker sees in it.
     fn step1(
