@@ -10,6 +10,16 @@ import numpy as np
 from hymas import _hymas
 
 
+def _task_seed(env: gym.Env, seed: int | None) -> int | None:
+    """The seed for an environment's task at a reset: drawn from Gymnasium's generator when
+    a seed is given and on the first reset; None otherwise, so that the task's randomness
+    goes on where the last episode left it."""
+    if seed is None and getattr(env, "_started", False):
+        return None
+    env._started = True
+    return int(env.np_random.integers(0, 2**63))
+
+
 class VSSEnv(gym.Env):
     """rSoccer's ``VSS-v0`` on hymas's world (Gymnasium 1.x API).
 
@@ -52,13 +62,7 @@ class VSSEnv(gym.Env):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        # The task's randomness is seeded from Gymnasium's generator when a seed is given
-        # (and on the first reset), and otherwise goes on where the last episode left it.
-        task_seed = None
-        if seed is not None or not self._started:
-            task_seed = int(self.np_random.integers(0, 2**63))
-        self._started = True
-        return self._task.reset(task_seed), {}
+        return self._task.reset(_task_seed(self, seed)), {}
 
     def render(self) -> np.ndarray | None:
         """With ``render_mode="rgb_array"``: the field from above, a ``(616, 696, 3)``
@@ -129,10 +133,7 @@ class ShootEnv(gym.Env):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        task_seed = None
-        if seed is not None or not self._started:
-            task_seed = int(self.np_random.integers(0, 2**63))
-        self._started = True
+        task_seed = _task_seed(self, seed)
         trial = (options or {}).get("trial")
         if trial is not None:
             seed_of_run, split, index = trial

@@ -12,7 +12,7 @@ use std::time::Duration;
 use hymas_lab::config::Config;
 use hymas_lab::experiments::{Progress, ReproduceOptions, reproduce};
 use hymas_lab::store::Store;
-use hymas_team::matches::{MatchReport, MatchSetup, SeriesReport, TeamKind, play_series_watched};
+use hymas_team::matches::{MatchReport, SeriesReport, TeamKind, play_series_watched};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watch;
 use pyo3::exceptions::PyValueError;
@@ -100,13 +100,7 @@ pub(crate) fn series_json(
             "matches={matches}: a series is 1 to 10000 matches"
         )));
     }
-    let config = Config::default();
-    let league = league
-        .parse()
-        .map_err(|e: hymas_sim::UnknownLeague| PyValueError::new_err(e.to_string()))?;
-    let team_size = config.sim.league_spec(league).team_size;
-    let mut setup = MatchSetup::new(league, team_size, seed);
-    setup.minutes = minutes;
+    let (config, mut setup) = crate::team::match_setup(league, seed, minutes)?;
     setup.blue = kind("blue", blue)?;
     setup.yellow = kind("yellow", yellow)?;
     let shot: Arc<dyn ShotDecision> = Arc::new(GeometricShot);

@@ -175,13 +175,7 @@ pub(crate) fn match_json(
     minutes: f64,
     league: &str,
 ) -> PyResult<String> {
-    let config = Config::default();
-    let league = league
-        .parse()
-        .map_err(|e: hymas_sim::UnknownLeague| PyValueError::new_err(e.to_string()))?;
-    let team_size = config.sim.league_spec(league).team_size;
-    let mut setup = MatchSetup::new(league, team_size, seed);
-    setup.minutes = minutes;
+    let (config, mut setup) = match_setup(league, seed, minutes)?;
     let shot: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
     let raised = Arc::new(Mutex::new(None));
     let mut external = None;
@@ -243,6 +237,19 @@ pub(crate) fn match_json(
     played?;
     let report = game.report();
     Ok(serde_json::to_string(&report).expect("a report is JSON"))
+}
+
+/// The defaults and a match of `minutes` in `league` (by name) from `seed`, hymas
+/// against simple until the caller says otherwise.
+pub(crate) fn match_setup(league: &str, seed: u64, minutes: f64) -> PyResult<(Config, MatchSetup)> {
+    let config = Config::default();
+    let league = league
+        .parse()
+        .map_err(|e: hymas_sim::UnknownLeague| PyValueError::new_err(e.to_string()))?;
+    let team_size = config.sim.league_spec(league).team_size;
+    let mut setup = MatchSetup::new(league, team_size, seed);
+    setup.minutes = minutes;
+    Ok((config, setup))
 }
 
 /// A team error as the Python exception it stands for.
