@@ -38,6 +38,14 @@ def test_bad_arguments_are_refused_by_name():
         hymas.shoot.reproduce(eval_trials=0)
 
 
+def test_a_database_that_cannot_be_opened_is_an_os_error_naming_it(tmp_path):
+    corrupt = tmp_path / "corrupt.db"
+    corrupt.write_bytes(b"this is not an SQLite database" * 100)
+    with pytest.raises(OSError, match="corrupt.db"):
+        hymas.shoot.reproduce(db=corrupt, eval_trials=10)
+    assert corrupt.read_bytes().startswith(b"this is not")
+
+
 @pytest.mark.parametrize("call", ["hymas.series(2000)", "hymas.shoot.reproduce(eval_trials=100000)"])
 def test_ctrl_c_stops_long_work_between_units(call):
     script = (

@@ -15,7 +15,7 @@ use hymas_lab::store::Store;
 use hymas_team::matches::{MatchReport, SeriesReport, TeamKind, play_series_watched};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watch;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 
 use crate::errors::HymasError;
@@ -141,6 +141,8 @@ pub(crate) fn reproduce_json(
     })?;
     done.map_err(|error| match error {
         hymas_lab::LabError::Interrupted => HymasError::new_err("interrupted"),
+        // The database could not be opened, read or written: the file's fault.
+        error @ hymas_lab::LabError::Store { .. } => PyOSError::new_err(error.to_string()),
         error => HymasError::new_err(error.to_string()),
     })
 }
