@@ -56,6 +56,8 @@ class VSSVectorEnv(VectorEnv):
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.render_mode = None
         self._started = False
+        self._every = np.ones(num_envs, dtype=bool)
+        self._every.setflags(write=False)
 
     def reset(
         self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
@@ -79,8 +81,8 @@ class VSSVectorEnv(VectorEnv):
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         actions = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
         observations, rewards, terminations, truncations, shaping = self._batch.step(actions)
-        infos: dict[str, Any] = {}
-        for key, values in shaping.items():
-            infos[key] = values
-            infos[f"_{key}"] = np.ones(self.num_envs, dtype=bool)
+        # Every environment has every key: one read-only mask serves them all.
+        infos: dict[str, Any] = dict(shaping)
+        for key in shaping:
+            infos[f"_{key}"] = self._every
         return observations, rewards, terminations, truncations, infos
