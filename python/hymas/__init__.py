@@ -16,7 +16,7 @@ match, one side of which may be a Python team.
 
 from gymnasium.envs.registration import register
 
-from hymas import rbf, roles, shoot, vector
+from hymas import rbf, replay, roles, shoot, vector
 from hymas._hymas import HymasError
 from hymas.envs import MatchEnv, ShootEnv, VSSEnv
 from hymas.matches import match, series
@@ -28,6 +28,7 @@ __all__ = [
     "VSSEnv",
     "match",
     "rbf",
+    "replay",
     "roles",
     "series",
     "shoot",

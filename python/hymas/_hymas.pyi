@@ -146,3 +146,6 @@ def rbf_fit(
     seed: int = 1,
 ) -> RbfNetwork:
     """Trains a network (see ``hymas.rbf.fit``)."""
+
+def read_replay(path: str) -> dict[str, Any]:
+    """A replay as columns (see ``hymas.replay.read``)."""

@@ -1,6 +1,8 @@
 """Role assignment and RBF networks from Python: the CLI's answers on NumPy arrays."""
 
 import json
+import os
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -41,3 +43,23 @@ def test_an_rbf_network_learns_a_smooth_function_and_survives_its_json(tmp_path)
     assert ((p > 0.5) == (test[:, 0] > 0)).mean() > 0.9
     with pytest.raises(ValueError, match="400 input rows and 3 target rows"):
         hymas.rbf.fit(x, y[:3])
+
+
+def test_a_recorded_match_reads_back_as_arrays(tmp_path):
+    path = tmp_path / "match.jsonl"
+    binary = os.environ.get("HYMAS_BINARY")
+    if not binary:
+        cli("--version")  # fails under CI, skips elsewhere
+    subprocess.run([binary, "match", "--minutes", "0.1", "--record", str(path)], check=True, capture_output=True)
+    replay = hymas.replay.read(path)
+    frames = len(replay["time"])
+    assert frames > 100 and np.all(np.diff(replay["time"]) > 0)
+    assert replay["ball"].shape == (frames, 4)
+    assert replay["robots"].shape == (frames, 10, 6) and len(replay["ids"]) == 10
+    assert np.isfinite(replay["robots"]).all() and isinstance(replay["header"], dict)
+    broken = tmp_path / "broken.jsonl"
+    broken.write_text(path.read_text().splitlines()[0] + "\n{not json}\n{}\n")
+    with pytest.raises(ValueError, match="broken.jsonl"):
+        hymas.replay.read(broken)
+    with pytest.raises(OSError, match="missing.jsonl"):
+        hymas.replay.read(tmp_path / "missing.jsonl")

@@ -34,6 +34,7 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(long_work::reproduce_json, module)?)?;
     module.add_function(wrap_pyfunction!(tools::roles_solve_json, module)?)?;
     module.add_function(wrap_pyfunction!(tools::rbf_fit, module)?)?;
+    module.add_function(wrap_pyfunction!(tools::read_replay, module)?)?;
     module.add_class::<tools::PyRbfNetwork>()?;
     module.add("SHOOT_OBSERVATIONS", SHOOT_OBSERVATIONS)?;
     Ok(())

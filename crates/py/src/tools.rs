@@ -107,3 +107,54 @@ impl PyRbfNetwork {
         self.network.n_outputs()
     }
 }
+
+/// A replay (`hymas match --record`, `hymas sim run --record`) read as columns: `time`
+/// (frames), `ball` (frames x 4: x, y, vx, vy), `robots` (frames x robots x 6: x, y, θ,
+/// vx, vy, ω, in `ids`' order), `ids` ("blue 0", ...) and `header` (its JSON). A malformed
+/// line is a `ValueError` naming it; a file that cannot be read an `OSError`.
+#[pyfunction(name = "read_replay")]
+pub(crate) fn read_replay<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let file = std::fs::File::open(&path)
+        .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", path.display())))?;
+    let replay = hymas_sim::Replay::read(std::io::BufReader::new(file))
+        .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+    let ids: Vec<hymas_sim::PlayerId> = (replay.frames.first())
+        .map(|f| f.state.robots.iter().map(|r| r.id).collect())
+        .unwrap_or_default();
+    let frames = replay.frames.len();
+    let mut time = Vec::with_capacity(frames);
+    let mut ball = Vec::with_capacity(frames * 4);
+    let mut robots = Vec::with_capacity(frames * ids.len() * 6);
+    for frame in &replay.frames {
+        let state = &frame.state;
+        time.push(state.time);
+        let b = &state.ball;
+        ball.extend([b.position[0], b.position[1], b.velocity[0], b.velocity[1]]);
+        for id in &ids {
+            match state.robot(*id) {
+                Some(r) => robots.extend([
+                    r.pose.x,
+                    r.pose.y,
+                    r.pose.theta,
+                    r.velocity[0],
+                    r.velocity[1],
+                    r.angular_velocity,
+                ]),
+                None => robots.extend([f64::NAN; 6]),
+            }
+        }
+    }
+    let out = pyo3::types::PyDict::new(py);
+    out.set_item("time", PyArray1::from_vec(py, time))?;
+    out.set_item("ball", PyArray1::from_vec(py, ball).reshape([frames, 4])?)?;
+    let robots = PyArray1::from_vec(py, robots).reshape([frames, ids.len(), 6])?;
+    out.set_item("robots", robots)?;
+    let names: Vec<String> = ids.iter().map(|id| id.to_string()).collect();
+    out.set_item("ids", names)?;
+    let header = serde_json::to_string(&replay.header).expect("a header is JSON");
+    out.set_item("header", header)?;
+    Ok(out)
+}
