@@ -149,3 +149,12 @@ def rbf_fit(
 
 def read_replay(path: str) -> dict[str, Any]:
     """A replay as columns (see ``hymas.replay.read``)."""
+
+def collect_json(db: str, seed: int = 1, trials: int = 1000) -> str:
+    """The data collection; its experiment id and rate as JSON."""
+
+def train_json(db: str, policy: str = "rbf-success", experiment: int | None = None, seed: int = 1) -> str:
+    """Trains a model on a collection experiment; the model, its training and the experiment id."""
+
+def evaluate_json(db: str, policy: str, model: str | None = None, seed: int = 1, trials: int = 300) -> str:
+    """Scores a policy; its experiment id and rate as JSON."""

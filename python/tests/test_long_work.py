@@ -57,3 +57,19 @@ def test_ctrl_c_stops_long_work_between_units(call):
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
     assert done.returncode != 0 and "KeyboardInterrupt" in done.stderr, done.stderr
     assert time.monotonic() - start < 15
+
+
+def test_the_experiments_steps_one_by_one(tmp_path):
+    db = tmp_path / "steps.db"
+    collected = hymas.shoot.collect(db, seed=3, trials=300)
+    assert collected["trials"] == 300 and collected["experiment"] == 1
+    trained = hymas.shoot.train(db, "rbf-success", seed=3, out=tmp_path / "model.json")
+    assert trained["experiment"] == 1 and (tmp_path / "model.json").exists()
+    scored = hymas.shoot.evaluate(db, "rbf-success", model=tmp_path / "model.json", seed=3, trials=60)
+    assert scored["trials"] == 60 and scored["experiment"] == 2
+    centre = hymas.shoot.evaluate(db, "center", seed=3, trials=60)
+    assert centre["experiment"] == 3
+    with pytest.raises(ValueError, match="needs"):
+        hymas.shoot.evaluate(db, "rbf-paper", seed=3, trials=10)
+    with pytest.raises(ValueError, match="learns nothing"):
+        hymas.shoot.train(db, "center")

@@ -32,6 +32,9 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(team::match_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::series_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::reproduce_json, module)?)?;
+    module.add_function(wrap_pyfunction!(long_work::collect_json, module)?)?;
+    module.add_function(wrap_pyfunction!(long_work::train_json, module)?)?;
+    module.add_function(wrap_pyfunction!(long_work::evaluate_json, module)?)?;
     module.add_function(wrap_pyfunction!(tools::roles_solve_json, module)?)?;
     module.add_function(wrap_pyfunction!(tools::rbf_fit, module)?)?;
     module.add_function(wrap_pyfunction!(tools::read_replay, module)?)?;

@@ -146,3 +146,114 @@ pub(crate) fn reproduce_json(
         error => HymasError::new_err(error.to_string()),
     })
 }
+
+/// A stored experiment's id and rate, as a JSON object.
+fn outcome_json(outcome: &hymas_lab::experiments::Outcome) -> String {
+    let mut json = serde_json::to_value(outcome.rate()).expect("a rate is JSON");
+    json["experiment"] = outcome.id.into();
+    json.to_string()
+}
+
+fn lab_error(error: hymas_lab::LabError) -> PyErr {
+    match error {
+        hymas_lab::LabError::Interrupted => HymasError::new_err("interrupted"),
+        error @ hymas_lab::LabError::Store { .. } => PyOSError::new_err(error.to_string()),
+        error @ (hymas_lab::LabError::MissingModel { .. }
+        | hymas_lab::LabError::WrongModel { .. }
+        | hymas_lab::LabError::NoVariant(_)) => PyValueError::new_err(error.to_string()),
+        error => HymasError::new_err(error.to_string()),
+    }
+}
+
+/// The paper's data collection: `trials` random-angle trials under `seed`, stored in
+/// `db` as a `collect` experiment; its id and rate.
+#[pyfunction(name = "collect_json")]
+#[pyo3(signature = (db, seed = 1, trials = 1000))]
+pub(crate) fn collect_json(
+    py: Python<'_>,
+    db: std::path::PathBuf,
+    seed: u64,
+    trials: u64,
+) -> PyResult<String> {
+    let done = interruptible(py, move |stop| {
+        let mut store = Store::open(&db)?;
+        let experiment = Config::default().experiment();
+        hymas_lab::experiments::collect(&mut store, &experiment, seed, trials, &stop)
+    })?;
+    Ok(outcome_json(&done.map_err(lab_error)?))
+}
+
+/// Trains `policy` (rbf-paper or rbf-success) on the collection experiment `experiment`
+/// of `db` (the newest when None): `{"model": its file's JSON, "training": ..., "experiment": id}`.
+#[pyfunction(name = "train_json")]
+#[pyo3(signature = (db, policy = "rbf-success", experiment = None, seed = 1))]
+pub(crate) fn train_json(
+    py: Python<'_>,
+    db: std::path::PathBuf,
+    policy: &str,
+    experiment: Option<i64>,
+    seed: u64,
+) -> PyResult<String> {
+    let policy = policy
+        .parse::<hymas_lab::policies::PolicyKind>()
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let model = policy.model().ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "{policy} learns nothing; train rbf-paper or rbf-success"
+        ))
+    })?;
+    let request = hymas_lab::experiments::TrainRequest {
+        model,
+        experiment,
+        seed,
+        paper_variant: hymas_team::shooting::PaperVariant::Paper,
+    };
+    let trained = py.detach(|| {
+        let store = Store::open_existing(&db)?;
+        hymas_lab::experiments::train(&store, &request)
+    });
+    let trained = trained.map_err(lab_error)?;
+    let model = trained
+        .model
+        .to_json()
+        .map_err(|e| HymasError::new_err(e.to_string()))?;
+    let json = serde_json::json!({
+        "model": serde_json::from_str::<serde_json::Value>(&model).expect("a model is JSON"),
+        "training": trained.training,
+        "experiment": trained.experiment,
+    });
+    Ok(json.to_string())
+}
+
+/// Scores `policy` on `trials` evaluation scenarios under `seed`, with `model` (a model
+/// file's JSON text) for rbf-paper and rbf-success, stored in `db`; its id and rate.
+#[pyfunction(name = "evaluate_json")]
+#[pyo3(signature = (db, policy, model = None, seed = 1, trials = 300))]
+pub(crate) fn evaluate_json(
+    py: Python<'_>,
+    db: std::path::PathBuf,
+    policy: &str,
+    model: Option<String>,
+    seed: u64,
+    trials: u64,
+) -> PyResult<String> {
+    let policy = policy
+        .parse::<hymas_lab::policies::PolicyKind>()
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let model = model
+        .map(|text| hymas_team::shooting::ShotModel::from_json(&text))
+        .transpose()
+        .map_err(|e| PyValueError::new_err(format!("the model: {e}")))?;
+    let request = hymas_lab::experiments::EvalRequest {
+        policy,
+        model,
+        seed,
+        trials,
+    };
+    let done = interruptible(py, move |stop| {
+        let mut store = Store::open(&db)?;
+        let experiment = Config::default().experiment();
+        hymas_lab::experiments::evaluate(&mut store, &experiment, request, &stop)
+    })?;
+    Ok(outcome_json(&done.map_err(lab_error)?))
+}
