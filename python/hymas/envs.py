@@ -169,7 +169,8 @@ class MatchEnv(gym.Env):
     share of the match left.
 
     Action: ``Box(-1, 1, (n, 2), float32)``, each blue robot's left and right wheel speeds
-    as fractions of its top speed.
+    as fractions of its top speed; with ``control="robot"``, ``(1, 2)`` for blue robot 0
+    alone, the paper's architecture (master, roles, agents) playing its teammates.
 
     Reward: +1 for a blue goal, -1 for a yellow one. A step is one control cycle (1/60 s);
     the episode is the whole match (``minutes``, 5 by default), then terminated.
@@ -182,6 +183,7 @@ class MatchEnv(gym.Env):
         opponent: str = "simple",
         league: str = "small",
         minutes: float = 5.0,
+        control: str = "team",
         render_mode: str | None = None,
     ) -> None:
         if render_mode not in (None, "rgb_array"):
@@ -190,8 +192,8 @@ class MatchEnv(gym.Env):
                 'gym.make(..., render_mode="human") shows them in a window (pygame)'
             )
         self.render_mode = render_mode
-        self._task = _hymas.MatchTask(opponent, league, minutes)
-        n = self._task.team_size
+        self._task = _hymas.MatchTask(opponent, league, minutes, control)
+        n = self._task.controlled
         size = self._task.observation_size
         low = np.full(size, -5.0, dtype=np.float32)
         high = np.full(size, 5.0, dtype=np.float32)

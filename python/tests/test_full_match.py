@@ -50,3 +50,15 @@ def test_rgb_array_frames_of_the_middle_league_field():
     # 2.20 x 1.80 m and 0.12 m round it, at 400 pixels a metre.
     assert frame.shape == (816, 976, 3) and frame.dtype == np.uint8
     assert env.observation_space.shape == (5 + 11 * 5 + 3,)
+
+
+def test_one_robot_under_the_agent_and_hymas_playing_the_rest():
+    env = gym.make("hymas/Match-v0", control="robot", minutes=0.2)
+    check_env(env.unwrapped)
+    assert env.action_space.shape == (1, 2)
+    first, _ = env.reset(seed=3)
+    for _ in range(300):
+        observation, *_ = env.step(np.array([[1.0, 1.0]], dtype=np.float32))
+    assert not np.array_equal(first[12:19], observation[12:19])
+    with pytest.raises(ValueError, match="team.*robot"):
+        hymas.MatchEnv(control="goalkeeper")

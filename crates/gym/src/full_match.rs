@@ -9,8 +9,8 @@ use std::sync::{Arc, Mutex};
 use hymas_lab::config::Config;
 use hymas_sim::{PlayerId, Pose, RobotType, Team, WheelCommand};
 use hymas_team::matches::{
-    ExternalSide, Match, MatchSetup, MatchSide, SideContext, SideInput, SideOutput, SideTally,
-    TeamKind,
+    ExternalSide, HymasSide, Match, MatchSetup, MatchSide, SideContext, SideInput, SideOutput,
+    SideTally, TeamKind,
 };
 use hymas_team::perception::{GameView, SharedView};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
@@ -26,26 +26,63 @@ struct Shared {
     view: Option<SharedView>,
 }
 
-/// Blue's side: it sends whatever the task last put in `shared`.
-struct AgentSide(Arc<Mutex<Shared>>);
+/// What the agent controls of blue.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    /// Every blue robot.
+    Team,
+    /// Blue robot 0; hymas's team (master, roles, agents) plays the others.
+    Robot,
+}
+
+/// Blue's side: the agent's robots take whatever the task last put in `shared`; with
+/// [`Control::Robot`], hymas's side plays the rest.
+struct AgentSide {
+    shared: Arc<Mutex<Shared>>,
+    rest: Option<Box<dyn MatchSide>>,
+}
 
 impl MatchSide for AgentSide {
-    fn play(&mut self, _input: &SideInput<'_>) -> hymas_team::Result<SideOutput> {
-        let shared = self.0.lock().expect("one match a task");
-        Ok(SideOutput {
-            commands: shared.commands.clone(),
-            ..SideOutput::default()
-        })
+    fn play(&mut self, input: &SideInput<'_>) -> hymas_team::Result<SideOutput> {
+        let commands = self
+            .shared
+            .lock()
+            .expect("one match a task")
+            .commands
+            .clone();
+        let mut out = match &mut self.rest {
+            Some(rest) => rest.play(input)?,
+            None => SideOutput::default(),
+        };
+        out.commands
+            .retain(|(id, _)| commands.iter().all(|(agent, _)| agent != id));
+        out.commands.extend(commands);
+        Ok(out)
     }
 
-    fn robot_failed(&mut self, _number: u8, _time: f64) {}
+    fn robot_failed(&mut self, number: u8, time: f64) {
+        if let Some(rest) = &mut self.rest {
+            rest.robot_failed(number, time);
+        }
+    }
 
-    fn robot_joined(&mut self, _: u8, _: &RobotType, _: Pose) -> hymas_team::Result<()> {
-        Ok(())
+    fn robot_joined(&mut self, number: u8, kind: &RobotType, pose: Pose) -> hymas_team::Result<()> {
+        match &mut self.rest {
+            Some(rest) => rest.robot_joined(number, kind, pose),
+            None => Ok(()),
+        }
+    }
+
+    fn ends_changed(&mut self) {
+        if let Some(rest) = &mut self.rest {
+            rest.ends_changed();
+        }
     }
 
     fn tally(&self) -> SideTally {
-        SideTally::default()
+        self.rest
+            .as_ref()
+            .map_or_else(SideTally::default, |rest| rest.tally())
     }
 }
 
@@ -66,14 +103,21 @@ pub struct MatchStep {
 pub struct MatchTask {
     config: Config,
     setup: MatchSetup,
+    control: Control,
     game: Option<Match>,
     shared: Arc<Mutex<Shared>>,
     score: (u32, u32),
 }
 
 impl MatchTask {
-    /// Matches of `minutes` in `league` against `opponent` (hymas or simple).
-    pub fn new(league: hymas_sim::League, opponent: TeamKind, minutes: f64) -> Result<Self> {
+    /// Matches of `minutes` in `league` against `opponent` (hymas or simple), the agent
+    /// controlling what `control` says of blue.
+    pub fn new(
+        league: hymas_sim::League,
+        opponent: TeamKind,
+        minutes: f64,
+        control: Control,
+    ) -> Result<Self> {
         if opponent == TeamKind::External {
             return Err(GymError::Invalid(
                 "the opponent is hymas or simple; the agent plays blue".into(),
@@ -93,6 +137,7 @@ impl MatchTask {
         Ok(Self {
             config,
             setup,
+            control,
             game: None,
             shared: Arc::default(),
             score: (0, 0),
@@ -102,6 +147,14 @@ impl MatchTask {
     /// Robots a side.
     pub fn team_size(&self) -> usize {
         self.setup.team_size
+    }
+
+    /// Robots the agent drives: the team, or robot 0.
+    pub fn controlled(&self) -> usize {
+        match self.control {
+            Control::Team => self.team_size(),
+            Control::Robot => 1,
+        }
     }
 
     /// Values in an observation: the ball (x, y, vx, vy, seen), each blue robot (x, y,
@@ -116,9 +169,17 @@ impl MatchTask {
         self.setup.seed = seed;
         *self.shared.lock().expect("one match a task") = Shared::default();
         let shared = self.shared.clone();
+        let control = self.control;
         let make: ExternalSide<'_> = Box::new(move |context: &SideContext<'_>| {
             shared.lock().expect("one match a task").view = Some(context.view.clone());
-            Ok(Box::new(AgentSide(shared.clone())) as Box<dyn MatchSide>)
+            let rest = match control {
+                Control::Team => None,
+                Control::Robot => Some(Box::new(HymasSide::new(context)?) as Box<dyn MatchSide>),
+            };
+            Ok(Box::new(AgentSide {
+                shared: shared.clone(),
+                rest,
+            }) as Box<dyn MatchSide>)
         });
         let shot: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
         let external = (Team::Blue, make);
@@ -135,12 +196,12 @@ impl MatchTask {
     }
 
     /// Plays one control cycle with blue robot `k`'s wheels at `actions[k]` (fractions of
-    /// its top speed, left then right).
+    /// its top speed, left then right), for each robot the agent controls.
     pub fn step(&mut self, actions: &[[f64; 2]]) -> Result<MatchStep> {
-        let n = self.team_size();
+        let n = self.controlled();
         if actions.len() != n {
             return Err(GymError::Invalid(format!(
-                "{} actions for a team of {n}",
+                "{} actions for the {n} robots the agent drives",
                 actions.len()
             )));
         }

@@ -20,7 +20,7 @@ mod vss;
 
 pub use batch::{BatchStep, VssBatch};
 pub use error::{GymError, Result};
-pub use full_match::{MatchStep, MatchTask};
+pub use full_match::{Control, MatchStep, MatchTask};
 pub use hymas_lab::protocol::{Split, UnknownSplit};
 pub use hymas_sim::Team;
 pub use hymas_team::matches::TeamKind;

@@ -412,15 +412,24 @@ impl PyMatchTask {
 #[pymethods]
 impl PyMatchTask {
     #[new]
-    #[pyo3(signature = (opponent = "simple", league = "small", minutes = 5.0))]
-    fn new(opponent: &str, league: &str, minutes: f64) -> PyResult<Self> {
+    #[pyo3(signature = (opponent = "simple", league = "small", minutes = 5.0, control = "team"))]
+    fn new(opponent: &str, league: &str, minutes: f64, control: &str) -> PyResult<Self> {
+        let control = match control {
+            "team" => hymas_gym::Control::Team,
+            "robot" => hymas_gym::Control::Robot,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "control={other:?}: the agent drives the \"team\" or one \"robot\""
+                )));
+            }
+        };
         let opponent: TeamKind = opponent
             .parse()
             .map_err(|e: hymas_team::matches::SpecError| PyValueError::new_err(e.to_string()))?;
         let league = league
             .parse()
             .map_err(|e: hymas_sim::UnknownLeague| PyValueError::new_err(e.to_string()))?;
-        let task = MatchTask::new(league, opponent, minutes).map_err(to_python)?;
+        let task = MatchTask::new(league, opponent, minutes, control).map_err(to_python)?;
         Ok(Self {
             task: std::sync::Mutex::new(task),
         })
@@ -430,6 +439,12 @@ impl PyMatchTask {
     #[getter]
     fn team_size(&mut self) -> usize {
         self.task().team_size()
+    }
+
+    /// Robots the agent drives.
+    #[getter]
+    fn controlled(&mut self) -> usize {
+        self.task().controlled()
     }
 
     /// Values in an observation.
