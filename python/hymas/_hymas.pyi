@@ -162,3 +162,14 @@ def train_json(db: str, policy: str = "rbf-success", experiment: int | None = No
 
 def evaluate_json(db: str, policy: str, model: str | None = None, seed: int = 1, trials: int = 300) -> str:
     """Scores a policy; its experiment id and rate as JSON."""
+
+class VssMulti:
+    """rSoccer's VSSMA-v0 against hymas's simple team; ``hymas.envs.VSSMAEnv`` wraps it."""
+
+    def __init__(self) -> None: ...
+    def reset(self, seed: int) -> npt.NDArray[np.float32]:
+        """Starts an episode; the ``(3, 40)`` observations."""
+    def step(
+        self, actions: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float64], bool, bool]:
+        """Plays 25 ms: ``(observations, rewards, terminated, truncated)``."""

@@ -219,3 +219,48 @@ class MatchEnv(gym.Env):
         rows = np.asarray(action, dtype=np.float64).reshape(-1, 2)
         observation, reward, terminated, score = self._task.step(rows)
         return observation, reward, terminated, False, {"score": score}
+
+
+class VSSMAEnv(gym.Env):
+    """rSoccer's ``VSSMA-v0`` (its ``VSSMAEnv``): the three blue robots as one agent's
+    three robots, against hymas's simple team.
+
+    Observation: ``Box(-1.2, 1.2, (3, 40), float32)``, one row a blue robot, as rSoccer's:
+    the ball, the robot itself, its two teammates (x, y, sin θ, cos θ, vx, vy, ω), then the
+    three opponents (x, y, vx, vy, ω), normalised as VSS-v0's.
+
+    Action: ``Box(-1, 1, (3, 2), float32)``, each blue robot's wheel speeds as fractions of
+    rSoccer's 1.198 m/s, with its dead zone.
+
+    Reward: rSoccer's per robot (±10 each for a goal; otherwise 0.8 x the team's ball
+    potential gradient + 0.2 x its own move-to-ball + 2e-4 x its own energy), in
+    ``info["rewards"]``; Gymnasium's reward is a number, so the environment's is their sum.
+    An episode ends at a goal or after 1200 steps of 25 ms.
+
+    rSoccer's opponents there need torch models its package does not ship; here yellow is
+    hymas's simple team (the attacker skill on the robot nearest the ball, the others on
+    their kick-off spots), through the match layer with its camera and world model, and
+    episodes start from the kick-off formation rather than rSoccer's random start.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, render_mode: str | None = None) -> None:
+        if render_mode is not None:
+            raise ValueError(f"render_mode {render_mode!r}: hymas/VSSMA-v0 does not render yet")
+        self.render_mode = render_mode
+        bound = np.float32(1.2)
+        self.observation_space = gym.spaces.Box(-bound, bound, shape=(3, _hymas.OBSERVATIONS), dtype=np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(3, 2), dtype=np.float32)
+        self._task = _hymas.VssMulti()
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        return self._task.reset(int(self.np_random.integers(0, 2**63))), {}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        rows = np.asarray(action, dtype=np.float64).reshape(3, 2)
+        observations, rewards, terminated, truncated = self._task.step(rows)
+        return observations, float(rewards.sum()), terminated, truncated, {"rewards": rewards}

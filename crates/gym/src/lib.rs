@@ -4,6 +4,7 @@
 //! (`crates/py`) wraps them as Gymnasium environments; nothing here knows of Python.
 //!
 //! - [`VssTask`]: rSoccer's `VSS-v0` on hymas's physics.
+//! - [`VssMulti`]: rSoccer's `VSSMA-v0`, the three blue robots against hymas's simple team.
 //! - [`VssPlayers`]: the same world with all six robots agents, for multi-agent learning.
 //! - [`MatchTask`]: a full match with the blue team the agent's.
 //! - [`ShootTask`]: the paper's shooting experiment, a trial an episode.
@@ -13,6 +14,7 @@
 mod batch;
 mod error;
 mod full_match;
+mod multi;
 mod players;
 mod render;
 mod shoot;
@@ -24,6 +26,7 @@ pub use full_match::{Control, MatchStep, MatchTask};
 pub use hymas_lab::protocol::{Split, UnknownSplit};
 pub use hymas_sim::Team;
 pub use hymas_team::matches::TeamKind;
+pub use multi::{MultiStep, VssMulti};
 pub use players::{AGENTS, PlayersStep, VssPlayers, agent_name};
 pub use render::{Frame, render};
 pub use shoot::{SHOOT_OBSERVATIONS, ShootStep, ShootTask, Trial};

@@ -2,6 +2,7 @@
 
 mod batch;
 mod full_match;
+mod multi;
 mod players;
 mod shoot;
 mod vss;

@@ -15,7 +15,7 @@ mod tools;
 
 use errors::HymasError;
 use hymas_gym::{OBSERVATIONS, SHOOT_OBSERVATIONS};
-use tasks::{PyMatchTask, PyShootTask, PyVssBatch, PyVssPlayers, PyVssTask};
+use tasks::{PyMatchTask, PyShootTask, PyVssBatch, PyVssMulti, PyVssPlayers, PyVssTask};
 
 #[pymodule]
 fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -29,6 +29,7 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PyShootTask>()?;
     module.add_class::<PyVssPlayers>()?;
     module.add_class::<PyMatchTask>()?;
+    module.add_class::<PyVssMulti>()?;
     module.add_function(wrap_pyfunction!(team::match_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::series_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::reproduce_json, module)?)?;

@@ -2,7 +2,7 @@
 
 use hymas_gym::{
     AGENTS, MatchTask, OBSERVATIONS, SHOOT_OBSERVATIONS, Shaping, ShootTask, Split, Team, TeamKind,
-    Trial, VssBatch, VssPlayers, VssTask,
+    Trial, VssBatch, VssMulti, VssPlayers, VssTask,
 };
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
@@ -494,6 +494,70 @@ impl PyMatchTask {
             step.reward,
             step.terminated,
             step.score,
+        ))
+    }
+}
+
+/// rSoccer's VSSMA-v0: the three blue robots against hymas's simple team
+/// (`hymas_gym::VssMulti`); `hymas.envs.VSSMAEnv` wraps it.
+#[pyclass(module = "hymas._hymas", name = "VssMulti")]
+pub(crate) struct PyVssMulti {
+    /// A match's sides are `Send` but not `Sync`; PyO3's classes must be both.
+    task: std::sync::Mutex<VssMulti>,
+}
+
+impl PyVssMulti {
+    fn task(&mut self) -> &mut VssMulti {
+        self.task
+            .get_mut()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+}
+
+#[pymethods]
+impl PyVssMulti {
+    #[new]
+    fn new() -> Self {
+        Self {
+            task: std::sync::Mutex::new(VssMulti::new()),
+        }
+    }
+
+    /// Starts an episode from the kick-off; the `(3, 40)` observations.
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let task = self.task();
+        let observations = py.detach(|| task.reset(seed)).map_err(to_python)?;
+        rows(py, observations.iter().flatten().copied().collect())
+    }
+
+    /// Plays 25 ms with each blue robot's row of `actions` (`(3, 2)`): `(observations,
+    /// rewards, terminated, truncated)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f32>>,
+        Bound<'py, PyArray1<f64>>,
+        bool,
+        bool,
+    )> {
+        let actions = actions.as_array();
+        if actions.shape() != [3, 2] {
+            return Err(PyValueError::new_err(format!(
+                "actions must be (3, 2); these are {:?}",
+                actions.shape()
+            )));
+        }
+        let actions: [[f64; 2]; 3] = std::array::from_fn(|k| [actions[[k, 0]], actions[[k, 1]]]);
+        let task = self.task();
+        let step = py.detach(|| task.step(actions)).map_err(to_python)?;
+        Ok((
+            rows(py, step.observations.iter().flatten().copied().collect())?,
+            PyArray1::from_slice(py, &step.rewards),
+            step.terminated,
+            step.truncated,
         ))
     }
 }

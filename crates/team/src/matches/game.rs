@@ -299,6 +299,11 @@ impl Match {
         }
     }
 
+    /// Goals so far: blue's, then yellow's.
+    pub fn score(&self) -> (u32, u32) {
+        (self.sides[0].goals, self.sides[1].goals)
+    }
+
     /// Whether the match is over.
     pub fn is_over(&self) -> bool {
         self.cycle >= self.cycles
