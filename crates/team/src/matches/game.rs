@@ -18,7 +18,9 @@ use crate::matches::hymas_side::HymasSide;
 use crate::matches::report::{MatchReport, SideReport};
 use crate::matches::schedule::Schedule;
 use crate::matches::setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
-use crate::matches::side::{LearningStart, MatchSide, SideContext, SideInput};
+use crate::matches::side::{
+    ExternalSide, LearningStart, MatchSide, SideContext, SideInput, external_refused,
+};
 use crate::matches::simple_side::SimpleSide;
 use crate::perception::{GameView, Mate, SharedView, WorldModel};
 use crate::shooting::ShotDecision;
@@ -61,18 +63,6 @@ pub struct Match {
     schedule: Schedule,
     ball_radius: f64,
     shot_timeout: f64,
-}
-
-/// What builds an external side from its context.
-pub type ExternalSide<'a> = Box<dyn FnOnce(&SideContext<'_>) -> Result<Box<dyn MatchSide>> + 'a>;
-
-/// The error for an external side with nothing to play it.
-pub fn external_refused(colour: Team) -> crate::error::TeamError {
-    parameter(
-        &colour.to_string(),
-        "an external side is played by code outside hymas (a Python object through \
-         hymas.match); hymas plays only hymas and simple",
-    )
 }
 
 fn side_index(team: Team) -> usize {

@@ -19,7 +19,7 @@ mod simple_side;
 mod spec;
 
 pub use comparison::{ArmComparison, EndComparison, LearningSeriesReport};
-pub use game::{ExternalSide, Match, external_refused};
+pub use game::Match;
 pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};
@@ -28,6 +28,8 @@ pub use series::{
     play_series, play_series_watched,
 };
 pub use setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
-pub use side::{LearningStart, MatchSide, SideContext, SideInput, SideOutput};
+pub use side::{
+    ExternalSide, LearningStart, MatchSide, SideContext, SideInput, SideOutput, external_refused,
+};
 pub use simple_side::SimpleSide;
 pub use spec::{Failure, IndexRange, Join, Part, SpecError, format_duration, parse_duration};

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
-use crate::error::Result;
+use crate::error::{Result, parameter};
 use crate::learning::{LearningTally, SearchesAhead, ShotLog, ShotRecord};
 use crate::master::Role;
 use crate::matches::report::SideTally;
@@ -103,4 +103,16 @@ pub struct LearningStart {
     /// In a series: the grid searches its learners share, and the seed of the next match,
     /// whose first search this match starts ([`SearchesAhead`]).
     pub ahead: Option<(SearchesAhead, Option<u64>)>,
+}
+
+/// What builds an external side from its context.
+pub type ExternalSide<'a> = Box<dyn FnOnce(&SideContext<'_>) -> Result<Box<dyn MatchSide>> + 'a>;
+
+/// The error for an external side with nothing to play it.
+pub fn external_refused(colour: Team) -> crate::error::TeamError {
+    parameter(
+        &colour.to_string(),
+        "an external side is played by code outside hymas (a Python object through \
+         hymas.match); hymas plays only hymas and simple",
+    )
 }
