@@ -10,7 +10,7 @@ use hymas_lab::config::Config;
 use hymas_sim::{PlayerId, Pose, RobotType, Team, WheelCommand};
 use hymas_team::matches::{
     ExternalSide, HymasSide, Match, MatchSetup, MatchSide, SideContext, SideInput, SideOutput,
-    SideTally, TeamKind,
+    SideTally, TeamKind, match_sim_config,
 };
 use hymas_team::perception::{GameView, SharedView};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
@@ -255,13 +255,9 @@ impl MatchTask {
     /// before the first reset.
     pub fn render(&self) -> Option<Frame> {
         let world = self.game.as_ref()?.world();
-        let size = (self.config.sim.robot_types.values().next()).map_or(0.075, |robot| robot.size);
-        Some(render(
-            &world.state(),
-            world.field(),
-            size,
-            self.config.sim.ball.radius,
-        ))
+        // The match's own simulator parameters: the team's robot types added.
+        let sim = match_sim_config(&self.config.sim, &self.config.team, &self.setup);
+        Some(render(&world.state(), world.field(), &sim))
     }
 
     /// Blue's view of the match now.

@@ -22,8 +22,8 @@ use hymas_team::shooting::{GeometricShot, ShotDecision};
 
 use crate::error::{GymError, Result};
 use crate::vss::{
-    MAX_STEPS, OBSERVATIONS, RSOCCER_WHEEL_RADIUS, STEP_SECONDS, Scale, TEAM_SIZE, ball_potential,
-    move_reward, seen_ball, seen_robot, wheel_speeds,
+    MAX_STEPS, OBSERVATIONS, RewardTerms, STEP_SECONDS, Scale, TEAM_SIZE, ball_potential,
+    episode_end, move_reward, potential_gradient, seen_ball, seen_robot, wheel_speeds,
 };
 
 /// Blue's side: the agents' wheel speeds, as the task last set them.
@@ -157,12 +157,8 @@ impl VssMulti {
             }
             None => (self.shaping(&state, &sent), false),
         };
-        let truncated = !terminated && self.steps >= MAX_STEPS;
-        if terminated {
-            self.over = Some("a goal ended it");
-        } else if truncated {
-            self.over = Some("it reached its 1200 steps");
-        }
+        let (truncated, over) = episode_end(terminated, self.steps);
+        self.over = over;
         Ok(MultiStep {
             observations,
             rewards,
@@ -175,16 +171,12 @@ impl VssMulti {
         let field = &self.config.sim.small.field;
         let [bx, by, ..] = seen_ball(state, Team::Blue);
         let potential = ball_potential(field, [bx, by]);
-        let gradient = self.potential.map_or(0.0, |previous| {
-            ((potential - previous) * 3.0 / STEP_SECONDS).clamp(-5.0, 5.0)
-        });
-        self.potential = Some(potential);
+        let gradient = potential_gradient(self.potential.replace(potential), potential);
         std::array::from_fn(|k| {
             let me = PlayerId::new(Team::Blue, k as u8);
             let [x, y, _, vx, vy, _] = seen_robot(state, me, Team::Blue);
             let moving = move_reward([bx, by], [x, y], [vx, vy]);
-            let energy = -(sent[k][0].abs() + sent[k][1].abs()) / RSOCCER_WHEEL_RADIUS;
-            0.8 * gradient + 0.2 * moving + 2e-4 * energy
+            RewardTerms::of(moving, gradient, sent[k]).total()
         })
     }
 }

@@ -14,8 +14,8 @@ use rand_chacha::ChaCha8Rng;
 use crate::error::{GymError, Result};
 use crate::render::{Frame, render};
 use crate::vss::{
-    MAX_STEPS, OBSERVATIONS, RSOCCER_WHEEL_RADIUS, STEP_SECONDS, Scale, TEAM_SIZE, ball_potential,
-    command, move_reward, new_world, place_start, seen_ball, seen_robot, vss_config, wheel_speeds,
+    OBSERVATIONS, RewardTerms, Scale, TEAM_SIZE, ball_potential, command, episode_end, move_reward,
+    new_world, place_start, potential_gradient, seen_ball, seen_robot, vss_config, wheel_speeds,
 };
 
 /// Agents: blue 0, 1, 2, then yellow 0, 1, 2.
@@ -110,12 +110,8 @@ impl VssPlayers {
         let state = self.world.step(&commands)?.state;
         self.steps += 1;
         let (rewards, terminated) = self.rewards(&state, &sent);
-        let truncated = !terminated && self.steps >= MAX_STEPS;
-        if terminated {
-            self.over = Some("a goal ended it");
-        } else if truncated {
-            self.over = Some("it reached its 1200 steps");
-        }
+        let (truncated, over) = episode_end(terminated, self.steps);
+        self.over = over;
         Ok(PlayersStep {
             observations: self.observe(&state),
             rewards,
@@ -126,13 +122,7 @@ impl VssPlayers {
 
     /// The world now, from above.
     pub fn render(&self) -> Frame {
-        let size = (self.config.robot_types.values().next()).map_or(0.075, |robot| robot.size);
-        render(
-            &self.world.state(),
-            &self.config.small.field,
-            size,
-            self.config.ball.radius,
-        )
+        render(&self.world.state(), &self.config.small.field, &self.config)
     }
 
     fn observe(&self, state: &WorldState) -> [[f32; OBSERVATIONS]; AGENTS] {
@@ -173,21 +163,16 @@ impl VssPlayers {
             let [x, y, ..] = seen_ball(state, team);
             ball_potential(&field, [x, y])
         });
-        let gradients = match self.potentials {
-            Some(previous) => std::array::from_fn(|t| {
-                ((potentials[t] - previous[t]) * 3.0 / STEP_SECONDS).clamp(-5.0, 5.0)
-            }),
-            None => [0.0; 2],
-        };
-        self.potentials = Some(potentials);
+        let previous = self.potentials.replace(potentials);
+        let gradients: [f64; 2] =
+            std::array::from_fn(|t| potential_gradient(previous.map(|p| p[t]), potentials[t]));
         let rewards = std::array::from_fn(|k| {
             let me = agents[k];
             let [x, y, ..] = seen_ball(state, me.team);
             let [rx, ry, _, vx, vy, _] = seen_robot(state, me, me.team);
             let moving = move_reward([x, y], [rx, ry], [vx, vy]);
-            let energy = -(sent[k][0].abs() + sent[k][1].abs()) / RSOCCER_WHEEL_RADIUS;
             let gradient = gradients[usize::from(me.team == Team::Yellow)];
-            0.8 * gradient + 0.2 * moving + 2e-4 * energy
+            RewardTerms::of(moving, gradient, sent[k]).total()
         });
         (rewards, false)
     }

@@ -1,7 +1,7 @@
 //! Frames of a world for `render_mode="rgb_array"`: the field from above, drawn by a
 //! raster library (tiny-skia) into RGB pixels, north up as the field's y axis.
 
-use hymas_sim::{FieldGeometry, Team, WorldState};
+use hymas_sim::{FieldGeometry, SimConfig, Team, WorldState};
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
 /// Pixels a metre.
@@ -20,14 +20,9 @@ pub struct Frame {
     pub rgb: Vec<u8>,
 }
 
-/// `state` on `field`, its robots squares of `robot_size` (m) and its ball of
-/// `ball_radius` (m).
-pub fn render(
-    state: &WorldState,
-    field: &FieldGeometry,
-    robot_size: f64,
-    ball_radius: f64,
-) -> Frame {
+/// `state` on `field`, each robot a square of its type's size and the ball of its radius
+/// in `sim`, the simulator's parameters the world was made with.
+pub fn render(state: &WorldState, field: &FieldGeometry, sim: &SimConfig) -> Frame {
     let (hl, hw) = (field.length / 2.0, field.width / 2.0);
     let width = ((field.length + 2.0 * MARGIN) as f32 * SCALE).round() as u32;
     let height = ((field.width + 2.0 * MARGIN) as f32 * SCALE).round() as u32;
@@ -52,6 +47,10 @@ pub fn render(
         let at = to
             .pre_translate(p.x as f32, p.y as f32)
             .pre_rotate(p.theta.to_degrees() as f32);
+        let robot_size = sim
+            .robot_type(&robot.robot_type)
+            .expect("a world's robots are of its config's types")
+            .size;
         let half = robot_size / 2.0;
         pixmap.fill_rect(
             rect(-half, -half, robot_size, robot_size),
@@ -69,7 +68,7 @@ pub fn render(
     }
     let mut ball = PathBuilder::new();
     let [bx, by] = state.ball.position;
-    ball.push_circle(bx as f32, by as f32, ball_radius as f32);
+    ball.push_circle(bx as f32, by as f32, sim.ball.radius as f32);
     if let Some(ball) = ball.finish() {
         pixmap.fill_path(&ball, &paint(250, 120, 20), FillRule::Winding, to, None);
     }

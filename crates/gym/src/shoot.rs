@@ -111,13 +111,7 @@ impl ShootTask {
     /// The last trial started, at Step 1, from above; `None` before the first reset.
     pub fn render(&self) -> Option<Frame> {
         let state = self.step1.as_ref()?;
-        let sim = self.arena.sim_config();
-        let size = sim
-            .robot_types
-            .values()
-            .next()
-            .map_or(0.075, |robot| robot.size);
-        Some(render(state, self.arena.field(), size, sim.ball.radius))
+        Some(render(state, self.arena.field(), self.arena.sim_config()))
     }
 
     /// The trial of the episode under way.

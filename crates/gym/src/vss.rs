@@ -171,12 +171,8 @@ impl VssTask {
         self.sent = sent;
         let observation = self.observe(&state);
         let (reward, terminated) = self.reward(&state, sent);
-        let truncated = !terminated && self.steps >= MAX_STEPS;
-        if terminated {
-            self.over = Some("a goal ended it");
-        } else if truncated {
-            self.over = Some("it reached its 1200 steps");
-        }
+        let (truncated, over) = episode_end(terminated, self.steps);
+        self.over = over;
         Ok(VssStep {
             observation,
             reward,
@@ -210,13 +206,7 @@ impl VssTask {
 
     /// The world now, from above.
     pub fn render(&self) -> Frame {
-        let size = (self.config.robot_types.values().next()).map_or(0.075, |robot| robot.size);
-        render(
-            &self.world.state(),
-            self.field(),
-            size,
-            self.config.ball.radius,
-        )
+        render(&self.world.state(), self.field(), &self.config)
     }
 
     /// The robots of `team`, in the observation's order.
@@ -258,27 +248,65 @@ impl VssTask {
             self.shaping.goals_yellow += 1;
             return (-10.0, true);
         }
-        let grad = self.ball_gradient(&field, ball);
+        let potential = ball_potential(&field, ball);
+        let gradient = potential_gradient(self.previous_potential.replace(potential), potential);
         let robot = state
             .robot(self.blue[0])
             .expect("every robot is in the world");
         let moving = move_reward(ball, [robot.pose.x, robot.pose.y], robot.velocity);
+        let terms = RewardTerms::of(moving, gradient, sent);
+        self.shaping.moving += terms.moving;
+        self.shaping.ball_grad += terms.ball_grad;
+        self.shaping.energy += terms.energy;
+        (terms.total(), false)
+    }
+}
+
+/// The change of the ball's potential over a step, from `previous` to `now`, scaled and
+/// clipped as rSoccer's; 0 on an episode's first step.
+pub(crate) fn potential_gradient(previous: Option<f64>, now: f64) -> f64 {
+    previous.map_or(0.0, |previous| {
+        ((now - previous) * 3.0 / STEP_SECONDS).clamp(-5.0, 5.0)
+    })
+}
+
+/// rSoccer's shaping terms of one robot's reward, weighted: 0.2 x moving to the ball, 0.8 x
+/// the ball potential's gradient, 2e-4 x the energy of the wheel speeds `sent` (m/s),
+/// counted in rSoccer's rad/s.
+pub(crate) struct RewardTerms {
+    pub(crate) moving: f64,
+    pub(crate) ball_grad: f64,
+    pub(crate) energy: f64,
+}
+
+impl RewardTerms {
+    pub(crate) fn of(moving: f64, gradient: f64, sent: [f64; 2]) -> Self {
         let energy = -(sent[0].abs() + sent[1].abs()) / RSOCCER_WHEEL_RADIUS;
-        self.shaping.moving += 0.2 * moving;
-        self.shaping.ball_grad += 0.8 * grad;
-        self.shaping.energy += 2e-4 * energy;
-        (0.2 * moving + 0.8 * grad + 2e-4 * energy, false)
+        Self {
+            moving: 0.2 * moving,
+            ball_grad: 0.8 * gradient,
+            energy: 2e-4 * energy,
+        }
     }
 
-    /// The change of the ball's potential over the step, scaled and clipped as rSoccer's.
-    fn ball_gradient(&mut self, field: &FieldGeometry, ball: [f64; 2]) -> f64 {
-        let potential = ball_potential(field, ball);
-        let gradient = self.previous_potential.map_or(0.0, |previous| {
-            ((potential - previous) * 3.0 / STEP_SECONDS).clamp(-5.0, 5.0)
-        });
-        self.previous_potential = Some(potential);
-        gradient
+    /// Their sum, in rSoccer's order.
+    pub(crate) fn total(&self) -> f64 {
+        self.moving + self.ball_grad + self.energy
     }
+}
+
+/// Whether an episode that played `steps` is truncated after a step that `terminated` it
+/// or not, and why no step may follow, if none may.
+pub(crate) fn episode_end(terminated: bool, steps: u32) -> (bool, Option<&'static str>) {
+    let truncated = !terminated && steps >= MAX_STEPS;
+    let over = if terminated {
+        Some("a goal ended it")
+    } else if truncated {
+        Some("it reached its 1200 steps")
+    } else {
+        None
+    };
+    (truncated, over)
 }
 
 /// The simulator as VSS-v0 runs it: the small league, 40 steps a second of three 120 Hz

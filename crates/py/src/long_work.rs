@@ -139,12 +139,7 @@ pub(crate) fn reproduce_json(
         let reproduction = reproduce(&mut store, &experiment, &options, &stop)?;
         Ok::<_, hymas_lab::LabError>(reproduction.report.to_json().to_string())
     })?;
-    done.map_err(|error| match error {
-        hymas_lab::LabError::Interrupted => HymasError::new_err("interrupted"),
-        // The database could not be opened, read or written: the file's fault.
-        error @ hymas_lab::LabError::Store { .. } => PyOSError::new_err(error.to_string()),
-        error => HymasError::new_err(error.to_string()),
-    })
+    done.map_err(lab_error)
 }
 
 /// A stored experiment's id and rate, as a JSON object.
@@ -154,6 +149,9 @@ fn outcome_json(outcome: &hymas_lab::experiments::Outcome) -> String {
     json.to_string()
 }
 
+/// A lab error as the Python exception it stands for: a database that could not be
+/// opened, read or written is the file's fault (`OSError`), a missing or wrong model the
+/// argument's (`ValueError`).
 fn lab_error(error: hymas_lab::LabError) -> PyErr {
     match error {
         hymas_lab::LabError::Interrupted => HymasError::new_err("interrupted"),

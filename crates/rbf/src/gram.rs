@@ -180,6 +180,11 @@ mod tests {
     #[test]
     fn the_tiled_update_in_avx2_gives_gemm_trs_bits() {
         let Some(simd) = pulp::x86::V3::try_new() else {
+            // As every test that needs what a machine lacks: under CI it fails.
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "CI=true and this CPU has no AVX2"
+            );
             eprintln!("no AVX2 on this CPU: the tiled update is not used here");
             return;
         };

@@ -74,11 +74,7 @@ fn side_index(team: Team) -> usize {
 
 /// The simulator's parameters for a match: the team's robot types added, the setup's
 /// noise, and batteries on when the team uses them.
-pub(crate) fn match_sim_config(
-    sim: &SimConfig,
-    team: &TeamConfig,
-    setup: &MatchSetup,
-) -> SimConfig {
+pub fn match_sim_config(sim: &SimConfig, team: &TeamConfig, setup: &MatchSetup) -> SimConfig {
     let mut sim = sim.clone();
     for (name, t) in &team.robot_types {
         sim.robot_types

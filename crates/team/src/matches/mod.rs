@@ -19,7 +19,7 @@ mod simple_side;
 mod spec;
 
 pub use comparison::{ArmComparison, EndComparison, LearningSeriesReport};
-pub use game::Match;
+pub use game::{Match, match_sim_config};
 pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};
