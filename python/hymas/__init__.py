@@ -4,9 +4,10 @@ Importing ``hymas`` registers the environments with Gymnasium:
 
 - ``hymas/VSS-v0``: rSoccer's VSS-v0 (3 a side, blue robot 0 the agent, the others on
   Ornstein-Uhlenbeck noise) on hymas's rapier2d world; see ``hymas.envs.VSSEnv``.
-
 - ``hymas/VSSMA-v0``: rSoccer's VSSMA-v0, the three blue robots against hymas's simple
   team; see ``hymas.envs.VSSMAEnv``.
+- ``hymas/VSSGk-v0``: rSoccer's VSSGk-v0, a goalkeeper against hymas's attacker; see
+  ``hymas.envs.VSSGkEnv``.
 - ``hymas/Shoot-v0``: the paper's shooting experiment, one trial an episode; see
   ``hymas.envs.ShootEnv``.
 - ``hymas/Match-v0``: a full match with the blue team the agent's, against hymas or the
@@ -20,7 +21,7 @@ from gymnasium.envs.registration import register
 
 from hymas import rbf, replay, roles, shoot, vector
 from hymas._hymas import HymasError
-from hymas.envs import MatchEnv, ShootEnv, VSSEnv, VSSMAEnv
+from hymas.envs import MatchEnv, ShootEnv, VSSEnv, VSSGkEnv, VSSMAEnv
 from hymas.matches import match, series
 
 __all__ = [
@@ -28,6 +29,7 @@ __all__ = [
     "MatchEnv",
     "ShootEnv",
     "VSSEnv",
+    "VSSGkEnv",
     "VSSMAEnv",
     "match",
     "rbf",
@@ -42,5 +44,6 @@ __all__ = [
 # need it in Rust; no TimeLimit wrapper is added on top.
 register(id="hymas/VSS-v0", entry_point="hymas.envs:VSSEnv")
 register(id="hymas/VSSMA-v0", entry_point="hymas.envs:VSSMAEnv")
+register(id="hymas/VSSGk-v0", entry_point="hymas.envs:VSSGkEnv")
 register(id="hymas/Shoot-v0", entry_point="hymas.envs:ShootEnv")
 register(id="hymas/Match-v0", entry_point="hymas.envs:MatchEnv")

@@ -76,6 +76,17 @@ def match_json(
 ) -> str:
     """Plays a match; its report as ``hymas match --json`` prints it (see ``hymas.match``)."""
 
+def series_of_json(
+    reports: list[str],
+    blue: str,
+    yellow: str,
+    seed: int = 1,
+    minutes: float = 5.0,
+    league: str = "middle",
+) -> str:
+    """The series report of matches played one by one with ``match_json`` from ``seed`` on;
+    ``"external"`` names a Python side."""
+
 def series_json(
     matches: int,
     blue: str = "hymas",
@@ -173,3 +184,20 @@ class VssMulti:
         self, actions: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float64], bool, bool]:
         """Plays 25 ms: ``(observations, rewards, terminated, truncated)``."""
+    def render(self) -> npt.NDArray[np.uint8] | None:
+        """The field from above, ``(height, width, 3)`` RGB; None before a reset."""
+
+class VssKeeper:
+    """rSoccer's VSSGk-v0 against hymas's attacker; ``hymas.envs.VSSGkEnv`` wraps it."""
+
+    def __init__(self, seed: int = 0) -> None: ...
+    def reset(self, seed: int | None = None) -> npt.NDArray[np.float32]:
+        """Starts an episode (from ``seed`` when given); the first observation."""
+    def step(
+        self, action: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """Plays 25 ms: ``(observation, reward, terminated, truncated, info)``."""
+    def state(self) -> dict[str, npt.NDArray[np.float64]]:
+        """The true state: ``ball``, ``blue``, ``yellow``."""
+    def render(self) -> npt.NDArray[np.uint8]:
+        """The field from above, ``(height, width, 3)`` RGB."""

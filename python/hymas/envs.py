@@ -20,6 +20,14 @@ def _task_seed(env: gym.Env, seed: int | None) -> int | None:
     return int(env.np_random.integers(0, 2**63))
 
 
+def _check_render_mode(env_id: str, render_mode: str | None) -> None:
+    if render_mode not in (None, "rgb_array"):
+        raise ValueError(
+            f"render_mode {render_mode!r}: {env_id} renders rgb_array frames; "
+            'gym.make(..., render_mode="human") shows them in a window (pygame)'
+        )
+
+
 class VSSEnv(gym.Env):
     """rSoccer's ``VSS-v0`` on hymas's world (Gymnasium 1.x API).
 
@@ -44,11 +52,7 @@ class VSSEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 40}
 
     def __init__(self, render_mode: str | None = None) -> None:
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(
-                f"render_mode {render_mode!r}: hymas/VSS-v0 renders rgb_array frames; "
-                'gym.make(..., render_mode="human") shows them in a window (pygame)'
-            )
+        _check_render_mode("hymas/VSS-v0", render_mode)
         self.render_mode = render_mode
         bound = np.float32(1.2)
         self.observation_space = gym.spaces.Box(
@@ -110,11 +114,7 @@ class ShootEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 1}
 
     def __init__(self, render_mode: str | None = None) -> None:
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(
-                f"render_mode {render_mode!r}: hymas/Shoot-v0 renders rgb_array frames; "
-                'gym.make(..., render_mode="human") shows them in a window (pygame)'
-            )
+        _check_render_mode("hymas/Shoot-v0", render_mode)
         self.render_mode = render_mode
         # The middle league's field with its goals (2.2 x 1.8 m), distances across it,
         # angles.
@@ -186,11 +186,7 @@ class MatchEnv(gym.Env):
         control: str = "team",
         render_mode: str | None = None,
     ) -> None:
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(
-                f"render_mode {render_mode!r}: hymas/Match-v0 renders rgb_array frames; "
-                'gym.make(..., render_mode="human") shows them in a window (pygame)'
-            )
+        _check_render_mode("hymas/Match-v0", render_mode)
         self.render_mode = render_mode
         self._task = _hymas.MatchTask(opponent, league, minutes, control)
         n = self._task.controlled
@@ -243,11 +239,10 @@ class VSSMAEnv(gym.Env):
     episodes start from the kick-off formation rather than rSoccer's random start.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 40}
 
     def __init__(self, render_mode: str | None = None) -> None:
-        if render_mode is not None:
-            raise ValueError(f"render_mode {render_mode!r}: hymas/VSSMA-v0 does not render yet")
+        _check_render_mode("hymas/VSSMA-v0", render_mode)
         self.render_mode = render_mode
         bound = np.float32(1.2)
         self.observation_space = gym.spaces.Box(-bound, bound, shape=(3, _hymas.OBSERVATIONS), dtype=np.float32)
@@ -260,7 +255,73 @@ class VSSMAEnv(gym.Env):
         super().reset(seed=seed)
         return self._task.reset(int(self.np_random.integers(0, 2**63))), {}
 
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``: the match's field from above (its true state),
+        a uint8 RGB array."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self._task.render()
+
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         rows = np.asarray(action, dtype=np.float64).reshape(3, 2)
         observations, rewards, terminated, truncated = self._task.step(rows)
         return observations, float(rewards.sum()), terminated, truncated, {"rewards": rewards}
+
+
+class VSSGkEnv(gym.Env):
+    """rSoccer's ``VSSGk-v0`` (its ``rSimVSSGK``): blue robot 0 keeps the blue goal
+    (x = -0.75) against an attacker.
+
+    Observation and action: VSS-v0's (``Box(-1.2, 1.2, (40,))``, the keeper's two wheel
+    speeds as fractions of 1.198 m/s). Each episode starts with the keeper at (-0.70, 0)
+    facing +x, the ball and the other robots uniform 0.1 m from the walls (and, in hymas,
+    0.1 m apart).
+
+    Reward, as rSoccer's code computes it: -5 and the end when the keeper leaves x < -0.63,
+    |y| < 0.4; -2 and the end for a goal; otherwise 0.3 x moving along y towards the ball's
+    y (clipped to ±0.35) + 0.1 x (-0.6 - the keeper's x) + 1.8 x a defence (the ball came
+    within 8 cm and its velocity's signs then changed, with rSoccer's formula) + 2 when the
+    ball leaves the goal area (x < -0.6, |y| < 0.35) after entering it, which also ends the
+    episode. ``info`` holds the totals under rSoccer's keys. 1200 steps of 25 ms at most.
+
+    rSoccer's attacker is a torch model its package does not ship; here yellow robot 0 plays
+    hymas's attacker skill (dribble at the goal, the geometric shot in range) on the true
+    state. Blue robots 1 and 2 drive on Ornstein-Uhlenbeck noise; yellow 1 and 2 stand
+    still, as they do in rSoccer (its commands for them are addressed to blue robots).
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 40}
+
+    def __init__(self, render_mode: str | None = None) -> None:
+        _check_render_mode("hymas/VSSGk-v0", render_mode)
+        self.render_mode = render_mode
+        bound = np.float32(1.2)
+        self.observation_space = gym.spaces.Box(
+            -bound, bound, shape=(_hymas.OBSERVATIONS,), dtype=np.float32
+        )
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self._task = _hymas.VssKeeper()
+        self._started = False
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        return self._task.reset(_task_seed(self, seed)), {}
+
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``: the field from above, a uint8 RGB array."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self._task.render()
+
+    def true_state(self) -> dict[str, np.ndarray]:
+        """The world's true state after the last reset or step: ``ball`` (x, y, vx, vy),
+        ``blue`` and ``yellow`` (a row per robot by number: x, y, θ, vx, vy, ω)."""
+        return self._task.state()
+
+    def step(
+        self, action: np.ndarray
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        wheels = np.asarray(action, dtype=np.float64).reshape(-1)
+        return self._task.step(wheels)

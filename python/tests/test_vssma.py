@@ -24,3 +24,14 @@ def test_gymnasiums_env_checker_passes_and_rewards_are_rsoccers_per_robot():
     with pytest.raises(ValueError, match=r"robot 2's action 0 is NaN"):
         env.reset(seed=2)
         env.step(np.array([[0, 0], [0, 0], [np.nan, 0]], dtype=np.float64))
+
+
+def test_a_frame_shows_the_match_from_above():
+    env = gym.make("hymas/VSSMA-v0", render_mode="rgb_array")
+    env.reset(seed=4)
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
+    # The field's green and both teams' colours are drawn.
+    colours = {tuple(c) for c in frame.reshape(-1, 3)[::7]}
+    assert len(colours) > 4
+    assert hymas.VSSMAEnv().render() is None

@@ -5,6 +5,7 @@
 //!
 //! - [`VssTask`]: rSoccer's `VSS-v0` on hymas's physics.
 //! - [`VssMulti`]: rSoccer's `VSSMA-v0`, the three blue robots against hymas's simple team.
+//! - [`VssKeeper`]: rSoccer's `VSSGk-v0`, a goalkeeper against hymas's attacker.
 //! - [`VssPlayers`]: the same world with all six robots agents, for multi-agent learning.
 //! - [`MatchTask`]: a full match with the blue team the agent's.
 //! - [`ShootTask`]: the paper's shooting experiment, a trial an episode.
@@ -14,6 +15,7 @@
 mod batch;
 mod error;
 mod full_match;
+mod keeper;
 mod multi;
 mod players;
 mod render;
@@ -26,6 +28,7 @@ pub use full_match::{Control, MatchStep, MatchTask};
 pub use hymas_lab::protocol::{Split, UnknownSplit};
 pub use hymas_sim::Team;
 pub use hymas_team::matches::TeamKind;
+pub use keeper::{KeeperShaping, KeeperStep, VssKeeper};
 pub use multi::{MultiStep, VssMulti};
 pub use players::{AGENTS, PlayersStep, VssPlayers, agent_name};
 pub use render::{Frame, render};

@@ -16,11 +16,12 @@ use hymas_lab::config::Config;
 use hymas_sim::{League, PlayerId, Pose, RobotType, Team, WheelCommand, WorldState};
 use hymas_team::matches::{
     ExternalSide, Match, MatchSetup, MatchSide, SideContext, SideInput, SideOutput, SideTally,
-    TeamKind,
+    TeamKind, match_sim_config,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 
 use crate::error::{GymError, Result};
+use crate::render::{Frame, render};
 use crate::vss::{
     MAX_STEPS, OBSERVATIONS, RewardTerms, STEP_SECONDS, Scale, TEAM_SIZE, ball_potential,
     episode_end, move_reward, potential_gradient, seen_ball, seen_robot, wheel_speeds,
@@ -91,11 +92,8 @@ impl VssMulti {
     /// Starts an episode from the kick-off, the opponents' and the camera's randomness
     /// from `seed`; returns the agents' observations.
     pub fn reset(&mut self, seed: u64) -> Result<[[f32; OBSERVATIONS]; TEAM_SIZE]> {
-        let mut setup = MatchSetup::new(League::Small, TEAM_SIZE, seed);
-        setup.blue = TeamKind::External;
-        setup.yellow = TeamKind::Simple;
-        // Long enough for the 1200 steps, so that no half time falls inside an episode.
-        setup.minutes = 4.0 * f64::from(MAX_STEPS) * STEP_SECONDS / 60.0;
+        let mut setup = self.setup();
+        setup.seed = seed;
         let commands = self.commands.clone();
         let make: ExternalSide<'_> = Box::new(move |_: &SideContext<'_>| {
             Ok(Box::new(Agents(commands)) as Box<dyn MatchSide>)
@@ -167,6 +165,14 @@ impl VssMulti {
         })
     }
 
+    /// The match's world now, from above (the true state); `None` before the first reset.
+    pub fn render(&self) -> Option<Frame> {
+        let world = self.game.as_ref()?.world();
+        // The match's own simulator parameters: the team's robot types added.
+        let sim = match_sim_config(&self.config.sim, &self.config.team, &self.setup());
+        Some(render(&world.state(), world.field(), &sim))
+    }
+
     fn shaping(&mut self, state: &WorldState, sent: &[[f64; 2]; TEAM_SIZE]) -> [f64; TEAM_SIZE] {
         let field = &self.config.sim.small.field;
         let [bx, by, ..] = seen_ball(state, Team::Blue);
@@ -178,6 +184,18 @@ impl VssMulti {
             let moving = move_reward([bx, by], [x, y], [vx, vy]);
             RewardTerms::of(moving, gradient, sent[k]).total()
         })
+    }
+}
+
+impl VssMulti {
+    /// The match an episode plays, but for its seed.
+    fn setup(&self) -> MatchSetup {
+        let mut setup = MatchSetup::new(League::Small, TEAM_SIZE, 0);
+        setup.blue = TeamKind::External;
+        setup.yellow = TeamKind::Simple;
+        // Long enough for the 1200 steps, so that no half time falls inside an episode.
+        setup.minutes = 4.0 * f64::from(MAX_STEPS) * STEP_SECONDS / 60.0;
+        setup
     }
 }
 

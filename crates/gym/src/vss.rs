@@ -45,7 +45,7 @@ const DEAD_ZONE: f64 = 0.05;
 const OU_THETA: f64 = 0.17;
 const OU_SIGMA: f64 = 0.5;
 /// Random starts keep this far from the walls and from each other (m).
-const START_MARGIN: f64 = 0.1;
+pub(crate) const START_MARGIN: f64 = 0.1;
 pub(crate) const TEAM_SIZE: usize = 3;
 
 /// The shaping rewards so far in the episode, and its goals, as rSoccer's `info`.
@@ -159,11 +159,7 @@ impl VssTask {
         commands.push((self.blue[0], command(sent)));
         let others = self.blue[1..].iter().chain(&self.yellow);
         for (noise, id) in self.noise.iter_mut().zip(others) {
-            for value in noise.iter_mut() {
-                let normal: f64 = self.rng.sample(StandardNormal);
-                *value +=
-                    OU_THETA * -*value * STEP_SECONDS + OU_SIGMA * STEP_SECONDS.sqrt() * normal;
-            }
+            drift(noise, &mut self.rng);
             commands.push((*id, command(wheel_speeds(*noise))));
         }
         let state = self.world.step(&commands)?.state;
@@ -222,16 +218,7 @@ impl VssTask {
     }
 
     fn observe(&self, state: &WorldState) -> [f32; OBSERVATIONS] {
-        let scale = Scale::of(self.field());
-        let mut out = Vec::with_capacity(OBSERVATIONS);
-        scale.push_ball(&mut out, seen_ball(state, Team::Blue));
-        for id in self.blue {
-            scale.push_mate(&mut out, seen_robot(state, id, Team::Blue));
-        }
-        for id in self.yellow {
-            scale.push_opponent(&mut out, seen_robot(state, id, Team::Blue));
-        }
-        std::array::from_fn(|k| out[k] as f32)
+        observe_blue(state, self.field())
     }
 
     /// rSoccer's `_calculate_reward_and_done` after a step whose agent wheels were `sent`.
@@ -354,6 +341,30 @@ pub(crate) fn place_start(
     Ok(())
 }
 
+/// rSoccer's `VSSEnv` observation (blue's view): the ball, each blue robot, then each
+/// yellow one, by number.
+pub(crate) fn observe_blue(state: &WorldState, field: &FieldGeometry) -> [f32; OBSERVATIONS] {
+    let scale = Scale::of(field);
+    let mut out = Vec::with_capacity(OBSERVATIONS);
+    scale.push_ball(&mut out, seen_ball(state, Team::Blue));
+    for (team, push) in [
+        (
+            Team::Blue,
+            Scale::push_mate as fn(&Scale, &mut Vec<f64>, Seen),
+        ),
+        (Team::Yellow, Scale::push_opponent),
+    ] {
+        for k in 0..TEAM_SIZE as u8 {
+            push(
+                &scale,
+                &mut out,
+                seen_robot(state, PlayerId::new(team, k), Team::Blue),
+            );
+        }
+    }
+    std::array::from_fn(|k| out[k] as f32)
+}
+
 /// A body as a team sees it: x, y, θ, vx, vy, ω. Yellow sees the field turned half a turn
 /// about the centre, so that it too attacks towards +x.
 pub(crate) type Seen = [f64; 6];
@@ -440,13 +451,21 @@ impl Scale {
     }
 }
 
-fn random_point(rng: &mut impl Rng, hl: f64, hw: f64) -> [f64; 2] {
+/// One step of rSoccer's Ornstein-Uhlenbeck noise for a robot's two wheels.
+pub(crate) fn drift(noise: &mut [f64; 2], rng: &mut ChaCha8Rng) {
+    for value in noise.iter_mut() {
+        let normal: f64 = rng.sample(StandardNormal);
+        *value += OU_THETA * -*value * STEP_SECONDS + OU_SIGMA * STEP_SECONDS.sqrt() * normal;
+    }
+}
+
+pub(crate) fn random_point(rng: &mut impl Rng, hl: f64, hw: f64) -> [f64; 2] {
     let x = rng.random_range(-hl + START_MARGIN..hl - START_MARGIN);
     let y = rng.random_range(-hw + START_MARGIN..hw - START_MARGIN);
     [x, y]
 }
 
-fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+pub(crate) fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 

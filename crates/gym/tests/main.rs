@@ -2,6 +2,7 @@
 
 mod batch;
 mod full_match;
+mod keeper;
 mod multi;
 mod players;
 mod shoot;

@@ -1,5 +1,6 @@
 //! The `hymas` Python package's extension module, `hymas._hymas`: hymas's tasks
-//! (`hymas-gym`) as Python classes that take and give NumPy arrays (`tasks`), and matches
+//! (`hymas-gym`) as Python classes that take and give NumPy arrays (`tasks`, and
+//! `rsoccer_tasks` for VSSMA-v0 and VSSGk-v0), and matches
 //! with a Python object as a side (`team`). The Gymnasium
 //! environments around them, their registration and the type stubs are Python
 //! (`python/hymas`). Every hymas error is raised as a `hymas.HymasError` (a `ValueError`
@@ -9,13 +10,15 @@ use pyo3::prelude::*;
 
 mod errors;
 mod long_work;
+mod rsoccer_tasks;
 mod tasks;
 mod team;
 mod tools;
 
 use errors::HymasError;
 use hymas_gym::{OBSERVATIONS, SHOOT_OBSERVATIONS};
-use tasks::{PyMatchTask, PyShootTask, PyVssBatch, PyVssMulti, PyVssPlayers, PyVssTask};
+use rsoccer_tasks::{PyVssKeeper, PyVssMulti};
+use tasks::{PyMatchTask, PyShootTask, PyVssBatch, PyVssPlayers, PyVssTask};
 
 #[pymodule]
 fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -30,7 +33,9 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PyVssPlayers>()?;
     module.add_class::<PyMatchTask>()?;
     module.add_class::<PyVssMulti>()?;
+    module.add_class::<PyVssKeeper>()?;
     module.add_function(wrap_pyfunction!(team::match_json, module)?)?;
+    module.add_function(wrap_pyfunction!(team::series_of_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::series_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::reproduce_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::collect_json, module)?)?;

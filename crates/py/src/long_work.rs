@@ -75,8 +75,8 @@ fn interruptible<T: Send + 'static>(
 fn kind(name: &str, text: &str) -> PyResult<TeamKind> {
     match text.parse::<TeamKind>() {
         Ok(TeamKind::External) | Err(_) => Err(PyValueError::new_err(format!(
-            "{name}={text:?}: a series side is \"hymas\" or \"simple\" (a Python team plays \
-             single matches, hymas.match)"
+            "{name}={text:?}: a series side is \"hymas\", \"simple\" or an object with a \
+             play(view) method"
         ))),
         Ok(kind) => Ok(kind),
     }

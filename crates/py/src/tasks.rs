@@ -2,8 +2,9 @@
 
 use hymas_gym::{
     AGENTS, MatchTask, OBSERVATIONS, SHOOT_OBSERVATIONS, Shaping, ShootTask, Split, Team, TeamKind,
-    Trial, VssBatch, VssMulti, VssPlayers, VssTask,
+    Trial, VssBatch, VssPlayers, VssTask,
 };
+use hymas_sim::{PlayerId, WorldState};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -79,28 +80,7 @@ impl PyVssTask {
     /// (blue robot 0's wheel speeds in the last step, m/s) and `noise` (the other robots'
     /// Ornstein-Uhlenbeck actions: blue 1, 2, yellow 0, 1, 2).
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let state = self.task.state();
-        let out = PyDict::new(py);
-        let ball = &state.ball;
-        let ball = [
-            ball.position[0],
-            ball.position[1],
-            ball.velocity[0],
-            ball.velocity[1],
-        ];
-        out.set_item("ball", PyArray1::from_slice(py, &ball))?;
-        for (name, team) in [("blue", Team::Blue), ("yellow", Team::Yellow)] {
-            let rows: Vec<Vec<f64>> = (self.task.team(team).iter())
-                .map(|id| {
-                    let robot = state.robot(*id).expect("every robot is in the world");
-                    let p = robot.pose;
-                    let v = robot.velocity;
-                    vec![p.x, p.y, p.theta, v[0], v[1], robot.angular_velocity]
-                })
-                .collect();
-            let rows = PyArray2::from_vec2(py, &rows).expect("rows of six");
-            out.set_item(name, rows)?;
-        }
+        let out = true_state(py, &self.task.state())?;
         out.set_item("sent", PyArray1::from_slice(py, &self.task.sent()))?;
         let noise: Vec<Vec<f64>> = self.task.noise().iter().map(|n| n.to_vec()).collect();
         let noise = PyArray2::from_vec2(py, &noise).expect("rows of two");
@@ -230,7 +210,7 @@ impl PyVssBatch {
 }
 
 /// Observations row after row as a `(rows, 40)` array, without copying them.
-fn rows(py: Python<'_>, observations: Vec<f32>) -> PyResult<Bound<'_, PyArray2<f32>>> {
+pub(crate) fn rows(py: Python<'_>, observations: Vec<f32>) -> PyResult<Bound<'_, PyArray2<f32>>> {
     let n = observations.len() / OBSERVATIONS;
     PyArray1::from_vec(py, observations).reshape([n, OBSERVATIONS])
 }
@@ -296,6 +276,34 @@ impl PyShootTask {
     fn trial(&self) -> Option<(u64, String, u64)> {
         (self.task.trial()).map(|t| (t.seed, t.split.to_string(), t.index))
     }
+}
+
+/// A VSS world's true state: `ball` (x, y, vx, vy), `blue` and `yellow` (a row per robot
+/// by number: x, y, θ, vx, vy, ω; m, rad, m/s, rad/s).
+pub(crate) fn true_state<'py>(py: Python<'py>, state: &WorldState) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let ball = &state.ball;
+    let ball = [
+        ball.position[0],
+        ball.position[1],
+        ball.velocity[0],
+        ball.velocity[1],
+    ];
+    out.set_item("ball", PyArray1::from_slice(py, &ball))?;
+    for (name, team) in [("blue", Team::Blue), ("yellow", Team::Yellow)] {
+        let rows: Vec<Vec<f64>> = (0..3)
+            .map(|k| {
+                let id = PlayerId::new(team, k);
+                let robot = state.robot(id).expect("every robot is in the world");
+                let p = robot.pose;
+                let v = robot.velocity;
+                vec![p.x, p.y, p.theta, v[0], v[1], robot.angular_velocity]
+            })
+            .collect();
+        let rows = PyArray2::from_vec2(py, &rows).expect("rows of six");
+        out.set_item(name, rows)?;
+    }
+    Ok(out)
 }
 
 /// rSoccer's `reward_shaping_total` keys.
@@ -378,7 +386,7 @@ impl PyVssPlayers {
 }
 
 /// A frame as a `(height, width, 3)` uint8 array, without copying its pixels.
-fn frame_array(
+pub(crate) fn frame_array(
     py: Python<'_>,
     frame: hymas_gym::Frame,
 ) -> PyResult<Bound<'_, numpy::PyArray3<u8>>> {
@@ -494,70 +502,6 @@ impl PyMatchTask {
             step.reward,
             step.terminated,
             step.score,
-        ))
-    }
-}
-
-/// rSoccer's VSSMA-v0: the three blue robots against hymas's simple team
-/// (`hymas_gym::VssMulti`); `hymas.envs.VSSMAEnv` wraps it.
-#[pyclass(module = "hymas._hymas", name = "VssMulti")]
-pub(crate) struct PyVssMulti {
-    /// A match's sides are `Send` but not `Sync`; PyO3's classes must be both.
-    task: std::sync::Mutex<VssMulti>,
-}
-
-impl PyVssMulti {
-    fn task(&mut self) -> &mut VssMulti {
-        self.task
-            .get_mut()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
-    }
-}
-
-#[pymethods]
-impl PyVssMulti {
-    #[new]
-    fn new() -> Self {
-        Self {
-            task: std::sync::Mutex::new(VssMulti::new()),
-        }
-    }
-
-    /// Starts an episode from the kick-off; the `(3, 40)` observations.
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let task = self.task();
-        let observations = py.detach(|| task.reset(seed)).map_err(to_python)?;
-        rows(py, observations.iter().flatten().copied().collect())
-    }
-
-    /// Plays 25 ms with each blue robot's row of `actions` (`(3, 2)`): `(observations,
-    /// rewards, terminated, truncated)`.
-    #[allow(clippy::type_complexity)]
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        actions: PyReadonlyArray2<'py, f64>,
-    ) -> PyResult<(
-        Bound<'py, PyArray2<f32>>,
-        Bound<'py, PyArray1<f64>>,
-        bool,
-        bool,
-    )> {
-        let actions = actions.as_array();
-        if actions.shape() != [3, 2] {
-            return Err(PyValueError::new_err(format!(
-                "actions must be (3, 2); these are {:?}",
-                actions.shape()
-            )));
-        }
-        let actions: [[f64; 2]; 3] = std::array::from_fn(|k| [actions[[k, 0]], actions[[k, 1]]]);
-        let task = self.task();
-        let step = py.detach(|| task.step(actions)).map_err(to_python)?;
-        Ok((
-            rows(py, step.observations.iter().flatten().copied().collect())?,
-            PyArray1::from_slice(py, &step.rewards),
-            step.terminated,
-            step.truncated,
         ))
     }
 }

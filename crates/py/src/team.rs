@@ -7,8 +7,8 @@ use std::sync::{Arc, Mutex};
 use hymas_lab::config::Config;
 use hymas_team::TeamError;
 use hymas_team::matches::{
-    ExternalSide, Match, MatchSetup, MatchSide, SideContext, SideInput, SideOutput, SideTally,
-    TeamKind,
+    ExternalSide, Match, MatchReport, MatchSetup, MatchSide, SeriesReport, SideContext, SideInput,
+    SideOutput, SideTally, TeamKind,
 };
 use hymas_team::perception::{GameView, SharedView};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
@@ -237,6 +237,46 @@ pub(crate) fn match_json(
     played?;
     let report = game.report();
     Ok(serde_json::to_string(&report).expect("a report is JSON"))
+}
+
+/// The series report, as `hymas match --series N --json` prints it, of matches played one
+/// by one with `match_json` from seed `seed` on (a series with a Python side), from the
+/// reports it returned; `blue` and `yellow` name the sides (`"external"` for Python's).
+#[pyfunction(name = "series_of_json")]
+#[pyo3(signature = (reports, blue, yellow, seed = 1, minutes = 5.0, league = "middle"))]
+pub(crate) fn series_of_json(
+    reports: Vec<String>,
+    blue: &str,
+    yellow: &str,
+    seed: u64,
+    minutes: f64,
+    league: &str,
+) -> PyResult<String> {
+    let (_, mut setup) = match_setup(league, seed, minutes)?;
+    let kind = |name: &str, text: &str| {
+        text.parse::<TeamKind>()
+            .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))
+    };
+    setup.blue = kind("blue", blue)?;
+    setup.yellow = kind("yellow", yellow)?;
+    let reports = (reports.iter().enumerate())
+        .map(|(k, text)| {
+            let report: MatchReport = serde_json::from_str(text).map_err(|e| {
+                PyValueError::new_err(format!("report {k} is not a match report: {e}"))
+            })?;
+            let expected = seed.checked_add(k as u64);
+            if Some(report.seed) != expected {
+                return Err(PyValueError::new_err(format!(
+                    "report {k} is of seed {}, not {}: a series' matches run from its seed on",
+                    report.seed,
+                    seed.wrapping_add(k as u64)
+                )));
+            }
+            Ok(report)
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let series = SeriesReport::of(&setup, &reports);
+    Ok(series.to_json(false).to_string())
 }
 
 /// The defaults and a match of `minutes` in `league` (by name) from `seed`, hymas

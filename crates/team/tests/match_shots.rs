@@ -78,6 +78,12 @@ fn every_committed_shot_is_recorded_with_its_decision_and_its_end() {
         .filter(|r| r.outcome == ShotOutcome::Goal)
         .count();
     assert_eq!(tally.goals_from_shots, goals);
+    // The match's line, for comparisons paired by seed.
+    let line = series.by_match[0];
+    assert_eq!(line.seed, 4);
+    let sides = [report.blue.goals, report.yellow.goals, report.blue.shots];
+    assert_eq!([line.blue_goals, line.yellow_goals, line.blue_shots], sides);
+    assert_eq!(line.yellow_shots, report.yellow.shots);
 }
 
 #[test]

@@ -24,8 +24,8 @@ pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};
 pub use series::{
-    LearningSummary, LearningWatch, MeanInterval, SeriesReport, ShotTally, play_learning_series,
-    play_series, play_series_watched,
+    LearningSummary, LearningWatch, MatchLine, MeanInterval, SeriesReport, ShotTally,
+    play_learning_series, play_series, play_series_watched,
 };
 pub use setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
 pub use side::{

@@ -118,6 +118,26 @@ pub struct SeriesReport {
     pub losses: usize,
     /// For each match in order, blue's committed shots and how many scored.
     pub blue_shots_by_match: Vec<ShotTally>,
+    /// Each match in order: its seed and both sides' goals, for comparisons paired by seed.
+    #[serde(default)]
+    pub by_match: Vec<MatchLine>,
+}
+
+/// One match of a series, for comparisons paired by seed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MatchLine {
+    /// The match's seed.
+    pub seed: u64,
+    /// Blue's goals.
+    pub blue_goals: u32,
+    /// Yellow's goals.
+    pub yellow_goals: u32,
+    /// Blue's shots.
+    pub blue_shots: u32,
+    /// Yellow's shots.
+    pub yellow_shots: u32,
+    /// Blue's share of possession.
+    pub blue_possession: f64,
 }
 
 /// A side's committed shots in one match ([`SideReport::shot_records`](crate::matches::SideReport)).
@@ -348,6 +368,17 @@ impl SeriesReport {
             blue_shots_by_match: reports
                 .iter()
                 .map(|r| ShotTally::of(&r.blue.shot_records))
+                .collect(),
+            by_match: reports
+                .iter()
+                .map(|r| MatchLine {
+                    seed: r.seed,
+                    blue_goals: r.blue.goals,
+                    yellow_goals: r.yellow.goals,
+                    blue_shots: r.blue.shots,
+                    yellow_shots: r.yellow.shots,
+                    blue_possession: r.blue.possession,
+                })
                 .collect(),
         }
     }
