@@ -67,3 +67,34 @@ def test_infos_and_errors():
         hymas.vector.make("hymas/VSS-v0", num_envs=2, num_threads=0)
     with pytest.raises(ValueError, match="hymas/VSS-v0 only"):
         hymas.vector.make("CartPole-v1", num_envs=2)
+
+
+def _in_child(queue, env):
+    """In a forked child: step the parent's vector and play a series, both of whose thread
+    pools the parent started before the fork."""
+    observations, *_ = env.step(actions(0, env.num_envs))
+    series = hymas.series(2, "simple", "simple", seed=3, minutes=0.1)
+    queue.put((observations.tolist(), series["matches"]))
+
+
+def test_a_forked_child_steps_its_parents_vector_and_plays_a_series():
+    import multiprocessing
+
+    env = hymas.vector.make("hymas/VSS-v0", num_envs=4, num_threads=2)
+    env.reset(seed=8)
+    twin = hymas.vector.make("hymas/VSS-v0", num_envs=4, num_threads=2)
+    twin.reset(seed=8)
+    hymas.series(2, "simple", "simple", seed=3, minutes=0.1)
+    context = multiprocessing.get_context("fork")
+    queue = context.Queue()
+    child = context.Process(target=_in_child, args=(queue, env))
+    child.start()
+    # A pool inherited across the fork would leave the child waiting forever.
+    child.join(timeout=60)
+    if child.is_alive():
+        child.kill()
+        pytest.fail("the forked child hung on its parent's thread pools")
+    assert child.exitcode == 0
+    observations, matches = queue.get(timeout=5)
+    expected, *_ = twin.step(actions(0, 4))
+    assert np.array_equal(np.array(observations, dtype=np.float32), expected) and matches == 2

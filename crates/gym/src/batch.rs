@@ -1,10 +1,9 @@
-//! Many [`VssTask`]s stepped together on a pool of threads, for vectorised environments.
+//! Many [`VssTask`]s stepped together on threads, for vectorised environments.
 //! Each task draws only from its own generator, so the results do not depend on the number
 //! of threads. An episode that ended is reset at the next step instead of stepped
 //! (Gymnasium's `NEXT_STEP` autoreset).
 
-use rayon::prelude::*;
-
+use crate::crew::Crew;
 use crate::error::{GymError, Result};
 use crate::vss::{OBSERVATIONS, Shaping, VssTask};
 
@@ -25,14 +24,65 @@ pub struct BatchStep {
 
 /// [`VssTask`]s stepped together.
 pub struct VssBatch {
+    /// The first run of tasks, played on the caller's thread.
+    own: Share,
+    /// The other runs, each on a thread of its own.
+    crew: Option<Crew<Share>>,
+    len: usize,
+}
+
+/// A run of the batch's tasks, and what a round asks of them and gave.
+struct Share {
     tasks: Vec<VssTask>,
     /// Whose episode ended at the last step: reset at the next.
     ended: Vec<bool>,
-    pool: rayon::ThreadPool,
+    job: Job,
+    out: Result<Vec<Slot>>,
+}
+
+/// A round's work for a share: its own tasks' seeds or actions.
+enum Job {
+    Reset(Option<Vec<u64>>),
+    Step(Vec<f64>),
+}
+
+impl Share {
+    fn new(tasks: Vec<VssTask>) -> Self {
+        Self {
+            ended: vec![false; tasks.len()],
+            tasks,
+            job: Job::Reset(None),
+            out: Ok(Vec::new()),
+        }
+    }
+
+    /// Plays its job on its tasks.
+    fn play(&mut self) {
+        let tasks = self.tasks.iter_mut().zip(&mut self.ended).enumerate();
+        self.out = match &self.job {
+            Job::Reset(seeds) => tasks
+                .map(|(k, (task, ended))| {
+                    *ended = false;
+                    Ok(Slot {
+                        observation: task.reset(seeds.as_ref().map(|s| s[k]))?,
+                        ..Slot::default()
+                    })
+                })
+                .collect(),
+            Job::Step(actions) => tasks
+                .map(|(k, (task, ended))| step_one(task, ended, &actions[2 * k..2 * k + 2]))
+                .collect(),
+        };
+    }
+
+    fn take(&mut self) -> Result<Vec<Slot>> {
+        std::mem::replace(&mut self.out, Ok(Vec::new()))
+    }
 }
 
 impl VssBatch {
-    /// `tasks` tasks on `threads` threads (at least one each).
+    /// `tasks` tasks on `threads` threads (at least one each): the caller's and
+    /// `threads - 1` of the batch's own, each playing an equal run of the tasks.
     pub fn new(tasks: usize, threads: usize) -> Result<Self> {
         if tasks == 0 {
             return Err(GymError::Invalid("a batch needs at least one task".into()));
@@ -42,62 +92,58 @@ impl VssBatch {
                 "a batch needs at least one thread".into(),
             ));
         }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .thread_name(|k| format!("hymas-env-{k}"))
-            .build()
-            .map_err(|error| {
-                GymError::Invalid(format!("cannot start {threads} threads: {error}"))
-            })?;
-        let tasks = (0..tasks)
+        let mut all = (0..tasks)
             .map(|k| VssTask::new(k as u64))
             .collect::<Result<Vec<_>>>()?;
-        let ended = vec![false; tasks.len()];
-        Ok(Self { tasks, ended, pool })
+        let run = tasks.div_ceil(threads.min(tasks));
+        let mut shares = Vec::new();
+        while !all.is_empty() {
+            let rest = all.split_off(run.min(all.len()));
+            shares.push(Share::new(std::mem::replace(&mut all, rest)));
+        }
+        let own = shares.remove(0);
+        let crew = (!shares.is_empty())
+            .then(|| Crew::new(shares, Share::play))
+            .transpose()?;
+        Ok(Self {
+            own,
+            crew,
+            len: tasks,
+        })
     }
 
     /// The number of tasks.
     pub fn len(&self) -> usize {
-        self.tasks.len()
+        self.len
     }
 
     /// Always false: a batch has at least one task.
     pub fn is_empty(&self) -> bool {
-        self.tasks.is_empty()
+        self.len == 0
     }
 
     /// Starts every task's episode, task `k` from `seeds[k]` when seeds are given, else
     /// where its randomness left off. Returns the observations, row after row.
     pub fn reset(&mut self, seeds: Option<&[u64]>) -> Result<Vec<f32>> {
         if let Some(seeds) = seeds {
-            if seeds.len() != self.tasks.len() {
+            if seeds.len() != self.len {
                 return Err(GymError::Invalid(format!(
                     "{} seeds for {} environments",
                     seeds.len(),
-                    self.tasks.len()
+                    self.len
                 )));
             }
         }
-        let mut observations = vec![0.0; self.tasks.len() * OBSERVATIONS];
-        let tasks = &mut self.tasks;
-        self.pool.install(|| {
-            (tasks.par_iter_mut())
-                .zip(observations.par_chunks_mut(OBSERVATIONS))
-                .enumerate()
-                .try_for_each(|(k, (task, out))| {
-                    out.copy_from_slice(&task.reset(seeds.map(|s| s[k]))?);
-                    Ok::<_, GymError>(())
-                })
-        })?;
-        self.ended.fill(false);
-        Ok(observations)
+        let slots =
+            self.round(|start, n| Job::Reset(seeds.map(|s| s[start..start + n].to_vec())))?;
+        Ok(slots.iter().flat_map(|slot| slot.observation).collect())
     }
 
     /// Steps every task with its two values of `actions` (row after row), or resets the
     /// tasks whose episode ended at the last step. Every action is checked before any task
     /// moves: one that is not finite is refused, naming its task.
     pub fn step(&mut self, actions: &[f64]) -> Result<BatchStep> {
-        let n = self.tasks.len();
+        let n = self.len;
         if actions.len() != 2 * n {
             return Err(GymError::Invalid(format!(
                 "{} action values for {n} environments of 2 wheels each",
@@ -112,29 +158,8 @@ impl VssBatch {
                 actions[k]
             )));
         }
-        let (tasks, ended) = (&mut self.tasks, &mut self.ended);
-        let mut steps = vec![Slot::default(); n];
-        let work =
-            |(((task, ended), action), slot): (((&mut VssTask, &mut bool), &[f64]), &mut Slot)| {
-                *slot = step_one(task, ended, action)?;
-                Ok::<_, GymError>(())
-            };
-        if self.pool.current_num_threads() == 1 {
-            // On one thread the pool would only add a hand-over to it at every step.
-            (tasks
-                .iter_mut()
-                .zip(ended.iter_mut())
-                .zip(actions.chunks(2)))
-            .zip(steps.iter_mut())
-            .try_for_each(work)?;
-        } else {
-            self.pool.install(|| {
-                (tasks.par_iter_mut().zip(ended.par_iter_mut()))
-                    .zip(actions.par_chunks(2))
-                    .zip(steps.par_iter_mut())
-                    .try_for_each(work)
-            })?;
-        }
+        let steps =
+            self.round(|start, n| Job::Step(actions[2 * start..2 * (start + n)].to_vec()))?;
         let mut out = BatchStep {
             observations: Vec::with_capacity(n * OBSERVATIONS),
             rewards: Vec::with_capacity(n),
@@ -150,6 +175,32 @@ impl VssBatch {
             out.shaping.push(slot.shaping);
         }
         Ok(out)
+    }
+
+    /// Gives each share its `job(first task, tasks)` and plays them all, the caller's
+    /// thread the first; the slots in task order, or the first error in task order.
+    fn round(&mut self, job: impl Fn(usize, usize) -> Job) -> Result<Vec<Slot>> {
+        let own = &mut self.own;
+        own.job = job(0, own.tasks.len());
+        let Some(crew) = &mut self.crew else {
+            own.play();
+            return own.take();
+        };
+        let mut next = own.tasks.len();
+        let mut theirs = Vec::new();
+        crew.round(
+            |_, share| {
+                share.job = job(next, share.tasks.len());
+                next += share.tasks.len();
+            },
+            || own.play(),
+            |_, share| theirs.push(share.take()),
+        )?;
+        let mut slots = own.take()?;
+        for out in theirs {
+            slots.extend(out?);
+        }
+        Ok(slots)
     }
 }
 

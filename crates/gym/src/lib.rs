@@ -13,6 +13,7 @@
 //!   environments reset.
 
 mod batch;
+mod crew;
 mod error;
 mod full_match;
 mod keeper;

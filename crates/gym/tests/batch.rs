@@ -34,8 +34,12 @@ fn batched(n: usize, threads: usize, steps: usize) -> Vec<(Vec<u32>, Vec<u64>, V
 }
 
 #[test]
-fn a_batch_gives_the_same_bits_on_one_thread_and_on_two() {
-    assert_eq!(batched(5, 1, 300), batched(5, 2, 300));
+fn a_batch_gives_the_same_bits_on_one_thread_and_on_two_or_more() {
+    let one = batched(5, 1, 300);
+    assert_eq!(one, batched(5, 2, 300));
+    // Uneven runs (2, 2, 1), and more threads than tasks.
+    assert_eq!(one, batched(5, 3, 300));
+    assert_eq!(one, batched(5, 8, 300));
 }
 
 #[test]

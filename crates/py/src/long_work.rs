@@ -48,9 +48,16 @@ fn interruptible<T: Send + 'static>(
     let stop = Stop::default();
     let handle = {
         let stop = stop.clone();
+        // A pool of the work's own, not rayon's global one: threads do not survive a fork,
+        // and a pool made before one (in a parent that ran a series) would wait forever
+        // in the child. Its threads end with the work.
+        let pool = rayon::ThreadPoolBuilder::new()
+            .thread_name(|k| format!("hymas-work-{k}"))
+            .build()
+            .map_err(|error| HymasError::new_err(format!("cannot start threads: {error}")))?;
         thread::Builder::new()
             .name("hymas-work".into())
-            .spawn(move || work(stop))
+            .spawn(move || pool.install(|| work(stop)))
             .map_err(|error| HymasError::new_err(format!("cannot start a thread: {error}")))?
     };
     let mut interrupted = None;
