@@ -372,9 +372,26 @@ fn output_into_a_closed_pipe_ends_quietly() {
 }
 
 /// Sends Ctrl-C's signal to `child`, waits for it (at most 60 s) and returns what it printed.
+/// Its pipes are read meanwhile: a report larger than a pipe holds would otherwise block
+/// the child on its write, and it would never end.
 fn interrupted(mut child: std::process::Child) -> std::process::Output {
-    interrupt(&mut child);
-    child.wait_with_output().unwrap()
+    let drain = |pipe: Option<Box<dyn std::io::Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut out = Vec::new();
+            if let Some(mut pipe) = pipe {
+                std::io::Read::read_to_end(&mut pipe, &mut out).unwrap();
+            }
+            out
+        })
+    };
+    let stdout = drain(child.stdout.take().map(|p| Box::new(p) as _));
+    let stderr = drain(child.stderr.take().map(|p| Box::new(p) as _));
+    let status = interrupt(&mut child);
+    std::process::Output {
+        status,
+        stdout: stdout.join().unwrap(),
+        stderr: stderr.join().unwrap(),
+    }
 }
 
 /// Sends Ctrl-C's signal to `child` and waits for it, at most 60 s.
