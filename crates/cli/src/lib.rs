@@ -59,6 +59,9 @@ enum Command {
     Serve(commands::serve::ServeArgs),
     /// Play a robot-soccer match (or a seeded series): hymas or simple on each side.
     Match(commands::r#match::args::MatchArgs),
+    /// Merge the parts of a series (`hymas match --series N --part I/K --out FILE`) into the
+    /// report one machine prints.
+    Merge(commands::merge::MergeArgs),
     /// Play one team against any FIRASim-compatible simulator (`hymas sim serve`, FIRASim).
     Play(commands::play::PlayArgs),
     /// One process of a team whose agents talk over zenoh: the master, or a robot's agents.
@@ -90,6 +93,12 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
+    let args: Vec<T> = args.into_iter().collect();
+    commands::parts::keep_command_line(
+        (args.iter().skip(1))
+            .map(|arg| arg.clone().into().to_string_lossy().into_owned())
+            .collect(),
+    );
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(error) => match support::flag_error::one_line(&error) {
@@ -124,6 +133,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Rbf(command) => commands::rbf::run(command),
         Command::Serve(args) => commands::serve::run(args, &config),
         Command::Match(args) => commands::r#match::run(args, &config),
+        Command::Merge(args) => commands::merge::run(&args),
         Command::Play(args) => commands::play::run(&args, &config),
         #[cfg(feature = "net")]
         Command::Agent(command) => commands::agent::run(command, &config),

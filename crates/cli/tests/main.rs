@@ -9,6 +9,7 @@ mod launch;
 mod league_match;
 mod match_command;
 mod netns;
+mod parts;
 mod rbf_csv_cells;
 mod roles_solve;
 mod rsoccer_client;

@@ -10,6 +10,8 @@ pub(crate) mod config;
 #[cfg(feature = "net")]
 pub(crate) mod launch;
 pub(crate) mod r#match;
+pub(crate) mod merge;
+pub(crate) mod parts;
 pub(crate) mod play;
 pub(crate) mod rbf;
 pub(crate) mod roles;

@@ -23,6 +23,8 @@ pub enum Kind {
     Events,
     /// A CSV file whose header is exactly these columns.
     Csv(Vec<String>),
+    /// A part of a series (`hymas match --part`).
+    Part,
 }
 
 impl Kind {
@@ -34,6 +36,7 @@ impl Kind {
             #[cfg(feature = "net")]
             Kind::Events => "an events file",
             Kind::Csv(_) => "a CSV of the columns this command writes",
+            Kind::Part => "a part file",
         }
     }
 }
@@ -46,6 +49,7 @@ enum Found {
     Replay,
     Model,
     Svg,
+    Part,
     #[cfg(feature = "net")]
     Events,
     /// Anything else, by its first line (a CSV's header).
@@ -60,6 +64,7 @@ impl Found {
             Found::Replay => "a replay",
             Found::Model => "a model (JSON)",
             Found::Svg => "an SVG figure",
+            Found::Part => "a part file",
             #[cfg(feature = "net")]
             Found::Events => "an events file",
             Found::Text(_) => "a file of another kind",
@@ -71,7 +76,8 @@ impl Found {
             (Found::Empty, _) => true,
             (Found::Model, Kind::Model)
             | (Found::Replay, Kind::Replay)
-            | (Found::Svg, Kind::Svg) => true,
+            | (Found::Svg, Kind::Svg)
+            | (Found::Part, Kind::Part) => true,
             #[cfg(feature = "net")]
             (Found::Events, Kind::Events) => true,
             (Found::Text(first_line), Kind::Csv(columns)) => first_line
@@ -106,6 +112,9 @@ fn look_at(path: &Path) -> std::io::Result<Found> {
         return Ok(Found::Events);
     }
     let trimmed = text.trim_start();
+    if trimmed.starts_with('{') && text.contains("\"hymas_part\":") {
+        return Ok(Found::Part);
+    }
     if trimmed.starts_with('{') && text.contains("\"format_version\"") {
         return Ok(Found::Model);
     }

@@ -79,6 +79,13 @@ pub struct MatchArgs {
     /// Play N matches with seeds seed..seed+N-1 and report means with 95% intervals.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10000))]
     pub(crate) series: Option<u32>,
+    /// With --series: play only part I of K of it (a fixed run of its matches, the same on
+    /// every machine) and write the part to --out, for `hymas merge`.
+    #[arg(long, value_name = "I/K", value_parser = crate::commands::parts::part_spec)]
+    pub(crate) part: Option<crate::commands::parts::PartSpec>,
+    /// With --part: the part file to write.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) out: Option<PathBuf>,
     /// Print JSON.
     #[arg(long)]
     pub(crate) json: bool,

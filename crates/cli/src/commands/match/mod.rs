@@ -19,6 +19,7 @@ use hymas_watch::Watching;
 
 use crate::commands::r#match::args::{MatchArgs, inputs, setup, with_flag};
 use crate::commands::r#match::tables::{print_match, print_series};
+use crate::commands::parts::{self, PartSpec, SeriesPart};
 use crate::support::output::{self, Kind};
 use crate::support::say::{say, tell};
 use hymas_lab::config::Config;
@@ -29,6 +30,18 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     let mut store = args.db.as_deref().map(Store::open).transpose()?;
     if args.learn && args.series.is_none() {
         anyhow::bail!("--learn learns over a series of matches; add --series N");
+    }
+    if args.part.is_some() && args.series.is_none() {
+        anyhow::bail!("--part plays a part of a series; add --series N");
+    }
+    if args.part.is_some() && args.learn {
+        anyhow::bail!(
+            "--part cannot split a learning series: each match learns from the shots of those \
+             before it, so they play in order on one machine"
+        );
+    }
+    if args.out.is_some() && args.part.is_none() {
+        anyhow::bail!("--out writes a part of a series; add --part I/K");
     }
     if !args.learn && (args.learning_figure.is_some() || args.compare_model.is_some()) {
         anyhow::bail!(
@@ -154,7 +167,8 @@ fn play_with_a_bar(
     Ok(reports)
 }
 
-/// `--series N`: plays the series and prints (and draws) its summary.
+/// `--series N`: plays the series and prints (and draws) its summary; with `--part I/K`,
+/// plays that part of it and writes it to `--out`.
 fn series(
     args: &MatchArgs,
     config: &Config,
@@ -174,13 +188,43 @@ fn series(
             crate::support::number_arg::MAX_SEED
         );
     }
+    if let Some(part) = args.part {
+        return play_part(args, config, setup, shot, n, part);
+    }
     if let Some(path) = &args.figure {
         output::check_svg("--figure", path, &inputs(args), args.force)?;
     }
     let reports = play_with_a_bar(config, setup, shot, n)?;
+    let settings = match store {
+        Some(store) => Some((store, settings_key(args, config, setup)?)),
+        None => None,
+    };
+    let out = SeriesOutput {
+        json: args.json,
+        figure: args.figure.as_deref(),
+    };
+    report_series(&out, setup, &reports, n, settings)
+}
+
+/// Where a series' report goes.
+pub(crate) struct SeriesOutput<'a> {
+    pub json: bool,
+    pub figure: Option<&'a Path>,
+}
+
+/// Stores, prints and draws the series of `n` matches from `setup` whose first matches
+/// `reports` are (fewer than `n` when it was interrupted): what one machine does after its
+/// play, and what `hymas merge` does with the parts' matches.
+pub(crate) fn report_series(
+    out: &SeriesOutput<'_>,
+    setup: &MatchSetup,
+    reports: &[MatchReport],
+    n: u32,
+    store: Option<(&mut Store, String)>,
+) -> anyhow::Result<ExitCode> {
     let interrupted = reports.len() < n as usize;
     if reports.is_empty() {
-        if args.json {
+        if out.json {
             say!(
                 "{}",
                 serde_json::json!({ "interrupted": true, "matches": 0 })
@@ -189,15 +233,15 @@ fn series(
         tell!("interrupted before the first match was over: nothing to report");
         return Ok(crate::support::interrupt::exit_code());
     }
-    if let Some(store) = store {
-        store_matches(store, &settings_key(args, config, setup)?, &reports)?;
+    if let Some((store, settings)) = store {
+        store_matches(store, &settings, reports)?;
     }
-    let series = SeriesReport::of(setup, &reports);
+    let series = SeriesReport::of(setup, reports);
     let seeds = format!(
         "seeds {}",
         IndexRange::starting_at(setup.seed, reports.len() as u64)
     );
-    if let Some(path) = &args.figure {
+    if let Some(path) = out.figure {
         let gd = series.goal_difference;
         hymas_lab::report::goal_difference_figure(
             path,
@@ -212,7 +256,7 @@ fn series(
             (gd.mean, gd.low, gd.high),
         )?;
     }
-    if args.json {
+    if out.json {
         say!(
             "{}",
             serde_json::to_string_pretty(&series.to_json(interrupted))?
@@ -227,6 +271,75 @@ fn series(
         );
         return Ok(crate::support::interrupt::exit_code());
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--part I/K --out FILE`: plays the part's matches of the series and writes them whole,
+/// for `hymas merge`; nothing is written when it is interrupted.
+fn play_part(
+    args: &MatchArgs,
+    config: &Config,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    n: u32,
+    part: PartSpec,
+) -> anyhow::Result<ExitCode> {
+    let Some(path) = &args.out else {
+        anyhow::bail!("--part writes the part's matches to a file: add --out FILE");
+    };
+    for (flag, given) in [
+        ("--db", args.db.is_some()),
+        ("--figure", args.figure.is_some()),
+    ] {
+        if given {
+            anyhow::bail!(
+                "{flag} goes to `hymas merge`, which stores and draws the whole series; leave \
+                 it out of a part"
+            );
+        }
+    }
+    if part.count > n {
+        anyhow::bail!(
+            "--part {}/{}: a series of {n} splits into at most {n} parts",
+            part.index,
+            part.count
+        );
+    }
+    output::check("--out", path, &Kind::Part, &inputs(args), args.force)?;
+    let range = part.range(u64::from(n));
+    let mut first = setup.clone();
+    first.seed = setup.seed + range.start;
+    let count = (range.end - range.start) as u32;
+    let reports = play_with_a_bar(config, &first, shot, count)?;
+    let seeds = IndexRange::starting_at(first.seed, count.into());
+    if reports.len() < count as usize {
+        tell!(
+            "interrupted: part {}/{} (seeds {seeds}) not written",
+            part.index,
+            part.count
+        );
+        return Ok(crate::support::interrupt::exit_code());
+    }
+    let written = SeriesPart {
+        hymas_part: parts::FORMAT,
+        build: parts::build_id().to_owned(),
+        command: "match".into(),
+        arguments: parts::command_line(),
+        settings: settings_key(args, config, setup)?,
+        series: n,
+        seed: setup.seed,
+        part: part.index,
+        parts: part.count,
+        setup: setup.clone(),
+        reports,
+    };
+    written.write(path)?;
+    tell!(
+        "part {}/{} of the series of {n}: {count} matches (seeds {seeds}) written to {}",
+        part.index,
+        part.count,
+        path.display()
+    );
     Ok(ExitCode::SUCCESS)
 }
 

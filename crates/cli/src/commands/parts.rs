@@ -1,0 +1,309 @@
+//! Work split into parts, and merged back: `hymas match --series N --part I/K --out FILE`
+//! plays a fixed run of the series' matches and writes them whole to a part file; `hymas
+//! merge` checks that its parts are all the parts of one run of one build, each once, and
+//! feeds their matches, in order, to the report one machine prints.
+//!
+//! A part file is JSON: the build id (a hash of the sources, `build.rs`), the command and
+//! its arguments, the settings' key (the store's [`match_settings_key`]), the series' size
+//! and seed, which part of how many, the setup, the matches' reports, and a checksum of all
+//! the rest, so that a part edited by hand or cut short is refused by name.
+//!
+//! [`match_settings_key`]: hymas_lab::store::match_settings_key
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use hymas_team::matches::{MatchReport, MatchSetup};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+/// The format of part files this build writes and reads.
+pub(crate) const FORMAT: u32 = 1;
+
+/// What a part file's name ends with, for `hymas merge FOLDER`.
+pub(crate) const PART_SUFFIX: &str = ".part.json";
+
+/// The program's command line, set once at its start.
+static COMMAND_LINE: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+
+/// Keeps the command line (without the program's name) for the part files this run writes.
+pub(crate) fn keep_command_line(args: Vec<String>) {
+    let _ = COMMAND_LINE.set(args);
+}
+
+/// The command line without `--part` and `--out` and their values: the run a part is of.
+pub(crate) fn command_line() -> Vec<String> {
+    let all = COMMAND_LINE.get().cloned().unwrap_or_default();
+    let mut out = Vec::with_capacity(all.len());
+    let mut skip = false;
+    for arg in all {
+        if std::mem::take(&mut skip) {
+            continue;
+        }
+        match arg.as_str() {
+            "--part" | "--out" => skip = true,
+            _ if arg.starts_with("--part=") || arg.starts_with("--out=") => {}
+            _ => out.push(arg),
+        }
+    }
+    out
+}
+
+/// This build's id.
+pub(crate) fn build_id() -> &'static str {
+    env!("HYMAS_BUILD_ID")
+}
+
+/// Part `index` of `count` (from 1), from `--part I/K`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct PartSpec {
+    pub index: u32,
+    pub count: u32,
+}
+
+impl PartSpec {
+    /// The indices (from 0) of the `total` units this part plays: the `index`-th of
+    /// `count` runs as even as can be, the same on every machine.
+    pub(crate) fn range(self, total: u64) -> std::ops::Range<u64> {
+        let (i, k) = (u64::from(self.index), u64::from(self.count));
+        (total * (i - 1) / k)..(total * i / k)
+    }
+}
+
+/// `--part I/K`'s parser.
+pub(crate) fn part_spec(text: &str) -> Result<PartSpec, String> {
+    let wrong = || format!("{text:?}: a part is I/K, the I-th of K parts, 1 <= I <= K");
+    let (i, k) = text.split_once('/').ok_or_else(wrong)?;
+    let index: u32 = i.trim().parse().map_err(|_| wrong())?;
+    let count: u32 = k.trim().parse().map_err(|_| wrong())?;
+    if index == 0 || index > count {
+        return Err(wrong());
+    }
+    Ok(PartSpec { index, count })
+}
+
+/// A part of a series, as written to its file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct SeriesPart {
+    pub hymas_part: u32,
+    pub build: String,
+    pub command: String,
+    /// The command line, but `--part` and `--out`.
+    pub arguments: Vec<String>,
+    pub settings: String,
+    pub series: u32,
+    pub seed: u64,
+    pub part: u32,
+    pub parts: u32,
+    pub setup: MatchSetup,
+    pub reports: Vec<MatchReport>,
+}
+
+impl SeriesPart {
+    /// The part's JSON with its checksum.
+    fn to_json(&self) -> anyhow::Result<String> {
+        let mut value = serde_json::to_value(self)?;
+        let sum = checksum(&value);
+        value["checksum"] = sum.into();
+        Ok(serde_json::to_string(&value)?)
+    }
+
+    /// Writes the part whole to `path`.
+    pub(crate) fn write(&self, path: &Path) -> anyhow::Result<()> {
+        let json = self.to_json()?;
+        hymas_lab::write_whole(path, json.as_bytes())
+            .with_context(|| format!("--out: cannot write {}", path.display()))
+    }
+
+    /// What makes two parts parts of one run.
+    fn run(&self) -> (&str, &str, u32, u64, u32) {
+        (
+            &self.command,
+            &self.settings,
+            self.series,
+            self.seed,
+            self.parts,
+        )
+    }
+}
+
+/// The checksum of a part's JSON `value` (all of it but a checksum).
+fn checksum(value: &serde_json::Value) -> String {
+    let mut value = value.clone();
+    if let Some(object) = value.as_object_mut() {
+        object.remove("checksum");
+    }
+    format!("{:x}", Sha256::digest(value.to_string().as_bytes()))
+}
+
+/// Reads one part file, refusing one of another format, build or content than it says.
+fn read_part(path: &Path) -> anyhow::Result<SeriesPart> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
+    let value: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("{shown} is not a part file (not JSON: {e})"))?;
+    let Some(format) = value.get("hymas_part").and_then(serde_json::Value::as_u64) else {
+        bail!(
+            "{shown} is not a part file (no \"hymas_part\"): parts come from --part I/K --out FILE"
+        );
+    };
+    if format != u64::from(FORMAT) {
+        bail!("{shown} is a part file of format {format}; this hymas reads format {FORMAT}");
+    }
+    let written = value.get("checksum").and_then(serde_json::Value::as_str);
+    if written != Some(checksum(&value).as_str()) {
+        bail!("{shown} was changed after it was written (its checksum does not match its content)");
+    }
+    let part: SeriesPart = serde_json::from_value(value)
+        .map_err(|e| anyhow::anyhow!("{shown} is not a part file: {e}"))?;
+    if part.build != build_id() {
+        bail!(
+            "{shown} was written by another build of hymas ({}); this one is {}: merge parts \
+             with the build that played them",
+            part.build,
+            build_id()
+        );
+    }
+    let spec = PartSpec {
+        index: part.part,
+        count: part.parts,
+    };
+    if part.part == 0 || part.part > part.parts {
+        bail!("{shown} says it is part {} of {}", part.part, part.parts);
+    }
+    let range = spec.range(u64::from(part.series));
+    let seeds: Vec<u64> = part.reports.iter().map(|r| r.seed).collect();
+    let wanted: Vec<u64> = range.map(|k| part.seed + k).collect();
+    if seeds != wanted {
+        bail!(
+            "{shown} holds matches of seeds {seeds:?}; part {} of {} of a series of {} from \
+             seed {} holds seeds {wanted:?}",
+            part.part,
+            part.parts,
+            part.series,
+            part.seed
+        );
+    }
+    Ok(part)
+}
+
+/// The part files `paths` name, a folder standing for the part files in it.
+fn part_paths(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for path in paths {
+        if path.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(path)
+                .with_context(|| format!("cannot read the folder {}", path.display()))?
+                .filter_map(|entry| entry.ok().map(|e| e.path()))
+                .filter(|p| p.to_string_lossy().ends_with(PART_SUFFIX))
+                .collect();
+            if found.is_empty() {
+                bail!(
+                    "the folder {} holds no part file (*{PART_SUFFIX})",
+                    path.display()
+                );
+            }
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(path.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Reads the parts `paths` name and checks that they are every part of one run, each once;
+/// returns them in part order.
+pub(crate) fn read_series_parts(paths: &[PathBuf]) -> anyhow::Result<Vec<SeriesPart>> {
+    let paths = part_paths(paths)?;
+    let mut parts: Vec<(PathBuf, SeriesPart)> = Vec::with_capacity(paths.len());
+    for path in paths {
+        let part = read_part(&path)?;
+        if let Some((first_path, first)) = parts.first()
+            && part.run() != first.run()
+        {
+            bail!(
+                "{} is a part of another run than {}: {}",
+                path.display(),
+                first_path.display(),
+                difference(first, &part)
+            );
+        }
+        parts.push((path, part));
+    }
+    let Some((_, first)) = parts.first() else {
+        bail!("no part to merge");
+    };
+    let count = first.parts;
+    parts.sort_by_key(|(_, part)| part.part);
+    for pair in parts.windows(2) {
+        if pair[0].1.part == pair[1].1.part {
+            bail!(
+                "part {} of {count} is given twice: {} and {}",
+                pair[0].1.part,
+                pair[0].0.display(),
+                pair[1].0.display()
+            );
+        }
+    }
+    let missing: Vec<String> = (1..=count)
+        .filter(|k| !parts.iter().any(|(_, part)| part.part == *k))
+        .map(|k| k.to_string())
+        .collect();
+    if !missing.is_empty() {
+        bail!(
+            "part{} {} of {count} {} missing",
+            if missing.len() == 1 { "" } else { "s" },
+            missing.join(", "),
+            if missing.len() == 1 { "is" } else { "are" }
+        );
+    }
+    Ok(parts.into_iter().map(|(_, part)| part).collect())
+}
+
+/// What differs between two parts' runs, in words.
+fn difference(first: &SeriesPart, other: &SeriesPart) -> String {
+    if first.command != other.command {
+        return format!("`{}` against `{}`", other.command, first.command);
+    }
+    if first.series != other.series || first.seed != other.seed {
+        return format!(
+            "a series of {} from seed {} against {} from seed {}",
+            other.series, other.seed, first.series, first.seed
+        );
+    }
+    if first.parts != other.parts {
+        return format!("split in {} parts against {}", other.parts, first.parts);
+    }
+    format!(
+        "other settings ({} against {}: {:?} against {:?})",
+        other.settings, first.settings, other.arguments, first.arguments
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parts_cover_the_series_once_in_order() {
+        for (total, count) in [(40, 4), (7, 3), (1, 1), (10, 10), (1000, 7)] {
+            let mut next = 0;
+            for index in 1..=count {
+                let range = PartSpec { index, count }.range(total);
+                assert_eq!(range.start, next);
+                assert!(!range.is_empty());
+                next = range.end;
+            }
+            assert_eq!(next, total);
+        }
+    }
+
+    #[test]
+    fn a_part_is_i_of_k() {
+        assert_eq!(part_spec("2/4"), Ok(PartSpec { index: 2, count: 4 }));
+        for wrong in ["0/4", "5/4", "2", "a/b", "2/0", "-1/3"] {
+            assert!(part_spec(wrong).is_err(), "{wrong}");
+        }
+    }
+}
