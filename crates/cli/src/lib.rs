@@ -62,6 +62,9 @@ enum Command {
     /// Merge the parts of a series (`hymas match --series N --part I/K --out FILE`) into the
     /// report one machine prints.
     Merge(commands::merge::MergeArgs),
+    /// Split a series over a cluster (Slurm) and merge it.
+    #[command(subcommand)]
+    Sweep(commands::sweep::SweepCommand),
     /// Play one team against any FIRASim-compatible simulator (`hymas sim serve`, FIRASim).
     Play(commands::play::PlayArgs),
     /// One process of a team whose agents talk over zenoh: the master, or a robot's agents.
@@ -134,6 +137,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Serve(args) => commands::serve::run(args, &config),
         Command::Match(args) => commands::r#match::run(args, &config),
         Command::Merge(args) => commands::merge::run(&args),
+        Command::Sweep(command) => commands::sweep::run(&command, cli.config.as_deref()),
         Command::Play(args) => commands::play::run(&args, &config),
         #[cfg(feature = "net")]
         Command::Agent(command) => commands::agent::run(command, &config),

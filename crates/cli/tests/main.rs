@@ -17,4 +17,5 @@ mod second_round;
 mod serve_command;
 mod shoot_commands;
 mod sim_commands;
+mod slurm;
 mod trust;

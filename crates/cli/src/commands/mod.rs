@@ -18,4 +18,5 @@ pub(crate) mod roles;
 pub(crate) mod serve;
 pub(crate) mod shoot;
 pub(crate) mod sim;
+pub(crate) mod sweep;
 pub(crate) mod without_net;
