@@ -51,6 +51,30 @@ fn nodes(dir: &Path) -> Vec<String> {
     found
 }
 
+/// The first array task of a sweep the queue shows running, as `JOB_TASK`.
+fn a_running_part() -> String {
+    let started = Instant::now();
+    loop {
+        let queue = Command::new("squeue")
+            .args(["-h", "-r", "-o", "%i %T %j"])
+            .output()
+            .unwrap();
+        let queue = text(&queue.stdout);
+        let found = queue
+            .lines()
+            .find(|l| l.contains(" RUNNING hymas-sweep"))
+            .map(|l| l.split(' ').next().unwrap().to_owned());
+        if let Some(task) = found {
+            return task;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no part ran: {queue}"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
 #[test]
 fn a_series_on_the_cluster_is_the_one_machine_series_even_with_a_part_cancelled() {
     if !cluster() {
@@ -105,26 +129,7 @@ fn a_series_on_the_cluster_is_the_one_machine_series_even_with_a_part_cancelled(
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let started = Instant::now();
-    let running = loop {
-        let queue = Command::new("squeue")
-            .args(["-h", "-r", "-o", "%i %T %j"])
-            .output()
-            .unwrap();
-        let queue = text(&queue.stdout);
-        let found = queue
-            .lines()
-            .find(|l| l.contains(" RUNNING hymas-sweep"))
-            .map(|l| l.split(' ').next().unwrap().to_owned());
-        if let Some(task) = found {
-            break task;
-        }
-        assert!(
-            started.elapsed() < Duration::from_secs(60),
-            "no part ran: {queue}"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    };
+    let running = a_running_part();
     let cancelled = Command::new("scancel").arg(&running).status().unwrap();
     assert!(cancelled.success());
     let output = sweep.wait_with_output().unwrap();
