@@ -76,6 +76,17 @@ def match_json(
 ) -> str:
     """Plays a match; its report as ``hymas match --json`` prints it (see ``hymas.match``)."""
 
+def series_reports_json(
+    matches: int,
+    blue: str = "hymas",
+    yellow: str = "simple",
+    seed: int = 1,
+    minutes: float = 5.0,
+    league: str = "middle",
+) -> list[str]:
+    """Plays ``matches`` matches from ``seed``; each one's report, as ``hymas match --json``
+    prints it: a part of a series."""
+
 def series_of_json(
     reports: list[str],
     blue: str,

@@ -9,10 +9,16 @@ import pytest
 
 
 def cli(*args):
+    """What `hymas args` printed, read as JSON."""
+    return json.loads(cli_text(*args))
+
+
+def cli_text(*args):
+    """What `hymas args` printed."""
     binary = os.environ.get("HYMAS_BINARY")
     if not binary:
         if os.environ.get("CI"):
             pytest.fail("HYMAS_BINARY is not set: the comparison with the CLI needs a hymas binary")
         pytest.skip("HYMAS_BINARY is not set (a hymas binary, e.g. target/release/hymas)")
     done = subprocess.run([binary, *args], check=True, capture_output=True, text=True)
-    return json.loads(done.stdout)
+    return done.stdout

@@ -118,10 +118,11 @@ fn merge_refuses_parts_missing_twice_edited_or_of_another_run_naming_them() {
     // A goal added by hand.
     let edited = dir.join("edited.part.json");
     let text = std::fs::read_to_string(&parts[1]).unwrap();
-    let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let (header, body) = text.split_once('\n').unwrap();
+    let mut value: serde_json::Value = serde_json::from_str(body).unwrap();
     let goals = value["reports"][0]["blue"]["goals"].as_u64().unwrap();
     value["reports"][0]["blue"]["goals"] = (goals + 1).into();
-    std::fs::write(&edited, value.to_string()).unwrap();
+    std::fs::write(&edited, format!("{header}\n{value}\n")).unwrap();
     let error = merged(&[&parts[0], &edited, &parts[2]]);
     assert!(
         error.contains("edited.part.json was changed after it was written"),
@@ -130,16 +131,24 @@ fn merge_refuses_parts_missing_twice_edited_or_of_another_run_naming_them() {
 
     // Part 2 as another build wrote it, its checksum made right.
     let rebuilt = dir.join("rebuilt.part.json");
-    let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let mut value: serde_json::Value = serde_json::from_str(body).unwrap();
     value["build"] = "0123456789abcdef".into();
-    value.as_object_mut().unwrap().remove("checksum");
-    let sum = sha2::Sha256::digest(value.to_string().as_bytes());
-    value["checksum"] = format!("{sum:x}").into();
-    std::fs::write(&rebuilt, value.to_string()).unwrap();
+    let body = value.to_string();
+    let sum = sha2::Sha256::digest(body.as_bytes());
+    let header = serde_json::json!({ "hymas_part": 1, "checksum": format!("{sum:x}") });
+    std::fs::write(&rebuilt, format!("{header}\n{body}\n")).unwrap();
     let error = merged(&[&parts[0], &rebuilt, &parts[2]]);
     assert!(
         error
             .contains("rebuilt.part.json was written by another build of hymas (0123456789abcdef)"),
+        "{error}"
+    );
+    // Cut short.
+    let cut = dir.join("cut.part.json");
+    std::fs::write(&cut, &text[..text.len() / 2]).unwrap();
+    let error = merged(&[&parts[0], &cut, &parts[2]]);
+    assert!(
+        error.contains("cut.part.json was changed after it was written"),
         "{error}"
     );
 

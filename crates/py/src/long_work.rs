@@ -12,7 +12,9 @@ use std::time::Duration;
 use hymas_lab::config::Config;
 use hymas_lab::experiments::{Progress, ReproduceOptions, reproduce};
 use hymas_lab::store::Store;
-use hymas_team::matches::{MatchReport, SeriesReport, TeamKind, play_series_watched};
+use hymas_team::matches::{
+    MatchReport, MatchSetup, SeriesReport, TeamKind, play_series_watched,
+};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watch;
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -102,6 +104,40 @@ pub(crate) fn series_json(
     minutes: f64,
     league: &str,
 ) -> PyResult<String> {
+    let (setup, reports) = play(py, matches, (blue, yellow), seed, minutes, league)?;
+    let series = SeriesReport::of(&setup, &reports);
+    Ok(series.to_json(false).to_string())
+}
+
+/// Plays `matches` matches, seeds `seed..`, and returns each one's report as `hymas match
+/// --json` prints it: a part of a series, which `series_of_json` reports whole.
+#[pyfunction(name = "series_reports_json")]
+#[pyo3(signature = (matches, blue = "hymas", yellow = "simple", seed = 1, minutes = 5.0, league = "middle"))]
+pub(crate) fn series_reports_json(
+    py: Python<'_>,
+    matches: u64,
+    blue: &str,
+    yellow: &str,
+    seed: u64,
+    minutes: f64,
+    league: &str,
+) -> PyResult<Vec<String>> {
+    let (_, reports) = play(py, matches, (blue, yellow), seed, minutes, league)?;
+    Ok(reports
+        .iter()
+        .map(|report| serde_json::to_string(report).expect("a report is JSON"))
+        .collect())
+}
+
+/// The series' setup and its matches' reports, played on every core, interruptibly.
+fn play(
+    py: Python<'_>,
+    matches: u64,
+    (blue, yellow): (&str, &str),
+    seed: u64,
+    minutes: f64,
+    league: &str,
+) -> PyResult<(MatchSetup, Vec<MatchReport>)> {
     if !(1..=10_000).contains(&matches) {
         return Err(PyValueError::new_err(format!(
             "matches={matches}: a series is 1 to 10000 matches"
@@ -118,8 +154,7 @@ pub(crate) fn series_json(
         })?
     };
     let reports: Vec<MatchReport> = played.map_err(crate::team::team_error)?;
-    let series = SeriesReport::of(&setup, &reports);
-    Ok(series.to_json(false).to_string())
+    Ok((setup, reports))
 }
 
 /// The paper's shooting experiment end to end, as `hymas shoot reproduce --json` prints

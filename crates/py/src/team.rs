@@ -239,7 +239,8 @@ pub(crate) fn match_json(
     Ok(serde_json::to_string(&report).expect("a report is JSON"))
 }
 
-/// The series report, as `hymas match --series N --json` prints it, of matches played one
+/// The series report, as `hymas match --series N --json` prints it (but its last newline),
+/// of matches played one
 /// by one with `match_json` from seed `seed` on (a series with a Python side), from the
 /// reports it returned; `blue` and `yellow` name the sides (`"external"` for Python's).
 #[pyfunction(name = "series_of_json")]
@@ -276,7 +277,7 @@ pub(crate) fn series_of_json(
         })
         .collect::<PyResult<Vec<_>>>()?;
     let series = SeriesReport::of(&setup, &reports);
-    Ok(series.to_json(false).to_string())
+    Ok(serde_json::to_string_pretty(&series.to_json(false)).expect("a report is JSON"))
 }
 
 /// The defaults and a match of `minutes` in `league` (by name) from `seed`, hymas

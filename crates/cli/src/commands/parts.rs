@@ -3,10 +3,11 @@
 //! merge` checks that its parts are all the parts of one run of one build, each once, and
 //! feeds their matches, in order, to the report one machine prints.
 //!
-//! A part file is JSON: the build id (a hash of the sources, `build.rs`), the command and
-//! its arguments, the settings' key (the store's [`match_settings_key`]), the series' size
-//! and seed, which part of how many, the setup, the matches' reports, and a checksum of all
-//! the rest, so that a part edited by hand or cut short is refused by name.
+//! A part file is two lines of JSON: a header with the format and a checksum of the second
+//! line, so that a part edited by hand or cut short is refused by name; and the part: the
+//! build id (a hash of the sources, `build.rs`), the command and its arguments, the
+//! settings' key (the store's [`match_settings_key`]), the series' size and seed, which
+//! part of how many, the setup and the matches' whole reports.
 //!
 //! [`match_settings_key`]: hymas_lab::store::match_settings_key
 
@@ -85,7 +86,6 @@ pub(crate) fn part_spec(text: &str) -> Result<PartSpec, String> {
 /// A part of a series, as written to its file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct SeriesPart {
-    pub hymas_part: u32,
     pub build: String,
     pub command: String,
     /// The command line, but `--part` and `--out`.
@@ -99,19 +99,23 @@ pub(crate) struct SeriesPart {
     pub reports: Vec<MatchReport>,
 }
 
-impl SeriesPart {
-    /// The part's JSON with its checksum.
-    fn to_json(&self) -> anyhow::Result<String> {
-        let mut value = serde_json::to_value(self)?;
-        let sum = checksum(&value);
-        value["checksum"] = sum.into();
-        Ok(serde_json::to_string(&value)?)
-    }
+/// A part file's first line: its format and the checksum of the part, its second line.
+#[derive(Debug, Serialize, Deserialize)]
+struct Header {
+    hymas_part: u32,
+    checksum: String,
+}
 
-    /// Writes the part whole to `path`.
+impl SeriesPart {
+    /// Writes the part whole to `path`: the header line, then the part's JSON line.
     pub(crate) fn write(&self, path: &Path) -> anyhow::Result<()> {
-        let json = self.to_json()?;
-        hymas_lab::write_whole(path, json.as_bytes())
+        let body = serde_json::to_string(self)?;
+        let header = Header {
+            hymas_part: FORMAT,
+            checksum: checksum(&body),
+        };
+        let text = format!("{}\n{body}\n", serde_json::to_string(&header)?);
+        hymas_lab::write_whole(path, text.as_bytes())
             .with_context(|| format!("--out: cannot write {}", path.display()))
     }
 
@@ -127,35 +131,36 @@ impl SeriesPart {
     }
 }
 
-/// The checksum of a part's JSON `value` (all of it but a checksum).
-fn checksum(value: &serde_json::Value) -> String {
-    let mut value = value.clone();
-    if let Some(object) = value.as_object_mut() {
-        object.remove("checksum");
-    }
-    format!("{:x}", Sha256::digest(value.to_string().as_bytes()))
+fn checksum(body: &str) -> String {
+    format!("{:x}", Sha256::digest(body.as_bytes()))
 }
 
 /// Reads one part file, refusing one of another format, build or content than it says.
+/// Only this file's text is held while its matches are read.
 fn read_part(path: &Path) -> anyhow::Result<SeriesPart> {
     let shown = path.display();
     let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
-    let value: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| anyhow::anyhow!("{shown} is not a part file (not JSON: {e})"))?;
-    let Some(format) = value.get("hymas_part").and_then(serde_json::Value::as_u64) else {
-        bail!(
-            "{shown} is not a part file (no \"hymas_part\"): parts come from --part I/K --out FILE"
-        );
+    let not_a_part = || {
+        anyhow::anyhow!(
+            "{shown} is not a part file (its first line names no \"hymas_part\"): parts come \
+             from --part I/K --out FILE"
+        )
+    };
+    let (head, body) = text.split_once('\n').ok_or_else(not_a_part)?;
+    let head: serde_json::Value = serde_json::from_str(head).map_err(|_| not_a_part())?;
+    let Some(format) = head.get("hymas_part").and_then(serde_json::Value::as_u64) else {
+        return Err(not_a_part());
     };
     if format != u64::from(FORMAT) {
         bail!("{shown} is a part file of format {format}; this hymas reads format {FORMAT}");
     }
-    let written = value.get("checksum").and_then(serde_json::Value::as_str);
-    if written != Some(checksum(&value).as_str()) {
+    let body = body.strip_suffix('\n').unwrap_or(body);
+    if head.get("checksum").and_then(serde_json::Value::as_str) != Some(checksum(body).as_str()) {
         bail!("{shown} was changed after it was written (its checksum does not match its content)");
     }
-    let part: SeriesPart = serde_json::from_value(value)
+    let part: SeriesPart = serde_json::from_str(body)
         .map_err(|e| anyhow::anyhow!("{shown} is not a part file: {e}"))?;
+    drop(text);
     if part.build != build_id() {
         bail!(
             "{shown} was written by another build of hymas ({}); this one is {}: merge parts \
@@ -164,13 +169,18 @@ fn read_part(path: &Path) -> anyhow::Result<SeriesPart> {
             build_id()
         );
     }
+    if part.part == 0 || part.part > part.parts || part.parts > part.series {
+        bail!(
+            "{shown} says it is part {} of {} of a series of {}",
+            part.part,
+            part.parts,
+            part.series
+        );
+    }
     let spec = PartSpec {
         index: part.part,
         count: part.parts,
     };
-    if part.part == 0 || part.part > part.parts {
-        bail!("{shown} says it is part {} of {}", part.part, part.parts);
-    }
     let range = spec.range(u64::from(part.series));
     let seeds: Vec<u64> = part.reports.iter().map(|r| r.seed).collect();
     let wanted: Vec<u64> = range.map(|k| part.seed + k).collect();

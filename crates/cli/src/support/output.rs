@@ -112,7 +112,7 @@ fn look_at(path: &Path) -> std::io::Result<Found> {
         return Ok(Found::Events);
     }
     let trimmed = text.trim_start();
-    if trimmed.starts_with('{') && text.contains("\"hymas_part\":") {
+    if first_line.starts_with('{') && first_line.contains("\"hymas_part\":") {
         return Ok(Found::Part);
     }
     if trimmed.starts_with('{') && text.contains("\"format_version\"") {

@@ -321,7 +321,6 @@ fn play_part(
         return Ok(crate::support::interrupt::exit_code());
     }
     let written = SeriesPart {
-        hymas_part: parts::FORMAT,
         build: parts::build_id().to_owned(),
         command: "match".into(),
         arguments: parts::command_line(),
