@@ -12,9 +12,7 @@ use std::time::Duration;
 use hymas_lab::config::Config;
 use hymas_lab::experiments::{Progress, ReproduceOptions, reproduce};
 use hymas_lab::store::Store;
-use hymas_team::matches::{
-    MatchReport, MatchSetup, SeriesReport, TeamKind, play_series_watched,
-};
+use hymas_team::matches::{MatchReport, MatchSetup, SeriesReport, TeamKind, play_series_watched};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watch;
 use pyo3::exceptions::{PyOSError, PyValueError};
