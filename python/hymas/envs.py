@@ -50,16 +50,18 @@ class VSSEnv(gym.Env):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 40}
+    _id = "hymas/VSS-v0"
+    _make_task = _hymas.VssTask
 
     def __init__(self, render_mode: str | None = None) -> None:
-        _check_render_mode("hymas/VSS-v0", render_mode)
+        _check_render_mode(self._id, render_mode)
         self.render_mode = render_mode
         bound = np.float32(1.2)
         self.observation_space = gym.spaces.Box(
             -bound, bound, shape=(_hymas.OBSERVATIONS,), dtype=np.float32
         )
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
-        self._task = _hymas.VssTask()
+        self._task = type(self)._make_task()
         self._started = False
 
     def reset(
@@ -268,7 +270,7 @@ class VSSMAEnv(gym.Env):
         return observations, float(rewards.sum()), terminated, truncated, {"rewards": rewards}
 
 
-class VSSGkEnv(gym.Env):
+class VSSGkEnv(VSSEnv):
     """rSoccer's ``VSSGk-v0`` (its ``rSimVSSGK``): blue robot 0 keeps the blue goal
     (x = -0.75) against an attacker.
 
@@ -290,38 +292,10 @@ class VSSGkEnv(gym.Env):
     still, as they do in rSoccer (its commands for them are addressed to blue robots).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 40}
-
-    def __init__(self, render_mode: str | None = None) -> None:
-        _check_render_mode("hymas/VSSGk-v0", render_mode)
-        self.render_mode = render_mode
-        bound = np.float32(1.2)
-        self.observation_space = gym.spaces.Box(
-            -bound, bound, shape=(_hymas.OBSERVATIONS,), dtype=np.float32
-        )
-        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
-        self._task = _hymas.VssKeeper()
-        self._started = False
-
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[np.ndarray, dict[str, Any]]:
-        super().reset(seed=seed)
-        return self._task.reset(_task_seed(self, seed)), {}
-
-    def render(self) -> np.ndarray | None:
-        """With ``render_mode="rgb_array"``: the field from above, a uint8 RGB array."""
-        if self.render_mode != "rgb_array":
-            return None
-        return self._task.render()
+    _id = "hymas/VSSGk-v0"
+    _make_task = _hymas.VssKeeper
 
     def true_state(self) -> dict[str, np.ndarray]:
         """The world's true state after the last reset or step: ``ball`` (x, y, vx, vy),
         ``blue`` and ``yellow`` (a row per robot by number: x, y, θ, vx, vy, ω)."""
         return self._task.state()
-
-    def step(
-        self, action: np.ndarray
-    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        wheels = np.asarray(action, dtype=np.float64).reshape(-1)
-        return self._task.step(wheels)

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::to_python;
-use crate::tasks::{frame_array, rows, true_state};
+use crate::tasks::{SingleStep, frame_array, rows, true_state, two_wheels};
 
 /// rSoccer's VSSMA-v0: the three blue robots against hymas's simple team
 /// (`hymas_gym::VssMulti`); `hymas.envs.VSSMAEnv` wraps it.
@@ -117,27 +117,14 @@ impl PyVssKeeper {
     /// Plays 25 ms with the keeper's wheels at `action`, two fractions of rSoccer's top
     /// wheel speed; returns `(observation, reward, terminated, truncated, info)`, `info`
     /// being rSoccer's shaping totals.
-    #[allow(clippy::type_complexity)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         action: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f32>>,
-        f64,
-        bool,
-        bool,
-        Bound<'py, PyDict>,
-    )> {
-        let action = action.as_slice()?;
-        let &[left, right] = action else {
-            return Err(PyValueError::new_err(format!(
-                "an action is 2 wheel speeds; this one has {}",
-                action.len()
-            )));
-        };
+    ) -> PyResult<SingleStep<'py>> {
+        let action = two_wheels(&action)?;
         let task = &mut self.task;
-        let step = py.detach(|| task.step([left, right])).map_err(to_python)?;
+        let step = py.detach(|| task.step(action)).map_err(to_python)?;
         let observation: [f32; OBSERVATIONS] = step.observation;
         Ok((
             PyArray1::from_slice(py, &observation),

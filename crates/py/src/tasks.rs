@@ -43,27 +43,14 @@ impl PyVssTask {
     /// Plays 25 ms with blue robot 0's wheels at `action`, two fractions of rSoccer's top
     /// wheel speed; returns `(observation, reward, terminated, truncated, info)`, `info`
     /// being rSoccer's shaping totals.
-    #[allow(clippy::type_complexity)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         action: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f32>>,
-        f64,
-        bool,
-        bool,
-        Bound<'py, PyDict>,
-    )> {
-        let action = action.as_slice()?;
-        let &[left, right] = action else {
-            return Err(PyValueError::new_err(format!(
-                "an action is 2 wheel speeds; this one has {}",
-                action.len()
-            )));
-        };
+    ) -> PyResult<SingleStep<'py>> {
+        let action = two_wheels(&action)?;
         let task = &mut self.task;
-        let step = py.detach(|| task.step([left, right])).map_err(to_python)?;
+        let step = py.detach(|| task.step(action)).map_err(to_python)?;
         let observation: [f32; OBSERVATIONS] = step.observation;
         let info = shaping_dict(py, &step.shaping)?;
         Ok((
@@ -276,6 +263,28 @@ impl PyShootTask {
     fn trial(&self) -> Option<(u64, String, u64)> {
         (self.task.trial()).map(|t| (t.seed, t.split.to_string(), t.index))
     }
+}
+
+/// What a one-robot task's step gives Python: `(observation, reward, terminated,
+/// truncated, info)`.
+pub(crate) type SingleStep<'py> = (
+    Bound<'py, PyArray1<f32>>,
+    f64,
+    bool,
+    bool,
+    Bound<'py, PyDict>,
+);
+
+/// A one-robot action: its two wheel speeds.
+pub(crate) fn two_wheels(action: &PyReadonlyArray1<'_, f64>) -> PyResult<[f64; 2]> {
+    let action = action.as_slice()?;
+    let &[left, right] = action else {
+        return Err(PyValueError::new_err(format!(
+            "an action is 2 wheel speeds; this one has {}",
+            action.len()
+        )));
+    };
+    Ok([left, right])
 }
 
 /// A VSS world's true state: `ball` (x, y, vx, vy), `blue` and `yellow` (a row per robot
