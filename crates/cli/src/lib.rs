@@ -59,10 +59,10 @@ enum Command {
     Serve(commands::serve::ServeArgs),
     /// Play a robot-soccer match (or a seeded series): hymas or simple on each side.
     Match(commands::r#match::args::MatchArgs),
-    /// Merge the parts of a series (`hymas match --series N --part I/K --out FILE`) into the
-    /// report one machine prints.
+    /// Merge the parts of a series or of the experiment over seeds (`--part I/K --out FILE`)
+    /// into what one machine prints.
     Merge(commands::merge::MergeArgs),
-    /// Split a series over a cluster (Slurm) and merge it.
+    /// Split a series, or the experiment over seeds, over a Slurm cluster and merge it.
     #[command(subcommand)]
     Sweep(commands::sweep::SweepCommand),
     /// Play one team against any FIRASim-compatible simulator (`hymas sim serve`, FIRASim).

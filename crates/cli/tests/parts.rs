@@ -256,3 +256,76 @@ fn a_part_is_refused_without_its_file_of_a_learning_series_or_beyond_the_series(
     assert!(!out.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_experiment_over_seeds_merges_to_what_one_machine_prints_stores_and_draws() {
+    let dir = folder("seeds");
+    let experiment = [
+        "shoot",
+        "reproduce",
+        "--seeds",
+        "2,5-6",
+        "--collect-trials",
+        "200",
+        "--eval-trials",
+        "40",
+    ];
+    let one = |extra: &[&str]| {
+        let mut args = experiment.to_vec();
+        args.extend(extra);
+        let output = hymas(&args);
+        assert!(output.status.success(), "{}", text(&output.stderr));
+        output.stdout
+    };
+    for i in 1..=2 {
+        let out = dir.join(format!("p{i}.part.json"));
+        let spec = format!("{i}/2");
+        one(&["--part", &spec, "--out", arg(&out)]);
+    }
+    let merge = |extra: &[&str]| {
+        let mut args = vec!["merge", arg(&dir)];
+        args.extend(extra);
+        let output = hymas(&args);
+        assert!(output.status.success(), "{}", text(&output.stderr));
+        output.stdout
+    };
+    let (ours, theirs) = (dir.join("ours.db"), dir.join("theirs.db"));
+    let (drawn, one_drawn) = (dir.join("ours"), dir.join("theirs"));
+    let merged = merge(&["--json", "--db", arg(&ours), "--figures", arg(&drawn)]);
+    let alone = one(&["--json", "--db", arg(&theirs), "--figures", arg(&one_drawn)]);
+    assert_eq!(text(&merged), text(&alone));
+    let report: serde_json::Value = serde_json::from_slice(&merged).unwrap();
+    assert_eq!(report["seeds"].as_array().unwrap().len(), 3);
+    assert_eq!(report["across"]["rbf-success"]["n"], 3);
+    // The experiments' ids are those one machine gives: 6 a seed, in seed order.
+    assert_eq!(report["seeds"][2]["policies"]["random"]["experiment"], 14);
+    assert_eq!(rows(&ours), rows(&theirs));
+    for seed in [2, 5, 6] {
+        let name = format!("seed-{seed}/policies.svg");
+        assert_eq!(
+            std::fs::read(drawn.join(&name)).unwrap(),
+            std::fs::read(one_drawn.join(&name)).unwrap()
+        );
+    }
+    // The text tables too, into fresh stores.
+    let text_merged = merge(&["--db", arg(&dir.join("a.db")), "--figures", arg(&drawn)]);
+    let text_alone = one(&["--db", arg(&dir.join("b.db")), "--figures", arg(&drawn)]);
+    assert_eq!(text(&text_merged), text(&text_alone));
+    assert!(
+        text(&text_alone).contains("| mean "),
+        "{}",
+        text(&text_alone)
+    );
+    let error = one_clear_error(&hymas(&[
+        "shoot",
+        "reproduce",
+        "--part",
+        "1/2",
+        "--out",
+        "x",
+    ]));
+    assert!(error.contains("add --seeds LIST"), "{error}");
+    let error = one_clear_error(&hymas(&["shoot", "reproduce", "--seeds", "3,1-4"]));
+    assert!(error.contains("seed 3 is given twice"), "{error}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

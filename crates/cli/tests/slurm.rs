@@ -144,7 +144,52 @@ fn a_series_on_the_cluster_is_the_one_machine_series_even_with_a_part_cancelled(
     // The merge of the run's folder afterwards prints the same.
     let merged = hymas(&["merge", arg(&run.join("parts")), "--json"]);
     assert_eq!(text(&merged.stdout), text(&one.stdout));
+
+    the_experiment_over_seeds_on_the_cluster(&dir);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The shooting experiment over seeds on the cluster: the one machine's report and figures.
+fn the_experiment_over_seeds_on_the_cluster(dir: &Path) {
+    // The shooting experiment over seeds: the one machine's report, store and figures.
+    let run = dir.join("seeds");
+    let experiment = [
+        "shoot",
+        "reproduce",
+        "--seeds",
+        "1-3,5",
+        "--collect-trials",
+        "200",
+        "--eval-trials",
+        "40",
+        "--json",
+    ];
+    let (ours, theirs) = (dir.join("ours.db"), dir.join("theirs.db"));
+    let (drawn, one_drawn) = (dir.join("ours"), dir.join("theirs"));
+    let mut args = vec![
+        "sweep",
+        "slurm",
+        "--parts",
+        "4",
+        "--poll",
+        "0.2",
+        "--folder",
+        arg(&run),
+    ];
+    args.push("--");
+    args.extend(experiment);
+    args.extend(["--db", arg(&ours), "--figures", arg(&drawn)]);
+    let output = hymas(&args);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let mut args = experiment.to_vec();
+    args.extend(["--db", arg(&theirs), "--figures", arg(&one_drawn)]);
+    let one = hymas(&args);
+    assert!(one.status.success(), "{}", text(&one.stderr));
+    assert_eq!(text(&output.stdout), text(&one.stdout));
+    assert_eq!(
+        std::fs::read(drawn.join("seed-3/policies.svg")).unwrap(),
+        std::fs::read(one_drawn.join("seed-3/policies.svg")).unwrap()
+    );
 }
 
 #[test]
@@ -196,7 +241,7 @@ fn a_dry_run_writes_the_script_and_what_cannot_be_split_is_refused() {
             "a learning series cannot be split",
         ),
         (&["match"], "add --series N"),
-        (&["match", "--series", "2"], "splits into at most 2 parts"),
+        (&["match", "--series", "2"], "split into at most 2 parts"),
         (
             &["match", "--series", "4", "--no-such-flag"],
             "the command after --",

@@ -1,4 +1,5 @@
-//! `hymas merge PART...`: the parts of a series merged into the report one machine prints,
+//! `hymas merge PART...`: the parts of a series (or of the experiment over seeds) merged into
+//! what one machine prints,
 //! byte for byte (the text table, `--json`, the figure, the store's rows in order).
 
 use std::path::{Path, PathBuf};
@@ -8,7 +9,7 @@ use clap::Args;
 use hymas_lab::store::Store;
 
 use crate::commands::r#match::{SeriesOutput, report_series};
-use crate::commands::parts::read_series_parts;
+use crate::commands::parts::{SeriesPart, command_of, part_paths, read_parts};
 use crate::support::output;
 
 /// Flags of `hymas merge`.
@@ -30,9 +31,14 @@ pub struct MergeOutput {
     /// Draw the goal differences as an SVG histogram into FILE.
     #[arg(long, value_name = "FILE")]
     pub figure: Option<PathBuf>,
-    /// Store each match whole in this database, in the order one machine would.
+    /// Store each match (or experiment) whole in this database, in the order one machine
+    /// would; the experiment's parts go to hymas.db without it, as `shoot reproduce`'s do.
     #[arg(long, value_name = "FILE")]
     pub db: Option<PathBuf>,
+    /// The experiment's parts: the folder of each seed's figures (FIGURES/seed-S), as
+    /// `shoot reproduce --figures`.
+    #[arg(long, value_name = "DIR", default_value = "hymas-figures")]
+    pub figures: PathBuf,
     /// Write --figure even over a file of another kind.
     #[arg(long)]
     pub force: bool,
@@ -42,9 +48,27 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {
     merge(&args.parts, &args.output)
 }
 
-/// Merges the parts `paths` name and reports the series as `output` says.
+/// Merges the parts `paths` name, of whichever command wrote them, and reports as `output`
+/// says.
 pub(crate) fn merge(paths: &[PathBuf], output: &MergeOutput) -> anyhow::Result<ExitCode> {
-    let parts = read_series_parts(paths)?;
+    let paths = part_paths(paths)?;
+    if paths.is_empty() {
+        anyhow::bail!("no part to merge");
+    }
+    let command = command_of(&paths[0])?;
+    match command.as_str() {
+        "match" => merge_series(&paths, output),
+        "shoot reproduce" => crate::commands::shoot::seeds::merge(&paths, output),
+        other => anyhow::bail!(
+            "{} is a part of `{other}`, which this hymas does not merge",
+            paths[0].display()
+        ),
+    }
+}
+
+/// Merges a series' parts.
+fn merge_series(paths: &[PathBuf], output: &MergeOutput) -> anyhow::Result<ExitCode> {
+    let parts: Vec<SeriesPart> = read_parts(paths)?;
     if let Some(path) = &output.figure {
         let inputs: Vec<(&str, &Path)> = paths.iter().map(|p| ("PART", p.as_path())).collect();
         output::check_svg("--figure", path, &inputs, output.force)?;

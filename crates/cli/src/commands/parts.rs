@@ -106,99 +106,150 @@ struct Header {
     checksum: String,
 }
 
-impl SeriesPart {
-    /// Writes the part whole to `path`: the header line, then the part's JSON line.
-    pub(crate) fn write(&self, path: &Path) -> anyhow::Result<()> {
-        let body = serde_json::to_string(self)?;
-        let header = Header {
-            hymas_part: FORMAT,
-            checksum: checksum(&body),
-        };
-        let text = format!("{}\n{body}\n", serde_json::to_string(&header)?);
-        hymas_lab::write_whole(path, text.as_bytes())
-            .with_context(|| format!("--out: cannot write {}", path.display()))
+/// Writes `part` whole to `path`: the header line, then the part's JSON line.
+pub(crate) fn write_part(part: &impl Serialize, path: &Path) -> anyhow::Result<()> {
+    let body = serde_json::to_string(part)?;
+    let header = Header {
+        hymas_part: FORMAT,
+        checksum: checksum(&body),
+    };
+    let text = format!("{}\n{body}\n", serde_json::to_string(&header)?);
+    hymas_lab::write_whole(path, text.as_bytes())
+        .with_context(|| format!("--out: cannot write {}", path.display()))
+}
+
+/// What `hymas merge` needs of a part of any command.
+pub(crate) trait Part: serde::de::DeserializeOwned {
+    /// The build that wrote it.
+    fn build(&self) -> &str;
+    /// Which part it is (from 1), of how many.
+    fn place(&self) -> (u32, u32);
+    /// What makes two parts parts of one run: equal for those of one run only.
+    fn run(&self) -> String;
+    /// What differs between this part's run and `first`'s, in words.
+    fn difference(&self, first: &Self) -> String;
+    /// Whether its units (matches, seeds) are those its place says; why not, if not.
+    fn check_units(&self) -> Result<(), String>;
+}
+
+impl Part for SeriesPart {
+    fn build(&self) -> &str {
+        &self.build
     }
 
-    /// What makes two parts parts of one run.
-    fn run(&self) -> (&str, &str, u32, u64, u32) {
-        (
-            &self.command,
-            &self.settings,
-            self.series,
-            self.seed,
-            self.parts,
+    fn place(&self) -> (u32, u32) {
+        (self.part, self.parts)
+    }
+
+    fn run(&self) -> String {
+        format!(
+            "{} {} {} {} {}",
+            self.command, self.settings, self.series, self.seed, self.parts
         )
     }
+
+    fn difference(&self, first: &Self) -> String {
+        difference(first, self)
+    }
+
+    fn check_units(&self) -> Result<(), String> {
+        if self.parts > self.series {
+            return Err(format!(
+                "a series of {} has no {} parts",
+                self.series, self.parts
+            ));
+        }
+        let spec = PartSpec {
+            index: self.part,
+            count: self.parts,
+        };
+        let seeds: Vec<u64> = self.reports.iter().map(|r| r.seed).collect();
+        let wanted: Vec<u64> = (spec.range(u64::from(self.series)))
+            .map(|k| self.seed + k)
+            .collect();
+        if seeds != wanted {
+            return Err(format!(
+                "it holds matches of seeds {seeds:?}; part {} of {} of a series of {} from \
+                 seed {} holds seeds {wanted:?}",
+                self.part, self.parts, self.series, self.seed
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The command a part file's part is of, read from its second line.
+pub(crate) fn command_of(path: &Path) -> anyhow::Result<String> {
+    #[derive(Deserialize)]
+    struct Probe {
+        command: String,
+    }
+    let body = read_body(path)?;
+    let probe: Probe = serde_json::from_str(&body)
+        .map_err(|e| anyhow::anyhow!("{} is not a part file: {e}", path.display()))?;
+    Ok(probe.command)
 }
 
 fn checksum(body: &str) -> String {
     format!("{:x}", Sha256::digest(body.as_bytes()))
 }
 
-/// Reads one part file, refusing one of another format, build or content than it says.
-/// Only this file's text is held while its matches are read.
-fn read_part(path: &Path) -> anyhow::Result<SeriesPart> {
+/// A part file's second line, the part, once its header and checksum are right.
+fn read_body(path: &Path) -> anyhow::Result<String> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
+    let mut text = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
     let not_a_part = || {
         anyhow::anyhow!(
             "{shown} is not a part file (its first line names no \"hymas_part\"): parts come \
              from --part I/K --out FILE"
         )
     };
-    let (head, body) = text.split_once('\n').ok_or_else(not_a_part)?;
-    let head: serde_json::Value = serde_json::from_str(head).map_err(|_| not_a_part())?;
+    let split = text.find('\n').ok_or_else(not_a_part)?;
+    let head: serde_json::Value = serde_json::from_str(&text[..split]).map_err(|_| not_a_part())?;
     let Some(format) = head.get("hymas_part").and_then(serde_json::Value::as_u64) else {
         return Err(not_a_part());
     };
     if format != u64::from(FORMAT) {
         bail!("{shown} is a part file of format {format}; this hymas reads format {FORMAT}");
     }
-    let body = body.strip_suffix('\n').unwrap_or(body);
-    if head.get("checksum").and_then(serde_json::Value::as_str) != Some(checksum(body).as_str()) {
+    let mut body = text.split_off(split + 1);
+    drop(text);
+    if body.ends_with('\n') {
+        body.pop();
+    }
+    if head.get("checksum").and_then(serde_json::Value::as_str) != Some(checksum(&body).as_str()) {
         bail!("{shown} was changed after it was written (its checksum does not match its content)");
     }
-    let part: SeriesPart = serde_json::from_str(body)
-        .map_err(|e| anyhow::anyhow!("{shown} is not a part file: {e}"))?;
-    drop(text);
-    if part.build != build_id() {
+    Ok(body)
+}
+
+/// Reads one part file, refusing one of another format, build or content than it says.
+/// Only this file's text is held while its units are read.
+fn read_part<P: Part>(path: &Path) -> anyhow::Result<P> {
+    let shown = path.display();
+    let body = read_body(path)?;
+    let part: P = serde_json::from_str(&body)
+        .map_err(|e| anyhow::anyhow!("{shown} is not a part file of its command: {e}"))?;
+    drop(body);
+    if part.build() != build_id() {
         bail!(
             "{shown} was written by another build of hymas ({}); this one is {}: merge parts \
              with the build that played them",
-            part.build,
+            part.build(),
             build_id()
         );
     }
-    if part.part == 0 || part.part > part.parts || part.parts > part.series {
-        bail!(
-            "{shown} says it is part {} of {} of a series of {}",
-            part.part,
-            part.parts,
-            part.series
-        );
+    let (index, count) = part.place();
+    if index == 0 || index > count {
+        bail!("{shown} says it is part {index} of {count}");
     }
-    let spec = PartSpec {
-        index: part.part,
-        count: part.parts,
-    };
-    let range = spec.range(u64::from(part.series));
-    let seeds: Vec<u64> = part.reports.iter().map(|r| r.seed).collect();
-    let wanted: Vec<u64> = range.map(|k| part.seed + k).collect();
-    if seeds != wanted {
-        bail!(
-            "{shown} holds matches of seeds {seeds:?}; part {} of {} of a series of {} from \
-             seed {} holds seeds {wanted:?}",
-            part.part,
-            part.parts,
-            part.series,
-            part.seed
-        );
-    }
+    part.check_units()
+        .map_err(|why| anyhow::anyhow!("{shown}: {why}"))?;
     Ok(part)
 }
 
 /// The part files `paths` name, a folder standing for the part files in it.
-fn part_paths(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
+pub(crate) fn part_paths(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for path in paths {
         if path.is_dir() {
@@ -224,11 +275,10 @@ fn part_paths(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
 
 /// Reads the parts `paths` name and checks that they are every part of one run, each once;
 /// returns them in part order.
-pub(crate) fn read_series_parts(paths: &[PathBuf]) -> anyhow::Result<Vec<SeriesPart>> {
-    let paths = part_paths(paths)?;
-    let mut parts: Vec<(PathBuf, SeriesPart)> = Vec::with_capacity(paths.len());
+pub(crate) fn read_parts<P: Part>(paths: &[PathBuf]) -> anyhow::Result<Vec<P>> {
+    let mut parts: Vec<(PathBuf, P)> = Vec::with_capacity(paths.len());
     for path in paths {
-        let part = read_part(&path)?;
+        let part: P = read_part(path)?;
         if let Some((first_path, first)) = parts.first()
             && part.run() != first.run()
         {
@@ -236,28 +286,28 @@ pub(crate) fn read_series_parts(paths: &[PathBuf]) -> anyhow::Result<Vec<SeriesP
                 "{} is a part of another run than {}: {}",
                 path.display(),
                 first_path.display(),
-                difference(first, &part)
+                part.difference(first)
             );
         }
-        parts.push((path, part));
+        parts.push((path.clone(), part));
     }
     let Some((_, first)) = parts.first() else {
         bail!("no part to merge");
     };
-    let count = first.parts;
-    parts.sort_by_key(|(_, part)| part.part);
+    let count = first.place().1;
+    parts.sort_by_key(|(_, part)| part.place().0);
     for pair in parts.windows(2) {
-        if pair[0].1.part == pair[1].1.part {
+        if pair[0].1.place().0 == pair[1].1.place().0 {
             bail!(
                 "part {} of {count} is given twice: {} and {}",
-                pair[0].1.part,
+                pair[0].1.place().0,
                 pair[0].0.display(),
                 pair[1].0.display()
             );
         }
     }
     let missing: Vec<String> = (1..=count)
-        .filter(|k| !parts.iter().any(|(_, part)| part.part == *k))
+        .filter(|k| !parts.iter().any(|(_, part)| part.place().0 == *k))
         .map(|k| k.to_string())
         .collect();
     if !missing.is_empty() {

@@ -332,7 +332,7 @@ fn play_part(
         setup: setup.clone(),
         reports,
     };
-    written.write(path)?;
+    parts::write_part(&written, path)?;
     tell!(
         "part {}/{} of the series of {n}: {count} matches (seeds {seeds}) written to {}",
         part.index,

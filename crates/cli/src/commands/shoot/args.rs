@@ -158,6 +158,18 @@ pub(crate) struct ReproduceArgs {
     /// Evaluation trials per policy.
     #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     pub(super) eval_trials: u64,
+    /// Run the experiment on each of these seeds (e.g. 1-40, or 1,3,5-9), one after
+    /// another, and report each and the mean across them; each seed's figures in
+    /// FIGURES/seed-S.
+    #[arg(long, value_name = "LIST", conflicts_with = "seed", value_parser = crate::commands::shoot::seeds::seed_list)]
+    pub(super) seeds: Option<crate::commands::shoot::seeds::SeedList>,
+    /// With --seeds: run only part I of K of the seeds and write it to --out, for `hymas
+    /// merge`.
+    #[arg(long, value_name = "I/K", value_parser = crate::commands::parts::part_spec)]
+    pub(super) part: Option<crate::commands::parts::PartSpec>,
+    /// With --part: the part file to write.
+    #[arg(long, value_name = "FILE")]
+    pub(super) out: Option<PathBuf>,
     /// Print the report as JSON.
     #[arg(long)]
     pub(super) json: bool,

@@ -120,6 +120,15 @@ pub(super) fn reproduce_paper(
     args: &ReproduceArgs,
     experiment: &ExperimentConfig,
 ) -> anyhow::Result<()> {
+    if args.part.is_some() && args.seeds.is_none() {
+        anyhow::bail!("--part splits a list of seeds; add --seeds LIST");
+    }
+    if args.out.is_some() && args.part.is_none() {
+        anyhow::bail!("--out writes a part of the seeds; add --part I/K");
+    }
+    if let Some(seeds) = &args.seeds {
+        return super::seeds::run(args, experiment, &seeds.0);
+    }
     check_figures(&args.figures, &args.db.db, args.force)?;
     let mut store = Store::open(&args.db.db)?;
     let options = ReproduceOptions {

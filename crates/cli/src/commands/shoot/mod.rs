@@ -5,6 +5,7 @@
 mod args;
 mod handlers;
 mod progress;
+pub(crate) mod seeds;
 mod tables;
 
 use std::process::ExitCode;

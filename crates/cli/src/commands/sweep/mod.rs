@@ -11,7 +11,8 @@ use clap::Subcommand;
 /// `hymas sweep` subcommands.
 #[derive(Debug, Subcommand)]
 pub enum SweepCommand {
-    /// A series as a Slurm job array, one task a part, merged when all are done.
+    /// A series (or the experiment over seeds) as a Slurm job array, one task a part,
+    /// merged when all are done.
     Slurm(slurm::SlurmArgs),
 }
 

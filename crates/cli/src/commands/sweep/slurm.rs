@@ -1,5 +1,5 @@
-//! `hymas sweep slurm -- match --series N ...`: a series as a Slurm job array, one task a
-//! part. It writes the `sbatch` script into the run's folder, submits it, follows the
+//! `hymas sweep slurm -- match --series N ...` (or `-- shoot reproduce --seeds LIST ...`):
+//! the work as a Slurm job array, one task a part. It writes the `sbatch` script into the run's folder, submits it, follows the
 //! parts with a progress bar (from `squeue` and the part files: clusters without
 //! accounting have no `sacct`), submits again a part whose task ended without its file
 //! (failed, cancelled, timed out), and merges when every part is there. The cluster needs
@@ -16,12 +16,14 @@ use clap::{Args, Parser};
 use crate::commands::r#match::args::MatchArgs;
 use crate::commands::merge::{MergeOutput, merge};
 use crate::commands::parts::PART_SUFFIX;
+use crate::commands::shoot::ShootCommand;
+use crate::commands::shoot::seeds::splittable;
 use crate::support::say::{say, tell};
 
 /// Flags of `hymas sweep slurm`.
 #[derive(Debug, Args)]
 pub struct SlurmArgs {
-    /// Parts to split the series into: one array task each.
+    /// Parts to split the work into: one array task each.
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=10000))]
     parts: u32,
     /// The partition to submit to (the cluster's default without).
@@ -47,8 +49,9 @@ pub struct SlurmArgs {
     /// Seconds between two looks at the queue.
     #[arg(long, default_value_t = 1.0, hide = true)]
     poll: f64,
-    /// The hymas command to split, after `--`: `match --series N [flags]`. --json,
-    /// --figure and --db go to the merge.
+    /// The hymas command to split, after `--`: `match --series N [flags]` or `shoot
+    /// reproduce --seeds LIST [flags]`. --json, --figure(s), --db and --force go to the
+    /// merge.
     #[arg(last = true, required = true, value_name = "COMMAND")]
     command: Vec<String>,
 }
@@ -58,6 +61,8 @@ pub struct SlurmArgs {
 #[command(name = "hymas", no_binary_name = true)]
 enum Sweepable {
     Match(MatchArgs),
+    #[command(subcommand)]
+    Shoot(ShootCommand),
 }
 
 /// The run: where its files go and what each part runs.
@@ -80,10 +85,10 @@ impl Run {
 }
 
 pub fn run(args: &SlurmArgs, config: Option<&Path>) -> anyhow::Result<ExitCode> {
-    let (part_command, output, series) = split_command(&args.command)?;
-    if args.parts > series {
+    let (part_command, output, units) = split_command(&args.command)?;
+    if args.parts > units {
         bail!(
-            "--parts {}: a series of {series} splits into at most {series} parts",
+            "--parts {}: {units} matches or seeds split into at most {units} parts",
             args.parts
         );
     }
@@ -151,19 +156,31 @@ pub fn run(args: &SlurmArgs, config: Option<&Path>) -> anyhow::Result<ExitCode> 
 fn split_command(command: &[String]) -> anyhow::Result<(Vec<String>, MergeOutput, u32)> {
     let parsed = Sweepable::try_parse_from(command)
         .map_err(|e| anyhow::anyhow!("the command after --: {}", first_line(&e.to_string())))?;
-    let Sweepable::Match(args) = parsed;
-    let Some(series) = args.series else {
-        bail!("the command after -- plays one match; a sweep splits a series: add --series N");
+    let units = match parsed {
+        Sweepable::Match(args) => {
+            let Some(series) = args.series else {
+                bail!(
+                    "the command after -- plays one match; a sweep splits a series: add --series N"
+                );
+            };
+            if args.learn {
+                bail!(
+                    "a learning series cannot be split: each match learns from the shots of \
+                     those before it, so they play in order on one machine"
+                );
+            }
+            if args.part.is_some() || args.out.is_some() || args.record.is_some() {
+                bail!(
+                    "the command after -- names --part, --out or --record; the sweep sets the parts"
+                );
+            }
+            series
+        }
+        Sweepable::Shoot(ShootCommand::Reproduce(args)) => splittable(&args)?,
+        Sweepable::Shoot(_) => {
+            bail!("the command after --: of `hymas shoot`, a sweep splits `reproduce --seeds LIST`")
+        }
     };
-    if args.learn {
-        bail!(
-            "a learning series cannot be split: each match learns from the shots of those \
-             before it, so they play in order on one machine"
-        );
-    }
-    if args.part.is_some() || args.out.is_some() || args.record.is_some() {
-        bail!("the command after -- names --part, --out or --record; the sweep sets the parts");
-    }
     let mut part = Vec::with_capacity(command.len());
     let mut output = MergeOutput::default();
     let mut words = command.iter();
@@ -182,11 +199,16 @@ fn split_command(command: &[String]) -> anyhow::Result<(Vec<String>, MergeOutput
             "--json" => output.json = true,
             "--force" => output.force = true,
             "--figure" => output.figure = value(),
+            "--figures" => {
+                if let Some(folder) = value() {
+                    output.figures = folder;
+                }
+            }
             "--db" => output.db = value(),
             _ => part.push(word.clone()),
         }
     }
-    Ok((part, output, series))
+    Ok((part, output, units))
 }
 
 fn first_line(text: &str) -> String {
