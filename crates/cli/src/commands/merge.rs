@@ -1,6 +1,6 @@
 //! `hymas merge PART...`: the parts of a series (or of the experiment over seeds) merged into
-//! what one machine prints,
-//! byte for byte (the text table, `--json`, the figure, the store's rows in order).
+//! what one machine prints, byte for byte (the text, `--json`, the figures, the store's rows
+//! in order).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
