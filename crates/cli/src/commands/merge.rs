@@ -9,7 +9,7 @@ use clap::Args;
 use hymas_lab::store::Store;
 
 use crate::commands::r#match::{SeriesOutput, report_series};
-use crate::commands::parts::{SeriesPart, command_of, part_paths, read_parts};
+use crate::commands::parts::{MergeOutput, SeriesPart, command_of, part_paths, read_parts};
 use crate::support::output;
 
 /// Flags of `hymas merge`.
@@ -20,28 +20,6 @@ pub struct MergeArgs {
     parts: Vec<PathBuf>,
     #[command(flatten)]
     output: MergeOutput,
-}
-
-/// Where a merged report goes: what `hymas match --series` takes besides the play.
-#[derive(Debug, Clone, Default, Args)]
-pub struct MergeOutput {
-    /// Print JSON.
-    #[arg(long)]
-    pub json: bool,
-    /// Draw the goal differences as an SVG histogram into FILE.
-    #[arg(long, value_name = "FILE")]
-    pub figure: Option<PathBuf>,
-    /// Store each match (or experiment) whole in this database, in the order one machine
-    /// would; the experiment's parts go to hymas.db without it, as `shoot reproduce`'s do.
-    #[arg(long, value_name = "FILE")]
-    pub db: Option<PathBuf>,
-    /// The experiment's parts: the folder of each seed's figures (FIGURES/seed-S), as
-    /// `shoot reproduce --figures`.
-    #[arg(long, value_name = "DIR", default_value = "hymas-figures")]
-    pub figures: PathBuf,
-    /// Write --figure even over a file of another kind.
-    #[arg(long)]
-    pub force: bool,
 }
 
 pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {

@@ -50,6 +50,28 @@ pub(crate) fn command_line() -> Vec<String> {
     out
 }
 
+/// Where a merged report goes: what `hymas match --series` takes besides the play.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct MergeOutput {
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Draw the goal differences as an SVG histogram into FILE.
+    #[arg(long, value_name = "FILE")]
+    pub figure: Option<PathBuf>,
+    /// Store each match (or experiment) whole in this database, in the order one machine
+    /// would; the experiment's parts go to hymas.db without it, as `shoot reproduce`'s do.
+    #[arg(long, value_name = "FILE")]
+    pub db: Option<PathBuf>,
+    /// The experiment's parts: the folder of each seed's figures (FIGURES/seed-S), as
+    /// `shoot reproduce --figures`.
+    #[arg(long, value_name = "DIR", default_value = "hymas-figures")]
+    pub figures: PathBuf,
+    /// Write --figure even over a file of another kind.
+    #[arg(long)]
+    pub force: bool,
+}
+
 /// This build's id.
 pub(crate) fn build_id() -> &'static str {
     env!("HYMAS_BUILD_ID")

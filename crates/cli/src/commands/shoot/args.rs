@@ -161,8 +161,8 @@ pub(crate) struct ReproduceArgs {
     /// Run the experiment on each of these seeds (e.g. 1-40, or 1,3,5-9), one after
     /// another, and report each and the mean across them; each seed's figures in
     /// FIGURES/seed-S.
-    #[arg(long, value_name = "LIST", conflicts_with = "seed", value_parser = crate::commands::shoot::seeds::seed_list)]
-    pub(super) seeds: Option<crate::commands::shoot::seeds::SeedList>,
+    #[arg(long, value_name = "LIST", conflicts_with = "seed", value_parser = seed_list)]
+    pub(super) seeds: Option<SeedList>,
     /// With --seeds: run only part I of K of the seeds and write it to --out, for `hymas
     /// merge`.
     #[arg(long, value_name = "I/K", value_parser = crate::commands::parts::part_spec)]
@@ -230,4 +230,43 @@ pub(crate) struct ShowArgs {
     pub(super) json: bool,
     #[command(flatten)]
     pub(super) db: DbArgs,
+}
+
+/// The seeds `--seeds` names, in its order.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct SeedList(pub Vec<u64>);
+
+/// `--seeds`'s parser: seeds and ranges (`1-40`, `1,3,5-9`), each seed once, at most 10,000.
+pub(crate) fn seed_list(text: &str) -> Result<SeedList, String> {
+    let mut seeds = Vec::new();
+    for item in text.split(',') {
+        let item = item.trim();
+        let wrong = || format!("{item:?}: --seeds takes seeds and ranges, e.g. 1-40 or 1,3,5-9");
+        let (low, high) = match item.split_once('-') {
+            Some((a, b)) => (
+                a.trim().parse().map_err(|_| wrong())?,
+                b.trim().parse().map_err(|_| wrong())?,
+            ),
+            None => {
+                let seed: u64 = item.parse().map_err(|_| wrong())?;
+                (seed, seed)
+            }
+        };
+        if low > high || high - low >= 10_000 {
+            return Err(wrong());
+        }
+        seeds.extend(low..=high);
+    }
+    if seeds.len() > 10_000 {
+        return Err(format!(
+            "{} seeds: --seeds takes at most 10000",
+            seeds.len()
+        ));
+    }
+    let mut sorted = seeds.clone();
+    sorted.sort_unstable();
+    if let Some(pair) = sorted.windows(2).find(|w| w[0] == w[1]) {
+        return Err(format!("seed {} is given twice", pair[0]));
+    }
+    Ok(SeedList(seeds))
 }

@@ -1,15 +1,13 @@
 //! One handler a `hymas shoot` subcommand: each checks its inputs, runs the lab's function
 //! with progress bars, and prints.
 
-use std::path::Path;
-
 use hymas_lab::LabError;
 use hymas_lab::experiments::{
     CalibrationTarget, EvalRequest, ExperimentConfig, LearnOptions, ReproduceOptions, TrainRequest,
     Trained, VariantsOptions, calibrate, check_replay, collect, evaluate, learn, paper_variants,
     replay_trial, reproduce, train,
 };
-use hymas_lab::report::{FIGURE_FILES, learning_figure, write_figures};
+use hymas_lab::report::{learning_figure, write_figures};
 use hymas_lab::store::Store;
 use hymas_team::learning::Exploration;
 use hymas_team::shooting::{ModelKind, PaperVariant, ShotModel};
@@ -18,6 +16,7 @@ use super::args::{
     CalibrateArgs, CollectArgs, EvalArgs, LearnArgs, ReproduceArgs, ShowArgs, TrainArgs,
     VariantsArgs,
 };
+use super::figures::check_figures;
 use super::progress::{BarWatch, Bars, progress_bar};
 use super::tables::{print_learning, print_rate, print_table, print_trial, print_variants};
 use crate::support::output::{self, Kind};
@@ -120,15 +119,6 @@ pub(super) fn reproduce_paper(
     args: &ReproduceArgs,
     experiment: &ExperimentConfig,
 ) -> anyhow::Result<()> {
-    if args.part.is_some() && args.seeds.is_none() {
-        anyhow::bail!("--part splits a list of seeds; add --seeds LIST");
-    }
-    if args.out.is_some() && args.part.is_none() {
-        anyhow::bail!("--out writes a part of the seeds; add --part I/K");
-    }
-    if let Some(seeds) = &args.seeds {
-        return super::seeds::run(args, experiment, &seeds.0);
-    }
     check_figures(&args.figures, &args.db.db, args.force)?;
     let mut store = Store::open(&args.db.db)?;
     let options = ReproduceOptions {
@@ -219,28 +209,6 @@ pub(super) fn learn_while_shooting(
         say!("figure: {}", path.display());
     }
     say!("database: {}", args.db.db.display());
-    Ok(())
-}
-
-/// Before any work: the figures' folder exists (or is made) and takes files, and every
-/// figure already there is an SVG.
-pub(super) fn check_figures(folder: &Path, db: &Path, force: bool) -> anyhow::Result<()> {
-    std::fs::create_dir_all(folder).map_err(|e| {
-        anyhow::anyhow!(
-            "--figures {}: cannot make the folder: {e}",
-            folder.display()
-        )
-    })?;
-    for name in FIGURE_FILES {
-        let path = folder.join(name);
-        output::check(
-            "--figures",
-            &path,
-            &Kind::Svg,
-            &[("the database (--db)", db)],
-            force,
-        )?;
-    }
     Ok(())
 }
 

@@ -3,6 +3,7 @@
 //! tables (`tables`).
 
 mod args;
+mod figures;
 mod handlers;
 mod progress;
 pub(crate) mod seeds;
@@ -74,6 +75,11 @@ pub fn run(command: ShootCommand, config: &Config) -> anyhow::Result<ExitCode> {
         ShootCommand::Collect(args) => collect_trials(&args, &experiment),
         ShootCommand::Eval(args) => evaluate_policy(&args, &experiment),
         ShootCommand::Train(args) => train_model(&args),
+        ShootCommand::Reproduce(args)
+            if args.seeds.is_some() || args.part.is_some() || args.out.is_some() =>
+        {
+            seeds::run(&args, &experiment)
+        }
         ShootCommand::Reproduce(args) => reproduce_paper(&args, &experiment),
         ShootCommand::Variants(args) => score_variants(&args, &experiment),
         ShootCommand::Learn(args) => learn_while_shooting(&args, &experiment),

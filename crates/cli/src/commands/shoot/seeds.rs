@@ -23,51 +23,11 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::args::ReproduceArgs;
-use super::handlers::check_figures;
+use super::figures::check_figures;
 use super::progress::Bars;
-use crate::commands::merge::MergeOutput;
-use crate::commands::parts::{self, Part, PartSpec, read_parts, write_part};
+use crate::commands::parts::{self, MergeOutput, Part, PartSpec, read_parts, write_part};
 use crate::support::output::{self, Kind};
 use crate::support::say::{say, tell};
-
-/// The seeds `--seeds` names, in its order.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub(crate) struct SeedList(pub Vec<u64>);
-
-/// `--seeds`'s parser: seeds and ranges (`1-40`, `1,3,5-9`), each seed once, at most 10,000.
-pub(crate) fn seed_list(text: &str) -> Result<SeedList, String> {
-    let mut seeds = Vec::new();
-    for item in text.split(',') {
-        let item = item.trim();
-        let wrong = || format!("{item:?}: --seeds takes seeds and ranges, e.g. 1-40 or 1,3,5-9");
-        let (low, high) = match item.split_once('-') {
-            Some((a, b)) => (
-                a.trim().parse().map_err(|_| wrong())?,
-                b.trim().parse().map_err(|_| wrong())?,
-            ),
-            None => {
-                let seed: u64 = item.parse().map_err(|_| wrong())?;
-                (seed, seed)
-            }
-        };
-        if low > high || high - low >= 10_000 {
-            return Err(wrong());
-        }
-        seeds.extend(low..=high);
-    }
-    if seeds.len() > 10_000 {
-        return Err(format!(
-            "{} seeds: --seeds takes at most 10000",
-            seeds.len()
-        ));
-    }
-    let mut sorted = seeds.clone();
-    sorted.sort_unstable();
-    if let Some(pair) = sorted.windows(2).find(|w| w[0] == w[1]) {
-        return Err(format!("seed {} is given twice", pair[0]));
-    }
-    Ok(SeedList(seeds))
-}
 
 /// One seed's experiment as a part carries it: the report, every experiment it stored
 /// (with its id in the part's scratch store), and the two trained models.
@@ -167,11 +127,17 @@ struct SeedsOutput<'a> {
 }
 
 /// `--seeds`: every seed in turn on this machine, or `--part`'s share of them.
-pub(super) fn run(
-    args: &ReproduceArgs,
-    experiment: &ExperimentConfig,
-    seeds: &[u64],
-) -> anyhow::Result<()> {
+pub(super) fn run(args: &ReproduceArgs, experiment: &ExperimentConfig) -> anyhow::Result<()> {
+    let Some(seeds) = &args.seeds else {
+        if args.part.is_some() {
+            bail!("--part splits a list of seeds; add --seeds LIST");
+        }
+        bail!("--out writes a part of the seeds; add --seeds LIST --part I/K");
+    };
+    let seeds = &seeds.0;
+    if args.out.is_some() && args.part.is_none() {
+        bail!("--out writes a part of the seeds; add --part I/K");
+    }
     if let Some(part) = args.part {
         return play_part(args, experiment, seeds, part);
     }

@@ -14,7 +14,8 @@ use anyhow::{Context, bail};
 use clap::{Args, Parser};
 
 use crate::commands::r#match::args::MatchArgs;
-use crate::commands::merge::{MergeOutput, merge};
+use crate::commands::merge::merge;
+use crate::commands::parts::MergeOutput;
 use crate::commands::parts::PART_SUFFIX;
 use crate::commands::shoot::ShootCommand;
 use crate::commands::shoot::seeds::splittable;
