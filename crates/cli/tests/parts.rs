@@ -329,3 +329,76 @@ fn the_experiment_over_seeds_merges_to_what_one_machine_prints_stores_and_draws(
     assert!(error.contains("seed 3 is given twice"), "{error}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_grid_of_settings_and_seeds_splits_by_cell_and_merges_to_one_machines_rows() {
+    let dir = folder("grid");
+    let grid = dir.join("grid.toml");
+    std::fs::write(
+        &grid,
+        "matches = 3\nseeds = [1, 11]\nminutes = 0.2\n\n[settings]\n\
+         \"team.switching_bonus\" = [0.0, 1.0]\n",
+    )
+    .unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["sweep", "run", "--grid", arg(&grid)];
+        args.extend(extra);
+        let output = hymas(&args);
+        assert!(output.status.success(), "{}", text(&output.stderr));
+        output.stdout
+    };
+    let parts = dir.join("parts");
+    std::fs::create_dir_all(&parts).unwrap();
+    for i in 1..=3 {
+        let out = parts.join(format!("p{i}.part.json"));
+        let spec = format!("{i}/3");
+        run(&["--part", &spec, "--out", arg(&out)]);
+    }
+    let merged = |extra: &[&str]| {
+        let mut args = vec!["merge", arg(&parts)];
+        args.extend(extra);
+        let output = hymas(&args);
+        assert!(output.status.success(), "{}", text(&output.stderr));
+        output.stdout
+    };
+    assert_eq!(merged(&["--json"]), run(&["--json"]));
+    assert_eq!(merged(&[]), run(&[]));
+    let report: serde_json::Value = serde_json::from_slice(&run(&["--json"])).unwrap();
+    let rows = report["rows"].as_array().unwrap();
+    // Two settings times two seeds, the seeds innermost.
+    assert_eq!(rows.len(), 4);
+    assert_eq!(rows[1]["seed"], 11);
+    assert_eq!(rows[2]["settings"]["team.switching_bonus"], 1.0);
+    assert_eq!(rows[3]["series"]["by_match"][0]["seed"], 11);
+    // A cell is its series: the same as `hymas match` with that configuration.
+    let config = dir.join("bonus.toml");
+    std::fs::write(&config, "[team]\nswitching_bonus = 1.0\n").unwrap();
+    let alone = hymas(&[
+        "--config",
+        arg(&config),
+        "match",
+        "--series",
+        "3",
+        "--seed",
+        "11",
+        "--minutes",
+        "0.2",
+        "--json",
+    ]);
+    let alone: serde_json::Value = serde_json::from_slice(&alone.stdout).unwrap();
+    assert_eq!(rows[3]["series"], alone);
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "matches = 2\n[settings]\n\"team.no_such_key\" = [1]\n",
+    )
+    .unwrap();
+    let output = hymas(&["sweep", "run", "--grid", arg(&bad)]);
+    let error = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{error}");
+    assert!(
+        error.contains("team.no_such_key = 1") && error.contains("unknown field"),
+        "{error}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -146,6 +146,7 @@ fn a_series_on_the_cluster_is_the_one_machine_series_even_with_a_part_cancelled(
     assert_eq!(text(&merged.stdout), text(&one.stdout));
 
     the_experiment_over_seeds_on_the_cluster(&dir);
+    a_grid_of_learning_series_on_the_cluster(&dir);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -190,6 +191,39 @@ fn the_experiment_over_seeds_on_the_cluster(dir: &Path) {
         std::fs::read(drawn.join("seed-3/policies.svg")).unwrap(),
         std::fs::read(one_drawn.join("seed-3/policies.svg")).unwrap()
     );
+}
+
+/// A grid of learning series on the cluster, a part a cell: the one machine's rows.
+fn a_grid_of_learning_series_on_the_cluster(dir: &Path) {
+    let grid = dir.join("learn.toml");
+    std::fs::write(
+        &grid,
+        "matches = 3\nminutes = 0.3\nlearn = true\n[settings]\n\
+         \"team.learning.retrain_every\" = [10, 50]\n",
+    )
+    .unwrap();
+    let run = dir.join("grid");
+    let output = hymas(&[
+        "sweep",
+        "slurm",
+        "--parts",
+        "2",
+        "--poll",
+        "0.2",
+        "--folder",
+        arg(&run),
+        "--",
+        "sweep",
+        "run",
+        "--grid",
+        arg(&grid),
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let one = hymas(&["sweep", "run", "--grid", arg(&grid), "--json"]);
+    assert!(one.status.success(), "{}", text(&one.stderr));
+    assert_eq!(text(&output.stdout), text(&one.stdout));
+    assert!(text(&one.stdout).contains("\"learning\""));
 }
 
 #[test]

@@ -37,6 +37,7 @@ pub(crate) fn merge(paths: &[PathBuf], output: &MergeOutput) -> anyhow::Result<E
     match command.as_str() {
         "match" => merge_series(&paths, output),
         "shoot reproduce" => crate::commands::shoot::seeds::merge(&paths, output),
+        "sweep run" => crate::commands::sweep::grid::merge(&paths, output),
         other => anyhow::bail!(
             "{} is a part of `{other}`, which this hymas does not merge",
             paths[0].display()

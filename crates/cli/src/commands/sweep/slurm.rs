@@ -50,8 +50,8 @@ pub struct SlurmArgs {
     /// Seconds between two looks at the queue.
     #[arg(long, default_value_t = 1.0, hide = true)]
     poll: f64,
-    /// The hymas command to split, after `--`: `match --series N [flags]` or `shoot
-    /// reproduce --seeds LIST [flags]`. --json, --figure(s), --db and --force go to the
+    /// The hymas command to split, after `--`: `match --series N [flags]`, `shoot
+    /// reproduce --seeds LIST [flags]` or `sweep run --grid FILE`. --json, --figure(s), --db and --force go to the
     /// merge.
     #[arg(last = true, required = true, value_name = "COMMAND")]
     command: Vec<String>,
@@ -64,6 +64,8 @@ enum Sweepable {
     Match(MatchArgs),
     #[command(subcommand)]
     Shoot(ShootCommand),
+    #[command(subcommand)]
+    Sweep(super::SweepCommand),
 }
 
 /// The run: where its files go and what each part runs.
@@ -86,7 +88,7 @@ impl Run {
 }
 
 pub fn run(args: &SlurmArgs, config: Option<&Path>) -> anyhow::Result<ExitCode> {
-    let (part_command, output, units) = split_command(&args.command)?;
+    let (part_command, output, units) = split_command(&args.command, config)?;
     if args.parts > units {
         bail!(
             "--parts {}: {units} matches or seeds split into at most {units} parts",
@@ -154,7 +156,10 @@ pub fn run(args: &SlurmArgs, config: Option<&Path>) -> anyhow::Result<ExitCode> 
 
 /// The part's command (without its outputs) and the merge's outputs, from the trailing
 /// command; refuses what cannot be split.
-fn split_command(command: &[String]) -> anyhow::Result<(Vec<String>, MergeOutput, u32)> {
+fn split_command(
+    command: &[String],
+    config: Option<&Path>,
+) -> anyhow::Result<(Vec<String>, MergeOutput, u32)> {
     let parsed = Sweepable::try_parse_from(command)
         .map_err(|e| anyhow::anyhow!("the command after --: {}", first_line(&e.to_string())))?;
     let units = match parsed {
@@ -178,6 +183,15 @@ fn split_command(command: &[String]) -> anyhow::Result<(Vec<String>, MergeOutput
             series
         }
         Sweepable::Shoot(ShootCommand::Reproduce(args)) => splittable(&args)?,
+        Sweepable::Sweep(super::SweepCommand::Run(args)) => {
+            if args.part.is_some() || args.out.is_some() {
+                bail!("the command after -- names --part or --out; the sweep sets the parts");
+            }
+            super::grid::cell_count(&args.grid, config)?
+        }
+        Sweepable::Sweep(_) => {
+            bail!("the command after --: a sweep splits `sweep run --grid FILE`")
+        }
         Sweepable::Shoot(_) => {
             bail!("the command after --: of `hymas shoot`, a sweep splits `reproduce --seeds LIST`")
         }
