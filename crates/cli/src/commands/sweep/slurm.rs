@@ -19,6 +19,7 @@ use crate::commands::parts::MergeOutput;
 use crate::commands::parts::PART_SUFFIX;
 use crate::commands::shoot::ShootCommand;
 use crate::commands::shoot::seeds::splittable;
+use crate::commands::sweep::grid::{RunArgs, cell_count};
 use crate::support::say::{say, tell};
 
 /// Flags of `hymas sweep slurm`.
@@ -65,7 +66,13 @@ enum Sweepable {
     #[command(subcommand)]
     Shoot(ShootCommand),
     #[command(subcommand)]
-    Sweep(super::SweepCommand),
+    Sweep(GridCommand),
+}
+
+/// `hymas sweep run`, the one sweep a sweep splits.
+#[derive(Debug, clap::Subcommand)]
+enum GridCommand {
+    Run(RunArgs),
 }
 
 /// The run: where its files go and what each part runs.
@@ -183,14 +190,11 @@ fn split_command(
             series
         }
         Sweepable::Shoot(ShootCommand::Reproduce(args)) => splittable(&args)?,
-        Sweepable::Sweep(super::SweepCommand::Run(args)) => {
+        Sweepable::Sweep(GridCommand::Run(args)) => {
             if args.part.is_some() || args.out.is_some() {
                 bail!("the command after -- names --part or --out; the sweep sets the parts");
             }
-            super::grid::cell_count(&args.grid, config)?
-        }
-        Sweepable::Sweep(_) => {
-            bail!("the command after --: a sweep splits `sweep run --grid FILE`")
+            cell_count(&args.grid, config)?
         }
         Sweepable::Shoot(_) => {
             bail!("the command after --: of `hymas shoot`, a sweep splits `reproduce --seeds LIST`")
