@@ -87,6 +87,15 @@ def series_reports_json(
     """Plays ``matches`` matches from ``seed``; each one's report, as ``hymas match --json``
     prints it: a part of a series."""
 
+def grid_cells(grid: str, config: str = "") -> int:
+    """How many cells a grid file's TOML makes over a configuration's TOML."""
+
+def grid_rows_json(grid: str, first: int, count: int, config: str = "") -> list[str]:
+    """Plays ``count`` cells of the grid from cell ``first``; each row as JSON."""
+
+def grid_report_json(rows: list[str]) -> str:
+    """The grid's report, as ``hymas sweep run --json`` prints it, from every row in order."""
+
 def series_of_json(
     reports: list[str],
     blue: str,

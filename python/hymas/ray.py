@@ -6,6 +6,7 @@ result is the one machine's, byte for byte.
     import ray, hymas.ray
     ray.init(address="auto")
     report = hymas.ray.series(1000, "hymas", "simple", seed=1)
+    rows = hymas.ray.sweep("grid.toml")["rows"]         # hymas sweep run --grid, a task a part
 
 Needs Ray (``pip install "./python[ray]"``); every node needs the same ``hymas`` package.
 """
@@ -13,12 +14,14 @@ Needs Ray (``pip install "./python[ray]"``); every node needs the same ``hymas``
 from __future__ import annotations
 
 import json
+import os
+from pathlib import Path
 from typing import Any
 
 from hymas import _hymas
 from hymas.matches import columns
 
-__all__ = ["series", "series_json"]
+__all__ = ["series", "series_json", "sweep", "sweep_json"]
 
 
 def _ray():
@@ -87,3 +90,43 @@ def series(
     for key in ("by_match", "blue_shots_by_match"):
         report[key] = columns(report[key])
     return report
+
+
+def _play_cells(grid: str, config: str, first: int, count: int):
+    """A Ray task: plays ``count`` cells of the grid from cell ``first``; the node it ran on
+    and each row."""
+    ray = _ray()
+    rows = _hymas.grid_rows_json(grid, first, count, config)
+    return ray.get_runtime_context().get_node_id(), rows
+
+
+def sweep_json(grid: str | os.PathLike, *, config: str | os.PathLike | None = None, parts: int | None = None) -> tuple[str, list[str]]:
+    """Plays the grid file ``grid`` (``hymas sweep run --grid``: a series for every
+    combination of its settings and every seed) over the configuration file ``config``,
+    split into ``parts`` Ray tasks of whole cells (by default one per CPU of the cluster,
+    at most one per cell), and returns the text ``hymas sweep run --grid GRID --json``
+    prints (without its last newline) and the node each part ran on."""
+    ray = _ray()
+    text = Path(grid).read_text()
+    base = Path(config).read_text() if config is not None else ""
+    cells = _hymas.grid_cells(text, base)
+    if not ray.is_initialized():
+        ray.init()
+    if parts is None:
+        parts = int(ray.cluster_resources().get("CPU", 1))
+    parts = min(parts, cells)
+    if parts < 1:
+        raise ValueError(f"parts={parts}: a grid of {cells} cells splits into 1 to {cells} parts")
+    play = ray.remote(num_cpus=1, scheduling_strategy="SPREAD")(_play_cells)
+    bounds = [(cells * (i - 1) // parts, cells * i // parts) for i in range(1, parts + 1)]
+    done = ray.get([play.remote(text, base, start, end - start) for start, end in bounds])
+    nodes = [node for node, _ in done]
+    rows = [row for _, part in done for row in part]
+    return _hymas.grid_report_json(rows), nodes
+
+
+def sweep(grid: str | os.PathLike, *, config: str | os.PathLike | None = None, parts: int | None = None) -> dict[str, Any]:
+    """``hymas sweep run --grid GRID --json`` on a Ray cluster (see ``sweep_json``), as a
+    dict: ``rows``, one a cell, each with its ``settings``, ``seed`` and ``series``."""
+    text, _ = sweep_json(grid, config=config, parts=parts)
+    return json.loads(text)

@@ -51,3 +51,17 @@ def test_a_series_over_two_nodes_is_the_one_machines(cluster):
     assert report["by_match"]["seed"].tolist() == list(range(7, 15))
     with pytest.raises(ValueError, match="splits into 1 to 8 parts"):
         hymas.ray.series(8, parts=9)
+
+
+def test_a_grid_over_two_nodes_is_the_one_machines(cluster, tmp_path):
+    grid = tmp_path / "grid.toml"
+    grid.write_text('matches = 2\nminutes = 0.2\nseeds = [1, 5]\n[settings]\n"team.switching_bonus" = [0.0, 1.0]\n')
+    text, nodes = hymas.ray.sweep_json(grid, parts=4)
+    assert len(set(nodes)) == 2, f"the parts ran on {nodes}"
+    assert text + "\n" == cli_text("sweep", "run", "--grid", str(grid), "--json")
+    rows = hymas.ray.sweep(grid, parts=2)["rows"]
+    assert [row["seed"] for row in rows] == [1, 5, 1, 5]
+    bad = tmp_path / "bad.toml"
+    bad.write_text('matches = 2\n[settings]\n"team.nope" = [1]\n')
+    with pytest.raises(ValueError, match="team.nope"):
+        hymas.ray.sweep(bad)

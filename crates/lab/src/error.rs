@@ -33,6 +33,14 @@ pub enum LabError {
         /// The parser's account, with the line.
         message: String,
     },
+    /// A grid file (`hymas sweep run --grid`) that cannot be played.
+    #[error("grid {file}: {message}")]
+    Grid {
+        /// The grid file.
+        file: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// A key of the configuration file is unknown, of the wrong type or out of range.
     #[error("config file {file}: {message}")]
     ConfigValue {

@@ -25,6 +25,7 @@ pub mod config;
 mod error;
 pub mod experiments;
 mod files;
+pub mod grid;
 pub mod policies;
 pub mod protocol;
 pub mod report;

@@ -38,6 +38,9 @@ fn _hymas(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(team::series_of_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::series_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::series_reports_json, module)?)?;
+    module.add_function(wrap_pyfunction!(long_work::grid_cells, module)?)?;
+    module.add_function(wrap_pyfunction!(long_work::grid_rows_json, module)?)?;
+    module.add_function(wrap_pyfunction!(long_work::grid_report_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::reproduce_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::collect_json, module)?)?;
     module.add_function(wrap_pyfunction!(long_work::train_json, module)?)?;

@@ -11,6 +11,7 @@ use std::time::Duration;
 
 use hymas_lab::config::Config;
 use hymas_lab::experiments::{Progress, ReproduceOptions, reproduce};
+use hymas_lab::grid::{GridCells, GridRow, grid_json};
 use hymas_lab::store::Store;
 use hymas_team::matches::{MatchReport, MatchSetup, SeriesReport, TeamKind, play_series_watched};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
@@ -155,6 +156,58 @@ fn play(
     Ok((setup, reports))
 }
 
+/// How many cells the grid `grid` (a grid file's TOML) makes over the configuration
+/// `config` (a `--config` file's TOML, or empty).
+#[pyfunction(name = "grid_cells")]
+#[pyo3(signature = (grid, config = ""))]
+pub(crate) fn grid_cells(grid: &str, config: &str) -> PyResult<usize> {
+    let cells = GridCells::read(grid, config, "the grid").map_err(lab_error)?;
+    Ok(cells.cells.len())
+}
+
+/// Plays `count` cells of the grid from cell `first` (from 0) and returns each row as JSON:
+/// a part of a grid, which `grid_report_json` reports whole.
+#[pyfunction(name = "grid_rows_json")]
+#[pyo3(signature = (grid, first, count, config = ""))]
+pub(crate) fn grid_rows_json(
+    py: Python<'_>,
+    grid: &str,
+    first: usize,
+    count: usize,
+    config: &str,
+) -> PyResult<Vec<String>> {
+    let cells = GridCells::read(grid, config, "the grid").map_err(lab_error)?;
+    let total = cells.cells.len();
+    if first.checked_add(count).is_none_or(|end| end > total) {
+        return Err(PyValueError::new_err(format!(
+            "cells {first} to {}: the grid has {total}",
+            first.saturating_add(count)
+        )));
+    }
+    let done = interruptible(py, move |stop| {
+        (cells.cells[first..first + count].iter())
+            .map(|cell| {
+                let row = cells.play(cell, &stop)?;
+                Ok(serde_json::to_string(&row).expect("a row is JSON"))
+            })
+            .collect::<Result<Vec<String>, hymas_lab::LabError>>()
+    })?;
+    done.map_err(lab_error)
+}
+
+/// The grid's report, as `hymas sweep run --json` prints it (but its last newline), from
+/// every row's JSON in cell order.
+#[pyfunction(name = "grid_report_json")]
+pub(crate) fn grid_report_json(rows: Vec<String>) -> PyResult<String> {
+    let rows = (rows.iter().enumerate())
+        .map(|(k, text)| {
+            serde_json::from_str::<GridRow>(text)
+                .map_err(|e| PyValueError::new_err(format!("row {k} is not a grid row: {e}")))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    Ok(serde_json::to_string_pretty(&grid_json(&rows)).expect("a report is JSON"))
+}
+
 /// The paper's shooting experiment end to end, as `hymas shoot reproduce --json` prints
 /// it, its experiments stored in the SQLite file `db`.
 #[pyfunction(name = "reproduce_json")]
@@ -198,7 +251,10 @@ fn lab_error(error: hymas_lab::LabError) -> PyErr {
         error @ hymas_lab::LabError::Store { .. } => PyOSError::new_err(error.to_string()),
         error @ (hymas_lab::LabError::MissingModel { .. }
         | hymas_lab::LabError::WrongModel { .. }
-        | hymas_lab::LabError::NoVariant(_)) => PyValueError::new_err(error.to_string()),
+        | hymas_lab::LabError::NoVariant(_)
+        | hymas_lab::LabError::Grid { .. }
+        | hymas_lab::LabError::ConfigValue { .. }
+        | hymas_lab::LabError::ConfigSyntax { .. }) => PyValueError::new_err(error.to_string()),
         error => HymasError::new_err(error.to_string()),
     }
 }
