@@ -132,7 +132,7 @@ fn merge_refuses_parts_missing_twice_edited_or_of_another_run_naming_them() {
     // Part 2 as another build wrote it, its checksum made right.
     let rebuilt = dir.join("rebuilt.part.json");
     let mut value: serde_json::Value = serde_json::from_str(body).unwrap();
-    value["build"] = "0123456789abcdef".into();
+    value["head"]["build"] = "0123456789abcdef".into();
     let body = value.to_string();
     let sum = sha2::Sha256::digest(body.as_bytes());
     let header = serde_json::json!({ "hymas_part": 1, "checksum": format!("{sum:x}") });
@@ -172,7 +172,7 @@ fn merge_refuses_parts_missing_twice_edited_or_of_another_run_naming_them() {
     let error = merged(&[&parts[0], &path, &parts[2]]);
     assert!(
         error.contains("p2.part.json is a part of another run than")
-            && error.contains("from seed 4 against 6 from seed 3"),
+            && error.contains("a series of 6 from seed 4 against a series of 6 from seed 3"),
         "{error}"
     );
     let error = merged(&[&dir.join("nothing-here.json")]);

@@ -54,7 +54,11 @@ fn merge_series(paths: &[PathBuf], output: &MergeOutput) -> anyhow::Result<ExitC
     }
     let mut store = output.db.as_deref().map(Store::open).transpose()?;
     let first = &parts[0];
-    let (setup, series, settings) = (first.setup.clone(), first.series, first.settings.clone());
+    let (setup, series, settings) = (
+        first.setup.clone(),
+        first.series,
+        first.head.settings.clone(),
+    );
     let reports: Vec<_> = parts.into_iter().flat_map(|part| part.reports).collect();
     let out = SeriesOutput {
         json: output.json,

@@ -105,18 +105,39 @@ pub(crate) fn part_spec(text: &str) -> Result<PartSpec, String> {
     Ok(PartSpec { index, count })
 }
 
-/// A part of a series, as written to its file.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub(crate) struct SeriesPart {
+/// What every part says of itself: the build and run it is of, and its place in the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct PartOf {
     pub build: String,
     pub command: String,
     /// The command line, but `--part` and `--out`.
     pub arguments: Vec<String>,
+    /// The key of the settings the run plays with.
     pub settings: String,
-    pub series: u32,
-    pub seed: u64,
     pub part: u32,
     pub parts: u32,
+}
+
+impl PartOf {
+    /// Part `spec` of a run of `command` with `settings`, by this build and command line.
+    pub(crate) fn new(command: &str, settings: String, spec: PartSpec) -> Self {
+        Self {
+            build: build_id().to_owned(),
+            command: command.to_owned(),
+            arguments: command_line(),
+            settings,
+            part: spec.index,
+            parts: spec.count,
+        }
+    }
+}
+
+/// A part of a series, as written to its file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct SeriesPart {
+    pub head: PartOf,
+    pub series: u32,
+    pub seed: u64,
     pub setup: MatchSetup,
     pub reports: Vec<MatchReport>,
 }
@@ -142,48 +163,61 @@ pub(crate) fn write_part(part: &impl Serialize, path: &Path) -> anyhow::Result<(
 
 /// What `hymas merge` needs of a part of any command.
 pub(crate) trait Part: serde::de::DeserializeOwned {
-    /// The build that wrote it.
-    fn build(&self) -> &str;
-    /// Which part it is (from 1), of how many.
-    fn place(&self) -> (u32, u32);
-    /// What makes two parts parts of one run: equal for those of one run only.
-    fn run(&self) -> String;
-    /// What differs between this part's run and `first`'s, in words.
-    fn difference(&self, first: &Self) -> String;
-    /// Whether its units (matches, seeds) are those its place says; why not, if not.
+    /// What it says of itself.
+    fn head(&self) -> &PartOf;
+    /// The run's units (a series' size and first seed, a list of seeds, a grid's cells), in
+    /// words: equal for one run's parts.
+    fn units(&self) -> String;
+    /// Whether its units are those its place says; why not, if not.
     fn check_units(&self) -> Result<(), String>;
 }
 
+/// What makes two parts parts of one run.
+fn run_of(part: &impl Part) -> (String, String, u32, String) {
+    let head = part.head();
+    (
+        head.command.clone(),
+        head.settings.clone(),
+        head.parts,
+        part.units(),
+    )
+}
+
+/// What differs between two parts' runs, in words.
+fn difference(first: &impl Part, other: &impl Part) -> String {
+    let (a, b) = (first.head(), other.head());
+    if a.command != b.command {
+        return format!("`{}` against `{}`", b.command, a.command);
+    }
+    if first.units() != other.units() {
+        return format!("{} against {}", other.units(), first.units());
+    }
+    if a.parts != b.parts {
+        return format!("split in {} parts against {}", b.parts, a.parts);
+    }
+    format!(
+        "other settings ({} against {}: {:?} against {:?})",
+        b.settings, a.settings, b.arguments, a.arguments
+    )
+}
+
 impl Part for SeriesPart {
-    fn build(&self) -> &str {
-        &self.build
+    fn head(&self) -> &PartOf {
+        &self.head
     }
 
-    fn place(&self) -> (u32, u32) {
-        (self.part, self.parts)
-    }
-
-    fn run(&self) -> String {
-        format!(
-            "{} {} {} {} {}",
-            self.command, self.settings, self.series, self.seed, self.parts
-        )
-    }
-
-    fn difference(&self, first: &Self) -> String {
-        difference(first, self)
+    fn units(&self) -> String {
+        format!("a series of {} from seed {}", self.series, self.seed)
     }
 
     fn check_units(&self) -> Result<(), String> {
-        if self.parts > self.series {
-            return Err(format!(
-                "a series of {} has no {} parts",
-                self.series, self.parts
-            ));
+        let (part, parts) = (self.head.part, self.head.parts);
+        if parts > self.series {
+            return Err(format!("a series of {} has no {parts} parts", self.series));
         }
         let spec = PartSpec {
-            index: self.part,
-            count: self.parts,
+            index: part,
+            count: parts,
         };
         let seeds: Vec<u64> = self.reports.iter().map(|r| r.seed).collect();
         let wanted: Vec<u64> = (spec.range(u64::from(self.series)))
@@ -191,9 +225,9 @@ impl Part for SeriesPart {
             .collect();
         if seeds != wanted {
             return Err(format!(
-                "it holds matches of seeds {seeds:?}; part {} of {} of a series of {} from \
-                 seed {} holds seeds {wanted:?}",
-                self.part, self.parts, self.series, self.seed
+                "it holds matches of seeds {seeds:?}; part {part} of {parts} of a series of {} \
+                 from seed {} holds seeds {wanted:?}",
+                self.series, self.seed
             ));
         }
         Ok(())
@@ -204,12 +238,16 @@ impl Part for SeriesPart {
 pub(crate) fn command_of(path: &Path) -> anyhow::Result<String> {
     #[derive(Deserialize)]
     struct Probe {
+        head: ProbeHead,
+    }
+    #[derive(Deserialize)]
+    struct ProbeHead {
         command: String,
     }
     let body = read_body(path)?;
     let probe: Probe = serde_json::from_str(&body)
         .map_err(|e| anyhow::anyhow!("{} is not a part file: {e}", path.display()))?;
-    Ok(probe.command)
+    Ok(probe.head.command)
 }
 
 fn checksum(body: &str) -> String {
@@ -253,15 +291,16 @@ fn read_part<P: Part>(path: &Path) -> anyhow::Result<P> {
     let part: P = serde_json::from_str(&body)
         .map_err(|e| anyhow::anyhow!("{shown} is not a part file of its command: {e}"))?;
     drop(body);
-    if part.build() != build_id() {
+    let head = part.head();
+    if head.build != build_id() {
         bail!(
             "{shown} was written by another build of hymas ({}); this one is {}: merge parts \
              with the build that played them",
-            part.build(),
+            head.build,
             build_id()
         );
     }
-    let (index, count) = part.place();
+    let (index, count) = (head.part, head.parts);
     if index == 0 || index > count {
         bail!("{shown} says it is part {index} of {count}");
     }
@@ -302,13 +341,13 @@ pub(crate) fn read_parts<P: Part>(paths: &[PathBuf]) -> anyhow::Result<Vec<P>> {
     for path in paths {
         let part: P = read_part(path)?;
         if let Some((first_path, first)) = parts.first()
-            && part.run() != first.run()
+            && run_of(&part) != run_of(first)
         {
             bail!(
                 "{} is a part of another run than {}: {}",
                 path.display(),
                 first_path.display(),
-                part.difference(first)
+                difference(first, &part)
             );
         }
         parts.push((path.clone(), part));
@@ -316,20 +355,20 @@ pub(crate) fn read_parts<P: Part>(paths: &[PathBuf]) -> anyhow::Result<Vec<P>> {
     let Some((_, first)) = parts.first() else {
         bail!("no part to merge");
     };
-    let count = first.place().1;
-    parts.sort_by_key(|(_, part)| part.place().0);
+    let count = first.head().parts;
+    parts.sort_by_key(|(_, part)| part.head().part);
     for pair in parts.windows(2) {
-        if pair[0].1.place().0 == pair[1].1.place().0 {
+        if pair[0].1.head().part == pair[1].1.head().part {
             bail!(
                 "part {} of {count} is given twice: {} and {}",
-                pair[0].1.place().0,
+                pair[0].1.head().part,
                 pair[0].0.display(),
                 pair[1].0.display()
             );
         }
     }
     let missing: Vec<String> = (1..=count)
-        .filter(|k| !parts.iter().any(|(_, part)| part.place().0 == *k))
+        .filter(|k| !parts.iter().any(|(_, part)| part.head().part == *k))
         .map(|k| k.to_string())
         .collect();
     if !missing.is_empty() {
@@ -341,26 +380,6 @@ pub(crate) fn read_parts<P: Part>(paths: &[PathBuf]) -> anyhow::Result<Vec<P>> {
         );
     }
     Ok(parts.into_iter().map(|(_, part)| part).collect())
-}
-
-/// What differs between two parts' runs, in words.
-fn difference(first: &SeriesPart, other: &SeriesPart) -> String {
-    if first.command != other.command {
-        return format!("`{}` against `{}`", other.command, first.command);
-    }
-    if first.series != other.series || first.seed != other.seed {
-        return format!(
-            "a series of {} from seed {} against {} from seed {}",
-            other.series, other.seed, first.series, first.seed
-        );
-    }
-    if first.parts != other.parts {
-        return format!("split in {} parts against {}", other.parts, first.parts);
-    }
-    format!(
-        "other settings ({} against {}: {:?} against {:?})",
-        other.settings, first.settings, other.arguments, first.arguments
-    )
 }
 
 #[cfg(test)]

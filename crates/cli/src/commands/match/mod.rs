@@ -19,7 +19,7 @@ use hymas_watch::Watching;
 
 use crate::commands::r#match::args::{MatchArgs, inputs, setup, with_flag};
 use crate::commands::r#match::tables::{print_match, print_series};
-use crate::commands::parts::{self, PartSpec, SeriesPart};
+use crate::commands::parts::{self, PartOf, PartSpec, SeriesPart};
 use crate::support::output::{self, Kind};
 use crate::support::say::{say, tell};
 use hymas_lab::config::Config;
@@ -321,14 +321,9 @@ fn play_part(
         return Ok(crate::support::interrupt::exit_code());
     }
     let written = SeriesPart {
-        build: parts::build_id().to_owned(),
-        command: "match".into(),
-        arguments: parts::command_line(),
-        settings: settings_key(args, config, setup)?,
+        head: PartOf::new("match", settings_key(args, config, setup)?, part),
         series: n,
         seed: setup.seed,
-        part: part.index,
-        parts: part.count,
         setup: setup.clone(),
         reports,
     };

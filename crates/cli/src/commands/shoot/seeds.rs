@@ -25,7 +25,7 @@ use sha2::{Digest, Sha256};
 use super::args::ReproduceArgs;
 use super::figures::check_figures;
 use super::progress::Bars;
-use crate::commands::parts::{self, MergeOutput, Part, PartSpec, read_parts, write_part};
+use crate::commands::parts::{MergeOutput, Part, PartOf, PartSpec, read_parts, write_part};
 use crate::support::output::{self, Kind};
 use crate::support::say::{say, tell};
 
@@ -42,64 +42,36 @@ struct SeedResult {
 /// A part of `shoot reproduce --seeds`, as written to its file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct ReproducePart {
-    build: String,
-    command: String,
-    arguments: Vec<String>,
-    settings: String,
+    head: PartOf,
     seeds: Vec<u64>,
-    part: u32,
-    parts: u32,
     results: Vec<SeedResult>,
 }
 
 impl Part for ReproducePart {
-    fn build(&self) -> &str {
-        &self.build
+    fn head(&self) -> &PartOf {
+        &self.head
     }
 
-    fn place(&self) -> (u32, u32) {
-        (self.part, self.parts)
-    }
-
-    fn run(&self) -> String {
-        format!(
-            "{} {} {:?} {}",
-            self.command, self.settings, self.seeds, self.parts
-        )
-    }
-
-    fn difference(&self, first: &Self) -> String {
-        if self.seeds != first.seeds {
-            return format!("seeds {:?} against {:?}", self.seeds, first.seeds);
-        }
-        if self.parts != first.parts {
-            return format!("split in {} parts against {}", self.parts, first.parts);
-        }
-        format!(
-            "other settings: {:?} against {:?}",
-            self.arguments, first.arguments
-        )
+    fn units(&self) -> String {
+        format!("seeds {:?}", self.seeds)
     }
 
     fn check_units(&self) -> Result<(), String> {
-        if self.parts as usize > self.seeds.len() {
-            return Err(format!(
-                "{} seeds have no {} parts",
-                self.seeds.len(),
-                self.parts
-            ));
+        let (part, parts) = (self.head.part, self.head.parts);
+        if parts as usize > self.seeds.len() {
+            return Err(format!("{} seeds have no {parts} parts", self.seeds.len()));
         }
         let range = PartSpec {
-            index: self.part,
-            count: self.parts,
+            index: part,
+            count: parts,
         }
         .range(self.seeds.len() as u64);
         let wanted = &self.seeds[range.start as usize..range.end as usize];
         let held: Vec<u64> = self.results.iter().map(|r| r.report.seed).collect();
         if held != wanted {
             return Err(format!(
-                "it holds seeds {held:?}; part {} of {} of seeds {:?} holds {wanted:?}",
-                self.part, self.parts, self.seeds
+                "it holds seeds {held:?}; part {part} of {parts} of seeds {:?} holds {wanted:?}",
+                self.seeds
             ));
         }
         Ok(())
@@ -325,13 +297,8 @@ fn play_part(
         });
     }
     let written = ReproducePart {
-        build: parts::build_id().to_owned(),
-        command: "shoot reproduce".into(),
-        arguments: parts::command_line(),
-        settings: settings(args, experiment)?,
+        head: PartOf::new("shoot reproduce", settings(args, experiment)?, part),
         seeds: seeds.to_vec(),
-        part: part.index,
-        parts: part.count,
         results,
     };
     write_part(&written, path)?;

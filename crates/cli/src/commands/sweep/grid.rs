@@ -13,7 +13,9 @@ use hymas_team::matches::MatchReport;
 use hymas_watch::Watching;
 use serde::{Deserialize, Serialize};
 
-use crate::commands::parts::{self, MergeOutput, Part, PartSpec, part_spec, write_part};
+use crate::commands::parts::{
+    MergeOutput, Part, PartOf, PartSpec, part_spec, read_parts, write_part,
+};
 use crate::support::output::{self, Kind};
 use crate::support::say::{say, tell};
 
@@ -40,58 +42,34 @@ pub struct RunArgs {
 /// A part of a grid, as written to its file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct GridPart {
-    build: String,
-    command: String,
-    arguments: Vec<String>,
-    settings: String,
+    head: PartOf,
     cells: u32,
-    part: u32,
-    parts: u32,
     first_cell: u32,
     rows: Vec<GridRow>,
 }
 
 impl Part for GridPart {
-    fn build(&self) -> &str {
-        &self.build
+    fn head(&self) -> &PartOf {
+        &self.head
     }
 
-    fn place(&self) -> (u32, u32) {
-        (self.part, self.parts)
-    }
-
-    fn run(&self) -> String {
-        format!(
-            "{} {} {} {}",
-            self.command, self.settings, self.cells, self.parts
-        )
-    }
-
-    fn difference(&self, first: &Self) -> String {
-        if self.parts != first.parts {
-            return format!("split in {} parts against {}", self.parts, first.parts);
-        }
-        format!(
-            "another grid or configuration: {:?} against {:?}",
-            self.arguments, first.arguments
-        )
+    fn units(&self) -> String {
+        format!("a grid of {} cells", self.cells)
     }
 
     fn check_units(&self) -> Result<(), String> {
+        let (part, parts) = (self.head.part, self.head.parts);
         let range = PartSpec {
-            index: self.part,
-            count: self.parts,
+            index: part,
+            count: parts,
         }
         .range(u64::from(self.cells));
-        if u64::from(self.first_cell) != range.start
-            || self.rows.len() as u64 != range.end - range.start
-        {
+        let held = (u64::from(self.first_cell), self.rows.len() as u64);
+        if held != (range.start, range.end - range.start) {
             return Err(format!(
-                "it holds cells {} to {}; part {} of {} of {} cells holds {} to {}",
-                self.first_cell + 1,
-                self.first_cell as usize + self.rows.len(),
-                self.part,
-                self.parts,
+                "it holds cells {} to {}; part {part} of {parts} of {} cells holds {} to {}",
+                held.0 + 1,
+                held.0 + held.1,
                 self.cells,
                 range.start + 1,
                 range.end
@@ -182,13 +160,8 @@ pub fn run(args: &RunArgs, config_file: Option<&Path>) -> anyhow::Result<ExitCod
     bar.finish_and_clear();
     if let (Some(part), Some(out)) = (args.part, &args.out) {
         let written = GridPart {
-            build: parts::build_id().to_owned(),
-            command: "sweep run".into(),
-            arguments: parts::command_line(),
-            settings: grid.key.clone(),
+            head: PartOf::new("sweep run", grid.key.clone(), part),
             cells: cells.len() as u32,
-            part: part.index,
-            parts: part.count,
             first_cell: range.start as u32,
             rows,
         };
@@ -208,7 +181,7 @@ pub fn run(args: &RunArgs, config_file: Option<&Path>) -> anyhow::Result<ExitCod
 
 /// `hymas merge` of a grid's parts.
 pub(crate) fn merge(paths: &[PathBuf], output: &MergeOutput) -> anyhow::Result<ExitCode> {
-    let parts: Vec<GridPart> = parts::read_parts(paths)?;
+    let parts: Vec<GridPart> = read_parts(paths)?;
     let rows: Vec<GridRow> = parts.into_iter().flat_map(|part| part.rows).collect();
     report(&rows, output.json)?;
     Ok(ExitCode::SUCCESS)
