@@ -97,7 +97,9 @@ impl<R: Send + 'static> Crew<R> {
                 continue;
             }
             // A forked child inherits the counters but not the thread: the new one starts
-            // from the rounds already finished.
+            // from the rounds already finished. The parent's handle names a thread this
+            // process does not have; it is forgotten, not detached.
+            std::mem::forget(hand.thread.take());
             let shared = hand.shared.clone();
             let work = self.work;
             let thread = thread::Builder::new()
@@ -138,10 +140,13 @@ impl<R: Send + 'static> Drop for Crew<R> {
         for hand in &mut self.hands {
             hand.shared.quit.store(true, Ordering::Release);
             if let Some(thread) = hand.thread.take() {
-                thread.thread().unpark();
-                // A thread of another process (before a fork) is not this one's to join.
+                // A thread of another process (before a fork) is not this one's to wake or
+                // join.
                 if hand.process == me {
+                    thread.thread().unpark();
                     let _ = thread.join();
+                } else {
+                    std::mem::forget(thread);
                 }
             }
         }
