@@ -355,3 +355,34 @@ fn learn_json_has_the_documented_keys_and_a_bad_schedule_is_refused() {
     assert!(message.contains("--retrain-every"), "{message}");
     assert_eq!(message.trim().lines().count(), 1, "{message}");
 }
+
+#[test]
+fn a_small_collection_trains_on_every_seed_tried() {
+    // With 100-200 trials the factored model's largest settings once asked for more
+    // centres than an outer fold's shots had rows (seed 5 at 100 trials, seed 4 at 200).
+    let dir = temp_dir("small-collection");
+    for (seed, trials) in [("5", "100"), ("4", "200")] {
+        let db = dir.join(format!("s{seed}.db"));
+        let output = hymas(&[
+            "shoot",
+            "reproduce",
+            "--seed",
+            seed,
+            "--collect-trials",
+            trials,
+            "--eval-trials",
+            "40",
+            "--json",
+            "--db",
+            db.to_str().unwrap(),
+            "--figures",
+            dir.join(format!("f{seed}")).to_str().unwrap(),
+        ]);
+        assert!(
+            output.status.success(),
+            "seed {seed}: {}",
+            text(&output.stderr)
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -109,11 +109,32 @@ impl ShotModel {
             .collect();
         let all: Vec<usize> = (0..shots.len()).collect();
         let (defender_data, miss_data) = factor_data(shots, &parts, &all)?;
-        let grid = factor_grid(seed);
+        // Each network is refit on every fold's training shots below, for the score: no
+        // setting may ask for more centres than the smallest of them has rows. (With 1000
+        // shots that is several hundred, above every setting; with a hundred or two, the
+        // largest settings would fail there.)
+        let fold_rows = (0..FACTOR_FOLDS)
+            .map(|fold| {
+                let train: Vec<usize> = all
+                    .iter()
+                    .copied()
+                    .filter(|k| k % FACTOR_FOLDS != fold)
+                    .collect();
+                let (defender, miss) = factor_data(shots, &parts, &train)?;
+                Ok((defender.len(), miss.len()))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let within = |rows: usize| {
+            let mut grid = factor_grid(seed);
+            grid.centres.retain(|&m| m <= rows);
+            grid
+        };
+        let defender_grid = within(fold_rows.iter().map(|r| r.0).min().unwrap_or(0));
+        let miss_grid = within(fold_rows.iter().map(|r| r.1).min().unwrap_or(0));
         // The two searches, and the folds below, are independent: each core takes one.
         let (defender_trainer, miss_trainer) = rayon::join(
-            || best_trainer(&grid, &defender_data, "its defender network"),
-            || best_trainer(&grid, &miss_data, "its miss network"),
+            || best_trainer(&defender_grid, &defender_data, "its defender network"),
+            || best_trainer(&miss_grid, &miss_data, "its miss network"),
         );
         let (defender_trainer, miss_trainer) = (defender_trainer?, miss_trainer?);
         let fit = |trainer: &GridBase, data: &Dataset| {
