@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use sha2::Digest;
 
-use support::{hymas, one_clear_error, text};
+use support::{hymas, one_clear_error, succeeded, text};
 
 fn folder(name: &str) -> PathBuf {
     let path = std::env::temp_dir().join(format!("hymas-parts-{name}-{}", std::process::id()));
@@ -30,8 +30,7 @@ fn part(dir: &Path, i: u32, k: u32, extra: &[&str]) -> PathBuf {
     let mut args = SERIES.to_vec();
     args.extend(["0.1", "--part", &spec, "--out", arg(&path)]);
     args.extend(extra);
-    let output = hymas(&args);
-    assert!(output.status.success(), "{}", text(&output.stderr));
+    succeeded(&args);
     path
 }
 
@@ -68,16 +67,12 @@ fn merged_parts_print_draw_and_store_what_one_machine_does() {
         let mut args = SERIES.to_vec();
         args.push("0.1");
         args.extend(extra);
-        let output = hymas(&args);
-        assert!(output.status.success(), "{}", text(&output.stderr));
-        output.stdout
+        succeeded(&args)
     };
     let merge = |extra: &[&str]| {
         let mut args = vec!["merge", arg(&dir)];
         args.extend(extra);
-        let output = hymas(&args);
-        assert!(output.status.success(), "{}", text(&output.stderr));
-        output.stdout
+        succeeded(&args)
     };
     for i in 1..=3 {
         part(&dir, i, 3, &[]);
@@ -273,9 +268,7 @@ fn the_experiment_over_seeds_merges_to_what_one_machine_prints_stores_and_draws(
     let one = |extra: &[&str]| {
         let mut args = experiment.to_vec();
         args.extend(extra);
-        let output = hymas(&args);
-        assert!(output.status.success(), "{}", text(&output.stderr));
-        output.stdout
+        succeeded(&args)
     };
     for i in 1..=2 {
         let out = dir.join(format!("p{i}.part.json"));
@@ -285,9 +278,7 @@ fn the_experiment_over_seeds_merges_to_what_one_machine_prints_stores_and_draws(
     let merge = |extra: &[&str]| {
         let mut args = vec!["merge", arg(&dir)];
         args.extend(extra);
-        let output = hymas(&args);
-        assert!(output.status.success(), "{}", text(&output.stderr));
-        output.stdout
+        succeeded(&args)
     };
     let (ours, theirs) = (dir.join("ours.db"), dir.join("theirs.db"));
     let (drawn, one_drawn) = (dir.join("ours"), dir.join("theirs"));
@@ -343,9 +334,7 @@ fn a_grid_of_settings_and_seeds_splits_by_cell_and_merges_to_one_machines_rows()
     let run = |extra: &[&str]| {
         let mut args = vec!["sweep", "run", "--grid", arg(&grid)];
         args.extend(extra);
-        let output = hymas(&args);
-        assert!(output.status.success(), "{}", text(&output.stderr));
-        output.stdout
+        succeeded(&args)
     };
     let parts = dir.join("parts");
     std::fs::create_dir_all(&parts).unwrap();
@@ -357,9 +346,7 @@ fn a_grid_of_settings_and_seeds_splits_by_cell_and_merges_to_one_machines_rows()
     let merged = |extra: &[&str]| {
         let mut args = vec!["merge", arg(&parts)];
         args.extend(extra);
-        let output = hymas(&args);
-        assert!(output.status.success(), "{}", text(&output.stderr));
-        output.stdout
+        succeeded(&args)
     };
     assert_eq!(merged(&["--json"]), run(&["--json"]));
     assert_eq!(merged(&[]), run(&[]));

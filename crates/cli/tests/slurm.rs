@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use support::{hymas, one_clear_error, text};
+use support::{hymas, one_clear_error, succeeded, text};
 
 fn folder(name: &str) -> PathBuf {
     let path = std::env::temp_dir().join(format!("hymas-slurm-{name}-{}", std::process::id()));
@@ -100,9 +100,8 @@ fn a_series_on_the_cluster_is_the_one_machine_series_even_with_a_part_cancelled(
         "--json",
     ]);
     assert!(output.status.success(), "{}", text(&output.stderr));
-    let one = hymas(&["match", "--series", "40", "--seed", "7", "--json"]);
-    assert!(one.status.success());
-    assert_eq!(text(&output.stdout), text(&one.stdout));
+    let one = succeeded(&["match", "--series", "40", "--seed", "7", "--json"]);
+    assert_eq!(text(&output.stdout), text(&one));
     assert_eq!(nodes(&run), ["n1", "n2"], "parts ran on both nodes");
 
     // A part cancelled while it runs is submitted again, and the merge does not change.

@@ -33,11 +33,11 @@ use hymas_team::shooting::GeometricShot;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::error::{GymError, Result};
+use crate::error::Result;
 use crate::render::{Frame, render};
 use crate::vss::{
-    MAX_STEPS, OBSERVATIONS, START_MARGIN, TEAM_SIZE, command, distance, drift, new_world,
-    observe_blue, random_point, vss_config, wheel_speeds,
+    MAX_STEPS, OBSERVATIONS, START_MARGIN, TEAM_SIZE, command, distance, drift, may_step,
+    new_world, observe_blue, random_point, vss_config, wheel_speeds,
 };
 
 /// Where the keeper starts: 0.05 m in front of the goal line, facing +x.
@@ -134,15 +134,7 @@ impl VssKeeper {
     /// Plays 25 ms with the keeper's wheels at `action` (fractions of rSoccer's top speed,
     /// left then right).
     pub fn step(&mut self, action: [f64; 2]) -> Result<KeeperStep> {
-        if let Some(why) = self.over {
-            return Err(GymError::EpisodeOver(why));
-        }
-        if let Some(index) = action.iter().position(|a| !a.is_finite()) {
-            return Err(GymError::NotAnAction {
-                index,
-                value: action[index],
-            });
-        }
+        may_step(self.over, action)?;
         let before = self.world.state();
         let mut commands = Vec::with_capacity(TEAM_SIZE + 1);
         commands.push((keeper(), command(wheel_speeds(action))));

@@ -145,15 +145,7 @@ impl VssTask {
     /// Plays 25 ms with blue robot 0's wheels at `action` (fractions of rSoccer's top
     /// speed, left then right) and the others on their noise.
     pub fn step(&mut self, action: [f64; 2]) -> Result<VssStep> {
-        if let Some(why) = self.over {
-            return Err(GymError::EpisodeOver(why));
-        }
-        if let Some(index) = action.iter().position(|a| !a.is_finite()) {
-            return Err(GymError::NotAnAction {
-                index,
-                value: action[index],
-            });
-        }
+        may_step(self.over, action)?;
         let sent = wheel_speeds(action);
         let mut commands = Vec::with_capacity(2 * TEAM_SIZE);
         commands.push((self.blue[0], command(sent)));
@@ -247,6 +239,21 @@ impl VssTask {
         self.shaping.energy += terms.energy;
         (terms.total(), false)
     }
+}
+
+/// Whether a one-robot task may step with `action`: its episode not `over`, and both wheel
+/// speeds numbers.
+pub(crate) fn may_step(over: Option<&'static str>, action: [f64; 2]) -> Result<()> {
+    if let Some(why) = over {
+        return Err(GymError::EpisodeOver(why));
+    }
+    if let Some(index) = action.iter().position(|a| !a.is_finite()) {
+        return Err(GymError::NotAnAction {
+            index,
+            value: action[index],
+        });
+    }
+    Ok(())
 }
 
 /// The change of the ball's potential over a step, from `previous` to `now`, scaled and

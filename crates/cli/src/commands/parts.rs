@@ -64,9 +64,9 @@ pub struct MergeOutput {
     #[arg(long, value_name = "FILE")]
     pub db: Option<PathBuf>,
     /// The experiment's parts: the folder of each seed's figures (FIGURES/seed-S), as
-    /// `shoot reproduce --figures`.
-    #[arg(long, value_name = "DIR", default_value = "hymas-figures")]
-    pub figures: PathBuf,
+    /// `shoot reproduce --figures` (hymas-figures without it).
+    #[arg(long, value_name = "DIR")]
+    pub figures: Option<PathBuf>,
     /// Write --figure even over a file of another kind.
     #[arg(long)]
     pub force: bool,

@@ -12,6 +12,17 @@ pub fn hymas(args: &[&str]) -> Output {
         .expect("the hymas binary runs")
 }
 
+/// What `hymas args` printed, which must succeed.
+pub fn succeeded(args: &[&str]) -> Vec<u8> {
+    let output = hymas(args);
+    assert!(
+        output.status.success(),
+        "{args:?}: {}",
+        text(&output.stderr)
+    );
+    output.stdout
+}
+
 /// Bytes of an output stream as text.
 pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()

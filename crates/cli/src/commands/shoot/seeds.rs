@@ -281,14 +281,18 @@ fn play_part(
     let mut store = Store::open(scratch.path())?;
     let bars = Bars::default();
     let mut results = Vec::with_capacity(mine.len());
+    // The scratch store starts empty: each seed's experiments are those after the last's.
+    let mut known = 0;
     for seed in mine {
-        let known = store.experiments()?.len();
         let reproduction = reproduce(&mut store, experiment, &options(args, *seed), &bars)?;
+        let stored = store.experiments()?;
+        let fresh = stored.len();
         let mut experiments = Vec::new();
-        for stored in store.experiments()?.into_iter().skip(known) {
+        for stored in stored.into_iter().skip(known) {
             let trials = store.trials(stored.id)?;
             experiments.push((stored.id, stored.meta, trials));
         }
+        known = fresh;
         results.push(SeedResult {
             report: reproduction.report,
             experiments,
@@ -320,7 +324,7 @@ pub(crate) fn merge(paths: &[PathBuf], output: &MergeOutput) -> anyhow::Result<E
         .db
         .clone()
         .unwrap_or_else(|| PathBuf::from("hymas.db"));
-    let figures = output.figures.clone();
+    let figures = (output.figures.clone()).unwrap_or_else(|| PathBuf::from("hymas-figures"));
     let experiment: ExperimentConfig = {
         let meta = &parts[0].results[0].experiments[0].1;
         serde_json::from_str(&meta.config).context("a part's experiment configuration")?

@@ -218,11 +218,7 @@ fn split_command(
             "--json" => output.json = true,
             "--force" => output.force = true,
             "--figure" => output.figure = value(),
-            "--figures" => {
-                if let Some(folder) = value() {
-                    output.figures = folder;
-                }
-            }
+            "--figures" => output.figures = value(),
             "--db" => output.db = value(),
             _ => part.push(word.clone()),
         }
