@@ -5,6 +5,7 @@
 mod support;
 
 mod careless_user;
+mod knowledge;
 mod launch;
 mod league_match;
 mod match_command;

@@ -25,6 +25,8 @@ pub enum Kind {
     Csv(Vec<String>),
     /// A part of a series (`hymas match --part`).
     Part,
+    /// A learning team's knowledge (`hymas match --save-knowledge`).
+    Knowledge,
 }
 
 impl Kind {
@@ -37,6 +39,7 @@ impl Kind {
             Kind::Events => "an events file",
             Kind::Csv(_) => "a CSV of the columns this command writes",
             Kind::Part => "a part file",
+            Kind::Knowledge => "a knowledge file",
         }
     }
 }
@@ -50,6 +53,7 @@ enum Found {
     Model,
     Svg,
     Part,
+    Knowledge,
     #[cfg(feature = "net")]
     Events,
     /// Anything else, by its first line (a CSV's header).
@@ -65,6 +69,7 @@ impl Found {
             Found::Model => "a model (JSON)",
             Found::Svg => "an SVG figure",
             Found::Part => "a part file",
+            Found::Knowledge => "a knowledge file",
             #[cfg(feature = "net")]
             Found::Events => "an events file",
             Found::Text(_) => "a file of another kind",
@@ -77,7 +82,8 @@ impl Found {
             (Found::Model, Kind::Model)
             | (Found::Replay, Kind::Replay)
             | (Found::Svg, Kind::Svg)
-            | (Found::Part, Kind::Part) => true,
+            | (Found::Part, Kind::Part)
+            | (Found::Knowledge, Kind::Knowledge) => true,
             #[cfg(feature = "net")]
             (Found::Events, Kind::Events) => true,
             (Found::Text(first_line), Kind::Csv(columns)) => first_line
@@ -114,6 +120,9 @@ fn look_at(path: &Path) -> std::io::Result<Found> {
     let trimmed = text.trim_start();
     if first_line.starts_with('{') && first_line.contains("\"hymas_part\":") {
         return Ok(Found::Part);
+    }
+    if trimmed.starts_with("{\"format\":\"hymas-knowledge\"") {
+        return Ok(Found::Knowledge);
     }
     if trimmed.starts_with('{') && text.contains("\"format_version\"") {
         return Ok(Found::Model);

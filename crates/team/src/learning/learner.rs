@@ -291,6 +291,19 @@ impl ShotLearner {
         learner
     }
 
+    /// The model this learner shares at its first cycle, trained on the experience it
+    /// started with; `None` when too few of its shots teach; why, when training failed.
+    pub fn starting_model(self) -> Result<Option<ShotModel>, String> {
+        if let Some(model) = self.ready {
+            return Ok(Some(model));
+        }
+        let tally = self.tally.lock().unwrap_or_else(PoisonError::into_inner);
+        match &tally.last_failure {
+            Some(why) => Err(why.clone()),
+            None => Ok(None),
+        }
+    }
+
     /// Starts the next match's first search, of the size its experience needs if this
     /// match brings no shot that reaches the next size (a search grows by half, so few
     /// matches do; restarting on such a shot left the abandoned search running and

@@ -7,11 +7,13 @@
 mod ahead;
 mod experience;
 mod exploration;
+mod knowledge;
 mod learner;
 
 pub use ahead::SearchesAhead;
 pub use experience::{DecidedShot, Explore, RobotShots, ShotLog, ShotOutcome, ShotRecord};
 pub use exploration::Exploration;
+pub use knowledge::{KNOWLEDGE_FORMAT_VERSION, Knowledge, KnowledgeError, learning_physics};
 pub use learner::{
     LearningConfig, LearningTally, ShotLearner, experience_of, shared_decision, training_samples,
 };

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::matches::series::{LearningSummary, MeanInterval, SeriesReport, ShotTally};
+use crate::matches::series::{LearningSummary, MatchLine, MeanInterval, SeriesReport, ShotTally};
 
 /// One frozen arm beside the learner, at both ends of the series.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -16,7 +16,8 @@ pub struct ArmComparison {
     pub last: EndComparison,
 }
 
-/// Conversion (goals from shots / shots, pooled) over one end of the series.
+/// Conversion (goals from shots / shots, pooled) and goal difference over one end of the
+/// series.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EndComparison {
     /// Matches pooled.
@@ -27,6 +28,12 @@ pub struct EndComparison {
     pub arm: f64,
     /// The learner's per-match conversion minus the arm's, paired by seed.
     pub paired_difference: MeanInterval,
+    /// The learner's mean goal difference over them.
+    pub learner_goal_difference: f64,
+    /// The arm's.
+    pub arm_goal_difference: f64,
+    /// The learner's goal difference minus the arm's, match by match, paired by seed.
+    pub paired_goal_difference: MeanInterval,
 }
 
 fn pooled(tallies: &[ShotTally]) -> f64 {
@@ -39,17 +46,41 @@ fn pooled(tallies: &[ShotTally]) -> f64 {
     }
 }
 
-fn end_comparison(learner: &[ShotTally], arm: &[ShotTally]) -> EndComparison {
+fn goal_difference(line: &MatchLine) -> f64 {
+    f64::from(line.blue_goals) - f64::from(line.yellow_goals)
+}
+
+fn mean(values: impl ExactSizeIterator<Item = f64>) -> f64 {
+    let n = values.len();
+    if n == 0 {
+        0.0
+    } else {
+        values.sum::<f64>() / n as f64
+    }
+}
+
+/// One end of the series: each side's tallies and lines of the same matches.
+type End<'a> = (&'a [ShotTally], &'a [MatchLine]);
+
+fn end_comparison((learner, learner_lines): End<'_>, (arm, arm_lines): End<'_>) -> EndComparison {
     let differences: Vec<f64> = learner
         .iter()
         .zip(arm)
         .map(|(l, a)| l.conversion - a.conversion)
+        .collect();
+    let goal_differences: Vec<f64> = learner_lines
+        .iter()
+        .zip(arm_lines)
+        .map(|(l, a)| goal_difference(l) - goal_difference(a))
         .collect();
     EndComparison {
         matches: learner.len(),
         learner: pooled(learner),
         arm: pooled(arm),
         paired_difference: MeanInterval::of(&differences),
+        learner_goal_difference: mean(learner_lines.iter().map(goal_difference)),
+        arm_goal_difference: mean(arm_lines.iter().map(goal_difference)),
+        paired_goal_difference: MeanInterval::of(&goal_differences),
     }
 }
 
@@ -60,15 +91,23 @@ impl ArmComparison {
         if n >= 100 { 50 } else { (n / 2).max(1) }
     }
 
-    /// The arm `name`'s tallies against the learner's, match for match on the same seeds,
+    /// The arm `name`'s series against the learner's, match for match on the same seeds,
     /// at each end of the series.
-    pub fn of(name: &str, learner: &[ShotTally], arm: &[ShotTally]) -> ArmComparison {
-        let w = Self::window(learner.len());
-        let n = learner.len();
+    pub fn of(name: &str, learner: &SeriesReport, arm: &SeriesReport) -> ArmComparison {
+        let (tallies, lines) = (&learner.blue_shots_by_match, &learner.by_match);
+        let (arm_tallies, arm_lines) = (&arm.blue_shots_by_match, &arm.by_match);
+        let n = tallies.len().min(arm_tallies.len());
+        let w = Self::window(n);
         ArmComparison {
             arm: name.to_owned(),
-            first: end_comparison(&learner[..w], &arm[..w]),
-            last: end_comparison(&learner[n - w..], &arm[n - w..]),
+            first: end_comparison(
+                (&tallies[..w], &lines[..w]),
+                (&arm_tallies[..w], &arm_lines[..w]),
+            ),
+            last: end_comparison(
+                (&tallies[n - w..n], &lines[n - w..n]),
+                (&arm_tallies[n - w..n], &arm_lines[n - w..n]),
+            ),
         }
     }
 }

@@ -19,13 +19,14 @@ mod simple_side;
 mod spec;
 
 pub use comparison::{ArmComparison, EndComparison, LearningSeriesReport};
+pub(crate) use game::match_lineup;
 pub use game::{Match, match_sim_config};
 pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};
 pub use series::{
     LearningSummary, LearningWatch, MatchLine, MeanInterval, SeriesReport, ShotTally,
-    play_learning_series, play_series, play_series_watched,
+    play_learning_series, play_learning_series_from, play_series, play_series_watched,
 };
 pub use setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
 pub use side::{

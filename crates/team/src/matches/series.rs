@@ -292,10 +292,34 @@ pub fn play_learning_series<E: From<TeamError>>(
     before: Vec<MatchReport>,
     watch: &mut LearningWatch<'_, E>,
 ) -> std::result::Result<Vec<MatchReport>, E> {
+    play_learning_series_from(sim, team, setup, shot, (n, &[]), before, watch)
+}
+
+/// [`play_learning_series`] of a team that knows `known` before its first match: the
+/// shots of its earlier series ([`Knowledge`](crate::learning::Knowledge)), as if they were
+/// those of matches before this series.
+///
+/// # Errors
+///
+/// As [`play_learning_series`].
+pub fn play_learning_series_from<E: From<TeamError>>(
+    sim: &SimConfig,
+    team: &ValidTeamConfig,
+    setup: &MatchSetup,
+    shot: &Arc<dyn ShotDecision>,
+    (n, known): (u64, &[ShotRecord]),
+    before: Vec<MatchReport>,
+    watch: &mut LearningWatch<'_, E>,
+) -> std::result::Result<Vec<MatchReport>, E> {
     let mut reports = before;
-    let mut experience: Vec<ShotRecord> = reports
+    let mut experience: Vec<ShotRecord> = known
         .iter()
-        .flat_map(|r| r.blue.shot_records.iter().cloned())
+        .cloned()
+        .chain(
+            reports
+                .iter()
+                .flat_map(|r| r.blue.shot_records.iter().cloned()),
+        )
         .collect();
     let ahead = SearchesAhead::default();
     for k in reports.len() as u64..n {

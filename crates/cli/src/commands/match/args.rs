@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use clap::Args;
+use hymas_team::learning::Knowledge;
 use hymas_team::matches::{Failure, Join, MatchSetup, TeamKind, parse_duration};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_team::{MatchField, TeamError};
@@ -76,6 +77,15 @@ pub struct MatchArgs {
     /// learner with it and with the frozen geometric rule.
     #[arg(long, value_name = "MODEL")]
     pub(crate) compare_model: Option<PathBuf>,
+    /// Blue starts from this knowledge (`--save-knowledge` of an earlier learning series):
+    /// with --learn, from its shots, as that series would have gone on; without, frozen,
+    /// shooting with the model it learned.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) knowledge: Option<PathBuf>,
+    /// With --learn: write what blue knows at the end of the series (its shots, and the
+    /// model the next match would start from) into FILE, for --knowledge.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) save_knowledge: Option<PathBuf>,
     /// Play N matches with seeds seed..seed+N-1 and report means with 95% intervals.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10000))]
     pub(crate) series: Option<u32>,
@@ -123,8 +133,10 @@ pub(crate) fn inputs(args: &MatchArgs) -> Vec<(&'static str, &Path)> {
         .compare_model
         .iter()
         .map(|path| ("--compare-model", path));
+    let known = args.knowledge.iter().map(|path| ("--knowledge", path));
     models
         .chain(compared)
+        .chain(known)
         .map(|(flag, path)| (flag, path.as_path()))
         .collect()
 }
@@ -145,7 +157,37 @@ pub(crate) fn setup(
     setup.latency = args.latency;
     setup.noise = args.noise;
     setup.hysteresis = !args.no_hysteresis;
+    if let (Some(path), false) = (&args.knowledge, args.learn) {
+        if args.shot_model.is_some() {
+            anyhow::bail!(
+                "--knowledge FILE shoots with its own model when blue does not learn; leave out --shot-model"
+            );
+        }
+        let model = read_knowledge(path)?.model.ok_or_else(|| {
+            anyhow::anyhow!(
+                "--knowledge {}: its shots were too few to train a model, so a frozen team has nothing to shoot with; play it with --learn",
+                path.display()
+            )
+        })?;
+        return Ok((setup, Arc::new(model)));
+    }
     Ok((setup, shot_decision(args.shot_model.as_deref())?))
+}
+
+/// The knowledge in `path`, its text's SHA-256 (hex), each refusal naming the flag.
+pub(crate) fn read_knowledge_text(path: &Path) -> anyhow::Result<(Knowledge, String)> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("--knowledge: cannot read {}", path.display()))?;
+    let knowledge = Knowledge::from_json(&text)
+        .map_err(|e| anyhow::anyhow!("--knowledge {}: {e}", path.display()))?;
+    let digest = <sha2::Sha256 as sha2::Digest>::digest(text.as_bytes());
+    let hex = digest.iter().map(|b| format!("{b:02x}")).collect();
+    Ok((knowledge, hex))
+}
+
+/// The knowledge in `path`.
+pub(crate) fn read_knowledge(path: &Path) -> anyhow::Result<Knowledge> {
+    read_knowledge_text(path).map(|(knowledge, _)| knowledge)
 }
 
 /// The attackers' shooting decision: `--shot-model`'s model, or the geometric rule.

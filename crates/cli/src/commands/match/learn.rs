@@ -9,14 +9,17 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use hymas_lab::store::{Store, learning_series_key};
+use hymas_team::learning::{Knowledge, learning_physics};
 use hymas_team::matches::{
     ArmComparison, IndexRange, LearningSeriesReport, LearningSummary, LearningWatch, MatchReport,
-    MatchSetup, SeriesReport, play_learning_series, play_series_watched,
+    MatchSetup, SeriesReport, play_learning_series_from, play_series_watched,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watching;
 
-use crate::commands::r#match::args::{MatchArgs, inputs, shot_decision, with_flag};
+use crate::commands::r#match::args::{
+    MatchArgs, inputs, read_knowledge_text, shot_decision, with_flag,
+};
 use crate::commands::r#match::tables::print_series;
 use crate::support::output;
 use crate::support::say::{say, tell};
@@ -32,12 +35,13 @@ pub fn run(
     store: Option<&mut Store>,
 ) -> anyhow::Result<std::process::ExitCode> {
     check_flags(args, setup)?;
-    let compare_with = args
-        .compare_model
+    let known = args
+        .knowledge
         .as_deref()
-        .map(|path| shot_decision(Some(path)).map_err(|e| anyhow::anyhow!("--compare-model: {e}")))
+        .map(read_knowledge_text)
         .transpose()?;
-    let (played, arms) = play_beside_arms(config, setup, shot, n, store, args, compare_with);
+    let start = Start::of(args, known.as_ref())?;
+    let (played, arms) = play_beside_arms(config, setup, shot, n, store, args, start);
     let (reports, resumed) = played?;
     let arms = arms.transpose()?;
     // Ctrl-C after the learner's last match can still cut the arms short.
@@ -60,6 +64,15 @@ pub fn run(
         "seeds {}",
         IndexRange::starting_at(setup.seed, reports.len() as u64)
     );
+    if let Some(path) = &args.save_knowledge {
+        save_knowledge(
+            path,
+            config,
+            setup,
+            known.as_ref().map(|(k, _)| k),
+            &reports,
+        )?;
+    }
     let learning = LearningSummary::of(&reports);
     if args.json {
         let report = LearningSeriesReport {
@@ -95,6 +108,66 @@ pub fn run(
     Ok(std::process::ExitCode::SUCCESS)
 }
 
+/// What a learning series starts from beyond its flags: the knowledge read (with its
+/// text's SHA-256), and the frozen arms but the geometric rule, each with its name.
+struct Start<'a> {
+    known: Option<&'a (Knowledge, String)>,
+    frozen: Vec<(String, Arc<dyn ShotDecision>)>,
+}
+
+impl<'a> Start<'a> {
+    /// The start `args` ask for, from `known`: the arms of --compare-model and of the
+    /// same team frozen at its starting knowledge.
+    fn of(args: &MatchArgs, known: Option<&'a (Knowledge, String)>) -> anyhow::Result<Self> {
+        let mut frozen: Vec<(String, Arc<dyn ShotDecision>)> = Vec::new();
+        if let Some(path) = args.compare_model.as_deref() {
+            let model =
+                shot_decision(Some(path)).map_err(|e| anyhow::anyhow!("--compare-model: {e}"))?;
+            frozen.push((format!("frozen {}", model.name()), model));
+        }
+        if let Some(model) = known.and_then(|(k, _)| k.model.clone()) {
+            frozen.push(("frozen knowledge".to_owned(), Arc::new(model)));
+        }
+        Ok(Self { known, frozen })
+    }
+}
+
+/// Writes what blue knows after the series' `reports` (and `known` before them) to `path`.
+fn save_knowledge(
+    path: &Path,
+    config: &Config,
+    setup: &MatchSetup,
+    known: Option<&Knowledge>,
+    reports: &[MatchReport],
+) -> anyhow::Result<()> {
+    let physics = learning_physics(&config.sim, &config.team, setup).map_err(with_flag)?;
+    let mut experience = known.map(|k| k.experience.clone()).unwrap_or_default();
+    experience.extend(
+        reports
+            .iter()
+            .flat_map(|r| r.blue.shot_records.iter().cloned()),
+    );
+    let n = reports.len() as u64;
+    let matches = known.map_or(0, |k| k.matches) + n;
+    let knowledge = Knowledge::learned(
+        config.team.learning,
+        physics,
+        (matches, setup.seed + n),
+        experience,
+    )
+    .map_err(|e| anyhow::anyhow!("--save-knowledge {}: {e}", path.display()))?;
+    let text = knowledge
+        .to_json()
+        .map_err(|e| anyhow::anyhow!("--save-knowledge {}: {e}", path.display()))?;
+    output::write("--save-knowledge", path, text.as_bytes())?;
+    tell!(
+        "knowledge of {matches} matches ({} shots) written to {}",
+        knowledge.experience.len(),
+        path.display()
+    );
+    Ok(())
+}
+
 /// Plays the learner and, when a figure or a model to compare with asks for them, the
 /// frozen arms beside it. The arms need
 /// nothing from the learner but its seeds: they play on the core its matches (one after
@@ -106,9 +179,10 @@ fn play_beside_arms(
     n: u32,
     store: Option<&mut Store>,
     args: &MatchArgs,
-    compare_with: Option<Arc<dyn ShotDecision>>,
+    start: Start<'_>,
 ) -> (Played, Option<anyhow::Result<Arms>>) {
-    let wants_arms = args.learning_figure.is_some() || compare_with.is_some();
+    let wants_arms = args.learning_figure.is_some() || args.compare_model.is_some();
+    let Start { known, frozen } = start;
     if wants_arms {
         tell!("playing the frozen arms on the same seeds beside the learner");
     }
@@ -117,9 +191,9 @@ fn play_beside_arms(
     std::thread::scope(|scope| {
         let arms = wants_arms.then(|| {
             let (bars, stopped) = (&bars, &learner_stopped);
-            scope.spawn(move || play_arms(config, setup, compare_with, n, bars, stopped))
+            scope.spawn(move || play_arms(config, setup, frozen, n, bars, stopped))
         });
-        let played = play(config, setup, shot, n, store, args, &bars);
+        let played = play(config, setup, (shot, known), n, store, args, &bars);
         if !played
             .as_ref()
             .is_ok_and(|(reports, _)| reports.len() == n as usize)
@@ -156,6 +230,17 @@ fn check_flags(args: &MatchArgs, setup: &MatchSetup) -> anyhow::Result<()> {
     if let Some(path) = &args.learning_figure {
         output::check_svg("--learning-figure", path, &inputs(args), args.force)?;
     }
+    if let Some(path) = &args.save_knowledge {
+        let mut others = inputs(args);
+        others.extend(args.db.as_deref().map(|db| ("--db", db)));
+        output::check(
+            "--save-knowledge",
+            path,
+            &output::Kind::Knowledge,
+            &others,
+            args.force,
+        )?;
+    }
     Ok(())
 }
 
@@ -164,13 +249,18 @@ fn check_flags(args: &MatchArgs, setup: &MatchSetup) -> anyhow::Result<()> {
 fn play(
     config: &Config,
     setup: &MatchSetup,
-    shot: &Arc<dyn ShotDecision>,
+    (shot, known): (&Arc<dyn ShotDecision>, Option<&(Knowledge, String)>),
     n: u32,
     mut store: Option<&mut Store>,
     args: &MatchArgs,
     bars: &indicatif::MultiProgress,
 ) -> Played {
-    let key = learning_series_key(config, setup, shot.name(), args.shot_model.as_deref());
+    // A series from knowledge is another series than one from nothing.
+    let start = match known {
+        Some((_, digest)) => format!("{}; knowledge sha256 {digest}", shot.name()),
+        None => shot.name().to_owned(),
+    };
+    let key = learning_series_key(config, setup, &start, args.shot_model.as_deref());
     let mut before = match store.as_deref() {
         Some(store) => store.series_matches(&key)?,
         None => Vec::new(),
@@ -197,12 +287,13 @@ fn play(
         keep: &mut keep,
         watch: &progress,
     };
-    let reports = play_learning_series(
+    let known = known.map_or(&[][..], |(k, _)| &k.experience);
+    let reports = play_learning_series_from(
         &config.sim,
         &config.team,
         setup,
         shot,
-        u64::from(n),
+        (u64::from(n), known),
         before,
         &mut watch,
     )
@@ -231,24 +322,25 @@ fn bar(n: u64, what: &str) -> indicatif::ProgressBar {
 fn play_arms(
     config: &Config,
     setup: &MatchSetup,
-    model: Option<Arc<dyn ShotDecision>>,
+    frozen: Vec<(String, Arc<dyn ShotDecision>)>,
     n: u32,
     bars: &indicatif::MultiProgress,
     learner_stopped: &AtomicBool,
 ) -> anyhow::Result<Arms> {
-    let mut arms: Vec<Arc<dyn ShotDecision>> = vec![Arc::new(GeometricShot)];
-    arms.extend(model);
+    let geometric: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
+    let mut arms = vec![(format!("frozen {}", geometric.name()), geometric)];
+    arms.extend(frozen);
     let bar = bars.add(bar(u64::from(n) * arms.len() as u64, "frozen arms"));
     let watch = Watching {
         done: |_: &MatchReport| bar.inc(1),
         stop: || crate::support::interrupt::requested() || learner_stopped.load(Ordering::Relaxed),
     };
     let mut played = Vec::new();
-    for arm in arms {
+    for (name, arm) in arms {
         let reports =
             play_series_watched(&config.sim, &config.team, setup, &arm, u64::from(n), &watch)
                 .map_err(with_flag)?;
-        played.push((format!("frozen {}", arm.name()), reports));
+        played.push((name, reports));
     }
     bar.finish_and_clear();
     Ok(played)
@@ -265,13 +357,9 @@ fn compare_arms(
     let mut comparison = Vec::new();
     let mut lines = vec![("learner".to_owned(), learner.blue_shots_by_match.clone())];
     for (name, reports) in arms {
-        let tallies = SeriesReport::of(setup, &reports).blue_shots_by_match;
-        comparison.push(ArmComparison::of(
-            &name,
-            &learner.blue_shots_by_match,
-            &tallies,
-        ));
-        lines.push((name, tallies));
+        let arm = SeriesReport::of(setup, &reports);
+        comparison.push(ArmComparison::of(&name, learner, &arm));
+        lines.push((name, arm.blue_shots_by_match));
     }
     if let Some(path) = figure {
         let title = format!(
@@ -314,6 +402,17 @@ fn print_learning(learning: &LearningSummary, comparison: &[ArmComparison]) {
                 100.0 * d.mean,
                 100.0 * d.low,
                 100.0 * d.high
+            );
+            let g = e.paired_goal_difference;
+            say!(
+                "{end} {:>3} matches: goal difference learner {:+.2}, {} {:+.2}, paired difference {:+.2} [{:+.2}, {:+.2}]",
+                e.matches,
+                e.learner_goal_difference,
+                c.arm,
+                e.arm_goal_difference,
+                g.mean,
+                g.low,
+                g.high
             );
         }
     }

@@ -43,6 +43,11 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     if args.out.is_some() && args.part.is_none() {
         anyhow::bail!("--out writes a part of a series; add --part I/K");
     }
+    if !args.learn && args.save_knowledge.is_some() {
+        anyhow::bail!(
+            "--save-knowledge writes what a learning series learned; add --series N --learn"
+        );
+    }
     if !args.learn && (args.learning_figure.is_some() || args.compare_model.is_some()) {
         anyhow::bail!(
             "--learning-figure and --compare-model go with a learning series; add --series N --learn"
@@ -94,13 +99,19 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
 
 /// The store's key of the settings of the matches `args` play from `setup`.
 fn settings_key(args: &MatchArgs, config: &Config, setup: &MatchSetup) -> anyhow::Result<String> {
-    let model =
-        match &args.shot_model {
-            Some(path) => Some(std::fs::read(path).map_err(|e| {
+    let model = match (&args.shot_model, &args.knowledge) {
+        (Some(path), _) => {
+            Some(std::fs::read(path).map_err(|e| {
                 anyhow::anyhow!("--shot-model: cannot read {}: {e}", path.display())
-            })?),
+            })?)
+        }
+        // A frozen team's knowledge decides by its model: the same model, the same key.
+        (None, Some(path)) => match crate::commands::r#match::args::read_knowledge(path)?.model {
+            Some(model) => Some(model.to_json()?.into_bytes()),
             None => None,
-        };
+        },
+        (None, None) => None,
+    };
     Ok(match_settings_key(config, setup, model.as_deref()))
 }
 

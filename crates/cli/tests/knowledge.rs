@@ -1,0 +1,189 @@
+//! `hymas match --save-knowledge` and `--knowledge`: a learning series split in two at a
+//! saved knowledge file goes on as the whole series, and a team frozen with the knowledge
+//! shoots with its model.
+
+use crate::support;
+
+use support::{hymas, text};
+
+/// `hymas --config CONFIG match --minutes 5 ARGS --json`'s JSON, which must succeed.
+fn played(config: &std::path::Path, args: &[&str]) -> serde_json::Value {
+    let config = config.display().to_string();
+    let mut all = vec!["--config", &config, "match", "--minutes", "5"];
+    all.extend(args);
+    all.push("--json");
+    let out = hymas(&all);
+    assert!(out.status.success(), "{all:?}: {}", text(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+/// Matches `range` of a series' list `field`.
+fn matches_of(
+    report: &serde_json::Value,
+    field: &str,
+    range: std::ops::Range<usize>,
+) -> serde_json::Value {
+    report[field].as_array().expect("a list")[range]
+        .to_vec()
+        .into()
+}
+
+/// The per-match results of a series: seeds, goals, shots.
+fn per_match(report: &serde_json::Value) -> (serde_json::Value, serde_json::Value) {
+    (
+        report["by_match"].clone(),
+        report["blue_shots_by_match"].clone(),
+    )
+}
+
+#[test]
+fn a_series_from_saved_knowledge_goes_on_as_the_whole_series_and_freezes_with_its_model() {
+    let dir = std::env::temp_dir().join(format!("hymas-knowledge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("learn.toml");
+    let learning = "[team.learning]\nfirst_model_after = 40\nretrain_every = 10\n";
+    std::fs::write(&config, learning).unwrap();
+    let knowledge = dir.join("knowledge.json");
+    let _ = std::fs::remove_file(&knowledge);
+    let path = knowledge.to_str().unwrap();
+
+    let whole = played(&config, &["--series", "10", "--learn"]);
+    let first = played(
+        &config,
+        &["--series", "8", "--learn", "--save-knowledge", path],
+    );
+    assert_eq!(first["by_match"], matches_of(&whole, "by_match", 0..8));
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&knowledge).unwrap()).unwrap();
+    assert_eq!(saved["format"], "hymas-knowledge");
+    assert_eq!(
+        (saved["matches"].as_u64(), saved["next_seed"].as_u64()),
+        (Some(8), Some(9))
+    );
+    assert!(saved["model"].is_object(), "eight matches train a model");
+    let shots: u64 = first["blue_shots_by_match"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["shots"].as_u64().unwrap())
+        .sum();
+    assert_eq!(saved["experience"].as_array().unwrap().len() as u64, shots);
+
+    // Matches 9 and 10 from the knowledge are the whole series' last two, and the same
+    // team frozen at that knowledge plays beside them.
+    let figure = dir.join("learning.svg");
+    let rest = played(
+        &config,
+        &[
+            "--series",
+            "2",
+            "--seed",
+            "9",
+            "--learn",
+            "--knowledge",
+            path,
+            "--learning-figure",
+            figure.to_str().unwrap(),
+        ],
+    );
+    let last_two = (
+        matches_of(&whole, "by_match", 8..10),
+        matches_of(&whole, "blue_shots_by_match", 8..10),
+    );
+    assert_eq!(per_match(&rest), last_two);
+    let arms: Vec<&str> = rest["comparison"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["arm"].as_str().unwrap())
+        .collect();
+    assert_eq!(arms, ["frozen geometric", "frozen knowledge"]);
+    let gd = &rest["comparison"][1]["last"];
+    let lines = rest["by_match"].as_array().unwrap();
+    let learner: f64 = lines[1..]
+        .iter()
+        .map(|m| m["blue_goals"].as_f64().unwrap() - m["yellow_goals"].as_f64().unwrap())
+        .sum();
+    assert_eq!(gd["learner_goal_difference"].as_f64(), Some(learner));
+
+    frozen_as_its_model(&config, &dir, path, &saved);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Frozen with the knowledge at `path` (`saved`), the team shoots with its model, as
+/// --shot-model does, and not as the geometric rule.
+fn frozen_as_its_model(
+    config: &std::path::Path,
+    dir: &std::path::Path,
+    path: &str,
+    saved: &serde_json::Value,
+) {
+    let model = dir.join("model.json");
+    std::fs::write(&model, saved["model"].to_string()).unwrap();
+    let frozen = played(
+        config,
+        &["--series", "2", "--seed", "21", "--knowledge", path],
+    );
+    let with_model = played(
+        config,
+        &[
+            "--series",
+            "2",
+            "--seed",
+            "21",
+            "--shot-model",
+            model.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(per_match(&frozen), per_match(&with_model));
+    let geometric = played(config, &["--series", "2", "--seed", "21"]);
+    assert_ne!(
+        frozen["blue_shots_by_match"], geometric["blue_shots_by_match"],
+        "the model decides differently from the geometric rule"
+    );
+}
+
+#[test]
+fn knowledge_flags_out_of_place_and_files_of_another_kind_are_refused_by_name() {
+    let dir = std::env::temp_dir().join(format!("hymas-knowledge-refusals-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = dir.join("model.json");
+    std::fs::write(
+        &model,
+        "{\"format_version\": 3, \"policy\": \"rbf-success\"}",
+    )
+    .unwrap();
+    let model_path = model.to_str().unwrap();
+    let knowledge = dir.join("knowledge.json");
+    let path = knowledge.to_str().unwrap();
+    // Refusals, each naming what is wrong.
+    let refusal = |args: &[&str]| {
+        let out = hymas(args);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        text(&out.stderr)
+    };
+    assert!(
+        refusal(&["match", "--knowledge", model_path]).contains("not a hymas knowledge file"),
+        "a model is not knowledge"
+    );
+    assert!(
+        refusal(&["match", "--knowledge", path, "--shot-model", model_path])
+            .contains("leave out --shot-model")
+    );
+    assert!(
+        refusal(&["match", "--series", "2", "--save-knowledge", path])
+            .contains("add --series N --learn")
+    );
+    assert!(
+        refusal(&[
+            "match",
+            "--series",
+            "2",
+            "--learn",
+            "--save-knowledge",
+            model_path
+        ])
+        .contains("exists and is a model (JSON), not a knowledge file")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,233 @@
+//! What a learning team knows at the end of a series, as a file (`hymas match
+//! --save-knowledge`, `--knowledge`): its experience, every shot it committed to, and the
+//! model the next match's master would start from, trained on that experience before
+//! kick-off. A series started from it goes on as the longer series would have; a team
+//! frozen with it shoots with that model and learns nothing more.
+
+use serde::{Deserialize, Serialize};
+
+use hymas_sim::{PlayerId, SimConfig, Team, World};
+
+use crate::learning::{LearningConfig, ShotLearner, ShotRecord, training_samples};
+use crate::matches::{MatchSetup, ValidTeamConfig, match_lineup, match_sim_config};
+use crate::shooting::{ShotModel, ShotPhysics};
+
+/// The name in every knowledge file.
+const FORMAT: &str = "hymas-knowledge";
+
+/// The knowledge file's format version; others are refused.
+pub const KNOWLEDGE_FORMAT_VERSION: u32 = 1;
+
+/// A knowledge file that cannot be read or made.
+#[derive(Debug, thiserror::Error)]
+pub enum KnowledgeError {
+    /// Not JSON of a knowledge file.
+    #[error("not a hymas knowledge file: {0}")]
+    NotKnowledge(String),
+    /// Another format version.
+    #[error(
+        "knowledge format version {0} is not one this hymas reads ({KNOWLEDGE_FORMAT_VERSION})"
+    )]
+    Version(u32),
+    /// The model in the file cannot be read.
+    #[error("its model: {0}")]
+    Model(String),
+    /// The model could not be trained on the experience.
+    #[error("the model could not be trained on its {shots} shots: {why}")]
+    Training {
+        /// Shots of experience.
+        shots: usize,
+        /// What the training said.
+        why: String,
+    },
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct KnowledgeFile {
+    format: String,
+    format_version: u32,
+    matches: u64,
+    next_seed: u64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    model: Option<serde_json::Value>,
+    experience: Vec<ShotRecord>,
+}
+
+/// A learning team's knowledge after some matches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Knowledge {
+    /// Matches it was learned over, earlier knowledge's included.
+    pub matches: u64,
+    /// The seed of the match that would come next, which the model was trained with.
+    pub next_seed: u64,
+    /// Every shot, in order.
+    pub experience: Vec<ShotRecord>,
+    /// The model the next match would start from; `None` while the shots that teach are
+    /// fewer than `[team.learning] first_model_after`, when the team shoots by its
+    /// starting rule.
+    pub model: Option<ShotModel>,
+}
+
+impl Knowledge {
+    /// The knowledge of `experience` after `matches`: the model trained as the master of
+    /// the match seeded `next_seed` trains it before kick-off.
+    ///
+    /// # Errors
+    ///
+    /// A model that cannot be trained on the shots.
+    pub fn learned(
+        config: LearningConfig,
+        physics: ShotPhysics,
+        (matches, next_seed): (u64, u64),
+        experience: Vec<ShotRecord>,
+    ) -> Result<Self, KnowledgeError> {
+        let shots = training_samples(&experience).len();
+        let model = ShotLearner::new(config, physics, next_seed, experience.clone())
+            .starting_model()
+            .map_err(|why| KnowledgeError::Training { shots, why })?;
+        Ok(Self {
+            matches,
+            next_seed,
+            experience,
+            model,
+        })
+    }
+
+    /// The knowledge as JSON.
+    pub fn to_json(&self) -> Result<String, KnowledgeError> {
+        let model = self
+            .model
+            .as_ref()
+            .map(|m| {
+                let text = m
+                    .to_json()
+                    .map_err(|e| KnowledgeError::Model(e.to_string()))?;
+                serde_json::from_str(&text).map_err(|e| KnowledgeError::Model(e.to_string()))
+            })
+            .transpose()?;
+        let file = KnowledgeFile {
+            format: FORMAT.to_owned(),
+            format_version: KNOWLEDGE_FORMAT_VERSION,
+            matches: self.matches,
+            next_seed: self.next_seed,
+            model,
+            experience: self.experience.clone(),
+        };
+        serde_json::to_string(&file).map_err(|e| KnowledgeError::NotKnowledge(e.to_string()))
+    }
+
+    /// Reads knowledge [`Knowledge::to_json`] wrote.
+    ///
+    /// # Errors
+    ///
+    /// Text that is not a knowledge file, another format version, a model that does not
+    /// read.
+    pub fn from_json(text: &str) -> Result<Self, KnowledgeError> {
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| KnowledgeError::NotKnowledge(e.to_string()))?;
+        if value.get("format").and_then(|f| f.as_str()) != Some(FORMAT) {
+            return Err(KnowledgeError::NotKnowledge(format!(
+                "no \"format\": \"{FORMAT}\""
+            )));
+        }
+        match value
+            .get("format_version")
+            .and_then(serde_json::Value::as_u64)
+        {
+            Some(version) if version == u64::from(KNOWLEDGE_FORMAT_VERSION) => {}
+            Some(version) => {
+                return Err(KnowledgeError::Version(
+                    u32::try_from(version).unwrap_or(u32::MAX),
+                ));
+            }
+            None => return Err(KnowledgeError::NotKnowledge("no format_version".into())),
+        }
+        let file: KnowledgeFile = serde_json::from_value(value)
+            .map_err(|e| KnowledgeError::NotKnowledge(e.to_string()))?;
+        let model = file
+            .model
+            .map(|m| {
+                ShotModel::from_json(&m.to_string())
+                    .map_err(|e| KnowledgeError::Model(e.to_string()))
+            })
+            .transpose()?;
+        Ok(Self {
+            matches: file.matches,
+            next_seed: file.next_seed,
+            experience: file.experience,
+            model,
+        })
+    }
+}
+
+/// The kinematics a hymas blue side's learner computes its model's inputs with in matches
+/// of `setup`: the field, the ball and yellow's robots.
+///
+/// # Errors
+///
+/// A setup or lineup the simulator refuses.
+pub fn learning_physics(
+    sim: &SimConfig,
+    team: &ValidTeamConfig,
+    setup: &MatchSetup,
+) -> crate::Result<ShotPhysics> {
+    let sim = match_sim_config(sim, team, setup);
+    let world = World::new(&sim, setup.league, &match_lineup(team, setup), setup.seed)?;
+    let opponent = world.robot_type(PlayerId::new(Team::Yellow, 0))?;
+    Ok(ShotPhysics::for_match(
+        world.field(),
+        &world.config().ball,
+        opponent,
+        team.learning.shot_speed,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learning::learner::tests::{physics, record};
+
+    #[test]
+    fn knowledge_survives_its_file_and_its_model_is_the_next_kick_offs() {
+        let experience: Vec<ShotRecord> = (0..120).map(record).collect();
+        let config = LearningConfig::default();
+        let knowledge = Knowledge::learned(config, physics(), (3, 9), experience.clone()).unwrap();
+        let model = knowledge.model.clone().expect("120 shots train a model");
+        // The master of match 9 starts from the same model.
+        let mut learner = ShotLearner::new(config, physics(), 9, experience);
+        let first = hymas_agents::Learning::poll(&mut learner, 0, 0.0).unwrap();
+        assert_eq!(ShotModel::from_json(&first.content).unwrap(), model);
+        let again = Knowledge::from_json(&knowledge.to_json().unwrap()).unwrap();
+        assert_eq!(again, knowledge);
+        // Too few shots: no model, the starting rule plays.
+        let few = Knowledge::learned(config, physics(), (1, 2), (0..30).map(record).collect());
+        assert_eq!(few.unwrap().model, None);
+    }
+
+    #[test]
+    fn a_file_of_another_kind_or_version_is_refused_by_name() {
+        let knowledge = Knowledge::learned(
+            LearningConfig::default(),
+            physics(),
+            (1, 2),
+            vec![record(0)],
+        )
+        .unwrap();
+        let text = knowledge.to_json().unwrap();
+        let refusal = |text: &str| Knowledge::from_json(text).unwrap_err().to_string();
+        assert!(refusal("{").starts_with("not a hymas knowledge file"));
+        assert!(refusal("{\"format\": \"hymas-rbf\"}").contains("no \"format\""));
+        let newer = text.replace("\"format_version\":1", "\"format_version\":7");
+        assert_eq!(
+            refusal(&newer),
+            "knowledge format version 7 is not one this hymas reads (1)"
+        );
+        let extra = text.replacen('{', "{\"shots\":3,", 1);
+        assert!(
+            refusal(&extra).contains("unknown field `shots`"),
+            "{}",
+            refusal(&extra)
+        );
+    }
+}
