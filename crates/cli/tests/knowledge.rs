@@ -91,6 +91,7 @@ fn a_series_from_saved_knowledge_goes_on_as_the_whole_series_and_freezes_with_it
         matches_of(&whole, "blue_shots_by_match", 8..10),
     );
     assert_eq!(per_match(&rest), last_two);
+    reports_what_it_learned(&rest, &saved, &figure);
     let arms: Vec<&str> = rest["comparison"]
         .as_array()
         .unwrap()
@@ -186,4 +187,29 @@ fn knowledge_flags_out_of_place_and_files_of_another_kind_are_refused_by_name() 
         .contains("exists and is a model (JSON), not a knowledge file")
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Each match of `rest`, a series from the knowledge `saved`, says what it learned from:
+/// the knowledge's shots, then those before it; the figure draws both panels.
+fn reports_what_it_learned(
+    rest: &serde_json::Value,
+    saved: &serde_json::Value,
+    figure: &std::path::Path,
+) {
+    let learned = rest["learning"]["by_match"].as_array().unwrap();
+    let known = saved["experience"].as_array().unwrap().len() as u64;
+    assert_eq!(learned[0]["experience"].as_u64(), Some(known));
+    assert_eq!(
+        learned[1]["experience"].as_u64(),
+        Some(known + learned[0]["shots"].as_u64().unwrap())
+    );
+    assert_eq!(learned[1]["seed"].as_u64(), Some(10));
+    let svg = std::fs::read_to_string(figure).unwrap();
+    for label in [
+        "goal difference",
+        "frozen knowledge, mean of",
+        "conversion (",
+    ] {
+        assert!(svg.contains(label), "no {label} in the figure");
+    }
 }

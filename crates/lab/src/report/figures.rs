@@ -27,7 +27,7 @@ pub const FIGURE_FILES: [&str; 3] = [
 
 /// Draws an SVG in memory, then writes it whole ([`write_whole`]): a crash leaves the old
 /// figure or the new one.
-fn save_svg(
+pub(super) fn save_svg(
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(Area<'_>) -> std::result::Result<(), Box<dyn std::error::Error>>,
@@ -79,7 +79,7 @@ pub fn write_figures(
     Ok(vec![fig5, bars, curve])
 }
 
-fn figure_error(path: &Path, error: &dyn std::fmt::Display) -> LabError {
+pub(super) fn figure_error(path: &Path, error: &dyn std::fmt::Display) -> LabError {
     LabError::Protocol(format!("cannot write figure {}: {error}", path.display()))
 }
 
@@ -123,7 +123,7 @@ fn shots_figure(arena: &ShootArena, seed: u64, trials: &[TrialRecord], path: &Pa
     })
 }
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+pub(super) type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 
 fn draw_shot(
     field: &FieldGeometry,
@@ -513,82 +513,4 @@ pub fn learning_figure(path: &Path, report: &LearnReport) -> Result<()> {
         Ok(())
     };
     save_svg(path, (800, 440), draw)
-}
-
-/// A learning series' figure: each match's conversion (goals from committed shots over
-/// those shots) as faint dots and its moving mean over `window` matches as a line, one
-/// colour per arm (`(name, conversions by match)`, the same seeds in order).
-pub fn conversion_figure(
-    path: &Path,
-    title: &str,
-    arms: &[(String, Vec<f64>)],
-    window: usize,
-) -> Result<()> {
-    let n = arms.iter().map(|(_, c)| c.len()).max().unwrap_or(0);
-    if n == 0 {
-        return Err(LabError::Protocol("no matches to draw".into()));
-    }
-    let window = window.max(1);
-    let moving = |conversions: &[f64]| -> Vec<(f64, f64)> {
-        (window..=conversions.len())
-            .map(|end| {
-                let mean = conversions[end - window..end].iter().sum::<f64>() / window as f64;
-                (end as f64 - window as f64 / 2.0, mean)
-            })
-            .collect()
-    };
-    // The means set the scale; a match's own conversion (often 0 or 1 on a few shots)
-    // above it is drawn at the top.
-    let top = arms
-        .iter()
-        .flat_map(|(_, c)| moving(c))
-        .map(|(_, mean)| mean)
-        .fold(0.02f64, f64::max);
-    let top = (top * 2.5).min(1.0);
-    let colours = [
-        RGBColor(70, 130, 180),
-        RGBColor(150, 150, 150),
-        RGBColor(200, 90, 70),
-        RGBColor(60, 160, 90),
-    ];
-    let draw = |root: Area<'_>| -> std::result::Result<(), Box<dyn std::error::Error>> {
-        root.fill(&WHITE)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 18))
-            .margin(15)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(0.0..n as f64, 0.0..top * 1.1)?;
-        chart
-            .configure_mesh()
-            .x_desc("match")
-            .y_desc("conversion (goals / committed shots)")
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .y_label_formatter(&|y| format!("{:.0}%", 100.0 * y))
-            .draw()?;
-        for ((name, conversions), &colour) in arms.iter().zip(colours.iter().cycle()) {
-            chart.draw_series(conversions.iter().enumerate().map(|(k, &c)| {
-                let point = (k as f64 + 0.5, c.min(top * 1.08));
-                Circle::new(point, 2, colour.mix(0.35).filled())
-            }))?;
-            chart
-                .draw_series(LineSeries::new(moving(conversions), colour.stroke_width(3)))?
-                .label(format!("{name}, mean of {window} matches"))
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(3))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
-        root.present()?;
-        Ok(())
-    };
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| figure_error(path, &e))?;
-    }
-    save_svg(path, (900, 460), draw)
 }

@@ -25,8 +25,8 @@ pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};
 pub use series::{
-    LearningSummary, LearningWatch, MatchLine, MeanInterval, SeriesReport, ShotTally,
-    play_learning_series, play_learning_series_from, play_series, play_series_watched,
+    LearningMatch, LearningSummary, LearningWatch, MatchLine, MeanInterval, SeriesReport,
+    ShotTally, play_learning_series, play_learning_series_from, play_series, play_series_watched,
 };
 pub use setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
 pub use side::{

@@ -238,20 +238,71 @@ pub struct LearningSummary {
     /// Why the last failed retrain failed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub last_failure: Option<String>,
+    /// Each match in order: what it learned from and what it learned.
+    #[serde(default)]
+    pub by_match: Vec<LearningMatch>,
+}
+
+/// What one match of a learning series learned, from which experience, and its result.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LearningMatch {
+    /// The match's seed.
+    pub seed: u64,
+    /// Shots the team knew at kick-off: its knowledge's and the earlier matches'.
+    pub experience: usize,
+    /// Shots its attackers committed to and reported in the match.
+    pub shots: usize,
+    /// Those that explored a random angle.
+    pub explored: usize,
+    /// Goals from them.
+    pub goals_from_shots: usize,
+    /// Models the master trained and shared in the match.
+    pub model_versions: u32,
+    /// Retrains that failed.
+    pub failed_retrains: u32,
+    /// Blue's goals minus yellow's.
+    pub goal_difference: i64,
 }
 
 impl LearningSummary {
     /// The summary of a learning series' `reports`.
     pub fn of(reports: &[MatchReport]) -> Self {
+        Self::after(0, reports)
+    }
+
+    /// [`LearningSummary::of`] a series whose team knew `known` shots before its first
+    /// match (`--knowledge`).
+    pub fn after(known: usize, reports: &[MatchReport]) -> Self {
         let tallies: Vec<&LearningTally> = reports
             .iter()
             .filter_map(|r| r.blue.learning.as_ref())
             .collect();
         let shots: Vec<&ShotRecord> = reports.iter().flat_map(|r| &r.blue.shot_records).collect();
         let explored = shots.iter().filter(|r| r.explored).count();
+        let mut experience = known;
+        let by_match = reports
+            .iter()
+            .map(|r| {
+                let records = &r.blue.shot_records;
+                let tally = r.blue.learning.clone().unwrap_or_default();
+                let line = LearningMatch {
+                    seed: r.seed,
+                    experience,
+                    shots: records.len(),
+                    explored: records.iter().filter(|s| s.explored).count(),
+                    goals_from_shots: ShotTally::of(records).goals_from_shots,
+                    model_versions: tally.model_versions,
+                    failed_retrains: tally.failed_retrains,
+                    goal_difference: i64::from(r.blue.goals) - i64::from(r.yellow.goals),
+                };
+                experience += records.len();
+                line
+            })
+            .collect();
         Self {
+            by_match,
             model_versions: tallies.iter().map(|t| u64::from(t.model_versions)).sum(),
-            experience: shots.len(),
+            experience: known + shots.len(),
             exploration_rate: if shots.is_empty() {
                 0.0
             } else {

@@ -8,6 +8,7 @@ use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use hymas_lab::report::{SeriesLine, learning_series_figure};
 use hymas_lab::store::{Store, learning_series_key};
 use hymas_team::learning::{Knowledge, learning_physics};
 use hymas_team::matches::{
@@ -73,7 +74,10 @@ pub fn run(
             &reports,
         )?;
     }
-    let learning = LearningSummary::of(&reports);
+    let learning = LearningSummary::after(
+        known.as_ref().map_or(0, |(k, _)| k.experience.len()),
+        &reports,
+    );
     if args.json {
         let report = LearningSeriesReport {
             series: &series,
@@ -355,29 +359,33 @@ fn compare_arms(
 ) -> anyhow::Result<Vec<ArmComparison>> {
     let n = learner.matches;
     let mut comparison = Vec::new();
-    let mut lines = vec![("learner".to_owned(), learner.blue_shots_by_match.clone())];
+    let line = |name: &str, series: &SeriesReport| SeriesLine {
+        name: name.to_owned(),
+        conversions: series
+            .blue_shots_by_match
+            .iter()
+            .map(|t| t.conversion)
+            .collect(),
+        goal_differences: series
+            .by_match
+            .iter()
+            .map(|m| f64::from(m.blue_goals) - f64::from(m.yellow_goals))
+            .collect(),
+    };
+    let mut lines = vec![line("learner", learner)];
     for (name, reports) in arms {
         let arm = SeriesReport::of(setup, &reports);
         comparison.push(ArmComparison::of(&name, learner, &arm));
-        lines.push((name, arm.blue_shots_by_match));
+        lines.push(line(&name, &arm));
     }
     if let Some(path) = figure {
         let title = format!(
-            "Conversion per match, {} (blue) vs {} (yellow), seeds {}",
+            "Conversion and goal difference per match, {} (blue) vs {} (yellow), seeds {}",
             learner.blue,
             learner.yellow,
             IndexRange::starting_at(setup.seed, n as u64)
         );
-        let conversions: Vec<(String, Vec<f64>)> = lines
-            .into_iter()
-            .map(|(name, t)| (name, t.iter().map(|t| t.conversion).collect()))
-            .collect();
-        hymas_lab::report::conversion_figure(
-            path,
-            &title,
-            &conversions,
-            ArmComparison::window(n).min(20),
-        )?;
+        learning_series_figure(path, &title, &lines, ArmComparison::window(n).min(20))?;
     }
     Ok(comparison)
 }
