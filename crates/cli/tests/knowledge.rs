@@ -112,7 +112,8 @@ fn a_series_from_saved_knowledge_goes_on_as_the_whole_series_and_freezes_with_it
 }
 
 /// Frozen with the knowledge at `path` (`saved`), the team shoots with its model, as
-/// --shot-model does, and not as the geometric rule.
+/// --shot-model does, and not as the geometric rule; in matches of other kinematics the
+/// knowledge is refused.
 fn frozen_as_its_model(
     config: &std::path::Path,
     dir: &std::path::Path,
@@ -142,6 +143,19 @@ fn frozen_as_its_model(
         frozen["blue_shots_by_match"], geometric["blue_shots_by_match"],
         "the model decides differently from the geometric rule"
     );
+    let faster = dir.join("faster.toml");
+    std::fs::write(&faster, "[team.learning]\nshot_speed = 1.5\n").unwrap();
+    let faster = faster.to_str().unwrap();
+    for learn in [&[][..], &["--series", "2", "--learn"]] {
+        let mut args = vec!["--config", faster, "match", "--knowledge", path];
+        args.extend(learn);
+        let out = hymas(&args);
+        let stderr = text(&out.stderr);
+        assert!(
+            !out.status.success() && stderr.contains("another field, ball"),
+            "{stderr}"
+        );
+    }
 }
 
 #[test]

@@ -32,6 +32,12 @@ pub enum KnowledgeError {
     /// The model in the file cannot be read.
     #[error("its model: {0}")]
     Model(String),
+    /// The knowledge was learned in matches of other kinematics than these.
+    #[error(
+        "it was learned in matches of another field, ball, opponents' robots or \
+         [team.learning] shot_speed than this one's, and its model reads shots with those"
+    )]
+    OtherPhysics,
     /// The model could not be trained on the experience.
     #[error("the model could not be trained on its {shots} shots: {why}")]
     Training {
@@ -92,6 +98,19 @@ impl Knowledge {
             experience,
             model,
         })
+    }
+
+    /// Refuses knowledge whose model was trained with other kinematics than `physics`,
+    /// a match's ([`learning_physics`]): its inputs would describe another game.
+    ///
+    /// # Errors
+    ///
+    /// [`KnowledgeError::OtherPhysics`].
+    pub fn check_physics(&self, physics: &ShotPhysics) -> Result<(), KnowledgeError> {
+        match self.model.as_ref().and_then(ShotModel::physics) {
+            Some(own) if own != physics => Err(KnowledgeError::OtherPhysics),
+            _ => Ok(()),
+        }
     }
 
     /// The knowledge as JSON.
@@ -200,6 +219,13 @@ mod tests {
         assert_eq!(ShotModel::from_json(&first.content).unwrap(), model);
         let again = Knowledge::from_json(&knowledge.to_json().unwrap()).unwrap();
         assert_eq!(again, knowledge);
+        assert!(knowledge.check_physics(&physics()).is_ok());
+        let mut faster = physics();
+        faster.shot_speed = 1.5;
+        assert!(matches!(
+            knowledge.check_physics(&faster),
+            Err(KnowledgeError::OtherPhysics)
+        ));
         // Too few shots: no model, the starting rule plays.
         let few = Knowledge::learned(config, physics(), (1, 2), (0..30).map(record).collect());
         assert_eq!(few.unwrap().model, None);

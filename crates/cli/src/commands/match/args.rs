@@ -163,7 +163,9 @@ pub(crate) fn setup(
                 "--knowledge FILE shoots with its own model when blue does not learn; leave out --shot-model"
             );
         }
-        let model = read_knowledge(path)?.model.ok_or_else(|| {
+        let knowledge = read_knowledge(path)?;
+        check_knowledge(path, &knowledge, config, &setup)?;
+        let model = knowledge.model.ok_or_else(|| {
             anyhow::anyhow!(
                 "--knowledge {}: its shots were too few to train a model, so a frozen team has nothing to shoot with; play it with --learn",
                 path.display()
@@ -183,6 +185,21 @@ pub(crate) fn read_knowledge_text(path: &Path) -> anyhow::Result<(Knowledge, Str
     let digest = <sha2::Sha256 as sha2::Digest>::digest(text.as_bytes());
     let hex = digest.iter().map(|b| format!("{b:02x}")).collect();
     Ok((knowledge, hex))
+}
+
+/// Refuses `knowledge` (read from `path`) learned in matches of other kinematics than
+/// those of `setup`.
+pub(crate) fn check_knowledge(
+    path: &Path,
+    knowledge: &Knowledge,
+    config: &Config,
+    setup: &MatchSetup,
+) -> anyhow::Result<()> {
+    let physics = hymas_team::learning::learning_physics(&config.sim, &config.team, setup)
+        .map_err(with_flag)?;
+    knowledge
+        .check_physics(&physics)
+        .map_err(|e| anyhow::anyhow!("--knowledge {}: {e}", path.display()))
 }
 
 /// The knowledge in `path`.

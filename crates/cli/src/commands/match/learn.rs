@@ -19,7 +19,7 @@ use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watching;
 
 use crate::commands::r#match::args::{
-    MatchArgs, inputs, read_knowledge_text, shot_decision, with_flag,
+    MatchArgs, check_knowledge, inputs, read_knowledge_text, shot_decision, with_flag,
 };
 use crate::commands::r#match::tables::print_series;
 use crate::support::output;
@@ -41,6 +41,9 @@ pub fn run(
         .as_deref()
         .map(read_knowledge_text)
         .transpose()?;
+    if let (Some(path), Some((knowledge, _))) = (&args.knowledge, &known) {
+        check_knowledge(path, knowledge, config, setup)?;
+    }
     let start = Start::of(args, known.as_ref())?;
     let (played, arms) = play_beside_arms(config, setup, shot, n, store, args, start);
     let (reports, resumed) = played?;

@@ -211,6 +211,11 @@ impl ShotModel {
         self.variant
     }
 
+    /// The kinematics rbf-success computes its inputs with; `None` for rbf-paper.
+    pub fn physics(&self) -> Option<&ShotPhysics> {
+        self.physics.as_ref()
+    }
+
     /// Whether rbf-success is the factored model.
     pub fn is_factored(&self) -> bool {
         matches!(self.networks, Networks::Factored { .. })
