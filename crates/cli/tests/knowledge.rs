@@ -1,6 +1,6 @@
-//! `hymas match --save-knowledge` and `--knowledge`: a learning series split in two at a
-//! saved knowledge file goes on as the whole series, and a team frozen with the knowledge
-//! shoots with its model.
+//! What the team knows and is told: a learning series split in two at a saved knowledge
+//! file (`--save-knowledge`, `--knowledge`) goes on as the whole series, a team frozen with
+//! the knowledge shoots with its model, and a wrong ball-control claim changes the team.
 
 use crate::support;
 
@@ -226,4 +226,31 @@ fn reports_what_it_learned(
     ] {
         assert!(svg.contains(label), "no {label} in the figure");
     }
+}
+
+#[test]
+fn a_wrong_ball_control_claim_changes_the_team_and_a_bad_claim_names_its_key() {
+    let dir = std::env::temp_dir().join(format!("hymas-claims-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let swapped = dir.join("swapped.toml");
+    std::fs::write(
+        &swapped,
+        "[team.claimed_ball_control]\nhandler = 0.4\nsprinter = 0.9\n",
+    )
+    .unwrap();
+    let plain = dir.join("plain.toml");
+    std::fs::write(&plain, "").unwrap();
+    let series = |config: &std::path::Path| played(config, &["--series", "3", "--seed", "4"]);
+    // The master believes the sprinter handles the ball best, and gives it the ball.
+    assert_ne!(series(&swapped)["by_match"], series(&plain)["by_match"]);
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[team.claimed_ball_control]\nstriker = 0.5\n").unwrap();
+    let out = hymas(&["--config", bad.to_str().unwrap(), "match"]);
+    let stderr = text(&out.stderr);
+    assert!(
+        !out.status.success()
+            && stderr.contains("team.claimed_ball_control.striker: no founding robot is a striker"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

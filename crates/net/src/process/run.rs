@@ -118,7 +118,15 @@ fn build_agents(
     match which {
         AgentProcess::Master => {
             let config = options.team.master_config(&options.setup, options.colour);
-            Ok(vec![Box::new(master_agent(&types, config, feed.view())?)])
+            let believed: Vec<_> = types
+                .iter()
+                .map(|(k, robot_type)| (*k, options.team.believed_type(*k, robot_type)))
+                .collect();
+            Ok(vec![Box::new(master_agent(
+                &believed,
+                config,
+                feed.view(),
+            )?)])
         }
         AgentProcess::Robot {
             number,

@@ -123,7 +123,7 @@ impl HymasSide {
         let mut members = Vec::new();
         for k in 0..setup.team_size {
             let robot_type = world.robot_type(PlayerId::new(self.team, k as u8))?;
-            members.push((k as u8, robot_type.clone()));
+            members.push((k as u8, team.believed_type(k as u8, robot_type)));
         }
         let config = team.master_config(setup, self.team);
         let mut master = master_agent(&members, config, &self.view)?;

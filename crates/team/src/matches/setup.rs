@@ -65,6 +65,12 @@ pub struct TeamConfig {
     pub learning: LearningConfig,
     /// Extra robot types matches use, added to the simulator's when missing.
     pub robot_types: BTreeMap<String, RobotType>,
+    /// What the master is told of its founding robots' ball control where it is not what
+    /// they are, by robot type (a robot tells the master its abilities, and a claim can be
+    /// wrong: a worn robot, a new type not yet measured). The simulator plays the robots'
+    /// own. Empty by default: the master knows each type's own.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub claimed_ball_control: BTreeMap<String, f64>,
 }
 
 impl Default for TeamConfig {
@@ -101,6 +107,7 @@ impl Default for TeamConfig {
             filter: FilterConfig::default(),
             learning: LearningConfig::default(),
             robot_types,
+            claimed_ball_control: BTreeMap::new(),
         }
     }
 }
@@ -117,6 +124,17 @@ impl TeamConfig {
             let joining = setup.joins.iter().filter(|j| j.team == team).count();
             (setup.team_size + joining).min(MAX_TEAM_SIZE)
         })
+    }
+
+    /// Founding robot `number` of `robot_type` as the master believes it is: its claimed
+    /// ball control ([`TeamConfig::claimed_ball_control`]) in place of its own.
+    pub fn believed_type(&self, number: u8, robot_type: &RobotType) -> RobotType {
+        let name = &self.lineup[usize::from(number) % self.lineup.len()];
+        let mut believed = robot_type.clone();
+        if let Some(&claim) = self.claimed_ball_control.get(name) {
+            believed.ball_control = claim;
+        }
+        believed
     }
 
     /// The master's parameters for `team`'s side in `setup`.
@@ -160,6 +178,21 @@ impl TeamConfig {
             return Err(parameter("team.shot_timeout", "must be 0.1 to 60 seconds"));
         }
         self.learning.check()?;
+        for (name, &claim) in &self.claimed_ball_control {
+            let key = format!("team.claimed_ball_control.{name}");
+            if !self.lineup.contains(name) {
+                return Err(parameter(
+                    &key,
+                    format!(
+                        "no founding robot is a {name}: team.lineup has {:?}",
+                        self.lineup
+                    ),
+                ));
+            }
+            if !in_range(claim, 0.0..=1.0) {
+                return Err(parameter(&key, "must be a ball control from 0 to 1"));
+            }
+        }
         if self
             .max_team
             .is_some_and(|max| !(1..=MAX_TEAM_SIZE).contains(&max))
@@ -378,6 +411,41 @@ impl MatchSetup {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_claim_changes_what_the_master_believes_and_a_bad_one_is_refused_by_its_key() {
+        let mut team = TeamConfig::default();
+        team.claimed_ball_control.insert("handler".into(), 0.4);
+        let checked = team.check().unwrap();
+        let handler = &team.robot_types["handler"];
+        // Robot 2 of the lineup is a handler; robot 1 is the sprinter, unclaimed.
+        assert_eq!(checked.believed_type(2, handler).ball_control, 0.4);
+        assert_eq!(
+            checked.believed_type(2, handler).max_wheel_speed,
+            handler.max_wheel_speed
+        );
+        let sprinter = &team.robot_types["sprinter"];
+        assert_eq!(checked.believed_type(1, sprinter), *sprinter);
+        // Without a claim the key is not written, so older stores' keys stay the same.
+        let plain = serde_json::to_string(&TeamConfig::default()).unwrap();
+        assert!(!plain.contains("claimed_ball_control"));
+        let refusal = |name: &str, claim: f64| {
+            let mut team = TeamConfig::default();
+            team.claimed_ball_control.insert(name.into(), claim);
+            match team.check().unwrap_err() {
+                TeamError::Parameter { field, message } => format!("{field}: {message}"),
+                other => panic!("{other}"),
+            }
+        };
+        assert_eq!(
+            refusal("handler", 1.5),
+            "team.claimed_ball_control.handler: must be a ball control from 0 to 1"
+        );
+        assert!(
+            refusal("striker", 0.5)
+                .starts_with("team.claimed_ball_control.striker: no founding robot is a striker")
+        );
+    }
 
     #[test]
     fn the_defaults_pass_the_check_and_a_bad_value_does_not_even_through_serde() {
