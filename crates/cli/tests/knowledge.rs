@@ -1,6 +1,7 @@
 //! What the team knows and is told: a learning series split in two at a saved knowledge
 //! file (`--save-knowledge`, `--knowledge`) goes on as the whole series, a team frozen with
-//! the knowledge shoots with its model, and a wrong ball-control claim changes the team.
+//! the knowledge shoots with its model, and a wrong ball-control claim or the config's own
+//! rules change the team.
 
 use crate::support;
 
@@ -250,6 +251,31 @@ fn a_wrong_ball_control_claim_changes_the_team_and_a_bad_claim_names_its_key() {
     assert!(
         !out.status.success()
             && stderr.contains("team.claimed_ball_control.striker: no founding robot is a striker"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn rules_in_the_config_change_the_masters_strategy_and_bad_ones_name_their_key() {
+    let dir = std::env::temp_dir().join(format!("hymas-rules-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rules = "min_strategy_interval = 2.0\ninitial_strategy = \"attack\"\n\n\
+                 [[strategy]]\nname = \"attack\"\n\
+                 tasks = [\"goalkeeper\", \"attacker\", \"wing\", \"defender\", \"sweeper\"]\n";
+    let attacking = dir.join("attack.toml");
+    std::fs::write(&attacking, format!("[team]\nrules = '''\n{rules}'''\n")).unwrap();
+    let plain = dir.join("plain.toml");
+    std::fs::write(&plain, "").unwrap();
+    let series = |config: &std::path::Path| played(config, &["--series", "3", "--seed", "4"]);
+    assert_ne!(series(&attacking)["by_match"], series(&plain)["by_match"]);
+    let bad = dir.join("bad.toml");
+    let wrong = rules.replace("\"wing\"", "\"striker\"");
+    std::fs::write(&bad, format!("[team]\nrules = '''\n{wrong}'''\n")).unwrap();
+    let out = hymas(&["--config", bad.to_str().unwrap(), "match"]);
+    let stderr = text(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("team.rules") && stderr.contains("striker"),
         "{stderr}"
     );
     let _ = std::fs::remove_dir_all(&dir);

@@ -122,9 +122,10 @@ fn build_agents(
                 .iter()
                 .map(|(k, robot_type)| (*k, options.team.believed_type(*k, robot_type)))
                 .collect();
+            let rules = options.team.rule_book()?;
             Ok(vec![Box::new(master_agent(
                 &believed,
-                config,
+                (config, rules),
                 feed.view(),
             )?)])
         }

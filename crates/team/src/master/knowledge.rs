@@ -185,8 +185,14 @@ pub fn ability_matrices(robot_type: &RobotType) -> Result<Vec<Matrix>> {
 
 /// The built-in rule book.
 pub fn soccer_rules() -> Result<RuleBook> {
+    rules_from(SOCCER_RULES).map_err(TeamError::Knowledge)
+}
+
+/// A rule book from the text of a rules file naming the soccer roles; why not, when it
+/// does not read.
+pub fn rules_from(text: &str) -> std::result::Result<RuleBook, String> {
     let names: Vec<&str> = ROLES.iter().map(|r| r.role.name()).collect();
-    RuleBook::from_toml(SOCCER_RULES, &names).map_err(|e| TeamError::Knowledge(e.to_string()))
+    RuleBook::from_toml(text, &names).map_err(|e| e.to_string())
 }
 
 /// f(rewd) and f(cost) from the game state: the role's reward; the cost is the time to

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use hymas_agents::{
     ActuatorAgent, ActuatorConfig, Contact, ContactKind, MasterAgent, MasterConfig, Percept, Point,
-    ReasoningAgent, ReasoningConfig, TeamKnowledge,
+    ReasoningAgent, ReasoningConfig, RuleBook, TeamKnowledge,
 };
 use hymas_geom::distance;
 use hymas_sim::{Pose, RobotType, Team};
@@ -16,21 +16,21 @@ use crate::convert::agent_id;
 use crate::decision::SoccerPolicy;
 use crate::error::Result;
 use crate::master::{
-    SoccerBenefit, SoccerFacts, ability_matrices, ability_rows, soccer_abilities, soccer_rules,
-    soccer_tasks,
+    SoccerBenefit, SoccerFacts, ability_matrices, ability_rows, soccer_abilities, soccer_tasks,
 };
 use crate::perception::{SharedView, WorldModel};
 use crate::planning::FieldPlanner;
 use crate::shooting::ShotDecision;
 
-/// The master agent of a team whose founding members are `members` (number, type).
+/// The master agent of a team whose founding members are `members` (number, type), with
+/// the strategies and rules of `rules`.
 ///
 /// # Errors
 ///
 /// A robot type whose abilities do not fit the soccer tasks.
 pub fn master_agent(
     members: &[(u8, RobotType)],
-    config: MasterConfig,
+    (config, rules): (MasterConfig, RuleBook),
     view: &SharedView,
 ) -> Result<MasterAgent> {
     let members = members
@@ -44,7 +44,7 @@ pub fn master_agent(
     };
     let master = MasterAgent::new(
         knowledge,
-        soccer_rules()?,
+        rules,
         config,
         Box::new(SoccerBenefit::new(view.clone())),
     )?

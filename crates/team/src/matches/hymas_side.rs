@@ -126,7 +126,7 @@ impl HymasSide {
             members.push((k as u8, team.believed_type(k as u8, robot_type)));
         }
         let config = team.master_config(setup, self.team);
-        let mut master = master_agent(&members, config, &self.view)?;
+        let mut master = master_agent(&members, (config, team.rule_book()?), &self.view)?;
         if let Some(start) = context.learning {
             let learner = Self::learner(world, team, self.team, start)?;
             self.learning = Some((learner.half_time_flag(), learner.tally()));

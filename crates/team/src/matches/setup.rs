@@ -71,6 +71,11 @@ pub struct TeamConfig {
     /// own. Empty by default: the master knows each type's own.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub claimed_ball_control: BTreeMap<String, f64>,
+    /// The master's strategies and rational rules, as the text of a rules file
+    /// (`docs/formats.md`) naming the soccer roles; unset, the built-in
+    /// [`SOCCER_RULES`](crate::master::SOCCER_RULES).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rules: Option<String>,
 }
 
 impl Default for TeamConfig {
@@ -108,6 +113,7 @@ impl Default for TeamConfig {
             learning: LearningConfig::default(),
             robot_types,
             claimed_ball_control: BTreeMap::new(),
+            rules: None,
         }
     }
 }
@@ -135,6 +141,20 @@ impl TeamConfig {
             believed.ball_control = claim;
         }
         believed
+    }
+
+    /// The master's rule book: [`TeamConfig::rules`], or the built-in one.
+    ///
+    /// # Errors
+    ///
+    /// Rules that do not read, naming `team.rules` and the place in them.
+    pub fn rule_book(&self) -> Result<hymas_agents::RuleBook> {
+        match &self.rules {
+            Some(text) => {
+                crate::master::rules_from(text).map_err(|message| parameter("team.rules", message))
+            }
+            None => crate::master::soccer_rules(),
+        }
     }
 
     /// The master's parameters for `team`'s side in `setup`.
@@ -178,6 +198,7 @@ impl TeamConfig {
             return Err(parameter("team.shot_timeout", "must be 0.1 to 60 seconds"));
         }
         self.learning.check()?;
+        self.rule_book()?;
         for (name, &claim) in &self.claimed_ball_control {
             let key = format!("team.claimed_ball_control.{name}");
             if !self.lineup.contains(name) {
@@ -411,6 +432,34 @@ impl MatchSetup {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_masters_rules_come_from_the_config_and_bad_ones_are_refused_by_key() {
+        let mut team = TeamConfig::default();
+        assert_eq!(team.rule_book().unwrap().initial_strategy, "balanced");
+        team.rules = Some(
+            "min_strategy_interval = 2.0\ninitial_strategy = \"attack\"\n[[strategy]]\nname = \"attack\"\n\
+             tasks = [\"goalkeeper\", \"attacker\", \"wing\"]\n"
+                .into(),
+        );
+        assert_eq!(
+            team.check().unwrap().rule_book().unwrap().initial_strategy,
+            "attack"
+        );
+        team.rules = Some(
+            "min_strategy_interval = 2.0\ninitial_strategy = \"x\"\n[[strategy]]\nname = \"x\"\ntasks = [\"striker\"]\n"
+                .into(),
+        );
+        match team.check().unwrap_err() {
+            TeamError::Parameter { field, message } => {
+                assert_eq!(field, "team.rules");
+                assert!(message.contains("striker"), "{message}");
+            }
+            other => panic!("{other}"),
+        }
+        let plain = serde_json::to_string(&TeamConfig::default()).unwrap();
+        assert!(!plain.contains("\"rules\""));
+    }
 
     #[test]
     fn a_claim_changes_what_the_master_believes_and_a_bad_one_is_refused_by_its_key() {
