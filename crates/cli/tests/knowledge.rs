@@ -280,3 +280,24 @@ fn rules_in_the_config_change_the_masters_strategy_and_bad_ones_name_their_key()
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn hymas_s_own_shooting_range_changes_its_play_and_a_bad_one_names_its_key() {
+    let dir = std::env::temp_dir().join(format!("hymas-range-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let far = dir.join("far.toml");
+    std::fs::write(&far, "[team]\nshooting_range = 1.5\n").unwrap();
+    let plain = dir.join("plain.toml");
+    std::fs::write(&plain, "").unwrap();
+    let series = |config: &std::path::Path| played(config, &["--series", "3", "--seed", "4"]);
+    assert_ne!(series(&far)["by_match"], series(&plain)["by_match"]);
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[team]\nshooting_range = 0.0\n").unwrap();
+    let out = hymas(&["--config", bad.to_str().unwrap(), "match"]);
+    let stderr = text(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("team.shooting_range: must be 0.1 to 3 m"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -141,8 +141,13 @@ fn build_agents(
                     types.len().saturating_sub(1)
                 )));
             };
-            let (reasoning, actuator) =
-                robot_agents(number, robot_type, feed.view(), &options.shot, candidate)?;
+            let (reasoning, actuator) = robot_agents(
+                number,
+                robot_type,
+                feed.view(),
+                (&options.shot, options.team.attacker_range()),
+                candidate,
+            )?;
             let mut agents: Vec<Box<dyn Agent>> = Vec::new();
             if only != Some(AgentKind::Actuator) {
                 agents.push(Box::new(reasoning));

@@ -9,7 +9,8 @@ use hymas_sim::Pose;
 
 use crate::action::DriveLimits;
 use crate::decision::skills::{
-    attack, block, go_to_pose, in_keeper_room, keep_goal, out_of_keeper_room, role_point,
+    SHOOTING_RANGE, attack_within, block, go_to_pose, in_keeper_room, keep_goal,
+    out_of_keeper_room, role_point,
 };
 use crate::decision::{Skill, SkillTarget};
 use crate::learning::{RobotShots, experience_of, shared_decision};
@@ -26,13 +27,14 @@ const REACH_SUPPORTER: f64 = 0.35;
 const DEADLOCK: f64 = 1.0;
 const BACK_OFF: f64 = 0.6;
 
-/// The skill for `role` (none: hold the current pose).
+/// The skill for `role` (none: hold the current pose); the attacker shoots within
+/// `shooting_range` (m) of the goal.
 pub fn role_skill(
     view: &GameView,
     role: Option<Role>,
     pose: Pose,
     limits: &DriveLimits,
-    shot: &dyn ShotDecision,
+    (shot, shooting_range): (&dyn ShotDecision, f64),
 ) -> SkillTarget {
     let Some(role) = role else {
         return SkillTarget {
@@ -59,7 +61,7 @@ pub fn role_skill(
                 0,
             )
         }
-        Role::Attacker => attack(view, pose, limits, shot),
+        Role::Attacker => attack_within(view, pose, limits, shot, shooting_range),
         Role::Defender | Role::Sweeper => {
             block(view, pose, limits, role_point(view, role), REACH_DEFENDER)
         }
@@ -80,6 +82,8 @@ pub struct SoccerPolicy {
     view: SharedView,
     number: u8,
     shot: Arc<dyn ShotDecision>,
+    /// How near the goal (m) its attacker shoots.
+    shooting_range: f64,
     /// When the team learns: the robot's line to its shots, to report them and to take
     /// the models the master shares.
     learning: Option<RobotShots>,
@@ -96,6 +100,7 @@ impl SoccerPolicy {
             view,
             number,
             shot,
+            shooting_range: SHOOTING_RANGE,
             learning: None,
             contest: None,
             back_off_until: f64::NEG_INFINITY,
@@ -109,6 +114,14 @@ impl SoccerPolicy {
             learning: Some(shots.clone()),
             ..Self::new(view, number, shots.decision())
         }
+    }
+
+    /// The same policy with its attacker shooting within `range` (m) of the goal
+    /// (`team.shooting_range`).
+    #[must_use]
+    pub fn with_shooting_range(mut self, range: f64) -> Self {
+        self.shooting_range = range;
+        self
     }
 
     /// Dynamic knowledge the skills lack: a robot that has pushed a ball going nowhere for
@@ -157,7 +170,8 @@ impl DecisionLevel for SoccerPolicy {
             );
         };
         let limits = mate.limits;
-        let mut target = role_skill(&view, role, pose, &limits, self.shot.as_ref());
+        let shot = (self.shot.as_ref(), self.shooting_range);
+        let mut target = role_skill(&view, role, pose, &limits, shot);
         // The keeper never backs off: that would leave the goal open.
         if role != Some(Role::Goalkeeper)
             && target.skill.pushes_ball()

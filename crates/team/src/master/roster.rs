@@ -53,7 +53,7 @@ pub fn master_agent(
 }
 
 /// Robot `number`'s reasoning agent (a `candidate` asks the master to join) and actuator
-/// agent.
+/// agent; its attacker shoots with `shot` within `shooting_range` (m) of the goal.
 ///
 /// # Errors
 ///
@@ -62,10 +62,11 @@ pub fn robot_agents(
     number: u8,
     robot_type: &RobotType,
     view: &SharedView,
-    shot: &Arc<dyn ShotDecision>,
+    (shot, shooting_range): (&Arc<dyn ShotDecision>, f64),
     candidate: bool,
 ) -> Result<(ReasoningAgent, ActuatorAgent)> {
-    let policy = SoccerPolicy::new(view.clone(), number, shot.clone());
+    let policy =
+        SoccerPolicy::new(view.clone(), number, shot.clone()).with_shooting_range(shooting_range);
     robot_agents_with(number, robot_type, view, policy, candidate)
 }
 

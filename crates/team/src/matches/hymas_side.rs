@@ -54,6 +54,8 @@ pub struct HymasSide {
     failed: Vec<u8>,
     /// When the side learns: the master learner's half-time flag and its tally.
     learning: Option<(Arc<AtomicBool>, Arc<Mutex<LearningTally>>)>,
+    /// How near the goal (m) its attackers shoot.
+    shooting_range: f64,
 }
 
 /// What the side reads from its agents' records: roles, the assignment, and the counts.
@@ -107,6 +109,7 @@ impl HymasSide {
             },
             failed: Vec::new(),
             learning: None,
+            shooting_range: context.team.attacker_range(),
         };
         side.add_master(context)?;
         for k in 0..setup.team_size {
@@ -175,7 +178,8 @@ impl HymasSide {
             SoccerPolicy::learning(self.view.clone(), number, shots)
         } else {
             SoccerPolicy::new(self.view.clone(), number, shots.decision())
-        };
+        }
+        .with_shooting_range(self.shooting_range);
         let (reasoning, actuator) =
             robot_agents_with(number, robot_type, &self.view, policy, candidate)?;
         self.runtime.add(Box::new(reasoning))?;

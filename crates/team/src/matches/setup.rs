@@ -10,6 +10,7 @@ use hymas_sim::{League, MAX_TEAM_SIZE, RobotType};
 use serde::{Deserialize, Serialize};
 
 use crate::check::in_range;
+use crate::decision::skills::SHOOTING_RANGE;
 use crate::error::{MatchField, Result, TeamError, parameter};
 use crate::learning::LearningConfig;
 use crate::matches::spec::{Failure, Join, SpecError};
@@ -76,6 +77,10 @@ pub struct TeamConfig {
     /// [`SOCCER_RULES`](crate::master::SOCCER_RULES).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rules: Option<String>,
+    /// How near the opponent's goal (m) hymas's attacker shoots rather than dribbles
+    /// (simple's shoots within [`SHOOTING_RANGE`] always). Unset, the same 0.8 m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shooting_range: Option<f64>,
 }
 
 impl Default for TeamConfig {
@@ -114,6 +119,7 @@ impl Default for TeamConfig {
             robot_types,
             claimed_ball_control: BTreeMap::new(),
             rules: None,
+            shooting_range: None,
         }
     }
 }
@@ -141,6 +147,11 @@ impl TeamConfig {
             believed.ball_control = claim;
         }
         believed
+    }
+
+    /// How near the opponent's goal (m) hymas's attacker shoots.
+    pub fn attacker_range(&self) -> f64 {
+        self.shooting_range.unwrap_or(SHOOTING_RANGE)
     }
 
     /// The master's rule book: [`TeamConfig::rules`], or the built-in one.
@@ -199,6 +210,9 @@ impl TeamConfig {
         }
         self.learning.check()?;
         self.rule_book()?;
+        if self.shooting_range.is_some_and(|m| !in_range(m, 0.1..=3.0)) {
+            return Err(parameter("team.shooting_range", "must be 0.1 to 3 m"));
+        }
         for (name, &claim) in &self.claimed_ball_control {
             let key = format!("team.claimed_ball_control.{name}");
             if !self.lineup.contains(name) {
@@ -459,6 +473,16 @@ mod tests {
         }
         let plain = serde_json::to_string(&TeamConfig::default()).unwrap();
         assert!(!plain.contains("\"rules\""));
+        assert!(!plain.contains("shooting_range"));
+        let mut team = TeamConfig::default();
+        assert_eq!(team.attacker_range(), SHOOTING_RANGE);
+        team.shooting_range = Some(1.0);
+        assert_eq!(team.check().unwrap().attacker_range(), 1.0);
+        team.shooting_range = Some(f64::NAN);
+        assert!(matches!(
+            team.check().unwrap_err(),
+            TeamError::Parameter { field, .. } if field == "team.shooting_range"
+        ));
     }
 
     #[test]

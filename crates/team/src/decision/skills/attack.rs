@@ -15,8 +15,9 @@ use crate::shooting::{ShotDecision, ShotSituation, shot_heading, within_mouth};
 const BEHIND: f64 = 0.12;
 /// How far past the ball (m) a shot drives.
 const THROUGH: f64 = 0.25;
-/// Closer than this to the opponent's goal (m) the attacker shoots rather than dribbles.
-const SHOOTING_RANGE: f64 = 0.8;
+/// Closer than this to the opponent's goal (m) the attacker shoots rather than dribbles:
+/// simple's always, hymas's unless `team.shooting_range` says otherwise.
+pub const SHOOTING_RANGE: f64 = 0.8;
 
 /// Approach the ball from behind (relative to `direction`), then drive through it along
 /// `direction`: the push, dribble and shot of a robot without a kicker.
@@ -161,10 +162,21 @@ pub fn attack(
     limits: &DriveLimits,
     shot: &dyn ShotDecision,
 ) -> SkillTarget {
+    attack_within(view, pose, limits, shot, SHOOTING_RANGE)
+}
+
+/// [`attack`], shooting within `range` (m) of the opponent's goal.
+pub fn attack_within(
+    view: &GameView,
+    pose: Pose,
+    limits: &DriveLimits,
+    shot: &dyn ShotDecision,
+    range: f64,
+) -> SkillTarget {
     let ball = view.ball_position();
     let goal = view.their_goal();
     let distance = distance(goal, ball);
-    if distance > SHOOTING_RANGE {
+    if distance > range {
         let mut target = shoot_through(view, pose, limits, heading_to(ball, goal));
         if target.skill == Skill::Shoot {
             target.skill = Skill::Dribble;

@@ -9,7 +9,7 @@ mod positions;
 #[cfg(test)]
 mod tests;
 
-pub use attack::{attack, shoot_through, shot_direction};
+pub use attack::{SHOOTING_RANGE, attack, attack_within, shoot_through, shot_direction};
 pub use blocking::block;
 pub use keeper::keep_goal;
 pub use positions::{go_to_pose, role_point};
