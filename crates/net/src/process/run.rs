@@ -118,16 +118,8 @@ fn build_agents(
     match which {
         AgentProcess::Master => {
             let config = options.team.master_config(&options.setup, options.colour);
-            let believed: Vec<_> = types
-                .iter()
-                .map(|(k, robot_type)| (*k, options.team.believed_type(*k, robot_type)))
-                .collect();
-            let rules = options.team.rule_book()?;
-            Ok(vec![Box::new(master_agent(
-                &believed,
-                (config, rules),
-                feed.view(),
-            )?)])
+            let master = master_agent(&types, config, &options.team, feed.view())?;
+            Ok(vec![Box::new(master)])
         }
         AgentProcess::Robot {
             number,

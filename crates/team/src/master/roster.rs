@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use hymas_agents::{
     ActuatorAgent, ActuatorConfig, Contact, ContactKind, MasterAgent, MasterConfig, Percept, Point,
-    ReasoningAgent, ReasoningConfig, RuleBook, TeamKnowledge,
+    ReasoningAgent, ReasoningConfig, TeamKnowledge,
 };
 use hymas_geom::distance;
 use hymas_sim::{Pose, RobotType, Team};
@@ -18,24 +18,31 @@ use crate::error::Result;
 use crate::master::{
     SoccerBenefit, SoccerFacts, ability_matrices, ability_rows, soccer_abilities, soccer_tasks,
 };
+use crate::matches::TeamConfig;
 use crate::perception::{SharedView, WorldModel};
 use crate::planning::FieldPlanner;
 use crate::shooting::ShotDecision;
 
 /// The master agent of a team whose founding members are `members` (number, type), with
-/// the strategies and rules of `rules`.
+/// the knowledge `team` gives it: each member's type as claimed
+/// ([`TeamConfig::believed_type`]) and the strategies and rules of
+/// [`TeamConfig::rule_book`].
 ///
 /// # Errors
 ///
-/// A robot type whose abilities do not fit the soccer tasks.
+/// A robot type whose abilities do not fit the soccer tasks, or rules that do not read.
 pub fn master_agent(
     members: &[(u8, RobotType)],
-    (config, rules): (MasterConfig, RuleBook),
+    config: MasterConfig,
+    team: &TeamConfig,
     view: &SharedView,
 ) -> Result<MasterAgent> {
     let members = members
         .iter()
-        .map(|(k, robot_type)| Ok((agent_id(*k), ability_matrices(robot_type)?)))
+        .map(|(k, robot_type)| {
+            let believed = team.believed_type(*k, robot_type);
+            Ok((agent_id(*k), ability_matrices(&believed)?))
+        })
         .collect::<Result<Vec<_>>>()?;
     let knowledge = TeamKnowledge {
         abilities: soccer_abilities()?,
@@ -44,7 +51,7 @@ pub fn master_agent(
     };
     let master = MasterAgent::new(
         knowledge,
-        rules,
+        team.rule_book()?,
         config,
         Box::new(SoccerBenefit::new(view.clone())),
     )?

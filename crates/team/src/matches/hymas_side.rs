@@ -126,10 +126,10 @@ impl HymasSide {
         let mut members = Vec::new();
         for k in 0..setup.team_size {
             let robot_type = world.robot_type(PlayerId::new(self.team, k as u8))?;
-            members.push((k as u8, team.believed_type(k as u8, robot_type)));
+            members.push((k as u8, robot_type.clone()));
         }
         let config = team.master_config(setup, self.team);
-        let mut master = master_agent(&members, (config, team.rule_book()?), &self.view)?;
+        let mut master = master_agent(&members, config, team, &self.view)?;
         if let Some(start) = context.learning {
             let learner = Self::learner(world, team, self.team, start)?;
             self.learning = Some((learner.half_time_flag(), learner.tally()));
