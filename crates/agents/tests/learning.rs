@@ -172,3 +172,63 @@ fn experience_reaches_the_master_and_every_model_reaches_every_robot_once_in_ord
         "the newcomer got {newcomer:?}, not model {last} or later first"
     );
 }
+
+/// A learning that, from cycle 20, says robot 3 senses well (0.9): `matrices` of them.
+struct Revising {
+    matrices: usize,
+    cycle: u64,
+    sent: bool,
+}
+
+impl Learning for Revising {
+    fn observe(&mut self, _robot: RobotId, _experience: &Experience) {}
+
+    fn poll(&mut self, cycle: u64, _time: f64) -> Option<ModelUpdate> {
+        self.cycle = cycle;
+        None
+    }
+
+    fn revised_abilities(&mut self) -> Vec<(RobotId, Vec<hymas_roles::Matrix>)> {
+        if self.sent || self.cycle < 20 {
+            return Vec::new();
+        }
+        self.sent = true;
+        let m = hymas_roles::Matrix::from_rows(&[[0.8, 0.9]], "revised").unwrap();
+        vec![(RobotId(3), vec![m; self.matrices])]
+    }
+}
+
+/// Who holds the scout task after each of `cycles` cycles, under a master revising by `learning`.
+fn scout_holders(learning: Revising, cycles: u64) -> Vec<Option<RobotId>> {
+    let (world, mut agents) = team(&TASKS);
+    let master = master(&TASKS, STARTS.len()).with_learning(Box::new(learning));
+    agents[0] = Box::new(master);
+    let mut rt = lockstep(world, agents, perfect(), 2);
+    let mut holders = Vec::new();
+    rt.run(cycles, |record| holders.push(holder(record, "scout")));
+    holders
+}
+
+#[test]
+fn abilities_the_learning_revises_reassign_roles_and_misfit_ones_are_refused() {
+    let holders = scout_holders(
+        Revising {
+            matrices: TASKS.len(),
+            cycle: 0,
+            sent: false,
+        },
+        40,
+    );
+    // No founder senses 0.8: the scout is empty until robot 3 is known to sense 0.9.
+    assert!(holders[..15].iter().all(Option::is_none), "{holders:?}");
+    assert_eq!(holders.last(), Some(&Some(RobotId(3))), "{holders:?}");
+    let misfit = scout_holders(
+        Revising {
+            matrices: 2,
+            cycle: 0,
+            sent: false,
+        },
+        40,
+    );
+    assert!(misfit.iter().all(Option::is_none), "{misfit:?}");
+}

@@ -4,6 +4,7 @@
 
 mod support;
 
+mod attackers;
 mod careless_user;
 mod knowledge;
 mod launch;

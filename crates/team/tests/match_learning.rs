@@ -114,6 +114,7 @@ fn one_by_one(n: u64) -> Vec<MatchReport> {
             experience: experience.clone(),
             seed: setup.seed,
             ahead: None,
+            attacks: Vec::new(),
         };
         let report = Match::learning(&sim, &team(), &setup, Arc::new(GeometricShot), &start)
             .unwrap()
@@ -123,4 +124,55 @@ fn one_by_one(n: u64) -> Vec<MatchReport> {
         reports.push(report);
     }
     reports
+}
+
+#[test]
+fn learning_both_shots_and_attackers_repeats_across_thread_counts_and_reports_both() {
+    let mut team = team().into_inner();
+    team.learning.attackers = true;
+    team.learning.trial_minutes = 1.0;
+    team.claimed_ball_control.insert("handler".into(), 0.4);
+    let team = team.check().unwrap();
+    let run = |threads: usize| {
+        let shot: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
+        let mut keep = |_: u64, _: &MatchReport| Ok::<(), TeamError>(());
+        let mut watch = LearningWatch {
+            keep: &mut keep,
+            watch: &Unwatched,
+        };
+        let sim = SimConfig::default();
+        without_waits(
+            play_learning_series(
+                &sim,
+                &team,
+                &setup(threads),
+                &shot,
+                3,
+                Vec::new(),
+                &mut watch,
+            )
+            .unwrap(),
+        )
+    };
+    let straight = run(1);
+    assert_eq!(run(2), straight);
+    let summary = LearningSummary::of(&straight);
+    // Both learners got their reports: the shot learner its shots, the attack learner
+    // five minutes of attack a match (the attacker's role is always held).
+    assert!(summary.experience > 0, "{summary:?}");
+    for line in &summary.by_match {
+        assert!(line.attack_minutes > 4.0, "{line:?}");
+        // The handlers, claimed below the attacker's need, are on trial and qualified.
+        assert!(line.attacker_ball_control["handler"] >= 0.5, "{line:?}");
+    }
+    let attacks: f64 = straight
+        .iter()
+        .flat_map(|r| &r.blue.attack_records)
+        .map(|a| a.seconds)
+        .sum();
+    let minutes: f64 = summary.by_match.iter().map(|l| l.attack_minutes).sum();
+    assert!(
+        (attacks / 60.0 - minutes).abs() < 1e-6,
+        "{attacks} s against {minutes} min"
+    );
 }

@@ -463,6 +463,36 @@ impl MasterAgent {
     }
 }
 
+impl MasterAgent {
+    /// Takes the ability matrices the learning revised; a member's that do not fit the
+    /// tasks are refused, and its old ones kept.
+    fn revise_abilities(&mut self, ctx: &mut Context<'_>) {
+        let Some(learning) = &mut self.learning else {
+            return;
+        };
+        let revised = learning.revised_abilities();
+        if revised.is_empty() {
+            return;
+        }
+        let tasks = self.knowledge.tasks.len();
+        for (robot, matrices) in revised {
+            let Some(member) = self.members.get_mut(&robot) else {
+                continue;
+            };
+            if matrices.len() != tasks {
+                ctx.decide(format!(
+                    "abilities of {robot} not revised: {} matrices for {tasks} tasks",
+                    matrices.len()
+                ));
+                continue;
+            }
+            member.abilities = matrices;
+            ctx.decide(format!("abilities of {robot} revised from experience"));
+        }
+        self.rebuild_or_report(ctx);
+    }
+}
+
 fn empty_matrix() -> Matrix {
     Matrix::from_rows::<[f64; 0]>(&[], "missing").expect("an empty matrix is valid")
 }
@@ -585,6 +615,7 @@ impl Agent for MasterAgent {
             self.reassign(ctx);
         }
         self.share_model(ctx);
+        self.revise_abilities(ctx);
         let announce = u64::from(self.config.announce_every);
         if self.announce || (announce > 0 && ctx.cycle() % announce == 0) {
             self.announce = false;

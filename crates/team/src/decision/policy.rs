@@ -13,7 +13,9 @@ use crate::decision::skills::{
     out_of_keeper_room, role_point,
 };
 use crate::decision::{Skill, SkillTarget};
-use crate::learning::{RobotShots, experience_of, shared_decision};
+use crate::learning::{
+    AttackMeter, AttackRecord, RobotShots, attack_experience, experience_of, shared_decision,
+};
 use crate::master::Role;
 use crate::perception::{GameView, SharedView};
 use crate::shooting::ShotDecision;
@@ -87,6 +89,9 @@ pub struct SoccerPolicy {
     /// When the team learns: the robot's line to its shots, to report them and to take
     /// the models the master shares.
     learning: Option<RobotShots>,
+    /// When the master learns which types attack well: the robot's meter of its attacks,
+    /// and the records not yet reported.
+    attacks: Option<(AttackMeter, Vec<AttackRecord>)>,
     /// Where the ball was, and since when, while this robot stayed at it.
     contest: Option<([f64; 2], f64)>,
     /// Backing off from a deadlock until this time (s).
@@ -102,6 +107,7 @@ impl SoccerPolicy {
             shot,
             shooting_range: SHOOTING_RANGE,
             learning: None,
+            attacks: None,
             contest: None,
             back_off_until: f64::NEG_INFINITY,
         }
@@ -121,6 +127,14 @@ impl SoccerPolicy {
     #[must_use]
     pub fn with_shooting_range(mut self, range: f64) -> Self {
         self.shooting_range = range;
+        self
+    }
+
+    /// The same policy keeping its robot's attacks with `meter` and reporting them, for the
+    /// master to learn which types attack well.
+    #[must_use]
+    pub fn with_attack_meter(mut self, meter: AttackMeter) -> Self {
+        self.attacks = Some((meter, Vec::new()));
         self
     }
 
@@ -158,6 +172,10 @@ impl DecisionLevel for SoccerPolicy {
         let pose = knowledge.pose;
         // The master assigns only the tasks built from `Role::ALL`, so every name parses.
         let role = knowledge.role.as_deref().and_then(|name| name.parse().ok());
+        if let Some((meter, found)) = &mut self.attacks {
+            let attacking = role == Some(Role::Attacker);
+            found.extend(meter.watch(attacking, view.time, view.score));
+        }
         let Some(mate) = view.mate(self.number) else {
             return decision(
                 SkillTarget {
@@ -197,10 +215,15 @@ impl DecisionLevel for SoccerPolicy {
     }
 
     fn take_experience(&mut self) -> Vec<Experience> {
-        let Some(shots) = &self.learning else {
-            return Vec::new();
-        };
-        shots.take_ended().iter().map(experience_of).collect()
+        let mut reports: Vec<Experience> = self
+            .learning
+            .as_ref()
+            .map(|shots| shots.take_ended().iter().map(experience_of).collect())
+            .unwrap_or_default();
+        if let Some((_, found)) = &mut self.attacks {
+            reports.extend(found.drain(..).map(|a| attack_experience(&a)));
+        }
+        reports
     }
 }
 

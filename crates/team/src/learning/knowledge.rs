@@ -1,15 +1,22 @@
 //! What a learning team knows at the end of a series, as a file (`hymas match
 //! --save-knowledge`, `--knowledge`): its experience, every shot it committed to, and the
 //! model the next match's master would start from, trained on that experience before
-//! kick-off. A series started from it goes on as the longer series would have; a team
-//! frozen with it shoots with that model and learns nothing more.
+//! kick-off; and, when the master learned which types attack well, its robots' attacks and
+//! its verdict on each type. A series started from it goes on as the longer series would
+//! have; a team frozen with it shoots with that model, assigns the attacker's role by those
+//! verdicts, and learns nothing more.
+
+use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
 use hymas_sim::{PlayerId, SimConfig, Team, World};
 
-use crate::learning::{LearningConfig, ShotLearner, ShotRecord, training_samples};
-use crate::matches::{MatchSetup, ValidTeamConfig, match_lineup, match_sim_config};
+use crate::learning::{
+    AttackEstimate, AttackRecord, LearningConfig, ShotLearner, ShotRecord, attack_estimates,
+    training_samples,
+};
+use crate::matches::{MatchSetup, TeamConfig, ValidTeamConfig, match_lineup, match_sim_config};
 use crate::shooting::{ShotModel, ShotPhysics};
 
 /// The name in every knowledge file.
@@ -58,6 +65,10 @@ struct KnowledgeFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     model: Option<serde_json::Value>,
     experience: Vec<ShotRecord>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    attacks: Vec<AttackRecord>,
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    attackers: BTreeMap<String, AttackEstimate>,
 }
 
 /// A learning team's knowledge after some matches.
@@ -73,6 +84,11 @@ pub struct Knowledge {
     /// fewer than `[team.learning] first_model_after`, when the team shoots by its
     /// starting rule.
     pub model: Option<ShotModel>,
+    /// Every attack its robots reported, in order, when the master learned which types
+    /// attack well.
+    pub attacks: Vec<AttackRecord>,
+    /// What those attacks say of each type (empty when it did not learn it).
+    pub attackers: BTreeMap<String, AttackEstimate>,
 }
 
 impl Knowledge {
@@ -97,7 +113,37 @@ impl Knowledge {
             next_seed,
             experience,
             model,
+            attacks: Vec::new(),
+            attackers: BTreeMap::new(),
         })
+    }
+
+    /// The same knowledge with what its robots' `attacks` taught blue's master in matches
+    /// of `setup`.
+    ///
+    /// # Errors
+    ///
+    /// A setup or lineup the simulator refuses.
+    pub fn with_attacks(
+        mut self,
+        (sim, team, setup): (&SimConfig, &ValidTeamConfig, &MatchSetup),
+        attacks: Vec<AttackRecord>,
+    ) -> crate::Result<Self> {
+        self.attackers = team_attack_estimates(sim, team, setup, &attacks)?;
+        self.attacks = attacks;
+        Ok(self)
+    }
+
+    /// `team` frozen with this knowledge's verdicts: each type's ball control in attack
+    /// as they set it ([`TeamConfig::attacker_ball_control`]).
+    pub fn frozen_team(&self, team: &TeamConfig) -> TeamConfig {
+        let mut frozen = team.clone();
+        for (name, estimate) in &self.attackers {
+            frozen
+                .attacker_ball_control
+                .insert(name.clone(), estimate.attacker_ball_control);
+        }
+        frozen
     }
 
     /// Refuses knowledge whose model was trained with other kinematics than `physics`,
@@ -132,6 +178,8 @@ impl Knowledge {
             next_seed: self.next_seed,
             model,
             experience: self.experience.clone(),
+            attacks: self.attacks.clone(),
+            attackers: self.attackers.clone(),
         };
         serde_json::to_string(&file).map_err(|e| KnowledgeError::NotKnowledge(e.to_string()))
     }
@@ -176,6 +224,8 @@ impl Knowledge {
             next_seed: file.next_seed,
             experience: file.experience,
             model,
+            attacks: file.attacks,
+            attackers: file.attackers,
         })
     }
 }
@@ -199,6 +249,36 @@ pub fn learning_physics(
         &world.config().ball,
         opponent,
         team.learning.shot_speed,
+    ))
+}
+
+/// Each type of blue's lineup in matches of `setup`: what `attacks` teach its master of
+/// it as attacker ([`attack_estimates`]), from its ball control in attack as claimed.
+///
+/// # Errors
+///
+/// A setup or lineup the simulator refuses.
+pub fn team_attack_estimates(
+    sim: &SimConfig,
+    team: &ValidTeamConfig,
+    setup: &MatchSetup,
+    attacks: &[AttackRecord],
+) -> crate::Result<BTreeMap<String, AttackEstimate>> {
+    let sim = match_sim_config(sim, team, setup);
+    let world = World::new(&sim, setup.league, &match_lineup(team, setup), setup.seed)?;
+    let mut types = BTreeMap::new();
+    let mut claimed = BTreeMap::new();
+    for k in 0..setup.team_size as u8 {
+        let name = team.lineup[usize::from(k) % team.lineup.len()].clone();
+        let robot_type = world.robot_type(PlayerId::new(Team::Blue, k))?;
+        claimed.insert(name.clone(), team.attacker_ball_control_of(k, robot_type));
+        types.insert(k, name);
+    }
+    Ok(attack_estimates(
+        &types,
+        &claimed,
+        attacks,
+        team.learning.trial_minutes,
     ))
 }
 

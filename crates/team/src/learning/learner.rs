@@ -29,6 +29,10 @@ use crate::shooting::{
     SuccessSettings,
 };
 
+/// Minutes of attack the attack learner tries a robot type for before it judges it, unless
+/// `[team.learning] trial_minutes` says otherwise.
+pub const TRIAL_MINUTES: f64 = 5.0;
+
 /// How the team learns during play (the `[team.learning]` section of the config).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -44,6 +48,30 @@ pub struct LearningConfig {
     /// The ball's speed just after a shot in a match (m/s), for the model's kinematic
     /// inputs: about the top speed of a robot pushing it.
     pub shot_speed: f64,
+    /// Whether the team learns to shoot (the shot model); on unless set.
+    #[serde(skip_serializing_if = "is_true")]
+    pub shots: bool,
+    /// Whether the master learns which robot types attack well from what their attacks
+    /// achieved ([`AttackLearner`](crate::learning::AttackLearner)); off unless set.
+    #[serde(skip_serializing_if = "is_false")]
+    pub attackers: bool,
+    /// Minutes of attack a robot type is tried for before the attack learner judges it.
+    #[serde(skip_serializing_if = "is_default_trial")]
+    pub trial_minutes: f64,
+}
+
+fn is_default_trial(minutes: &f64) -> bool {
+    *minutes == TRIAL_MINUTES
+}
+
+#[allow(clippy::trivially_copy_pass_by_ref)] // serde's skip_serializing_if passes a reference
+fn is_true(value: &bool) -> bool {
+    *value
+}
+
+#[allow(clippy::trivially_copy_pass_by_ref)]
+fn is_false(value: &bool) -> bool {
+    !*value
 }
 
 impl Default for LearningConfig {
@@ -58,6 +86,9 @@ impl Default for LearningConfig {
                 floor: 0.05,
             },
             shot_speed: 1.2,
+            shots: true,
+            attackers: false,
+            trial_minutes: TRIAL_MINUTES,
         }
     }
 }
@@ -89,6 +120,18 @@ impl LearningConfig {
             }
             other => other,
         })?;
+        if !self.shots && !self.attackers {
+            return Err(parameter(
+                "team.learning.shots",
+                "the team must learn something: shots, attackers or both",
+            ));
+        }
+        if !in_range(self.trial_minutes, 0.1..=1000.0) {
+            return Err(parameter(
+                "team.learning.trial_minutes",
+                "must be 0.1 to 1000 minutes",
+            ));
+        }
         if !in_range(self.shot_speed, 0.1..=10.0) {
             return Err(parameter(
                 "team.learning.shot_speed",
@@ -100,7 +143,7 @@ impl LearningConfig {
 }
 
 /// What a side's learning counted in a match.
-#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct LearningTally {
     /// Models trained and shared.
     pub model_versions: u32,
@@ -116,6 +159,19 @@ pub struct LearningTally {
     /// Cycles that waited for a retrain not ready when due: the one count that depends on
     /// the machine's speed (the play does not).
     pub waits: u64,
+    /// Minutes of attack its robots reported, when the master learns which types attack.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub attack_minutes: f64,
+    /// Times a type's ball control in attack was revised.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub ability_revisions: u32,
+    /// The ball control in attack the master assigned with at the end, by type.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub attacker_ball_control: BTreeMap<String, f64>,
+}
+
+fn is_zero<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
 }
 
 /// A model trained during play, with its version.

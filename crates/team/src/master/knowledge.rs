@@ -183,6 +183,37 @@ pub fn ability_matrices(robot_type: &RobotType) -> Result<Vec<Matrix>> {
         .collect()
 }
 
+/// [`ability_matrices`] of `robot_type` but for the attacker's, whose ball control is
+/// `attacking`: what the master believes of the type's ball control in attack.
+pub fn attack_ability_matrices(robot_type: &RobotType, attacking: f64) -> Result<Vec<Matrix>> {
+    let mut as_attacker = robot_type.clone();
+    as_attacker.ball_control = attacking;
+    let (row, attack_row) = (robot_abilities(robot_type), robot_abilities(&as_attacker));
+    ROLES
+        .iter()
+        .map(|role| {
+            let row = if role.role == Role::Attacker {
+                attack_row
+            } else {
+                row
+            };
+            Ok(Matrix::from_rows(
+                &vec![row; role.stages.len()],
+                role.role.name(),
+            )?)
+        })
+        .collect()
+}
+
+/// The ball control the attacker's stages need: the most any of them requires.
+pub fn attacker_ball_control_needed() -> f64 {
+    role_spec(Role::Attacker)
+        .stages
+        .iter()
+        .map(|(_, row)| row[2])
+        .fold(0.0, f64::max)
+}
+
 /// The built-in rule book.
 pub fn soccer_rules() -> Result<RuleBook> {
     rules_from(SOCCER_RULES).map_err(TeamError::Knowledge)

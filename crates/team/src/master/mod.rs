@@ -10,8 +10,8 @@ mod roster;
 
 pub use knowledge::{
     ABILITIES, ROLES, RoleSpec, SOCCER_RULES, SoccerBenefit, SoccerFacts, ability_matrices,
-    ability_rows, robot_abilities, role_cost, role_spec, rules_from, soccer_abilities,
-    soccer_rules, soccer_tasks,
+    ability_rows, attack_ability_matrices, attacker_ball_control_needed, robot_abilities,
+    role_cost, role_spec, rules_from, soccer_abilities, soccer_rules, soccer_tasks,
 };
 pub use role::Role;
 pub use roster::{master_agent, robot_agents, robot_agents_with, team_percepts};

@@ -16,7 +16,8 @@ use crate::convert::agent_id;
 use crate::decision::SoccerPolicy;
 use crate::error::Result;
 use crate::master::{
-    SoccerBenefit, SoccerFacts, ability_matrices, ability_rows, soccer_abilities, soccer_tasks,
+    SoccerBenefit, SoccerFacts, ability_rows, attack_ability_matrices, soccer_abilities,
+    soccer_tasks,
 };
 use crate::matches::TeamConfig;
 use crate::perception::{SharedView, WorldModel};
@@ -25,7 +26,8 @@ use crate::shooting::ShotDecision;
 
 /// The master agent of a team whose founding members are `members` (number, type), with
 /// the knowledge `team` gives it: each member's type as claimed
-/// ([`TeamConfig::believed_type`]) and the strategies and rules of
+/// ([`TeamConfig::believed_type`]), its ball control in attack
+/// ([`TeamConfig::attacker_ball_control_of`]), and the strategies and rules of
 /// [`TeamConfig::rule_book`].
 ///
 /// # Errors
@@ -41,7 +43,8 @@ pub fn master_agent(
         .iter()
         .map(|(k, robot_type)| {
             let believed = team.believed_type(*k, robot_type);
-            Ok((agent_id(*k), ability_matrices(&believed)?))
+            let attacking = team.attacker_ball_control_of(*k, robot_type);
+            Ok((agent_id(*k), attack_ability_matrices(&believed, attacking)?))
         })
         .collect::<Result<Vec<_>>>()?;
     let knowledge = TeamKnowledge {

@@ -92,12 +92,23 @@ impl ArmComparison {
     }
 
     /// The arm `name`'s series against the learner's, match for match on the same seeds,
-    /// at each end of the series.
+    /// at each end of the series ([`ArmComparison::window`] matches).
     pub fn of(name: &str, learner: &SeriesReport, arm: &SeriesReport) -> ArmComparison {
+        Self::of_window(name, learner, arm, None)
+    }
+
+    /// [`ArmComparison::of`] over `window` matches at each end, when given (at most half
+    /// the series, at least one).
+    pub fn of_window(
+        name: &str,
+        learner: &SeriesReport,
+        arm: &SeriesReport,
+        window: Option<usize>,
+    ) -> ArmComparison {
         let (tallies, lines) = (&learner.blue_shots_by_match, &learner.by_match);
         let (arm_tallies, arm_lines) = (&arm.blue_shots_by_match, &arm.by_match);
         let n = tallies.len().min(arm_tallies.len());
-        let w = Self::window(n);
+        let w = window.map_or_else(|| Self::window(n), |w| w.clamp(1, (n / 2).max(1)));
         ArmComparison {
             arm: name.to_owned(),
             first: end_comparison(

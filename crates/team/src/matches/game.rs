@@ -179,7 +179,8 @@ impl Match {
         };
         let mut make_side = |colour: Team, kind: TeamKind| {
             let learning = learning.filter(|_| colour == Team::Blue);
-            let shot_log = learning.map_or_else(ShotLog::default, |start| {
+            let shooting = learning.filter(|_| team.learning.shots);
+            let shot_log = shooting.map_or_else(ShotLog::default, |start| {
                 let explore = Explore {
                     schedule: team.learning.exploration,
                     seed: start.seed,
@@ -344,6 +345,7 @@ impl Match {
                 reassignment_latencies: tally.reassignment_latencies,
                 joined: tally.joined,
                 shot_records: slot.book.records_at(self.cycle as f64 * self.dt),
+                attack_records: slot.play.attacks(),
                 learning: slot.play.learning(),
             }
         };

@@ -12,7 +12,10 @@ use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCo
 use crate::convert::{agent_id, player_id};
 use crate::decision::SoccerPolicy;
 use crate::error::Result;
-use crate::learning::{LearningTally, ShotLearner, ShotLog};
+use crate::learning::{
+    AttackLearner, AttackMember, AttackMeter, AttackRecord, LearningTally, ShotLearner, ShotLog,
+    TeamLearning,
+};
 use crate::master::{Role, master_agent, robot_agents_with, team_percepts};
 use crate::matches::report::SideTally;
 use crate::matches::setup::TeamConfig;
@@ -54,6 +57,9 @@ pub struct HymasSide {
     failed: Vec<u8>,
     /// When the side learns: the master learner's half-time flag and its tally.
     learning: Option<(Arc<AtomicBool>, Arc<Mutex<LearningTally>>)>,
+    /// Whether its robots learn to shoot, and the attacks its master learns from.
+    shots_learned: bool,
+    attacks: Option<Arc<Mutex<Vec<AttackRecord>>>>,
     /// How near the goal (m) its attackers shoot.
     shooting_range: f64,
 }
@@ -109,6 +115,8 @@ impl HymasSide {
             },
             failed: Vec::new(),
             learning: None,
+            shots_learned: false,
+            attacks: None,
             shooting_range: context.team.attacker_range(),
         };
         side.add_master(context)?;
@@ -131,12 +139,46 @@ impl HymasSide {
         let config = team.master_config(setup, self.team);
         let mut master = master_agent(&members, config, team, &self.view)?;
         if let Some(start) = context.learning {
-            let learner = Self::learner(world, team, self.team, start)?;
-            self.learning = Some((learner.half_time_flag(), learner.tally()));
-            master = master.with_learning(Box::new(learner));
+            let learning = self.team_learning(context, &members, start)?;
+            master = master.with_learning(Box::new(learning));
         }
         self.runtime.add(Box::new(master))?;
         Ok(())
+    }
+
+    /// The master's learning: the shot learner, the attack learner, or both, as
+    /// `[team.learning]` says; both count in one tally.
+    fn team_learning(
+        &mut self,
+        context: &SideContext<'_>,
+        members: &[(u8, RobotType)],
+        start: &LearningStart,
+    ) -> Result<TeamLearning> {
+        let SideContext { world, team, .. } = *context;
+        let (half_time, tally, shots) = if team.learning.shots {
+            let learner = Self::learner(world, team, self.team, start)?;
+            let parts = (learner.half_time_flag(), learner.tally());
+            (parts.0, parts.1, Some(Box::new(learner) as Box<_>))
+        } else {
+            (Arc::default(), Arc::default(), None)
+        };
+        self.shots_learned = shots.is_some();
+        let attackers = team.learning.attackers.then(|| {
+            let believed: Vec<AttackMember> = members
+                .iter()
+                .map(|(k, t)| {
+                    let name = team.lineup[usize::from(*k) % team.lineup.len()].clone();
+                    let attacking = team.attacker_ball_control_of(*k, t);
+                    (*k, name, team.believed_type(*k, t), attacking)
+                })
+                .collect();
+            let experience = (start.attacks.clone(), team.learning.trial_minutes);
+            let learner = AttackLearner::new(&believed, experience, tally.clone());
+            self.attacks = Some(learner.seen());
+            learner
+        });
+        self.learning = Some((half_time, tally));
+        Ok(TeamLearning { shots, attackers })
     }
 
     /// The master's learner, for shots against the opponents' robots on this field.
@@ -174,12 +216,15 @@ impl HymasSide {
         candidate: bool,
     ) -> Result<()> {
         let shots = self.shot_log.robot(self.shot.clone(), number);
-        let policy = if self.learning.is_some() {
+        let mut policy = if self.shots_learned {
             SoccerPolicy::learning(self.view.clone(), number, shots)
         } else {
             SoccerPolicy::new(self.view.clone(), number, shots.decision())
         }
         .with_shooting_range(self.shooting_range);
+        if self.attacks.is_some() {
+            policy = policy.with_attack_meter(AttackMeter::new(number));
+        }
         let (reasoning, actuator) =
             robot_agents_with(number, robot_type, &self.view, policy, candidate)?;
         self.runtime.add(Box::new(reasoning))?;
@@ -326,6 +371,12 @@ impl MatchSide for HymasSide {
     fn learning(&self) -> Option<LearningTally> {
         let (_, tally) = self.learning.as_ref()?;
         Some(tally.lock().unwrap_or_else(PoisonError::into_inner).clone())
+    }
+
+    fn attacks(&self) -> Vec<AttackRecord> {
+        self.attacks.as_ref().map_or_else(Vec::new, |seen| {
+            seen.lock().unwrap_or_else(PoisonError::into_inner).clone()
+        })
     }
 
     fn roles(&self) -> Vec<(u8, Role)> {

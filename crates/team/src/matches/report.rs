@@ -4,7 +4,7 @@
 use hymas_sim::Team;
 use serde::{Deserialize, Serialize};
 
-use crate::learning::{LearningTally, ShotRecord};
+use crate::learning::{AttackRecord, LearningTally, ShotRecord};
 use crate::master::Role;
 use crate::matches::setup::TeamKind;
 
@@ -32,6 +32,9 @@ pub struct SideReport {
     /// Every shot its attackers committed to, with what the decision saw and how it ended.
     #[serde(default)]
     pub shot_records: Vec<ShotRecord>,
+    /// Every attack its robots reported, when its master learned which types attack well.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub attack_records: Vec<AttackRecord>,
     /// What its learning counted, when it learned during play.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub learning: Option<LearningTally>,

@@ -10,7 +10,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, TeamError};
-use crate::learning::{LearningTally, SearchesAhead, ShotOutcome, ShotRecord};
+use std::collections::BTreeMap;
+
+use crate::learning::{AttackRecord, LearningTally, SearchesAhead, ShotOutcome, ShotRecord};
 use crate::matches::game::Match;
 use crate::matches::report::MatchReport;
 use crate::matches::setup::{MatchSetup, TeamKind, ValidTeamConfig};
@@ -244,7 +246,7 @@ pub struct LearningSummary {
 }
 
 /// What one match of a learning series learned, from which experience, and its result.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LearningMatch {
     /// The match's seed.
     pub seed: u64,
@@ -260,8 +262,21 @@ pub struct LearningMatch {
     pub model_versions: u32,
     /// Retrains that failed.
     pub failed_retrains: u32,
+    /// Minutes of attack its robots reported, when the master learns which types attack.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub attack_minutes: f64,
+    /// Times the master revised a type's ball control in attack in the match.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub ability_revisions: u32,
+    /// The ball control in attack the master assigned with at the end of the match.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub attacker_ball_control: BTreeMap<String, f64>,
     /// Blue's goals minus yellow's.
     pub goal_difference: i64,
+}
+
+fn is_zero<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
 }
 
 impl LearningSummary {
@@ -293,6 +308,9 @@ impl LearningSummary {
                     goals_from_shots: ShotTally::of(records).goals_from_shots,
                     model_versions: tally.model_versions,
                     failed_retrains: tally.failed_retrains,
+                    attack_minutes: tally.attack_minutes,
+                    ability_revisions: tally.ability_revisions,
+                    attacker_ball_control: tally.attacker_ball_control,
                     goal_difference: i64::from(r.blue.goals) - i64::from(r.yellow.goals),
                 };
                 experience += records.len();
@@ -343,12 +361,12 @@ pub fn play_learning_series<E: From<TeamError>>(
     before: Vec<MatchReport>,
     watch: &mut LearningWatch<'_, E>,
 ) -> std::result::Result<Vec<MatchReport>, E> {
-    play_learning_series_from(sim, team, setup, shot, (n, &[]), before, watch)
+    play_learning_series_from(sim, team, setup, shot, (n, (&[], &[])), before, watch)
 }
 
 /// [`play_learning_series`] of a team that knows `known` before its first match: the
-/// shots of its earlier series ([`Knowledge`](crate::learning::Knowledge)), as if they were
-/// those of matches before this series.
+/// shots and the attacks of its earlier series ([`Knowledge`](crate::learning::Knowledge)),
+/// as if they were those of matches before this series.
 ///
 /// # Errors
 ///
@@ -358,7 +376,7 @@ pub fn play_learning_series_from<E: From<TeamError>>(
     team: &ValidTeamConfig,
     setup: &MatchSetup,
     shot: &Arc<dyn ShotDecision>,
-    (n, known): (u64, &[ShotRecord]),
+    (n, (known, known_attacks)): (u64, (&[ShotRecord], &[AttackRecord])),
     before: Vec<MatchReport>,
     watch: &mut LearningWatch<'_, E>,
 ) -> std::result::Result<Vec<MatchReport>, E> {
@@ -372,6 +390,15 @@ pub fn play_learning_series_from<E: From<TeamError>>(
                 .flat_map(|r| r.blue.shot_records.iter().cloned()),
         )
         .collect();
+    let mut attacks: Vec<AttackRecord> = known_attacks
+        .iter()
+        .copied()
+        .chain(
+            reports
+                .iter()
+                .flat_map(|r| r.blue.attack_records.iter().copied()),
+        )
+        .collect();
     let ahead = SearchesAhead::default();
     for k in reports.len() as u64..n {
         if watch.watch.stopped() {
@@ -382,12 +409,15 @@ pub fn play_learning_series_from<E: From<TeamError>>(
         let next_seed = (k + 1 < n).then(|| s.seed + 1);
         let start = LearningStart {
             experience,
+            attacks,
             seed: s.seed,
             ahead: Some((ahead.clone(), next_seed)),
         };
         let report = Match::learning(sim, team, &s, shot.clone(), &start)?.play()?;
         experience = start.experience;
         experience.extend(report.blue.shot_records.iter().cloned());
+        attacks = start.attacks;
+        attacks.extend(report.blue.attack_records.iter().copied());
         (watch.keep)(k, &report)?;
         watch.watch.done(&report);
         reports.push(report);

@@ -72,6 +72,12 @@ pub struct TeamConfig {
     /// own. Empty by default: the master knows each type's own.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub claimed_ball_control: BTreeMap<String, f64>,
+    /// The master's belief of a robot type's ball control in the attacker's role, in place
+    /// of its (claimed) ball control there: what a learning series learned of which types
+    /// attack well ([`AttackLearner`](crate::learning::AttackLearner)), frozen. Empty by
+    /// default.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub attacker_ball_control: BTreeMap<String, f64>,
     /// The master's strategies and rational rules, as the text of a rules file
     /// (`docs/formats.md`) naming the soccer roles; unset, the built-in
     /// [`SOCCER_RULES`](crate::master::SOCCER_RULES).
@@ -118,6 +124,7 @@ impl Default for TeamConfig {
             learning: LearningConfig::default(),
             robot_types,
             claimed_ball_control: BTreeMap::new(),
+            attacker_ball_control: BTreeMap::new(),
             rules: None,
             shooting_range: None,
         }
@@ -147,6 +154,16 @@ impl TeamConfig {
             believed.ball_control = claim;
         }
         believed
+    }
+
+    /// Founding robot `number`'s ball control in the attacker's role as the master believes
+    /// it: [`TeamConfig::attacker_ball_control`], or its believed type's.
+    pub fn attacker_ball_control_of(&self, number: u8, robot_type: &RobotType) -> f64 {
+        let name = &self.lineup[usize::from(number) % self.lineup.len()];
+        self.attacker_ball_control
+            .get(name)
+            .copied()
+            .unwrap_or_else(|| self.believed_type(number, robot_type).ball_control)
     }
 
     /// How near the opponent's goal (m) hymas's attacker shoots.
@@ -213,8 +230,15 @@ impl TeamConfig {
         if self.shooting_range.is_some_and(|m| !in_range(m, 0.1..=3.0)) {
             return Err(parameter("team.shooting_range", "must be 0.1 to 3 m"));
         }
-        for (name, &claim) in &self.claimed_ball_control {
-            let key = format!("team.claimed_ball_control.{name}");
+        let claims = [
+            ("claimed_ball_control", &self.claimed_ball_control),
+            ("attacker_ball_control", &self.attacker_ball_control),
+        ];
+        for (name, &claim, table) in claims
+            .into_iter()
+            .flat_map(|(table, map)| map.iter().map(move |(n, c)| (n, c, table)))
+        {
+            let key = format!("team.{table}.{name}");
             if !self.lineup.contains(name) {
                 return Err(parameter(
                     &key,

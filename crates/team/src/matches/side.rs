@@ -7,7 +7,7 @@ use std::sync::Arc;
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::error::{Result, parameter};
-use crate::learning::{LearningTally, SearchesAhead, ShotLog, ShotRecord};
+use crate::learning::{AttackRecord, LearningTally, SearchesAhead, ShotLog, ShotRecord};
 use crate::master::Role;
 use crate::matches::report::SideTally;
 use crate::matches::setup::{MatchSetup, TeamConfig};
@@ -68,6 +68,11 @@ pub trait MatchSide: Send {
     fn learning(&self) -> Option<LearningTally> {
         None
     }
+
+    /// The attacks its robots reported so far, when its master learns which types attack.
+    fn attacks(&self) -> Vec<AttackRecord> {
+        Vec::new()
+    }
 }
 
 /// What a side is built from.
@@ -98,6 +103,8 @@ pub struct SideContext<'a> {
 pub struct LearningStart {
     /// The team's shots in earlier matches, in order.
     pub experience: Vec<ShotRecord>,
+    /// Its robots' attacks in earlier matches, in order (when it learns which types attack).
+    pub attacks: Vec<AttackRecord>,
     /// The seed of its retrains and of its exploring draws.
     pub seed: u64,
     /// In a series: the grid searches its learners share, and the seed of the next match,

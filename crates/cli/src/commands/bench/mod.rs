@@ -199,6 +199,7 @@ fn learning_round(
         experience: experience.to_vec(),
         seed,
         ahead: None,
+        attacks: Vec::new(),
     };
     let started = Instant::now();
     let game = hymas_team::matches::Match::learning(

@@ -77,6 +77,10 @@ pub struct MatchArgs {
     /// learner with it and with the frozen geometric rule.
     #[arg(long, value_name = "MODEL")]
     pub(crate) compare_model: Option<PathBuf>,
+    /// With --learn and frozen arms: compare over N matches at each end of the series
+    /// (default 50, or half a series shorter than 100; at most half the series).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub(crate) compare_window: Option<u32>,
     /// Blue starts from this knowledge (`--save-knowledge` of an earlier learning series):
     /// with --learn, from its shots, as that series would have gone on; without, frozen,
     /// shooting with the model it learned.
@@ -165,6 +169,10 @@ pub(crate) fn setup(
         }
         let knowledge = read_knowledge(path)?;
         check_knowledge(path, &knowledge, config, &setup)?;
+        // Knowledge of attackers alone leaves the team shooting by its starting rule.
+        if knowledge.model.is_none() && !knowledge.attackers.is_empty() {
+            return Ok((setup, shot_decision(None)?));
+        }
         let model = knowledge.model.ok_or_else(|| {
             anyhow::anyhow!(
                 "--knowledge {}: its shots were too few to train a model, so a frozen team has nothing to shoot with; play it with --learn",

@@ -13,7 +13,7 @@ use hymas_lab::store::{Store, learning_series_key};
 use hymas_team::learning::{Knowledge, learning_physics};
 use hymas_team::matches::{
     ArmComparison, IndexRange, LearningSeriesReport, LearningSummary, LearningWatch, MatchReport,
-    MatchSetup, SeriesReport, play_learning_series_from, play_series_watched,
+    MatchSetup, SeriesReport, ValidTeamConfig, play_learning_series_from, play_series_watched,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watching;
@@ -44,7 +44,7 @@ pub fn run(
     if let (Some(path), Some((knowledge, _))) = (&args.knowledge, &known) {
         check_knowledge(path, knowledge, config, setup)?;
     }
-    let start = Start::of(args, known.as_ref())?;
+    let start = Start::of(args, config, known.as_ref())?;
     let (played, arms) = play_beside_arms(config, setup, shot, n, store, args, start);
     let (reports, resumed) = played?;
     let arms = arms.transpose()?;
@@ -59,9 +59,7 @@ pub fn run(
     }
     let series = SeriesReport::of(setup, &reports);
     let comparison = match arms {
-        Some(arms) if !interrupted => {
-            compare_arms(&series, arms, args.learning_figure.as_deref(), setup)?
-        }
+        Some(arms) if !interrupted => compare_arms(&series, arms, args, setup)?,
         _ => Vec::new(),
     };
     let seeds = format!(
@@ -119,21 +117,39 @@ pub fn run(
 /// text's SHA-256), and the frozen arms but the geometric rule, each with its name.
 struct Start<'a> {
     known: Option<&'a (Knowledge, String)>,
-    frozen: Vec<(String, Arc<dyn ShotDecision>)>,
+    frozen: Vec<FrozenArm>,
 }
+
+/// A frozen arm: its name, its shooting decision, and the team it plays when not the
+/// config's (frozen at a knowledge's ball control).
+type FrozenArm = (String, Arc<dyn ShotDecision>, Option<ValidTeamConfig>);
 
 impl<'a> Start<'a> {
     /// The start `args` ask for, from `known`: the arms of --compare-model and of the
     /// same team frozen at its starting knowledge.
-    fn of(args: &MatchArgs, known: Option<&'a (Knowledge, String)>) -> anyhow::Result<Self> {
-        let mut frozen: Vec<(String, Arc<dyn ShotDecision>)> = Vec::new();
+    fn of(
+        args: &MatchArgs,
+        config: &Config,
+        known: Option<&'a (Knowledge, String)>,
+    ) -> anyhow::Result<Self> {
+        let mut frozen: Vec<FrozenArm> = Vec::new();
         if let Some(path) = args.compare_model.as_deref() {
             let model =
                 shot_decision(Some(path)).map_err(|e| anyhow::anyhow!("--compare-model: {e}"))?;
-            frozen.push((format!("frozen {}", model.name()), model));
+            frozen.push((format!("frozen {}", model.name()), model, None));
         }
-        if let Some(model) = known.and_then(|(k, _)| k.model.clone()) {
-            frozen.push(("frozen knowledge".to_owned(), Arc::new(model)));
+        if let Some((knowledge, _)) = known
+            && (knowledge.model.is_some() || !knowledge.attackers.is_empty())
+        {
+            let shot: Arc<dyn ShotDecision> = match knowledge.model.clone() {
+                Some(model) => Arc::new(model),
+                None => Arc::new(GeometricShot),
+            };
+            let team = (!knowledge.attackers.is_empty())
+                .then(|| knowledge.frozen_team(&config.team).check())
+                .transpose()
+                .map_err(with_flag)?;
+            frozen.push(("frozen knowledge".to_owned(), shot, team));
         }
         Ok(Self { known, frozen })
     }
@@ -154,22 +170,34 @@ fn save_knowledge(
             .iter()
             .flat_map(|r| r.blue.shot_records.iter().cloned()),
     );
+    let mut attacks = known.map(|k| k.attacks.clone()).unwrap_or_default();
+    attacks.extend(
+        reports
+            .iter()
+            .flat_map(|r| r.blue.attack_records.iter().copied()),
+    );
     let n = reports.len() as u64;
     let matches = known.map_or(0, |k| k.matches) + n;
-    let knowledge = Knowledge::learned(
+    let mut knowledge = Knowledge::learned(
         config.team.learning,
         physics,
         (matches, setup.seed + n),
         experience,
     )
     .map_err(|e| anyhow::anyhow!("--save-knowledge {}: {e}", path.display()))?;
+    if config.team.learning.attackers {
+        knowledge = knowledge
+            .with_attacks((&config.sim, &config.team, setup), attacks)
+            .map_err(with_flag)?;
+    }
     let text = knowledge
         .to_json()
         .map_err(|e| anyhow::anyhow!("--save-knowledge {}: {e}", path.display()))?;
     output::write("--save-knowledge", path, text.as_bytes())?;
     tell!(
-        "knowledge of {matches} matches ({} shots) written to {}",
+        "knowledge of {matches} matches ({} shots, {} attack records) written to {}",
         knowledge.experience.len(),
+        knowledge.attacks.len(),
         path.display()
     );
     Ok(())
@@ -294,7 +322,9 @@ fn play(
         keep: &mut keep,
         watch: &progress,
     };
-    let known = known.map_or(&[][..], |(k, _)| &k.experience);
+    let known = known.map_or((&[][..], &[][..]), |(k, _)| {
+        (&k.experience[..], &k.attacks[..])
+    });
     let reports = play_learning_series_from(
         &config.sim,
         &config.team,
@@ -329,13 +359,13 @@ fn bar(n: u64, what: &str) -> indicatif::ProgressBar {
 fn play_arms(
     config: &Config,
     setup: &MatchSetup,
-    frozen: Vec<(String, Arc<dyn ShotDecision>)>,
+    frozen: Vec<FrozenArm>,
     n: u32,
     bars: &indicatif::MultiProgress,
     learner_stopped: &AtomicBool,
 ) -> anyhow::Result<Arms> {
     let geometric: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
-    let mut arms = vec![(format!("frozen {}", geometric.name()), geometric)];
+    let mut arms = vec![(format!("frozen {}", geometric.name()), geometric, None)];
     arms.extend(frozen);
     let bar = bars.add(bar(u64::from(n) * arms.len() as u64, "frozen arms"));
     let watch = Watching {
@@ -343,10 +373,10 @@ fn play_arms(
         stop: || crate::support::interrupt::requested() || learner_stopped.load(Ordering::Relaxed),
     };
     let mut played = Vec::new();
-    for (name, arm) in arms {
-        let reports =
-            play_series_watched(&config.sim, &config.team, setup, &arm, u64::from(n), &watch)
-                .map_err(with_flag)?;
+    for (name, arm, team) in arms {
+        let team = team.as_ref().unwrap_or(&config.team);
+        let reports = play_series_watched(&config.sim, team, setup, &arm, u64::from(n), &watch)
+            .map_err(with_flag)?;
         played.push((name, reports));
     }
     bar.finish_and_clear();
@@ -357,9 +387,11 @@ fn play_arms(
 fn compare_arms(
     learner: &SeriesReport,
     arms: Arms,
-    figure: Option<&Path>,
+    args: &MatchArgs,
     setup: &MatchSetup,
 ) -> anyhow::Result<Vec<ArmComparison>> {
+    let figure = args.learning_figure.as_deref();
+    let window = args.compare_window.map(|w| w as usize);
     let n = learner.matches;
     let mut comparison = Vec::new();
     let line = |name: &str, series: &SeriesReport| SeriesLine {
@@ -378,7 +410,7 @@ fn compare_arms(
     let mut lines = vec![line("learner", learner)];
     for (name, reports) in arms {
         let arm = SeriesReport::of(setup, &reports);
-        comparison.push(ArmComparison::of(&name, learner, &arm));
+        comparison.push(ArmComparison::of_window(&name, learner, &arm, window));
         lines.push(line(&name, &arm));
     }
     if let Some(path) = figure {

@@ -25,6 +25,8 @@ use crate::support::say::{say, tell};
 use hymas_lab::config::Config;
 
 pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
+    let frozen = frozen_config(&args, config)?;
+    let config = frozen.as_ref().unwrap_or(config);
     let (setup, shot) = setup(&args, config)?;
     // Opened first, so that a database that cannot take the shots fails before the play.
     let mut store = args.db.as_deref().map(Store::open).transpose()?;
@@ -46,6 +48,13 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
     if !args.learn && args.save_knowledge.is_some() {
         anyhow::bail!(
             "--save-knowledge writes what a learning series learned; add --series N --learn"
+        );
+    }
+    if args.compare_window.is_some()
+        && (args.learning_figure.is_none() && args.compare_model.is_none())
+    {
+        anyhow::bail!(
+            "--compare-window sizes the comparison with the frozen arms; add --learning-figure FILE or --compare-model MODEL"
         );
     }
     if !args.learn && (args.learning_figure.is_some() || args.compare_model.is_some()) {
@@ -95,6 +104,25 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
         print_match(&report);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A team frozen with `--knowledge` (no `--learn`) assigns the attacker's role by what the
+/// knowledge learned of its types: `config` with those verdicts, or none without them.
+fn frozen_config(args: &MatchArgs, config: &Config) -> anyhow::Result<Option<Config>> {
+    // With --shot-model as well, `setup` refuses the pair.
+    let (Some(path), false, None) = (&args.knowledge, args.learn, &args.shot_model) else {
+        return Ok(None);
+    };
+    let knowledge = crate::commands::r#match::args::read_knowledge(path)?;
+    if knowledge.attackers.is_empty() {
+        return Ok(None);
+    }
+    let mut frozen = config.clone();
+    frozen.team = knowledge
+        .frozen_team(&config.team)
+        .check()
+        .map_err(|e| anyhow::anyhow!("--knowledge {}: {e}", path.display()))?;
+    Ok(Some(frozen))
 }
 
 /// The store's key of the settings of the matches `args` play from `setup`.
