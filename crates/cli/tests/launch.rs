@@ -138,3 +138,30 @@ fn processes_end_with_a_launcher_that_is_killed() {
         std::thread::sleep(Duration::from_millis(50));
     }
 }
+
+#[test]
+fn a_master_process_learning_attackers_tries_a_robot_claimed_too_poor_to_attack() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("learn.toml");
+    std::fs::write(
+        &config,
+        "[team.claimed_ball_control]\nhandler = 0.4\n\n[team.learning]\nattackers = true\n",
+    )
+    .unwrap();
+    let keep = dir.path().join("run");
+    let output = Command::new(env!("CARGO_BIN_EXE_hymas"))
+        .args(["--config", config.to_str().unwrap(), "launch"])
+        .args(["--team-size", "3", "--seconds", "4", "--json", "--keep"])
+        .arg(&keep)
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    // Robot 2, the handler, is claimed below the attacker's need: on trial, the master
+    // qualifies it in its own process at once.
+    let events = std::fs::read_to_string(keep.join("blue-master.jsonl")).unwrap();
+    assert!(
+        events.contains("abilities of r2 revised from experience"),
+        "{events}"
+    );
+    assert!(!events.contains("abilities of r0 revised"), "{events}");
+}

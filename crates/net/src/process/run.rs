@@ -10,7 +10,9 @@ use std::time::{Duration, Instant, SystemTime};
 use hymas_agents::{Agent, AgentId, AgentKind, RealTime, RobotId};
 use hymas_sim::{Side, SimConfig, Team};
 use hymas_team::agent_id;
-use hymas_team::master::{master_agent, robot_agents};
+use hymas_team::decision::SoccerPolicy;
+use hymas_team::learning::{AttackLearner, AttackMeter};
+use hymas_team::master::{master_agent, robot_agents_with};
 use hymas_team::matches::{FrameFeed, MatchSetup, ValidTeamConfig};
 use hymas_team::shooting::ShotDecision;
 use serde::Serialize;
@@ -118,7 +120,14 @@ fn build_agents(
     match which {
         AgentProcess::Master => {
             let config = options.team.master_config(&options.setup, options.colour);
-            let master = master_agent(&types, config, &options.team, feed.view())?;
+            let mut master = master_agent(&types, config, &options.team, feed.view())?;
+            // The master learns which types attack within the match, from nothing: a launch
+            // plays one match.
+            if options.team.learning.attackers {
+                let learner =
+                    AttackLearner::for_team(&options.team, &types, Vec::new(), Arc::default());
+                master = master.with_learning(Box::new(learner));
+            }
             Ok(vec![Box::new(master)])
         }
         AgentProcess::Robot {
@@ -133,13 +142,13 @@ fn build_agents(
                     types.len().saturating_sub(1)
                 )));
             };
-            let (reasoning, actuator) = robot_agents(
-                number,
-                robot_type,
-                feed.view(),
-                (&options.shot, options.team.attacker_range()),
-                candidate,
-            )?;
+            let mut policy = SoccerPolicy::new(feed.view().clone(), number, options.shot.clone())
+                .with_shooting_range(options.team.attacker_range());
+            if options.team.learning.attackers {
+                policy = policy.with_attack_meter(AttackMeter::new(number));
+            }
+            let (reasoning, actuator) =
+                robot_agents_with(number, robot_type, feed.view(), policy, candidate)?;
             let mut agents: Vec<Box<dyn Agent>> = Vec::new();
             if only != Some(AgentKind::Actuator) {
                 agents.push(Box::new(reasoning));

@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use crate::convert::agent_id;
 use crate::learning::LearningTally;
 use crate::master::{attack_ability_matrices, attacker_ball_control_needed};
+use crate::matches::TeamConfig;
 
 /// Seconds of attack between two reports of a reasoning agent.
 pub const REPORT_EVERY: f64 = 5.0;
@@ -289,6 +290,25 @@ impl AttackLearner {
         };
         learner.revise();
         learner
+    }
+
+    /// The learner of the founding `members` (number, type) of `team`'s side: each type as
+    /// its config says the master believes it, from the `records` of earlier matches.
+    pub fn for_team(
+        team: &TeamConfig,
+        members: &[(u8, RobotType)],
+        records: Vec<AttackRecord>,
+        tally: Arc<Mutex<LearningTally>>,
+    ) -> Self {
+        let members: Vec<AttackMember> = members
+            .iter()
+            .map(|(k, t)| {
+                let name = team.lineup[usize::from(*k) % team.lineup.len()].clone();
+                let attacking = team.attacker_ball_control_of(*k, t);
+                (*k, name, team.believed_type(*k, t), attacking)
+            })
+            .collect();
+        Self::new(&members, (records, team.learning.trial_minutes), tally)
     }
 
     /// The records its robots reported in this match, read by its side.

@@ -13,8 +13,7 @@ use crate::convert::{agent_id, player_id};
 use crate::decision::SoccerPolicy;
 use crate::error::Result;
 use crate::learning::{
-    AttackLearner, AttackMember, AttackMeter, AttackRecord, LearningTally, ShotLearner, ShotLog,
-    TeamLearning,
+    AttackLearner, AttackMeter, AttackRecord, LearningTally, ShotLearner, ShotLog, TeamLearning,
 };
 use crate::master::{Role, master_agent, robot_agents_with, team_percepts};
 use crate::matches::report::SideTally;
@@ -164,16 +163,8 @@ impl HymasSide {
         };
         self.shots_learned = shots.is_some();
         let attackers = team.learning.attackers.then(|| {
-            let believed: Vec<AttackMember> = members
-                .iter()
-                .map(|(k, t)| {
-                    let name = team.lineup[usize::from(*k) % team.lineup.len()].clone();
-                    let attacking = team.attacker_ball_control_of(*k, t);
-                    (*k, name, team.believed_type(*k, t), attacking)
-                })
-                .collect();
-            let experience = (start.attacks.clone(), team.learning.trial_minutes);
-            let learner = AttackLearner::new(&believed, experience, tally.clone());
+            let learner =
+                AttackLearner::for_team(team, members, start.attacks.clone(), tally.clone());
             self.attacks = Some(learner.seen());
             learner
         });
