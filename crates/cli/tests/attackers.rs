@@ -109,34 +109,57 @@ fn the_master_tries_a_type_claimed_poor_and_its_knowledge_goes_on_and_freezes() 
         learning[5]["attacker_ball_control"]
     );
 
-    // Frozen with the knowledge: the verdicts as the config's own beliefs, nothing learned.
+    frozen_and_stored(&dir, (&config, path), &whole);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Blue frozen with the knowledge at `path`, learned with `config`, plays by its verdicts
+/// and a hymas yellow by the config's; a stored series resumes to the end of `whole`.
+fn frozen_and_stored(
+    dir: &std::path::Path,
+    (config, path): (&std::path::Path, &str),
+    whole: &serde_json::Value,
+) {
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let frozen = played(
-        &config,
+        config,
         &["--series", "2", "--seed", "7", "--knowledge", path],
     );
     let mut told = String::from("[team.claimed_ball_control]\nhandler = 0.4\nsprinter = 0.9\n");
     told.push_str("\n[team.attacker_ball_control]\n");
-    for (name, estimate) in verdicts.as_object().unwrap() {
+    for (name, estimate) in saved["attackers"].as_object().unwrap() {
         told.push_str(&format!("{name} = {}\n", estimate["attacker_ball_control"]));
     }
     let beliefs = dir.join("beliefs.toml");
     std::fs::write(&beliefs, told).unwrap();
     let as_told = played(&beliefs, &["--series", "2", "--seed", "7"]);
     assert_eq!(frozen["by_match"], as_told["by_match"]);
-    // The knowledge changes the team: frozen at its start, the handlers never attack.
-    let start = played(&config, &["--series", "2", "--seed", "7"]);
     assert!(frozen.get("learning").is_none());
+    // The knowledge changes the team: frozen at its start, the handlers never attack.
+    let start = played(config, &["--series", "2", "--seed", "7"]);
     assert_ne!(frozen["by_match"], start["by_match"]);
+    // Against hymas only blue plays by the knowledge: the same beliefs given to both sides
+    // play otherwise.
+    let against_hymas = ["--series", "2", "--seed", "7", "--yellow", "hymas"];
+    let mut with_knowledge = against_hymas.to_vec();
+    with_knowledge.extend(["--knowledge", path]);
+    assert_ne!(
+        played(config, &with_knowledge)["by_match"],
+        played(&beliefs, &against_hymas)["by_match"]
+    );
 
     // A stored series resumes with the attacks of the matches already stored.
     let db = dir.join("store.db");
     let db = db.to_str().unwrap();
-    played(&config, &["--series", "3", "--learn", "--db", db]);
-    let resumed = played(&config, &["--series", "6", "--learn", "--db", db]);
+    played(config, &["--series", "3", "--learn", "--db", db]);
+    let resumed = played(config, &["--series", "6", "--learn", "--db", db]);
     assert_eq!(resumed["resumed"], 3);
     assert_eq!(resumed["by_match"], whole["by_match"]);
-    assert_eq!(resumed["learning"]["by_match"], *learning);
-    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(
+        resumed["learning"]["by_match"],
+        whole["learning"]["by_match"]
+    );
 }
 
 #[test]

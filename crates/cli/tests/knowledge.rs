@@ -127,18 +127,37 @@ fn frozen_as_its_model(
         config,
         &["--series", "2", "--seed", "21", "--knowledge", path],
     );
+    // Blue alone shoots with the knowledge's model; `--shot-model` gives it to every side.
+    let models = |report: &serde_json::Value, side: &str| -> Vec<String> {
+        report[side]["shot_records"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["model"].as_str().unwrap().to_owned())
+            .collect()
+    };
+    let one = played(config, &["--seed", "21", "--knowledge", path]);
     let with_model = played(
         config,
-        &[
-            "--series",
-            "2",
-            "--seed",
-            "21",
-            "--shot-model",
-            model.to_str().unwrap(),
-        ],
+        &["--seed", "21", "--shot-model", model.to_str().unwrap()],
     );
-    assert_eq!(per_match(&frozen), per_match(&with_model));
+    for report in [&one, &with_model] {
+        let blue = models(report, "blue");
+        assert!(
+            !blue.is_empty() && blue.iter().all(|m| m == "rbf-success"),
+            "{blue:?}"
+        );
+    }
+    let yellow = models(&one, "yellow");
+    assert!(
+        !yellow.is_empty() && yellow.iter().all(|m| m == "geometric"),
+        "{yellow:?}"
+    );
+    assert!(
+        models(&with_model, "yellow")
+            .iter()
+            .all(|m| m == "rbf-success")
+    );
     let geometric = played(config, &["--series", "2", "--seed", "21"]);
     assert_ne!(
         frozen["blue_shots_by_match"], geometric["blue_shots_by_match"],

@@ -7,6 +7,7 @@
 //! verdicts, and learns nothing more.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
@@ -16,8 +17,10 @@ use crate::learning::{
     AttackEstimate, AttackRecord, LearningConfig, ShotLearner, ShotRecord, attack_estimates,
     training_samples,
 };
-use crate::matches::{MatchSetup, TeamConfig, ValidTeamConfig, match_lineup, match_sim_config};
-use crate::shooting::{ShotModel, ShotPhysics};
+use crate::matches::{
+    BlueKnowledge, MatchSetup, TeamConfig, ValidTeamConfig, match_lineup, match_sim_config,
+};
+use crate::shooting::{GeometricShot, ShotDecision, ShotModel, ShotPhysics};
 
 /// The name in every knowledge file.
 const FORMAT: &str = "hymas-knowledge";
@@ -132,6 +135,24 @@ impl Knowledge {
         self.attackers = team_attack_estimates(sim, team, setup, &attacks)?;
         self.attacks = attacks;
         Ok(self)
+    }
+
+    /// Blue frozen with this knowledge in matches of `team`: its verdicts in its team's
+    /// parameters ([`Knowledge::frozen_team`]), and its model, or the geometric rule
+    /// without one.
+    ///
+    /// # Errors
+    ///
+    /// Verdicts the team's check refuses (a type not in its lineup).
+    pub fn blue(&self, team: &TeamConfig) -> crate::Result<BlueKnowledge> {
+        let shot: Arc<dyn ShotDecision> = match &self.model {
+            Some(model) => Arc::new(model.clone()),
+            None => Arc::new(GeometricShot),
+        };
+        Ok(BlueKnowledge {
+            team: self.frozen_team(team).check()?,
+            shot,
+        })
     }
 
     /// `team` frozen with this knowledge's verdicts: each type's ball control in attack

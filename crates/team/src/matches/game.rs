@@ -97,6 +97,17 @@ pub(crate) fn match_lineup(team: &TeamConfig, setup: &MatchSetup) -> Lineup {
     }
 }
 
+/// Blue frozen with knowledge of its own (`--knowledge`, a learning series' end): its
+/// team's parameters and its attackers' shooting decision, where a hymas yellow keeps the
+/// match's.
+#[derive(Clone)]
+pub struct BlueKnowledge {
+    /// Blue's parameters (the match's, with what the knowledge changes).
+    pub team: ValidTeamConfig,
+    /// Blue's attackers' shooting decision.
+    pub shot: Arc<dyn ShotDecision>,
+}
+
 impl Match {
     /// Sets up a match; `shot` is the attackers' shooting decision.
     pub fn new(
@@ -105,7 +116,18 @@ impl Match {
         setup: &MatchSetup,
         shot: Arc<dyn ShotDecision>,
     ) -> Result<Self> {
-        Self::build(sim, team, setup, shot, None, None)
+        Self::build(sim, team, setup, shot, None, None, None)
+    }
+
+    /// [`Match::new`] with blue playing by `blue`, its own knowledge, when given.
+    pub fn with_blue(
+        sim: &SimConfig,
+        team: &ValidTeamConfig,
+        setup: &MatchSetup,
+        shot: Arc<dyn ShotDecision>,
+        blue: Option<&BlueKnowledge>,
+    ) -> Result<Self> {
+        Self::build(sim, team, setup, shot, None, None, blue)
     }
 
     /// Sets up a match in which `colour`, whose kind in `setup` is
@@ -129,7 +151,7 @@ impl Match {
                 format!("{colour} is {kind} in the setup; an external side needs external"),
             ));
         }
-        Self::build(sim, team, setup, shot, None, Some((colour, external)))
+        Self::build(sim, team, setup, shot, None, Some((colour, external)), None)
     }
 
     /// Sets up a match in which blue, a hymas side, learns to shoot while it plays,
@@ -147,7 +169,7 @@ impl Match {
                 format!("a {} side does not learn; blue must be hymas", setup.blue),
             ));
         }
-        Self::build(sim, team, setup, shot, Some(start), None)
+        Self::build(sim, team, setup, shot, Some(start), None, None)
     }
 
     fn build(
@@ -157,6 +179,7 @@ impl Match {
         shot: Arc<dyn ShotDecision>,
         learning: Option<&LearningStart>,
         external: Option<(Team, ExternalSide<'_>)>,
+        blue: Option<&BlueKnowledge>,
     ) -> Result<Self> {
         setup.check()?;
         setup.check_joins(team)?;
@@ -178,6 +201,10 @@ impl Match {
             None => (None, None),
         };
         let mut make_side = |colour: Team, kind: TeamKind| {
+            let (team, shot) = match blue.filter(|_| colour == Team::Blue) {
+                Some(own) => (&own.team, &own.shot),
+                None => (team, &shot),
+            };
             let learning = learning.filter(|_| colour == Team::Blue);
             let shooting = learning.filter(|_| team.learning.shots);
             let shot_log = shooting.map_or_else(ShotLog::default, |start| {

@@ -20,13 +20,14 @@ mod spec;
 
 pub use comparison::{ArmComparison, EndComparison, LearningSeriesReport};
 pub(crate) use game::match_lineup;
-pub use game::{Match, match_sim_config};
+pub use game::{BlueKnowledge, Match, match_sim_config};
 pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};
 pub use series::{
     LearningMatch, LearningSummary, LearningWatch, MatchLine, MeanInterval, SeriesReport,
-    ShotTally, play_learning_series, play_learning_series_from, play_series, play_series_watched,
+    ShotTally, play_learning_series, play_learning_series_from, play_series, play_series_of_blue,
+    play_series_watched,
 };
 pub use setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
 pub use side::{

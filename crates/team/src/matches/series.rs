@@ -13,7 +13,7 @@ use crate::error::{Result, TeamError};
 use std::collections::BTreeMap;
 
 use crate::learning::{AttackRecord, LearningTally, SearchesAhead, ShotOutcome, ShotRecord};
-use crate::matches::game::Match;
+use crate::matches::game::{BlueKnowledge, Match};
 use crate::matches::report::MatchReport;
 use crate::matches::setup::{MatchSetup, TeamKind, ValidTeamConfig};
 use crate::matches::side::LearningStart;
@@ -196,6 +196,18 @@ pub fn play_series_watched(
     n: u64,
     watch: &(dyn Watch<MatchReport> + Sync),
 ) -> Result<Vec<MatchReport>> {
+    play_series_of_blue(sim, team, setup, (shot, None), n, watch)
+}
+
+/// [`play_series_watched`] with blue playing by its own knowledge, when given.
+pub fn play_series_of_blue(
+    sim: &SimConfig,
+    team: &ValidTeamConfig,
+    setup: &MatchSetup,
+    (shot, blue): (&Arc<dyn ShotDecision>, Option<&BlueKnowledge>),
+    n: u64,
+    watch: &(dyn Watch<MatchReport> + Sync),
+) -> Result<Vec<MatchReport>> {
     if n > 0 && setup.seed.checked_add(n - 1).is_none() {
         return Err(crate::TeamError::Match {
             field: crate::MatchField::Seed,
@@ -214,7 +226,7 @@ pub fn play_series_watched(
             }
             let mut s = setup.clone();
             s.seed = setup.seed + k;
-            let report = Match::new(sim, team, &s, shot.clone())?.play()?;
+            let report = Match::with_blue(sim, team, &s, shot.clone(), blue)?.play()?;
             watch.done(&report);
             Ok(Some(report))
         })

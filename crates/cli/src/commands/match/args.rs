@@ -6,7 +6,7 @@ use std::sync::Arc;
 use anyhow::Context;
 use clap::Args;
 use hymas_team::learning::Knowledge;
-use hymas_team::matches::{Failure, Join, MatchSetup, TeamKind, parse_duration};
+use hymas_team::matches::{BlueKnowledge, Failure, Join, MatchSetup, TeamKind, parse_duration};
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_team::{MatchField, TeamError};
 
@@ -145,11 +145,13 @@ pub(crate) fn inputs(args: &MatchArgs) -> Vec<(&'static str, &Path)> {
         .collect()
 }
 
-/// The setup and shooting decision from the flags.
+/// The setup and shooting decision from the flags, and blue's own knowledge when it plays
+/// frozen with `--knowledge` (a hymas yellow then shoots by the geometric rule and keeps
+/// the config's beliefs).
 pub(crate) fn setup(
     args: &MatchArgs,
     config: &Config,
-) -> anyhow::Result<(MatchSetup, Arc<dyn ShotDecision>)> {
+) -> anyhow::Result<(MatchSetup, Arc<dyn ShotDecision>, Option<BlueKnowledge>)> {
     let (league, team_size) = args.league.resolve(&config.sim);
     let mut setup = MatchSetup::new(league, team_size, args.seed);
     setup.minutes = args.minutes;
@@ -169,19 +171,19 @@ pub(crate) fn setup(
         }
         let knowledge = read_knowledge(path)?;
         check_knowledge(path, &knowledge, config, &setup)?;
-        // Knowledge of attackers alone leaves the team shooting by its starting rule.
-        if knowledge.model.is_none() && !knowledge.attackers.is_empty() {
-            return Ok((setup, shot_decision(None)?));
-        }
-        let model = knowledge.model.ok_or_else(|| {
-            anyhow::anyhow!(
+        // Knowledge of attackers alone leaves blue shooting by its starting rule.
+        if knowledge.model.is_none() && knowledge.attackers.is_empty() {
+            anyhow::bail!(
                 "--knowledge {}: its shots were too few to train a model, so a frozen team has nothing to shoot with; play it with --learn",
                 path.display()
-            )
-        })?;
-        return Ok((setup, Arc::new(model)));
+            );
+        }
+        let blue = knowledge
+            .blue(&config.team)
+            .map_err(|e| anyhow::anyhow!("--knowledge {}: {e}", path.display()))?;
+        return Ok((setup, shot_decision(None)?, Some(blue)));
     }
-    Ok((setup, shot_decision(args.shot_model.as_deref())?))
+    Ok((setup, shot_decision(args.shot_model.as_deref())?, None))
 }
 
 /// The knowledge in `path`, its text's SHA-256 (hex), each refusal naming the flag.

@@ -12,8 +12,8 @@ use hymas_lab::report::{SeriesLine, learning_series_figure};
 use hymas_lab::store::{Store, learning_series_key};
 use hymas_team::learning::{Knowledge, learning_physics};
 use hymas_team::matches::{
-    ArmComparison, IndexRange, LearningSeriesReport, LearningSummary, LearningWatch, MatchReport,
-    MatchSetup, SeriesReport, ValidTeamConfig, play_learning_series_from, play_series_watched,
+    ArmComparison, BlueKnowledge, IndexRange, LearningSeriesReport, LearningSummary, LearningWatch,
+    MatchReport, MatchSetup, SeriesReport, play_learning_series_from, play_series_of_blue,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watching;
@@ -120,9 +120,9 @@ struct Start<'a> {
     frozen: Vec<FrozenArm>,
 }
 
-/// A frozen arm: its name, its shooting decision, and the team it plays when not the
-/// config's (frozen at a knowledge's ball control).
-type FrozenArm = (String, Arc<dyn ShotDecision>, Option<ValidTeamConfig>);
+/// A frozen arm: its name, and blue as it plays (a hymas yellow plays as against the
+/// learner).
+type FrozenArm = (String, BlueKnowledge);
 
 impl<'a> Start<'a> {
     /// The start `args` ask for, from `known`: the arms of --compare-model and of the
@@ -133,23 +133,24 @@ impl<'a> Start<'a> {
         known: Option<&'a (Knowledge, String)>,
     ) -> anyhow::Result<Self> {
         let mut frozen: Vec<FrozenArm> = Vec::new();
+        let team = &config.team;
         if let Some(path) = args.compare_model.as_deref() {
             let model =
                 shot_decision(Some(path)).map_err(|e| anyhow::anyhow!("--compare-model: {e}"))?;
-            frozen.push((format!("frozen {}", model.name()), model, None));
+            let name = format!("frozen {}", model.name());
+            frozen.push((
+                name,
+                BlueKnowledge {
+                    team: team.clone(),
+                    shot: model,
+                },
+            ));
         }
         if let Some((knowledge, _)) = known
             && (knowledge.model.is_some() || !knowledge.attackers.is_empty())
         {
-            let shot: Arc<dyn ShotDecision> = match knowledge.model.clone() {
-                Some(model) => Arc::new(model),
-                None => Arc::new(GeometricShot),
-            };
-            let team = (!knowledge.attackers.is_empty())
-                .then(|| knowledge.frozen_team(&config.team).check())
-                .transpose()
-                .map_err(with_flag)?;
-            frozen.push(("frozen knowledge".to_owned(), shot, team));
+            let blue = knowledge.blue(team).map_err(with_flag)?;
+            frozen.push(("frozen knowledge".to_owned(), blue));
         }
         Ok(Self { known, frozen })
     }
@@ -226,7 +227,7 @@ fn play_beside_arms(
     std::thread::scope(|scope| {
         let arms = wants_arms.then(|| {
             let (bars, stopped) = (&bars, &learner_stopped);
-            scope.spawn(move || play_arms(config, setup, frozen, n, bars, stopped))
+            scope.spawn(move || play_arms(config, (setup, shot), frozen, n, bars, stopped))
         });
         let played = play(config, setup, (shot, known), n, store, args, &bars);
         if !played
@@ -355,17 +356,21 @@ fn bar(n: u64, what: &str) -> indicatif::ProgressBar {
 }
 
 /// Plays the frozen arms (the geometric rule; `model`, when given) on the series' `n`
-/// seeds, one after the other, each stopped when the learner stops.
+/// seeds, one after the other, each stopped when the learner stops; a hymas yellow shoots
+/// with `shot`, as against the learner.
 fn play_arms(
     config: &Config,
-    setup: &MatchSetup,
+    (setup, shot): (&MatchSetup, &Arc<dyn ShotDecision>),
     frozen: Vec<FrozenArm>,
     n: u32,
     bars: &indicatif::MultiProgress,
     learner_stopped: &AtomicBool,
 ) -> anyhow::Result<Arms> {
-    let geometric: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
-    let mut arms = vec![(format!("frozen {}", geometric.name()), geometric, None)];
+    let geometric = BlueKnowledge {
+        team: config.team.clone(),
+        shot: Arc::new(GeometricShot),
+    };
+    let mut arms = vec![(format!("frozen {}", geometric.shot.name()), geometric)];
     arms.extend(frozen);
     let bar = bars.add(bar(u64::from(n) * arms.len() as u64, "frozen arms"));
     let watch = Watching {
@@ -373,9 +378,9 @@ fn play_arms(
         stop: || crate::support::interrupt::requested() || learner_stopped.load(Ordering::Relaxed),
     };
     let mut played = Vec::new();
-    for (name, arm, team) in arms {
-        let team = team.as_ref().unwrap_or(&config.team);
-        let reports = play_series_watched(&config.sim, team, setup, &arm, u64::from(n), &watch)
+    for (name, arm) in arms {
+        let (team, blue) = (&config.team, Some(&arm));
+        let reports = play_series_of_blue(&config.sim, team, setup, (shot, blue), n.into(), &watch)
             .map_err(with_flag)?;
         played.push((name, reports));
     }

@@ -12,7 +12,7 @@ use std::sync::Arc;
 use anyhow::{Context, bail};
 use hymas_lab::store::{Store, match_settings_key};
 use hymas_team::matches::{
-    IndexRange, Match, MatchReport, MatchSetup, SeriesReport, play_series_watched,
+    BlueKnowledge, IndexRange, Match, MatchReport, MatchSetup, SeriesReport, play_series_of_blue,
 };
 use hymas_team::shooting::ShotDecision;
 use hymas_watch::Watching;
@@ -25,11 +25,64 @@ use crate::support::say::{say, tell};
 use hymas_lab::config::Config;
 
 pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
-    let frozen = frozen_config(&args, config)?;
-    let config = frozen.as_ref().unwrap_or(config);
-    let (setup, shot) = setup(&args, config)?;
+    let (setup, shot, blue) = setup(&args, config)?;
     // Opened first, so that a database that cannot take the shots fails before the play.
     let mut store = args.db.as_deref().map(Store::open).transpose()?;
+    check_flag_pairs(&args)?;
+    if let Some(n) = args.series {
+        if args.learn {
+            return crate::commands::r#match::learn::run(
+                &args,
+                config,
+                &setup,
+                &shot,
+                n,
+                store.as_mut(),
+            );
+        }
+        return series(
+            &args,
+            config,
+            &setup,
+            (&shot, blue.as_ref()),
+            n,
+            store.as_mut(),
+        );
+    }
+    if args.figure.is_some() {
+        anyhow::bail!("--figure draws a series; add --series N");
+    }
+    if let Some(path) = &args.record {
+        let inputs = inputs(&args);
+        output::check("--record", path, &Kind::Replay, &inputs, args.force)?;
+        output::check(
+            "--record",
+            &partial_path(path),
+            &Kind::Replay,
+            &inputs,
+            args.force,
+        )?;
+    }
+    let game = Match::with_blue(&config.sim, &config.team, &setup, shot, blue.as_ref())
+        .map_err(with_flag)?;
+    let report = match &args.record {
+        Some(path) => record(game, path)?,
+        None => game.play()?,
+    };
+    if let Some(store) = store.as_mut() {
+        let settings = settings_key(&args, config, &setup)?;
+        store_matches(store, &settings, std::slice::from_ref(&report))?;
+    }
+    if args.json {
+        say!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print_match(&report);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Refuses flags given without the ones they go with.
+fn check_flag_pairs(args: &MatchArgs) -> anyhow::Result<()> {
     if args.learn && args.series.is_none() {
         anyhow::bail!("--learn learns over a series of matches; add --series N");
     }
@@ -62,85 +115,35 @@ pub fn run(args: MatchArgs, config: &Config) -> anyhow::Result<ExitCode> {
             "--learning-figure and --compare-model go with a learning series; add --series N --learn"
         );
     }
-    if let Some(n) = args.series {
-        if args.learn {
-            return crate::commands::r#match::learn::run(
-                &args,
-                config,
-                &setup,
-                &shot,
-                n,
-                store.as_mut(),
-            );
-        }
-        return series(&args, config, &setup, &shot, n, store.as_mut());
-    }
-    if args.figure.is_some() {
-        anyhow::bail!("--figure draws a series; add --series N");
-    }
-    if let Some(path) = &args.record {
-        let inputs = inputs(&args);
-        output::check("--record", path, &Kind::Replay, &inputs, args.force)?;
-        output::check(
-            "--record",
-            &partial_path(path),
-            &Kind::Replay,
-            &inputs,
-            args.force,
-        )?;
-    }
-    let game = Match::new(&config.sim, &config.team, &setup, shot).map_err(with_flag)?;
-    let report = match &args.record {
-        Some(path) => record(game, path)?,
-        None => game.play()?,
-    };
-    if let Some(store) = store.as_mut() {
-        let settings = settings_key(&args, config, &setup)?;
-        store_matches(store, &settings, std::slice::from_ref(&report))?;
-    }
-    if args.json {
-        say!("{}", serde_json::to_string_pretty(&report)?);
-    } else {
-        print_match(&report);
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-/// A team frozen with `--knowledge` (no `--learn`) assigns the attacker's role by what the
-/// knowledge learned of its types: `config` with those verdicts, or none without them.
-fn frozen_config(args: &MatchArgs, config: &Config) -> anyhow::Result<Option<Config>> {
-    // With --shot-model as well, `setup` refuses the pair.
-    let (Some(path), false, None) = (&args.knowledge, args.learn, &args.shot_model) else {
-        return Ok(None);
-    };
-    let knowledge = crate::commands::r#match::args::read_knowledge(path)?;
-    if knowledge.attackers.is_empty() {
-        return Ok(None);
-    }
-    let mut frozen = config.clone();
-    frozen.team = knowledge
-        .frozen_team(&config.team)
-        .check()
-        .map_err(|e| anyhow::anyhow!("--knowledge {}: {e}", path.display()))?;
-    Ok(Some(frozen))
+    Ok(())
 }
 
 /// The store's key of the settings of the matches `args` play from `setup`.
 fn settings_key(args: &MatchArgs, config: &Config, setup: &MatchSetup) -> anyhow::Result<String> {
-    let model = match (&args.shot_model, &args.knowledge) {
-        (Some(path), _) => {
-            Some(std::fs::read(path).map_err(|e| {
+    let model =
+        match (&args.shot_model, &args.knowledge) {
+            (Some(path), _) => Some(std::fs::read(path).map_err(|e| {
                 anyhow::anyhow!("--shot-model: cannot read {}: {e}", path.display())
-            })?)
-        }
-        // A frozen team's knowledge decides by its model: the same model, the same key.
-        (None, Some(path)) => match crate::commands::r#match::args::read_knowledge(path)?.model {
-            Some(model) => Some(model.to_json()?.into_bytes()),
-            None => None,
-        },
-        (None, None) => None,
-    };
+            })?),
+            (None, Some(path)) if !args.learn => Some(knowledge_key(path)?),
+            (None, _) => None,
+        };
     Ok(match_settings_key(config, setup, model.as_deref()))
+}
+
+/// What a frozen blue's knowledge in `path` decides by, for the store's key: its model (the
+/// same model, the same key as `--shot-model`) and its verdicts on attackers.
+fn knowledge_key(path: &Path) -> anyhow::Result<Vec<u8>> {
+    let knowledge = crate::commands::r#match::args::read_knowledge(path)?;
+    let mut key = match &knowledge.model {
+        Some(model) => model.to_json()?.into_bytes(),
+        None => Vec::new(),
+    };
+    if !knowledge.attackers.is_empty() {
+        key.extend(b"\nblue's attackers: ");
+        key.extend(serde_json::to_vec(&knowledge.attackers)?);
+    }
+    Ok(key)
 }
 
 /// Stores each of `reports` whole (its report and both sides' shots in one transaction),
@@ -184,7 +187,7 @@ fn stored_until(reports: &[MatchReport], k: usize) -> String {
 fn play_with_a_bar(
     config: &Config,
     setup: &MatchSetup,
-    shot: &Arc<dyn ShotDecision>,
+    shot: Shooting<'_>,
     n: u32,
 ) -> anyhow::Result<Vec<MatchReport>> {
     crate::support::interrupt::catch("match");
@@ -200,7 +203,7 @@ fn play_with_a_bar(
         done: |_: &MatchReport| bar.inc(1),
         stop: crate::support::interrupt::requested,
     };
-    let reports = play_series_watched(&config.sim, &config.team, setup, shot, u64::from(n), &watch)
+    let reports = play_series_of_blue(&config.sim, &config.team, setup, shot, n.into(), &watch)
         .map_err(with_flag)?;
     bar.finish_and_clear();
     Ok(reports)
@@ -208,11 +211,14 @@ fn play_with_a_bar(
 
 /// `--series N`: plays the series and prints (and draws) its summary; with `--part I/K`,
 /// plays that part of it and writes it to `--out`.
+/// The attackers' shooting decision, and blue's own knowledge when it plays by some.
+type Shooting<'a> = (&'a Arc<dyn ShotDecision>, Option<&'a BlueKnowledge>);
+
 fn series(
     args: &MatchArgs,
     config: &Config,
     setup: &MatchSetup,
-    shot: &Arc<dyn ShotDecision>,
+    shot: Shooting<'_>,
     n: u32,
     store: Option<&mut Store>,
 ) -> anyhow::Result<ExitCode> {
@@ -319,7 +325,7 @@ fn play_part(
     args: &MatchArgs,
     config: &Config,
     setup: &MatchSetup,
-    shot: &Arc<dyn ShotDecision>,
+    shot: Shooting<'_>,
     n: u32,
     part: PartSpec,
 ) -> anyhow::Result<ExitCode> {

@@ -62,7 +62,7 @@ pub struct SlurmArgs {
 #[derive(Debug, Parser)]
 #[command(name = "hymas", no_binary_name = true)]
 enum Sweepable {
-    Match(MatchArgs),
+    Match(Box<MatchArgs>),
     #[command(subcommand)]
     Shoot(ShootCommand),
     #[command(subcommand)]
