@@ -17,9 +17,11 @@ use crate::master::Role;
 use crate::matches::hymas_side::HymasSide;
 use crate::matches::report::{MatchReport, SideReport};
 use crate::matches::schedule::Schedule;
-use crate::matches::setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
+use crate::matches::setup::{
+    MatchSetup, TeamKind, ValidTeamConfig, match_lineup, match_sim_config,
+};
 use crate::matches::side::{
-    ExternalSide, LearningStart, MatchSide, SideContext, SideInput, external_refused,
+    BlueKnowledge, ExternalSide, LearningStart, MatchSide, SideContext, SideInput, external_refused,
 };
 use crate::matches::simple_side::SimpleSide;
 use crate::perception::{GameView, Mate, SharedView, WorldModel};
@@ -70,42 +72,6 @@ fn side_index(team: Team) -> usize {
         Team::Blue => 0,
         Team::Yellow => 1,
     }
-}
-
-/// The simulator's parameters for a match: the team's robot types added, the setup's
-/// noise, and batteries on when the team uses them.
-pub fn match_sim_config(sim: &SimConfig, team: &TeamConfig, setup: &MatchSetup) -> SimConfig {
-    let mut sim = sim.clone();
-    for (name, t) in &team.robot_types {
-        sim.robot_types
-            .entry(name.clone())
-            .or_insert_with(|| t.clone());
-    }
-    sim.vision.noise_scale *= setup.noise;
-    sim.battery.enabled |= team.batteries;
-    sim
-}
-
-/// Both teams' robot types: the team's lineup, repeated to the team size.
-pub(crate) fn match_lineup(team: &TeamConfig, setup: &MatchSetup) -> Lineup {
-    let types: Vec<String> = (0..setup.team_size)
-        .map(|k| team.lineup[k % team.lineup.len()].clone())
-        .collect();
-    Lineup {
-        blue: types.clone(),
-        yellow: types,
-    }
-}
-
-/// Blue frozen with knowledge of its own (`--knowledge`, a learning series' end): its
-/// team's parameters and its attackers' shooting decision, where a hymas yellow keeps the
-/// match's.
-#[derive(Clone)]
-pub struct BlueKnowledge {
-    /// Blue's parameters (the match's, with what the knowledge changes).
-    pub team: ValidTeamConfig,
-    /// Blue's attackers' shooting decision.
-    pub shot: Arc<dyn ShotDecision>,
 }
 
 impl Match {

@@ -19,8 +19,7 @@ mod simple_side;
 mod spec;
 
 pub use comparison::{ArmComparison, EndComparison, LearningSeriesReport};
-pub(crate) use game::match_lineup;
-pub use game::{BlueKnowledge, Match, match_sim_config};
+pub use game::Match;
 pub use hymas_side::HymasSide;
 pub use remote::{FrameFeed, RemoteTeam};
 pub use report::{MatchReport, SideReport, SideTally};
@@ -29,7 +28,10 @@ pub use series::{
     ShotTally, play_learning_series, play_learning_series_from, play_series, play_series_of_blue,
     play_series_watched,
 };
+pub(crate) use setup::match_lineup;
+pub use setup::match_sim_config;
 pub use setup::{MatchSetup, TeamConfig, TeamKind, ValidTeamConfig};
+pub use side::BlueKnowledge;
 pub use side::{
     ExternalSide, LearningStart, MatchSide, SideContext, SideInput, SideOutput, external_refused,
 };

@@ -11,9 +11,9 @@ use hymas_sim::{PlayerId, Pose, Side, Team, VisionFrame, WheelCommand, World, ki
 use crate::action::DriveLimits;
 use crate::error::Result;
 use crate::learning::ShotLog;
-use crate::matches::game::{match_lineup, match_sim_config};
 use crate::matches::hymas_side::HymasSide;
 use crate::matches::setup::{MatchSetup, TeamKind, ValidTeamConfig};
+use crate::matches::setup::{match_lineup, match_sim_config};
 use crate::matches::side::{MatchSide, SideContext, SideInput};
 use crate::matches::simple_side::SimpleSide;
 use crate::perception::{GameView, Mate, SharedView, WorldModel};

@@ -13,9 +13,10 @@ use crate::error::{Result, TeamError};
 use std::collections::BTreeMap;
 
 use crate::learning::{AttackRecord, LearningTally, SearchesAhead, ShotOutcome, ShotRecord};
-use crate::matches::game::{BlueKnowledge, Match};
+use crate::matches::game::Match;
 use crate::matches::report::MatchReport;
 use crate::matches::setup::{MatchSetup, TeamKind, ValidTeamConfig};
+use crate::matches::side::BlueKnowledge;
 use crate::matches::side::LearningStart;
 use crate::shooting::ShotDecision;
 

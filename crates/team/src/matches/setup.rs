@@ -6,7 +6,7 @@ use std::ops::Bound::{Excluded, Included};
 use std::ops::Deref;
 
 use hymas_agents::MasterConfig;
-use hymas_sim::{League, MAX_TEAM_SIZE, RobotType};
+use hymas_sim::{League, Lineup, MAX_TEAM_SIZE, RobotType, SimConfig};
 use serde::{Deserialize, Serialize};
 
 use crate::check::in_range;
@@ -464,6 +464,31 @@ impl MatchSetup {
             }
         }
         Ok(())
+    }
+}
+
+/// The simulator's parameters for a match: the team's robot types added, the setup's
+/// noise, and batteries on when the team uses them.
+pub fn match_sim_config(sim: &SimConfig, team: &TeamConfig, setup: &MatchSetup) -> SimConfig {
+    let mut sim = sim.clone();
+    for (name, t) in &team.robot_types {
+        sim.robot_types
+            .entry(name.clone())
+            .or_insert_with(|| t.clone());
+    }
+    sim.vision.noise_scale *= setup.noise;
+    sim.battery.enabled |= team.batteries;
+    sim
+}
+
+/// Both teams' robot types: the team's lineup, repeated to the team size.
+pub(crate) fn match_lineup(team: &TeamConfig, setup: &MatchSetup) -> Lineup {
+    let types: Vec<String> = (0..setup.team_size)
+        .map(|k| team.lineup[k % team.lineup.len()].clone())
+        .collect();
+    Lineup {
+        blue: types.clone(),
+        yellow: types,
     }
 }
 

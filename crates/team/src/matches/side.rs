@@ -10,7 +10,7 @@ use crate::error::{Result, parameter};
 use crate::learning::{AttackRecord, LearningTally, SearchesAhead, ShotLog, ShotRecord};
 use crate::master::Role;
 use crate::matches::report::SideTally;
-use crate::matches::setup::{MatchSetup, TeamConfig};
+use crate::matches::setup::{MatchSetup, TeamConfig, ValidTeamConfig};
 use crate::perception::{SharedView, WorldModel};
 use crate::shooting::ShotDecision;
 
@@ -96,6 +96,17 @@ pub struct SideContext<'a> {
     pub shot_log: ShotLog,
     /// When the side learns during play: the experience it starts from.
     pub learning: Option<&'a LearningStart>,
+}
+
+/// Blue frozen with knowledge of its own (`--knowledge`, a learning series' end): its
+/// team's parameters and its attackers' shooting decision, where a hymas yellow keeps the
+/// match's.
+#[derive(Clone)]
+pub struct BlueKnowledge {
+    /// Blue's parameters (the match's, with what the knowledge changes).
+    pub team: ValidTeamConfig,
+    /// Blue's attackers' shooting decision.
+    pub shot: Arc<dyn ShotDecision>,
 }
 
 /// What a learning side starts a match from.
