@@ -96,7 +96,10 @@ pub struct Knowledge {
 
 impl Knowledge {
     /// The knowledge of `experience` after `matches`: the model trained as the master of
-    /// the match seeded `next_seed` trains it before kick-off.
+    /// the match seeded `next_seed` trains it before kick-off, when the team learns to
+    /// shoot (`config.shots`); a team that does not keeps its shots but learned no model.
+    /// (The shots are recorded either way: a series from the knowledge that does learn to
+    /// shoot starts from them.)
     ///
     /// # Errors
     ///
@@ -108,9 +111,13 @@ impl Knowledge {
         experience: Vec<ShotRecord>,
     ) -> Result<Self, KnowledgeError> {
         let shots = training_samples(&experience).len();
-        let model = ShotLearner::new(config, physics, next_seed, experience.clone())
-            .starting_model()
-            .map_err(|why| KnowledgeError::Training { shots, why })?;
+        let model = if config.shots {
+            ShotLearner::new(config, physics, next_seed, experience.clone())
+                .starting_model()
+                .map_err(|why| KnowledgeError::Training { shots, why })?
+        } else {
+            None
+        };
         Ok(Self {
             matches,
             next_seed,
@@ -330,6 +337,15 @@ mod tests {
         // Too few shots: no model, the starting rule plays.
         let few = Knowledge::learned(config, physics(), (1, 2), (0..30).map(record).collect());
         assert_eq!(few.unwrap().model, None);
+        // A team that learns only which types attack learned no shot model from its shots.
+        let attackers = LearningConfig {
+            shots: false,
+            attackers: true,
+            ..config
+        };
+        let kept = Knowledge::learned(attackers, physics(), (3, 9), (0..120).map(record).collect());
+        let kept = kept.unwrap();
+        assert_eq!((kept.model, kept.experience.len()), (None, 120));
     }
 
     #[test]
