@@ -14,13 +14,7 @@ const LEARNING: &str = "[team.claimed_ball_control]\nhandler = 0.4\nsprinter = 0
 
 /// `hymas --config CONFIG match --minutes 2 ARGS --json`'s JSON, which must succeed.
 fn played(config: &std::path::Path, args: &[&str]) -> serde_json::Value {
-    let config = config.display().to_string();
-    let mut all = vec!["--config", &config, "match", "--minutes", "2"];
-    all.extend(args);
-    all.push("--json");
-    let out = hymas(&all);
-    assert!(out.status.success(), "{all:?}: {}", text(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("JSON")
+    support::match_json(config, "2", args)
 }
 
 fn slice(list: &serde_json::Value, range: std::ops::Range<usize>) -> serde_json::Value {

@@ -9,13 +9,7 @@ use support::{hymas, text};
 
 /// `hymas --config CONFIG match --minutes 5 ARGS --json`'s JSON, which must succeed.
 fn played(config: &std::path::Path, args: &[&str]) -> serde_json::Value {
-    let config = config.display().to_string();
-    let mut all = vec!["--config", &config, "match", "--minutes", "5"];
-    all.extend(args);
-    all.push("--json");
-    let out = hymas(&all);
-    assert!(out.status.success(), "{all:?}: {}", text(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("JSON")
+    support::match_json(config, "5", args)
 }
 
 /// Matches `range` of a series' list `field`.

@@ -37,6 +37,16 @@ fn setup(threads: usize) -> MatchSetup {
 }
 
 fn series(threads: usize, n: u64, before: Vec<MatchReport>) -> Vec<MatchReport> {
+    series_of(&team(), threads, n, before)
+}
+
+/// [`series`] of `team`.
+fn series_of(
+    team: &ValidTeamConfig,
+    threads: usize,
+    n: u64,
+    before: Vec<MatchReport>,
+) -> Vec<MatchReport> {
     let shot: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
     let mut keep = |_: u64, _: &MatchReport| Ok::<(), TeamError>(());
     let mut watch = LearningWatch {
@@ -44,7 +54,7 @@ fn series(threads: usize, n: u64, before: Vec<MatchReport>) -> Vec<MatchReport> 
         watch: &Unwatched,
     };
     let sim = SimConfig::default();
-    play_learning_series(&sim, &team(), &setup(threads), &shot, n, before, &mut watch).unwrap()
+    play_learning_series(&sim, team, &setup(threads), &shot, n, before, &mut watch).unwrap()
 }
 
 /// The reports without the waits, which depend on the machine's speed.
@@ -133,27 +143,7 @@ fn learning_both_shots_and_attackers_repeats_across_thread_counts_and_reports_bo
     team.learning.trial_minutes = 1.0;
     team.claimed_ball_control.insert("handler".into(), 0.4);
     let team = team.check().unwrap();
-    let run = |threads: usize| {
-        let shot: Arc<dyn ShotDecision> = Arc::new(GeometricShot);
-        let mut keep = |_: u64, _: &MatchReport| Ok::<(), TeamError>(());
-        let mut watch = LearningWatch {
-            keep: &mut keep,
-            watch: &Unwatched,
-        };
-        let sim = SimConfig::default();
-        without_waits(
-            play_learning_series(
-                &sim,
-                &team,
-                &setup(threads),
-                &shot,
-                3,
-                Vec::new(),
-                &mut watch,
-            )
-            .unwrap(),
-        )
-    };
+    let run = |threads: usize| without_waits(series_of(&team, threads, 3, Vec::new()));
     let straight = run(1);
     assert_eq!(run(2), straight);
     let summary = LearningSummary::of(&straight);
@@ -161,16 +151,23 @@ fn learning_both_shots_and_attackers_repeats_across_thread_counts_and_reports_bo
     // five minutes of attack a match (the attacker's role is always held).
     assert!(summary.experience > 0, "{summary:?}");
     for line in &summary.by_match {
-        assert!(line.attack_minutes > 4.0, "{line:?}");
+        assert!(line.attack.attack_minutes > 4.0, "{line:?}");
         // The handlers, claimed below the attacker's need, are on trial and qualified.
-        assert!(line.attacker_ball_control["handler"] >= 0.5, "{line:?}");
+        assert!(
+            line.attack.attacker_ball_control["handler"] >= 0.5,
+            "{line:?}"
+        );
     }
     let attacks: f64 = straight
         .iter()
         .flat_map(|r| &r.blue.attack_records)
         .map(|a| a.seconds)
         .sum();
-    let minutes: f64 = summary.by_match.iter().map(|l| l.attack_minutes).sum();
+    let minutes: f64 = summary
+        .by_match
+        .iter()
+        .map(|l| l.attack.attack_minutes)
+        .sum();
     assert!(
         (attacks / 60.0 - minutes).abs() < 1e-6,
         "{attacks} s against {minutes} min"

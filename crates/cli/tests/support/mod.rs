@@ -53,3 +53,14 @@ pub fn train_success_model(dir: &std::path::Path, db: &str) -> std::path::PathBu
     assert!(train.status.success(), "{}", text(&train.stderr));
     model
 }
+
+/// `hymas --config CONFIG match --minutes MINUTES ARGS --json`'s JSON, which must succeed.
+pub fn match_json(config: &std::path::Path, minutes: &str, args: &[&str]) -> serde_json::Value {
+    let config = config.display().to_string();
+    let mut all = vec!["--config", &config, "match", "--minutes", minutes];
+    all.extend(args);
+    all.push("--json");
+    let out = hymas(&all);
+    assert!(out.status.success(), "{all:?}: {}", text(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}

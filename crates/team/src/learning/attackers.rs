@@ -345,9 +345,9 @@ impl AttackLearner {
             .map(|r| r.seconds / 60.0)
             .sum();
         let mut tally = self.tally.lock().unwrap_or_else(PoisonError::into_inner);
-        tally.ability_revisions += changed;
-        tally.attack_minutes = minutes;
-        tally.attacker_ball_control = self.used.clone();
+        tally.attack.ability_revisions += changed;
+        tally.attack.attack_minutes = minutes;
+        tally.attack.attacker_ball_control = self.used.clone();
     }
 }
 
@@ -498,7 +498,10 @@ mod tests {
         let revised = learner.revised_abilities();
         let robots: Vec<RobotId> = revised.iter().map(|r| r.0).collect();
         assert_eq!(robots, vec![agent_id(0), agent_id(1)]);
-        assert_eq!(tally.lock().unwrap().attacker_ball_control["weak"], 0.5);
+        assert_eq!(
+            tally.lock().unwrap().attack.attacker_ball_control["weak"],
+            0.5
+        );
         // The weak type concedes far more while attacking: eliminated.
         for (robot, gf, ga) in [(0, 0, 40), (2, 40, 0)] {
             learner.observe(
@@ -507,7 +510,7 @@ mod tests {
             );
         }
         assert_eq!(learner.revised_abilities().len(), 2);
-        let tally = tally.lock().unwrap().clone();
+        let tally = tally.lock().unwrap().attack.clone();
         assert_eq!(tally.ability_revisions, 2);
         assert!((tally.attack_minutes - 60.0).abs() < 1e-9);
         assert!(tally.attacker_ball_control["weak"] < 0.5);

@@ -159,7 +159,17 @@ pub struct LearningTally {
     /// Cycles that waited for a retrain not ready when due: the one count that depends on
     /// the machine's speed (the play does not).
     pub waits: u64,
-    /// Minutes of attack its robots reported, when the master learns which types attack.
+    /// What the attack learner counted, when the master learns which types attack.
+    #[serde(flatten)]
+    pub attack: AttackTally,
+}
+
+/// What the attack learner ([`AttackLearner`](crate::learning::AttackLearner)) counted in
+/// a match, in its side's tally and in each match of a series' learning report; nothing is
+/// written of it when the master does not learn which types attack.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct AttackTally {
+    /// Minutes of attack its robots reported.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub attack_minutes: f64,
     /// Times a type's ball control in attack was revised.

@@ -24,8 +24,8 @@ pub use knowledge::{
     KNOWLEDGE_FORMAT_VERSION, Knowledge, KnowledgeError, learning_physics, team_attack_estimates,
 };
 pub use learner::{
-    LearningConfig, LearningTally, ShotLearner, TRIAL_MINUTES, experience_of, shared_decision,
-    training_samples,
+    AttackTally, LearningConfig, LearningTally, ShotLearner, TRIAL_MINUTES, experience_of,
+    shared_decision, training_samples,
 };
 
 pub(crate) use experience::ShotBook;

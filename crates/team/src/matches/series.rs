@@ -10,9 +10,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, TeamError};
-use std::collections::BTreeMap;
-
-use crate::learning::{AttackRecord, LearningTally, SearchesAhead, ShotOutcome, ShotRecord};
+use crate::learning::{
+    AttackRecord, AttackTally, LearningTally, SearchesAhead, ShotOutcome, ShotRecord,
+};
 use crate::matches::game::Match;
 use crate::matches::report::MatchReport;
 use crate::matches::setup::{MatchSetup, TeamKind, ValidTeamConfig};
@@ -275,21 +275,12 @@ pub struct LearningMatch {
     pub model_versions: u32,
     /// Retrains that failed.
     pub failed_retrains: u32,
-    /// Minutes of attack its robots reported, when the master learns which types attack.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub attack_minutes: f64,
-    /// Times the master revised a type's ball control in attack in the match.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub ability_revisions: u32,
-    /// The ball control in attack the master assigned with at the end of the match.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
-    pub attacker_ball_control: BTreeMap<String, f64>,
+    /// What the attack learner counted in the match, when the master learns which types
+    /// attack.
+    #[serde(flatten)]
+    pub attack: AttackTally,
     /// Blue's goals minus yellow's.
     pub goal_difference: i64,
-}
-
-fn is_zero<T: Default + PartialEq>(value: &T) -> bool {
-    *value == T::default()
 }
 
 impl LearningSummary {
@@ -321,9 +312,7 @@ impl LearningSummary {
                     goals_from_shots: ShotTally::of(records).goals_from_shots,
                     model_versions: tally.model_versions,
                     failed_retrains: tally.failed_retrains,
-                    attack_minutes: tally.attack_minutes,
-                    ability_revisions: tally.ability_revisions,
-                    attacker_ball_control: tally.attacker_ball_control,
+                    attack: tally.attack,
                     goal_difference: i64::from(r.blue.goals) - i64::from(r.yellow.goals),
                 };
                 experience += records.len();
