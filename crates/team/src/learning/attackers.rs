@@ -8,8 +8,8 @@
 //! its robot's time as attacker and of the goals scored and conceded meanwhile
 //! ([`AttackMeter`]), and reports it every [`REPORT_EVERY`] seconds of attack and when the
 //! role passes on. The master's [`AttackLearner`] pools them by robot type:
-//! - a type with fewer than `[team.learning] trial_minutes` of attack is on trial: qualified, whatever its
-//!   claim, so that it gets to attack;
+//! - a type with fewer than `[team.learning] trial_minutes` of attack is on trial:
+//!   qualified, whatever its claim, so that it gets to attack;
 //! - after that, its goal difference per minute of attack is compared with the others': a
 //!   type whose interval (z = [`Z`], pooled Poisson variance) lies below the best type's is
 //!   eliminated (believed just short of the need), the rest are qualified;
