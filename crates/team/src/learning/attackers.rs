@@ -303,7 +303,7 @@ impl AttackLearner {
         let members: Vec<AttackMember> = members
             .iter()
             .map(|(k, t)| {
-                let name = team.lineup[usize::from(*k) % team.lineup.len()].clone();
+                let name = team.type_name(usize::from(*k)).to_owned();
                 let attacking = team.attacker_ball_control_of(*k, t);
                 (*k, name, team.believed_type(*k, t), attacking)
             })

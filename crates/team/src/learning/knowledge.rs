@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use hymas_sim::{PlayerId, SimConfig, Team, World};
 
 use crate::learning::{
-    AttackEstimate, AttackRecord, LearningConfig, ShotLearner, ShotRecord, attack_estimates,
+    AttackEstimate, AttackLearner, AttackRecord, LearningConfig, ShotLearner, ShotRecord,
     training_samples,
 };
 use crate::matches::{
@@ -269,8 +269,7 @@ pub fn learning_physics(
     team: &ValidTeamConfig,
     setup: &MatchSetup,
 ) -> crate::Result<ShotPhysics> {
-    let sim = match_sim_config(sim, team, setup);
-    let world = World::new(&sim, setup.league, &match_lineup(team, setup), setup.seed)?;
+    let world = match_world(sim, team, setup)?;
     let opponent = world.robot_type(PlayerId::new(Team::Yellow, 0))?;
     Ok(ShotPhysics::for_match(
         world.field(),
@@ -281,7 +280,8 @@ pub fn learning_physics(
 }
 
 /// Each type of blue's lineup in matches of `setup`: what `attacks` teach its master of
-/// it as attacker ([`attack_estimates`]), from its ball control in attack as claimed.
+/// it as attacker, as the master of a match from them would judge it
+/// ([`AttackLearner::for_team`]).
 ///
 /// # Errors
 ///
@@ -292,22 +292,27 @@ pub fn team_attack_estimates(
     setup: &MatchSetup,
     attacks: &[AttackRecord],
 ) -> crate::Result<BTreeMap<String, AttackEstimate>> {
+    let world = match_world(sim, team, setup)?;
+    let members = (0..setup.team_size as u8)
+        .map(|k| Ok((k, world.robot_type(PlayerId::new(Team::Blue, k))?.clone())))
+        .collect::<crate::Result<Vec<_>>>()?;
+    let learner = AttackLearner::for_team(team, &members, attacks.to_vec(), Arc::default());
+    Ok(learner.estimates())
+}
+
+/// The world of a match of `setup`, its robots placed.
+fn match_world(
+    sim: &SimConfig,
+    team: &ValidTeamConfig,
+    setup: &MatchSetup,
+) -> crate::Result<World> {
     let sim = match_sim_config(sim, team, setup);
-    let world = World::new(&sim, setup.league, &match_lineup(team, setup), setup.seed)?;
-    let mut types = BTreeMap::new();
-    let mut claimed = BTreeMap::new();
-    for k in 0..setup.team_size as u8 {
-        let name = team.lineup[usize::from(k) % team.lineup.len()].clone();
-        let robot_type = world.robot_type(PlayerId::new(Team::Blue, k))?;
-        claimed.insert(name.clone(), team.attacker_ball_control_of(k, robot_type));
-        types.insert(k, name);
-    }
-    Ok(attack_estimates(
-        &types,
-        &claimed,
-        attacks,
-        team.learning.trial_minutes,
-    ))
+    Ok(World::new(
+        &sim,
+        setup.league,
+        &match_lineup(team, setup),
+        setup.seed,
+    )?)
 }
 
 #[cfg(test)]

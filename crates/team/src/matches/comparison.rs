@@ -46,10 +46,6 @@ fn pooled(tallies: &[ShotTally]) -> f64 {
     }
 }
 
-fn goal_difference(line: &MatchLine) -> f64 {
-    f64::from(line.blue_goals) - f64::from(line.yellow_goals)
-}
-
 fn mean(values: impl ExactSizeIterator<Item = f64>) -> f64 {
     let n = values.len();
     if n == 0 {
@@ -71,15 +67,15 @@ fn end_comparison((learner, learner_lines): End<'_>, (arm, arm_lines): End<'_>) 
     let goal_differences: Vec<f64> = learner_lines
         .iter()
         .zip(arm_lines)
-        .map(|(l, a)| goal_difference(l) - goal_difference(a))
+        .map(|(l, a)| l.goal_difference() - a.goal_difference())
         .collect();
     EndComparison {
         matches: learner.len(),
         learner: pooled(learner),
         arm: pooled(arm),
         paired_difference: MeanInterval::of(&differences),
-        learner_goal_difference: mean(learner_lines.iter().map(goal_difference)),
-        arm_goal_difference: mean(arm_lines.iter().map(goal_difference)),
+        learner_goal_difference: mean(learner_lines.iter().map(MatchLine::goal_difference)),
+        arm_goal_difference: mean(arm_lines.iter().map(MatchLine::goal_difference)),
         paired_goal_difference: MeanInterval::of(&goal_differences),
     }
 }

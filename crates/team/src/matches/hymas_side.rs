@@ -6,7 +6,9 @@ use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 
-use hymas_agents::{AgentId, AgentRecord, InProcess, LinkFaults, Lockstep, Percept, WheelSpeeds};
+use hymas_agents::{
+    AgentId, AgentRecord, InProcess, Learning, LinkFaults, Lockstep, Percept, WheelSpeeds,
+};
 use hymas_sim::{PlannedPath, PlayerId, Pose, RobotType, RoleLabel, Team, WheelCommand, World};
 
 use crate::convert::{agent_id, player_id};
@@ -154,10 +156,13 @@ impl HymasSide {
         start: &LearningStart,
     ) -> Result<TeamLearning> {
         let SideContext { world, team, .. } = *context;
-        let (half_time, tally, shots) = if team.learning.shots {
+        let (half_time, tally, shots): (_, _, Option<Box<dyn Learning>>) = if team.learning.shots {
             let learner = Self::learner(world, team, self.team, start)?;
-            let parts = (learner.half_time_flag(), learner.tally());
-            (parts.0, parts.1, Some(Box::new(learner) as Box<_>))
+            (
+                learner.half_time_flag(),
+                learner.tally(),
+                Some(Box::new(learner)),
+            )
         } else {
             (Arc::default(), Arc::default(), None)
         };

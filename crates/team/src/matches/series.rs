@@ -143,6 +143,13 @@ pub struct MatchLine {
     pub blue_possession: f64,
 }
 
+impl MatchLine {
+    /// Blue's goals minus yellow's.
+    pub fn goal_difference(&self) -> f64 {
+        f64::from(self.blue_goals) - f64::from(self.yellow_goals)
+    }
+}
+
 /// A side's committed shots in one match ([`SideReport::shot_records`](crate::matches::SideReport)).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ShotTally {
@@ -313,7 +320,7 @@ impl LearningSummary {
                     model_versions: tally.model_versions,
                     failed_retrains: tally.failed_retrains,
                     attack: tally.attack,
-                    goal_difference: i64::from(r.blue.goals) - i64::from(r.yellow.goals),
+                    goal_difference: r.goal_difference(),
                 };
                 experience += records.len();
                 line

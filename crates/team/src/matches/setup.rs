@@ -145,25 +145,38 @@ impl TeamConfig {
         })
     }
 
+    /// The robot type of founding robot `number`: the lineup's, repeated to the team size.
+    pub fn type_name(&self, number: usize) -> &str {
+        &self.lineup[number % self.lineup.len()]
+    }
+
+    /// Founding robot `number`'s ball control as the master believes it: its type's claim
+    /// ([`TeamConfig::claimed_ball_control`]), or the type's own, `robot_type`'s.
+    fn claimed_ball_control_of(&self, number: u8, robot_type: &RobotType) -> f64 {
+        let name = self.type_name(usize::from(number));
+        self.claimed_ball_control
+            .get(name)
+            .copied()
+            .unwrap_or(robot_type.ball_control)
+    }
+
     /// Founding robot `number` of `robot_type` as the master believes it is: its claimed
-    /// ball control ([`TeamConfig::claimed_ball_control`]) in place of its own.
+    /// ball control in place of its own.
     pub fn believed_type(&self, number: u8, robot_type: &RobotType) -> RobotType {
-        let name = &self.lineup[usize::from(number) % self.lineup.len()];
-        let mut believed = robot_type.clone();
-        if let Some(&claim) = self.claimed_ball_control.get(name) {
-            believed.ball_control = claim;
+        RobotType {
+            ball_control: self.claimed_ball_control_of(number, robot_type),
+            ..robot_type.clone()
         }
-        believed
     }
 
     /// Founding robot `number`'s ball control in the attacker's role as the master believes
-    /// it: [`TeamConfig::attacker_ball_control`], or its believed type's.
+    /// it: [`TeamConfig::attacker_ball_control`], or its claimed one.
     pub fn attacker_ball_control_of(&self, number: u8, robot_type: &RobotType) -> f64 {
-        let name = &self.lineup[usize::from(number) % self.lineup.len()];
+        let name = self.type_name(usize::from(number));
         self.attacker_ball_control
             .get(name)
             .copied()
-            .unwrap_or_else(|| self.believed_type(number, robot_type).ball_control)
+            .unwrap_or_else(|| self.claimed_ball_control_of(number, robot_type))
     }
 
     /// How near the opponent's goal (m) hymas's attacker shoots.
@@ -484,7 +497,7 @@ pub fn match_sim_config(sim: &SimConfig, team: &TeamConfig, setup: &MatchSetup) 
 /// Both teams' robot types: the team's lineup, repeated to the team size.
 pub(crate) fn match_lineup(team: &TeamConfig, setup: &MatchSetup) -> Lineup {
     let types: Vec<String> = (0..setup.team_size)
-        .map(|k| team.lineup[k % team.lineup.len()].clone())
+        .map(|k| team.type_name(k).to_owned())
         .collect();
     Lineup {
         blue: types.clone(),

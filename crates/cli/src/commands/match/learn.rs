@@ -13,7 +13,8 @@ use hymas_lab::store::{Store, learning_series_key};
 use hymas_team::learning::{Knowledge, learning_physics};
 use hymas_team::matches::{
     ArmComparison, BlueKnowledge, IndexRange, LearningSeriesReport, LearningSummary, LearningWatch,
-    MatchReport, MatchSetup, SeriesReport, play_learning_series_from, play_series_of_blue,
+    MatchLine, MatchReport, MatchSetup, SeriesReport, play_learning_series_from,
+    play_series_of_blue,
 };
 use hymas_team::shooting::{GeometricShot, ShotDecision};
 use hymas_watch::Watching;
@@ -409,7 +410,7 @@ fn compare_arms(
         goal_differences: series
             .by_match
             .iter()
-            .map(|m| f64::from(m.blue_goals) - f64::from(m.yellow_goals))
+            .map(MatchLine::goal_difference)
             .collect(),
     };
     let mut lines = vec![line("learner", learner)];
