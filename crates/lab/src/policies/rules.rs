@@ -91,22 +91,21 @@ impl ShotPolicy for GapPolicy {
         let angles: Vec<f64> = (0..n)
             .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
             .collect();
-        let margins: Vec<f64> = angles
+        // Open: later than 0 s for every defender. Which angles are open needs no margin.
+        let open: Vec<bool> = angles
             .iter()
             .map(|&angle| {
                 self.physics
-                    .mean_turn_lateness_of(view.ball, angle, view.defenders)
-                    .into_iter()
-                    .fold(f64::INFINITY, f64::min)
+                    .all_later_than(view.ball, angle, view.defenders, 0.0)
             })
             .collect();
-        // The widest run of uncovered angles; ties go to the one nearer the centre.
+        // The widest run of open angles; ties go to the one nearer the centre.
         let mut best: Option<(usize, usize)> = None;
         let mut k = 0;
         while k < n {
-            if margins[k] > 0.0 {
+            if open[k] {
                 let begin = k;
-                while k < n && margins[k] > 0.0 {
+                while k < n && open[k] {
                     k += 1;
                 }
                 let run = (begin, k - 1);
@@ -125,6 +124,16 @@ impl ShotPolicy for GapPolicy {
         match best {
             Some((begin, end)) => (angles[begin] + angles[end]) / 2.0,
             None => {
+                // No angle is open: the one whose best defender would be latest.
+                let margins: Vec<f64> = angles
+                    .iter()
+                    .map(|&angle| {
+                        self.physics
+                            .mean_turn_lateness_of(view.ball, angle, view.defenders)
+                            .into_iter()
+                            .fold(f64::INFINITY, f64::min)
+                    })
+                    .collect();
                 let latest = (0..n)
                     .max_by(|&a, &b| margins[a].total_cmp(&margins[b]))
                     .unwrap_or(n / 2);

@@ -119,7 +119,7 @@ impl ShotPhysics {
             let heading = self.leaving_heading(&shot, pose);
             (pose.position(), [(heading, self.mean_turn_delay())])
         });
-        shot.lateness(self, leaving).map(|[late]| late)
+        shot.lateness(self, leaving, Need::ALL).map(|[late]| late)
     }
 
     /// The lateness of each of `defenders` turned by -A_max, 0 and +A_max at Step 3: the
@@ -145,16 +145,67 @@ impl ShotPhysics {
         shot: &Shot,
         defenders: [Pose; D],
     ) -> [[f64; 3]; D] {
+        self.turned_lateness_needing(shot, defenders, Need::ALL)
+    }
+
+    /// The earliest of [`ShotPhysics::turned_lateness_on`]'s three latenesses of
+    /// `defender`, bit for bit where it is at most `cap`; above `cap` where that is. The
+    /// steps that could only lower a later turn, or a lateness above `cap`, are skipped.
+    pub(crate) fn earliest_turned_lateness_on(&self, shot: &Shot, defender: Pose, cap: f64) -> f64 {
+        if !finite_pose(defender) || !shot.is_finite() {
+            let [lates] = self.turned_lateness_on(shot, [defender]);
+            return lates.into_iter().fold(f64::INFINITY, f64::min);
+        }
+        let [lates] = self.turned_lateness_needing(shot, [defender], Need::earliest_up_to(cap));
+        lates.into_iter().fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether every one of `defenders` is later than `floor` for the shot at `theta_s`
+    /// from `ball` by the gap rule's estimate: the minimum of
+    /// [`ShotPhysics::mean_turn_lateness_of`] is above `floor`. The walk ends at the first
+    /// defender found in time, and skips the steps that cannot bring one there.
+    pub fn all_later_than<const D: usize>(
+        &self,
+        ball: [f64; 2],
+        theta_s: f64,
+        defenders: [Pose; D],
+        floor: f64,
+    ) -> bool {
+        let plain = || {
+            let lates = self.mean_turn_lateness_of(ball, theta_s, defenders);
+            lates.into_iter().fold(f64::INFINITY, f64::min) > floor
+        };
+        let finite = ball.iter().chain(&[theta_s, floor]).all(|x| x.is_finite());
+        if !finite || !defenders.into_iter().all(finite_pose) {
+            return plain();
+        }
+        let Some(shot) = self.shot(ball, theta_s) else {
+            return f64::NEG_INFINITY > floor;
+        };
+        let leaving = defenders.map(|pose| {
+            let heading = self.leaving_heading(&shot, pose);
+            (pose.position(), [(heading, self.mean_turn_delay())])
+        });
+        let lates = shot.lateness(self, leaving, Need::whether_any_up_to(floor));
+        lates.into_iter().flatten().fold(f64::INFINITY, f64::min) > floor
+    }
+
+    fn turned_lateness_needing<const D: usize>(
+        &self,
+        shot: &Shot,
+        defenders: [Pose; D],
+        need: Need,
+    ) -> [[f64; 3]; D] {
         if self.max_turn == 0.0 {
             // No turn (a match's opponents): the three are one.
             let at_once = defenders.map(|pose| {
                 let heading = self.leaving_heading(shot, pose);
                 (pose.position(), [(heading, 0.0)])
             });
-            return shot.lateness(self, at_once).map(|[late]| [late; 3]);
+            return shot.lateness(self, at_once, need).map(|[late]| [late; 3]);
         }
         let turned = defenders.map(|pose| (pose.position(), self.turns(shot, pose)));
-        shot.lateness(self, turned)
+        shot.lateness(self, turned, need)
     }
 
     /// The headings and delays of the defender at `pose` turned by -A_max, 0 and +A_max.
@@ -177,11 +228,66 @@ impl ShotPhysics {
     }
 }
 
+/// Whether a pose is finite: the walks that skip steps are checked against the plain
+/// walk only on finite ones, and leave the others to it.
+fn finite_pose(pose: Pose) -> bool {
+    [pose.x, pose.y, pose.theta].iter().all(|x| x.is_finite())
+}
+
 /// A defender's position, and the ways it may leave (heading, delay before it goes).
 type Leaving<const N: usize> = ([f64; 2], [(f64, f64); N]);
 
 /// The time step (s) paths are sampled at: the camera's rate.
 const STEP: f64 = 1.0 / 120.0;
+
+/// Which latenesses a walk of [`Shot::lateness`] must get exact; the others it may leave
+/// anywhere above what counts, and skip the steps that could only lower them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Need {
+    /// Latenesses at or below it come out exact; those above it, only above it.
+    cap: f64,
+    /// Only each defender's earliest over its turns comes out exact.
+    earliest_only: bool,
+    /// The walk ends once a defender is at or below `cap`: a covered shot is covered.
+    stop_at_cap: bool,
+}
+
+impl Need {
+    /// Every lateness, exact.
+    pub(crate) const ALL: Need = Need {
+        cap: f64::INFINITY,
+        earliest_only: false,
+        stop_at_cap: false,
+    };
+
+    /// Each defender's earliest lateness over its turns where it is at most `cap`.
+    pub(crate) fn earliest_up_to(cap: f64) -> Need {
+        Need {
+            cap,
+            earliest_only: true,
+            stop_at_cap: false,
+        }
+    }
+
+    /// Only whether some defender is at or below `cap`.
+    pub(crate) fn whether_any_up_to(cap: f64) -> Need {
+        Need {
+            cap,
+            earliest_only: true,
+            stop_at_cap: true,
+        }
+    }
+
+    /// Below what each turn's lateness still counts, given `lateness` so far: below its
+    /// own (or, when only the earliest counts, the earliest), and at most the cap.
+    fn counts<const N: usize>(self, lateness: &[f64; N]) -> [f64; N] {
+        let earliest = lateness.iter().copied().fold(f64::INFINITY, f64::min);
+        lateness.map(|late| {
+            let best = if self.earliest_only { earliest } else { late };
+            best.min(self.cap)
+        })
+    }
+}
 
 /// A shot's ball path up to the goal line, and when the ball comes within the trigger
 /// distance.
@@ -192,23 +298,32 @@ pub(crate) struct Shot {
 }
 
 impl Shot {
+    fn is_finite(&self) -> bool {
+        let path = &self.path;
+        (path.position.iter().chain(&path.velocity))
+            .chain(&[path.deceleration, self.arrival, self.trigger_time])
+            .all(|x| x.is_finite())
+    }
+
     /// How late (s) each defender (at its position, with its turns) is for the shot, for
     /// each of its turns (heading, delay): leaving with that heading when the ball crosses
     /// the trigger distance, after a turn taking that delay (s). Negative when it covers
     /// the shot, -1 when the ball passes within its reach where it stands. A shot that
     /// never reaches the goal line has no `Shot`, and its lateness is minus infinity. One
     /// pass over the ball's path serves every defender and turn: where the ball is, and how
-    /// far and in which direction from a defender, do not depend on the turn.
+    /// far and in which direction from a defender, do not depend on the turn. `need` says
+    /// which of the latenesses must come out exact ([`Need`]).
     fn lateness<const D: usize, const N: usize>(
         &self,
         physics: &ShotPhysics,
         defenders: [Leaving<N>; D],
+        need: Need,
     ) -> [[f64; N]; D] {
         let starts = defenders.map(|(_, turns)| turns.map(|(_, delay)| self.trigger_time + delay));
         let first_starts = starts.map(|s| s.iter().copied().fold(f64::INFINITY, f64::min));
         let mut lateness = [[f64::INFINITY; N]; D];
         let mut touched = [false; D];
-        // Steps before this time cannot touch a defender or better its lateness.
+        // Steps before this time cannot touch a defender or lower a lateness that counts.
         let mut skip_until = [f64::NEG_INFINITY; D];
         let positions = self.path.positions();
         let mut t = 0.0;
@@ -221,24 +336,32 @@ impl Shot {
                 let far = distance(point, position);
                 if far <= physics.reach {
                     (touched[d], lateness[d]) = (true, [-1.0; N]);
+                    if need.stop_at_cap && -1.0 <= need.cap {
+                        return lateness;
+                    }
                     continue;
                 }
-                let skip = |lateness: &[f64; N]| {
-                    self.skippable(physics, &positions, t, far, &starts[d], lateness)
+                let counts = need.counts(&lateness[d]);
+                let skip = |counts: &[f64; N]| {
+                    self.skippable(physics, &positions, t, far, &starts[d], counts)
                 };
                 if t < first_starts[d] {
-                    skip_until[d] = skip(&lateness[d]);
+                    skip_until[d] = skip(&counts);
                     continue;
                 }
                 let drive = drive_time(far, physics.reach, &physics.defender);
                 // The turn only adds to the drive: where the drive alone is no earlier than
-                // the best so far, neither is the whole, and the bearing (an atan2) is not
-                // needed.
+                // the best so far, or than what counts, neither is the whole, and the
+                // bearing (an atan2) is not needed.
                 let mut bearing = None;
-                for ((late, &start), (heading, _)) in
-                    lateness[d].iter_mut().zip(&starts[d]).zip(turns)
+                for (((late, &start), (heading, _)), &count) in lateness[d]
+                    .iter_mut()
+                    .zip(&starts[d])
+                    .zip(turns)
+                    .zip(&counts)
                 {
-                    if t < start || start + drive.unwrap_or(0.0) - t >= *late {
+                    let bound = start + drive.unwrap_or(0.0) - t;
+                    if t < start || bound >= *late || bound > count {
                         continue;
                     }
                     let reach = drive.map_or(0.0, |drive| {
@@ -247,7 +370,10 @@ impl Shot {
                     });
                     *late = late.min(start + reach - t);
                 }
-                skip_until[d] = skip(&lateness[d]);
+                if need.stop_at_cap && lateness[d].iter().any(|&late| late <= need.cap) {
+                    return lateness;
+                }
+                skip_until[d] = skip(&need.counts(&lateness[d]));
             }
             t += STEP;
         }
@@ -255,11 +381,11 @@ impl Shot {
     }
 
     /// Until when (s) the steps after `t` can be skipped for a defender `far` (m) from the
-    /// ball at `t`, leaving at `starts` and as late as `lateness` so far: the ball moves no
-    /// faster than it does at `t`, so no step before then brings it within reach, and the
-    /// drive (which grows with the distance, and the turn only adds to) cannot make a
-    /// turn's lateness smaller. Doubled from one step while that holds; the margins cover
-    /// rounding many times over.
+    /// ball at `t`, leaving at `starts`, whose turns count only below `counts`: the ball
+    /// moves no faster than it does at `t`, so no step before then brings it within reach,
+    /// and the drive (which grows with the distance, and the turn only adds to) cannot
+    /// bring a turn's lateness to what counts. Doubled from one step while that holds; the
+    /// margins cover rounding many times over.
     fn skippable<const N: usize>(
         &self,
         physics: &ShotPhysics,
@@ -267,7 +393,7 @@ impl Shot {
         t: f64,
         far: f64,
         starts: &[f64; N],
-        lateness: &[f64; N],
+        counts: &[f64; N],
     ) -> f64 {
         const DISTANCE_MARGIN: f64 = 1e-9;
         const TIME_MARGIN: f64 = 1e-9;
@@ -282,9 +408,9 @@ impl Shot {
                 physics.reach,
                 &physics.defender,
             );
-            starts.iter().zip(lateness).all(|(&start, &late)| {
+            starts.iter().zip(counts).all(|(&start, &count)| {
                 start > t + tau + TIME_MARGIN
-                    || drive.is_some_and(|drive| start + drive - (t + tau) > late + TIME_MARGIN)
+                    || drive.is_some_and(|drive| start + drive - (t + tau) > count + TIME_MARGIN)
             })
         };
         if !holds(STEP) {
@@ -437,5 +563,61 @@ mod one_pass {
         }
         // Most situations are neither a touch nor a shot that misses the line.
         assert!(covered > 1000, "{covered}");
+    }
+
+    /// The walks that need less than every lateness exact: each defender's earliest up to
+    /// a cap (rbf-success's factored model), and whether every defender is later than a
+    /// floor (the gap rule), against the plain walk, bit for bit where it counts.
+    #[test]
+    fn walks_that_need_less_agree_with_the_plain_walk_where_it_counts() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (mut below, mut above, mut open, mut closed) = (0, 0, 0, 0);
+        for physics in [physics(true), physics(false)] {
+            for _ in 0..1500 {
+                let ball = [rng.random_range(-0.6..0.6), rng.random_range(-0.5..0.5)];
+                let theta_s = rng.random_range(-0.3..0.3);
+                let defenders = [(); 2].map(|()| {
+                    Pose::new(
+                        rng.random_range(0.0..1.1),
+                        rng.random_range(-0.6..0.6),
+                        rng.random_range(-3.2..3.2),
+                    )
+                });
+                for floor in [0.0, -0.2, 0.15] {
+                    let plain = physics
+                        .mean_turn_lateness_of(ball, theta_s, defenders)
+                        .into_iter()
+                        .fold(f64::INFINITY, f64::min);
+                    let later = physics.all_later_than(ball, theta_s, defenders, floor);
+                    assert_eq!(later, plain > floor, "{ball:?} {theta_s} {defenders:?}");
+                    (open, closed) = if later {
+                        (open + 1, closed)
+                    } else {
+                        (open, closed + 1)
+                    };
+                }
+                let Some(shot) = physics.shot(ball, theta_s) else {
+                    continue;
+                };
+                for (pose, cap) in defenders
+                    .into_iter()
+                    .zip([2.0, rng.random_range(-0.5..1.0)])
+                {
+                    let [lates] = physics.turned_lateness_on(&shot, [pose]);
+                    let want = lates.into_iter().fold(f64::INFINITY, f64::min);
+                    let got = physics.earliest_turned_lateness_on(&shot, pose, cap);
+                    if want <= cap {
+                        assert_eq!(got.to_bits(), want.to_bits(), "{pose:?} cap {cap}");
+                        below += 1;
+                    } else {
+                        assert!(got > cap, "{pose:?} cap {cap}: {got} for {want}");
+                        above += 1;
+                    }
+                }
+            }
+        }
+        // Both sides of every question are asked often.
+        assert!(below > 1000 && above > 300, "{below} {above}");
+        assert!(open > 1000 && closed > 1000, "{open} {closed}");
     }
 }

@@ -33,13 +33,28 @@ impl DefenderInputs {
         Self {
             mean_lateness: lates.iter().sum::<f64>() / lates.len() as f64,
             earliest: lates.iter().copied().fold(f64::INFINITY, f64::min),
-            off_line: (d * (theta - theta_s).sin()).abs(),
+            off_line: off_line(d, theta, theta_s),
         }
+    }
+
+    /// A defender network's inputs from the earliest of the defender's three latenesses,
+    /// unclamped, alone: [`DefenderInputs::of`]'s, bit for bit, as clamping and the
+    /// minimum commute.
+    pub(super) fn factor(earliest: f64, d: f64, theta: f64, theta_s: f64) -> [f64; Self::COUNT] {
+        [
+            earliest.clamp(LATENESS_RANGE.0, LATENESS_RANGE.1),
+            off_line(d, theta, theta_s),
+        ]
     }
 
     pub(super) fn inputs(&self) -> [f64; Self::COUNT] {
         [self.earliest, self.off_line]
     }
+}
+
+/// The distance (m) from the shot line at `theta_s` of a defender `d` (m) away at `theta`.
+fn off_line(d: f64, theta: f64, theta_s: f64) -> f64 {
+    (d * (theta - theta_s).sin()).abs()
 }
 
 /// rbf-success's view of the shot at `theta_s`: each defender as the kinematics see it, in
@@ -112,14 +127,16 @@ pub(super) fn factored_through(
     parts: &SuccessParts,
     on_target: Option<f64>,
 ) -> f64 {
-    let [first, second] = parts.defenders.map(|inputs| through(defender, &inputs));
+    let [first, second] = parts
+        .defenders
+        .map(|inputs| through(defender, &inputs.inputs()));
     product(first, second, on_target)
 }
 
 /// The chance that the defender with `inputs` lets the shot through; `None` when the
 /// defender network cannot say.
-fn through(defender: &RbfNetwork, inputs: &DefenderInputs) -> Option<f64> {
-    probability(defender, &inputs.inputs()).map(|p| 1.0 - p)
+fn through(defender: &RbfNetwork, inputs: &[f64; DefenderInputs::COUNT]) -> Option<f64> {
+    probability(defender, inputs).map(|p| 1.0 - p)
 }
 
 /// The factored probability from its three factors, in this order; 0 when one is unknown.
@@ -146,18 +163,19 @@ fn factored_unless(
     let f = view.features;
     let seen = [(f.d1, f.theta_d1), (f.d2, f.theta_d2)];
     let shot = physics.shot(view.ball, theta_s);
+    // The network reads the earliest lateness clamped: beyond the clamp, it is not needed.
     let through_of = |i: usize| {
-        let lates = shot.as_ref().map_or([f64::NEG_INFINITY; 3], |shot| {
-            let [lates] = physics.turned_lateness_on(shot, [view.defenders[i]]);
-            lates
+        let earliest = shot.as_ref().map_or(f64::NEG_INFINITY, |shot| {
+            physics.earliest_turned_lateness_on(shot, view.defenders[i], LATENESS_RANGE.1)
         });
+        let (d, theta) = seen[i];
         through(
             defender,
-            &DefenderInputs::of(lates, seen[i].0, seen[i].1, theta_s),
+            &DefenderInputs::factor(earliest, d, theta, theta_s),
         )
     };
-    let off_line = |(d, theta): (f64, f64)| (d * (theta - theta_s).sin()).abs();
-    let first = usize::from(off_line(seen[1]) < off_line(seen[0]));
+    let from_line = |(d, theta): (f64, f64)| off_line(d, theta, theta_s);
+    let first = usize::from(from_line(seen[1]) < from_line(seen[0]));
     let first_through = through_of(first);
     let bound = match (first_through, on_target) {
         (Some(a), Some(c)) => a * c,
