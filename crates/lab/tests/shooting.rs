@@ -2,8 +2,10 @@
 //! a trace, misses never scored, and paired scenarios across policies.
 
 use hymas_lab::experiments::{ExperimentConfig, collect};
-use hymas_lab::policies::{CenterPolicy, RandomPolicy};
-use hymas_lab::protocol::{DefenderPhase, Reason, ShootArena, ShootConfig, Split, run_trials};
+use hymas_lab::policies::{CenterPolicy, GapPolicy, RandomPolicy, ShotPolicy};
+use hymas_lab::protocol::{
+    DefenderPhase, Reason, ShootArena, ShootConfig, Split, run_trials, run_trials_each,
+};
 use hymas_lab::store::Store;
 use hymas_sim::{Side, SimConfig};
 use hymas_watch::Unwatched;
@@ -186,6 +188,24 @@ fn two_policies_see_identical_scenarios_and_turns() {
     let collection = arena.scenario(4, Split::Collection, 0).unwrap();
     let evaluation = arena.scenario(4, Split::Evaluation, 0).unwrap();
     assert_ne!(collection, evaluation, "splits never share a scenario");
+}
+
+/// Policies played on trials set up once for all of them give, bit for bit, the records
+/// each gives on trials of its own: the world saved at Step 1 and restored for each.
+#[test]
+fn trials_set_up_once_for_several_policies_give_each_policys_own_records() {
+    let arena = arena();
+    let gap = GapPolicy::new(&arena);
+    let policies: [&dyn ShotPolicy; 3] = [&RandomPolicy, &gap, &CenterPolicy];
+    let each = run_trials_each(&arena, (6, Split::Evaluation), 40, &policies, &Unwatched).unwrap();
+    assert_eq!(each.len(), 3);
+    let bits = |records: &[hymas_lab::protocol::TrialRecord]| format!("{records:?}");
+    for (policy, records) in policies.iter().zip(&each) {
+        let alone = run_trials(&arena, 6, Split::Evaluation, 40, *policy, &Unwatched).unwrap();
+        assert_eq!(bits(records), bits(&alone), "{}", policy.policy_kind());
+    }
+    // The policies shot differently, so a world not restored would have shown it.
+    assert_ne!(bits(&each[0]), bits(&each[1]));
 }
 
 #[test]

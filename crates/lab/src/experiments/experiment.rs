@@ -107,6 +107,15 @@ pub fn run_experiment(
         plan.policy,
         progress,
     )?;
+    store_outcome(store, plan, records)
+}
+
+/// Stores `records`, played as `plan` says, as one experiment.
+pub(crate) fn store_outcome(
+    store: &mut Store,
+    plan: &ExperimentPlan<'_>,
+    records: Vec<TrialRecord>,
+) -> Result<Outcome> {
     let meta = ExperimentMeta {
         model: plan.policy.model_json()?,
         ..plan

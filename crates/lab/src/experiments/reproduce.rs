@@ -8,11 +8,14 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{LabError, Result};
+use crate::experiments::experiment::store_outcome;
 use crate::experiments::{ExperimentConfig, ExperimentPlan, Outcome, collect, run_experiment};
 use crate::policies::{
     CenterPolicy, GapPolicy, PolicyKind, RandomPolicy, ShotPolicy, fit_paper, fit_success,
 };
-use crate::protocol::{ShootArena, Split, TrialRecord, outcome_pairs, success_count};
+use crate::protocol::{
+    ShootArena, Split, TrialRecord, outcome_pairs, run_trials_each, success_count,
+};
 use crate::report::{Rate, mcnemar_paired};
 use crate::store::Store;
 use hymas_watch::{Unwatched, Watch};
@@ -175,9 +178,10 @@ pub fn reproduce(
         seed: options.seed,
         trials: options.eval_trials,
     };
-    for policy in policies {
-        let name = format!("evaluating {}", policy.policy_kind());
-        let outcome = scoring.run(store, policy, &name, progress)?;
+    for (policy, outcome) in policies
+        .iter()
+        .zip(scoring.run_all(store, &policies, progress)?)
+    {
         results.push(policy.policy_kind(), outcome, options.first);
     }
     if options.oracle {
@@ -235,7 +239,14 @@ impl Scoring<'_> {
         name: &str,
         progress: &dyn Progress,
     ) -> Result<Outcome> {
-        let plan = ExperimentPlan {
+        step(progress, name, self.trials, || {
+            run_experiment(store, &self.plan(policy), &Trials(progress))
+        })
+    }
+
+    /// The `eval` experiment of `policy` on these scenarios.
+    fn plan<'p>(&'p self, policy: &'p dyn ShotPolicy) -> ExperimentPlan<'p> {
+        ExperimentPlan {
             config: self.config,
             arena: self.arena,
             kind: "eval",
@@ -243,10 +254,40 @@ impl Scoring<'_> {
             seed: self.seed,
             trials: self.trials,
             policy,
-        };
-        step(progress, name, self.trials, || {
-            run_experiment(store, &plan, &Trials(progress))
-        })
+        }
+    }
+}
+
+impl Scoring<'_> {
+    /// Scores each of `policies` on the same scenarios, each set up once for all of them,
+    /// and stores each as an `eval` experiment, in the order of `policies`: what
+    /// [`Scoring::run`] of each in turn gives, as one step.
+    pub fn run_all(
+        &self,
+        store: &mut Store,
+        policies: &[&dyn ShotPolicy],
+        progress: &dyn Progress,
+    ) -> Result<Vec<Outcome>> {
+        let names: Vec<String> = policies
+            .iter()
+            .map(|p| p.policy_kind().to_string())
+            .collect();
+        let name = format!("evaluating {}", names.join(", "));
+        let total = self.trials * policies.len() as u64;
+        let records = step(progress, &name, total, || {
+            run_trials_each(
+                self.arena,
+                (self.seed, self.split),
+                self.trials,
+                policies,
+                &Trials(progress),
+            )
+        })?;
+        policies
+            .iter()
+            .zip(records)
+            .map(|(&policy, trials)| store_outcome(store, &self.plan(policy), trials))
+            .collect()
     }
 }
 

@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::experiments::{
     ExperimentConfig, Outcome, PolicyReport, Progress, Scoring, collect_step, policy_report, step,
 };
-use crate::policies::{RandomPolicy, fit_paper};
+use crate::policies::{RandomPolicy, ShotPolicy, fit_paper};
 use crate::protocol::{Split, outcome_pairs};
 use crate::report::{PairedDifference, Rate, mcnemar_paired, paired_difference};
 use crate::store::Store;
@@ -105,7 +105,6 @@ pub fn paper_variants(
         seed: options.seed,
         trials: options.eval_trials,
     };
-    let random = scoring.run(store, &RandomPolicy, "evaluating random", progress)?;
     let mut variants = vec![PaperVariant::Paper];
     variants.extend(
         options
@@ -113,14 +112,23 @@ pub fn paper_variants(
             .iter()
             .filter(|v| **v != PaperVariant::Paper),
     );
-    let mut scored: Vec<(PaperVariant, Training, Outcome)> = Vec::new();
-    for variant in variants {
-        let (model, training) = step(progress, &format!("training {variant}"), 1, || {
+    let mut models = Vec::new();
+    for &variant in &variants {
+        models.push(step(progress, &format!("training {variant}"), 1, || {
             fit_paper(&collection.trials, variant, options.seed)
-        })?;
-        let outcome = scoring.run(store, &model, &format!("evaluating {variant}"), progress)?;
-        scored.push((variant, training, outcome));
+        })?);
     }
+    // Random and every variant on the same scenarios, each set up once for all.
+    let mut policies: Vec<&dyn ShotPolicy> = vec![&RandomPolicy];
+    policies.extend(models.iter().map(|(model, _)| model as &dyn ShotPolicy));
+    let mut outcomes = scoring.run_all(store, &policies, progress)?.into_iter();
+    let random = outcomes.next().expect("random was scored");
+    let scored: Vec<(PaperVariant, Training, Outcome)> = variants
+        .into_iter()
+        .zip(models)
+        .zip(outcomes)
+        .map(|((variant, (_, training)), outcome)| (variant, training, outcome))
+        .collect();
     let reference = &scored[0].2.trials;
     let variants = scored
         .iter()

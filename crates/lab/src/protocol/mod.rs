@@ -8,7 +8,7 @@ mod scenario;
 mod streams;
 mod trial;
 
-pub use run::{run_trials, success_count};
+pub use run::{run_trials, run_trials_each, success_count};
 pub use scenario::{Scenario, ShootConfig};
 pub use streams::{Purpose, Split, UnknownSplit, stream};
 pub use trial::{DefenderPhase, Reason, SeenAtStep1, ShootArena, TraceFrame, TrialRecord};

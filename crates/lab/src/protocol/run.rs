@@ -38,6 +38,45 @@ pub fn run_trials(
         .collect()
 }
 
+/// [`run_trials`] of each of `policies` on the same trials, each trial set up once for
+/// all of them ([`ShootArena::run_each`]): the records of each policy, in the order of
+/// `policies`, each as `run_trials` gives them. Each unit of `progress` is one trial of
+/// one policy.
+pub fn run_trials_each(
+    arena: &ShootArena,
+    (seed, split): (u64, Split),
+    count: u64,
+    policies: &[&dyn ShotPolicy],
+    progress: &(dyn Watch + Sync),
+) -> Result<Vec<Vec<TrialRecord>>> {
+    let by_trial = (0..count)
+        .into_par_iter()
+        .map(|index| {
+            if progress.stopped() {
+                return Err(LabError::Interrupted);
+            }
+            let records = arena.run_each((seed, split, index), policies.len(), |k, view| {
+                let mut rng = stream(seed, split, index, Purpose::Policy);
+                policies[k].choose(view, &mut rng)
+            });
+            for _ in policies {
+                progress.done(&());
+            }
+            records
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut by_policy: Vec<Vec<TrialRecord>> = policies
+        .iter()
+        .map(|_| Vec::with_capacity(by_trial.len()))
+        .collect();
+    for records in by_trial {
+        for (policy, record) in by_policy.iter_mut().zip(records) {
+            policy.push(record);
+        }
+    }
+    Ok(by_policy)
+}
+
 /// Two policies' outcomes on the same trials, one `(first succeeded, second succeeded)`
 /// pair a trial, for the paired statistics.
 pub(crate) fn outcome_pairs<'a>(

@@ -288,26 +288,59 @@ impl ShootArena {
         decide: impl FnOnce(&ShotSituation) -> f64,
         trace: bool,
     ) -> Result<TrialRecord> {
-        let (scenario, mut world, frame, view) = self.step1(seed, split, index)?;
+        let mut at = self.step1(seed, split, index)?;
+        self.play_from(&mut at, (split, index), decide, trace)
+    }
+
+    /// Plays trial `index` of `split` under `seed` once for each of `policies` shot
+    /// angles, `decide(k, view)` choosing the `k`-th: the records [`run`](Self::run) gives
+    /// one by one, bit for bit, with the world set up to Step 1 once, saved and restored
+    /// for each.
+    pub fn run_each(
+        &self,
+        (seed, split, index): (u64, Split, u64),
+        policies: usize,
+        decide: impl Fn(usize, &ShotSituation) -> f64,
+    ) -> Result<Vec<TrialRecord>> {
+        let mut at = self.step1(seed, split, index)?;
+        let saved = at.world.snapshot();
+        (0..policies)
+            .map(|k| {
+                if k > 0 {
+                    at.world.restore(&saved);
+                }
+                self.play_from(&mut at, (split, index), |view| decide(k, view), false)
+            })
+            .collect()
+    }
+
+    /// Plays the trial set up in `at` on from Step 1.
+    fn play_from(
+        &self,
+        at: &mut Step1,
+        (split, index): (Split, u64),
+        decide: impl FnOnce(&ShotSituation) -> f64,
+        trace: bool,
+    ) -> Result<TrialRecord> {
         let field = self.field().clone();
         let radius = self.sim.ball.radius;
-        let chosen = decide(&view);
+        let chosen = decide(&at.view);
         if !chosen.is_finite() {
             return Err(LabError::NotAnAngle(chosen));
         }
         // Not clamped to the mouth: a policy that aims outside it misses.
         let theta_s = chosen;
-        let heading = shot_heading(&field, scenario.ball, theta_s);
-        let attacker_type = world.robot_type(ATTACKER)?.clone();
+        let heading = shot_heading(&field, at.scenario.ball, theta_s);
+        let attacker_type = at.world.robot_type(ATTACKER)?.clone();
         let behind = attacker_type.size / 2.0 + radius + self.shoot.ball_gap;
         let start = Pose::new(
-            scenario.ball[0] - behind * heading.cos(),
-            scenario.ball[1] - behind * heading.sin(),
+            at.scenario.ball[0] - behind * heading.cos(),
+            at.scenario.ball[1] - behind * heading.sin(),
             heading,
         );
-        world.place_robot(ATTACKER, start)?;
+        at.world.place_robot(ATTACKER, start)?;
         let speed = attacker_type.max_wheel_speed;
-        world.set_robot_velocity(
+        at.world.set_robot_velocity(
             ATTACKER,
             [speed * heading.cos(), speed * heading.sin()],
             0.0,
@@ -316,11 +349,11 @@ impl ShootArena {
         let mut run = Run {
             arena: self,
             attacker: DriveLimits::of(&attacker_type),
-            defender: DriveLimits::of(world.robot_type(DEFENDERS[0])?),
+            defender: DriveLimits::of(at.world.robot_type(DEFENDERS[0])?),
             heading,
-            shot_time: world.time(),
+            shot_time: at.world.time(),
             tracker: BallTracker::default(),
-            seen: frame,
+            seen: at.frame.clone(),
             kicked: false,
             phases: [DefenderPhase::Facing; 2],
             turn_targets: [0.0; 2],
@@ -330,19 +363,19 @@ impl ShootArena {
             events: trace.then(Vec::new),
         };
         run.tracker.observe(run.seen.time, run.seen.ball);
-        let (reason, duration) = run.play(&mut world, &scenario)?;
+        let (reason, duration) = run.play(&mut at.world, &at.scenario)?;
         Ok(TrialRecord {
             split,
             index,
             theta_s,
-            step1: view.features,
-            mouth: [view.mouth.0, view.mouth.1],
+            step1: at.view.features,
+            mouth: [at.view.mouth.0, at.view.mouth.1],
             seen: Some(SeenAtStep1 {
-                ball: view.ball,
-                defenders: view.defenders,
+                ball: at.view.ball,
+                defenders: at.view.defenders,
             }),
             step3: run.step3,
-            turns: scenario.turns,
+            turns: at.scenario.turns,
             success: reason == Reason::Goal,
             reason,
             duration,
@@ -354,7 +387,7 @@ impl ShootArena {
     /// What the attacker sees at Step 1 of trial `index` of `split` under `seed`, when it
     /// chooses its angle: the situation [`run`](Self::run) passes to its `decide`.
     pub fn situation(&self, seed: u64, split: Split, index: u64) -> Result<ShotSituation> {
-        Ok(self.step1(seed, split, index)?.3)
+        Ok(self.step1(seed, split, index)?.view)
     }
 
     /// [`situation`](Self::situation), and the world's true state then.
@@ -364,18 +397,13 @@ impl ShootArena {
         split: Split,
         index: u64,
     ) -> Result<(ShotSituation, WorldState)> {
-        let (_, world, _, view) = self.step1(seed, split, index)?;
-        Ok((view, world.state()))
+        let at = self.step1(seed, split, index)?;
+        Ok((at.view, at.world.state()))
     }
 
     /// Trial `index`'s world set up and played to Step 1: its scenario, the world, the
     /// first camera frame and what the attacker sees in it.
-    fn step1(
-        &self,
-        seed: u64,
-        split: Split,
-        index: u64,
-    ) -> Result<(Scenario, World, VisionFrame, ShotSituation)> {
+    fn step1(&self, seed: u64, split: Split, index: u64) -> Result<Step1> {
         let scenario = self.scenario(seed, split, index)?;
         let world_seed = stream(seed, split, index, Purpose::Vision).random::<u64>();
         let mut world = World::new(&self.sim, League::Middle, &self.lineup, world_seed)?;
@@ -386,7 +414,12 @@ impl ShootArena {
         }
         let frame = wait_for_frame(&mut world)?;
         let view = self.view(&frame, self.sim.ball.radius);
-        Ok((scenario, world, frame, view))
+        Ok(Step1 {
+            scenario,
+            world,
+            frame,
+            view,
+        })
     }
 
     fn view(&self, frame: &VisionFrame, radius: f64) -> ShotSituation {
@@ -401,6 +434,15 @@ impl ShootArena {
         let defenders = [seen(DEFENDERS[0]), seen(DEFENDERS[1])];
         ShotSituation::seen(self.field(), frame.ball, defenders, radius)
     }
+}
+
+/// A trial's world set up and played to Step 1: its scenario, the world, the first camera
+/// frame and what the attacker sees in it.
+struct Step1 {
+    scenario: Scenario,
+    world: World,
+    frame: VisionFrame,
+    view: ShotSituation,
 }
 
 /// Shoots once on an empty field with an exact camera and reads the ball's speed a few
