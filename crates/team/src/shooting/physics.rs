@@ -3,6 +3,8 @@
 //! rbf-success reads it as inputs. It is kinematics from what the shooter sees, not a
 //! simulation.
 
+use std::sync::OnceLock;
+
 use hymas_geom::{distance, heading_to};
 use hymas_sim::{FieldGeometry, Pose, Side};
 use serde::{Deserialize, Serialize};
@@ -240,6 +242,30 @@ type Leaving<const N: usize> = ([f64; 2], [(f64, f64); N]);
 /// The time step (s) paths are sampled at: the camera's rate.
 const STEP: f64 = 1.0 / 120.0;
 
+/// The walks' times, `0` then `STEP` added again and again as the walk adds it: the
+/// first 4096 of them (34 s of a path, longer than any shot's).
+fn step_times() -> &'static [f64] {
+    static TIMES: OnceLock<Vec<f64>> = OnceLock::new();
+    TIMES.get_or_init(|| {
+        let mut t = 0.0;
+        (0..4096)
+            .map(|_| {
+                let now = t;
+                t += STEP;
+                now
+            })
+            .collect()
+    })
+}
+
+/// How many of [`step_times`] are no later than `arrival`: the steps a walk takes; `None`
+/// when the table ends first.
+fn steps_until(arrival: f64) -> Option<usize> {
+    let times = step_times();
+    let steps = times.partition_point(|&t| t <= arrival);
+    (steps > 0 && steps < times.len()).then_some(steps)
+}
+
 /// Which latenesses a walk of [`Shot::lateness`] must get exact; the others it may leave
 /// anywhere above what counts, and skip the steps that could only lower them.
 #[derive(Debug, Clone, Copy)]
@@ -326,6 +352,39 @@ impl Shot {
         // Steps before this time cannot touch a defender or lower a lateness that counts.
         let mut skip_until = [f64::NEG_INFINITY; D];
         let positions = self.path.positions();
+        // Two steps first, for each defender: the last (as the ball slows toward a defender
+        // it cannot outrun, each step is earlier than the one before) and the one nearest
+        // the ball's closest approach (when it can). With their latenesses known, the walk
+        // below skips what cannot come under them. The minimum is the same in any order.
+        if let Some(steps) = steps_until(self.arrival) {
+            let times = step_times();
+            for (d, &(position, turns)) in defenders.iter().enumerate() {
+                let closest = self.nearest_step(position, steps);
+                for time in [times[steps - 1], times[closest]] {
+                    let point = positions.at(time);
+                    let far = distance(point, position);
+                    if far <= physics.reach {
+                        (touched[d], lateness[d]) = (true, [-1.0; N]);
+                        break;
+                    }
+                    let drive = drive_time(far, physics.reach, &physics.defender);
+                    let bearing = heading_to(position, point);
+                    for ((late, &start), (heading, _)) in
+                        lateness[d].iter_mut().zip(&starts[d]).zip(turns)
+                    {
+                        if time >= start {
+                            let reach = drive.map_or(0.0, |drive| {
+                                turn_time(bearing, heading, &physics.defender) + drive
+                            });
+                            *late = late.min(start + reach - time);
+                        }
+                    }
+                }
+                if need.stop_at_cap && lateness[d].iter().any(|&late| late <= need.cap) {
+                    return lateness;
+                }
+            }
+        }
         let mut t = 0.0;
         while t <= self.arrival && !touched.iter().all(|&done| done) {
             let point = positions.at(t);
@@ -343,7 +402,7 @@ impl Shot {
                 }
                 let counts = need.counts(&lateness[d]);
                 let skip = |counts: &[f64; N]| {
-                    self.skippable(physics, &positions, t, far, &starts[d], counts)
+                    self.skippable(physics, &positions, (t, far), &starts[d], counts)
                 };
                 if t < first_starts[d] {
                     skip_until[d] = skip(&counts);
@@ -380,6 +439,30 @@ impl Shot {
         lateness
     }
 
+    /// The index, below `steps`, of the step nearest to when the ball comes closest to
+    /// `position` (the first step when the shot moves away from it). Any step would give
+    /// the same lateness; this one is near its minimum when the ball outruns the defender.
+    fn nearest_step(&self, position: [f64; 2], steps: usize) -> usize {
+        let path = &self.path;
+        let speed = path.speed();
+        let along = ((position[0] - path.position[0]) * path.velocity[0]
+            + (position[1] - path.position[1]) * path.velocity[1])
+            / speed;
+        let a = path.deceleration;
+        let left = speed * speed - 2.0 * a * along.max(0.0);
+        let time = if a > 0.0 && left >= 0.0 {
+            (speed - left.sqrt()) / a
+        } else {
+            along.max(0.0) / speed
+        };
+        let step = (time / STEP).round();
+        if step.is_finite() && step >= 0.0 {
+            (step as usize).min(steps - 1)
+        } else {
+            0
+        }
+    }
+
     /// Until when (s) the steps after `t` can be skipped for a defender `far` (m) from the
     /// ball at `t`, leaving at `starts`, whose turns count only below `counts`: the ball
     /// moves no faster than it does at `t`, so no step before then brings it within reach,
@@ -390,8 +473,7 @@ impl Shot {
         &self,
         physics: &ShotPhysics,
         positions: &PathPositions,
-        t: f64,
-        far: f64,
+        (t, far): (f64, f64),
         starts: &[f64; N],
         counts: &[f64; N],
     ) -> f64 {
@@ -619,5 +701,52 @@ mod one_pass {
         // Both sides of every question are asked often.
         assert!(below > 1000 && above > 300, "{below} {above}");
         assert!(open > 1000 && closed > 1000, "{open} {closed}");
+    }
+
+    /// Defenders a little off the ball's path, facing a point it will pass, where the
+    /// lateness is smallest somewhere along it: the walk seeded by the last step, and
+    /// skipping what cannot come under it, still finds the plain walk's bits.
+    #[test]
+    fn defenders_facing_where_the_ball_will_be_get_the_plain_bits() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut at_once = physics(false);
+        at_once.max_turn = 0.0;
+        for physics in [physics(false), at_once, physics(true)] {
+            for _ in 0..1500 {
+                let ball = [rng.random_range(-0.6..0.2), rng.random_range(-0.4..0.4)];
+                let theta_s = rng.random_range(-0.3..0.3);
+                let Some(shot) = physics.shot(ball, theta_s) else {
+                    continue;
+                };
+                let [vx, vy] = shot.path.velocity;
+                let speed = vx.hypot(vy);
+                let defenders = [(); 2].map(|()| {
+                    let [x, y] = shot.path.position_at(rng.random_range(0.0..shot.arrival));
+                    let side =
+                        rng.random_range(0.05..0.6) * if rng.random::<bool>() { 1.0 } else { -1.0 };
+                    let (px, py) = (x - vy / speed * side, y + vx / speed * side);
+                    let later = shot.path.position_at(rng.random_range(0.0..shot.arrival));
+                    let theta = heading_to([px, py], later) + rng.random_range(-0.05..0.05);
+                    Pose::new(px, py, theta)
+                });
+                let got = physics.turned_lateness_on(&shot, defenders);
+                for (pose, got) in defenders.into_iter().zip(got) {
+                    let turns = if physics.max_turn == 0.0 {
+                        [(physics.leaving_heading(&shot, pose), 0.0); 3]
+                    } else {
+                        physics.turns(&shot, pose)
+                    };
+                    let want = turns.map(|(heading, delay)| {
+                        plain(&physics, &shot, Pose::new(pose.x, pose.y, heading), delay)
+                    });
+                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{pose:?}");
+                    let earliest = want.into_iter().fold(f64::INFINITY, f64::min);
+                    let capped = physics.earliest_turned_lateness_on(&shot, pose, 2.0);
+                    if earliest <= 2.0 {
+                        assert_eq!(capped.to_bits(), earliest.to_bits(), "{pose:?}");
+                    }
+                }
+            }
+        }
     }
 }
