@@ -352,38 +352,14 @@ impl Shot {
         // Steps before this time cannot touch a defender or lower a lateness that counts.
         let mut skip_until = [f64::NEG_INFINITY; D];
         let positions = self.path.positions();
-        // Two steps first, for each defender: the last (as the ball slows toward a defender
-        // it cannot outrun, each step is earlier than the one before) and the one nearest
-        // the ball's closest approach (when it can). With their latenesses known, the walk
-        // below skips what cannot come under them. The minimum is the same in any order.
-        if let Some(steps) = steps_until(self.arrival) {
-            let times = step_times();
-            for (d, &(position, turns)) in defenders.iter().enumerate() {
-                let closest = self.nearest_step(position, steps);
-                for time in [times[steps - 1], times[closest]] {
-                    let point = positions.at(time);
-                    let far = distance(point, position);
-                    if far <= physics.reach {
-                        (touched[d], lateness[d]) = (true, [-1.0; N]);
-                        break;
-                    }
-                    let drive = drive_time(far, physics.reach, &physics.defender);
-                    let bearing = heading_to(position, point);
-                    for ((late, &start), (heading, _)) in
-                        lateness[d].iter_mut().zip(&starts[d]).zip(turns)
-                    {
-                        if time >= start {
-                            let reach = drive.map_or(0.0, |drive| {
-                                turn_time(bearing, heading, &physics.defender) + drive
-                            });
-                            *late = late.min(start + reach - time);
-                        }
-                    }
-                }
-                if need.stop_at_cap && lateness[d].iter().any(|&late| late <= need.cap) {
-                    return lateness;
-                }
-            }
+        if self.seed(
+            physics,
+            &positions,
+            (&defenders, &starts),
+            need,
+            (&mut lateness, &mut touched),
+        ) {
+            return lateness;
         }
         let mut t = 0.0;
         while t <= self.arrival && !touched.iter().all(|&done| done) {
@@ -437,6 +413,52 @@ impl Shot {
             t += STEP;
         }
         lateness
+    }
+
+    /// Two steps first, for each defender: the last (as the ball slows toward a defender
+    /// it cannot outrun, each step is earlier than the one before) and the one nearest the
+    /// ball's closest approach. With their latenesses known, [`Shot::lateness`]'s walk
+    /// skips what cannot come under them; the minimum is the same in any order. Whether
+    /// `need` ends the walk already.
+    fn seed<const D: usize, const N: usize>(
+        &self,
+        physics: &ShotPhysics,
+        positions: &PathPositions,
+        (defenders, starts): (&[Leaving<N>; D], &[[f64; N]; D]),
+        need: Need,
+        (lateness, touched): (&mut [[f64; N]; D], &mut [bool; D]),
+    ) -> bool {
+        let Some(steps) = steps_until(self.arrival) else {
+            return false;
+        };
+        let times = step_times();
+        for (d, &(position, turns)) in defenders.iter().enumerate() {
+            let closest = self.nearest_step(position, steps);
+            for time in [times[steps - 1], times[closest]] {
+                let point = positions.at(time);
+                let far = distance(point, position);
+                if far <= physics.reach {
+                    (touched[d], lateness[d]) = (true, [-1.0; N]);
+                    break;
+                }
+                let drive = drive_time(far, physics.reach, &physics.defender);
+                let bearing = heading_to(position, point);
+                for ((late, &start), (heading, _)) in
+                    lateness[d].iter_mut().zip(&starts[d]).zip(turns)
+                {
+                    if time >= start {
+                        let reach = drive.map_or(0.0, |drive| {
+                            turn_time(bearing, heading, &physics.defender) + drive
+                        });
+                        *late = late.min(start + reach - time);
+                    }
+                }
+            }
+            if need.stop_at_cap && lateness[d].iter().any(|&late| late <= need.cap) {
+                return true;
+            }
+        }
+        false
     }
 
     /// The index, below `steps`, of the step nearest to when the ball comes closest to
