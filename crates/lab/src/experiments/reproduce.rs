@@ -161,11 +161,20 @@ pub fn reproduce(
     )?;
     let ((rbf_paper, paper_training), (rbf_success, success_training)) =
         step(progress, "training rbf-paper and rbf-success", 2, || {
-            let paper = fit_paper(&collection.trials, PaperVariant::Paper, options.seed)?;
-            progress.done(&());
-            let success = fit_success(&collection.trials, &physics, options.seed)?;
-            progress.done(&());
-            Ok::<_, LabError>((paper, success))
+            // Side by side: each fills the other's idle moments on the two cores.
+            let (paper, success) = rayon::join(
+                || {
+                    let paper = fit_paper(&collection.trials, PaperVariant::Paper, options.seed);
+                    progress.done(&());
+                    paper
+                },
+                || {
+                    let success = fit_success(&collection.trials, &physics, options.seed);
+                    progress.done(&());
+                    success
+                },
+            );
+            Ok::<_, LabError>((paper?, success?))
         })?;
     let mut results = Results::default();
     let gap = GapPolicy::new(&arena);
