@@ -601,6 +601,17 @@ mod one_pass {
         lateness
     }
 
+    /// [`plain`] for each of the defender at `pose`'s three turns.
+    fn plain_turns(physics: &ShotPhysics, shot: &Shot, pose: Pose) -> [f64; 3] {
+        let turns = if physics.max_turn == 0.0 {
+            [(physics.leaving_heading(shot, pose), 0.0); 3]
+        } else {
+            physics.turns(shot, pose)
+        };
+        turns
+            .map(|(heading, delay)| plain(physics, shot, Pose::new(pose.x, pose.y, heading), delay))
+    }
+
     #[test]
     fn one_pass_for_both_defenders_and_every_turn_gives_the_plain_bits_as_does_the_mean_turn() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
@@ -647,14 +658,7 @@ mod one_pass {
                 });
                 assert_eq!(got.map(|late| late.map(f64::to_bits)), one_at_a_time);
                 for (pose, got) in defenders.into_iter().zip(got) {
-                    let turns = if physics.max_turn == 0.0 {
-                        [(physics.leaving_heading(&shot, pose), 0.0); 3]
-                    } else {
-                        physics.turns(&shot, pose)
-                    };
-                    let want = turns.map(|(heading, delay)| {
-                        plain(&physics, &shot, Pose::new(pose.x, pose.y, heading), delay)
-                    });
+                    let want = plain_turns(&physics, &shot, pose);
                     assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{pose:?}");
                     let leaving = Pose::new(pose.x, pose.y, physics.leaving_heading(&shot, pose));
                     assert_eq!(
@@ -753,14 +757,7 @@ mod one_pass {
                 });
                 let got = physics.turned_lateness_on(&shot, defenders);
                 for (pose, got) in defenders.into_iter().zip(got) {
-                    let turns = if physics.max_turn == 0.0 {
-                        [(physics.leaving_heading(&shot, pose), 0.0); 3]
-                    } else {
-                        physics.turns(&shot, pose)
-                    };
-                    let want = turns.map(|(heading, delay)| {
-                        plain(&physics, &shot, Pose::new(pose.x, pose.y, heading), delay)
-                    });
+                    let want = plain_turns(&physics, &shot, pose);
                     assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{pose:?}");
                     let earliest = want.into_iter().fold(f64::INFINITY, f64::min);
                     let capped = physics.earliest_turned_lateness_on(&shot, pose, 2.0);
