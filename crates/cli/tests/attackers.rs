@@ -5,7 +5,7 @@
 
 use crate::support;
 
-use support::{hymas, text};
+use support::{fresh_dir, hymas, text};
 
 /// Swapped claims (the handlers believed poor), learning attackers only, one minute of
 /// trial.
@@ -23,9 +23,7 @@ fn slice(list: &serde_json::Value, range: std::ops::Range<usize>) -> serde_json:
 
 #[test]
 fn the_master_tries_a_type_claimed_poor_and_its_knowledge_goes_on_and_freezes() {
-    let dir = std::env::temp_dir().join(format!("hymas-attackers-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("attackers");
     let config = dir.join("learn.toml");
     std::fs::write(&config, LEARNING).unwrap();
     let knowledge = dir.join("knowledge.json");

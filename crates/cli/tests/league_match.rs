@@ -7,7 +7,7 @@ use crate::support;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use support::text;
+use support::{fresh_dir, text};
 
 /// `hymas args` with the address flags of ports `base` to `base + 3`, its output piped
 /// to this test. Every test has its own `base`, below the kernel's ephemeral range
@@ -186,9 +186,7 @@ fn realtime_keeps_the_wall_clock_and_sync_waits_for_commands() {
 
 #[test]
 fn record_writes_every_step_as_a_replay_and_refuses_another_kind_of_file() {
-    let dir = std::env::temp_dir().join(format!("hymas-serve-record-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("serve-record");
     let path = dir.join("served.jsonl");
     let serve = |record: &str, base: u16| {
         let args = [

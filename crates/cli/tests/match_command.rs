@@ -3,7 +3,7 @@
 
 use crate::support;
 
-use support::{hymas, one_clear_error, text, train_success_model};
+use support::{fresh_dir, hymas, one_clear_error, text, train_success_model};
 
 fn error_for(args: &[&str]) -> String {
     one_clear_error(&hymas(args))
@@ -122,9 +122,7 @@ fn malformed_flags_name_the_flag() {
 
 #[test]
 fn a_trained_shooting_model_drives_the_attackers_decision() {
-    let dir = std::env::temp_dir().join(format!("hymas-shot-model-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_dir("shot-model");
     let db = dir.join("shots.db");
     let db = db.to_str().unwrap();
     assert!(

@@ -23,6 +23,15 @@ pub fn succeeded(args: &[&str]) -> Vec<u8> {
     output.stdout
 }
 
+/// An empty folder of the system's temporary one, `hymas-{name}-{pid}`, emptied first if
+/// an earlier run left it.
+pub fn fresh_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("hymas-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 /// Bytes of an output stream as text.
 pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()

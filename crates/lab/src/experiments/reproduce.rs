@@ -265,9 +265,7 @@ impl Scoring<'_> {
             policy,
         }
     }
-}
 
-impl Scoring<'_> {
     /// Scores each of `policies` on the same scenarios, each set up once for all of them,
     /// and stores each as an `eval` experiment, in the order of `policies`: what
     /// [`Scoring::run`] of each in turn gives, as one step.

@@ -18,24 +18,10 @@ pub fn run_trials(
     policy: &dyn ShotPolicy,
     progress: &(dyn Watch + Sync),
 ) -> Result<Vec<TrialRecord>> {
-    (0..count)
-        .into_par_iter()
-        .map(|index| {
-            if progress.stopped() {
-                return Err(LabError::Interrupted);
-            }
-            let mut rng = stream(seed, split, index, Purpose::Policy);
-            let record = arena.run(
-                seed,
-                split,
-                index,
-                |view| policy.choose(view, &mut rng),
-                false,
-            );
-            progress.done(&());
-            record
-        })
-        .collect()
+    let [records] = run_trials_each(arena, (seed, split), count, &[policy], progress)?
+        .try_into()
+        .expect("one policy, one list of records");
+    Ok(records)
 }
 
 /// [`run_trials`] of each of `policies` on the same trials, each trial set up once for

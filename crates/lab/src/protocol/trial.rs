@@ -303,11 +303,12 @@ impl ShootArena {
         decide: impl Fn(usize, &ShotSituation) -> f64,
     ) -> Result<Vec<TrialRecord>> {
         let mut at = self.step1(seed, split, index)?;
-        let saved = at.world.snapshot();
+        // One policy plays the world as set up; only more need it saved.
+        let saved = (policies > 1).then(|| at.world.snapshot());
         (0..policies)
             .map(|k| {
-                if k > 0 {
-                    at.world.restore(&saved);
+                if let (true, Some(saved)) = (k > 0, &saved) {
+                    at.world.restore(saved);
                 }
                 self.play_from(&mut at, (split, index), |view| decide(k, view), false)
             })

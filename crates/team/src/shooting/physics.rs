@@ -177,13 +177,12 @@ impl ShotPhysics {
             let lates = self.mean_turn_lateness_of(ball, theta_s, defenders);
             lates.into_iter().fold(f64::INFINITY, f64::min) > floor
         };
-        let finite = ball.iter().chain(&[theta_s, floor]).all(|x| x.is_finite());
-        if !finite || !defenders.into_iter().all(finite_pose) {
-            return plain();
-        }
         let Some(shot) = self.shot(ball, theta_s) else {
             return f64::NEG_INFINITY > floor;
         };
+        if !floor.is_finite() || !shot.is_finite() || !defenders.into_iter().all(finite_pose) {
+            return plain();
+        }
         let leaving = defenders.map(|pose| {
             let heading = self.leaving_heading(&shot, pose);
             (pose.position(), [(heading, self.mean_turn_delay())])
@@ -307,11 +306,11 @@ impl Need {
     /// Below what each turn's lateness still counts, given `lateness` so far: below its
     /// own (or, when only the earliest counts, the earliest), and at most the cap.
     fn counts<const N: usize>(self, lateness: &[f64; N]) -> [f64; N] {
+        if !self.earliest_only {
+            return lateness.map(|late| late.min(self.cap));
+        }
         let earliest = lateness.iter().copied().fold(f64::INFINITY, f64::min);
-        lateness.map(|late| {
-            let best = if self.earliest_only { earliest } else { late };
-            best.min(self.cap)
-        })
+        [earliest.min(self.cap); N]
     }
 }
 
