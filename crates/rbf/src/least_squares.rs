@@ -54,6 +54,13 @@ pub struct LeastSquaresSolution {
     pub path: Accumulation,
 }
 
+/// The penalised normal matrix, its Cholesky factor and the coefficients.
+type NormalSolution = (
+    DMatrix<f64>,
+    nalgebra::Cholesky<f64, nalgebra::Dyn>,
+    DMatrix<f64>,
+);
+
 /// Accumulates rows `(a, y)` of a least-squares problem `min ||A w - Y||^2 + sum ridge_j w_j^2`
 /// without storing `A`: only `p x p` and `p x m` matrices and a fixed block buffer.
 #[derive(Debug, Clone)]
@@ -160,6 +167,25 @@ impl StreamedLeastSquares {
     }
 
     fn solve_normal(&self, ridge: &[f64]) -> Result<LeastSquaresSolution> {
+        let (a, chol, coefficients) = self.normal_solution(ridge)?;
+        Ok(LeastSquaresSolution {
+            coefficients,
+            condition_estimate: Some(condition_estimate(&a, &chol)),
+            path: Accumulation::NormalEquations,
+        })
+    }
+
+    /// The normal equations' coefficients alone, for a solver that never looks at the
+    /// condition (IRLS): the bits [`solve`](Self::solve) gives, without the estimate's 24
+    /// products and triangular solves, which cost more than the factorisation.
+    pub(crate) fn normal_coefficients(&mut self, ridge: &[f64]) -> Result<DMatrix<f64>> {
+        debug_assert_eq!(self.mode, Accumulation::NormalEquations);
+        self.flush();
+        Ok(self.normal_solution(ridge)?.2)
+    }
+
+    /// The penalised normal matrix, its Cholesky factor and the coefficients.
+    fn normal_solution(&self, ridge: &[f64]) -> Result<NormalSolution> {
         let mut a = self.square.clone();
         for (j, r) in ridge.iter().enumerate() {
             a[(j, j)] += r;
@@ -169,17 +195,22 @@ impl StreamedLeastSquares {
             .cholesky()
             .ok_or_else(|| RbfError::Singular("normal matrix is not positive definite".into()))?;
         let coefficients = chol.solve(&self.cross);
-        let condition = condition_estimate(&a, &chol);
         if coefficients.iter().any(|v| !v.is_finite()) {
             return Err(RbfError::Singular(
                 "normal equations gave non-finite weights".into(),
             ));
         }
-        Ok(LeastSquaresSolution {
-            coefficients,
-            condition_estimate: Some(condition),
-            path: Accumulation::NormalEquations,
-        })
+        Ok((a, chol, coefficients))
+    }
+
+    /// Empties the accumulator for a new problem of the same shape, keeping its buffers:
+    /// what IRLS does at every step, where allocating and zeroing the block cost more
+    /// than the rows it holds.
+    pub(crate) fn clear(&mut self) {
+        self.square.fill(0.0);
+        self.cross.fill(0.0);
+        self.filled = 0;
+        self.rows = 0;
     }
 
     fn solve_qr(&self, ridge: &[f64]) -> Result<LeastSquaresSolution> {

@@ -241,8 +241,9 @@ fn irls(
     // The margins of `w`, kept from the objective's evaluation for the next pass.
     let mut at_w = margins(design, &w);
     let mut current = objective(&at_w, data, out, ridge, &w);
+    let mut ls = StreamedLeastSquares::new(m + 1, 1, Accumulation::NormalEquations);
     for _ in 0..max_iterations {
-        let mut ls = StreamedLeastSquares::new(m + 1, 1, Accumulation::NormalEquations);
+        ls.clear();
         for (i, &a) in at_w.iter().enumerate() {
             let h = design.row(i);
             let prob = logistic(a);
@@ -251,7 +252,7 @@ fn irls(
             let working = a + (data.target(i)[out] - prob) / weight;
             ls.add_weighted_row(h, &[working], weight);
         }
-        let proposal: Vec<f64> = ls.solve(&penalty)?.coefficients.iter().copied().collect();
+        let proposal: Vec<f64> = ls.normal_coefficients(&penalty)?.iter().copied().collect();
         // Step-halving: Newton can overshoot on nearly separable data.
         let mut step = 1.0;
         let mut next = proposal.clone();

@@ -432,11 +432,15 @@ impl ShotLearner {
             let (settings, search) = match settings {
                 Some(settings) => (settings, None),
                 None => {
-                    let (_, _, settings) = ShotModel::search_success(
+                    let (searched, _, settings) = ShotModel::search_success(
                         &samples[..size.min(samples.len())],
                         &physics,
                         seed,
                     )?;
+                    if size >= samples.len() {
+                        // The search's own fit is the refit of all the samples.
+                        return Ok((searched, Some((size, settings))));
+                    }
                     (settings.clone(), Some((size, settings)))
                 }
             };

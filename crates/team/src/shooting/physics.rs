@@ -162,6 +162,25 @@ impl ShotPhysics {
         lates.into_iter().fold(f64::INFINITY, f64::min)
     }
 
+    /// [`ShotPhysics::turned_lateness`] clamped to `range` (low, high), bit for bit. The
+    /// walk skips the steps that could only move a lateness further beyond the range.
+    pub fn clamped_turned_lateness(
+        &self,
+        ball: [f64; 2],
+        theta_s: f64,
+        defenders: [Pose; 2],
+        (low, high): (f64, f64),
+    ) -> [[f64; 3]; 2] {
+        let clamp = |lates: [[f64; 3]; 2]| lates.map(|turns| turns.map(|l| l.clamp(low, high)));
+        let Some(shot) = self.shot(ball, theta_s) else {
+            return clamp([[f64::NEG_INFINITY; 3]; 2]);
+        };
+        if !shot.is_finite() || !defenders.into_iter().all(finite_pose) {
+            return clamp(self.turned_lateness_on(&shot, defenders));
+        }
+        clamp(self.turned_lateness_needing(&shot, defenders, Need::within(low, high)))
+    }
+
     /// Whether every one of `defenders` is later than `floor` for the shot at `theta_s`
     /// from `ball` by the gap rule's estimate: the minimum of
     /// [`ShotPhysics::mean_turn_lateness_of`] is above `floor`. The walk ends at the first
@@ -266,11 +285,13 @@ fn steps_until(arrival: f64) -> Option<usize> {
 }
 
 /// Which latenesses a walk of [`Shot::lateness`] must get exact; the others it may leave
-/// anywhere above what counts, and skip the steps that could only lower them.
+/// anywhere beyond what counts, and skip the steps that could only move them further.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Need {
     /// Latenesses at or below it come out exact; those above it, only above it.
     cap: f64,
+    /// Latenesses above it come out exact; those at or below it, only at or below it.
+    floor: f64,
     /// Only each defender's earliest over its turns comes out exact.
     earliest_only: bool,
     /// The walk ends once a defender is at or below `cap`: a covered shot is covered.
@@ -281,16 +302,26 @@ impl Need {
     /// Every lateness, exact.
     pub(crate) const ALL: Need = Need {
         cap: f64::INFINITY,
+        floor: f64::NEG_INFINITY,
         earliest_only: false,
         stop_at_cap: false,
     };
+
+    /// Every lateness where it is within `floor..=cap`: what a clamp to that range needs.
+    pub(crate) fn within(floor: f64, cap: f64) -> Need {
+        Need {
+            cap,
+            floor,
+            ..Need::ALL
+        }
+    }
 
     /// Each defender's earliest lateness over its turns where it is at most `cap`.
     pub(crate) fn earliest_up_to(cap: f64) -> Need {
         Need {
             cap,
             earliest_only: true,
-            stop_at_cap: false,
+            ..Need::ALL
         }
     }
 
@@ -300,17 +331,26 @@ impl Need {
             cap,
             earliest_only: true,
             stop_at_cap: true,
+            ..Need::ALL
         }
     }
 
     /// Below what each turn's lateness still counts, given `lateness` so far: below its
-    /// own (or, when only the earliest counts, the earliest), and at most the cap.
+    /// own (or, when only the earliest counts, the earliest), and at most the cap; nothing
+    /// counts once it is at or below the floor.
     fn counts<const N: usize>(self, lateness: &[f64; N]) -> [f64; N] {
+        let count = |late: f64| {
+            if late <= self.floor {
+                f64::NEG_INFINITY
+            } else {
+                late.min(self.cap)
+            }
+        };
         if !self.earliest_only {
-            return lateness.map(|late| late.min(self.cap));
+            return lateness.map(count);
         }
         let earliest = lateness.iter().copied().fold(f64::INFINITY, f64::min);
-        [earliest.min(self.cap); N]
+        [count(earliest); N]
     }
 }
 
@@ -673,12 +713,14 @@ mod one_pass {
     }
 
     /// The walks that need less than every lateness exact: each defender's earliest up to
-    /// a cap (rbf-success's factored model), and whether every defender is later than a
-    /// floor (the gap rule), against the plain walk, bit for bit where it counts.
+    /// a cap (rbf-success's factored model), whether every defender is later than a floor
+    /// (the gap rule), and every lateness clamped to a range (the joint model), against
+    /// the plain walk, bit for bit where it counts.
     #[test]
     fn walks_that_need_less_agree_with_the_plain_walk_where_it_counts() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let (mut below, mut above, mut open, mut closed) = (0, 0, 0, 0);
+        let (mut within, mut clamped_low, mut clamped_high) = (0, 0, 0);
         for physics in [physics(true), physics(false)] {
             for _ in 0..1500 {
                 let ball = [rng.random_range(-0.6..0.6), rng.random_range(-0.5..0.5)];
@@ -703,6 +745,26 @@ mod one_pass {
                         (open, closed + 1)
                     };
                 }
+                let lo = rng.random_range(-0.6..0.3);
+                for range in [(-1.0, 2.0), (lo, lo + rng.random_range(0.0..0.8))] {
+                    let plain = physics.turned_lateness(ball, theta_s, defenders);
+                    let want = plain.map(|turns| turns.map(|l| l.clamp(range.0, range.1)));
+                    let got = physics.clamped_turned_lateness(ball, theta_s, defenders, range);
+                    assert_eq!(
+                        got.map(|turns| turns.map(f64::to_bits)),
+                        want.map(|turns| turns.map(f64::to_bits)),
+                        "{ball:?} {theta_s} {defenders:?} {range:?}"
+                    );
+                    for late in plain.into_iter().flatten() {
+                        if late < range.0 {
+                            clamped_low += 1;
+                        } else if late > range.1 {
+                            clamped_high += 1;
+                        } else {
+                            within += 1;
+                        }
+                    }
+                }
                 let Some(shot) = physics.shot(ball, theta_s) else {
                     continue;
                 };
@@ -726,6 +788,10 @@ mod one_pass {
         // Both sides of every question are asked often.
         assert!(below > 1000 && above > 300, "{below} {above}");
         assert!(open > 1000 && closed > 1000, "{open} {closed}");
+        assert!(
+            within > 3000 && clamped_low > 1000 && clamped_high > 1000,
+            "{within} {clamped_low} {clamped_high}"
+        );
     }
 
     /// Defenders a little off the ball's path, facing a point it will pass, where the
@@ -764,6 +830,14 @@ mod one_pass {
                         assert_eq!(capped.to_bits(), earliest.to_bits(), "{pose:?}");
                     }
                 }
+                let range = (-0.2, 0.3);
+                let clamped = physics.clamped_turned_lateness(ball, theta_s, defenders, range);
+                let want = got.map(|turns| turns.map(|l| l.clamp(range.0, range.1)));
+                assert_eq!(
+                    clamped.map(|turns| turns.map(f64::to_bits)),
+                    want.map(|turns| turns.map(f64::to_bits)),
+                    "{defenders:?}"
+                );
             }
         }
     }

@@ -70,7 +70,8 @@ pub(super) struct SuccessParts {
 impl SuccessParts {
     pub(super) fn of(physics: &ShotPhysics, view: &ShotSituation, theta_s: f64) -> Self {
         let f = view.features;
-        let [first, second] = physics.turned_lateness(view.ball, theta_s, view.defenders);
+        let [first, second] =
+            physics.clamped_turned_lateness(view.ball, theta_s, view.defenders, LATENESS_RANGE);
         Self {
             defenders: [
                 DefenderInputs::of(first, f.d1, f.theta_d1, theta_s),
