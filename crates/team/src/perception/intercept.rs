@@ -50,6 +50,19 @@ pub fn drive_time(distance: f64, reach: f64, limits: &DriveLimits) -> Option<f64
     })
 }
 
+/// How fast [`drive_time`] grows with the distance (s/m) at `distance`: the most it grows
+/// per metre anywhere farther, as the drive is concave in the distance. Infinite within
+/// reach.
+pub fn drive_slope(distance: f64, reach: f64, limits: &DriveLimits) -> f64 {
+    let distance = (distance - reach).max(0.0);
+    let (v, a) = (limits.max_wheel_speed, limits.max_wheel_acceleration);
+    if distance < v * v / a {
+        1.0 / (a * distance).sqrt()
+    } else {
+        1.0 / v
+    }
+}
+
 /// The turn of [`time_to_reach`]: a robot facing `theta` turns on the spot to face
 /// `bearing`, either end first.
 pub fn turn_time(bearing: f64, theta: f64, limits: &DriveLimits) -> f64 {

@@ -10,6 +10,8 @@ mod view;
 mod world_model;
 
 pub use ball_track::{BallPath, BallTracker, PathPositions};
-pub use intercept::{Interception, drive_time, intercept_point, time_to_reach, turn_time};
+pub use intercept::{
+    Interception, drive_slope, drive_time, intercept_point, time_to_reach, turn_time,
+};
 pub use view::{GameView, Mate, SharedView};
 pub use world_model::{FilterConfig, RobotEstimate, WorldModel};

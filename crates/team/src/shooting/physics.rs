@@ -10,7 +10,7 @@ use hymas_sim::{FieldGeometry, Pose, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::action::DriveLimits;
-use crate::perception::{BallPath, PathPositions, drive_time, turn_time};
+use crate::perception::{BallPath, PathPositions, drive_slope, drive_time, turn_time};
 use crate::shooting::shot_heading;
 
 /// The shot and the defenders as the protocol makes them, stored with a model that reads
@@ -354,6 +354,87 @@ impl Need {
     }
 }
 
+/// What the straight line of a shot says about the steps of one defender's walk: the
+/// ball comes toward it until it is abreast, then moves away.
+struct Passing {
+    origin: [f64; 2],
+    /// The unit vector of the ball's motion.
+    direction: [f64; 2],
+    /// The defender's position, and how far along the path it is abreast (m).
+    position: [f64; 2],
+    abreast: f64,
+    /// A seed step (time, ball position) before the ball is abreast, out of reach.
+    anchor: Option<(f64, [f64; 2])>,
+    /// The last step, out of reach.
+    last: Option<(f64, [f64; 2])>,
+}
+
+impl Passing {
+    /// Room (m, s) for rounding: the walk's values are a few ulps from the geometry's.
+    const MARGIN: f64 = 1e-9;
+
+    /// Until when (s) the steps after `t` can be skipped, for turns leaving at `starts`
+    /// that count below `counts`, the ball at `point` and slowing from `speed` (m/s),
+    /// `far` (m) from the defender, which `drive` (s) reaches. The path is straight.
+    /// Coming toward the defender, each step before the anchor is farther than it, and
+    /// its turn differs by at most the angle the path between them subtends over the turn
+    /// rate: earlier than the anchor by more than that, a step is later than the anchor,
+    /// which counts already. Moving away, no later step is nearer, so none is reached
+    /// sooner than now; and the ball gains on the defender by at most its speed times the
+    /// drive's slope here (which only falls with the distance), so a step well before the
+    /// last is later than the last.
+    fn skippable<const N: usize>(
+        &self,
+        physics: &ShotPhysics,
+        (t, point, far, speed): (f64, [f64; 2], f64, f64),
+        drive: Option<f64>,
+        (starts, counts): (&[f64; N], &[f64; N]),
+    ) -> f64 {
+        let Some(drive) = drive.filter(|_| far > physics.reach + Self::MARGIN) else {
+            return f64::NEG_INFINITY;
+        };
+        let rate = physics.defender.max_turn_rate();
+        if rate.is_nan() || rate <= 0.0 {
+            return f64::NEG_INFINITY;
+        }
+        let turn_to = |(time, anchor): (f64, [f64; 2])| {
+            let a = [point[0] - self.position[0], point[1] - self.position[1]];
+            let b = [anchor[0] - self.position[0], anchor[1] - self.position[1]];
+            let subtended = (a[0] * b[1] - a[1] * b[0])
+                .abs()
+                .atan2(a[0] * b[0] + a[1] * b[1]);
+            (time, subtended / rate)
+        };
+        if self.along(point) < self.abreast + Self::MARGIN {
+            return match self.anchor.filter(|&(time, _)| time > t).map(turn_to) {
+                Some((time, turn)) => time - turn - Self::MARGIN,
+                None => f64::NEG_INFINITY,
+            };
+        }
+        let until = (starts.iter().zip(counts))
+            .map(|(&start, &count)| start + drive - count)
+            .fold(f64::INFINITY, f64::min);
+        // Moving away, the ball is reached no sooner than now; and up to the last step it
+        // gains on the defender by at most its speed times the drive's slope here (which
+        // only falls with the distance), so a step well before the last is later than it.
+        let gain = speed * drive_slope(far, physics.reach, &physics.defender) * (1.0 + 1e-9);
+        let before_last = match self.last.filter(|&(time, _)| time > t && gain < 1.0) {
+            Some(last) => {
+                let (time, turn) = turn_to(last);
+                time - (turn + Self::MARGIN) / (1.0 - gain)
+            }
+            None => f64::NEG_INFINITY,
+        };
+        (until - Self::MARGIN).max(before_last)
+    }
+
+    /// How far along the path (m) `point` is abreast.
+    fn along(&self, point: [f64; 2]) -> f64 {
+        (point[0] - self.origin[0]) * self.direction[0]
+            + (point[1] - self.origin[1]) * self.direction[1]
+    }
+}
+
 /// A shot's ball path up to the goal line, and when the ball comes within the trigger
 /// distance.
 pub(crate) struct Shot {
@@ -391,6 +472,7 @@ impl Shot {
         // Steps before this time cannot touch a defender or lower a lateness that counts.
         let mut skip_until = [f64::NEG_INFINITY; D];
         let positions = self.path.positions();
+        let passing = defenders.map(|(position, _)| self.passing(physics, &positions, position));
         if self.seed(
             physics,
             &positions,
@@ -447,11 +529,52 @@ impl Shot {
                 if need.stop_at_cap && lateness[d].iter().any(|&late| late <= need.cap) {
                     return lateness;
                 }
-                skip_until[d] = skip(&need.counts(&lateness[d]));
+                let counts = need.counts(&lateness[d]);
+                let speed = positions.speed_at(t) * (1.0 + 1e-9);
+                let passed = passing[d].skippable(
+                    physics,
+                    (t, point, far, speed),
+                    drive,
+                    (&starts[d], &counts),
+                );
+                skip_until[d] = skip(&counts).max(passed);
             }
             t += STEP;
         }
         lateness
+    }
+
+    /// How the ball's straight path passes the defender at `position`: where along it the
+    /// defender is abreast, the latest seed step (see [`Shot::seed`]) at which the ball is
+    /// still coming toward it, and the last step.
+    fn passing(
+        &self,
+        physics: &ShotPhysics,
+        positions: &PathPositions,
+        position: [f64; 2],
+    ) -> Passing {
+        let speed = self.path.speed();
+        let mut passing = Passing {
+            origin: self.path.position,
+            direction: self.path.velocity.map(|v| v / speed),
+            position,
+            abreast: 0.0,
+            anchor: None,
+            last: None,
+        };
+        passing.abreast = passing.along(position);
+        let out_of_reach = |&(_, point): &(f64, [f64; 2])| {
+            speed > 0.0 && distance(point, position) > physics.reach + Passing::MARGIN
+        };
+        if let Some(steps) = steps_until(self.arrival) {
+            let times = step_times();
+            let seeds = [times[steps - 1], times[self.nearest_step(position, steps)]]
+                .map(|time| (time, positions.at(time)));
+            passing.anchor = (seeds.into_iter().filter(out_of_reach))
+                .find(|&(_, point)| passing.along(point) <= passing.abreast - Passing::MARGIN);
+            passing.last = Some(seeds[0]).filter(out_of_reach);
+        }
+        passing
     }
 
     /// Two steps first, for each defender: the last (as the ball slows toward a defender
@@ -745,7 +868,7 @@ mod one_pass {
                         (open, closed + 1)
                     };
                 }
-                let lo = rng.random_range(-0.6..0.3);
+                let lo = rng.random_range(-1.6..0.3);
                 for range in [(-1.0, 2.0), (lo, lo + rng.random_range(0.0..0.8))] {
                     let plain = physics.turned_lateness(ball, theta_s, defenders);
                     let want = plain.map(|turns| turns.map(|l| l.clamp(range.0, range.1)));
@@ -792,6 +915,104 @@ mod one_pass {
             within > 3000 && clamped_low > 1000 && clamped_high > 1000,
             "{within} {clamped_low} {clamped_high}"
         );
+    }
+
+    /// Defenders standing on the ball's path near its end: long before the ball reaches
+    /// one, it could be there more than a second early, and then the touch makes it -1.
+    /// A clamp whose floor is below -1 must see the -1, not the earlier lateness.
+    #[test]
+    fn a_defender_the_ball_runs_into_is_touched_whatever_it_could_have_been() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut at_once = physics(false);
+        at_once.max_turn = 0.0;
+        let mut touched_after_early = 0;
+        for physics in [physics(false), at_once, physics(true)] {
+            for _ in 0..400 {
+                let ball = [rng.random_range(-0.7..-0.2), rng.random_range(-0.3..0.3)];
+                let theta_s = rng.random_range(-0.2..0.2);
+                let Some(shot) = physics.shot(ball, theta_s) else {
+                    continue;
+                };
+                let defenders = [(); 2].map(|()| {
+                    let [x, y] = shot
+                        .path
+                        .position_at(shot.arrival * rng.random_range(0.6..1.0));
+                    Pose::new(x, y, rng.random_range(-3.2..3.2))
+                });
+                let range = (rng.random_range(-2.5..-1.0), 0.5);
+                let plain = physics.turned_lateness(ball, theta_s, defenders);
+                let want = plain.map(|turns| turns.map(|l| l.clamp(range.0, range.1)));
+                let got = physics.clamped_turned_lateness(ball, theta_s, defenders, range);
+                assert_eq!(
+                    got.map(|turns| turns.map(f64::to_bits)),
+                    want.map(|turns| turns.map(f64::to_bits)),
+                    "{ball:?} {theta_s} {defenders:?} {range:?}"
+                );
+                for (pose, lates) in defenders.into_iter().zip(plain) {
+                    let early = |late: f64| late < range.0;
+                    let untouched = plain_untouched(&physics, &shot, pose);
+                    touched_after_early +=
+                        usize::from(lates == [-1.0; 3] && untouched.into_iter().any(early));
+                }
+            }
+        }
+        assert!(touched_after_early > 40, "{touched_after_early}");
+    }
+
+    /// [`plain_turns`] as if the ball went through the defender at `pose` untouched.
+    fn plain_untouched(physics: &ShotPhysics, shot: &Shot, pose: Pose) -> [f64; 3] {
+        let ghost = ShotPhysics {
+            reach: 0.0,
+            ..physics.clone()
+        };
+        plain_turns(&ghost, shot, pose)
+    }
+
+    /// Defenders near the ball's path, on either side of where it is abreast of them, each
+    /// facing a point of the path a little before or after where it is abreast: their
+    /// turn makes a step near that point earlier than the steps around it, which a walk
+    /// that skips by the path's geometry must not pass over, the more so for a robot that
+    /// turns slowly.
+    #[test]
+    fn turns_toward_a_point_of_the_path_do_not_hide_it_from_the_skips() {
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let mut at_once = physics(false);
+        at_once.max_turn = 0.0;
+        // A robot that turns slowly: its turn is most of its time to the ball.
+        let mut slow_turner = at_once.clone();
+        slow_turner.defender.track_width *= 20.0;
+        let mut interior = 0;
+        for physics in [at_once, slow_turner, physics(false), physics(true)] {
+            for _ in 0..3000 {
+                let ball = [rng.random_range(-0.7..0.3), rng.random_range(-0.4..0.4)];
+                let theta_s = rng.random_range(-0.3..0.3);
+                let Some(shot) = physics.shot(ball, theta_s) else {
+                    continue;
+                };
+                let [vx, vy] = shot.path.velocity;
+                let speed = vx.hypot(vy);
+                let defenders = [(); 2].map(|()| {
+                    let abreast = shot.arrival * rng.random_range(-0.2..1.3);
+                    let [x, y] = shot.path.position_at(abreast.max(0.0));
+                    let [x, y] = if abreast < 0.0 {
+                        [x + vx / speed * abreast, y + vy / speed * abreast]
+                    } else {
+                        [x, y]
+                    };
+                    let side = rng.random_range(0.04..0.4) * if rng.random() { 1.0 } else { -1.0 };
+                    let (px, py) = (x - vy / speed * side, y + vx / speed * side);
+                    let facing = (abreast + rng.random_range(-0.3..0.3)).clamp(0.0, shot.arrival);
+                    Pose::new(px, py, heading_to([px, py], shot.path.position_at(facing)))
+                });
+                let got = physics.turned_lateness_on(&shot, defenders);
+                for (pose, got) in defenders.into_iter().zip(got) {
+                    let want = plain_turns(&physics, &shot, pose);
+                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{pose:?}");
+                    interior += usize::from(want.iter().all(|&w| w > -1.0 && w.is_finite()));
+                }
+            }
+        }
+        assert!(interior > 4000, "{interior}");
     }
 
     /// Defenders a little off the ball's path, facing a point it will pass, where the
