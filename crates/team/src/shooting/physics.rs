@@ -763,6 +763,40 @@ mod one_pass {
         lateness
     }
 
+    /// Asserts that the clamped walk gives the plain latenesses clamped to `range`, bit
+    /// for bit, for the shot at `theta_s` from `ball`; the plain ones.
+    fn clamped_as_plain(
+        physics: &ShotPhysics,
+        (ball, theta_s): ([f64; 2], f64),
+        defenders: [Pose; 2],
+        range: (f64, f64),
+    ) -> [[f64; 3]; 2] {
+        let plain = physics.turned_lateness(ball, theta_s, defenders);
+        let want = plain.map(|turns| turns.map(|l| l.clamp(range.0, range.1)));
+        let got = physics.clamped_turned_lateness(ball, theta_s, defenders, range);
+        assert_eq!(
+            got.map(|turns| turns.map(f64::to_bits)),
+            want.map(|turns| turns.map(f64::to_bits)),
+            "{ball:?} {theta_s} {defenders:?} {range:?}"
+        );
+        plain
+    }
+
+    /// `point` moved `side` (m) square off the ball's path, to its left when positive.
+    fn beside(shot: &Shot, [x, y]: [f64; 2], side: f64) -> [f64; 2] {
+        let [vx, vy] = shot.path.velocity;
+        let speed = vx.hypot(vy);
+        [x - vy / speed * side, y + vx / speed * side]
+    }
+
+    /// The protocol's physics without Step 3's turn, as a match's opponents leave.
+    fn at_once() -> ShotPhysics {
+        ShotPhysics {
+            max_turn: 0.0,
+            ..physics(false)
+        }
+    }
+
     /// [`plain`] for each of the defender at `pose`'s three turns.
     fn plain_turns(physics: &ShotPhysics, shot: &Shot, pose: Pose) -> [f64; 3] {
         let turns = if physics.max_turn == 0.0 {
@@ -778,11 +812,7 @@ mod one_pass {
     fn one_pass_for_both_defenders_and_every_turn_gives_the_plain_bits_as_does_the_mean_turn() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut covered = 0;
-        for physics in [physics(true), physics(false), {
-            let mut at_once = physics(false);
-            at_once.max_turn = 0.0;
-            at_once
-        }] {
+        for physics in [physics(true), physics(false), at_once()] {
             for k in 0..800 {
                 let ball = [rng.random_range(-0.6..0.6), rng.random_range(-0.5..0.5)];
                 let theta_s = rng.random_range(-0.3..0.3);
@@ -870,14 +900,7 @@ mod one_pass {
                 }
                 let lo = rng.random_range(-1.6..0.3);
                 for range in [(-1.0, 2.0), (lo, lo + rng.random_range(0.0..0.8))] {
-                    let plain = physics.turned_lateness(ball, theta_s, defenders);
-                    let want = plain.map(|turns| turns.map(|l| l.clamp(range.0, range.1)));
-                    let got = physics.clamped_turned_lateness(ball, theta_s, defenders, range);
-                    assert_eq!(
-                        got.map(|turns| turns.map(f64::to_bits)),
-                        want.map(|turns| turns.map(f64::to_bits)),
-                        "{ball:?} {theta_s} {defenders:?} {range:?}"
-                    );
+                    let plain = clamped_as_plain(&physics, (ball, theta_s), defenders, range);
                     for late in plain.into_iter().flatten() {
                         if late < range.0 {
                             clamped_low += 1;
@@ -940,14 +963,7 @@ mod one_pass {
                     Pose::new(x, y, rng.random_range(-3.2..3.2))
                 });
                 let range = (rng.random_range(-2.5..-1.0), 0.5);
-                let plain = physics.turned_lateness(ball, theta_s, defenders);
-                let want = plain.map(|turns| turns.map(|l| l.clamp(range.0, range.1)));
-                let got = physics.clamped_turned_lateness(ball, theta_s, defenders, range);
-                assert_eq!(
-                    got.map(|turns| turns.map(f64::to_bits)),
-                    want.map(|turns| turns.map(f64::to_bits)),
-                    "{ball:?} {theta_s} {defenders:?} {range:?}"
-                );
+                let plain = clamped_as_plain(&physics, (ball, theta_s), defenders, range);
                 for (pose, lates) in defenders.into_iter().zip(plain) {
                     let early = |late: f64| late < range.0;
                     let untouched = plain_untouched(&physics, &shot, pose);
@@ -976,31 +992,24 @@ mod one_pass {
     #[test]
     fn turns_toward_a_point_of_the_path_do_not_hide_it_from_the_skips() {
         let mut rng = ChaCha8Rng::seed_from_u64(17);
-        let mut at_once = physics(false);
-        at_once.max_turn = 0.0;
         // A robot that turns slowly: its turn is most of its time to the ball.
-        let mut slow_turner = at_once.clone();
+        let mut slow_turner = at_once();
         slow_turner.defender.track_width *= 20.0;
         let mut interior = 0;
-        for physics in [at_once, slow_turner, physics(false), physics(true)] {
+        for physics in [at_once(), slow_turner, physics(false), physics(true)] {
             for _ in 0..3000 {
                 let ball = [rng.random_range(-0.7..0.3), rng.random_range(-0.4..0.4)];
                 let theta_s = rng.random_range(-0.3..0.3);
                 let Some(shot) = physics.shot(ball, theta_s) else {
                     continue;
                 };
-                let [vx, vy] = shot.path.velocity;
-                let speed = vx.hypot(vy);
                 let defenders = [(); 2].map(|()| {
+                    // Abreast of a point of the path, or of its line before the ball.
                     let abreast = shot.arrival * rng.random_range(-0.2..1.3);
                     let [x, y] = shot.path.position_at(abreast.max(0.0));
-                    let [x, y] = if abreast < 0.0 {
-                        [x + vx / speed * abreast, y + vy / speed * abreast]
-                    } else {
-                        [x, y]
-                    };
+                    let [vx, vy] = shot.path.velocity.map(|v| v * abreast.min(0.0));
                     let side = rng.random_range(0.04..0.4) * if rng.random() { 1.0 } else { -1.0 };
-                    let (px, py) = (x - vy / speed * side, y + vx / speed * side);
+                    let [px, py] = beside(&shot, [x + vx, y + vy], side);
                     let facing = (abreast + rng.random_range(-0.3..0.3)).clamp(0.0, shot.arrival);
                     Pose::new(px, py, heading_to([px, py], shot.path.position_at(facing)))
                 });
@@ -1021,22 +1030,18 @@ mod one_pass {
     #[test]
     fn defenders_facing_where_the_ball_will_be_get_the_plain_bits() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
-        let mut at_once = physics(false);
-        at_once.max_turn = 0.0;
-        for physics in [physics(false), at_once, physics(true)] {
+        for physics in [physics(false), at_once(), physics(true)] {
             for _ in 0..1500 {
                 let ball = [rng.random_range(-0.6..0.2), rng.random_range(-0.4..0.4)];
                 let theta_s = rng.random_range(-0.3..0.3);
                 let Some(shot) = physics.shot(ball, theta_s) else {
                     continue;
                 };
-                let [vx, vy] = shot.path.velocity;
-                let speed = vx.hypot(vy);
                 let defenders = [(); 2].map(|()| {
-                    let [x, y] = shot.path.position_at(rng.random_range(0.0..shot.arrival));
+                    let point = shot.path.position_at(rng.random_range(0.0..shot.arrival));
                     let side =
                         rng.random_range(0.05..0.6) * if rng.random::<bool>() { 1.0 } else { -1.0 };
-                    let (px, py) = (x - vy / speed * side, y + vx / speed * side);
+                    let [px, py] = beside(&shot, point, side);
                     let later = shot.path.position_at(rng.random_range(0.0..shot.arrival));
                     let theta = heading_to([px, py], later) + rng.random_range(-0.05..0.05);
                     Pose::new(px, py, theta)
