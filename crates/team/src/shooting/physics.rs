@@ -367,6 +367,9 @@ struct Passing {
     anchor: Option<(f64, [f64; 2])>,
     /// The last step, out of reach.
     last: Option<(f64, [f64; 2])>,
+    /// The seed steps (see [`Shot::seed`]): the time, the ball's position and its distance
+    /// (m) from the defender.
+    seeds: Option<[(f64, [f64; 2], f64); 2]>,
 }
 
 impl Passing {
@@ -475,7 +478,7 @@ impl Shot {
         let passing = defenders.map(|(position, _)| self.passing(physics, &positions, position));
         if self.seed(
             physics,
-            &positions,
+            &passing,
             (&defenders, &starts),
             need,
             (&mut lateness, &mut touched),
@@ -561,18 +564,22 @@ impl Shot {
             abreast: 0.0,
             anchor: None,
             last: None,
+            seeds: None,
         };
         passing.abreast = passing.along(position);
-        let out_of_reach = |&(_, point): &(f64, [f64; 2])| {
-            speed > 0.0 && distance(point, position) > physics.reach + Passing::MARGIN
-        };
         if let Some(steps) = steps_until(self.arrival) {
             let times = step_times();
-            let seeds = [times[steps - 1], times[self.nearest_step(position, steps)]]
-                .map(|time| (time, positions.at(time)));
-            passing.anchor = (seeds.into_iter().filter(out_of_reach))
+            let seeds = [times[steps - 1], times[self.nearest_step(position, steps)]].map(|time| {
+                let point = positions.at(time);
+                (time, point, distance(point, position))
+            });
+            let out_of_reach = seeds.map(|(time, point, far)| {
+                (speed > 0.0 && far > physics.reach + Passing::MARGIN).then_some((time, point))
+            });
+            passing.anchor = (out_of_reach.into_iter().flatten())
                 .find(|&(_, point)| passing.along(point) <= passing.abreast - Passing::MARGIN);
-            passing.last = Some(seeds[0]).filter(out_of_reach);
+            passing.last = out_of_reach[0];
+            passing.seeds = Some(seeds);
         }
         passing
     }
@@ -585,20 +592,16 @@ impl Shot {
     fn seed<const D: usize, const N: usize>(
         &self,
         physics: &ShotPhysics,
-        positions: &PathPositions,
+        passing: &[Passing; D],
         (defenders, starts): (&[Leaving<N>; D], &[[f64; N]; D]),
         need: Need,
         (lateness, touched): (&mut [[f64; N]; D], &mut [bool; D]),
     ) -> bool {
-        let Some(steps) = steps_until(self.arrival) else {
-            return false;
-        };
-        let times = step_times();
         for (d, &(position, turns)) in defenders.iter().enumerate() {
-            let closest = self.nearest_step(position, steps);
-            for time in [times[steps - 1], times[closest]] {
-                let point = positions.at(time);
-                let far = distance(point, position);
+            let Some(seeds) = passing[d].seeds else {
+                return false;
+            };
+            for (time, point, far) in seeds {
                 if far <= physics.reach {
                     (touched[d], lateness[d]) = (true, [-1.0; N]);
                     break;
