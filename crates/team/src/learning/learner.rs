@@ -437,7 +437,7 @@ impl ShotLearner {
                         &physics,
                         seed,
                     )?;
-                    if size >= samples.len() {
+                    if size == samples.len() {
                         // The search's own fit is the refit of all the samples.
                         return Ok((searched, Some((size, settings))));
                     }

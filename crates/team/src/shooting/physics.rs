@@ -488,6 +488,8 @@ impl Shot {
         let mut t = 0.0;
         while t <= self.arrival && !touched.iter().all(|&done| done) {
             let point = positions.at(t);
+            // The ball moves no faster from here on; a margin for rounding.
+            let speed = positions.speed_at(t) * (1.0 + 1e-9) + 1e-12;
             for (d, &(position, turns)) in defenders.iter().enumerate() {
                 if touched[d] || t < skip_until[d] {
                     continue;
@@ -502,7 +504,7 @@ impl Shot {
                 }
                 let counts = need.counts(&lateness[d]);
                 let skip = |counts: &[f64; N]| {
-                    self.skippable(physics, &positions, (t, far), &starts[d], counts)
+                    self.skippable(physics, (t, far, speed), &starts[d], counts)
                 };
                 if t < first_starts[d] {
                     skip_until[d] = skip(&counts);
@@ -533,7 +535,6 @@ impl Shot {
                     return lateness;
                 }
                 let counts = need.counts(&lateness[d]);
-                let speed = positions.speed_at(t) * (1.0 + 1e-9);
                 let passed = passing[d].skippable(
                     physics,
                     (t, point, far, speed),
@@ -569,7 +570,8 @@ impl Shot {
         passing.abreast = passing.along(position);
         if let Some(steps) = steps_until(self.arrival) {
             let times = step_times();
-            let seeds = [times[steps - 1], times[self.nearest_step(position, steps)]].map(|time| {
+            let nearest = self.nearest_step(passing.abreast, steps);
+            let seeds = [times[steps - 1], times[nearest]].map(|time| {
                 let point = positions.at(time);
                 (time, point, distance(point, position))
             });
@@ -626,15 +628,13 @@ impl Shot {
         false
     }
 
-    /// The index, below `steps`, of the step nearest to when the ball comes closest to
-    /// `position` (the first step when the shot moves away from it). Any step would give
-    /// the same lateness; this one is near its minimum when the ball outruns the defender.
-    fn nearest_step(&self, position: [f64; 2], steps: usize) -> usize {
+    /// The index, below `steps`, of the step nearest to when the ball comes closest to a
+    /// defender abreast of the path `along` (m) from its start (the first step when the
+    /// shot moves away from it). Any step would give the same lateness; this one is near
+    /// its minimum when the ball outruns the defender.
+    fn nearest_step(&self, along: f64, steps: usize) -> usize {
         let path = &self.path;
         let speed = path.speed();
-        let along = ((position[0] - path.position[0]) * path.velocity[0]
-            + (position[1] - path.position[1]) * path.velocity[1])
-            / speed;
         let a = path.deceleration;
         let left = speed * speed - 2.0 * a * along.max(0.0);
         let time = if a > 0.0 && left >= 0.0 {
@@ -659,14 +659,12 @@ impl Shot {
     fn skippable<const N: usize>(
         &self,
         physics: &ShotPhysics,
-        positions: &PathPositions,
-        (t, far): (f64, f64),
+        (t, far, speed): (f64, f64, f64),
         starts: &[f64; N],
         counts: &[f64; N],
     ) -> f64 {
         const DISTANCE_MARGIN: f64 = 1e-9;
         const TIME_MARGIN: f64 = 1e-9;
-        let speed = positions.speed_at(t) * (1.0 + 1e-9) + 1e-12;
         let room = far - physics.reach - DISTANCE_MARGIN;
         let holds = |tau: f64| {
             if speed * tau >= room {

@@ -26,10 +26,10 @@ impl DefenderInputs {
     /// A defender network's inputs.
     pub(super) const COUNT: usize = 2;
 
-    /// The inputs from the defender's [`ShotPhysics::turned_lateness`], `lates`, and the
-    /// ball-to-defender distance `d` and angle `theta` of the features.
+    /// The inputs from the defender's [`ShotPhysics::turned_lateness`] clamped to
+    /// [`LATENESS_RANGE`], `lates`, and the ball-to-defender distance `d` and angle `theta`
+    /// of the features.
     pub(super) fn of(lates: [f64; 3], d: f64, theta: f64, theta_s: f64) -> Self {
-        let lates = lates.map(|late| late.clamp(LATENESS_RANGE.0, LATENESS_RANGE.1));
         Self {
             mean_lateness: lates.iter().sum::<f64>() / lates.len() as f64,
             earliest: lates.iter().copied().fold(f64::INFINITY, f64::min),
